@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(kosmodyn VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(KOSMODYN_BUILD_TESTS "Build the test suite" ON)
+option(KOSMODYN_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# The library: one folder a layer (see ../shared/design.md and docs/architecture.md).
+# Sources are globbed per layer so that new model files need no edit here.
+file(GLOB_RECURSE KOSMODYN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/*.cpp)
+add_library(kosmodyn_core STATIC ${KOSMODYN_SOURCES})
+target_include_directories(kosmodyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp
+  SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/kosmodyn/version.hpp @ONLY)
+
+add_executable(kosmodyn apps/kosmodyn.cpp)
+target_link_libraries(kosmodyn PRIVATE kosmodyn_core)
+target_link_libraries(kosmodyn PRIVATE CLI11::CLI11)
+
+if(KOSMODYN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KOSMODYN_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

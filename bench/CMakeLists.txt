@@ -1,0 +1,5 @@
+file(GLOB KOSMODYN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(KOSMODYN_BENCH_SOURCES)
+  add_executable(kosmodyn_bench ${KOSMODYN_BENCH_SOURCES})
+  target_link_libraries(kosmodyn_bench PRIVATE kosmodyn_core benchmark::benchmark benchmark::benchmark_main)
+endif()

@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per subfolder of tests/ (test_math, test_models, test_sim, ...), so that
+# work on one layer rebuilds only its own tests. Every *.cpp in a folder joins its executable.
+file(GLOB KOSMODYN_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${KOSMODYN_TEST_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(name ${dir} NAME)
+    file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(srcs)
+      add_executable(test_${name} ${srcs})
+      target_link_libraries(test_${name} PRIVATE kosmodyn_core GTest::gtest GTest::gtest_main)
+      target_compile_definitions(test_${name} PRIVATE
+        KOSMODYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KOSMODYN_BINARY="$<TARGET_FILE:kosmodyn>")
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+    endif()
+  endif()
+endforeach()
