@@ -17,6 +17,7 @@ find_package(SUNDIALS REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -25,12 +26,14 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 file(GLOB_RECURSE KOSMODYN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/*.cpp)
 add_library(kosmodyn_core STATIC ${KOSMODYN_SOURCES})
 target_include_directories(kosmodyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp
+target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp nlohmann_json::nlohmann_json
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/kosmodyn/version.hpp @ONLY)
 
-add_executable(kosmodyn apps/kosmodyn.cpp)
+# The CLI: main() in apps/kosmodyn.cpp, one file per subcommand in apps/commands/.
+file(GLOB KOSMODYN_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/commands/*.cpp)
+add_executable(kosmodyn apps/kosmodyn.cpp ${KOSMODYN_CLI_COMMANDS})
 target_link_libraries(kosmodyn PRIVATE kosmodyn_core)
 target_link_libraries(kosmodyn PRIVATE CLI11::CLI11)
 
