@@ -1,0 +1,426 @@
+#include "kosmodyn/sim/spatial_formation_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace kosmodyn::sim {
+
+using math::Mat3;
+using math::Vec3;
+using models::load3;
+using models::load_dcm;
+using models::ReelMode;
+using models::store3;
+using models::store_dcm;
+
+namespace {
+constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
+}
+
+SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel model, control::NominalProgram program,
+                                               std::vector<control::DeployerLawParams> deployers,
+                                               SpatialSystemOptions options)
+    : model_(std::move(model)), program_(std::move(program)), deployers_(std::move(deployers)), options_(options) {
+  models::validate(model_);
+  if (program_.empty()) throw std::invalid_argument("spatial formation: the nominal program is empty");
+  const std::size_t n = n_sat();
+  if (deployers_.size() == 1 && n > 1) deployers_.assign(n, deployers_.front());
+  if (deployers_.size() != n)
+    throw std::invalid_argument("spatial formation: expected one deployer law per satellite (" + std::to_string(n) +
+                                "), got " + std::to_string(deployers_.size()));
+  for (const auto& d : deployers_)
+    if (!(d.K_l_Npm >= 0.0) || !(d.K_v_Nspm >= 0.0) || !(d.min_brake_N >= 0.0))
+      throw std::invalid_argument("spatial formation: deployer gains K_l, K_v and min brake must be >= 0");
+  if (!(options_.orthonormality_tol > 0.0)) throw std::invalid_argument("orthonormality tolerance must be > 0");
+  layout_ = models::make_spatial_layout(model_);
+  ws_.resize(n);
+  brake_.assign(n, 0.0);
+  modes_.taut.assign(n, 1);
+  modes_.reel.assign(n, ReelMode::Paying);
+  modes_.thrust_on = program_.schedule().on(0.0);
+  rigid_dcm_offsets_.push_back(layout_.hub.C);
+  rigid_names_.push_back("hub");
+  for (std::size_t k = 0; k < n; ++k)
+    if (model_.satellites[k].rigid) {
+      rigid_dcm_offsets_.push_back(layout_.sat[k].C);
+      rigid_names_.push_back("sat" + std::to_string(k + 1));
+    }
+}
+
+Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic, models::SeparationResult* sep_out) {
+  const std::size_t n = n_sat();
+  if (ic.tether_dir_B.size() != n || ic.l0_m.size() != n || ic.V_r_B.size() != n)
+    throw std::invalid_argument("initial conditions: expected tether_dir, l0 and V_r for each of the " +
+                                std::to_string(n) + " satellites");
+  // Orbit of the system CM (circular; digest §10.13).
+  Vec3 R_s = Vec3::Zero(), V_s = Vec3::Zero(), p_hat = Vec3::UnitX(), q_hat = Vec3::UnitY(), h_hat = Vec3::UnitZ();
+  if (ic.orbit) {
+    if (!model_.gravity.enabled) throw std::invalid_argument("initial conditions: an orbit needs gravity enabled");
+    const double r = ic.earth_radius_m + ic.altitude_m;
+    if (!(r > 0.0)) throw std::invalid_argument("initial conditions: orbit radius must be > 0");
+    const double cO = std::cos(ic.raan_rad), sO = std::sin(ic.raan_rad);
+    const double ci = std::cos(ic.inclination_rad), si = std::sin(ic.inclination_rad);
+    const double cu = std::cos(ic.arg_latitude_rad), su = std::sin(ic.arg_latitude_rad);
+    p_hat = Vec3(cO * cu - sO * su * ci, sO * cu + cO * su * ci, su * si);
+    q_hat = Vec3(-cO * su - sO * cu * ci, -sO * su + cO * cu * ci, cu * si);
+    h_hat = Vec3(sO * si, -cO * si, ci);
+    R_s = r * p_hat;
+    V_s = std::sqrt(model_.gravity.mu_m3ps2 / r) * q_hat;
+  }
+  plane_x_I_ = p_hat;
+  plane_y_I_ = q_hat;
+  model_.spin_axis_I = h_hat;  // nominal spin in the orbital plane, same sense as the orbit (paper §1)
+
+  Mat3 C_nom;
+  C_nom.row(0) = p_hat.transpose();
+  C_nom.row(1) = q_hat.transpose();
+  C_nom.row(2) = h_hat.transpose();
+  const Mat3 C_hub = ic.hub_attitude_offset * C_nom;
+  if (math::dcm_orthonormality_error(C_hub) > 1e-9)
+    throw std::invalid_argument("initial conditions: hub attitude offset is not a rotation");
+  const Vec3 e_zc = C_hub.row(2).transpose();
+
+  models::SeparationInput in;
+  in.R_s_I = R_s;
+  in.V_s_I = V_s;
+  in.w0_I = C_hub.transpose() * ic.w0_B;
+  in.hub.mass_kg = model_.hub.mass_kg;
+  in.hub.J_B = model_.hub.J_B;
+  in.hub.C_BI = C_hub;
+  in.hub.rho_I = Vec3::Zero();
+  std::vector<Mat3> C_sat(n, Mat3::Identity());
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& s = model_.satellites[k];
+    const Vec3 dir_B = ic.tether_dir_B[k];
+    if (!(std::abs(dir_B.norm() - 1.0) < 1e-9))
+      throw std::invalid_argument("initial conditions: tether_dir of satellite " + std::to_string(k + 1) + " must be a unit vector");
+    if (!(ic.l0_m[k] > 0.0))
+      throw std::invalid_argument("initial conditions: l0 of satellite " + std::to_string(k + 1) + " must be > 0 (digest §10.1)");
+    const Vec3 dir_I = C_hub.transpose() * dir_B;
+    // Satellite attitude: e_x toward the hub (alpha_k = 0, digest §10.8), e_z in the hub's z.
+    Vec3 ex = -dir_I, ez = e_zc - e_zc.dot(ex) * ex;
+    if (ez.norm() < 1e-9) throw std::invalid_argument("initial conditions: tether along the hub z axis");
+    ez.normalize();
+    C_sat[k].row(0) = ex.transpose();
+    C_sat[k].row(1) = ez.cross(ex).transpose();
+    C_sat[k].row(2) = ez.transpose();
+    const Vec3 attach_I = s.rigid ? Vec3(C_sat[k].transpose() * s.attach_B) : s.attach_B;
+    models::SeparationSatellite ss;
+    ss.body.mass_kg = s.mass_kg;
+    ss.body.rigid = s.rigid;
+    ss.body.J_B = s.J_B;
+    ss.body.C_BI = C_sat[k];
+    ss.body.rho_I = C_hub.transpose() * s.hub_attach_B + ic.l0_m[k] * dir_I - attach_I;
+    ss.contact_B = s.rigid ? s.attach_B : Vec3::Zero();
+    ss.hub_contact_B = s.hub_attach_B;
+    ss.V_r_I = C_hub.transpose() * ic.V_r_B[k];
+    in.satellites.push_back(ss);
+  }
+  const models::SeparationResult sep = models::separate(in);
+  if (sep_out) *sep_out = sep;
+
+  Vector x = Vector::Zero(static_cast<Eigen::Index>(layout_.size));
+  double* p = x.data();
+  store3(sep.hub.R_I, p + layout_.hub.r);
+  store3(sep.hub.V_I, p + layout_.hub.v);
+  store_dcm(C_hub, p + layout_.hub.C);
+  store3(sep.hub.w_B, p + layout_.hub.w);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& o = layout_.sat[k];
+    store3(sep.satellites[k].R_I - sep.hub.R_I, p + o.r);
+    store3(sep.satellites[k].V_I - sep.hub.V_I, p + o.v);
+    if (model_.satellites[k].rigid) {
+      store_dcm(C_sat[k], p + o.C);
+      store3(sep.satellites[k].w_B, p + o.w);
+    }
+    p[o.L] = 1.0;  // placeholder for the geometry pass below
+  }
+  // Unstretched lengths from the geometry: a pre-tension T0 (the nominal one by default) so the
+  // tethers start taut; the reel starts at the tether's own opening rate.
+  modes_.taut.assign(n, 1);
+  modes_.reel.assign(n, ReelMode::Paying);
+  modes_.thrust_on = program_.schedule().on(0.0);
+  models::spatial_kinematics(model_, layout_, modes_, p, ws_);
+  const double T0 = std::isnan(ic.initial_tension_N) ? program_.at(0.0).tension_N : ic.initial_tension_N;
+  if (!(T0 >= 0.0)) throw std::invalid_argument("initial conditions: initial tension must be >= 0");
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& o = layout_.sat[k];
+    const double d = ws_.d_m[k];
+    p[o.L] = d / (1.0 + T0 / model_.satellites[k].stiffness_N);
+    const double d_dot = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / d;
+    p[o.L_dot] = std::max(d_dot, 0.0);
+    if (!(d_dot > 0.0)) modes_.reel[k] = ReelMode::Stopped;
+  }
+  return x;
+}
+
+std::string SpatialFormationSystem::state_name(std::size_t i) const {
+  auto in = [&](std::size_t off, std::size_t size) { return off != models::SpatialLayout::npos && i >= off && i < off + size; };
+  auto idx = [](std::size_t j) {
+    std::string s = "[";  // built by append: GCC 12 warns (-Wrestrict, a false positive) on "[" + str
+    s += std::to_string(j);
+    s += ']';
+    return s;
+  };
+  const auto& h = layout_.hub;
+  if (in(h.r, 3)) return "hub.r_I" + idx(i - h.r);
+  if (in(h.v, 3)) return "hub.v_I" + idx(i - h.v);
+  if (in(h.C, 9)) return "hub.C_BI" + idx(i - h.C);
+  if (in(h.w, 3)) return "hub.w_B" + idx(i - h.w);
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& o = layout_.sat[k];
+    const std::string s = "sat" + std::to_string(k + 1);
+    if (in(o.r, 3)) return s + ".r_SH_I" + idx(i - o.r);
+    if (in(o.v, 3)) return s + ".v_SH_I" + idx(i - o.v);
+    if (in(o.C, 9)) return s + ".C_BI" + idx(i - o.C);
+    if (in(o.w, 3)) return s + ".w_B" + idx(i - o.w);
+    if (i == o.L) return "tether" + std::to_string(k + 1) + ".L";
+    if (i == o.L_dot) return "tether" + std::to_string(k + 1) + ".L_dot";
+  }
+  return "x[" + std::to_string(i) + "]";
+}
+
+void SpatialFormationSystem::absolute_tolerance_scale(Vector& scale) const {
+  scale.setOnes(static_cast<Eigen::Index>(layout_.size));
+  // The hub's absolute position and velocity only enter through the tidal terms; the relative
+  // coordinates carry the tether geometry. Metre-level atol on 7e6 m would cost steps for
+  // nothing, so scale them (rtol governs them anyway).
+  for (int j = 0; j < 3; ++j) {
+    scale[static_cast<Eigen::Index>(layout_.hub.r) + j] = 1e3;
+    scale[static_cast<Eigen::Index>(layout_.hub.v) + j] = 1e3;
+  }
+}
+
+void SpatialFormationSystem::brake_forces(double t, const Vector& x, std::vector<double>& U) const {
+  const control::NominalSample nom = program_.at(t);
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& o = layout_.sat[k];
+    U[k] = control::deployer_brake_force(deployers_[k], x[static_cast<Eigen::Index>(o.L)],
+                                         x[static_cast<Eigen::Index>(o.L_dot)], nom);
+  }
+}
+
+RhsStatus SpatialFormationSystem::derivatives(double t, const Vector& x, Vector& xdot) const {
+  brake_forces(t, x, brake_);
+  const models::SpatialInputs in{brake_.data()};
+  if (!models::spatial_derivatives(model_, layout_, modes_, in, x.data(), xdot.data(), ws_)) return RhsStatus::Retry;
+  return RhsStatus::Ok;
+}
+
+std::size_t SpatialFormationSystem::event_count() const { return 2 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size(); }
+
+EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
+  const std::size_t n = n_sat();
+  if (i < n) return {"tether" + std::to_string(i + 1) + ".slack_taut", Crossing::Falling};
+  if (i < 2 * n) return {"reel" + std::to_string(i - n + 1) + ".stop_release", Crossing::Falling};
+  if (i == 2 * n) return {"thrust.t1_off", Crossing::Falling};
+  if (i == 2 * n + 1) return {"thrust.t2_on_reels_held", Crossing::Falling};
+  if (i == 2 * n + 2) return {"thrust.t_end_off", Crossing::Falling};
+  return {rigid_names_.at(i - 2 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
+}
+
+void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& g) const {
+  const std::size_t n = n_sat();
+  brake_forces(t, x, brake_);
+  models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& o = layout_.sat[k];
+    const double L = x[static_cast<Eigen::Index>(o.L)];
+    const auto ei = static_cast<Eigen::Index>(k);
+    // eq. (13): the one-sided tether switches where d = L.
+    g[ei] = modes_.taut[k] ? ws_.d_m[k] - L : L - ws_.d_m[k];
+    // Brake-only reel (paper §4): paying stops when L_dot reaches 0; a stopped reel releases
+    // when the tension exceeds the commanded brake force; a held reel never moves.
+    const auto er = static_cast<Eigen::Index>(n + k);
+    switch (modes_.reel[k]) {
+      case ReelMode::Paying: g[er] = x[static_cast<Eigen::Index>(o.L_dot)]; break;
+      case ReelMode::Stopped: g[er] = brake_[k] - ws_.tension_N[k]; break;
+      case ReelMode::Held: g[er] = 1.0; break;
+    }
+  }
+  const auto& sch = program_.schedule();
+  const auto b = static_cast<Eigen::Index>(2 * n);
+  g[b] = sch.t1_s - t;
+  g[b + 1] = sch.t2_s - t;
+  g[b + 2] = sch.t_end_s - t;
+  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
+    g[b + 3 + static_cast<Eigen::Index>(j)] =
+        options_.orthonormality_tol - math::dcm_orthonormality_error(load_dcm(x.data() + rigid_dcm_offsets_[j]));
+}
+
+EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vector& x) {
+  const std::size_t n = n_sat();
+  if (i < n) {
+    const auto& o = layout_.sat[i];
+    if (modes_.taut[i]) {
+      modes_.taut[i] = 0;
+      // A slack tether stops its reel (paper §4: T <= 0 stops deployment).
+      if (modes_.reel[i] == ReelMode::Paying) {
+        modes_.reel[i] = ReelMode::Stopped;
+        x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
+      }
+    } else {
+      modes_.taut[i] = 1;
+    }
+  } else if (i < 2 * n) {
+    const std::size_t k = i - n;
+    const auto& o = layout_.sat[k];
+    if (modes_.reel[k] == ReelMode::Paying) {
+      modes_.reel[k] = ReelMode::Stopped;  // L_dot <= 0: L_dot = L_ddot = 0 (paper §4)
+      x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
+    } else if (modes_.reel[k] == ReelMode::Stopped) {
+      modes_.reel[k] = ReelMode::Paying;
+      x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
+    }
+  } else if (i == 2 * n) {
+    modes_.thrust_on = false;
+  } else if (i == 2 * n + 1) {
+    modes_.thrust_on = t < program_.schedule().t_end_s;
+    for (std::size_t k = 0; k < n; ++k)
+      if (deployers_[k].hold_after_t2) {
+        modes_.reel[k] = ReelMode::Held;  // digest §10.2: the reel is locked at t2 (impulsive arrest)
+        x[static_cast<Eigen::Index>(layout_.sat[k].L_dot)] = 0.0;
+      }
+  } else if (i == 2 * n + 2) {
+    modes_.thrust_on = false;
+  } else {
+    const std::size_t off = rigid_dcm_offsets_.at(i - 2 * n - kTimeEvents);
+    store_dcm(math::orthonormalize(load_dcm(x.data() + off)).C, x.data() + off);
+  }
+  return EventOutcome::Continue;
+}
+
+std::vector<Vec3> SpatialFormationSystem::satellites_about_cm(const Vector& x) const {
+  const std::size_t n = n_sat();
+  double M = model_.hub.mass_kg;
+  Vec3 p = Vec3::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    M += model_.satellites[k].mass_kg;
+    p += model_.satellites[k].mass_kg * load3(x.data() + layout_.sat[k].r);
+  }
+  const Vec3 cm = p / M;  // system CM rel. to the hub CM
+  std::vector<Vec3> rho(n);
+  for (std::size_t k = 0; k < n; ++k) rho[k] = load3(x.data() + layout_.sat[k].r) - cm;
+  return rho;
+}
+
+double SpatialFormationSystem::symmetry_error_rad(const Vector& x) const {
+  const std::size_t n = n_sat();
+  if (n < 2) return 0.0;
+  Vec3 axis = models::formation_spin_rate_I(model_, layout_, x.data());
+  axis = axis.norm() > 0.0 ? Vec3(axis.normalized()) : model_.spin_axis_I;
+  const auto rho = satellites_about_cm(x);
+  // Angles of the projections in a plane basis (e1, e2) normal to the axis.
+  Vec3 e1 = rho[0] - rho[0].dot(axis) * axis;
+  if (e1.norm() < 1e-12) return math::kPi;
+  e1.normalize();
+  const Vec3 e2 = axis.cross(e1);
+  std::vector<double> ang(n);
+  for (std::size_t k = 0; k < n; ++k) ang[k] = math::wrap_two_pi(std::atan2(rho[k].dot(e2), rho[k].dot(e1)));
+  // Nominal: satellite k at 2 pi k / N after satellite 0, in the spin sense.
+  double worst = 0.0;
+  for (std::size_t k = 0; k < n; ++k)
+    worst = std::max(worst, std::abs(math::wrap_pi(ang[k] - math::kTwoPi * static_cast<double>(k) / static_cast<double>(n))));
+  return worst;
+}
+
+SpatialFormationSystem::TetherState SpatialFormationSystem::tether_state(const Vector& x, std::size_t k) const {
+  models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
+  TetherState s{};
+  const auto& o = layout_.sat[k];
+  s.L = x[static_cast<Eigen::Index>(o.L)];
+  s.L_dot = x[static_cast<Eigen::Index>(o.L_dot)];
+  s.d = ws_.d_m[k];
+  s.d_dot = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / ws_.d_m[k];
+  s.tension = ws_.tension_N[k];
+  s.alpha_sat = model_.satellites[k].rigid ? models::alpha_satellite(ws_.dr_I[k], ws_.C_sat_BI[k].row(0).transpose()) : 0.0;
+  s.alpha_hub = models::alpha_hub(ws_.dr_I[k], ws_.hub_attach_I[k]);
+  return s;
+}
+
+std::vector<SignalDecl> SpatialFormationSystem::signals() const {
+  std::vector<SignalDecl> s = {{"hub.w_x", "rad/s"},        {"hub.w_y", "rad/s"},
+                               {"hub.w_z", "rad/s"},        {"hub.spin_rate", "rad/s"},
+                               {"tethers.spin_rate", "rad/s"}, {"hub.M_theta", "N m"},
+                               {"formation.spin_rate", "rad/s"}, {"formation.symmetry_error", "rad"},
+                               {"nominal.l", "m"},          {"nominal.l_dot", "m/s"},
+                               {"nominal.tension", "N"},    {"nominal.spin_rate", "rad/s"},
+                               {"thrust_on", "1"}};
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const std::string t = "tether" + std::to_string(k + 1), sa = "sat" + std::to_string(k + 1);
+    for (const char* q : {".L", ".d"}) s.push_back({t + q, "m"});
+    for (const char* q : {".L_dot", ".d_dot"}) s.push_back({t + q, "m/s"});
+    s.push_back({t + ".tension", "N"});
+    s.push_back({t + ".length_error", "m"});
+    s.push_back({t + ".alpha_c", "rad"});
+    s.push_back({t + ".taut", "1"});
+    s.push_back({t + ".reel_mode", "1"});
+    s.push_back({sa + ".alpha", "rad"});
+    s.push_back({sa + ".x_cm", "m"});
+    s.push_back({sa + ".y_cm", "m"});
+    for (const char* q : {".w_x", ".w_y", ".w_z"}) s.push_back({sa + q, "rad/s"});
+    s.push_back({sa + ".M_z", "N m"});
+  }
+  return s;
+}
+
+void SpatialFormationSystem::outputs(double t, const Vector& x, Vector& y) const {
+  brake_forces(t, x, brake_);
+  Vector xd(x.size());
+  const models::SpatialInputs in{brake_.data()};
+  const bool ok = models::spatial_derivatives(model_, layout_, modes_, in, x.data(), xd.data(), ws_);
+  const Vec3 w_hub = load3(x.data() + layout_.hub.w);
+  const Vec3 Om = models::formation_spin_rate_I(model_, layout_, x.data());
+  const control::NominalSample nom = program_.at(t);
+  Eigen::Index i = 0;
+  y[i++] = w_hub.x();
+  y[i++] = w_hub.y();
+  y[i++] = w_hub.z();
+  y[i++] = ws_.hub_spin_rate;
+  y[i++] = ws_.tether_spin_rate;
+  y[i++] = ws_.M_theta_Nm;
+  y[i++] = Om.dot(model_.spin_axis_I);
+  y[i++] = symmetry_error_rad(x);
+  y[i++] = nom.l_m;
+  y[i++] = nom.l_dot_mps;
+  y[i++] = nom.tension_N;
+  y[i++] = program_.spin_rate(t);
+  y[i++] = modes_.thrust_on ? 1.0 : 0.0;
+  const auto rho = satellites_about_cm(x);
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& o = layout_.sat[k];
+    const double L = x[static_cast<Eigen::Index>(o.L)];
+    const double d = ws_.d_m[k];
+    y[i++] = L;
+    y[i++] = d;
+    y[i++] = x[static_cast<Eigen::Index>(o.L_dot)];
+    y[i++] = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / d;
+    y[i++] = ws_.tension_N[k];
+    y[i++] = L - nom.l_m;
+    y[i++] = models::alpha_hub(ws_.dr_I[k], ws_.hub_attach_I[k]);
+    y[i++] = modes_.taut[k];
+    y[i++] = static_cast<double>(modes_.reel[k]);
+    const bool rigid = model_.satellites[k].rigid;
+    y[i++] = rigid ? models::alpha_satellite(ws_.dr_I[k], ws_.C_sat_BI[k].row(0).transpose()) : 0.0;
+    y[i++] = rho[k].dot(plane_x_I_);
+    y[i++] = rho[k].dot(plane_y_I_);
+    const Vec3 w = rigid ? load3(x.data() + o.w) : Vec3::Zero();
+    y[i++] = w.x();
+    y[i++] = w.y();
+    y[i++] = w.z();
+    y[i++] = rigid ? ws_.M_sat_B[k].z() : 0.0;
+  }
+  if (!ok) y.setConstant(std::numeric_limits<double>::quiet_NaN());
+}
+
+double SpatialFormationSystem::energy(double, const Vector& x) const {
+  return models::total_energy(model_, layout_, modes_, x.data());
+}
+
+Eigen::Vector3d SpatialFormationSystem::angular_momentum_I(double, const Vector& x) const {
+  return models::angular_momentum_origin_I(model_, layout_, x.data());
+}
+
+}  // namespace kosmodyn::sim

@@ -1,0 +1,135 @@
+#pragma once
+// The spatial tethered formation as one HybridSystem (paper eq. (12)-(25); docs/tether_spatial.md).
+//
+// Continuous state: models/tether_spatial.hpp (SpatialLayout). Discrete state, changed only at
+// located events (never by an `if` on the continuous state inside the right-hand side):
+//   * tether k taut/slack        event "tetherK.slack" g = d - L (taut) / "tetherK.taut" g = L - d
+//   * reel k paying/stopped/held event "reelK.stop" g = L_dot (paying: brake-only stop, paper §4),
+//                                "reelK.release" g = U - T (stopped: tension exceeds the brake)
+//                                A slack tether also stops its reel (paper §4: T <= 0 stops it).
+//   * thrust on/off              time events t1, t2, t_end of the nominal schedule (eq. (9));
+//                                at t2 the reels are held for good when the law says so (§10.2)
+//   * attitude re-orthonormalisation: "bodyJ.orthonormalize" g = tol - |C^T C - I|_max restores
+//                                the DCM of (18) by the nearest rotation (paper §5, ref. [27])
+// Every event function is declared with a Falling crossing.
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kosmodyn/control/deployer_law.hpp"
+#include "kosmodyn/models/separation.hpp"
+#include "kosmodyn/models/tether_spatial.hpp"
+#include "kosmodyn/sim/system.hpp"
+
+namespace kosmodyn::sim {
+
+/// Everything needed to build the initial state: the orbit, the assembly before separation and
+/// the separation springs (paper §1, §6, §7; digest §10.8-§10.13).
+struct SpatialInitialConditions {
+  // Circular orbit of the system CM (paper §7: H = 500 km). Inclination, RAAN and argument of
+  // latitude are not given by the paper (digest §10.13); defaults: equatorial, u = 0.
+  double earth_radius_m = 6378137.0;  ///< WGS-84 equatorial radius
+  double altitude_m = 500e3;          ///< paper Table 2
+  double inclination_rad = 0.0;
+  double raan_rad = 0.0;
+  double arg_latitude_rad = 0.0;
+  bool orbit = true;  ///< false: the system CM at rest at the origin (gravity must be off)
+  /// Assembly angular velocity omega_0 in hub axes (paper §7: (0.05, -0.05, 0.1) for Fig. 5).
+  math::Vec3 w0_B = math::Vec3(0.0, 0.0, 0.1);
+  /// The hub's nominal frame: z along the orbit normal, x radial (digest §10.13). An extra
+  /// rotation of the hub (and the whole assembly) away from it, as C_B_Bnominal.
+  math::Mat3 hub_attitude_offset = math::Mat3::Identity();
+  /// Per satellite: nominal tether direction in hub axes (unit; from the hub's geometric centre),
+  /// initial gap l0 between the attachments (digest §10.1), separation velocity V_rk in hub axes.
+  std::vector<math::Vec3> tether_dir_B;
+  std::vector<double> l0_m;
+  std::vector<math::Vec3> V_r_B;
+  /// Initial pre-tension [N] of each tether (L(0) = d(0) / (1 + T0/C)), default: the nominal
+  /// program's tension at t = 0. NaN: use the nominal value.
+  double initial_tension_N = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Success criteria of a deployment (the Monte Carlo verdict; docs/tether_spatial.md).
+struct SuccessCriteria {
+  double length_tol_rel = 0.02;      ///< |L - l_end| / l_end at the end
+  double speed_tol_mps = 0.05;       ///< |d_dot| at the end
+  double spin_tol_rel = 0.10;        ///< |Omega_z - omega_end| / omega_end at the end
+  double symmetry_tol_rad = 0.0873;  ///< satellite spacing error about the system CM (5 deg)
+  double alpha_c_max_rad = 1.5708;   ///< alpha_ck above this: the tether wraps the hub
+};
+
+struct SpatialSystemOptions {
+  double orthonormality_tol = 1e-10;
+};
+
+class SpatialFormationSystem final : public HybridSystem {
+ public:
+  /// deployers: one per satellite, or one for all. Throws std::invalid_argument for an invalid
+  /// model, an empty nominal program, or a size mismatch.
+  SpatialFormationSystem(models::SpatialFormationModel model, control::NominalProgram program,
+                         std::vector<control::DeployerLawParams> deployers, SpatialSystemOptions options = {});
+
+  /// Initial state after separation, and the initial discrete state (all taut, paying, thrust
+  /// per schedule). Also returns the separation details.
+  Vector initial_state(const SpatialInitialConditions& ic, models::SeparationResult* separation = nullptr);
+
+  // HybridSystem
+  std::size_t state_size() const override { return layout_.size; }
+  std::string state_name(std::size_t i) const override;
+  void absolute_tolerance_scale(Vector& scale) const override;
+  RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
+  std::size_t event_count() const override;
+  EventDecl event_decl(std::size_t i) const override;
+  void event_functions(double t, const Vector& x, Vector& g) const override;
+  EventOutcome handle_event(std::size_t i, double t, Vector& x) override;
+  std::vector<SignalDecl> signals() const override;
+  void outputs(double t, const Vector& x, Vector& y) const override;
+  bool has_invariants() const override { return true; }
+  double energy(double t, const Vector& x) const override;
+  Eigen::Vector3d angular_momentum_I(double t, const Vector& x) const override;
+
+  const models::SpatialFormationModel& model() const { return model_; }
+  const models::SpatialLayout& layout() const { return layout_; }
+  const models::SpatialModes& modes() const { return modes_; }
+  void set_modes(const models::SpatialModes& m) { modes_ = m; }
+  const control::NominalProgram& program() const { return program_; }
+  /// Brake forces U_k the deployers would command at (t, x) (the flight-software side).
+  void brake_forces(double t, const Vector& x, std::vector<double>& U) const;
+
+  // Geometry helpers for observers and verdicts.
+  /// Satellite CMs relative to the system CM, OXYZ.
+  std::vector<math::Vec3> satellites_about_cm(const Vector& x) const;
+  /// Largest error of the angular spacing of the satellites about the system CM, projected
+  /// onto the plane normal to the formation spin axis (2 pi / N nominal) [rad].
+  double symmetry_error_rad(const Vector& x) const;
+  /// Recorded quantities for satellite k (updates an internal workspace; not thread-safe).
+  struct TetherState {
+    double L, L_dot, d, d_dot, tension, alpha_sat, alpha_hub;
+  };
+  TetherState tether_state(const Vector& x, std::size_t k) const;
+  /// Axes of the initial orbital plane (x radial, y along-track at t0), OXYZ: the non-rotating
+  /// frame of the satellites' trajectories about the system CM (paper Fig. 5d).
+  const math::Vec3& plane_x_I() const { return plane_x_I_; }
+  const math::Vec3& plane_y_I() const { return plane_y_I_; }
+
+ private:
+  std::size_t n_sat() const { return model_.satellites.size(); }
+  void time_events(double& t1, double& t2, double& tend) const;
+
+  models::SpatialFormationModel model_;
+  control::NominalProgram program_;
+  std::vector<control::DeployerLawParams> deployers_;
+  SpatialSystemOptions options_;
+  models::SpatialLayout layout_;
+  models::SpatialModes modes_;
+  std::vector<std::size_t> rigid_dcm_offsets_;  // hub first, then rigid satellites
+  std::vector<std::string> rigid_names_;
+  math::Vec3 plane_x_I_ = math::Vec3::UnitX(), plane_y_I_ = math::Vec3::UnitY();  // orbital plane at t0
+  // Preallocated workspace (one system per thread).
+  mutable models::SpatialWorkspace ws_;
+  mutable std::vector<double> brake_;
+};
+
+}  // namespace kosmodyn::sim
