@@ -6,6 +6,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev librandom123-dev liberfa-dev
+  libssl-dev
   python3
 )
 missing=()

@@ -1,0 +1,12 @@
+// The one place where scenario kinds are registered: explicit, in order, no static
+// initialisers. Each kind lives in its own files (scenario/<kind>_scenario.{hpp,cpp}) and adds
+// one line here.
+#include "kosmodyn/scenario/registry.hpp"
+
+namespace kosmodyn::scenario {
+
+void register_builtin_kinds(Registry& registry) {
+  (void)registry;
+}
+
+}  // namespace kosmodyn::scenario
