@@ -85,6 +85,18 @@ std::string format_error(const std::string& file, int line, const std::string& p
 Node::Node(std::shared_ptr<const Context> ctx, YAML::Node node, std::string path, int line)
     : ctx_(std::move(ctx)), node_(std::move(node)), path_(std::move(path)), line_(line) {}
 
+Node& Node::operator=(const Node& other) {
+  if (this == &other) return *this;
+  ctx_ = other.ctx_;
+  node_.reset(other.node_);
+  path_ = other.path_;
+  line_ = other.line_;
+  extra_known_ = other.extra_known_;
+  return *this;
+}
+
+Node& Node::operator=(Node&& other) { return *this = static_cast<const Node&>(other); }
+
 Node Node::load_string(const std::string& text, const std::string& file_name) {
   auto ctx = std::make_shared<const Context>(Context{file_name});
   YAML::Node root;

@@ -58,6 +58,14 @@ class Node {
   /// Reads and parses a YAML file. Throws ScenarioError for a missing file or a syntax error
   /// ("FILE:LINE: (top level): expected valid YAML, got <parser message>").
   static Node load_file(const std::string& file_path);
+
+  Node(const Node&) = default;
+  Node(Node&&) = default;
+  /// Rebinds this view (YAML::Node's own operator= would overwrite the referenced node in the
+  /// document, so it must never be used on views).
+  Node& operator=(const Node& other);
+  Node& operator=(Node&& other);
+  ~Node() = default;
   /// Parses YAML text; `file_name` is used in messages.
   static Node load_string(const std::string& text, const std::string& file_name);
 
