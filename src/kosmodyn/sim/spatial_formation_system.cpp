@@ -423,4 +423,75 @@ Eigen::Vector3d SpatialFormationSystem::angular_momentum_I(double, const Vector&
   return models::angular_momentum_origin_I(model_, layout_, x.data());
 }
 
+SpatialRunMonitor::SpatialRunMonitor(const SpatialFormationSystem& system, SuccessCriteria criteria)
+    : sys_(&system), criteria_(criteria) {
+  reset();
+}
+
+void SpatialRunMonitor::reset() {
+  s_ = SpatialRunSummary{};
+  s_.min_tension_N = std::numeric_limits<double>::infinity();
+  any_ = false;
+}
+
+void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason reason) {
+  const auto& modes = sys_->modes();
+  const double t2 = sys_->program().schedule().t2_s;
+  const double l_nom = sys_->program().at(t).l_m;
+  for (std::size_t k = 0; k < sys_->model().satellites.size(); ++k) {
+    const auto ts = sys_->tether_state(x, k);
+    s_.max_alpha_sat_rad = std::max(s_.max_alpha_sat_rad, ts.alpha_sat);
+    s_.max_alpha_hub_rad = std::max(s_.max_alpha_hub_rad, ts.alpha_hub);
+    if (t >= 1.0) s_.min_tension_N = std::min(s_.min_tension_N, ts.tension);
+    if (t <= t2) s_.max_tracking_error_m = std::max(s_.max_tracking_error_m, std::abs(ts.L - l_nom));
+  }
+  const double sym = sys_->symmetry_error_rad(x);
+  if (t >= 1.0) s_.max_symmetry_error_rad = std::max(s_.max_symmetry_error_rad, sym);
+  // A slack event: the mode after the handler is slack.
+  if (reason == OutputReason::EventAfter) {
+    for (std::size_t k = 0; k < modes.taut.size(); ++k)
+      if (!modes.taut[k]) ++s_.slack_events;
+  }
+  x_last_ = x;
+  t_last_ = t;
+  any_ = true;
+}
+
+SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
+  SpatialRunSummary s = s_;
+  s.t_end_s = result.t_end_s;
+  if (!std::isfinite(s.min_tension_N)) s.min_tension_N = 0.0;
+  const Vector& x = result.x_end.size() == static_cast<Eigen::Index>(sys_->state_size()) ? result.x_end : x_last_;
+  if (x.size() == static_cast<Eigen::Index>(sys_->state_size()) && x.allFinite()) {
+    const auto& prog = sys_->program();
+    const double l_end = prog.at(prog.t_last_s()).l_m;
+    const double w_end = prog.spin_rate(prog.t_last_s());
+    bool all_taut = true;
+    for (std::size_t k = 0; k < sys_->model().satellites.size(); ++k) {
+      const auto ts = sys_->tether_state(x, k);
+      s.final_length_error_m = std::max(s.final_length_error_m, std::abs(ts.L - l_end));
+      s.final_speed_error_mps = std::max(s.final_speed_error_mps, std::abs(ts.d_dot));
+      s.final_alpha_sat_rad = std::max(s.final_alpha_sat_rad, ts.alpha_sat);
+      all_taut = all_taut && sys_->modes().taut[k];
+    }
+    const math::Vec3 Om = models::formation_spin_rate_I(sys_->model(), sys_->layout(), x.data());
+    s.final_spin_rate_radps = Om.dot(sys_->model().spin_axis_I);
+    s.final_spin_error_rel = std::abs(s.final_spin_rate_radps - w_end) / w_end;
+    s.final_symmetry_error_rad = sys_->symmetry_error_rad(x);
+    // The verdict, first failed criterion named.
+    if (!result.ok) s.reason = "integration failed: " + result.failure;
+    else if (!all_taut) s.reason = "a tether is slack at the end";
+    else if (s.final_length_error_m > criteria_.length_tol_rel * l_end) s.reason = "final length error";
+    else if (s.final_speed_error_mps > criteria_.speed_tol_mps) s.reason = "final tether speed";
+    else if (s.final_spin_error_rel > criteria_.spin_tol_rel) s.reason = "final spin rate";
+    else if (s.final_symmetry_error_rad > criteria_.symmetry_tol_rad) s.reason = "triangle not symmetric at the end";
+    else if (s.max_alpha_hub_rad > criteria_.alpha_c_max_rad) s.reason = "tether angle alpha_c too large (wraps the hub)";
+    else s.reason = "ok";
+  } else {
+    s.reason = result.ok ? "no final state" : "integration failed: " + result.failure;
+  }
+  s.success = s.reason == "ok";
+  return s;
+}
+
 }  // namespace kosmodyn::sim

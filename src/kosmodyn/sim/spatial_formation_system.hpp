@@ -21,6 +21,7 @@
 #include "kosmodyn/control/deployer_law.hpp"
 #include "kosmodyn/models/separation.hpp"
 #include "kosmodyn/models/tether_spatial.hpp"
+#include "kosmodyn/sim/simulate.hpp"
 #include "kosmodyn/sim/system.hpp"
 
 namespace kosmodyn::sim {
@@ -130,6 +131,44 @@ class SpatialFormationSystem final : public HybridSystem {
   // Preallocated workspace (one system per thread).
   mutable models::SpatialWorkspace ws_;
   mutable std::vector<double> brake_;
+};
+
+/// What one deployment run achieved (a Monte Carlo summary row, docs/montecarlo.md).
+struct SpatialRunSummary {
+  bool success = false;
+  std::string reason;                  ///< why not, or "ok"
+  double final_length_error_m = 0;     ///< max_k |L_k - l_end| at the end
+  double final_speed_error_mps = 0;    ///< max_k |d_dot_k| at the end
+  double max_tracking_error_m = 0;     ///< max over t <= t2 and k of |L_k - l(t)|
+  double max_alpha_sat_rad = 0;        ///< max alpha_k (rigid satellites), eq. (21)
+  double max_alpha_hub_rad = 0;        ///< max alpha_ck, eq. (21)
+  double final_alpha_sat_rad = 0;      ///< max_k alpha_k at the end
+  double min_tension_N = 0;            ///< over the recorded samples after t = 1 s
+  double final_spin_rate_radps = 0;    ///< formation spin rate about the spin axis at the end
+  double final_spin_error_rel = 0;     ///< |Omega - omega_end| / omega_end
+  double max_symmetry_error_rad = 0;
+  double final_symmetry_error_rad = 0;
+  long slack_events = 0;
+  double t_end_s = 0;
+};
+
+/// Observer that tracks the summary quantities on the output grid and at every event, and
+/// gives the verdict against SuccessCriteria at the end.
+class SpatialRunMonitor final : public Observer {
+ public:
+  SpatialRunMonitor(const SpatialFormationSystem& system, SuccessCriteria criteria);
+  void observe(double t, const Vector& x, OutputReason reason) override;
+  /// Summary after the run (uses the last observed state and the result's failure, if any).
+  SpatialRunSummary summary(const RunResult& result) const;
+  void reset();
+
+ private:
+  const SpatialFormationSystem* sys_;
+  SuccessCriteria criteria_;
+  SpatialRunSummary s_;
+  Vector x_last_;
+  double t_last_ = 0;
+  bool any_ = false;
 };
 
 }  // namespace kosmodyn::sim

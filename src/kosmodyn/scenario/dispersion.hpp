@@ -1,0 +1,58 @@
+#pragma once
+// Dispersions of a Monte Carlo campaign: which parameters vary and how (docs/montecarlo.md).
+//
+//   montecarlo:
+//     runs: 200
+//     seed: 42
+//     dispersions:
+//       - {parameter: separation.omega0, distribution: normal, sigma: [0.01, 0.01, 0.005] rad/s}
+//       - {parameter: satellites.thrust, distribution: uniform, mode: scale, low: 0.95, high: 1.05, per_satellite: true}
+//       - {parameter: hub.cm_offset, distribution: truncated_normal, sigma: 0.05 m, low: -0.1 m, high: 0.1 m}
+//
+// mode add (default): nominal + draw; scale: nominal * draw (dimensionless); set: draw.
+// Vectors take a list of 3 or one value for all components. Draws are made in declaration
+// order from the run's counter-based stream (sim::CounterRng), per satellite in index order.
+#include <string>
+#include <vector>
+
+#include "kosmodyn/scenario/node.hpp"
+#include "kosmodyn/scenario/units.hpp"
+#include "kosmodyn/sim/montecarlo.hpp"
+
+namespace kosmodyn::scenario {
+
+/// A parameter a kind allows to disperse.
+struct DispersibleParameter {
+  std::string name;       ///< "separation.omega0"
+  Dimension dimension;    ///< of the parameter (add and set modes)
+  int width = 1;          ///< 1 (scalar) or 3 (vector)
+  bool per_satellite = false;  ///< may be drawn independently for every satellite
+  std::string description;
+};
+
+struct DispersionSpec {
+  std::string parameter;
+  std::string distribution;  ///< normal | uniform | truncated_normal
+  std::string mode = "add";  ///< add | scale | set
+  bool per_satellite = false;
+  std::vector<double> mean, sigma, low, high;  ///< SI (or dimensionless for scale), size width
+  int width = 1;
+  std::string where;  ///< "FILE:LINE: montecarlo.dispersions[i]" for messages
+};
+
+struct MonteCarloSpec {
+  long long runs = 100;
+  long long seed = 1;
+  std::vector<DispersionSpec> dispersions;
+};
+
+/// Reads a `montecarlo:` section against the kind's parameter list. Throws ScenarioError with
+/// the file, line and key path (unknown parameter, missing sigma, low >= high, ...).
+MonteCarloSpec read_montecarlo(const Node& node, const std::vector<DispersibleParameter>& parameters);
+
+/// One draw (width values) of a dispersion from the stream.
+std::vector<double> draw(const DispersionSpec& d, sim::CounterRng& rng);
+/// Applies a draw to a nominal value (component-wise): add, scale or set.
+double apply_mode(const DispersionSpec& d, double nominal, double drawn);
+
+}  // namespace kosmodyn::scenario

@@ -1,0 +1,299 @@
+#include "kosmodyn/sim/montecarlo.hpp"
+
+#include <Random123/philox.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace kosmodyn::sim {
+
+namespace fs = std::filesystem;
+
+CounterRng::CounterRng(std::uint64_t seed, std::uint64_t stream) : seed_(seed), stream_(stream) {}
+
+void CounterRng::refill() {
+  // Philox4x32-10: key = the campaign seed, counter = (stream, draw number). A pure function of
+  // (seed, stream, counter), hence independent of threads and of the order runs are done in.
+  using G = r123::Philox4x32;
+  G gen;
+  const G::key_type key = {{static_cast<std::uint32_t>(seed_), static_cast<std::uint32_t>(seed_ >> 32)}};
+  const G::ctr_type ctr = {{static_cast<std::uint32_t>(stream_), static_cast<std::uint32_t>(stream_ >> 32),
+                            static_cast<std::uint32_t>(counter_), static_cast<std::uint32_t>(counter_ >> 32)}};
+  ++counter_;
+  const G::ctr_type r = gen(ctr, key);
+  for (int i = 0; i < 2; ++i) {
+    const std::uint64_t bits = (static_cast<std::uint64_t>(r[2 * i]) << 32 | r[2 * i + 1]) >> 11;  // 53 bits
+    buf_[i] = (static_cast<double>(bits) + 0.5) * 0x1.0p-53;  // in (0, 1)
+  }
+  avail_ = 2;
+}
+
+double CounterRng::uniform01() {
+  if (avail_ == 0) refill();
+  return buf_[2 - avail_--];
+}
+
+double CounterRng::normal() {
+  const double u1 = uniform01(), u2 = uniform01();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+}
+
+Interval wilson_interval(std::size_t k, std::size_t n, double z) {
+  if (n == 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) throw std::invalid_argument("percentile of an empty sample");
+  if (!(p >= 0.0 && p <= 100.0)) throw std::invalid_argument("percentile: expected p in [0, 100]");
+  std::sort(v.begin(), v.end());
+  const double h = (static_cast<double>(v.size()) - 1.0) * p / 100.0;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+nlohmann::json aggregate_rows(const std::vector<nlohmann::json>& rows) {
+  nlohmann::json a;
+  std::size_t n = rows.size(), k = 0;
+  std::map<std::string, std::size_t> by_status;
+  std::map<std::string, std::size_t> by_reason;
+  std::map<std::string, std::vector<double>> metric;
+  for (const auto& r : rows) {
+    if (r.value("success", false)) ++k;
+    ++by_status[r.value("status", "?")];
+    ++by_reason[r.value("reason", "?")];
+    if (r.contains("metrics"))
+      for (const auto& [key, val] : r["metrics"].items())
+        if (val.is_number() && std::isfinite(val.get<double>())) metric[key].push_back(val.get<double>());
+  }
+  const Interval ci = wilson_interval(k, n);
+  a["runs"] = n;
+  a["successes"] = k;
+  a["success_rate"] = n ? static_cast<double>(k) / static_cast<double>(n) : 0.0;
+  a["success_rate_wilson95"] = {ci.lo, ci.hi};
+  a["by_status"] = by_status;
+  a["by_reason"] = by_reason;
+  nlohmann::json m = nlohmann::json::object();
+  for (auto& [key, vals] : metric) {
+    double sum = 0;
+    for (double v : vals) sum += v;
+    m[key] = {{"n", vals.size()},
+              {"mean", sum / static_cast<double>(vals.size())},
+              {"min", *std::min_element(vals.begin(), vals.end())},
+              {"p5", percentile(vals, 5)},
+              {"p50", percentile(vals, 50)},
+              {"p95", percentile(vals, 95)},
+              {"max", *std::max_element(vals.begin(), vals.end())}};
+  }
+  a["metrics"] = m;
+  return a;
+}
+
+std::vector<nlohmann::json> read_run_rows(const std::string& path, bool truncate) {
+  std::vector<nlohmann::json> rows;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return rows;
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  std::size_t good_end = 0, pos = 0;
+  while (pos < all.size()) {
+    const std::size_t nl = all.find('\n', pos);
+    if (nl == std::string::npos) break;  // torn last line (no newline)
+    const std::string line = all.substr(pos, nl - pos);
+    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("index")) break;  // torn or foreign: stop here
+    rows.push_back(std::move(j));
+    pos = nl + 1;
+    good_end = pos;
+  }
+  if (truncate && good_end < all.size()) fs::resize_file(path, good_end);
+  return rows;
+}
+
+namespace {
+
+void write_file(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    if (!o) throw std::runtime_error("cannot write " + tmp.string());
+    o << text;
+    if (!o) throw std::runtime_error("write failed: " + tmp.string());
+  }
+  fs::rename(tmp, p);  // atomic replace: a reader never sees half a manifest
+}
+
+std::string csv_cell(const nlohmann::json& v) {
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    std::string out = "\"";
+    for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+  }
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (v.is_number_float()) {
+    std::ostringstream o;
+    o.precision(10);
+    o << v.get<double>();
+    return o.str();
+  }
+  if (v.is_null()) return "";
+  return v.dump();
+}
+
+void write_summary_csv(const fs::path& p, const std::vector<nlohmann::json>& rows) {
+  // Columns: index, status, success, reason, then parameters.*, then metrics.* (union, sorted).
+  std::set<std::string> params, metrics;
+  for (const auto& r : rows) {
+    if (r.contains("parameters"))
+      for (const auto& [k, v] : r["parameters"].items()) {
+        if (v.is_array())
+          for (std::size_t i = 0; i < v.size(); ++i) params.insert(k + "[" + std::to_string(i) + "]");
+        else
+          params.insert(k);
+      }
+    if (r.contains("metrics"))
+      for (const auto& [k, v] : r["metrics"].items()) metrics.insert(k);
+  }
+  std::ostringstream o;
+  o << "index,status,success,reason";
+  for (const auto& k : params) o << ",param." << k;
+  for (const auto& k : metrics) o << ",metric." << k;
+  o << "\n";
+  auto param_value = [](const nlohmann::json& r, const std::string& key) -> nlohmann::json {
+    if (!r.contains("parameters")) return nullptr;
+    const auto& P = r["parameters"];
+    const auto br = key.find('[');
+    if (br == std::string::npos) return P.contains(key) ? P[key] : nlohmann::json();
+    const std::string base = key.substr(0, br);
+    const std::size_t i = std::stoul(key.substr(br + 1));
+    if (!P.contains(base) || !P[base].is_array() || i >= P[base].size()) return nullptr;
+    return P[base][i];
+  };
+  for (const auto& r : rows) {
+    o << r.value("index", 0) << "," << csv_cell(r.value("status", "")) << "," << (r.value("success", false) ? 1 : 0)
+      << "," << csv_cell(r.value("reason", ""));
+    for (const auto& k : params) o << "," << csv_cell(param_value(r, k));
+    for (const auto& k : metrics) o << "," << csv_cell(r.contains("metrics") && r["metrics"].contains(k) ? r["metrics"][k] : nlohmann::json());
+    o << "\n";
+  }
+  write_file(p, o.str());
+}
+
+}  // namespace
+
+CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, std::atomic<bool>* stop) {
+  if (opt.runs == 0) throw std::invalid_argument("montecarlo: expected runs >= 1");
+  if (opt.threads == 0) throw std::invalid_argument("montecarlo: expected threads >= 1");
+  if (opt.out_dir.empty()) throw std::invalid_argument("montecarlo: expected an output directory");
+  const auto t_start = std::chrono::steady_clock::now();
+  const fs::path dir(opt.out_dir);
+  fs::create_directories(dir);
+  const fs::path rows_path = dir / "runs.jsonl", manifest_path = dir / "manifest.json";
+
+  nlohmann::json manifest = {{"identity", opt.identity}, {"runs", opt.runs}, {"format", "kosmodyn montecarlo 1"}};
+  std::set<std::size_t> done;
+  std::vector<nlohmann::json> rows;
+  if (fs::exists(rows_path) || fs::exists(manifest_path)) {
+    if (!opt.resume)
+      throw std::runtime_error("montecarlo: " + dir.string() + " already holds a campaign; use --resume or another --out");
+    std::ifstream mi(manifest_path);
+    const nlohmann::json old = mi ? nlohmann::json::parse(mi, nullptr, false) : nlohmann::json();
+    if (old.is_discarded() || !old.contains("identity") || old["identity"] != opt.identity || old.value("runs", 0ul) != opt.runs)
+      throw std::runtime_error("montecarlo: --resume refused: " + manifest_path.string() +
+                               " describes another campaign (scenario, seed or runs differ)");
+    rows = read_run_rows(rows_path.string(), true);
+    for (const auto& r : rows) done.insert(r["index"].get<std::size_t>());
+    // A duplicate can only come from a foreign edit: keep the first row of each index.
+    std::vector<nlohmann::json> unique;
+    std::set<std::size_t> seen;
+    for (auto& r : rows)
+      if (seen.insert(r["index"].get<std::size_t>()).second) unique.push_back(std::move(r));
+    rows = std::move(unique);
+  }
+  manifest["status"] = "running";
+  write_file(manifest_path, manifest.dump(2) + "\n");
+
+  CampaignResult res;
+  res.already_done = done.size();
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < opt.runs; ++i)
+    if (!done.count(i)) todo.push_back(i);
+
+  const int fd = ::open(rows_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) throw std::runtime_error("montecarlo: cannot open " + rows_path.string());
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> finished{0};
+  std::string io_error;
+  auto worker = [&]() {
+    for (;;) {
+      if (stop && stop->load()) return;
+      const std::size_t j = next.fetch_add(1);
+      if (j >= todo.size()) return;
+      const std::size_t i = todo[j];
+      nlohmann::json row;
+      try {
+        row = run(i);
+      } catch (const std::exception& e) {
+        row = {{"status", "error"}, {"success", false}, {"reason", std::string("exception: ") + e.what()}};
+      }
+      row["index"] = i;
+      const std::string line = row.dump() + "\n";
+      std::lock_guard<std::mutex> lock(mu);
+      // One write(2) of a whole line with O_APPEND: a kill leaves at most a torn LAST line,
+      // which read_run_rows drops on --resume.
+      const ssize_t w = ::write(fd, line.data(), line.size());
+      if (w != static_cast<ssize_t>(line.size())) {
+        io_error = "montecarlo: write to " + rows_path.string() + " failed";
+        if (stop) stop->store(true);
+        return;
+      }
+      rows.push_back(std::move(row));
+      ++finished;
+    }
+  };
+  std::vector<std::thread> pool;
+  const unsigned nt = std::min<unsigned>(opt.threads, static_cast<unsigned>(std::max<std::size_t>(todo.size(), 1)));
+  for (unsigned t = 0; t < nt; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  ::fsync(fd);
+  ::close(fd);
+  if (!io_error.empty()) throw std::runtime_error(io_error);
+
+  res.completed_now = finished.load();
+  res.total_done = rows.size();
+  res.interrupted = res.total_done < opt.runs;
+  std::sort(rows.begin(), rows.end(),
+            [](const nlohmann::json& a, const nlohmann::json& b) { return a["index"].get<std::size_t>() < b["index"].get<std::size_t>(); });
+  res.aggregate = aggregate_rows(rows);
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  manifest["status"] = res.interrupted ? "interrupted" : "complete";
+  manifest["runs_done"] = res.total_done;
+  manifest["threads_last_invocation"] = opt.threads;
+  manifest["wall_time_last_invocation_s"] = res.wall_time_s;
+  manifest["files"] = {{"rows", "runs.jsonl"}, {"summary", "summary.csv"}, {"aggregate", "aggregate.json"}};
+  if (!res.interrupted) {
+    write_summary_csv(dir / "summary.csv", rows);
+    write_file(dir / "aggregate.json", res.aggregate.dump(2) + "\n");
+  }
+  write_file(manifest_path, manifest.dump(2) + "\n");
+  return res;
+}
+
+}  // namespace kosmodyn::sim

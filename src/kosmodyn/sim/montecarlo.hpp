@@ -1,0 +1,89 @@
+#pragma once
+// Monte Carlo campaigns: many independent runs of one scenario with dispersed parameters.
+//
+//  * Reproducible whatever the thread count: run i draws its random numbers from a
+//    counter-based stream (Philox4x32-10, Random123) keyed by the campaign seed, with the run
+//    index and the draw number as the counter. No state is shared between runs.
+//  * Robust: a run that throws or fails to integrate is recorded with its reason and the
+//    campaign goes on.
+//  * Resumable: every finished run is appended as ONE line of JSON to runs.jsonl with a single
+//    write(2) and flushed; --resume reads the file, drops a torn last line, and runs only the
+//    missing indices, so no run is lost or duplicated after Ctrl-C or a kill.
+//  * At the end: summary.csv (one row per run, by index), aggregate.json (success rate with a
+//    Wilson interval, percentiles of every metric) and manifest.json.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace kosmodyn::sim {
+
+/// Counter-based random stream: (seed, stream) -> draws 0, 1, 2, ... (Philox4x32-10).
+/// Each call to the generator consumes one counter value and yields two doubles.
+class CounterRng {
+ public:
+  CounterRng(std::uint64_t seed, std::uint64_t stream);
+  /// Uniform in the open interval (0, 1), 53 random bits.
+  double uniform01();
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
+  /// Standard normal (Box-Muller on two uniforms).
+  double normal();
+  std::uint64_t counter() const { return counter_; }
+
+ private:
+  void refill();
+  std::uint64_t seed_, stream_, counter_ = 0;
+  double buf_[2] = {0, 0};
+  int avail_ = 0;
+};
+
+/// Wilson score interval for k successes in n trials at normal quantile z (1.96: 95 %).
+struct Interval {
+  double lo = 0, hi = 0;
+};
+Interval wilson_interval(std::size_t k, std::size_t n, double z = 1.959963984540054);
+/// Percentile p in [0, 100] with linear interpolation between order statistics (the "type 7"
+/// definition of R and NumPy's default). Throws std::invalid_argument for an empty sample.
+double percentile(std::vector<double> values, double p);
+
+/// One run's row: {"index", "status" (ok | failed | error), "success", "reason",
+/// "parameters": {...}, "metrics": {...}}. The run function fills everything but "index".
+using RunFunction = std::function<nlohmann::json(std::size_t index)>;
+
+struct CampaignOptions {
+  std::size_t runs = 0;
+  unsigned threads = 1;
+  std::string out_dir;
+  bool resume = false;
+  /// Written into manifest.json and checked on --resume (seed, scenario hash, runs, ...): a
+  /// resume with different identity is refused.
+  nlohmann::json identity;
+  bool quiet = true;
+};
+
+struct CampaignResult {
+  std::size_t completed_now = 0;      ///< runs done in this invocation
+  std::size_t already_done = 0;       ///< found in runs.jsonl on --resume
+  std::size_t total_done = 0;
+  bool interrupted = false;
+  double wall_time_s = 0;
+  nlohmann::json aggregate;
+};
+
+/// Runs the campaign. `stop` (may be null) is polled between runs: when it becomes true, the
+/// workers finish the run in hand and the campaign returns with interrupted = true (no
+/// aggregate files are written until every run is done). Throws std::runtime_error for I/O
+/// problems or a resume that does not match.
+CampaignResult run_campaign(const CampaignOptions& options, const RunFunction& run, std::atomic<bool>* stop);
+
+/// Aggregate statistics of finished rows (success rate, Wilson 95 % interval, count by status,
+/// percentiles 5/50/95, min, max, mean of every numeric metric).
+nlohmann::json aggregate_rows(const std::vector<nlohmann::json>& rows);
+
+/// Reads runs.jsonl; a torn last line (no newline, or not JSON) is dropped and, when
+/// `truncate` is set, cut from the file. Rows are returned in file order.
+std::vector<nlohmann::json> read_run_rows(const std::string& path, bool truncate);
+
+}  // namespace kosmodyn::sim
