@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace kosmodyn::scenario {
@@ -454,6 +456,65 @@ nlohmann::json apply_dispersions(const MonteCarloSpec& mc, std::uint64_t index, 
     }
   }
   return drawn;
+}
+
+TetherSpatialCampaign load_tether_spatial_campaign(const std::string& file_path) {
+  TetherSpatialCampaign c;
+  c.file = file_path;
+  std::ifstream in(file_path, std::ios::binary);
+  if (!in) throw ScenarioError(file_path + ":0: (top level): expected a readable scenario file, got nothing");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  c.sha256 = sha256_hex(text);
+  const Node root = Node::load_string(text, file_path);
+  const std::vector<std::string> common_keys = {"name", "description", "kind", "integrator", "run"};
+  const auto kinds = std::vector<std::string>{"tether_spatial"};
+  if (root.is_map() && root.has("kind") && root.child("kind").is_scalar() && root.child("kind").as_string() != "tether_spatial")
+    root.child("kind").fail("kind tether_spatial (the only kind with Monte Carlo dispersions)");
+  c.common = common_table(kinds).read(root.with_known_keys(tether_spatial_table().keys()));
+  c.spec = tether_spatial_table().read(root.with_known_keys(common_keys));
+  if (c.spec.montecarlo) c.mc = *c.spec.montecarlo;
+  try {
+    (void)compile_tether_spatial(c.spec);  // the undispersed case must be valid
+  } catch (const std::invalid_argument& e) {
+    root.fail("a physical tether_spatial scenario", e.what());
+  }
+  return c;
+}
+
+PreparedSpatialRun prepare_tether_spatial_run(const TetherSpatialCampaign& c, std::size_t index) {
+  PreparedSpatialRun p;
+  TetherSpatialSpec spec = c.spec;
+  p.parameters = apply_dispersions(c.mc, index, spec);
+  p.job = std::make_unique<TetherSpatialJob>(compile_tether_spatial(spec), c.common);
+  return p;
+}
+
+nlohmann::json run_prepared(PreparedSpatialRun& p, const std::vector<sim::Observer*>& observers) {
+  nlohmann::json row = {{"status", "error"}, {"success", false}, {"reason", ""}, {"parameters", p.parameters}};
+  std::vector<sim::Observer*> obs = p.job->observers();
+  obs.insert(obs.end(), observers.begin(), observers.end());
+  const sim::RunResult res = sim::simulate(p.job->system(), p.job->initial_state(), p.job->run_options(), obs);
+  const sim::SpatialRunSummary s = p.job->monitor().summary(res);
+  row["status"] = res.ok ? "ok" : "failed";
+  row["success"] = s.success;
+  row["reason"] = s.reason;
+  row["metrics"] = summary_json(s);
+  row["metrics"]["steps"] = res.stats.steps;
+  row["metrics"]["rhs_evaluations"] = res.stats.rhs_evaluations;
+  row["metrics"]["wall_time_s"] = res.wall_time_s;
+  return row;
+}
+
+nlohmann::json run_tether_spatial_once(const TetherSpatialCampaign& c, std::size_t index,
+                                       const std::vector<sim::Observer*>& observers) {
+  try {
+    PreparedSpatialRun p = prepare_tether_spatial_run(c, index);
+    return run_prepared(p, observers);
+  } catch (const std::exception& e) {
+    return {{"status", "error"}, {"success", false}, {"reason", std::string("invalid run: ") + e.what()}};
+  }
 }
 
 }  // namespace kosmodyn::scenario

@@ -140,4 +140,32 @@ nlohmann::json apply_dispersions(const MonteCarloSpec& mc, std::uint64_t index, 
 /// A summary row for a run (parameters filled by the caller).
 nlohmann::json summary_json(const sim::SpatialRunSummary& s);
 
+/// A `tether_spatial` file read for a campaign: its common keys, its spec and its campaign.
+struct TetherSpatialCampaign {
+  std::string file;
+  std::string sha256;
+  CommonSpec common;
+  TetherSpatialSpec spec;
+  MonteCarloSpec mc;  ///< empty dispersions if the file has no `montecarlo` section
+};
+/// Throws ScenarioError (one line, file and key) for bad input or another kind.
+TetherSpatialCampaign load_tether_spatial_campaign(const std::string& file_path);
+
+/// Run `index` of the campaign: its dispersions, the compiled case, the simulation and the
+/// verdict, as one row {status, success, reason, parameters, metrics}. Never throws for a
+/// failed or invalid run (status "failed" or "error" with the reason); `observers` see the
+/// run (e.g. a time-series writer for --rerun).
+nlohmann::json run_tether_spatial_once(const TetherSpatialCampaign& c, std::size_t index,
+                                       const std::vector<sim::Observer*>& observers = {});
+
+/// The job of run `index` with its drawn parameters, not yet run (for --rerun, which adds a
+/// time-series writer). Throws std::invalid_argument if the dispersed case is not physical.
+struct PreparedSpatialRun {
+  nlohmann::json parameters;
+  std::unique_ptr<TetherSpatialJob> job;
+};
+PreparedSpatialRun prepare_tether_spatial_run(const TetherSpatialCampaign& c, std::size_t index);
+/// Runs a prepared job and returns its row.
+nlohmann::json run_prepared(PreparedSpatialRun& run, const std::vector<sim::Observer*>& observers = {});
+
 }  // namespace kosmodyn::scenario

@@ -20,6 +20,27 @@ namespace kosmodyn::sim {
 
 namespace fs = std::filesystem;
 
+SignalCsvWriter::SignalCsvWriter(const HybridSystem& system, const std::string& path) : sys_(&system) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error("cannot write " + path);
+  const auto sig = system.signals();
+  std::fprintf(f_, "t [s]");
+  for (const auto& s : sig) std::fprintf(f_, ",%s [%s]", s.name.c_str(), s.unit.c_str());
+  std::fprintf(f_, "\n");
+  y_.resize(static_cast<Eigen::Index>(sig.size()));
+}
+
+SignalCsvWriter::~SignalCsvWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void SignalCsvWriter::observe(double t, const Vector& x, OutputReason) {
+  sys_->outputs(t, x, y_);
+  std::fprintf(f_, "%.10g", t);
+  for (Eigen::Index i = 0; i < y_.size(); ++i) std::fprintf(f_, ",%.10g", y_[i]);
+  std::fprintf(f_, "\n");
+}
+
 CounterRng::CounterRng(std::uint64_t seed, std::uint64_t stream) : seed_(seed), stream_(stream) {}
 
 void CounterRng::refill() {

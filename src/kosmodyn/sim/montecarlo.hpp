@@ -12,13 +12,31 @@
 //  * At the end: summary.csv (one row per run, by index), aggregate.json (success rate with a
 //    Wilson interval, percentiles of every metric) and manifest.json.
 #include <atomic>
+#include <cstdio>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "kosmodyn/sim/simulate.hpp"
+
 namespace kosmodyn::sim {
+
+/// Writes a system's signals to a CSV file at every observed instant (the full time series of
+/// a --rerun): header "t [s],name [unit],...", one row per observation, 10 significant digits.
+class SignalCsvWriter final : public Observer {
+ public:
+  /// Throws std::runtime_error if the file cannot be opened.
+  SignalCsvWriter(const HybridSystem& system, const std::string& path);
+  ~SignalCsvWriter() override;
+  void observe(double t, const Vector& x, OutputReason reason) override;
+
+ private:
+  const HybridSystem* sys_;
+  std::FILE* f_ = nullptr;
+  Vector y_;
+};
 
 /// Counter-based random stream: (seed, stream) -> draws 0, 1, 2, ... (Philox4x32-10).
 /// Each call to the generator consumes one counter value and yields two doubles.

@@ -1,0 +1,105 @@
+// `kosmodyn montecarlo SCENARIO.yaml --runs N [--threads K] [--seed S] [--out DIR] [--resume]
+//  [--rerun I]`: a thin face over scenario::run_tether_spatial_once and sim::run_campaign
+// (docs/montecarlo.md). No physics here.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+#include "kosmodyn/sim/montecarlo.hpp"
+
+namespace kosmodyn::cli {
+
+namespace {
+
+// A signal handler can only reach a flag with static storage; the campaign polls it between runs.
+std::atomic<bool> g_stop{false};
+extern "C" void on_interrupt(int) { g_stop.store(true); }
+
+struct MonteCarloArgs {
+  std::string scenario;
+  long long runs = -1;
+  unsigned threads = 1;
+  long long seed = -1;
+  std::string out;
+  bool resume = false;
+  long long rerun = -1;
+};
+
+int run_montecarlo(const MonteCarloArgs& a) {
+  try {
+    scenario::TetherSpatialCampaign c = scenario::load_tether_spatial_campaign(a.scenario);
+    if (a.runs > 0) c.mc.runs = a.runs;
+    if (a.seed >= 0) c.mc.seed = a.seed;
+    const std::string out = a.out.empty() ? "results/" + c.common.name + "_montecarlo" : a.out;
+    if (a.rerun >= 0) {
+      // One run with its full time series, the same draws as in the campaign.
+      const auto i = static_cast<std::size_t>(a.rerun);
+      const std::filesystem::path dir = std::filesystem::path(out) / ("rerun_" + std::to_string(i));
+      std::filesystem::create_directories(dir);
+      auto prepared = scenario::prepare_tether_spatial_run(c, i);
+      sim::SignalCsvWriter writer(prepared.job->system(), (dir / "timeseries.csv").string());
+      nlohmann::json row = scenario::run_prepared(prepared, {&writer});
+      row["index"] = i;
+      row["seed"] = c.mc.seed;
+      std::ofstream(dir / "row.json") << row.dump(2) << "\n";
+      std::cout << "run " << i << ": " << (row["success"].get<bool>() ? "success" : "FAILED") << " ("
+                << row["reason"].get<std::string>() << "); time series in " << (dir / "timeseries.csv").string() << "\n";
+      return 0;
+    }
+    sim::CampaignOptions o;
+    o.runs = static_cast<std::size_t>(c.mc.runs);
+    o.threads = a.threads;
+    o.out_dir = out;
+    o.resume = a.resume;
+    o.identity = {{"scenario_file", c.file},
+                  {"scenario_sha256", c.sha256},
+                  {"seed", c.mc.seed},
+                  {"rng", "Philox4x32-10 (Random123), key = seed, counter = (run, draw)"}};
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+    const auto res = sim::run_campaign(o, [&](std::size_t i) { return scenario::run_tether_spatial_once(c, i); }, &g_stop);
+    const auto& ag = res.aggregate;
+    std::cout << "runs done: " << res.total_done << " of " << o.runs << " (" << res.completed_now << " now, "
+              << res.already_done << " before) in " << res.wall_time_s << " s on " << o.threads << " thread(s)\n";
+    if (res.interrupted) {
+      std::cout << "interrupted: continue with --resume\n";
+      return 130;
+    }
+    std::cout << "success rate " << ag["success_rate"].get<double>() << ", Wilson 95 % ["
+              << ag["success_rate_wilson95"][0].get<double>() << ", " << ag["success_rate_wilson95"][1].get<double>()
+              << "]; results in " << out << "\n";
+    return 0;
+  } catch (const scenario::ScenarioError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "kosmodyn montecarlo: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
+
+/// Adds the `montecarlo` subcommand to the CLI (called from apps/kosmodyn.cpp).
+void add_montecarlo_command(CLI::App& app) {
+  auto args = std::make_shared<MonteCarloArgs>();
+  CLI::App* cmd = app.add_subcommand("montecarlo", "Monte Carlo campaign of a tether_spatial scenario (docs/montecarlo.md)");
+  cmd->add_option("scenario", args->scenario, "Scenario file (kind tether_spatial, with a montecarlo section)")->required();
+  cmd->add_option("--runs", args->runs, "Number of runs (default: the file's montecarlo.runs)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", args->threads, "Worker threads")->check(CLI::Range(1u, 256u));
+  cmd->add_option("--seed", args->seed, "Campaign seed (default: the file's montecarlo.seed)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", args->out, "Output directory (default: results/<name>_montecarlo)");
+  cmd->add_flag("--resume", args->resume, "Continue an interrupted campaign in --out");
+  cmd->add_option("--rerun", args->rerun, "Reproduce run I with its full time series")->check(CLI::NonNegativeNumber);
+  cmd->callback([args]() {
+    const int rc = run_montecarlo(*args);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace kosmodyn::cli
