@@ -4,7 +4,9 @@
 //   "dopri5"  adaptive Dormand-Prince 5(4) with 4th-order dense output
 //   "dop853"  adaptive Dormand-Prince 8(5,3) with 7th-order dense output (tight tolerances)
 //   "cvode"   SUNDIALS CVODE, BDF with Newton and a dense linear solver (stiff systems)
-//   "arkode-erk" / "arkode-dirk" SUNDIALS ARKODE explicit / diagonally implicit RK where useful
+//   "arkode-erk" SUNDIALS ARKODE ERKStep, explicit RK with a named Butcher table
+// (An "arkode-dirk" was tried and left out: ARKODE 6.4.1's DIRK missed the closed form of
+// y' = -y + sin t by up to 7000 x the tolerance; see docs/integrators.md.)
 // Each is a Stepper: it takes one internal step at a time and can interpolate inside the last
 // step, which is all the hybrid loop (simulate.hpp) needs for output and event location.
 #include <limits>
@@ -20,11 +22,19 @@ struct IntegratorOptions {
   std::string method = "dopri5";
   double rtol = 1e-9;
   double atol = 1e-12;  ///< scaled per component by HybridSystem::absolute_tolerance_scale
-  double fixed_step_s = 1e-2;  ///< rk4 only
+  double fixed_step_s = 1e-2;  ///< rk4; also dopri5/dop853/arkode-erk when adaptive == false
   double initial_step_s = 0.0;  ///< 0: chosen automatically
   double min_step_s = 1e-14;    ///< below this an adaptive step fails ("step size underflow")
   double max_step_s = std::numeric_limits<double>::infinity();
-  long max_steps = 100'000'000;
+  long max_steps = 100'000'000;  ///< accepted steps per stepper (over all resets)
+  /// dopri5, dop853, arkode-erk: false = no error control, fixed steps of fixed_step_s (the last
+  /// one before t_limit shortened). Used to measure the order of a tableau. Ignored by rk4
+  /// (always fixed) and cvode (always adaptive).
+  bool adaptive = true;
+  /// arkode-erk: SUNDIALS Butcher table name, e.g. "ARKODE_DORMAND_PRINCE_7_4_5" (the
+  /// default when empty), "ARKODE_VERNER_8_5_6".
+  std::string arkode_table;
+  int cvode_max_order = 5;  ///< BDF order limit, 1..5
 };
 
 /// Names accepted by make_stepper, for the scenario loader's error messages.

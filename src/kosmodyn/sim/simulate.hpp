@@ -14,6 +14,9 @@ struct RunOptions {
   double t_final_s = 1.0;
   double output_interval_s = 0.1;  ///< recorder grid t0 + k * interval (integer counts)
   double event_time_tolerance_s = 1e-10;  ///< located event times are within this of the root
+  /// More than this many events in a row, each within event_time_tolerance_s of the previous
+  /// one, is reported as a failure (Zeno behaviour, e.g. a chattering relay) instead of a hang.
+  int max_events_at_one_time = 100;
   IntegratorOptions integrator;
 };
 

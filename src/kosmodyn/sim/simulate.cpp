@@ -1,0 +1,284 @@
+// The hybrid loop. Order of operations at one instant t (documented in docs/integrators.md):
+//   step ends at t -> Grid outputs up to t -> events located in the step (EventBefore,
+//   handle_event, EventAfter) -> sample ticks at t (on_sample, Sample) -> restart.
+#include "kosmodyn/sim/simulate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "kosmodyn/sim/root_finding.hpp"
+#include "kosmodyn/sim/steppers/stepper_common.hpp"
+
+namespace kosmodyn::sim {
+namespace {
+
+using detail::format;
+
+int sign_of(double g) { return g > 0.0 ? 1 : (g < 0.0 ? -1 : 0); }
+
+/// Whether a move of g's sign from `from` (+-1) to `to` (0 or the other sign) fires the event.
+bool direction_fires(Crossing direction, int from) {
+  switch (direction) {
+    case Crossing::Rising: return from < 0;
+    case Crossing::Falling: return from > 0;
+    case Crossing::Either: return true;
+  }
+  return true;
+}
+
+/// Two times closer than this are one instant (ticks of commensurate clocks, e.g. 3 * 0.1 and
+/// 1 * 0.3, differ by rounding only).
+double same_instant_slack(double t) { return 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t)); }
+
+class HybridLoop {
+ public:
+  HybridLoop(HybridSystem& system, const RunOptions& options, const std::vector<Observer*>& observers)
+      : sys_(system), opt_(options), observers_(observers), stepper_(make_stepper(options.integrator)) {
+    const std::size_t ne = system.event_count();
+    decls_.reserve(ne);
+    for (std::size_t i = 0; i < ne; ++i) decls_.push_back(system.event_decl(i));
+    g_prev_.setZero(static_cast<Eigen::Index>(ne));
+    g_new_.setZero(static_cast<Eigen::Index>(ne));
+    g_tmp_.setZero(static_cast<Eigen::Index>(ne));
+    ref_sign_.assign(ne, 0);
+    const std::size_t nc = system.sample_clock_count();
+    for (std::size_t k = 0; k < nc; ++k) {
+      const SampleClockDecl clock = system.sample_clock(k);
+      if (!(std::isfinite(clock.period_s) && clock.period_s > 0.0)) {
+        throw std::invalid_argument("sample clock '" + clock.name + "' needs a finite period_s > 0");
+      }
+      periods_.push_back(clock.period_s);
+    }
+    next_tick_.assign(nc, 0);
+  }
+
+  void run(const Vector& x0, RunResult& result) {
+    t_ = opt_.t0_s;
+    x_ = x0;
+    try {
+      run_ticks();  // tick 0 of every clock at t0
+      notify(t_, x_, OutputReason::Initial);
+      restart();
+      bool stop = false;
+      while (!stop && t_ < opt_.t_final_s) stop = advance(result);
+    } catch (const IntegrationError& e) {
+      result.ok = false;
+      result.failure = format("t = %.6f s: %s", e.time(), e.what());
+      result.t_end_s = e.time();
+      result.x_end = x_;
+      result.stats = stepper_->stats();
+      notify(t_, x_, OutputReason::Final);
+      return;
+    }
+    result.t_end_s = t_;
+    result.x_end = x_;
+    result.stats = stepper_->stats();
+    notify(t_, x_, OutputReason::Final);
+  }
+
+ private:
+  /// One stepper step, then its grid outputs, events and ticks. Returns true on a Stop event.
+  bool advance(RunResult& result) {
+    const double t_limit = std::min(opt_.t_final_s, next_tick_time());
+    stepper_->step(t_limit);
+    const double t_a = stepper_->t_prev();
+    const double t_b = stepper_->t();
+    evaluate_events(t_b, stepper_->x(), g_new_);
+
+    // Crossings in the step, judged against the sign on the current side of each function.
+    double t_star = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < decls_.size(); ++i) {
+      const int from = ref_sign_[i];
+      const auto ii = static_cast<Eigen::Index>(i);
+      if (from == 0 || sign_of(g_new_[ii]) == from || !direction_fires(decls_[i].direction, from)) continue;
+      // g_prev_ is the value at the step start where the sign was `from` (or, after a restart
+      // at zero, the first value off zero: then the start value is the reference sign).
+      const double g_a = g_prev_[ii] != 0.0 ? g_prev_[ii] : static_cast<double>(from);
+      auto g = [this, ii](double t) {
+        stepper_->interpolate(t, x_tmp_);
+        evaluate_events(t, x_tmp_, g_tmp_);
+        return g_tmp_[ii];
+      };
+      t_star = std::min(t_star, locate_crossing(g, t_a, t_b, g_a, g_new_[ii], opt_.event_time_tolerance_s));
+    }
+
+    if (std::isfinite(t_star)) return fire_events(t_star, result);
+
+    emit_grid(t_b, nullptr);
+    t_ = t_b;
+    x_ = stepper_->x();
+    for (std::size_t i = 0; i < decls_.size(); ++i) {
+      const int s = sign_of(g_new_[static_cast<Eigen::Index>(i)]);
+      // Leaving zero fixes the reference; a crossing in the ignored direction moves it.
+      if (ref_sign_[i] == 0 || s != ref_sign_[i]) ref_sign_[i] = s;
+    }
+    g_prev_ = g_new_;
+    if (t_ == t_limit && t_ < opt_.t_final_s + same_instant_slack(t_) && has_tick_at(t_)) {
+      run_ticks();
+      restart();
+    }
+    return false;
+  }
+
+  bool fire_events(double t_star, RunResult& result) {
+    Vector x_star;
+    stepper_->interpolate(t_star, x_star);
+    emit_grid(t_star, &x_star);
+    evaluate_events(t_star, x_star, g_tmp_);
+    std::vector<std::size_t> fired;
+    for (std::size_t i = 0; i < decls_.size(); ++i) {
+      const int from = ref_sign_[i];
+      if (from != 0 && sign_of(g_tmp_[static_cast<Eigen::Index>(i)]) != from &&
+          direction_fires(decls_[i].direction, from)) {
+        fired.push_back(i);
+      }
+    }
+    // Zeno guard: events piling up at one instant.
+    if (t_star - last_event_t_ <= opt_.event_time_tolerance_s) {
+      if (++events_in_a_row_ > opt_.max_events_at_one_time) {
+        throw IntegrationError(t_star, format("%d events within %.3g s of each other (last: '%s'); "
+                                              "Zeno behaviour or a chattering switch",
+                                              events_in_a_row_, opt_.event_time_tolerance_s,
+                                              fired.empty() ? "?" : decls_[fired.front()].name.c_str()));
+      }
+    } else {
+      events_in_a_row_ = 0;
+    }
+    last_event_t_ = t_star;
+
+    bool stop = false;
+    for (std::size_t i : fired) {
+      notify(t_star, x_star, OutputReason::EventBefore);
+      if (sys_.handle_event(i, t_star, x_star) == EventOutcome::Stop) stop = true;
+      detail::require_finite(sys_, t_star, x_star, "value after the event handler");
+      notify(t_star, x_star, OutputReason::EventAfter);
+      result.events.push_back(EventRecord{t_star, i, decls_[i].name});
+    }
+    t_ = t_star;
+    x_ = x_star;
+    if (stop) return true;
+    if (has_tick_at(t_)) run_ticks();
+    if (t_ < opt_.t_final_s) restart();
+    return false;
+  }
+
+  /// Restart the stepper at (t_, x_) and take the event functions' signs there.
+  void restart() {
+    if (t_ >= opt_.t_final_s) return;
+    stepper_->reset(sys_, t_, x_);
+    evaluate_events(t_, x_, g_prev_);
+    for (std::size_t i = 0; i < decls_.size(); ++i) ref_sign_[i] = sign_of(g_prev_[static_cast<Eigen::Index>(i)]);
+  }
+
+  void evaluate_events(double t, const Vector& x, Vector& g) const {
+    if (decls_.empty()) return;
+    sys_.event_functions(t, x, g);
+    for (Eigen::Index i = 0; i < g.size(); ++i) {
+      if (!std::isfinite(g[i])) {
+        throw IntegrationError(t, "event function " + std::to_string(i) + " (" +
+                                      decls_[static_cast<std::size_t>(i)].name + ") is not finite");
+      }
+    }
+  }
+
+  double tick_time(std::size_t k, std::int64_t n) const {
+    return opt_.t0_s + static_cast<double>(n) * periods_[k];
+  }
+
+  double next_tick_time() const {
+    double t = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < periods_.size(); ++k) t = std::min(t, tick_time(k, next_tick_[k]));
+    return t;
+  }
+
+  bool has_tick_at(double t) const { return next_tick_time() <= t + same_instant_slack(t); }
+
+  /// Every clock whose next tick is now: on_sample, then a Sample observation.
+  void run_ticks() {
+    const double slack = same_instant_slack(t_);
+    for (std::size_t k = 0; k < periods_.size(); ++k) {
+      if (tick_time(k, next_tick_[k]) > t_ + slack) continue;
+      sys_.on_sample(k, next_tick_[k], t_, x_);
+      detail::require_finite(sys_, t_, x_, "value after a sample tick");
+      notify(t_, x_, OutputReason::Sample);
+      ++next_tick_[k];
+      while (tick_time(k, next_tick_[k]) <= t_ + slack) ++next_tick_[k];  // no zero-length waits
+    }
+  }
+
+  /// Grid outputs t0 + k * interval in (previous output, t_upto], by dense interpolation.
+  void emit_grid(double t_upto, const Vector* x_at_upto) {
+    for (;;) {
+      const double tg = opt_.t0_s + static_cast<double>(grid_k_) * opt_.output_interval_s;
+      if (tg > t_upto || tg > opt_.t_final_s) return;
+      if (x_at_upto != nullptr && tg == t_upto) {
+        x_tmp_ = *x_at_upto;
+      } else {
+        stepper_->interpolate(tg, x_tmp_);
+      }
+      notify(tg, x_tmp_, OutputReason::Grid);
+      ++grid_k_;
+    }
+  }
+
+  void notify(double t, const Vector& x, OutputReason reason) {
+    for (Observer* o : observers_) o->observe(t, x, reason);
+  }
+
+  HybridSystem& sys_;
+  const RunOptions& opt_;
+  const std::vector<Observer*>& observers_;
+  std::unique_ptr<Stepper> stepper_;
+  std::vector<EventDecl> decls_;
+  Vector g_prev_, g_new_;
+  mutable Vector g_tmp_;
+  std::vector<int> ref_sign_;  // sign of g on the current side; 0 = at zero, not yet left
+  std::vector<double> periods_;
+  std::vector<std::int64_t> next_tick_;
+  std::int64_t grid_k_ = 1;
+  double t_ = 0.0;
+  Vector x_, x_tmp_;
+  double last_event_t_ = -std::numeric_limits<double>::infinity();
+  int events_in_a_row_ = 0;
+};
+
+void validate(const HybridSystem& system, const Vector& x0, const RunOptions& o,
+              const std::vector<Observer*>& observers) {
+  if (!std::isfinite(o.t0_s) || !std::isfinite(o.t_final_s) || o.t_final_s < o.t0_s) {
+    throw std::invalid_argument(format("run: need finite t0_s <= t_final_s (got %g, %g)", o.t0_s, o.t_final_s));
+  }
+  if (!(std::isfinite(o.output_interval_s) && o.output_interval_s > 0.0)) {
+    throw std::invalid_argument("run: output_interval_s must be finite and > 0");
+  }
+  if (!(std::isfinite(o.event_time_tolerance_s) && o.event_time_tolerance_s > 0.0)) {
+    throw std::invalid_argument("run: event_time_tolerance_s must be finite and > 0");
+  }
+  if (o.max_events_at_one_time < 1) throw std::invalid_argument("run: max_events_at_one_time must be >= 1");
+  if (x0.size() != static_cast<Eigen::Index>(system.state_size())) {
+    throw std::invalid_argument(format("run: x0 has %ld entries, the system has %zu states",
+                                       static_cast<long>(x0.size()), system.state_size()));
+  }
+  for (const Observer* obs : observers) {
+    if (obs == nullptr) throw std::invalid_argument("run: null observer");
+  }
+}
+
+}  // namespace
+
+RunResult simulate(HybridSystem& system, const Vector& x0, const RunOptions& options,
+                   const std::vector<Observer*>& observers) {
+  validate(system, x0, options, observers);
+  const auto start = std::chrono::steady_clock::now();
+  RunResult result;
+  HybridLoop loop(system, options, observers);
+  loop.run(x0, result);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace kosmodyn::sim
