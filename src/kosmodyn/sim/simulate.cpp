@@ -46,6 +46,8 @@ class HybridLoop {
     g_new_.setZero(static_cast<Eigen::Index>(ne));
     g_tmp_.setZero(static_cast<Eigen::Index>(ne));
     ref_sign_.assign(ne, 0);
+    settle_.assign(ne, 0);
+    search_from_.assign(ne, 0.0);
     const std::size_t nc = system.sample_clock_count();
     for (std::size_t k = 0; k < nc; ++k) {
       const SampleClockDecl clock = system.sample_clock(k);
@@ -93,18 +95,40 @@ class HybridLoop {
     // Crossings in the step, judged against the sign on the current side of each function.
     double t_star = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < decls_.size(); ++i) {
-      const int from = ref_sign_[i];
       const auto ii = static_cast<Eigen::Index>(i);
-      if (from == 0 || sign_of(g_new_[ii]) == from || !direction_fires(decls_[i].direction, from)) continue;
-      // g_prev_ is the value at the step start where the sign was `from` (or, after a restart
-      // at zero, the first value off zero: then the start value is the reference sign).
-      const double g_a = g_prev_[ii] != 0.0 ? g_prev_[ii] : static_cast<double>(from);
-      auto g = [this, ii](double t) {
-        stepper_->interpolate(t, x_tmp_);
-        evaluate_events(t, x_tmp_, g_tmp_);
-        return g_tmp_[ii];
-      };
-      t_star = std::min(t_star, locate_crossing(g, t_a, t_b, g_a, g_new_[ii], opt_.event_time_tolerance_s));
+      double t_from = t_a;
+      double g_from = g_prev_[ii];
+      if (settle_[i]) {
+        // Just fired, or zero at the restart: look a short time after the restart. A crossing
+        // back within that window (a sliding relay) is an event if its direction counts; one
+        // that does not count (a bouncing ball a hair below the floor, already rising) only
+        // moves the reference, so the next genuine crossing in this step is not missed.
+        const double t_s = std::min(settle_until_, t_b);
+        const double g_s = t_s == t_b ? g_new_[ii] : event_value_at(t_s, ii);
+        const int from = ref_sign_[i];
+        const int s_s = sign_of(g_s);
+        if (settle_until_ <= t_b) settle_[i] = false;
+        if (from != 0 && s_s != from && direction_fires(decls_[i].direction, from)) {
+          search_from_[i] = t_a;
+          auto g = [this, ii](double t) { return event_value_at(t, ii); };
+          const double g_a = g_prev_[ii] != 0.0 ? g_prev_[ii] : static_cast<double>(from);
+          t_star = std::min(t_star, locate_crossing(g, t_a, t_s, g_a, g_s, opt_.event_time_tolerance_s));
+          continue;
+        }
+        if (s_s != 0) ref_sign_[i] = s_s;
+        t_from = t_s;
+        g_from = g_s;
+      }
+      search_from_[i] = t_from;
+      const int from = ref_sign_[i];
+      if (from == 0 || t_from >= t_b || sign_of(g_new_[ii]) == from ||
+          !direction_fires(decls_[i].direction, from)) {
+        continue;
+      }
+      // After a restart at zero the start value is the reference sign itself.
+      const double g_a = g_from != 0.0 ? g_from : static_cast<double>(from);
+      auto g = [this, ii](double t) { return event_value_at(t, ii); };
+      t_star = std::min(t_star, locate_crossing(g, t_from, t_b, g_a, g_new_[ii], opt_.event_time_tolerance_s));
     }
 
     if (std::isfinite(t_star)) return fire_events(t_star, result);
@@ -133,7 +157,7 @@ class HybridLoop {
     std::vector<std::size_t> fired;
     for (std::size_t i = 0; i < decls_.size(); ++i) {
       const int from = ref_sign_[i];
-      if (from != 0 && sign_of(g_tmp_[static_cast<Eigen::Index>(i)]) != from &&
+      if (from != 0 && t_star > search_from_[i] && sign_of(g_tmp_[static_cast<Eigen::Index>(i)]) != from &&
           direction_fires(decls_[i].direction, from)) {
         fired.push_back(i);
       }
@@ -151,6 +175,8 @@ class HybridLoop {
     }
     last_event_t_ = t_star;
 
+    std::vector<int> fired_from(decls_.size(), 0);
+    for (std::size_t i : fired) fired_from[i] = ref_sign_[i];
     bool stop = false;
     for (std::size_t i : fired) {
       notify(t_star, x_star, OutputReason::EventBefore);
@@ -163,16 +189,32 @@ class HybridLoop {
     x_ = x_star;
     if (stop) return true;
     if (has_tick_at(t_)) run_ticks();
-    if (t_ < opt_.t_final_s) restart();
+    if (t_ < opt_.t_final_s) restart(&fired_from);
     return false;
   }
 
-  /// Restart the stepper at (t_, x_) and take the event functions' signs there.
-  void restart() {
+  /// Restart the stepper at (t_, x_) and take the event functions' signs there. Functions that
+  /// just fired or sit exactly at zero take their reference sign a little later (settle).
+  /// fired_from[i] != 0: event i just fired coming from that sign; if it now sits exactly at
+  /// zero it counts as being on the far side (-fired_from), so that returning is a crossing.
+  void restart(const std::vector<int>* fired_from = nullptr) {
     if (t_ >= opt_.t_final_s) return;
     stepper_->reset(sys_, t_, x_);
     evaluate_events(t_, x_, g_prev_);
-    for (std::size_t i = 0; i < decls_.size(); ++i) ref_sign_[i] = sign_of(g_prev_[static_cast<Eigen::Index>(i)]);
+    const double tol = std::max(opt_.event_time_tolerance_s, 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t_));
+    settle_until_ = t_ + kSettleTolerances * tol;
+    for (std::size_t i = 0; i < decls_.size(); ++i) {
+      const int fired = fired_from != nullptr ? (*fired_from)[i] : 0;
+      ref_sign_[i] = sign_of(g_prev_[static_cast<Eigen::Index>(i)]);
+      if (ref_sign_[i] == 0) ref_sign_[i] = -fired;
+      settle_[i] = ref_sign_[i] == 0 || fired != 0;
+    }
+  }
+
+  double event_value_at(double t, Eigen::Index i) {
+    stepper_->interpolate(t, x_tmp_);
+    evaluate_events(t, x_tmp_, g_tmp_);
+    return g_tmp_[i];
   }
 
   void evaluate_events(double t, const Vector& x, Vector& g) const {
@@ -238,6 +280,14 @@ class HybridLoop {
   Vector g_prev_, g_new_;
   mutable Vector g_tmp_;
   std::vector<int> ref_sign_;  // sign of g on the current side; 0 = at zero, not yet left
+  std::vector<char> settle_;   // reference sign still to be taken (after a restart)
+  std::vector<double> search_from_;  // start of the crossing search in the current step
+  double settle_until_ = 0.0;
+  /// The settle window after a restart, in event-time tolerances: long enough for a function
+  /// whose handler reversed it (overshoot <= tol |g'|) to get back over zero even when the
+  /// handler also shrinks |g'| 100-fold (restitution 0.01); crossings closer than this to a
+  /// restart are not seen (docs/integrators.md).
+  static constexpr double kSettleTolerances = 100.0;
   std::vector<double> periods_;
   std::vector<std::int64_t> next_tick_;
   std::int64_t grid_k_ = 1;

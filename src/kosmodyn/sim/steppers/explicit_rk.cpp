@@ -197,7 +197,7 @@ class ExplicitRkBase : public Stepper {
     dense_valid_ = false;
     if (adaptive_) {
       h_ = opt_.initial_step_s > 0.0 ? opt_.initial_step_s : initial_step();
-      h_ = std::min(h_, opt_.max_step_s);
+      h_ = std::max(std::min(h_, opt_.max_step_s), opt_.min_step_s);
     }
   }
 
@@ -323,7 +323,11 @@ class ExplicitRkBase : public Stepper {
     const double der12 = std::max(der2, std::sqrt(dnf));
     const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3)
                                      : std::pow(0.01 / der12, 1.0 / ctl_.order_for_initial_step);
-    return std::min({100.0 * h, h1, opt_.max_step_s});
+    // Hairer caps the guess at 100 h0, with h0 = 0.01 |y0| / |f0|; for a state that starts at
+    // ~0 (a switching surface) that is ~1e-16 s. Never start more than 1e3 below the
+    // curvature estimate h1 (the error control rejects a guess that is too large).
+    const double h_cap = std::min(h1, opt_.max_step_s);
+    return std::max(std::min(100.0 * h, h_cap), 1e-3 * h_cap);
   }
 
   void accept(double t_new) {
@@ -414,7 +418,9 @@ class ExplicitRkBase : public Stepper {
 
   std::string largest_error_text() const {
     std::string text;
-    if (err_.size() > 0 && x_new_.size() == err_.size()) {
+    if (nonfinite_ != kNone && nonfinite_ < static_cast<std::size_t>(x_.size())) {
+      text += "; trial steps make " + describe_component(*sys_, nonfinite_) + " NaN or infinite";
+    } else if (err_.size() > 0 && x_new_.size() == err_.size()) {
       Eigen::Index worst = -1;
       double worst_value = -1.0;
       for (Eigen::Index i = 0; i < err_.size(); ++i) {
@@ -427,9 +433,6 @@ class ExplicitRkBase : public Stepper {
       if (worst >= 0 && worst_value > 0.0) {
         text += "; largest error estimate in " + describe_component(*sys_, static_cast<std::size_t>(worst));
       }
-    }
-    if (nonfinite_ != kNone && nonfinite_ < static_cast<std::size_t>(x_.size())) {
-      text += "; trial steps make " + describe_component(*sys_, nonfinite_) + " NaN or infinite";
     }
     if (retries_ > 0) text += format("; the right-hand side refused %ld trial steps (Retry)", retries_);
     return text;

@@ -285,7 +285,10 @@ class SundialsStepper : public Stepper {
 
   std::string largest_error_text() const {
     std::string text;
-    if (est_local_errors(ele_) >= 0 && err_weights(ewt_) >= 0) {
+    if (nonfinite_ != kNone) {
+      text += "; trial steps make the derivative of " + describe_component(*sys_, nonfinite_) +
+              " NaN or infinite";
+    } else if (est_local_errors(ele_) >= 0 && err_weights(ewt_) >= 0) {
       const sunrealtype* e = N_VGetArrayPointer(ele_);
       const sunrealtype* w = N_VGetArrayPointer(ewt_);
       Eigen::Index worst = -1;
@@ -300,10 +303,6 @@ class SundialsStepper : public Stepper {
       if (worst >= 0) {
         text += "; largest error estimate in " + describe_component(*sys_, static_cast<std::size_t>(worst));
       }
-    }
-    if (nonfinite_ != kNone) {
-      text += "; trial steps make the derivative of " + describe_component(*sys_, nonfinite_) +
-              " NaN or infinite";
     }
     if (retries_ > 0) text += format("; the right-hand side refused %ld trial steps (Retry)", retries_);
     return text;
