@@ -4,10 +4,15 @@
 
 #include "kosmodyn/version.hpp"
 
+namespace kosmodyn::cli {
+void add_montecarlo_command(CLI::App& app);  // apps/commands/montecarlo.cpp
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"kosmodyn: spacecraft attitude-control and tethered-formation simulator"};
   app.set_version_flag("--version", std::string("kosmodyn ") + kosmodyn::kVersion);
   app.require_subcommand(0, 1);
+  kosmodyn::cli::add_montecarlo_command(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

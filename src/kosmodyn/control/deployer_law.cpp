@@ -79,7 +79,7 @@ NominalProgram aligned_nominal_program(const AlignedProgramParams& p) {
   require(p.brake_gain_kgps > 0, "expected k_v > 0");
   require(p.l0_m > 0, "expected l0 > 0 (the planar model is singular at l = 0, digest §10.1)");
   require(0 <= p.t1_s && p.t1_s <= p.t2_s, "expected 0 <= t1 <= t2");
-  require(p.dt_s > 0 && p.t_final_s > p.t2_s, "expected dt > 0 and t_final > t2");
+  require(p.dt_s > 0 && (p.t_final_s <= 0 || p.t_final_s > p.t2_s), "expected dt > 0 and t_final > t2 (or <= 0: automatic)");
   require(p.spin_rate0_radps > 0 && p.spin_rate_end_radps > 0, "expected omega_0 > 0 and omega_end > 0");
 
   const double N = p.satellites, J = p.hub_inertia_kgm2, m = p.satellite_mass_kg, r = p.hub_radius_m;
@@ -116,9 +116,10 @@ NominalProgram aligned_nominal_program(const AlignedProgramParams& p) {
   const double H_end = I2 * p.spin_rate_end_radps;
   require(Hdot3 > 0 || H_end <= H2, "omega_end not reachable: no tangential thrust");
   const double t_end = H_end <= H2 ? p.t2_s : p.t2_s + (H_end - H2) / Hdot3;
-  require(t_end < p.t_final_s, "omega_end is reached after t_final; extend the table");
+  const double t_final = p.t_final_s > 0 ? p.t_final_s : t_end + 10.0 * p.dt_s;
+  require(t_end < t_final, "omega_end is reached after t_final; extend the table");
 
-  const auto n = static_cast<std::size_t>(std::ceil(p.t_final_s / p.dt_s)) + 1;
+  const auto n = static_cast<std::size_t>(std::ceil(t_final / p.dt_s)) + 1;
   std::vector<double> L(n), Ld(n), T(n), W(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = p.dt_s * static_cast<double>(k);

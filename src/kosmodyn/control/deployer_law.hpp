@@ -76,7 +76,7 @@ struct AlignedProgramParams {
   double t1_s = 200;               ///< tau_1 / omega_0, paper Table 1
   double t2_s = 600;               ///< tau_2 / omega_0, paper Table 1
   double dt_s = 0.5;               ///< table spacing
-  double t_final_s = 3000;         ///< table end (>= t_end)
+  double t_final_s = 3000;         ///< table end (> t_end); <= 0: t_end + 10 dt
 };
 
 /// The nominal program of part 1 in the limit of perfect hub alignment (theta == theta_t, which

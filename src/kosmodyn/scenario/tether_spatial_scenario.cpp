@@ -280,12 +280,8 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
   ap.l0_m = spec.nominal.l0_m;
   ap.t1_s = spec.nominal.t1_s;
   ap.t2_s = spec.nominal.t2_s;
-  // First a coarse table to find t_end, then the real one ending shortly after it.
-  ap.dt_s = 100.0;
-  ap.t_final_s = 1e7;
-  const double t_end = control::aligned_nominal_program(ap).schedule().t_end_s;
   ap.dt_s = spec.nominal.dt_s;
-  ap.t_final_s = t_end + 10.0 * spec.nominal.dt_s + 1.0;
+  ap.t_final_s = 0.0;  // the table ends 10 steps after t_end (the end values hold afterwards)
   c.program = control::aligned_nominal_program(ap);
 
   control::DeployerLawParams law;

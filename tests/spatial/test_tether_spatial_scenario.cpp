@@ -1,0 +1,106 @@
+// The `tether_spatial` scenario files: every paper case loads, compiles to the paper's data,
+// and bad input is reported with file, line and key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+
+using namespace kosmodyn;
+
+namespace {
+
+scenario::TetherSpatialSpec read_file(const std::string& name) {
+  const auto root = scenario::Node::load_file(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/" + name)
+                        .with_known_keys({"name", "description", "kind", "integrator", "run"});
+  return scenario::tether_spatial_table().read(root);
+}
+
+scenario::TetherSpatialSpec read_text(const std::string& text) {
+  return scenario::tether_spatial_table().read(scenario::Node::load_string(text, "test.yaml"));
+}
+
+}  // namespace
+
+TEST(TetherSpatialScenario, PaperFilesLoadAndCompile) {
+  for (const char* f : {"spatial_nominal.yaml", "spatial_nominal_free.yaml", "fig5.yaml", "fig6.yaml", "fig6_no_damping.yaml",
+                        "spatial_ktheta0.yaml", "spatial_literal_law.yaml", "spatial_literal_no_hold.yaml",
+                        "fig5_montecarlo.yaml"}) {
+    SCOPED_TRACE(f);
+    const auto spec = read_file(f);
+    EXPECT_NO_THROW(scenario::compile_tether_spatial(spec));
+  }
+}
+
+TEST(TetherSpatialScenario, Fig5CompilesToThePaperData) {
+  const auto c = scenario::compile_tether_spatial(read_file("fig5.yaml"));
+  // paper §7: omega0 = (0.05, -0.05, 0.1) 1/s in hub axes; CM offset 0.1 r = 0.2 m along x_c;
+  // (J_zc - J_yc)/J_xc = 0.1.
+  EXPECT_NEAR((c.ic.w0_B - Eigen::Vector3d(0.05, -0.05, 0.1)).norm(), 0.0, 1e-15);
+  const auto& J = c.model.hub.J_B;
+  EXPECT_NEAR((J(2, 2) - J(1, 1)) / J(0, 0), 0.1, 1e-15);
+  // Attachment 1 at (r, 0, 0) from the geometric centre: (2 - 0.2, 0, 0) from the CM.
+  EXPECT_NEAR((c.model.satellites[0].hub_attach_B - Eigen::Vector3d(1.8, 0, 0)).norm(), 0.0, 1e-15);
+  // Attachment 2 at 120 deg.
+  EXPECT_NEAR(c.model.satellites[1].hub_attach_B.x(), 2.0 * std::cos(2.0 * M_PI / 3.0) - 0.2, 1e-15);
+  EXPECT_NEAR(c.model.satellites[1].hub_attach_B.y(), 2.0 * std::sin(2.0 * M_PI / 3.0), 1e-15);
+  EXPECT_EQ(c.model.satellites.size(), 3u);
+  EXPECT_FALSE(c.model.satellites[0].rigid);
+  EXPECT_NEAR(c.model.satellites[0].stiffness_N, 7070.0, 0.0);  // Table 2
+  EXPECT_NEAR(c.deployers[0].K_v_Nspm, 7.8, 0.0);               // Table 2
+  EXPECT_NEAR(c.program.schedule().t1_s, 200.0, 0.0);            // Table 1
+  EXPECT_NEAR(c.ic.altitude_m, 500e3, 0.0);                      // Table 2
+}
+
+TEST(TetherSpatialScenario, Fig6IsRigidWithDamping) {
+  const auto c = scenario::compile_tether_spatial(read_file("fig6.yaml"));
+  for (const auto& s : c.model.satellites) {
+    EXPECT_TRUE(s.rigid);
+    EXPECT_NEAR(s.rate_damping_Nms, -0.1, 1e-15);  // paper §7
+    EXPECT_NEAR((s.attach_B - Eigen::Vector3d(0.2, 0, 0)).norm(), 0.0, 1e-15);  // r_k, Table 2
+    EXPECT_NEAR(s.J_B(0, 0), 0.32, 1e-15);
+  }
+}
+
+TEST(TetherSpatialScenario, PerSatelliteValuesAndAnyN) {
+  const auto spec = read_text(R"(
+satellites:
+  count: 5
+  model: rigid
+  overrides:
+    - {index: 2, mass: 25 kg, stiffness: 5000 N, thrust: 1.5 N, inertia: {value: [0.3, 0.4, 0.5], unit: kg m^2}}
+    - {index: 5, attach_angle: 300 deg, thrust_offset: {value: [0, 0.01, 0], unit: m}}
+)");
+  const auto c = scenario::compile_tether_spatial(spec);
+  ASSERT_EQ(c.model.satellites.size(), 5u);
+  EXPECT_EQ(c.model.satellites[1].mass_kg, 25.0);
+  EXPECT_EQ(c.model.satellites[1].stiffness_N, 5000.0);
+  EXPECT_EQ(c.model.satellites[1].thrust_N, 1.5);
+  EXPECT_EQ(c.model.satellites[1].J_B(2, 2), 0.5);
+  EXPECT_EQ(c.model.satellites[0].mass_kg, 20.0);
+  EXPECT_NEAR(c.ic.tether_dir_B[4].x(), std::cos(300.0 * M_PI / 180.0), 1e-15);
+  EXPECT_NEAR(c.model.satellites[4].thrust_point_B.y(), 0.01, 1e-15);
+  EXPECT_NEAR(c.ic.tether_dir_B[2].y(), std::sin(2 * 2.0 * M_PI / 5.0), 1e-15);  // default 2 pi (k-1)/N
+}
+
+TEST(TetherSpatialScenario, BadInputNamesFileLineAndKey) {
+  try {
+    read_text("hub:\n  mass: 200 kg\n  radus: 2 m\n");
+    FAIL() << "expected a ScenarioError";
+  } catch (const scenario::ScenarioError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("test.yaml:3"), std::string::npos) << m;
+    EXPECT_NE(m.find("radius"), std::string::npos) << m;  // the suggestion
+  }
+  EXPECT_THROW(read_text("satellites: {count: 0}\n"), scenario::ScenarioError);
+  EXPECT_THROW(read_text("hub: {k_theta: 5 kg m^2/s}\n"), scenario::ScenarioError);  // eq. (11): k_theta < 0
+  EXPECT_THROW(read_text("satellites: {count: 3, overrides: [{index: 4, mass: 1 kg}]}\n"), scenario::ScenarioError);
+  EXPECT_THROW(read_text("deployer: {law: pid}\n"), scenario::ScenarioError);
+  EXPECT_THROW(read_text("montecarlo: {dispersions: [{parameter: hub.colour, distribution: normal, sigma: 1}]}\n"),
+               scenario::ScenarioError);
+  EXPECT_THROW(read_text("montecarlo: {dispersions: [{parameter: hub.cm_offset, distribution: uniform, low: 1 m, high: 0 m}]}\n"),
+               scenario::ScenarioError);
+  EXPECT_THROW(read_text("montecarlo: {dispersions: [{parameter: hub.cm_offset, distribution: normal, sigma: 1 m, per_satellite: true}]}\n"),
+               scenario::ScenarioError);
+}
