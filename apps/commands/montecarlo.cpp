@@ -18,7 +18,11 @@ namespace {
 
 // A signal handler can only reach a flag with static storage; the campaign polls it between runs.
 std::atomic<bool> g_stop{false};
-extern "C" void on_interrupt(int) { g_stop.store(true); }
+// The first Ctrl-C asks the workers to finish their runs; a second one kills (default action).
+extern "C" void on_interrupt(int sig) {
+  g_stop.store(true);
+  std::signal(sig, SIG_DFL);
+}
 
 struct MonteCarloArgs {
   std::string scenario;

@@ -111,6 +111,11 @@ struct DeployerLawParams {
   /// literal paper rule applies after t2 too and the reel pays out under the spin-up tension.
   bool hold_after_t2 = true;
   double min_brake_N = 0.0;  ///< a brake only brakes: U >= this (>= 0)
+  /// A stopped reel releases when the tension exceeds the commanded brake force by this
+  /// margin. Without it a brake commanding U = 0 would sit exactly on its release threshold
+  /// (g = U - T = 0) from the moment the tether becomes taut, and the crossing could not be
+  /// located. 1 mN is 0.3 % of the smallest nominal tension (0.3 N, digest §10.6).
+  double release_margin_N = 1e-3;
 };
 
 /// Brake force U >= min_brake_N of a brake-only deployer (paper eq. (16), the paper's

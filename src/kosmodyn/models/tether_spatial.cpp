@@ -203,11 +203,19 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
   const Vec3 e_zc_I = ws.C_hub_BI.row(2).transpose();
 
   // Hub alignment torque (paper eq. (11); 3D form of digest §10.7), along e_zc (paper §5).
+  // Only taut tethers have a direction to measure (a slack tether is a loose curve, and the
+  // chord of a slack centimetre-long tether turns arbitrarily fast); with none taut the torque
+  // is off. The set changes only at the located slack/taut events.
   ws.hub_spin_rate = hub_spin_rate(ws.w_hub_I, e_zc_I);
   double tether_rate_sum = 0.0;
-  for (std::size_t k = 0; k < n; ++k) tether_rate_sum += tether_spin_rate(ws.dr_I[k], ws.dr_dot_I[k], e_zc_I);
-  ws.tether_spin_rate = tether_rate_sum / static_cast<double>(n);
-  ws.M_theta_Nm = hub.k_theta_Nms * (ws.hub_spin_rate - ws.tether_spin_rate);
+  int taut = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (modes.taut[k]) {
+      tether_rate_sum += tether_spin_rate(ws.dr_I[k], ws.dr_dot_I[k], e_zc_I);
+      ++taut;
+    }
+  ws.tether_spin_rate = taut ? tether_rate_sum / taut : ws.hub_spin_rate;
+  ws.M_theta_Nm = taut ? hub.k_theta_Nms * (ws.hub_spin_rate - ws.tether_spin_rate) : 0.0;
 
   // Tether forces on the hub, eq. (12)-(13), and its torque, eq. (19).
   Vec3 F_hub_I = Vec3::Zero();

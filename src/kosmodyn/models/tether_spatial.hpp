@@ -153,7 +153,8 @@ Vec3 point_mass_thrust_I(double thrust_N, double phi_rad, const Vec3& u_I, const
 Vec3 nominal_rigid_thrust_dir_B(double phi_rad);
 
 /// Hub spin rate about e_zc and the mean tether spin rate about e_zc (digest §10.7):
-/// theta_dot = w_c . e_zc, theta_t dot = mean_k ((dr_k x dr_dot_k) . e_zc) / |dr_k|^2.
+/// theta_dot = w_c . e_zc, theta_t dot = mean over the TAUT tethers k of
+/// ((dr_k x dr_dot_k) . e_zc) / |dr_k|^2 (M_theta = 0 while all are slack).
 double hub_spin_rate(const Vec3& w_hub_I, const Vec3& e_zc_I);
 double tether_spin_rate(const Vec3& dr_I, const Vec3& dr_dot_I, const Vec3& e_zc_I);
 

@@ -159,10 +159,11 @@ const FieldTable<SpatialSuccessSpec>& success_table() {
       "tether_spatial.success", "Verdict of a run (docs/tether_spatial.md).",
       {
           quantity(&S::length_tol, "length_tol", dim::none, 0.02, Range::positive(), "|L - l_end| / l_end at the end"),
-          quantity(&S::speed_tol_mps, "speed_tol", dim::velocity, 0.05, Range::positive(), "|d_dot| at the end"),
+          quantity(&S::speed_tol_mps, "speed_tol", dim::velocity, 0.5, Range::positive(), "|d_dot| at the end"),
           quantity(&S::spin_tol, "spin_tol", dim::none, 0.10, Range::positive(), "|Omega - omega_end| / omega_end"),
-          quantity(&S::symmetry_tol_rad, "symmetry_tol", dim::angle, 0.0873, Range::positive(), "Spacing error at the end"),
-          quantity(&S::alpha_c_max_rad, "alpha_c_max", dim::angle, 1.5708, Range::positive(), "Largest alpha_ck"),
+          quantity(&S::symmetry_tol_rad, "symmetry_tol", dim::angle, 0.1745, Range::positive(), "Spacing error at the end"),
+          quantity(&S::alpha_c_max_rad, "alpha_c_max", dim::angle, 1.5708, Range::positive(),
+                   "Largest alpha_ck; the run stops there (the tether would cross the hub)"),
       }};
   return t;
 }
@@ -308,7 +309,9 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
 }
 
 TetherSpatialJob::TetherSpatialJob(const TetherSpatialCase& c, const CommonSpec& common)
-    : Job(common), system_(c.model, c.program, c.deployers), monitor_(system_, c.success) {
+    : Job(common),
+      system_(c.model, c.program, c.deployers, sim::SpatialSystemOptions{1e-10, c.success.alpha_c_max_rad}),
+      monitor_(system_, c.success) {
   x0_ = system_.initial_state(c.ic);
 }
 

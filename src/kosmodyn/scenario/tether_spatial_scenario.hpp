@@ -83,8 +83,8 @@ struct SpatialOrbitSpec {
 };
 
 struct SpatialSuccessSpec {
-  double length_tol = 0.02, speed_tol_mps = 0.05, spin_tol = 0.10;
-  double symmetry_tol_rad = 0.0873, alpha_c_max_rad = 1.5708;
+  double length_tol = 0.02, speed_tol_mps = 0.5, spin_tol = 0.10;
+  double symmetry_tol_rad = 0.1745, alpha_c_max_rad = 1.5708;
 };
 
 struct TetherSpatialSpec {

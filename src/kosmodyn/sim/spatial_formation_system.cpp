@@ -17,6 +17,8 @@ using models::store_dcm;
 
 namespace {
 constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
+// Event index layout: [0, N) tethers, [N, 2N) reels, 2N..2N+2 time events, then one
+// wrap event per tether, then one orthonormalisation event per rigid body.
 }
 
 SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel model, control::NominalProgram program,
@@ -31,8 +33,8 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
     throw std::invalid_argument("spatial formation: expected one deployer law per satellite (" + std::to_string(n) +
                                 "), got " + std::to_string(deployers_.size()));
   for (const auto& d : deployers_)
-    if (!(d.K_l_Npm >= 0.0) || !(d.K_v_Nspm >= 0.0) || !(d.min_brake_N >= 0.0))
-      throw std::invalid_argument("spatial formation: deployer gains K_l, K_v and min brake must be >= 0");
+    if (!(d.K_l_Npm >= 0.0) || !(d.K_v_Nspm >= 0.0) || !(d.min_brake_N >= 0.0) || !(d.release_margin_N > 0.0))
+      throw std::invalid_argument("spatial formation: deployer gains K_l, K_v and min brake must be >= 0, release margin > 0");
   if (!(options_.orthonormality_tol > 0.0)) throw std::invalid_argument("orthonormality tolerance must be > 0");
   layout_ = models::make_spatial_layout(model_);
   ws_.resize(n);
@@ -209,7 +211,7 @@ RhsStatus SpatialFormationSystem::derivatives(double t, const Vector& x, Vector&
   return RhsStatus::Ok;
 }
 
-std::size_t SpatialFormationSystem::event_count() const { return 2 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size(); }
+std::size_t SpatialFormationSystem::event_count() const { return 3 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size(); }
 
 EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
   const std::size_t n = n_sat();
@@ -218,7 +220,8 @@ EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
   if (i == 2 * n) return {"thrust.t1_off", Crossing::Falling};
   if (i == 2 * n + 1) return {"thrust.t2_on_reels_held", Crossing::Falling};
   if (i == 2 * n + 2) return {"thrust.t_end_off", Crossing::Falling};
-  return {rigid_names_.at(i - 2 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
+  if (i < 3 * n + kTimeEvents) return {"tether" + std::to_string(i - 2 * n - kTimeEvents + 1) + ".wraps_hub", Crossing::Falling};
+  return {rigid_names_.at(i - 3 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
 }
 
 void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& g) const {
@@ -236,7 +239,7 @@ void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& 
     const auto er = static_cast<Eigen::Index>(n + k);
     switch (modes_.reel[k]) {
       case ReelMode::Paying: g[er] = x[static_cast<Eigen::Index>(o.L_dot)]; break;
-      case ReelMode::Stopped: g[er] = brake_[k] - ws_.tension_N[k]; break;
+      case ReelMode::Stopped: g[er] = brake_[k] + deployers_[k].release_margin_N - ws_.tension_N[k]; break;
       case ReelMode::Held: g[er] = 1.0; break;
     }
   }
@@ -245,8 +248,17 @@ void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& 
   g[b] = sch.t1_s - t;
   g[b + 1] = sch.t2_s - t;
   g[b + 2] = sch.t_end_s - t;
+  const auto w = b + static_cast<Eigen::Index>(kTimeEvents);
+  for (std::size_t k = 0; k < n; ++k)
+    // Only once the satellite is clear of the hub (d > 1 m): right after separation a slack
+    // centimetre-long tether points anywhere while the satellite is still at the hub surface.
+    g[w + static_cast<Eigen::Index>(k)] =
+        options_.stop_alpha_c_rad > 0.0 && ws_.d_m[k] > 1.0
+            ? options_.stop_alpha_c_rad - models::alpha_hub(ws_.dr_I[k], ws_.hub_attach_I[k])
+            : 1.0;
+  const auto ob = w + static_cast<Eigen::Index>(n);
   for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
-    g[b + 3 + static_cast<Eigen::Index>(j)] =
+    g[ob + static_cast<Eigen::Index>(j)] =
         options_.orthonormality_tol - math::dcm_orthonormality_error(load_dcm(x.data() + rigid_dcm_offsets_[j]));
 }
 
@@ -285,8 +297,10 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
       }
   } else if (i == 2 * n + 2) {
     modes_.thrust_on = false;
+  } else if (i < 3 * n + kTimeEvents) {
+    return EventOutcome::Stop;  // a tether reaches the hub surface: outside the model
   } else {
-    const std::size_t off = rigid_dcm_offsets_.at(i - 2 * n - kTimeEvents);
+    const std::size_t off = rigid_dcm_offsets_.at(i - 3 * n - kTimeEvents);
     store_dcm(math::orthonormalize(load_dcm(x.data() + off)).C, x.data() + off);
   }
   return EventOutcome::Continue;
@@ -441,7 +455,7 @@ void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason reason) 
   for (std::size_t k = 0; k < sys_->model().satellites.size(); ++k) {
     const auto ts = sys_->tether_state(x, k);
     s_.max_alpha_sat_rad = std::max(s_.max_alpha_sat_rad, ts.alpha_sat);
-    s_.max_alpha_hub_rad = std::max(s_.max_alpha_hub_rad, ts.alpha_hub);
+    if (ts.d > 1.0) s_.max_alpha_hub_rad = std::max(s_.max_alpha_hub_rad, ts.alpha_hub);  // as the stop event
     if (t >= 1.0) s_.min_tension_N = std::min(s_.min_tension_N, ts.tension);
     if (t <= t2) s_.max_tracking_error_m = std::max(s_.max_tracking_error_m, std::abs(ts.L - l_nom));
   }
@@ -480,12 +494,14 @@ SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
     s.final_symmetry_error_rad = sys_->symmetry_error_rad(x);
     // The verdict, first failed criterion named.
     if (!result.ok) s.reason = "integration failed: " + result.failure;
+    else if (s.max_alpha_hub_rad >= criteria_.alpha_c_max_rad)
+      s.reason = "tether angle alpha_c reached " + std::to_string(criteria_.alpha_c_max_rad) + " rad (wraps the hub); stopped at t = " +
+                 std::to_string(result.t_end_s) + " s";
     else if (!all_taut) s.reason = "a tether is slack at the end";
     else if (s.final_length_error_m > criteria_.length_tol_rel * l_end) s.reason = "final length error";
     else if (s.final_speed_error_mps > criteria_.speed_tol_mps) s.reason = "final tether speed";
     else if (s.final_spin_error_rel > criteria_.spin_tol_rel) s.reason = "final spin rate";
     else if (s.final_symmetry_error_rad > criteria_.symmetry_tol_rad) s.reason = "triangle not symmetric at the end";
-    else if (s.max_alpha_hub_rad > criteria_.alpha_c_max_rad) s.reason = "tether angle alpha_c too large (wraps the hub)";
     else s.reason = "ok";
   } else {
     s.reason = result.ok ? "no final state" : "integration failed: " + result.failure;

@@ -9,6 +9,8 @@
 //                                A slack tether also stops its reel (paper §4: T <= 0 stops it).
 //   * thrust on/off              time events t1, t2, t_end of the nominal schedule (eq. (9));
 //                                at t2 the reels are held for good when the law says so (§10.2)
+//   * "tetherK.wraps_hub" g = alpha_max - alpha_ck: stops the run (the tether would cross the
+//                                hub, outside the model's validity)
 //   * attitude re-orthonormalisation: "bodyJ.orthonormalize" g = tol - |C^T C - I|_max restores
 //                                the DCM of (18) by the nearest rotation (paper §5, ref. [27])
 // Every event function is declared with a Falling crossing.
@@ -55,14 +57,21 @@ struct SpatialInitialConditions {
 /// Success criteria of a deployment (the Monte Carlo verdict; docs/tether_spatial.md).
 struct SuccessCriteria {
   double length_tol_rel = 0.02;      ///< |L - l_end| / l_end at the end
-  double speed_tol_mps = 0.05;       ///< |d_dot| at the end
+  /// |d_dot| at the end. The thrust cut-off at t_end leaves a radial elastic oscillation of
+  /// ~0.1 m/s (0.2 m amplitude at 1 km); 0.5 m/s separates that from a tether still deploying.
+  double speed_tol_mps = 0.5;
   double spin_tol_rel = 0.10;        ///< |Omega_z - omega_end| / omega_end at the end
-  double symmetry_tol_rad = 0.0873;  ///< satellite spacing error about the system CM (5 deg)
+  /// Satellite spacing error about the system CM at the end (10 deg). The gravity gradient
+  /// alone perturbs the undisturbed case by ~5 deg at 500 km (docs/tether_spatial.md).
+  double symmetry_tol_rad = 0.1745;
   double alpha_c_max_rad = 1.5708;   ///< alpha_ck above this: the tether wraps the hub
 };
 
 struct SpatialSystemOptions {
   double orthonormality_tol = 1e-10;
+  /// Stop the run when a tether angle alpha_ck reaches this (the tether would pass through the
+  /// hub: the model is no longer valid), once the tether is longer than 1 m. <= 0: never stop.
+  double stop_alpha_c_rad = 1.5708;
 };
 
 class SpatialFormationSystem final : public HybridSystem {
