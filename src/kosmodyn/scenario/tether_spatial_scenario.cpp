@@ -502,7 +502,7 @@ nlohmann::json run_prepared(PreparedSpatialRun& p, const std::vector<sim::Observ
   row["metrics"] = summary_json(s);
   row["metrics"]["steps"] = res.stats.steps;
   row["metrics"]["rhs_evaluations"] = res.stats.rhs_evaluations;
-  row["metrics"]["wall_time_s"] = res.wall_time_s;
+  row["timing"] = {{"wall_time_s", res.wall_time_s}};  // not a metric: it varies from run to run
   return row;
 }
 

@@ -67,7 +67,9 @@ Interval wilson_interval(std::size_t k, std::size_t n, double z = 1.959963984540
 double percentile(std::vector<double> values, double p);
 
 /// One run's row: {"index", "status" (ok | failed | error), "success", "reason",
-/// "parameters": {...}, "metrics": {...}}. The run function fills everything but "index".
+/// "parameters": {...}, "metrics": {...}, "timing": {...}}. The run function fills everything
+/// but "index". summary.csv and aggregate.json use parameters and metrics only, so they are
+/// identical whatever the thread count; timing stays in runs.jsonl.
 using RunFunction = std::function<nlohmann::json(std::size_t index)>;
 
 struct CampaignOptions {
