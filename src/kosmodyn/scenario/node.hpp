@@ -50,7 +50,7 @@ struct Range {
 };
 
 /// Distance-based suggestion: the candidate closest to `word` when it is close enough
-/// (Levenshtein distance <= max(1, |word| / 3)), else nullopt.
+/// (edit distance, with adjacent transpositions, <= max(1, |word| / 3)), else nullopt.
 std::optional<std::string> closest_match(std::string_view word, const std::vector<std::string>& candidates);
 
 class Node {

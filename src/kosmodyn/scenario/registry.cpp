@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <openssl/evp.h>
@@ -45,7 +46,7 @@ const FieldTable<RunSpec>& run_table() {
         if (r.t_final_s / r.output_interval_s > 1e8) {
           node.child("output_interval")
               .fail("at most 1e8 output rows (t_final / output_interval)",
-                    format_number(r.t_final_s / r.output_interval_s) + " rows");
+                    std::to_string(std::llround(r.t_final_s / r.output_interval_s)) + " rows");
         }
       }};
   return table;

@@ -1,0 +1,84 @@
+#include "kosmodyn/sim/recorder.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+namespace kosmodyn::sim {
+
+std::vector<std::string> csv_header_cells(const std::vector<SignalDecl>& signals) {
+  std::vector<std::string> cells{"t [s]"};
+  for (const auto& s : signals) cells.push_back(s.name + " [" + s.unit + "]");
+  return cells;
+}
+
+std::string format_double(double v) {
+  char buf[32];
+  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip (C++17)
+  if (ec != std::errc()) throw std::logic_error("format_double: buffer too small");
+  return std::string(buf, p);
+}
+
+void check_outputs_finite(const std::vector<SignalDecl>& signals, double t, const Vector& y) {
+  for (Eigen::Index i = 0; i < y.size(); ++i) {
+    if (!std::isfinite(y[i])) {
+      const auto k = static_cast<std::size_t>(i);
+      const std::string name = k < signals.size() ? signals[k].name + " [" + signals[k].unit + "]" : "y[" + std::to_string(i) + "]";
+      throw IntegrationError(t, "output '" + name + "' is " + (std::isnan(y[i]) ? "NaN" : "infinite"));
+    }
+  }
+}
+
+CsvRecorder::CsvRecorder(const HybridSystem& system, const std::string& path)
+    : system_(system), signals_(system.signals()), path_(path), out_(path, std::ios::trunc) {
+  if (!out_) throw std::runtime_error("cannot write " + path);
+  const auto cells = csv_header_cells(signals_);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    // Names and units come from code, not from users; a comma would break the format.
+    if (cells[i].find_first_of(",\"\n") != std::string::npos) throw std::logic_error("signal name with a comma or quote: " + cells[i]);
+    out_ << (i ? "," : "") << cells[i];
+  }
+  out_ << '\n';
+  y_.resize(static_cast<Eigen::Index>(signals_.size()));
+  y_last_.resize(y_.size());
+}
+
+void CsvRecorder::observe(double t, const Vector& x, OutputReason reason) {
+  if (reason == OutputReason::Sample) return;  // sampled-component ticks are not output rows
+  system_.outputs(t, x, y_);
+  check_outputs_finite(signals_, t, y_);
+  if (!std::isfinite(t)) throw IntegrationError(t, "time is not finite");
+  // The loop may report the same instant twice (the initial point and grid point 0, the last
+  // grid point and the final state); an identical row carries no information. Event rows are
+  // always written, before and after, even when the handler changed only discrete state.
+  const bool event_row = reason == OutputReason::EventBefore || reason == OutputReason::EventAfter;
+  if (!event_row && rows_ > 0 && t == last_t_ && y_ == y_last_) return;
+  line_ = format_double(t);
+  for (Eigen::Index i = 0; i < y_.size(); ++i) {
+    line_ += ',';
+    line_ += format_double(y_[i]);
+  }
+  line_ += '\n';
+  out_ << line_;
+  if (!out_) throw std::runtime_error("write error on " + path_);
+  y_last_ = y_;
+  last_t_ = t;
+  ++rows_;
+}
+
+void CsvRecorder::close() {
+  if (!out_.is_open()) return;
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  if (!ok) throw std::runtime_error("write error on " + path_);
+}
+
+CsvRecorder::~CsvRecorder() {
+  try {
+    close();
+  } catch (...) {  // a destructor must not throw; close() is called explicitly on the good path
+  }
+}
+
+}  // namespace kosmodyn::sim
