@@ -58,7 +58,7 @@ FieldTable<CommonSpec> common_table(const std::vector<std::string>& kinds) {
       "Keys every scenario file has, whatever its kind.",
       {
           text(&CommonSpec::name, "name", required,
-               "Scenario name (letters, digits, '_', '-', '.'); the default output directory is results/<name>"),
+               "Scenario name (letters, digits, '_', '-', '.'); the default output directory is results/NAME"),
           text(&CommonSpec::description, "description", "", "Free text, copied into summary.json"),
           choice(&CommonSpec::kind, "kind", kinds, required, "Scenario kind: selects the remaining top-level keys"),
           section(&CommonSpec::integrator, "integrator", integrator_table(), "Integrator settings"),
