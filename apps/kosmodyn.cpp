@@ -1,13 +1,63 @@
 // kosmodyn command-line interface (a thin face: no physics here).
+//
+// Exit codes: 0 ok, 2 bad input (command line or scenario file), 3 failed run, 1 anything
+// else (I/O, internal). Every failure is ONE line on stderr.
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <iostream>
+#include <string>
 
+#include "commands/commands.hpp"
+#include "kosmodyn/scenario/node.hpp"
+#include "kosmodyn/sim/system.hpp"
 #include "kosmodyn/version.hpp"
 
+namespace {
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  using namespace kosmodyn::cli;
   CLI::App app{"kosmodyn: spacecraft attitude-control and tethered-formation simulator"};
   app.set_version_flag("--version", std::string("kosmodyn ") + kosmodyn::kVersion);
-  app.require_subcommand(0, 1);
-  CLI11_PARSE(app, argc, argv);
-  return 0;
+  app.require_subcommand(1, 1);
+  Action action;
+  add_run_command(app, action);
+  add_check_command(app, action);
+  add_schema_command(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kosmodyn: " << one_line(e.what()) << " (see kosmodyn --help)\n";
+    return kExitBadInput;
+  }
+  if (!action) return kExitOk;
+  try {
+    return action();
+  } catch (const kosmodyn::scenario::ScenarioError& e) {
+    std::cerr << one_line(e.what()) << "\n";
+    return kExitBadInput;
+  } catch (const kosmodyn::sim::IntegrationError& e) {
+    std::cerr << "kosmodyn: run failed: t = " << e.time() << " s: " << one_line(e.what()) << "\n";
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "kosmodyn: " << one_line(e.what()) << "\n";
+    return kExitInternal;
+  } catch (...) {
+    std::cerr << "kosmodyn: unknown internal error\n";
+    return kExitInternal;
+  }
 }

@@ -67,10 +67,21 @@ template <class T>
 struct Default {
   bool is_required = false;
   T value{};
-  Default(RequiredTag) : is_required(true) {}  // NOLINT(google-explicit-constructor)
+  Default(RequiredTag) : is_required(true), value(zero()) {}  // NOLINT(google-explicit-constructor)
   template <class U>
     requires std::convertible_to<U, T>
   Default(U&& v) : value(std::forward<U>(v)) {}  // NOLINT(google-explicit-constructor)
+
+ private:
+  // Eigen's default constructor leaves the coefficients uninitialised; a required field's
+  // unused value must still be a defined value.
+  static T zero() {
+    if constexpr (requires { T::Zero(); }) {
+      return T::Zero();
+    } else {
+      return T{};
+    }
+  }
 };
 
 template <class S>

@@ -15,7 +15,11 @@ std::string ProgressBar::render(double fraction, double elapsed_s, int width) {
   if (!std::isfinite(fraction)) fraction = 0.0;
   fraction = std::clamp(fraction, 0.0, 1.0);
   const int filled = static_cast<int>(std::floor(fraction * width));
-  std::string bar = "[" + std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), ' ') + "]";
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
+  std::string bar(1, '[');
+  bar.append(static_cast<std::size_t>(filled), '#');
+  bar.append(static_cast<std::size_t>(width - filled), ' ');
+  bar += ']';
   char tail[96];
   if (fraction > 0.0 && fraction < 1.0) {
     const double remaining = elapsed_s * (1.0 - fraction) / fraction;

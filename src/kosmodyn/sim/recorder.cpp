@@ -51,8 +51,10 @@ void CsvRecorder::observe(double t, const Vector& x, OutputReason reason) {
   // The loop may report the same instant twice (the initial point and grid point 0, the last
   // grid point and the final state); an identical row carries no information. Event rows are
   // always written, before and after, even when the handler changed only discrete state.
+  // The final state at the time of the last row is that row again, up to a sampled
+  // component's tick at the same instant (e.g. a re-normalisation); one row per instant.
   const bool event_row = reason == OutputReason::EventBefore || reason == OutputReason::EventAfter;
-  if (!event_row && rows_ > 0 && t == last_t_ && y_ == y_last_) return;
+  if (rows_ > 0 && t == last_t_ && (reason == OutputReason::Final || (!event_row && y_ == y_last_))) return;
   line_ = format_double(t);
   for (Eigen::Index i = 0; i < y_.size(); ++i) {
     line_ += ',';

@@ -1,0 +1,24 @@
+#pragma once
+// The CLI's subcommands, one file each. Each add_* registers its subcommand on the app and,
+// when that subcommand is parsed, stores in `action` what to do. main() runs the action and
+// maps exceptions to exit codes (the only place, with the bindings, where they are caught).
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace kosmodyn::cli {
+
+/// Exit codes of kosmodyn.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternal = 1,   ///< I/O error or a bug: the message says which
+  kExitBadInput = 2,   ///< bad command line or scenario file
+  kExitRunFailed = 3,  ///< the integration failed (time and component in the message)
+};
+
+using Action = std::function<int()>;
+
+void add_run_command(CLI::App& app, Action& action);
+void add_check_command(CLI::App& app, Action& action);
+void add_schema_command(CLI::App& app, Action& action);
+
+}  // namespace kosmodyn::cli
