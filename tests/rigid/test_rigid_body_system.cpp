@@ -1,0 +1,138 @@
+// RigidBodySystem: state layout, signals, invariants flags, external torques, handling points.
+#include "kosmodyn/sim/rigid_body_system.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "propagate.hpp"
+
+namespace km = kosmodyn::models;
+namespace ks = kosmodyn::sim;
+namespace mth = kosmodyn::math;
+namespace kt = kosmodyn::test;
+using km::Vec3;
+
+namespace {
+ks::RigidBodySystemConfig base_config() {
+  ks::RigidBodySystemConfig c;
+  c.name = "hub";
+  c.J_B = km::InertiaTensor::from_moments_and_products(120, 150, 180, 8, -5, 11);
+  return c;
+}
+}  // namespace
+
+TEST(RigidBodySystem, StateLayoutAndSignals) {
+  auto c = base_config();
+  c.rotors = {{"wheel1", Vec3::UnitX(), 0.05}, {"wheel2", Vec3::UnitY(), 0.05}};
+  ks::RigidBodySystem q_sys(c);
+  EXPECT_EQ(q_sys.state_size(), 4u + 3u + 2u);
+  EXPECT_EQ(q_sys.state_name(0), "hub.q_BI[0]");
+  EXPECT_EQ(q_sys.state_name(6), "hub.w_B[2]");
+  EXPECT_EQ(q_sys.state_name(8), "wheel2.Omega");
+  c.attitude = km::AttitudeRepresentation::Dcm;
+  ks::RigidBodySystem C_sys(c);
+  EXPECT_EQ(C_sys.state_size(), 9u + 3u + 2u);
+  EXPECT_EQ(C_sys.state_name(9), "hub.w_B[0]");
+
+  const auto sig = q_sys.signals();
+  ASSERT_EQ(sig.size(), 12u + 4u);
+  EXPECT_EQ(sig[7].name, "hub.H_I[0]");
+  EXPECT_EQ(sig[7].unit, "N m s");
+  EXPECT_EQ(sig[14].name, "wheel2.Omega");
+  const auto q0 = mth::quat_from_axis_angle(Vec3(0, 0, 1), 0.3);
+  const auto x = q_sys.initial_state(q0, Vec3(0.1, 0.2, 0.3), {10.0, 20.0});
+  ks::Vector y(static_cast<Eigen::Index>(sig.size()));
+  q_sys.outputs(0.0, x, y);
+  EXPECT_LT((y.head<4>() - q0).norm(), 1e-15);
+  EXPECT_LT((y.segment<3>(7) - q_sys.angular_momentum_I(0.0, x)).norm(), 1e-15);
+  EXPECT_NEAR(y[10], q_sys.kinetic_energy(x), 1e-15);
+  EXPECT_EQ(y[12], 10.0);
+  // H_I = C_IB (J w + h): independent evaluation.
+  const Vec3 H_B = c.J_B.matrix() * Vec3(0.1, 0.2, 0.3) + 0.05 * Vec3(10.0, 20.0, 0.0);
+  EXPECT_LT((q_sys.angular_momentum_I(0.0, x) - mth::dcm_from_quat(q0).transpose() * H_B).norm(), 1e-13);
+
+  EXPECT_THROW(q_sys.initial_state(q0, Vec3::Zero(), {1.0}), std::invalid_argument);
+}
+
+TEST(RigidBodySystem, InvariantFlagsAndConfigurationErrors) {
+  auto c = base_config();
+  EXPECT_TRUE(ks::RigidBodySystem(c).has_invariants());
+  c.torque_B_Nm = Vec3(0, 0, 1e-3);
+  EXPECT_FALSE(ks::RigidBodySystem(c).has_invariants());
+  c = base_config();
+  c.rotors = {{"w", Vec3::UnitZ(), 0.1}};
+  c.rotor_drive = km::RotorDrive::MotorTorque;
+  c.motor_torque_Nm = {0.01};
+  EXPECT_FALSE(ks::RigidBodySystem(c).has_invariants());
+  c.motor_torque_Nm = {0.0, 1.0};
+  EXPECT_THROW(ks::RigidBodySystem{c}, std::invalid_argument);
+  c.motor_torque_Nm = {0.01};
+  c.rotor_drive = km::RotorDrive::ConstantSpeed;
+  EXPECT_THROW(ks::RigidBodySystem{c}, std::invalid_argument);
+  c = base_config();
+  c.renormalize_period_s = -1.0;
+  EXPECT_THROW(ks::RigidBodySystem{c}, std::invalid_argument);
+  c = base_config();
+  c.rotors = {{"hub", Vec3::UnitZ(), 0.1}, {"hub2", Vec3::UnitX(), 0.1}};
+  c.name = "hub2";  // rotor block "hub2.Omega" vs body blocks "hub2.q_BI"/"hub2.w_B": distinct, fine
+  EXPECT_NO_THROW(ks::RigidBodySystem{c});
+}
+
+TEST(RigidBodySystem, ConstantInertialTorqueGivesLinearMomentumGrowth) {
+  // dH_I/dt = M_I (book eq. (2.9)): with a constant inertial torque, H_I(t) = H_I(0) + M_I t
+  // exactly, whatever the tumbling. Exercises the M_B = C_BI M_I path and the attitude.
+  for (auto rep : {km::AttitudeRepresentation::Quaternion, km::AttitudeRepresentation::Dcm}) {
+    auto c = base_config();
+    c.attitude = rep;
+    c.torque_I_Nm = Vec3(0.02, -0.01, 0.015);
+    c.rotors = {{"wheel", Vec3(1, 1, 1), 0.05}};
+    ks::RigidBodySystem sys(c);
+    EXPECT_FALSE(sys.has_invariants());
+    const auto x0 = sys.initial_state(mth::quat_from_axis_angle(Vec3(1, 2, 3), 1.0), Vec3(0.1, -0.15, 0.2), {200.0});
+    const Vec3 H0 = sys.angular_momentum_I(0.0, x0);
+    const auto traj = kt::propagate(sys, x0, 300.0, 1.0);
+    double worst = 0;
+    for (const auto& s : traj) {
+      const Vec3 expected = H0 + c.torque_I_Nm * s.t;
+      worst = std::max(worst, (sys.angular_momentum_I(s.t, s.x) - expected).norm() / expected.norm());
+    }
+    std::printf("[measured] constant inertial torque (%s): max rel |H_I - (H_I0 + M_I t)| = %.2e over 300 s\n",
+                km::to_string(rep).c_str(), worst);
+    EXPECT_LT(worst, 1e-10);
+  }
+}
+
+TEST(RigidBodySystem, BodyTorqueSpinUpAboutPrincipalAxis) {
+  // Constant body torque along a principal axis, starting at rest: w = M / I t along that axis
+  // (book §2.3.1, eps = M / I), and the attitude is a rotation by M t^2 / (2 I) about it.
+  auto c = base_config();
+  c.J_B = km::InertiaTensor::diagonal(120, 150, 180);
+  c.torque_B_Nm = Vec3(0, 0.3, 0);
+  ks::RigidBodySystem sys(c);
+  const auto traj = kt::propagate(sys, sys.initial_state(mth::quat_identity(), Vec3::Zero()), 40.0, 1.0);
+  const auto& end = traj.back();
+  EXPECT_LT((sys.w_B(end.x) - Vec3(0, 0.3 / 150 * 40.0, 0)).norm(), 1e-14);
+  const double angle = 0.3 * 40.0 * 40.0 / (2 * 150.0);
+  EXPECT_LT(mth::quat_angle_between(sys.q_BI(end.x), mth::quat_from_axis_angle(Vec3::UnitY(), angle)), 1e-12);
+}
+
+TEST(RigidBodySystem, NormalisationOnlyAtTheSampleClock) {
+  auto c = base_config();
+  c.attitude = km::AttitudeRepresentation::Dcm;
+  c.renormalize_period_s = 10.0;
+  ks::RigidBodySystem sys(c);
+  ASSERT_EQ(sys.sample_clock_count(), 1u);
+  EXPECT_EQ(sys.sample_clock(0).name, "hub.normalize_attitude");
+  EXPECT_EQ(sys.sample_clock(0).period_s, 10.0);
+  auto x = sys.initial_state(mth::quat_from_axis_angle(Vec3(1, 0, 0), 0.5), Vec3(0.1, 0.2, 0.3));
+  x[1] += 1e-7;  // a drifted DCM
+  // The right-hand side does not repair it: the derivative is the plain Euler-Poisson one.
+  ks::Vector xd(x.size());
+  sys.derivatives(0.0, x, xd);
+  EXPECT_GT(sys.attitude_defect(x), 5e-8);
+  sys.on_sample(0, 1, 10.0, x);
+  EXPECT_LT(sys.attitude_defect(x), 1e-15);
+  EXPECT_EQ(ks::RigidBodySystem(base_config()).sample_clock_count(), 0u);
+}
