@@ -1,0 +1,43 @@
+// Rigid-body benchmarks: one right-hand side evaluation (quaternion, DCM, gyrostat with three
+// wheels).
+#include <benchmark/benchmark.h>
+
+#include "kosmodyn/sim/rigid_body_system.hpp"
+
+namespace {
+
+namespace km = kosmodyn::models;
+namespace ks = kosmodyn::sim;
+namespace mth = kosmodyn::math;
+
+ks::RigidBodySystemConfig bench_config(km::AttitudeRepresentation rep, int wheels) {
+  ks::RigidBodySystemConfig c;
+  c.name = "hub";
+  c.J_B = km::InertiaTensor::from_moments_and_products(120, 150, 180, 8, -5, 11);
+  c.attitude = rep;
+  const km::Vec3 axes[3] = {km::Vec3::UnitX(), km::Vec3::UnitY(), km::Vec3::UnitZ()};
+  for (int k = 0; k < wheels; ++k) c.rotors.push_back({"wheel" + std::to_string(k + 1), axes[k], 0.05});
+  return c;
+}
+
+void run_rhs(benchmark::State& state, km::AttitudeRepresentation rep, int wheels) {
+  const ks::RigidBodySystem sys(bench_config(rep, wheels));
+  std::vector<double> Omega(static_cast<std::size_t>(wheels), 100.0);
+  const ks::Vector x = sys.initial_state(mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.7), km::Vec3(0.1, -0.2, 0.3), Omega);
+  ks::Vector xdot(x.size());
+  for (auto _ : state) {
+    sys.derivatives(0.0, x, xdot);
+    benchmark::DoNotOptimize(xdot.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_RigidBodyRhs_Quaternion(benchmark::State& s) { run_rhs(s, km::AttitudeRepresentation::Quaternion, 0); }
+void BM_RigidBodyRhs_Dcm(benchmark::State& s) { run_rhs(s, km::AttitudeRepresentation::Dcm, 0); }
+void BM_GyrostatRhs_Quaternion_3Wheels(benchmark::State& s) { run_rhs(s, km::AttitudeRepresentation::Quaternion, 3); }
+
+}  // namespace
+
+BENCHMARK(BM_RigidBodyRhs_Quaternion);
+BENCHMARK(BM_RigidBodyRhs_Dcm);
+BENCHMARK(BM_GyrostatRhs_Quaternion_3Wheels);
