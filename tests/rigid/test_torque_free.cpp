@@ -262,14 +262,21 @@ TEST(Gyrostat, ConstantSpeedRotorsConserveMomentumAndEnergyIntegral) {
     ASSERT_TRUE(sys.has_invariants());
     const auto x0 = sys.initial_state(mth::quat_from_axis_angle(Vec3(1, 0, 1), 0.4), Vec3(0.05, -0.2, 0.1), {300.0, -150.0});
     const auto traj = kt::propagate(sys, x0, 600.0, 1.0);
+    // energy() = 0.5 w^T J w + 0.5 sum I_a Omega^2 here; the rotor term is constant and large
+    // (3150 J against 3.5 J), so the deviation is measured against the body part 0.5 w0^T J w0.
     const double E0 = sys.energy(0, x0);
+    const double T_body0 = km::rotational_kinetic_energy(sys.model().body, sys.w_B(x0));
     double dE = 0;
-    for (const auto& s : traj) dE = std::max(dE, std::abs(sys.energy(s.t, s.x) / E0 - 1));
+    for (const auto& s : traj) {
+      dE = std::max(dE, std::abs(sys.energy(s.t, s.x) - E0) / T_body0);
+      // independent form of the same integral
+      EXPECT_NEAR(km::rotational_kinetic_energy(sys.model().body, sys.w_B(s.x)), T_body0, 1e-10 * T_body0);
+    }
     const double dH = max_rel_dev(traj, [&](const ks::Vector& x) { return sys.angular_momentum_I(0.0, x); });
     // The rotor speeds really are held, and the body really tumbles (the test is not trivial).
     EXPECT_EQ(traj.back().x[sys.layout().block("wheel1.Omega").offset], 300.0);
     EXPECT_GT((sys.w_B(traj.back().x) - sys.w_B(x0)).norm(), 0.01);
-    std::printf("[measured] gyrostat constant speed (%s): energy integral %.2e, H_I %.2e over 600 s\n",
+    std::printf("[measured] gyrostat constant speed (%s): energy integral %.2e (of 0.5 w^T J w), H_I %.2e over 600 s\n",
                 km::to_string(rep).c_str(), dE, dH);
     EXPECT_LT(dE, 1e-10);
     EXPECT_LT(dH, 1e-10);
@@ -285,18 +292,21 @@ TEST(Gyrostat, FreeSpinningRotorConservesTotalEnergyAndMomentum) {
   ASSERT_TRUE(sys.has_invariants());
   const auto x0 = sys.initial_state(mth::quat_identity(), Vec3(0.05, -0.2, 0.1), {100.0});
   const auto traj = kt::propagate(sys, x0, 600.0, 1.0);
+  // The rotor's spin energy (3000 J) dwarfs the body's (~3 J): deviations are measured against
+  // the body part 0.5 w0^T J w0 so that the check is not diluted.
   const double E0 = sys.energy(0, x0);
+  const double T_body0 = km::rotational_kinetic_energy(sys.model().body, sys.w_B(x0));
   double dE = 0, dOm = 0;
   const std::size_t iOm = sys.layout().block("wheel1.Omega").offset;
   const Vec3 a = sys.model().rotors[0].axis_B;
   const double abs_axial0 = a.dot(sys.w_B(x0)) + x0[static_cast<Eigen::Index>(iOm)];
   for (const auto& s : traj) {
-    dE = std::max(dE, std::abs(sys.energy(s.t, s.x) / E0 - 1));
+    dE = std::max(dE, std::abs(sys.energy(s.t, s.x) - E0) / T_body0);
     // A free axisymmetric rotor keeps its absolute axial rate a.w + Omega.
     dOm = std::max(dOm, std::abs(a.dot(sys.w_B(s.x)) + s.x[static_cast<Eigen::Index>(iOm)] - abs_axial0));
   }
   const double dH = max_rel_dev(traj, [&](const ks::Vector& x) { return sys.angular_momentum_I(0.0, x); });
-  std::printf("[measured] free rotor: total energy %.2e, H_I %.2e, absolute axial rate %.2e rad/s\n", dE, dH, dOm);
+  std::printf("[measured] free rotor: total energy %.2e (of 0.5 w^T J w), H_I %.2e, absolute axial rate %.2e rad/s\n", dE, dH, dOm);
   EXPECT_LT(dE, 1e-10);
   EXPECT_LT(dH, 1e-10);
   EXPECT_LT(dOm, 1e-9);
