@@ -1,0 +1,57 @@
+// The right-hand side must not allocate (design.md, conventions 10): counted with a replaced
+// global operator new that is armed only around derivatives().
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "kosmodyn/sim/rigid_body_system.hpp"
+
+namespace {
+std::atomic<bool> g_armed{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_armed.load()) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace km = kosmodyn::models;
+namespace ks = kosmodyn::sim;
+namespace mth = kosmodyn::math;
+
+TEST(RigidBodySystem, DerivativesDoNotAllocate) {
+  for (auto rep : {km::AttitudeRepresentation::Quaternion, km::AttitudeRepresentation::Dcm}) {
+    for (auto drive : {km::RotorDrive::ConstantSpeed, km::RotorDrive::MotorTorque}) {
+      ks::RigidBodySystemConfig c;
+      c.J_B = km::InertiaTensor::from_moments_and_products(120, 150, 180, 8, -5, 11);
+      c.attitude = rep;
+      c.rotors = {{"w1", km::Vec3::UnitX(), 0.05}, {"w2", km::Vec3(0, 1, 1), 0.05}};
+      c.rotor_drive = drive;
+      if (drive == km::RotorDrive::MotorTorque) c.motor_torque_Nm = {0.01, -0.02};
+      c.torque_I_Nm = km::Vec3(1e-3, 0, 0);
+      const ks::RigidBodySystem sys(c);
+      const ks::Vector x = sys.initial_state(mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.4), km::Vec3(0.1, 0.2, 0.3),
+                                             {10.0, -5.0});
+      ks::Vector xdot(x.size());
+      g_allocations = 0;
+      g_armed = true;
+      for (int i = 0; i < 10; ++i) sys.derivatives(0.0, x, xdot);
+      g_armed = false;
+      EXPECT_EQ(g_allocations.load(), 0) << km::to_string(rep);
+      EXPECT_TRUE(xdot.allFinite());
+    }
+  }
+  // The counter works: an allocation while armed is seen.
+  g_allocations = 0;
+  g_armed = true;
+  int* volatile p = new int(3);  // volatile: the new/delete pair must not be elided
+  g_armed = false;
+  delete p;
+  EXPECT_EQ(g_allocations.load(), 1);
+}
