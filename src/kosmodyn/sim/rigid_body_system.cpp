@@ -50,6 +50,7 @@ RigidBodySystem::RigidBodySystem(RigidBodySystemConfig config)
     rotor_speeds_.size += 1;
   }
 
+  xdot_work_ = Vector::Zero(static_cast<Eigen::Index>(layout_.size()));
   const bool no_external = config_.torque_B_Nm.isZero(0.0) && config_.torque_I_Nm.isZero(0.0);
   const bool no_motor_work = config_.rotor_drive == RotorDrive::ConstantSpeed || commanded_torque_.isZero(0.0);
   has_invariants_ = no_external && no_motor_work;
@@ -164,8 +165,7 @@ void RigidBodySystem::outputs(double t, const Vector& x, Vector& y) const {
   const std::size_t n = model_.rotors.size();
   if (n == 0) return;
   // The motor torques are those of the right-hand side at this state.
-  Vector xdot(x.size());
-  (void)derivatives(t, x, xdot);
+  (void)derivatives(t, x, xdot_work_);
   for (std::size_t k = 0; k < n; ++k) {
     const auto i = static_cast<Eigen::Index>(12 + 2 * k);
     y[i] = x[static_cast<Eigen::Index>(rotor_speeds_.offset + k)];

@@ -108,6 +108,7 @@ class RigidBodySystem final : public HybridSystem {
   bool has_invariants_ = false;
   Eigen::VectorXd commanded_torque_;     ///< MotorTorque input, size N
   mutable Eigen::VectorXd motor_torque_work_;  ///< workspace of derivatives()/outputs(), size N
+  mutable Vector xdot_work_;                   ///< workspace of outputs(), state size
 };
 
 }  // namespace kosmodyn::sim
