@@ -1,12 +1,13 @@
 // The one place where scenario kinds are registered: explicit, in order, no static
 // initialisers. Each kind lives in its own files (scenario/<kind>_scenario.{hpp,cpp}) and adds
-// one line here.
+// one include and one line here.
 #include "kosmodyn/scenario/registry.hpp"
+#include "kosmodyn/scenario/rigid_body_scenario.hpp"
 
 namespace kosmodyn::scenario {
 
 void register_builtin_kinds(Registry& registry) {
-  (void)registry;
+  registry.add(rigid_body_kind());
 }
 
 }  // namespace kosmodyn::scenario

@@ -139,7 +139,14 @@ inline std::string with_unit(const std::string& v, const Dimension& d) {
   return u == "1" ? v : v + " " + u;
 }
 inline std::string vec_text(const Eigen::Vector3d& v) {
-  return "[" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + "]";
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
+  std::string s(1, '[');
+  for (int i = 0; i < 3; ++i) {
+    if (i) s += ", ";
+    s += format_number(v[i]);
+  }
+  s += ']';
+  return s;
 }
 inline std::string type_of(const Dimension& d) { return d == dim::none ? "number" : dimension_phrase(d).substr(dimension_phrase(d).find(' ') + 1); }
 inline std::string unit_of(const Dimension& d) {

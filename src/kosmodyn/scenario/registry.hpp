@@ -40,7 +40,7 @@
 //             }};
 //   }
 //
-// and add ONE line `registry.add(damper_kind());` to register_builtin_kinds() in
+// and add ONE include and ONE line `registry.add(damper_kind());` to register_builtin_kinds() in
 // scenario/builtin_kinds.cpp. Errors: throw ScenarioError through node.fail(expected, got)
 // (never std::runtime_error for bad input), so the message carries the file, line and key.
 #include <functional>

@@ -107,6 +107,7 @@ constexpr double kDeg = math::kPi / 180.0;
 }  // namespace
 
 std::string dimension_phrase(const Dimension& d) {
+  if (d.phrase) return d.phrase;
   if (const auto* n = find_named(d)) return std::string(n->phrase);
   return "a quantity in " + composed_si(d);
 }
@@ -117,6 +118,7 @@ std::string si_unit(const Dimension& d) {
 }
 
 std::string unit_examples(const Dimension& d) {
+  if (d.examples) return d.examples;
   if (const auto* n = find_named(d)) return std::string(n->examples);
   return composed_si(d);
 }

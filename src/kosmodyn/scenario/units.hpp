@@ -25,7 +25,11 @@ namespace kosmodyn::scenario {
 struct Dimension {
   // exponents of m, kg, s, A, K, rad
   std::array<int, 6> e{};
-  friend bool operator==(const Dimension&, const Dimension&) = default;
+  /// Optional wording for quantities that share exponents (a torque and an energy are both
+  /// kg m^2 s^-2): "a torque" and its unit examples. Not part of the comparison.
+  const char* phrase = nullptr;
+  const char* examples = nullptr;
+  friend bool operator==(const Dimension& a, const Dimension& b) { return a.e == b.e; }
   Dimension operator*(const Dimension& o) const;
   Dimension operator/(const Dimension& o) const;
   Dimension pow(int n) const;
@@ -50,8 +54,8 @@ inline constexpr Dimension density{{-3, 1, 0, 0, 0, 0}};
 inline constexpr Dimension linear_density{{-1, 1, 0, 0, 0, 0}};       // kg/m
 inline constexpr Dimension force{{1, 1, -2, 0, 0, 0}};
 inline constexpr Dimension impulse{{1, 1, -1, 0, 0, 0}};              // N s
-inline constexpr Dimension torque{{2, 1, -2, 0, 0, 0}};               // N m
-inline constexpr Dimension energy{{2, 1, -2, 0, 0, 0}};               // J (same exponents as torque)
+inline constexpr Dimension torque{{2, 1, -2, 0, 0, 0}, "a torque", "N m, mN m"};  // N m
+inline constexpr Dimension energy{{2, 1, -2, 0, 0, 0}, "an energy", "J, kJ"};     // J (same exponents as torque)
 inline constexpr Dimension power{{2, 1, -3, 0, 0, 0}};
 inline constexpr Dimension inertia{{2, 1, 0, 0, 0, 0}};               // kg m^2
 inline constexpr Dimension angular_momentum{{2, 1, -1, 0, 0, 0}};     // N m s

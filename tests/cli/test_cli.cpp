@@ -1,0 +1,255 @@
+// The built kosmodyn binary: exit codes, the one-line stderr messages, the output files, and
+// the default scenario's intermediate-axis flip against the analytic torque-free solution.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <boost/math/special_functions/ellint_1.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "kosmodyn/scenario/reference.hpp"
+#include "kosmodyn/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("kosmodyn_test_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs the binary with `args` (already shell-quoted where needed), stdin from /dev/null.
+  Result run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(KOSMODYN_BINARY) + "' " + args + " </dev/null >'" +
+                            out.string() + "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  static std::string source(const std::string& rel) { return std::string(KOSMODYN_SOURCE_DIR) + "/" + rel; }
+  static bool one_line(const std::string& s) { return !s.empty() && s.back() == '\n' && s.find('\n') == s.size() - 1; }
+
+  fs::path dir_;
+};
+
+const char* kSmall =
+    "name: small\n"
+    "kind: rigid_body\n"
+    "integrator: {method: dopri5, rtol: 1e-10, atol: 1e-12}\n"
+    "run: {t_final: 10 s, output_interval: 1 s}\n"
+    "body: {principal_moments: [100 kg m^2, 150 kg m^2, 200 kg m^2]}\n"
+    "initial_rate: [0.01, 0.2, 0.01]\n";
+
+}  // namespace
+
+TEST_F(Cli, Version) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, std::string("kosmodyn ") + kosmodyn::kVersion + "\n");
+}
+
+TEST_F(Cli, HelpOnEveryCommand) {
+  for (const std::string cmd : {"--help", "run --help", "check --help", "schema --help"}) {
+    const Result r = run(cmd);
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;
+  }
+}
+
+TEST_F(Cli, BadCommandLineIsExit2WithOneLine) {
+  for (const std::string cmd : {"", "frobnicate", "run", "check a.yaml b.yaml", "run --bogus x.yaml"}) {
+    const Result r = run(cmd);
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_TRUE(one_line(r.err)) << cmd << ": [" << r.err << "]";
+    EXPECT_EQ(r.err.rfind("kosmodyn: ", 0), 0u) << r.err;
+  }
+}
+
+TEST_F(Cli, CheckDefaultScenario) {
+  const std::string file = source("scenarios/default.yaml");
+  const Result r = run("check '" + file + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "ok: " + file + " (rigid_body)\n");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(Cli, CheckExamples) {
+  for (const auto& e : fs::directory_iterator(source("scenarios/examples"))) {
+    if (e.path().extension() != ".yaml") continue;
+    const Result r = run("check '" + e.path().string() + "'");
+    EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
+  }
+}
+
+TEST_F(Cli, BadScenarioIsExit2WithTheLoaderLine) {
+  const std::string file = write("bad.yaml", std::string(kSmall) + "intial_rate: [0, 0, 0]\n");
+  const Result r = run("check bad.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "bad.yaml:7: intial_rate: expected a known key (did you mean 'initial_rate'?), got 'intial_rate'\n");
+  EXPECT_EQ(r.out, "");
+  const Result r2 = run("run bad.yaml");
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_EQ(r2.err, r.err);
+  EXPECT_FALSE(fs::exists(dir_ / "results"));  // nothing runs, nothing is written
+}
+
+TEST_F(Cli, BadUnitAndMissingFile) {
+  write("unit.yaml", std::string(kSmall) + "torque: {body: [0, 0, 1 kg]}\n");
+  Result r = run("check unit.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "unit.yaml:7: torque.body[2]: expected a torque (N m, mN m), got \"1 kg\" (a mass)\n");
+  r = run("run nowhere.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "nowhere.yaml: expected a readable scenario file, got an error opening it (No such file or directory)\n");
+  write("syntax.yaml", "name: x\nkind: [rigid_body\n");
+  r = run("check syntax.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("syntax.yaml:", 0), 0u) << r.err;
+}
+
+TEST_F(Cli, RunWritesResultsIntoTheDefaultDirectory) {
+  write("small.yaml", kSmall);
+  const Result r = run("run small.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // stderr is not a terminal: no progress bar
+  const fs::path out = dir_ / "results" / "small";
+  ASSERT_TRUE(fs::exists(out / "timeseries.csv"));
+  const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["run"]["ok"], true);
+  EXPECT_EQ(s["scenario"]["kind"], "rigid_body");
+  EXPECT_EQ(s["scenario"]["file"], "small.yaml");
+  EXPECT_EQ(s["run"]["output_rows"], 11);
+  EXPECT_EQ(s["results"]["invariants_verdict"], "conserved");
+  std::istringstream csv(slurp(out / "timeseries.csv"));
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t [s],body.q_BI[0] [-],", 0), 0u) << header;
+  EXPECT_NE(header.find("body.w_B[1] [rad/s]"), std::string::npos) << header;
+}
+
+TEST_F(Cli, RunWithOutDir) {
+  write("small.yaml", kSmall);
+  const Result r = run("run small.yaml --out elsewhere/x");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "x" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "results"));
+}
+
+TEST_F(Cli, FailedRunIsExit3WithTimeAndComponent) {
+  // Fixed-step RK4 with h * |w| = 500 diverges within a few steps; the state overflows and
+  // the loop must stop with the time and the failing state named, not write NaN.
+  write("diverge.yaml",
+        "name: diverge\nkind: rigid_body\n"
+        "integrator: {method: rk4, fixed_step: 10 s}\n"
+        "run: {t_final: 100000 s, output_interval: 10 s}\n"
+        "body: {principal_moments: [100, 150, 200]}\n"
+        "initial_rate: [1, 50, 1]\n");
+  const Result r = run("run diverge.yaml");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("diverge.yaml: run failed: t = ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("body."), std::string::npos) << r.err;  // a named state component
+  const std::string csv = slurp(dir_ / "results" / "diverge" / "timeseries.csv");
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_EQ(csv.find("inf"), std::string::npos);
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "results" / "diverge" / "summary.json"));
+  EXPECT_EQ(s["run"]["ok"], false);
+}
+
+TEST_F(Cli, SchemaEqualsCommittedReference) {
+  const Result r = run("schema");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(r.out == slurp(source("docs/scenario-reference.md"))) << "regenerate: kosmodyn schema --out docs/scenario-reference.md";
+}
+
+// The default scenario: a torque-free body with principal moments I1 < I2 < I3 spun near its
+// intermediate axis. Torque-free motion (Landau & Lifshitz, Mechanics §37): for
+// M^2 > 2 E I2, w2 = c sn(tau, k) with tau = t sqrt((I3 - I2)(M^2 - 2 E I1) / (I1 I2 I3)) and
+// k^2 = (I2 - I1)(2 E I3 - M^2) / ((I3 - I2)(M^2 - 2 E I1)); for M^2 < 2 E I2 the same with
+// I1 and I3 exchanged. sn changes sign every 2 K(k) in tau, so the intermediate-axis rate w2
+// flips sign at intervals of exactly 2 K(k) / (d tau / d t).
+TEST_F(Cli, DefaultScenarioShowsTheIntermediateAxisFlipAtTheAnalyticPeriod) {
+  const Result r = run("run '" + source("scenarios/default.yaml") + "' --out out");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(s["results"]["invariants_verdict"], "conserved");
+
+  std::istringstream csv(slurp(dir_ / "out" / "timeseries.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> cols;
+  {
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  }
+  auto col = [&](const std::string& name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    EXPECT_NE(it, cols.end()) << name;
+    return static_cast<std::size_t>(it - cols.begin());
+  };
+  const std::size_t iw[3] = {col("body.w_B[0] [rad/s]"), col("body.w_B[1] [rad/s]"), col("body.w_B[2] [rad/s]")};
+  std::vector<std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::strtod(c.c_str(), nullptr));
+    rows.push_back(v);
+  }
+  ASSERT_GT(rows.size(), 100u);
+
+  // Moments from the file's summary would be circular; they are the scenario's stated values.
+  const double I1 = 100.0, I2 = 150.0, I3 = 200.0;
+  const double w0[3] = {rows[0][iw[0]], rows[0][iw[1]], rows[0][iw[2]]};
+  const double E = 0.5 * (I1 * w0[0] * w0[0] + I2 * w0[1] * w0[1] + I3 * w0[2] * w0[2]);
+  const double M2 = I1 * I1 * w0[0] * w0[0] + I2 * I2 * w0[1] * w0[1] + I3 * I3 * w0[2] * w0[2];
+  double a = I1, c = I3;  // the case M^2 > 2 E I2
+  if (M2 < 2.0 * E * I2) std::swap(a, c);
+  const double rate = std::sqrt((c - I2) * (M2 - 2.0 * E * a) / (a * I2 * c));
+  const double k2 = (I2 - a) * (2.0 * E * c - M2) / ((c - I2) * (M2 - 2.0 * E * a));
+  ASSERT_GT(k2, 0.0);
+  ASSERT_LT(k2, 1.0);
+  const double half_period = 2.0 * boost::math::ellint_1(std::sqrt(k2)) / rate;
+
+  // Sign changes of w2, located by linear interpolation between output rows (w2 is nearly
+  // linear through a zero of sn: the interpolation error is far below the tolerance).
+  std::vector<double> flips;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double y0 = rows[i - 1][iw[1]], y1 = rows[i][iw[1]];
+    if ((y0 > 0) != (y1 > 0)) flips.push_back(rows[i - 1][0] + (rows[i][0] - rows[i - 1][0]) * y0 / (y0 - y1));
+  }
+  ASSERT_GE(flips.size(), 2u) << "the default scenario should flip at least twice";
+  for (std::size_t i = 1; i < flips.size(); ++i) {
+    EXPECT_NEAR(flips[i] - flips[i - 1], half_period, 0.05) << "flip " << i;
+  }
+}
