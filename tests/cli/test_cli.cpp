@@ -241,8 +241,9 @@ TEST_F(Cli, DefaultScenarioShowsTheIntermediateAxisFlipAtTheAnalyticPeriod) {
   ASSERT_LT(k2, 1.0);
   const double half_period = 2.0 * boost::math::ellint_1(std::sqrt(k2)) / rate;
 
-  // Sign changes of w2, located by linear interpolation between output rows (w2 is nearly
-  // linear through a zero of sn: the interpolation error is far below the tolerance).
+  // Sign changes of w2, located by linear interpolation between output rows 0.5 s apart (w2
+  // is nearly linear through a zero of sn: measured interpolation error ~4e-5 s, and the
+  // integration error at rtol 1e-12 is far smaller).
   std::vector<double> flips;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const double y0 = rows[i - 1][iw[1]], y1 = rows[i][iw[1]];
@@ -250,6 +251,40 @@ TEST_F(Cli, DefaultScenarioShowsTheIntermediateAxisFlipAtTheAnalyticPeriod) {
   }
   ASSERT_GE(flips.size(), 2u) << "the default scenario should flip at least twice";
   for (std::size_t i = 1; i < flips.size(); ++i) {
-    EXPECT_NEAR(flips[i] - flips[i - 1], half_period, 0.05) << "flip " << i;
+    EXPECT_NEAR(flips[i] - flips[i - 1], half_period, 1e-3) << "flip " << i;
   }
+}
+
+// The same body with a constant-speed wheel of momentum h along the intermediate axis.
+// Linearising Euler's equations about w = (0, W, 0) gives
+//   w1'' = -((I2 - I3) W + h)((I2 - I1) W + h) / (I1 I3) w1,
+// stable when both factors have the same sign: (150 - 200) 0.2 + h > 0 needs h > 10 N m s,
+// and the example's wheel has h = 0.05 kg m^2 * 3000 rpm = 15.7 N m s. So the spin does not
+// flip: w2 stays near 0.2 rad/s (without the wheel it reverses every 120 s, test above).
+TEST_F(Cli, WheelStabilisesTheIntermediateAxis) {
+  const Result r = run("run '" + source("scenarios/examples/gyrostat_stabilised.yaml") + "' --out out");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream csv(slurp(dir_ / "out" / "timeseries.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::stringstream hs(line);
+  std::size_t index = 0, iw = 0;
+  for (std::string c; std::getline(hs, c, ','); ++index)
+    if (c == "body.w_B[1] [rad/s]") iw = index;
+  ASSERT_GT(iw, 0u);
+  double lo = 1e9, hi = -1e9;
+  std::size_t n = 0;
+  while (std::getline(csv, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (std::size_t k = 0; k <= iw; ++k) std::getline(ls, c, ',');
+    const double w2 = std::strtod(c.c_str(), nullptr);
+    lo = std::min(lo, w2);
+    hi = std::max(hi, w2);
+    ++n;
+  }
+  EXPECT_EQ(n, 1201u);
+  // A bounded nutation: the transverse rates are 0.01 rad/s, so w2 moves by ~ 0.01^2 / 0.2.
+  EXPECT_GT(lo, 0.19);
+  EXPECT_LT(hi, 0.21);
 }
