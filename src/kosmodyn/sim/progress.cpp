@@ -14,8 +14,15 @@ ProgressBar::ProgressBar(double t0_s, double t_final_s, bool enabled, std::FILE*
 std::string ProgressBar::render(double fraction, double elapsed_s, int width) {
   if (!std::isfinite(fraction)) fraction = 0.0;
   fraction = std::clamp(fraction, 0.0, 1.0);
-  const int filled = static_cast<int>(std::floor(fraction * width));
-  std::string bar = "[" + std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(width - filled), ' ') + "]";
+  const auto w = static_cast<std::size_t>(std::max(width, 0));
+  const auto filled = std::min(w, static_cast<std::size_t>(std::floor(fraction * static_cast<double>(w))));
+  // Built by append: GCC 12 warns falsely (-Wrestrict, GCC bug 105651) on "[" + std::string(...).
+  std::string bar;
+  bar.reserve(w + 2);
+  bar.push_back('[');
+  bar.append(filled, '#');
+  bar.append(w - filled, ' ');
+  bar.push_back(']');
   char tail[96];
   if (fraction > 0.0 && fraction < 1.0) {
     const double remaining = elapsed_s * (1.0 - fraction) / fraction;
