@@ -136,3 +136,30 @@ TEST(RigidBodySystem, NormalisationOnlyAtTheSampleClock) {
   EXPECT_LT(sys.attitude_defect(x), 1e-15);
   EXPECT_EQ(ks::RigidBodySystem(base_config()).sample_clock_count(), 0u);
 }
+
+TEST(RigidBodySystem, SampleClockRenormalisesDuringASimulation) {
+  // DCM attitude at a loose tolerance so that the orthonormality drift is visible: with the
+  // handling-point clock the defect is reset every period, without it the defect accumulates.
+  auto c = base_config();
+  c.attitude = km::AttitudeRepresentation::Dcm;
+  kt::PropagateOptions loose;
+  loose.method = "dopri5";
+  loose.rtol = 1e-7;
+  loose.atol = 1e-9;
+  const auto q0 = mth::quat_from_axis_angle(Vec3(1, 2, 3), 0.7);
+  const Vec3 w0(0.1, -0.2, 0.3);
+  ks::RigidBodySystem free_drift(c);
+  const auto a = kt::propagate(free_drift, free_drift.initial_state(q0, w0), 2000.0, 100.0, loose);
+  c.renormalize_period_s = 20.0;
+  ks::RigidBodySystem renorm(c);
+  const auto b = kt::propagate(renorm, renorm.initial_state(q0, w0), 2000.0, 100.0, loose);
+  const double d_free = free_drift.attitude_defect(a.back().x), d_renorm = renorm.attitude_defect(b.back().x);
+  std::printf("[measured] DCM defect after 2000 s at rtol 1e-7: %.2e without, %.2e with renormalisation every 20 s\n", d_free,
+              d_renorm);
+  EXPECT_GT(d_free, 1e-12);  // the drift is there to be removed
+  EXPECT_LT(d_renorm, 0.2 * d_free);
+  // Renormalisation moves the attitude by the defect only: the two runs agree on H_I.
+  EXPECT_LT((renorm.angular_momentum_I(0, b.back().x) - free_drift.angular_momentum_I(0, a.back().x)).norm() /
+                free_drift.angular_momentum_I(0, a.back().x).norm(),
+            1e-4);
+}
