@@ -5,6 +5,10 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <thread>
+
+#include "kosmodyn/sim/audit.hpp"
+#include "kosmodyn/sim/simulate.hpp"
 
 #include "propagate.hpp"
 
@@ -162,4 +166,41 @@ TEST(RigidBodySystem, SampleClockRenormalisesDuringASimulation) {
   EXPECT_LT((renorm.angular_momentum_I(0, b.back().x) - free_drift.angular_momentum_I(0, a.back().x)).norm() /
                 free_drift.angular_momentum_I(0, a.back().x).norm(),
             1e-4);
+}
+
+TEST(RigidBodySystem, WorksWithTheInvariantAuditAndThreads) {
+  // The library's audit observer sees the system's invariants; two runs on two threads (each
+  // with its own system object) reproduce a serial run bit for bit (design.md convention 11).
+  auto c = base_config();
+  c.rotors = {{"wheel", Vec3(0, 1, 1), 0.05}};
+  const auto q0 = mth::quat_from_axis_angle(Vec3(1, 2, 3), 0.7);
+  const Vec3 w0(0.1, -0.2, 0.3);
+  ks::RunOptions run;
+  run.t_final_s = 500.0;
+  run.output_interval_s = 10.0;
+  run.integrator.method = "dop853";
+  run.integrator.rtol = 1e-11;
+  run.integrator.atol = 1e-13;
+
+  ks::RigidBodySystem serial(c);
+  ks::InvariantAudit audit(serial);
+  const auto r0 = ks::simulate(serial, serial.initial_state(q0, w0, {150.0}), run, {&audit});
+  ASSERT_TRUE(r0.ok) << r0.failure;
+  ASSERT_TRUE(audit.report().available);
+  std::printf("[measured] audit over 500 s: energy drift %.2e rel, H_I drift %.2e rel\n",
+              audit.report().max_energy_drift_relative, audit.report().max_H_vector_drift_relative);
+  EXPECT_LT(audit.report().max_energy_drift_relative, 1e-10);
+  EXPECT_LT(audit.report().max_H_vector_drift_relative, 1e-10);
+
+  ks::Vector x1, x2;
+  auto job = [&](ks::Vector& out) {
+    ks::RigidBodySystem sys(c);
+    const auto r = ks::simulate(sys, sys.initial_state(q0, w0, {150.0}), run, {});
+    out = r.x_end;
+  };
+  std::thread t1(job, std::ref(x1)), t2(job, std::ref(x2));
+  t1.join();
+  t2.join();
+  EXPECT_EQ(x1, r0.x_end);
+  EXPECT_EQ(x2, r0.x_end);
 }
