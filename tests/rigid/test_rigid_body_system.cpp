@@ -204,3 +204,16 @@ TEST(RigidBodySystem, WorksWithTheInvariantAuditAndThreads) {
   EXPECT_EQ(x1, r0.x_end);
   EXPECT_EQ(x2, r0.x_end);
 }
+
+TEST(RigidBodySystem, ModelErrorsNameTheBody) {
+  ks::RigidBodySystemConfig c;  // J_B defaults to the zero tensor: not a rigid body
+  c.name = "sat2";
+  try {
+    ks::RigidBodySystem sys(c);
+    FAIL() << "a zero inertia tensor was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("RigidBodySystem 'sat2'"), std::string::npos) << m;
+    EXPECT_NE(m.find("positive definite"), std::string::npos) << m;
+  }
+}

@@ -13,10 +13,19 @@ void require_finite(const Eigen::Vector3d& v, const std::string& what) {
   if (!v.allFinite()) throw std::invalid_argument("RigidBodySystem: " + what + " must be finite");
 }
 
+// The model checks (positive-definite J, rotors) with the body named in the message.
+models::GyrostatModel build_model(const RigidBodySystemConfig& c) {
+  try {
+    return models::make_gyrostat_model(c.J_B, c.rotors);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("RigidBodySystem '" + c.name + "': " + e.what());
+  }
+}
+
 }  // namespace
 
 RigidBodySystem::RigidBodySystem(RigidBodySystemConfig config)
-    : config_(std::move(config)), model_(models::make_gyrostat_model(config_.J_B, config_.rotors)) {
+    : config_(std::move(config)), model_(build_model(config_)) {
   const std::size_t n = model_.rotors.size();
   require_finite(config_.torque_B_Nm, "torque_B_Nm");
   require_finite(config_.torque_I_Nm, "torque_I_Nm");
