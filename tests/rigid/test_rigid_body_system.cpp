@@ -5,6 +5,10 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <thread>
+
+#include "kosmodyn/sim/audit.hpp"
+#include "kosmodyn/sim/simulate.hpp"
 
 #include "propagate.hpp"
 
@@ -135,4 +139,81 @@ TEST(RigidBodySystem, NormalisationOnlyAtTheSampleClock) {
   sys.on_sample(0, 1, 10.0, x);
   EXPECT_LT(sys.attitude_defect(x), 1e-15);
   EXPECT_EQ(ks::RigidBodySystem(base_config()).sample_clock_count(), 0u);
+}
+
+TEST(RigidBodySystem, SampleClockRenormalisesDuringASimulation) {
+  // DCM attitude at a loose tolerance so that the orthonormality drift is visible: with the
+  // handling-point clock the defect is reset every period, without it the defect accumulates.
+  auto c = base_config();
+  c.attitude = km::AttitudeRepresentation::Dcm;
+  kt::PropagateOptions loose;
+  loose.method = "dopri5";
+  loose.rtol = 1e-7;
+  loose.atol = 1e-9;
+  const auto q0 = mth::quat_from_axis_angle(Vec3(1, 2, 3), 0.7);
+  const Vec3 w0(0.1, -0.2, 0.3);
+  ks::RigidBodySystem free_drift(c);
+  const auto a = kt::propagate(free_drift, free_drift.initial_state(q0, w0), 2000.0, 100.0, loose);
+  c.renormalize_period_s = 20.0;
+  ks::RigidBodySystem renorm(c);
+  const auto b = kt::propagate(renorm, renorm.initial_state(q0, w0), 2000.0, 100.0, loose);
+  const double d_free = free_drift.attitude_defect(a.back().x), d_renorm = renorm.attitude_defect(b.back().x);
+  std::printf("[measured] DCM defect after 2000 s at rtol 1e-7: %.2e without, %.2e with renormalisation every 20 s\n", d_free,
+              d_renorm);
+  EXPECT_GT(d_free, 1e-12);  // the drift is there to be removed
+  EXPECT_LT(d_renorm, 0.2 * d_free);
+  // Renormalisation moves the attitude by the defect only: the two runs agree on H_I.
+  EXPECT_LT((renorm.angular_momentum_I(0, b.back().x) - free_drift.angular_momentum_I(0, a.back().x)).norm() /
+                free_drift.angular_momentum_I(0, a.back().x).norm(),
+            1e-4);
+}
+
+TEST(RigidBodySystem, WorksWithTheInvariantAuditAndThreads) {
+  // The library's audit observer sees the system's invariants; two runs on two threads (each
+  // with its own system object) reproduce a serial run bit for bit (design.md convention 11).
+  auto c = base_config();
+  c.rotors = {{"wheel", Vec3(0, 1, 1), 0.05}};
+  const auto q0 = mth::quat_from_axis_angle(Vec3(1, 2, 3), 0.7);
+  const Vec3 w0(0.1, -0.2, 0.3);
+  ks::RunOptions run;
+  run.t_final_s = 500.0;
+  run.output_interval_s = 10.0;
+  run.integrator.method = "dop853";
+  run.integrator.rtol = 1e-11;
+  run.integrator.atol = 1e-13;
+
+  ks::RigidBodySystem serial(c);
+  ks::InvariantAudit audit(serial);
+  const auto r0 = ks::simulate(serial, serial.initial_state(q0, w0, {150.0}), run, {&audit});
+  ASSERT_TRUE(r0.ok) << r0.failure;
+  ASSERT_TRUE(audit.report().available);
+  std::printf("[measured] audit over 500 s: energy drift %.2e rel, H_I drift %.2e rel\n",
+              audit.report().max_energy_drift_relative, audit.report().max_H_vector_drift_relative);
+  EXPECT_LT(audit.report().max_energy_drift_relative, 1e-10);
+  EXPECT_LT(audit.report().max_H_vector_drift_relative, 1e-10);
+
+  ks::Vector x1, x2;
+  auto job = [&](ks::Vector& out) {
+    ks::RigidBodySystem sys(c);
+    const auto r = ks::simulate(sys, sys.initial_state(q0, w0, {150.0}), run, {});
+    out = r.x_end;
+  };
+  std::thread t1(job, std::ref(x1)), t2(job, std::ref(x2));
+  t1.join();
+  t2.join();
+  EXPECT_EQ(x1, r0.x_end);
+  EXPECT_EQ(x2, r0.x_end);
+}
+
+TEST(RigidBodySystem, ModelErrorsNameTheBody) {
+  ks::RigidBodySystemConfig c;  // J_B defaults to the zero tensor: not a rigid body
+  c.name = "sat2";
+  try {
+    ks::RigidBodySystem sys(c);
+    FAIL() << "a zero inertia tensor was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("RigidBodySystem 'sat2'"), std::string::npos) << m;
+    EXPECT_NE(m.find("positive definite"), std::string::npos) << m;
+  }
 }
