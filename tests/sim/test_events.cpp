@@ -88,10 +88,13 @@ TEST_P(EveryStepper, RelaySwitchingTimes) {
   const RunResult r = simulate(relay, x0, o, {});
   ASSERT_TRUE(r.ok) << r.failure;
   ASSERT_EQ(r.events.size(), expected.size());
+  double worst = 0.0;
   for (std::size_t k = 0; k < expected.size(); ++k) {
     EXPECT_NEAR(r.events[k].t_s, expected[k], 1e-9) << GetParam() << " switch " << k;
     EXPECT_EQ(r.events[k].index, k % 2 == 0 ? 0u : 1u);
+    worst = std::max(worst, std::abs(r.events[k].t_s - expected[k]));
   }
+  std::printf("  %s: worst relay switching-time error %.2e s\n", GetParam().c_str(), worst);
 }
 
 // x = cos t on [0, 10]: falling zeros at pi/2, 5 pi/2; rising zero at 3 pi/2. A Rising-only

@@ -59,10 +59,13 @@ TEST_P(EveryStepperSim, ZeroOrderHoldMatchesDiscreteRecursion) {
   ASSERT_TRUE(r.ok) << r.failure;
   const auto samples = rec.of(OutputReason::Sample);
   ASSERT_EQ(samples.size(), 51u);  // ticks 0..50 (t_final = 50 T is a tick)
+  double worst = 0.0;
   for (std::size_t n = 0; n < samples.size(); ++n) {
     EXPECT_DOUBLE_EQ(samples[n].t, 0.1 * static_cast<double>(n));
     EXPECT_NEAR(samples[n].x[0], std::pow(0.8, static_cast<double>(n)), 1e-12) << GetParam() << " tick " << n;
+    worst = std::max(worst, std::abs(samples[n].x[0] - std::pow(0.8, static_cast<double>(n))));
   }
+  std::printf("  %s: ZOH worst deviation from (1 - kT)^n: %.2e\n", GetParam().c_str(), worst);
   EXPECT_EQ(plant.last_tick(), 50);
   // Between ticks x is linear: the grid point t = 0.25 lies in tick 2's hold (u = -2 x_2).
   const auto grid = rec.of(OutputReason::Grid);
