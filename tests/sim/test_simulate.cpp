@@ -146,6 +146,26 @@ TEST_P(EveryStepperSim, InterleavedRunsEqualSeparateRuns) {
   }
 }
 
+// reset() discards history: a used stepper reset to the start repeats a fresh one bit for bit
+// (restart() may keep the step size; simulate() uses it only inside a run).
+TEST_P(EveryStepperSim, ResetDiscardsHistory) {
+  const Kepler sys(0.5), other(0.1);
+  IntegratorOptions o;
+  o.method = GetParam();
+  o.fixed_step_s = 1e-2;
+  auto fresh = make_stepper(o), used = make_stepper(o);
+  used->reset(other, 0.0, other.initial());
+  for (int i = 0; i < 7; ++i) used->step(100.0);
+  used->reset(sys, 0.0, sys.initial());
+  fresh->reset(sys, 0.0, sys.initial());
+  for (int i = 0; i < 5; ++i) {
+    fresh->step(100.0);
+    used->step(100.0);
+    ASSERT_EQ(fresh->t(), used->t()) << GetParam() << " step " << i;
+    for (int j = 0; j < 6; ++j) ASSERT_EQ(fresh->x()[j], used->x()[j]) << GetParam() << " step " << i;
+  }
+}
+
 // The same with whole simulate() runs (events, grid) in two threads at once.
 TEST_P(EveryStepperSim, ConcurrentRunsEqualSequentialRuns) {
   RunOptions o;
@@ -288,6 +308,26 @@ TEST(Simulate, ZenoIsAFailureNotAHang) {
     EXPECT_NE(r.failure.find("relay.sliding"), std::string::npos) << m << ": " << r.failure;
     EXPECT_NEAR(r.t_end_s, 1.0, 1e-6) << m;
     std::printf("  %s: %s\n", m.c_str(), r.failure.c_str());
+  }
+}
+
+// max_steps reached: a failure with the time, the step size and the component.
+TEST(Simulate, TooManyStepsIsReported) {
+  for (const std::string& m : kMethods) {
+    Kepler sys(0.5);
+    RunOptions o;
+    o.integrator.method = m;
+    o.integrator.max_steps = 10;
+    o.integrator.fixed_step_s = 1e-3;
+    o.t_final_s = 10.0;
+    const RunResult r = simulate(sys, sys.initial(), o, {});
+    EXPECT_FALSE(r.ok) << m;
+    EXPECT_NE(r.failure.find("too many steps (max_steps = 10)"), std::string::npos) << m << ": " << r.failure;
+    EXPECT_NE(r.failure.find("h = "), std::string::npos) << r.failure;
+    EXPECT_EQ(r.stats.steps, 10) << m;
+    if (m != "rk4") {
+      EXPECT_NE(r.failure.find("kepler."), std::string::npos) << m << ": " << r.failure;
+    }
   }
 }
 

@@ -52,6 +52,10 @@ class Stepper {
   virtual ~Stepper() = default;
   /// Start (or restart after an event) at (t, x). Discards any history.
   virtual void reset(const HybridSystem& system, double t, const Vector& x) = 0;
+  /// Continue the same run from (t, x) after a discontinuity (an event handler or a sample
+  /// tick changed the state or the right-hand side): like reset(), but the stepper may keep
+  /// the step size it had reached. simulate() uses reset() once and restart() afterwards.
+  virtual void restart(const HybridSystem& system, double t, const Vector& x) { reset(system, t, x); }
   /// Take one accepted internal step, never past t_limit. Throws IntegrationError on failure
   /// (step size underflow, too many steps, a NaN in the state, an RHS that keeps refusing).
   virtual void step(double t_limit) = 0;

@@ -199,7 +199,12 @@ class HybridLoop {
   /// zero it counts as being on the far side (-fired_from), so that returning is a crossing.
   void restart(const std::vector<int>* fired_from = nullptr) {
     if (t_ >= opt_.t_final_s) return;
-    stepper_->reset(sys_, t_, x_);
+    if (started_) {
+      stepper_->restart(sys_, t_, x_);
+    } else {
+      stepper_->reset(sys_, t_, x_);
+      started_ = true;
+    }
     evaluate_events(t_, x_, g_prev_);
     const double tol = std::max(opt_.event_time_tolerance_s, 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t_));
     settle_until_ = t_ + kSettleTolerances * tol;
@@ -294,6 +299,7 @@ class HybridLoop {
   double t_ = 0.0;
   Vector x_, x_tmp_;
   double last_event_t_ = -std::numeric_limits<double>::infinity();
+  bool started_ = false;
   int events_in_a_row_ = 0;
 };
 

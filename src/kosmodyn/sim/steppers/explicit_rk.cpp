@@ -170,7 +170,14 @@ class ExplicitRkBase : public Stepper {
       : opt_(options), adaptive_(adaptive), ctl_(controller), name_(name),
         k_(stage_buffers) {}
 
-  void reset(const HybridSystem& system, double t, const Vector& x) override {
+  void reset(const HybridSystem& system, double t, const Vector& x) override { start(system, t, x, false); }
+  void restart(const HybridSystem& system, double t, const Vector& x) override {
+    // Keep the step size the error control had reached: a fresh estimate costs an RHS
+    // evaluation and, for a 100 Hz controller, usually a second step per tick interval.
+    start(system, t, x, sys_ == &system && stats_.steps > 0 && h_ > 0.0);
+  }
+
+  void start(const HybridSystem& system, double t, const Vector& x, bool keep_step_size) {
     const auto n = static_cast<Eigen::Index>(system.state_size());
     if (x.size() != n) {
       throw std::invalid_argument(format("%s reset: state has %ld entries, the system has %ld",
@@ -195,7 +202,7 @@ class ExplicitRkBase : public Stepper {
     facold_ = 1e-4;
     last_rejected_ = false;
     dense_valid_ = false;
-    if (adaptive_) {
+    if (adaptive_ && !keep_step_size) {
       h_ = opt_.initial_step_s > 0.0 ? opt_.initial_step_s : initial_step();
       h_ = std::max(std::min(h_, opt_.max_step_s), opt_.min_step_s);
     }

@@ -62,7 +62,10 @@ class SundialsStepper : public Stepper {
   SundialsStepper(const SundialsStepper&) = delete;
   SundialsStepper& operator=(const SundialsStepper&) = delete;
 
-  void reset(const HybridSystem& system, double t, const Vector& x) override {
+  void reset(const HybridSystem& system, double t, const Vector& x) override { start(system, t, x, false); }
+  void restart(const HybridSystem& system, double t, const Vector& x) override { start(system, t, x, true); }
+
+  void start(const HybridSystem& system, double t, const Vector& x, bool keep_step_size) {
     const auto n = static_cast<Eigen::Index>(system.state_size());
     if (x.size() != n) {
       throw std::invalid_argument(format("%s reset: state has %ld entries, the system has %ld",
@@ -102,7 +105,7 @@ class SundialsStepper : public Stepper {
       const Counters before = counters();
       copy_in(x, y_);
       copy_in(atol, atol_v_);
-      check(reinit(t), "re-initialising the solver");
+      check(reinit(t, keep_step_size), "re-initialising the solver");
       const Counters after = counters();  // ReInit zeroes some counters, Reset keeps them
       base_.rejected += before.rejected - after.rejected;
       base_.jacobians += before.jacobians - after.jacobians;
@@ -191,7 +194,8 @@ class SundialsStepper : public Stepper {
  protected:
   virtual void* create(double t) = 0;
   virtual int configure() = 0;  ///< options after creation (tables, linear solver, limits)
-  virtual int reinit(double t) = 0;
+  /// keep_step_size: a restart of the same run (ARKODE's Reset keeps its step-size history).
+  virtual int reinit(double t, bool keep_step_size) = 0;
   virtual int set_tolerances() = 0;
   virtual int set_stop_time(double t_stop) = 0;
   virtual int evolve(double t_limit, double* t_ret) = 0;
@@ -358,7 +362,8 @@ class CvodeStepper final : public SundialsStepper {
     flag = std::min(flag, common_limits(&CVodeSetMinStep, &CVodeSetMaxStep, &CVodeSetInitStep));
     return flag;
   }
-  int reinit(double t) override { return CVodeReInit(mem_, t, y_); }
+  // CVODE restarts at order 1 either way (its history is the Nordsieck array).
+  int reinit(double t, bool /*keep_step_size*/) override { return CVodeReInit(mem_, t, y_); }
   int set_tolerances() override { return CVodeSVtolerances(mem_, opt_.rtol, atol_v_); }
   int set_stop_time(double t_stop) override { return CVodeSetStopTime(mem_, t_stop); }
   int evolve(double t_limit, double* t_ret) override {
@@ -413,7 +418,9 @@ class ArkodeErkStepper final : public SundialsStepper {
     flag = std::min(flag, common_limits(&ERKStepSetMinStep, &ERKStepSetMaxStep, &ERKStepSetInitStep));
     return flag;
   }
-  int reinit(double t) override { return ERKStepReset(mem_, t, y_); }
+  int reinit(double t, bool keep_step_size) override {
+    return keep_step_size ? ERKStepReset(mem_, t, y_) : ERKStepReInit(mem_, &rhs_callback, t, y_);
+  }
   int set_tolerances() override { return ERKStepSVtolerances(mem_, opt_.rtol, atol_v_); }
   int set_stop_time(double t_stop) override { return ERKStepSetStopTime(mem_, t_stop); }
   int evolve(double t_limit, double* t_ret) override {
