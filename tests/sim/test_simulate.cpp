@@ -378,6 +378,51 @@ TEST(Simulate, StiffProblemCvodeFarFewerStepsThanDopri5) {
   EXPECT_NEAR(rd.x_end[0], sys.exact_x(1.0), 1e-7);
 }
 
+/// Robertson's chemical kinetics (Hairer & Wanner, Solving ODEs II, IV.1): rate constants
+/// 0.04, 1e4, 3e7; y1 + y2 + y3 = 1 is conserved.
+class Robertson final : public QuietSystem {
+ public:
+  std::size_t state_size() const override { return 3; }
+  std::string state_name(std::size_t i) const override { return "robertson.y" + std::to_string(i + 1); }
+  void absolute_tolerance_scale(Vector& scale) const override {
+    scale.setOnes(3);
+    scale[1] = 1e-4;  // y2 stays below 4e-5
+  }
+  RhsStatus derivatives(double, const Vector& y, Vector& f) const override {
+    f[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+    f[2] = 3e7 * y[1] * y[1];
+    f[1] = -f[0] - f[2];
+    return RhsStatus::Ok;
+  }
+};
+
+// Robertson to t = 40: CVODE at rtol 1e-8 against dopri5 at rtol 1e-11 (an independent method,
+// stability-limited to ~1e5 steps), and the conservation of y1 + y2 + y3.
+TEST(Simulate, RobertsonCvodeAgreesWithExplicitReference) {
+  Robertson sys;
+  Vector y0(3);
+  y0 << 1.0, 0.0, 0.0;
+  RunOptions o;
+  o.t_final_s = 40.0;
+  o.output_interval_s = 40.0;
+  o.integrator.method = "cvode";
+  o.integrator.rtol = 1e-8;
+  o.integrator.atol = 1e-10;
+  const RunResult rc = simulate(sys, y0, o, {});
+  o.integrator.method = "dopri5";
+  o.integrator.rtol = 1e-11;
+  o.integrator.atol = 1e-13;
+  const RunResult rd = simulate(sys, y0, o, {});
+  ASSERT_TRUE(rc.ok && rd.ok) << rc.failure << rd.failure;
+  std::printf("  Robertson t = 40: cvode %ld steps, dopri5 %ld steps; y = %.10f %.6e %.10f\n", rc.stats.steps,
+              rd.stats.steps, rc.x_end[0], rc.x_end[1], rc.x_end[2]);
+  EXPECT_NEAR(rc.x_end[0], rd.x_end[0], 1e-6);
+  EXPECT_NEAR(rc.x_end[1], rd.x_end[1], 1e-6 * rd.x_end[1]);
+  EXPECT_NEAR(rc.x_end[2], rd.x_end[2], 1e-6);
+  EXPECT_NEAR(rc.x_end.sum(), 1.0, 1e-12);
+  EXPECT_LT(rc.stats.steps * 50, rd.stats.steps);
+}
+
 // The audit against closed forms: a free particle under a constant force F (m = 1) at offset
 // y0 = 1: E = (1 + F t)^2 / 2, H_I = (0, 0, -(1 + F t)), so over t in [0, 2] with F = 0.5 the
 // relative drifts are (1 + F T)^2 - 1 = 3 (energy) and F T = 1 (|H| and H).
