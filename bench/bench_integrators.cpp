@@ -102,7 +102,56 @@ void BM_SimulateKepler(benchmark::State& state, std::string method) {
   state.counters["steps"] = static_cast<double>(steps);
 }
 
+/// The 7-state rigid body with a 100 Hz rate-damping controller (torque -k w_B held between
+/// ticks): the cost of restarting the stepper at every tick.
+class SampledRigidBody final : public kosmodyn::sim::testing::QuietSystem {
+ public:
+  std::size_t state_size() const override { return 7; }
+  RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override {
+    body_.derivatives(t, x, xdot);
+    xdot.segment<3>(4) += torque_B_.cwiseQuotient(J_);
+    return RhsStatus::Ok;
+  }
+  std::size_t sample_clock_count() const override { return 1; }
+  SampleClockDecl sample_clock(std::size_t) const override { return {"rate_damper", 0.01}; }
+  void on_sample(std::size_t, std::int64_t, double, Vector& x) override { torque_B_ = -2.0 * x.segment<3>(4); }
+
+ private:
+  RigidBody7 body_;
+  Eigen::Vector3d J_{10.0, 20.0, 30.0};  // as in RigidBody7
+  Eigen::Vector3d torque_B_ = Eigen::Vector3d::Zero();
+};
+
+/// simulate() over 10 s with the 100 Hz controller (1000 ticks, 1000 restarts).
+void BM_SimulateSampled100Hz(benchmark::State& state, std::string method) {
+  RunOptions o;
+  o.t_final_s = 10.0;
+  o.output_interval_s = 0.1;
+  o.integrator.method = method;
+  o.integrator.rtol = 1e-9;
+  o.integrator.atol = 1e-9;
+  o.integrator.fixed_step_s = 1e-3;
+  long steps = 0, rhs = 0;
+  for (auto _ : state) {
+    SampledRigidBody sys;
+    const RunResult r = simulate(sys, RigidBody7().initial(), o, {});
+    steps = r.stats.steps;
+    rhs = r.stats.rhs_evaluations;
+    benchmark::DoNotOptimize(r.x_end.data());
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["rhs"] = static_cast<double>(rhs);
+}
+
 }  // namespace
+
+BENCHMARK_CAPTURE(BM_SimulateSampled100Hz, rk4_1ms, std::string("rk4"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateSampled100Hz, dopri5, std::string("dopri5"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateSampled100Hz, dop853, std::string("dop853"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateSampled100Hz, arkode_dp745, std::string("arkode-erk"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateSampled100Hz, cvode, std::string("cvode"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Integrate, arkode_fehlberg1378_1e12, std::string("arkode-erk"), 1e-12,
+                  std::string("ARKODE_FEHLBERG_13_7_8"))->Arg(7)->Arg(60);
 
 // Same tableau (Dormand-Prince 5(4)): hand-written dopri5 vs ARKODE ERKStep.
 BENCHMARK_CAPTURE(BM_FixedStep, rk4, std::string("rk4"))->Arg(7)->Arg(60);
