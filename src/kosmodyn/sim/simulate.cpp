@@ -67,7 +67,7 @@ class HybridLoop {
       notify(t_, x_, OutputReason::Initial);
       restart();
       bool stop = false;
-      while (!stop && t_ < opt_.t_final_s) stop = advance(result);
+      while (!stop && before_end(t_)) stop = advance(result);
     } catch (const IntegrationError& e) {
       result.ok = false;
       result.failure = format("t = %.6f s: %s", e.time(), e.what());
@@ -189,7 +189,7 @@ class HybridLoop {
     x_ = x_star;
     if (stop) return true;
     if (has_tick_at(t_)) run_ticks();
-    if (t_ < opt_.t_final_s) restart(&fired_from);
+    if (before_end(t_)) restart(&fired_from);
     return false;
   }
 
@@ -198,7 +198,7 @@ class HybridLoop {
   /// fired_from[i] != 0: event i just fired coming from that sign; if it now sits exactly at
   /// zero it counts as being on the far side (-fired_from), so that returning is a crossing.
   void restart(const std::vector<int>* fired_from = nullptr) {
-    if (t_ >= opt_.t_final_s) return;
+    if (!before_end(t_)) return;
     if (started_) {
       stepper_->restart(sys_, t_, x_);
     } else {
@@ -242,6 +242,10 @@ class HybridLoop {
     for (std::size_t k = 0; k < periods_.size(); ++k) t = std::min(t, tick_time(k, next_tick_[k]));
     return t;
   }
+
+  /// An event a few ulp before t_final ends the run there: a step of 1e-16 s would only make
+  /// SUNDIALS fail ("tout too close to t0").
+  bool before_end(double t) const { return t < opt_.t_final_s - same_instant_slack(opt_.t_final_s); }
 
   bool has_tick_at(double t) const { return next_tick_time() <= t + same_instant_slack(t); }
 
