@@ -199,5 +199,46 @@ TEST(Clocks, TicksAndEventsInterleave) {
   }
 }
 
+/// x' = 1 from 0, an event at x = 0.7 and a 10 Hz clock: the event, tick 7 (7 * 0.1 =
+/// 0.7000000000000001) and t_final = 0.7 all fall on one instant. No failure, no lost tick.
+class CoincidingInstants final : public QuietSystem {
+ public:
+  std::size_t state_size() const override { return 1; }
+  RhsStatus derivatives(double, const Vector&, Vector& xdot) const override {
+    xdot[0] = 1.0;
+    return RhsStatus::Ok;
+  }
+  std::size_t event_count() const override { return 1; }
+  EventDecl event_decl(std::size_t) const override { return {"level", Crossing::Rising}; }
+  void event_functions(double, const Vector& x, Vector& g) const override { g[0] = x[0] - 0.7; }
+  std::size_t sample_clock_count() const override { return 1; }
+  SampleClockDecl sample_clock(std::size_t) const override { return {"clock", 0.1}; }
+  void on_sample(std::size_t, std::int64_t tick, double, Vector&) override { last_tick = tick; }
+  std::int64_t last_tick = -1;
+};
+
+TEST(Clocks, EventTickAndEndAtOneInstant) {
+  for (const std::string& m : kMethods) {
+    for (double t_final : {0.7, 0.7000000000000001, 1.0}) {
+      CoincidingInstants sys;
+      RunOptions o;
+      o.integrator.method = m;
+      o.t_final_s = t_final;
+      Vector x0(1);
+      x0 << 0.0;
+      const RunResult r = simulate(sys, x0, o, {});
+      ASSERT_TRUE(r.ok) << m << " t_final " << t_final << ": " << r.failure;
+      // An event exactly at t_final may fall on either side of the end by rounding of x
+      // (cvode ends at x = 0.7 - 1 ulp, also for t_final one ulp later); with t_final = 1 it
+      // must be there, once.
+      if (t_final < 0.71 && r.events.empty()) continue;
+      ASSERT_EQ(r.events.size(), 1u) << m << " t_final " << t_final;
+      EXPECT_NEAR(r.events[0].t_s, 0.7, 1e-9) << m;
+      EXPECT_EQ(sys.last_tick, t_final == 1.0 ? 10 : 7) << m << " t_final " << t_final;
+      EXPECT_NEAR(r.x_end[0], t_final, 1e-9) << m;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kosmodyn::sim
