@@ -166,6 +166,15 @@ TEST_F(Cli, RunWithOutDir) {
   EXPECT_FALSE(fs::exists(dir_ / "results"));
 }
 
+TEST_F(Cli, UnwritableOutputIsExit1WithOneLine) {
+  write("small.yaml", kSmall);
+  write("blocker", "a file where the output directory would go");
+  const Result r = run("run small.yaml --out blocker/out");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_EQ(r.err.rfind("kosmodyn: cannot create output directory blocker/out: ", 0), 0u) << r.err;
+}
+
 TEST_F(Cli, FailedRunIsExit3WithTimeAndComponent) {
   // Fixed-step RK4 with h * |w| = 500 diverges within a few steps; the state overflows and
   // the loop must stop with the time and the failing state named, not write NaN.
