@@ -1,6 +1,7 @@
 // The built kosmodyn binary: exit codes, the one-line stderr messages, the output files, and
 // the default scenario's intermediate-axis flip against the analytic torque-free solution.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <boost/math/special_functions/ellint_1.hpp>
@@ -34,7 +35,7 @@ std::string slurp(const fs::path& p) {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("kosmodyn_test_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() / ("kosmodyn_test_cli_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

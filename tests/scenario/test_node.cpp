@@ -2,6 +2,7 @@
 // file, line and key path. Files are written into a temporary directory so that the file name
 // path appears in messages exactly as a user would see it.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -20,7 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 class TempDir {
  public:
   TempDir() {
-    path_ = fs::temp_directory_path() / ("kosmodyn_test_node_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+    path_ = fs::temp_directory_path() / ("kosmodyn_test_node_" + std::to_string(::getpid()) +
                                          "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(path_);
   }
@@ -280,4 +281,16 @@ TEST(Node, FieldDocsComeFromTheTable) {
   EXPECT_EQ(docs[5].type, "one of: box, cylinder, sphere");
   EXPECT_EQ(docs[7].default_text, "[0, 0, 0] rad/s");
   EXPECT_EQ(docs[8].child, &wheel_table());
+}
+
+TEST(Node, AssigningAViewDoesNotChangeTheDocument) {
+  // yaml-cpp's own YAML::Node::operator= writes through to the referenced node; a Node view
+  // must rebind instead, or reading a key could silently rewrite the scenario in memory.
+  const ks::Node root = parse("a: {value: [1, 2, 3], unit: m}\nb: 5\n");
+  ks::Node view = root.child("a");
+  view = root.child("b");
+  EXPECT_EQ(view.as_number(), 5.0);
+  EXPECT_TRUE(root.child("a").is_map());
+  EXPECT_EQ(root.child("a").as_vec3(dim::length), Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(root.child("b").as_number(), 5.0);
 }

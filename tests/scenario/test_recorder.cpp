@@ -1,6 +1,7 @@
 // The CSV recorder, summary.json and the runner, on the test-only oscillator kind.
 // Expected trajectory: x(t) = cos(omega t), v = -omega sin(omega t) (analytic solution).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -24,7 +25,7 @@ namespace {
 
 fs::path temp_dir() {
   const fs::path p = fs::temp_directory_path() /
-                     ("kosmodyn_test_recorder_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+                     ("kosmodyn_test_recorder_" + std::to_string(::getpid()) + "_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;

@@ -115,3 +115,20 @@ TEST(Registry, DuplicateKindIsAProgrammingError) {
   EXPECT_THROW(r.add(kosmodyn::test::oscillator_kind()), std::invalid_argument);
   EXPECT_EQ(r.names(), std::vector<std::string>{"oscillator"});
 }
+
+TEST(Registry, AModelConstructorRefusalIsStillOneScenarioLine) {
+  // A kind whose model rejects a value its table let through (std::invalid_argument): the
+  // loader still reports one ScenarioError line with the file, never a crash.
+  ks::Registry r;
+  r.add({"picky", "Rejects everything.", &kosmodyn::test::oscillator_table(),
+         [](const ks::Node&, const ks::CommonSpec&) -> std::unique_ptr<ks::Job> {
+           throw std::invalid_argument("PickyModel: omega must be rational");
+         }});
+  const std::string text = replace(kGood, "kind: oscillator", "kind: picky");
+  try {
+    ks::load_scenario_text(text, "s.yaml", r);
+    ADD_FAILURE() << "no exception";
+  } catch (const ks::ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), "s.yaml:1: (top level): expected a consistent picky scenario, got PickyModel: omega must be rational");
+  }
+}

@@ -2,6 +2,7 @@
 // its error lines, and its summary results. Expected values are written out by hand (the
 // passive single-axis rotation, the unit conversions), not taken from the code under test.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -139,7 +140,7 @@ TEST(RigidBodyScenario, Errors) {
 }
 
 TEST(RigidBodyScenario, ResultsVerdictAndWarning) {
-  const fs::path dir = fs::temp_directory_path() / "kosmodyn_test_rigid_body_scenario";
+  const fs::path dir = fs::temp_directory_path() / ("kosmodyn_test_rigid_body_scenario_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   // Tight tolerances: the torque-free invariants hold to ~1e-12 (dop853, rtol 1e-12).
   auto good = load("body: {principal_moments: [100, 150, 200]}\ninitial_rate: [0.01, 0.2, 0.01]\n");
