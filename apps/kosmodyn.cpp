@@ -32,21 +32,23 @@ int main(int argc, char** argv) {
   add_run_command(app, action);
   add_check_command(app, action);
   add_schema_command(app, action);
+  // Subcommands either store an Action (run, check, schema) or do their work in their CLI11
+  // callback and report a failure, already printed, by throwing CLI::RuntimeError(exit code).
+  // Every exception ends here, as one line on stderr and an exit code; none escapes main().
   try {
     app.parse(argc, argv);
+    return action ? action() : static_cast<int>(kExitOk);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     std::cerr << "kosmodyn: " << one_line(e.what()) << " (see kosmodyn --help)\n";
     return kExitBadInput;
-  }
-  if (!action) return kExitOk;
-  try {
-    return action();
   } catch (const kosmodyn::scenario::ScenarioError& e) {
     std::cerr << one_line(e.what()) << "\n";
     return kExitBadInput;

@@ -2,6 +2,8 @@
 // The CLI's subcommands, one file each. Each add_* registers its subcommand on the app and,
 // when that subcommand is parsed, stores in `action` what to do. main() runs the action and
 // maps exceptions to exit codes (the only place, with the bindings, where they are caught).
+// A subcommand may instead do its work in its CLI11 callback and signal a failure it has
+// already printed with `throw CLI::RuntimeError(exit_code)`; main() returns that code.
 #include <CLI/CLI.hpp>
 #include <functional>
 
