@@ -1,0 +1,202 @@
+#include "kosmodyn/report/html.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "kosmodyn/report/assets.hpp"
+#include "kosmodyn/report/layout.hpp"
+#include "kosmodyn/version.hpp"
+
+namespace kosmodyn::report {
+namespace {
+
+std::string read_text_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Replaces the one marker `<!--KOSMODYN:NAME-->` of the template.
+void fill(std::string& page, const std::string& name, std::string_view text) {
+  const std::string marker = "<!--KOSMODYN:" + name + "-->";
+  const auto pos = page.find(marker);
+  if (pos == std::string::npos || page.find(marker, pos + 1) != std::string::npos)
+    throw std::logic_error("report template: marker " + marker + " must appear exactly once");
+  page.replace(pos, marker.size(), text);
+}
+
+// Text placed inside <script> must not close it: "</script" in a string would end the element.
+// In JSON, '<' only occurs inside strings, where \u003c means the same character.
+std::string json_for_script(const nlohmann::json& j) {
+  const std::string dumped = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string out;
+  out.reserve(dumped.size());
+  for (const char c : dumped) {
+    if (c == '<') out += "\\u003c";
+    else out += c;
+  }
+  return out;
+}
+
+std::string html_escape(std::string_view s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+nlohmann::json playback_json(const Playback& pb) {
+  nlohmann::json j;
+  j["source"] = pb.source;
+  j["frame"] = pb.frame;
+  j["planar"] = pb.planar;
+  j["t"] = pb.t;
+  j["bodies"] = nlohmann::json::array();
+  for (const auto& b : pb.bodies) j["bodies"].push_back({{"name", b.name}, {"x", b.x}, {"y", b.y}, {"z", b.z}});
+  j["tethers"] = nlohmann::json::array();
+  for (const auto& t : pb.tethers) {
+    nlohmann::json tj{{"from", t.from_body}, {"to", t.to_body}};
+    if (!t.ax.empty()) {
+      tj["ax"] = t.ax;
+      tj["ay"] = t.ay;
+      tj["az"] = t.az;
+    }
+    j["tethers"].push_back(std::move(tj));
+  }
+  j["hub"] = pb.hub ? nlohmann::json(*pb.hub) : nlohmann::json();
+  j["hub_radius"] = pb.hub_radius_m;
+  j["hub_angle"] = pb.hub_angle.empty() ? nlohmann::json() : nlohmann::json(pb.hub_angle);
+  j["notes"] = pb.notes;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json parse_summary_json(const std::string& text, const std::string& source) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann reports a byte offset; people look for a line and a column.
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                     ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+RunData read_run(const std::filesystem::path& run_dir) {
+  if (!std::filesystem::is_directory(run_dir))
+    throw InputError(run_dir.string() + ": not a folder; expected a run folder holding timeseries.csv");
+  RunData run;
+  const auto csv = run_dir / "timeseries.csv";
+  if (!std::filesystem::exists(csv))
+    throw InputError(csv.string() + ": missing; a run folder holds timeseries.csv (and summary.json)");
+  run.series = read_timeseries_csv(csv);
+  const auto summary = run_dir / "summary.json";
+  if (std::filesystem::exists(summary)) {
+    run.summary = parse_summary_json(read_text_file(summary), summary.string());
+    run.summary_source = summary.string();
+  } else {
+    run.notes.push_back("no summary.json in " + run_dir.string() + ": no verdicts to show");
+  }
+  auto name = std::filesystem::absolute(run_dir).lexically_normal().filename().string();
+  if (name.empty()) name = std::filesystem::absolute(run_dir).lexically_normal().parent_path().filename().string();
+  run.title = "kosmodyn run: " + name;
+  return run;
+}
+
+nlohmann::json report_data(const RunData& run, const ReportOptions& options) {
+  const TimeSeries& ts = run.series;
+  nlohmann::json j;
+  j["kosmodyn_version"] = kVersion;
+  j["uplot_version"] = std::string(assets::uplot_version());
+  j["title"] = run.title;
+  j["inputs"] = {{"timeseries", ts.source},
+                 {"summary", run.summary ? nlohmann::json(run.summary_source) : nlohmann::json()},
+                 {"rows", ts.row_count()},
+                 {"columns", ts.column_count()},
+                 {"t_start", ts.values[0].front()},
+                 {"t_end", ts.values[0].back()}};
+  j["notes"] = run.notes;
+  j["summary"] = run.summary ? *run.summary : nlohmann::json();
+
+  std::vector<double> event_times;
+  for (const auto i : event_rows(ts))
+    if (event_times.empty() || event_times.back() != ts.values[0][i]) event_times.push_back(ts.values[0][i]);
+
+  j["groups"] = nlohmann::json::array();
+  for (const auto& group : group_signals(ts.columns)) {
+    const auto rows = plot_rows(ts, group.columns, options.max_plot_points);
+    nlohmann::json g;
+    g["title"] = group.title;
+    g["rows_total"] = ts.row_count();
+    g["rows_shown"] = rows.size();
+    g["events"] = event_times;
+    std::vector<double> t;
+    t.reserve(rows.size());
+    for (const auto i : rows) t.push_back(ts.values[0][i]);
+    g["t"] = std::move(t);
+    g["series"] = nlohmann::json::array();
+    for (const auto c : group.columns) {
+      std::vector<double> v;
+      v.reserve(rows.size());
+      for (const auto i : rows) v.push_back(ts.values[c][i]);  // NaN becomes null: a gap
+      g["series"].push_back({{"name", ts.columns[c].name}, {"unit", ts.columns[c].unit}, {"values", std::move(v)}});
+    }
+    j["groups"].push_back(std::move(g));
+  }
+  const auto pb = extract_playback(ts, run.summary ? &*run.summary : nullptr, options.max_frames);
+  j["playback"] = pb ? playback_json(*pb) : nlohmann::json();
+  return j;
+}
+
+std::string render_report_html(const RunData& run, const ReportOptions& options) {
+  if (assets::uplot_js().empty())
+    throw std::runtime_error(
+        "this kosmodyn was built without the plotting library (report/node_modules was missing at "
+        "build time); run scripts/install-deps.sh (it runs npm ci in report/), then rebuild");
+  std::string page(assets::template_html());
+  fill(page, "TITLE", html_escape(run.title));
+  fill(page, "UPLOT_CSS", assets::uplot_css());
+  fill(page, "REPORT_CSS", assets::report_css());
+  fill(page, "UPLOT_LICENSE", html_escape("uPlot " + std::string(assets::uplot_version()) + "\n" +
+                                          std::string(assets::uplot_license())));
+  fill(page, "UPLOT_JS", assets::uplot_js());
+  fill(page, "REPORT_JS", assets::report_js());
+  // The data last: its text is the only part that is not ours, so no marker can hide in it.
+  fill(page, "DATA", json_for_script(report_data(run, options)));
+  return page;
+}
+
+std::filesystem::path write_report(const std::filesystem::path& run_dir, const ReportOptions& options) {
+  const RunData run = read_run(run_dir);
+  const std::string page = render_report_html(run, options);
+  const auto out = run_dir / "report.html";
+  const auto tmp = run_dir / "report.html.tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError(tmp.string() + ": cannot write the report (is the folder writable?)");
+    f << page;
+    if (!f.flush()) throw InputError(tmp.string() + ": writing the report failed");
+  }
+  std::filesystem::rename(tmp, out);
+  return out;
+}
+
+}  // namespace kosmodyn::report
