@@ -73,8 +73,11 @@
   }
   // Rows = entries (array items or object keys), columns = the union of their keys.
   function recordTable(entries) {
-    const cols = [];
+    let cols = [];
     for (const [, v] of entries) for (const k of Object.keys(v)) if (!cols.includes(k)) cols.push(k);
+    // The row header already shows the name; verdicts come first, as they are read first.
+    cols = cols.filter((c) => c !== 'name');
+    cols = [...cols.filter((c) => VERDICT_KEYS.includes(c)), ...cols.filter((c) => !VERDICT_KEYS.includes(c))];
     const t = el('table');
     const head = el('tr', null, el('th', { text: '' }));
     for (const c of cols) head.append(el('th', { text: c }));
@@ -107,7 +110,11 @@
   function collectVerdicts(v, path, out) {
     const verdict = verdictOf(v);
     if (verdict !== undefined) { out.push([path, verdict]); return; }
-    if (v && typeof v === 'object') for (const [k, x] of Object.entries(v)) collectVerdicts(x, path ? path + '.' + k : k, out);
+    if (Array.isArray(v)) {
+      v.forEach((x, i) => collectVerdicts(x, x && x.name != null ? String(x.name) : `${path}[${i + 1}]`, out));
+    } else if (v && typeof v === 'object') {
+      for (const [k, x] of Object.entries(v)) collectVerdicts(x, path ? path + '.' + k : k, out);
+    }
   }
   function renderSummary() {
     const box = document.getElementById('summary');
@@ -275,6 +282,7 @@
     if (!(maxR > 0)) maxR = Math.max(1, pb.hub_radius);
 
     const cam = { az: -0.6, el: 0.45 };
+    const TRAIL = Math.max(20, Math.round(nFrames / 8));
     let frame = 0;
     let playing = false;
     let lastTs = null;
@@ -327,17 +335,21 @@
       ctx.fillText(fmtLength(bar), 16, H - 24);
 
       // Trails of the bodies other than the hub.
+      // Trails of the bodies other than the hub: the last TRAIL frames, fading with age.
       if (trails.checked) {
+        const first = Math.max(0, frame - TRAIL);
         pb.bodies.forEach((b, i) => {
           if (i === pb.hub) return;
-          ctx.strokeStyle = PALETTE[i % PALETTE.length] + '55';
-          ctx.lineWidth = 1.2;
-          ctx.beginPath();
-          for (let f = 0; f <= frame; f++) {
+          ctx.strokeStyle = PALETTE[i % PALETTE.length];
+          ctx.lineWidth = 1.4;
+          let [px, py] = toScreen(b.x[first], b.y[first], b.z[first]);
+          for (let f = first + 1; f <= frame; f++) {
             const [x, y] = toScreen(b.x[f], b.y[f], b.z[f]);
-            if (f === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+            ctx.globalAlpha = 0.6 * (1 - (frame - f) / (TRAIL + 1));
+            ctx.beginPath(); ctx.moveTo(px, py); ctx.lineTo(x, y); ctx.stroke();
+            px = x; py = y;
           }
-          ctx.stroke();
+          ctx.globalAlpha = 1;
         });
       }
       // Tethers.

@@ -1,0 +1,42 @@
+// `kosmodyn report RUN_DIR`: a thin face over kosmodyn::report::write_report.
+#include "report.hpp"
+
+#include <iostream>
+#include <memory>
+
+#include "kosmodyn/report/html.hpp"
+
+namespace {
+
+struct ReportArgs {
+  std::string run_dir;
+  kosmodyn::report::ReportOptions options;
+};
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "report", "Write RUN_DIR/report.html: plots of timeseries.csv, the verdicts of summary.json and a "
+                "playback of the formation, in one file that opens offline");
+  cmd->add_option("RUN_DIR", args->run_dir, "run folder holding timeseries.csv (and summary.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--max-points", args->options.max_plot_points,
+                  "rows per plot above which long series are thinned (minima, maxima and events kept)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{100}, std::size_t{10000000}));
+  cmd->add_option("--frames", args->options.max_frames, "at most this many playback frames")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{2}, std::size_t{1000000}));
+  cmd->callback([args] {
+    try {
+      const auto written = kosmodyn::report::write_report(args->run_dir, args->options);
+      std::cout << "kosmodyn: wrote " << written.string() << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "kosmodyn report: " << e.what() << "\n";
+      throw CLI::RuntimeError(1);
+    }
+  });
+}

@@ -1,0 +1,213 @@
+// Browser test of report.html: writes two small synthetic run folders (closed-form curves, not
+// simulations), runs `kosmodyn report` on each, opens the pages in Debian's Chromium through
+// playwright-core and checks what a person would look at: the plots are drawn (non-blank
+// canvases), the expected series are named, the verdicts are shown, the playback draws and
+// moving its slider changes the scene, and the page asks for nothing over the network.
+// Screenshots go to --out. Exit 0 = pass, 1 = fail, 77 = skipped (no Chromium/playwright-core).
+//
+//   node tests/report/browser_test.mjs --kosmodyn build/kosmodyn --out build/tests/report/browser
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const repo = path.resolve(here, '..', '..');
+const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => {
+  if (a.startsWith('--')) acc.push([a.slice(2), all[i + 1]]);
+  return acc;
+}, []));
+const kosmodyn = args.kosmodyn || path.join(repo, 'build', 'kosmodyn');
+const outDir = path.resolve(args.out || path.join(repo, 'build', 'tests', 'report', 'browser'));
+const chromiumPath = process.env.KOSMODYN_CHROMIUM || '/usr/bin/chromium';
+
+function skip(why) { console.log(`SKIPPED: ${why}`); process.exit(77); }
+if (!fs.existsSync(chromiumPath)) skip(`${chromiumPath} not found (scripts/install-deps.sh installs Debian's chromium)`);
+let chromium;
+try {
+  ({ chromium } = createRequire(path.join(repo, 'report', 'package.json'))('playwright-core'));
+} catch (e) {
+  skip('playwright-core is not installed in report/node_modules (scripts/install-deps.sh runs npm ci there)');
+}
+
+// ---- synthetic run folders ---------------------------------------------------------------
+const num = (x) => (Number.isInteger(x) ? x.toFixed(1) : x.toPrecision(17));
+
+// A planar deployment of three satellites, shaped like the paper's nominal program (l from 2 m
+// to 1 km over 1700 s, spin dipping and recovering, thrust off between 200 s and 600 s).
+function writePlanarRun(dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  const T = 1700;
+  const rows = ['t [s],l [m],l_dot [m/s],theta [rad],theta_t [rad],theta_dot [1/s],theta_t_dot [1/s],F_c [N],F_thrust [N]'];
+  const row = (t, thrustOn) => {
+    const l = 2 + 998 * (1 - Math.cos(Math.PI * t / T)) / 2;
+    const ldot = 998 * Math.PI / (2 * T) * Math.sin(Math.PI * t / T);
+    const thetaT = 0.07 * t + 0.03 * T / (2 * Math.PI) * Math.sin(2 * Math.PI * t / T);
+    const thetaTdot = 0.07 + 0.03 * Math.cos(2 * Math.PI * t / T);
+    const theta = thetaT + 0.02 * Math.sin(0.05 * t);
+    const thetaDot = thetaTdot + 0.001 * Math.cos(0.05 * t);
+    const Fc = 0.5 + 2 * Math.sin(Math.PI * t / T) ** 2;
+    return [t, l, ldot, theta, thetaT, thetaDot, thetaTdot, Fc, thrustOn ? 2 : 0].map(num).join(',');
+  };
+  for (let t = 0; t <= T; t += 1) {
+    if (t === 200) { rows.push(row(t, true)); rows.push(row(t, false)); continue; }  // event: thrust off
+    if (t === 600) { rows.push(row(t, false)); rows.push(row(t, true)); continue; }  // event: thrust on
+    rows.push(row(t, t < 200 || t > 600));
+  }
+  fs.writeFileSync(path.join(dir, 'timeseries.csv'), rows.join('\n') + '\n');
+  fs.writeFileSync(path.join(dir, 'summary.json'), JSON.stringify({
+    kind: 'planar_deployment', scenario: 'synthetic (closed-form curves, browser test)',
+    N: 3, hub_radius: 2,
+    final: { l: 1000, l_dot: 0, theta_dot: 0.1 },
+    constraints: [
+      { name: 'F_c >= F_min', pass: true, value: 0.5, limit: 0.2 },
+      { name: 'l_dot >= 0', pass: true, value: 0 },
+      { name: 'omega_end reached', pass: false, value: 0.07, target: 0.1 },
+    ],
+    warnings: ['synthetic data: these curves are not a simulation'],
+    run: { integrator: 'dop853', rtol: 1e-10, wall_time_s: 0.12 },
+  }, null, 2));
+}
+
+// Four bodies with recorded positions: a drifting hub and three satellites on a tilted,
+// spinning, growing triangle.
+function writeSpatialRun(dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  const names = ['sat1', 'hub', 'sat2', 'sat3'];
+  const header = ['t [s]'];
+  for (const n of names) header.push(`${n}.r_x [m]`, `${n}.r_y [m]`, `${n}.r_z [m]`);
+  header.push('tether1.length [m]', 'tether1.tension [N]', 'hub.w_z [rad/s]');
+  const rows = [header.join(',')];
+  for (let t = 0; t <= 600; t += 2) {
+    const hub = [0.5 * t, 0.1 * t, 0];
+    const L = 10 + 0.8 * t;
+    const vals = [t];
+    for (const n of names) {
+      if (n === 'hub') { vals.push(...hub); continue; }
+      const k = Number(n.slice(3)) - 1;
+      const a = 0.02 * t + 2 * Math.PI * k / 3;
+      const tilt = 0.4;
+      vals.push(hub[0] + L * Math.cos(a), hub[1] + L * Math.sin(a) * Math.cos(tilt), hub[2] + L * Math.sin(a) * Math.sin(tilt));
+    }
+    vals.push(L, 1 + Math.sin(0.01 * t), 0.02);
+    rows.push(vals.map(num).join(','));
+  }
+  fs.writeFileSync(path.join(dir, 'timeseries.csv'), rows.join('\n') + '\n');
+  fs.writeFileSync(path.join(dir, 'summary.json'), JSON.stringify({ kind: 'spatial', verdict: 'pass' }));
+}
+
+// ---- checks ---------------------------------------------------------------------------------
+const failures = [];
+function check(cond, what) {
+  console.log(`${cond ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!cond) failures.push(what);
+}
+
+async function inspect(context, runDir, shot, expect) {
+  const out = execFileSync(kosmodyn, ['report', runDir], { encoding: 'utf8' });
+  const html = path.join(runDir, 'report.html');
+  check(fs.existsSync(html) && out.includes('report.html'), `kosmodyn report wrote ${html}`);
+
+  const page = await context.newPage();
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const foreign = [];
+  const errors = [];
+  page.on('request', (r) => { if (!/^(file|data|blob|about):/.test(r.url())) foreign.push(r.url()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(pathToFileURL(html).href);
+  await page.waitForFunction(() => window.kosmodynReport && window.kosmodynReport.ready, null, { timeout: 20000 });
+
+  const info = await page.evaluate(() => {
+    const r = window.kosmodynReport;
+    // Pixels that differ from the canvas's most common colour (its background).
+    const inked = (c) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && (d[i] < 235 || d[i + 1] < 235 || d[i + 2] < 235)) n++;
+      return n;
+    };
+    return {
+      errors: r.errors,
+      plots: r.plots.map((p) => ({ title: p.title, series: p.series, inked: inked(p.box.querySelector('canvas')) })),
+      legend: Array.from(document.querySelectorAll('.u-legend .u-label')).map((e) => e.textContent),
+      banner: document.getElementById('verdict-banner').hidden ? '' : document.getElementById('verdict-banner').textContent,
+      summary: document.getElementById('summary').textContent,
+      hasPlayback: !!r.playback,
+      frames: r.playback ? r.playback.frames : 0,
+    };
+  });
+  check(info.errors.length === 0 && errors.length === 0, `no script errors (${[...info.errors, ...errors].join('; ')})`);
+  for (const title of expect.titles) check(info.plots.some((p) => p.title === title), `plot "${title}" present`);
+  for (const p of info.plots) check(p.inked > 2000, `plot "${p.title}" is drawn (${p.inked} inked pixels)`);
+  for (const s of expect.legend) check(info.legend.includes(s), `series "${s}" in a legend`);
+  if (expect.banner) check(info.banner.includes(expect.banner), `verdict banner says "${expect.banner}" (got "${info.banner}")`);
+  for (const s of expect.summary || []) check(info.summary.includes(s), `summary shows "${s}"`);
+  check(info.hasPlayback && info.frames > 10, `playback present with ${info.frames} frames`);
+
+  // The scene: drawn, and different after moving the slider.
+  // The scene's pixels are kept in the page and compared there (2.6 MB is no message to pass).
+  const inkScene = () => page.evaluate(() => {
+    const c = document.getElementById('scene');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let inked = 0, changed = 0;
+    const prev = window.__sceneBefore;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) inked++;
+      if (prev && (prev[i] !== d[i] || prev[i + 1] !== d[i + 1] || prev[i + 2] !== d[i + 2])) changed++;
+    }
+    window.__sceneBefore = d;
+    return { inked, changed };
+  });
+  const before = await inkScene();
+  check(before.inked > 500, `playback scene is drawn (${before.inked} inked pixels)`);
+  const slider = page.locator('#slider');
+  const last = Number(await slider.getAttribute('max'));
+  await slider.evaluate((s, v) => { s.value = String(v); s.dispatchEvent(new Event('input', { bubbles: true })); }, Math.floor(last / 3));
+  const { changed } = await inkScene();
+  check(changed > 200, `moving the slider changes the scene (${changed} pixels changed)`);
+  const clock = await page.locator('#clock').textContent();
+  check(clock.includes(`${Math.floor(last / 3) + 1}/${last + 1}`), `the clock follows the slider (${clock})`);
+
+  await page.screenshot({ path: path.join(outDir, shot), fullPage: true });
+  await page.locator('#playback-section').screenshot({ path: path.join(outDir, shot.replace('.png', '-playback.png')) });
+  check(foreign.length === 0, `no network requests (${foreign.join(', ')})`);
+  await page.close();
+}
+
+fs.rmSync(outDir, { recursive: true, force: true });
+fs.mkdirSync(outDir, { recursive: true });
+const planar = path.join(outDir, 'planar-run');
+const spatial = path.join(outDir, 'spatial-run');
+writePlanarRun(planar);
+writeSpatialRun(spatial);
+
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'kosmodyn-chromium-'));
+const context = await chromium.launchPersistentContext(profile, {
+  executablePath: chromiumPath,
+  headless: true,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+try {
+  await inspect(context, planar, 'planar.png', {
+    titles: ['Tether length and speed', 'Spin rates', 'Tensions and forces', 'Angles'],
+    legend: ['l [m]', 'l_dot [m/s]', 'theta_dot [1/s]', 'theta_t_dot [1/s]', 'F_c [N]', 'theta [rad]'],
+    banner: '1 of 3 checks violated',
+    summary: ['synthetic data: these curves are not a simulation', 'omega_end reached', 'dop853'],
+  });
+  await inspect(context, spatial, 'spatial.png', {
+    titles: ['Tether length and speed', 'Tensions and forces', 'Spin rates', 'sat1 [m]', 'hub [m]'],
+    legend: ['tether1.length [m]', 'sat2.r_z [m]', 'hub.w_z [rad/s]'],
+    banner: 'All 1 checks met',
+  });
+} finally {
+  await context.close();
+  fs.rmSync(profile, { recursive: true, force: true });
+}
+console.log(`screenshots in ${outDir}`);
+const total = failures.length;
+console.log(total ? `${total} check(s) failed` : 'all browser checks passed');
+process.exit(total ? 1 : 0);
