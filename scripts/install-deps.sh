@@ -7,16 +7,31 @@ PACKAGES=(
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev librandom123-dev liberfa-dev
   python3
+  chromium chromium-driver
 )
+# The report's front end (report/) is an npm project; Node.js 20 and npm come with the machine
+# image. Debian's nodejs/npm are taken only where no node/npm exists at all.
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -ne 0 ]; then
+  echo "kosmodyn: installing ${missing[*]}" >&2
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-echo "kosmodyn: installing ${missing[*]}" >&2
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+
+# report/node_modules: uPlot (inlined into kosmodyn at build time) and playwright-core (browser
+# test), exactly as pinned in report/package-lock.json. Skipped when already up to date.
+report="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/report"
+if command -v npm >/dev/null 2>&1 && [ -f "$report/package-lock.json" ]; then
+  stamp="$report/node_modules/.package-lock.json"
+  if [ ! -f "$stamp" ] || [ "$report/package-lock.json" -nt "$stamp" ]; then
+    echo "kosmodyn: npm ci in report/" >&2
+    (cd "$report" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  fi
+fi

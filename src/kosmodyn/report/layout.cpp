@@ -103,22 +103,13 @@ std::vector<std::size_t> event_rows(const TimeSeries& ts) {
   return rows;
 }
 
-std::vector<std::size_t> plot_rows(const TimeSeries& ts, const std::vector<std::size_t>& columns,
-                                   std::size_t max_points) {
+namespace {
+
+// Rows of the min/max thinning with a given number of buckets (see plot_rows).
+std::vector<std::size_t> bucket_rows(const TimeSeries& ts, const std::vector<std::size_t>& columns,
+                                     const std::vector<std::size_t>& always, std::size_t buckets) {
   const std::size_t n = ts.row_count();
-  std::vector<std::size_t> rows;
-  if (n <= max_points) {
-    rows.resize(n);
-    for (std::size_t i = 0; i < n; ++i) rows[i] = i;
-    return rows;
-  }
-  rows = event_rows(ts);
-  rows.push_back(0);
-  rows.push_back(n - 1);
-  const std::size_t used = rows.size();
-  const std::size_t budget = max_points > used ? max_points - used : 0;
-  const std::size_t per_bucket = 2 * columns.size() + 1;  // first row + min + max of each signal
-  const std::size_t buckets = std::max<std::size_t>(1, budget / per_bucket);
+  std::vector<std::size_t> rows = always;
   for (std::size_t b = 0; b < buckets; ++b) {
     const std::size_t lo = b * n / buckets;
     const std::size_t hi = (b + 1) * n / buckets;
@@ -138,6 +129,40 @@ std::vector<std::size_t> plot_rows(const TimeSeries& ts, const std::vector<std::
   }
   std::sort(rows.begin(), rows.end());
   rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  return rows;
+}
+
+}  // namespace
+
+std::vector<std::size_t> plot_rows(const TimeSeries& ts, const std::vector<std::size_t>& columns,
+                                   std::size_t max_points) {
+  const std::size_t n = ts.row_count();
+  if (n <= max_points) {
+    std::vector<std::size_t> rows(n);
+    for (std::size_t i = 0; i < n; ++i) rows[i] = i;
+    return rows;
+  }
+  std::vector<std::size_t> always = event_rows(ts);
+  always.push_back(0);
+  always.push_back(n - 1);
+  const std::size_t used = always.size();
+  const std::size_t budget = max_points > used ? max_points - used : 0;
+  const std::size_t per_bucket = 2 * columns.size() + 1;  // first row + min + max of each signal
+  const std::size_t buckets = std::max<std::size_t>(1, budget / per_bucket);
+  auto rows = bucket_rows(ts, columns, always, buckets);
+  // Signals often share their extreme rows (x and -x; a monotonic bucket's first row is its
+  // minimum or maximum), leaving budget unused: retry with proportionally more buckets, a few
+  // times less greedily, and keep the first that fits.
+  if (rows.size() > used && rows.size() < max_points * 8 / 10) {
+    std::size_t more = buckets * (max_points - used) / (rows.size() - used);
+    for (int attempt = 0; attempt < 4 && more > buckets; ++attempt, more = more * 9 / 10) {
+      auto finer = bucket_rows(ts, columns, always, std::min(more, n));
+      if (finer.size() <= max_points) {
+        rows = std::move(finer);
+        break;
+      }
+    }
+  }
   return rows;
 }
 
