@@ -197,12 +197,17 @@
         side: i % 2 === 0 ? 3 : 1, grid: { show: i === 0 },
       });
     });
-    const series = [{ label: 't [s]', value: (u, v) => (v == null ? '—' : String(v)) }];
+    // Legend: the values under the cursor; with the cursor away, those of the last row.
+    const legendValue = (u, v, si, idx) => {
+      if (idx == null) { const col = u.data[si]; v = col[col.length - 1]; }
+      return v == null ? '—' : String(v);
+    };
+    const series = [{ label: 't [s]', value: legendValue }];
     group.series.forEach((s, i) => {
       series.push({
         label: s.unit ? `${s.name} [${s.unit}]` : s.name, scale: 'u:' + s.unit,
         stroke: PALETTE[i % PALETTE.length], width: 1.5, spanGaps: false,
-        value: (u, v) => (v == null ? '—' : String(v)),
+        value: legendValue,
       });
     });
     const opts = {
@@ -335,19 +340,22 @@
       ctx.fillText(fmtLength(bar), 16, H - 24);
 
       // Trails of the bodies other than the hub.
-      // Trails of the bodies other than the hub: the last TRAIL frames, fading with age.
+      // Trails of the bodies other than the hub: the path back over 1.5 times the body's distance
+      // from the origin (a quarter turn of a spinning formation), at most TRAIL frames, fading.
       if (trails.checked) {
-        const first = Math.max(0, frame - TRAIL);
         pb.bodies.forEach((b, i) => {
           if (i === pb.hub) return;
+          const reach = 1.5 * Math.max(Math.hypot(b.x[frame], b.y[frame], b.z[frame]), 0.05 * maxR);
           ctx.strokeStyle = PALETTE[i % PALETTE.length];
           ctx.lineWidth = 1.4;
-          let [px, py] = toScreen(b.x[first], b.y[first], b.z[first]);
-          for (let f = first + 1; f <= frame; f++) {
-            const [x, y] = toScreen(b.x[f], b.y[f], b.z[f]);
-            ctx.globalAlpha = 0.6 * (1 - (frame - f) / (TRAIL + 1));
-            ctx.beginPath(); ctx.moveTo(px, py); ctx.lineTo(x, y); ctx.stroke();
-            px = x; py = y;
+          let along = 0;
+          for (let f = frame; f > 0 && f > frame - TRAIL && along < reach; f--) {
+            const step = Math.hypot(b.x[f] - b.x[f - 1], b.y[f] - b.y[f - 1], b.z[f] - b.z[f - 1]);
+            const [x0, y0] = toScreen(b.x[f], b.y[f], b.z[f]);
+            const [x1, y1] = toScreen(b.x[f - 1], b.y[f - 1], b.z[f - 1]);
+            ctx.globalAlpha = 0.7 * (1 - along / reach);
+            ctx.beginPath(); ctx.moveTo(x0, y0); ctx.lineTo(x1, y1); ctx.stroke();
+            along += step;
           }
           ctx.globalAlpha = 1;
         });

@@ -171,6 +171,26 @@ async function inspect(context, runDir, shot, expect) {
   const clock = await page.locator('#clock').textContent();
   check(clock.includes(`${Math.floor(last / 3) + 1}/${last + 1}`), `the clock follows the slider (${clock})`);
 
+  // Zooming one plot zooms the others in time; Play advances the scene.
+  const zoom = await page.evaluate(async () => {
+    const p = window.kosmodynReport.plots;
+    const span = p[0].uplot.data[0];
+    const lo = span[0] + 0.25 * (span[span.length - 1] - span[0]), hi = span[0] + 0.5 * (span[span.length - 1] - span[0]);
+    p[0].uplot.setScale('x', { min: lo, max: hi });
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));  // uPlot commits asynchronously
+    const ok = p.every((q) => Math.abs(q.uplot.scales.x.min - lo) < 1e-9 && Math.abs(q.uplot.scales.x.max - hi) < 1e-9);
+    p[0].uplot.setScale('x', { min: span[0], max: span[span.length - 1] });
+    return ok;
+  });
+  check(zoom, 'zooming one plot zooms every plot to the same time span');
+  await page.evaluate(() => window.kosmodynReport.playback.setFrame(0));
+  await page.locator('#play').click();
+  await page.waitForTimeout(700);
+  await page.locator('#play').click();
+  const played = await page.evaluate(() => window.kosmodynReport.playback.frame);
+  check(played > 0, `Play advances the playback (frame ${played} after 0.7 s)`);
+  await page.evaluate((f) => window.kosmodynReport.playback.setFrame(f), Math.floor(last / 3));
+
   await page.screenshot({ path: path.join(outDir, shot), fullPage: true });
   await page.locator('#playback-section').screenshot({ path: path.join(outDir, shot.replace('.png', '-playback.png')) });
   check(foreign.length === 0, `no network requests (${foreign.join(', ')})`);
