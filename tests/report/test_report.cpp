@@ -243,9 +243,9 @@ TEST(ReportPlayback, PlanarPositionsFollowPaperEquations2And3) {
   const auto b = planar_satellite_position(l, th, th, r, 2, 3);
   const auto c = planar_satellite_position(l, th, th, r, 3, 3);
   const double side = std::sqrt(3.0) * (l + r);
-  EXPECT_NEAR(std::hypot(a[0] - b[0], a[1] - b[1]), side, 1e-10);
-  EXPECT_NEAR(std::hypot(b[0] - c[0], b[1] - c[1]), side, 1e-10);
-  EXPECT_NEAR(std::hypot(c[0] - a[0], c[1] - a[1]), side, 1e-10);
+  EXPECT_NEAR(std::hypot(a[0] - b[0], a[1] - b[1]), side, 1e-11);
+  EXPECT_NEAR(std::hypot(b[0] - c[0], b[1] - c[1]), side, 1e-11);
+  EXPECT_NEAR(std::hypot(c[0] - a[0], c[1] - a[1]), side, 1e-11);
 }
 
 TEST(ReportPlayback, PlanarModelUsesNAndHubRadiusFromSummary) {
