@@ -62,6 +62,15 @@ bool parse_value(std::string_view text, double& out) {
     out = std::numeric_limits<double>::quiet_NaN();
     return true;
   }
+  // Flags (a campaign's success column) may be written as words.
+  if (text == "true" || text == "True" || text == "TRUE") {
+    out = 1.0;
+    return true;
+  }
+  if (text == "false" || text == "False" || text == "FALSE") {
+    out = 0.0;
+    return true;
+  }
   if (text.front() == '+') text.remove_prefix(1);
   const auto* first = text.data();
   const auto* last = text.data() + text.size();
@@ -98,7 +107,8 @@ SignalInfo parse_signal_header(std::string_view field) {
   return info;
 }
 
-TimeSeries parse_timeseries_csv(std::istream& in, const std::string& source) {
+TimeSeries parse_csv_table(std::istream& in, const std::string& source, const std::string& expected_header,
+                           const TableChecks& checks) {
   TimeSeries ts;
   ts.source = source;
   std::string line;
@@ -117,7 +127,7 @@ TimeSeries parse_timeseries_csv(std::istream& in, const std::string& source) {
     break;
   }
   if (!have_header)
-    throw InputError(source + ": the file is empty; expected a header line 't [s],name [unit],...'");
+    throw InputError(source + ": the file is empty; expected a header line '" + expected_header + "'");
   const auto header = split_csv_line(line, where(line_no));
   std::set<std::string> seen;
   for (std::size_t c = 0; c < header.size(); ++c) {
@@ -132,16 +142,10 @@ TimeSeries parse_timeseries_csv(std::istream& in, const std::string& source) {
       throw InputError(where(line_no) + ": column '" + info.name + "' appears twice in the header");
     ts.columns.push_back(std::move(info));
   }
-  const SignalInfo& time = ts.columns.front();
-  if ((time.name != "t" && time.name != "time") || time.unit != "s")
-    throw InputError(where(line_no) + ": the first column must be time in seconds, 't [s]'; found '" +
-                     header.front() + "'");
-  if (ts.columns.size() < 2)
-    throw InputError(where(line_no) + ": the header names no signal after 't [s]'");
+  if (checks.header) checks.header(ts, where(line_no), header);
 
   ts.values.assign(ts.columns.size(), {});
   const std::size_t header_line = line_no;
-  double previous_t = -std::numeric_limits<double>::infinity();
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -158,21 +162,34 @@ TimeSeries parse_timeseries_csv(std::istream& in, const std::string& source) {
                          ts.columns[c].name + "') is '" + fields[c] + "', expected a number");
       ts.values[c].push_back(v);
     }
-    const double t = ts.values[0].back();
-    if (!std::isfinite(t))
-      throw InputError(where(line_no) + ": the time is '" + fields[0] + "', expected a finite number");
-    if (t < previous_t) {
-      std::ostringstream msg;
-      msg.precision(17);
-      msg << where(line_no) << ": time " << t << " s is earlier than the previous row's " << previous_t
-          << " s; rows must be in time order";
-      throw InputError(msg.str());
-    }
-    previous_t = t;
+    if (checks.row) checks.row(ts, where(line_no), fields);
   }
   if (ts.row_count() == 0)
     throw InputError(source + ": the header is there but no data row follows it");
   return ts;
+}
+
+TimeSeries parse_timeseries_csv(std::istream& in, const std::string& source) {
+  TableChecks checks;
+  checks.header = [](const TimeSeries& ts, const std::string& where, const std::vector<std::string>& header) {
+    const SignalInfo& time = ts.columns.front();
+    if ((time.name != "t" && time.name != "time") || time.unit != "s")
+      throw InputError(where + ": the first column must be time in seconds, 't [s]'; found '" + header.front() + "'");
+    if (ts.columns.size() < 2) throw InputError(where + ": the header names no signal after 't [s]'");
+  };
+  checks.row = [](const TimeSeries& ts, const std::string& where, const std::vector<std::string>& fields) {
+    const auto& t = ts.values[0];
+    if (!std::isfinite(t.back()))
+      throw InputError(where + ": the time is '" + fields[0] + "', expected a finite number");
+    if (t.size() > 1 && t.back() < t[t.size() - 2]) {
+      std::ostringstream msg;
+      msg.precision(17);
+      msg << where << ": time " << t.back() << " s is earlier than the previous row's " << t[t.size() - 2]
+          << " s; rows must be in time order";
+      throw InputError(msg.str());
+    }
+  };
+  return parse_csv_table(in, source, "t [s],name [unit],...", checks);
 }
 
 TimeSeries read_timeseries_csv(const std::filesystem::path& file) {

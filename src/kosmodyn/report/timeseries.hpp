@@ -7,6 +7,7 @@
 // time order; two rows with the same time are the two sides of an event (kept by the report).
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
@@ -27,7 +28,8 @@ struct SignalInfo {
   std::string unit;
 };
 
-/// A run's time series, stored column by column: column 0 is time in seconds.
+/// A run's time series (or any numeric table), stored column by column: for a time series,
+/// column 0 is time in seconds.
 struct TimeSeries {
   std::string source;  ///< where it was read from, for error messages
   std::vector<SignalInfo> columns;
@@ -43,6 +45,19 @@ struct TimeSeries {
 /// "l [m]" -> {"l", "m"}; "count" -> {"count", ""}. Throws std::invalid_argument on a malformed
 /// field (empty name, unbalanced bracket, text after the unit).
 SignalInfo parse_signal_header(std::string_view field);
+
+/// Checks run by parse_csv_table: on the header (after the names are split) and on each row
+/// (after its values are appended). `where` is "file:line". They throw InputError.
+struct TableChecks {
+  std::function<void(const TimeSeries&, const std::string& where, const std::vector<std::string>& header)> header;
+  std::function<void(const TimeSeries&, const std::string& where, const std::vector<std::string>& fields)> row;
+};
+
+/// Any numeric CSV table with a `name [unit]` header (a time series, a campaign's run table).
+/// Values: C-format numbers, `nan`/`inf`, `true`/`false` (1/0); empty = missing (NaN).
+/// `expected_header` is shown when the file is empty.
+TimeSeries parse_csv_table(std::istream& in, const std::string& source, const std::string& expected_header,
+                           const TableChecks& checks);
 
 /// Parses CSV text. `source` names the input in error messages ("RUN/timeseries.csv").
 TimeSeries parse_timeseries_csv(std::istream& in, const std::string& source);
