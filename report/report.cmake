@@ -9,9 +9,14 @@ set(_uplot ${KOSMODYN_REPORT_DIR}/node_modules/uplot)
 set(_assets
   template_html=${KOSMODYN_REPORT_DIR}/src/report.html
   report_js=${KOSMODYN_REPORT_DIR}/src/report.js
-  report_css=${KOSMODYN_REPORT_DIR}/src/report.css)
+  report_css=${KOSMODYN_REPORT_DIR}/src/report.css
+  campaign_html=${KOSMODYN_REPORT_DIR}/src/campaign.html
+  campaign_js=${KOSMODYN_REPORT_DIR}/src/campaign.js
+  common_js=${KOSMODYN_REPORT_DIR}/src/common.js)
 set(_deps ${KOSMODYN_REPORT_DIR}/src/report.html ${KOSMODYN_REPORT_DIR}/src/report.js
-  ${KOSMODYN_REPORT_DIR}/src/report.css ${KOSMODYN_REPORT_DIR}/embed_assets.cmake)
+  ${KOSMODYN_REPORT_DIR}/src/report.css ${KOSMODYN_REPORT_DIR}/src/campaign.html
+  ${KOSMODYN_REPORT_DIR}/src/campaign.js ${KOSMODYN_REPORT_DIR}/src/common.js
+  ${KOSMODYN_REPORT_DIR}/embed_assets.cmake)
 set(_uplot_version "")
 if(EXISTS ${_uplot}/dist/uPlot.iife.min.js AND EXISTS ${_uplot}/package.json)
   file(READ ${_uplot}/package.json _uplot_package)

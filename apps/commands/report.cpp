@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "kosmodyn/report/campaign.hpp"
 #include "kosmodyn/report/html.hpp"
 
 namespace {
@@ -18,9 +19,11 @@ struct ReportArgs {
 void add_report_command(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "report", "Write RUN_DIR/report.html: plots of timeseries.csv, the verdicts of summary.json and a "
-                "playback of the formation, in one file that opens offline");
-  cmd->add_option("RUN_DIR", args->run_dir, "run folder holding timeseries.csv (and summary.json)")
+      "report",
+      "Write DIR/report.html, one file that opens offline. For a run folder (timeseries.csv): plots, the "
+      "verdicts of summary.json and a playback of the formation. For a Monte Carlo campaign folder "
+      "(campaign.csv): success rate, histograms, scatter plots and the failed runs");
+  cmd->add_option("DIR", args->run_dir, "run folder (timeseries.csv, summary.json) or campaign folder (campaign.csv)")
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--max-points", args->options.max_plot_points,
@@ -32,7 +35,7 @@ void add_report_command(CLI::App& app) {
       ->check(CLI::Range(std::size_t{2}, std::size_t{1000000}));
   cmd->callback([args] {
     try {
-      const auto written = kosmodyn::report::write_report(args->run_dir, args->options);
+      const auto written = kosmodyn::report::write_folder_report(args->run_dir, args->options);
       std::cout << "kosmodyn: wrote " << written.string() << "\n";
     } catch (const std::exception& e) {
       std::cerr << "kosmodyn report: " << e.what() << "\n";

@@ -335,10 +335,14 @@ TEST(ReportHtml, PageEmbedsLibrariesAndTheSeriesAtFullPrecision) {
   EXPECT_NE(page.find("var uPlot="), std::string::npos);
   EXPECT_NE(page.find("window.kosmodynReport"), std::string::npos);
   EXPECT_NE(page.find("<title>kosmodyn run: &lt;/script&gt;&lt;b&gt;x</title>"), std::string::npos);
-  // Exactly the three script elements of the template: nothing in the data closed one early.
-  std::size_t closes = 0;
-  for (auto p = page.find("</script"); p != std::string::npos; p = page.find("</script", p + 1)) ++closes;
-  EXPECT_EQ(closes, 3u);
+  // Exactly the script elements of the template: nothing in the data or libraries closed one early.
+  const auto count = [](std::string_view text, std::string_view what) {
+    std::size_t n = 0;
+    for (auto p = text.find(what); p != std::string_view::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(page, "</script"), count(assets::template_html(), "</script"));
+  EXPECT_EQ(count(assets::template_html(), "</script"), 4u);
 
   const nlohmann::json data = embedded_data(page);
   EXPECT_EQ(data["title"], run.title);

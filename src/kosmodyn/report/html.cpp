@@ -1,58 +1,12 @@
 #include "kosmodyn/report/html.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "kosmodyn/report/assets.hpp"
 #include "kosmodyn/report/layout.hpp"
+#include "kosmodyn/report/page.hpp"
 #include "kosmodyn/version.hpp"
 
 namespace kosmodyn::report {
 namespace {
-
-std::string read_text_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot open the file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Replaces the one marker `<!--KOSMODYN:NAME-->` of the template.
-void fill(std::string& page, const std::string& name, std::string_view text) {
-  const std::string marker = "<!--KOSMODYN:" + name + "-->";
-  const auto pos = page.find(marker);
-  if (pos == std::string::npos || page.find(marker, pos + 1) != std::string::npos)
-    throw std::logic_error("report template: marker " + marker + " must appear exactly once");
-  page.replace(pos, marker.size(), text);
-}
-
-// Text placed inside <script> must not close it: "</script" in a string would end the element.
-// In JSON, '<' only occurs inside strings, where \u003c means the same character.
-std::string json_for_script(const nlohmann::json& j) {
-  const std::string dumped = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  std::string out;
-  out.reserve(dumped.size());
-  for (const char c : dumped) {
-    if (c == '<') out += "\\u003c";
-    else out += c;
-  }
-  return out;
-}
-
-std::string html_escape(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 nlohmann::json playback_json(const Playback& pb) {
   nlohmann::json j;
@@ -82,22 +36,7 @@ nlohmann::json playback_json(const Playback& pb) {
 }  // namespace
 
 nlohmann::json parse_summary_json(const std::string& text, const std::string& source) {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann reports a byte offset; people look for a line and a column.
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                     ": not valid JSON (" + e.what() + ")");
-  }
+  return page::parse_summary_json(text, source);
 }
 
 RunData read_run(const std::filesystem::path& run_dir) {
@@ -106,11 +45,12 @@ RunData read_run(const std::filesystem::path& run_dir) {
   RunData run;
   const auto csv = run_dir / "timeseries.csv";
   if (!std::filesystem::exists(csv))
-    throw InputError(csv.string() + ": missing; a run folder holds timeseries.csv (and summary.json)");
+    throw InputError(csv.string() + ": missing; a run folder holds timeseries.csv (and summary.json), "
+                     "a campaign folder campaign.csv");
   run.series = read_timeseries_csv(csv);
   const auto summary = run_dir / "summary.json";
   if (std::filesystem::exists(summary)) {
-    run.summary = parse_summary_json(read_text_file(summary), summary.string());
+    run.summary = parse_summary_json(page::read_text_file(summary), summary.string());
     run.summary_source = summary.string();
   } else {
     run.notes.push_back("no summary.json in " + run_dir.string() + ": no verdicts to show");
@@ -167,35 +107,18 @@ nlohmann::json report_data(const RunData& run, const ReportOptions& options) {
 }
 
 std::string render_report_html(const RunData& run, const ReportOptions& options) {
-  if (assets::uplot_js().empty())
-    throw std::runtime_error(
-        "this kosmodyn was built without the plotting library (report/node_modules was missing at "
-        "build time); run scripts/install-deps.sh (it runs npm ci in report/), then rebuild");
-  std::string page(assets::template_html());
-  fill(page, "TITLE", html_escape(run.title));
-  fill(page, "UPLOT_CSS", assets::uplot_css());
-  fill(page, "REPORT_CSS", assets::report_css());
-  fill(page, "UPLOT_LICENSE", html_escape("uPlot " + std::string(assets::uplot_version()) + "\n" +
-                                          std::string(assets::uplot_license())));
-  fill(page, "UPLOT_JS", assets::uplot_js());
-  fill(page, "REPORT_JS", assets::report_js());
+  std::string html = page::start_page(assets::template_html(), run.title);
+  page::fill(html, "REPORT_JS", assets::report_js());
   // The data last: its text is the only part that is not ours, so no marker can hide in it.
-  fill(page, "DATA", json_for_script(report_data(run, options)));
-  return page;
+  page::fill(html, "DATA", page::json_for_script(report_data(run, options)));
+  return html;
 }
 
 std::filesystem::path write_report(const std::filesystem::path& run_dir, const ReportOptions& options) {
   const RunData run = read_run(run_dir);
-  const std::string page = render_report_html(run, options);
+  const std::string html = render_report_html(run, options);
   const auto out = run_dir / "report.html";
-  const auto tmp = run_dir / "report.html.tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(tmp.string() + ": cannot write the report (is the folder writable?)");
-    f << page;
-    if (!f.flush()) throw InputError(tmp.string() + ": writing the report failed");
-  }
-  std::filesystem::rename(tmp, out);
+  page::write_text_file(out, html);
   return out;
 }
 
