@@ -123,7 +123,10 @@
       for (const c of columns) tr.append(el('td', { class: 'num', text: c.values[i] == null ? '—' : String(c.values[i]) }));
       t.append(tr);
     }
-    box.append(t);
+    // A long list is folded away: the plots above say more than a page of numbers.
+    const fold = el('details', null, el('summary', { text: `${failed.length} of ${data.ok.length} runs failed: show them` }), t);
+    if (failed.length <= 20) fold.open = true;
+    box.append(fold);
     if (failed.length > LIMIT) box.append(el('p', { class: 'muted', text: `${failed.length - LIMIT} more failed runs not listed` }));
   }
 

@@ -1,5 +1,5 @@
 // Browser test of report.html: writes two small synthetic run folders (closed-form curves, not
-// simulations), runs `kosmodyn report` on each, opens the pages in Debian's Chromium through
+// simulations) and a synthetic Monte Carlo campaign folder, runs `kosmodyn report` on each, opens the pages in Debian's Chromium through
 // playwright-core and checks what a person would look at: the plots are drawn (non-blank
 // canvases), the expected series are named, the verdicts are shown, the playback draws and
 // moving its slider changes the scene, and the page asks for nothing over the network.
@@ -96,6 +96,74 @@ function writeSpatialRun(dir) {
   }
   fs.writeFileSync(path.join(dir, 'timeseries.csv'), rows.join('\n') + '\n');
   fs.writeFileSync(path.join(dir, 'summary.json'), JSON.stringify({ kind: 'spatial', verdict: 'pass' }));
+}
+
+// A Monte Carlo campaign of 200 runs (a fixed linear-congruential stream, not a simulation):
+// runs fail when the separation speed is too far from nominal.
+function writeCampaign(dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  let seed = 12345;
+  const uniform = () => { seed = (1103515245 * seed + 12345) % 2147483648; return seed / 2147483648; };
+  const rows = ['run,V_r [m/s],phi [rad],success,l_end_error [m],omega_end [1/s],F_c_min [N]'];
+  let failed = 0;
+  for (let i = 1; i <= 200; i++) {
+    const vr = 0.1 + 0.04 * (uniform() - 0.5);
+    const phi = Math.PI / 3 + 0.1 * (uniform() - 0.5);
+    const err = 400 * Math.abs(vr - 0.1) + 2 * uniform();
+    const ok = err < 5;
+    if (!ok) failed++;
+    rows.push([i, num(vr), num(phi), ok ? 'true' : 'false', num(err), num(0.1 + 0.01 * (phi - Math.PI / 3)), num(0.2 + uniform())].join(','));
+  }
+  fs.writeFileSync(path.join(dir, 'campaign.csv'), rows.join('\n') + '\n');
+  fs.writeFileSync(path.join(dir, 'summary.json'), JSON.stringify({ runs: 200, seed: 12345, model: 'synthetic' }));
+  return failed;
+}
+
+async function inspectCampaign(context, dir, failed) {
+  const out = execFileSync(kosmodyn, ['report', dir], { encoding: 'utf8' });
+  const html = path.join(dir, 'report.html');
+  check(fs.existsSync(html) && out.includes('report.html'), `kosmodyn report wrote the campaign page ${html}`);
+  const page = await context.newPage();
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const foreign = [];
+  const errors = [];
+  page.on('request', (r) => { if (!/^(file|data|blob|about):/.test(r.url())) foreign.push(r.url()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(pathToFileURL(html).href);
+  await page.waitForFunction(() => window.kosmodynReport && window.kosmodynReport.ready, null, { timeout: 20000 });
+  const inkAll = () => page.evaluate(() => {
+    const inked = (c) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && (d[i] < 235 || d[i + 1] < 235 || d[i + 2] < 235)) n++;
+      return n;
+    };
+    const r = window.kosmodynReport;
+    return {
+      errors: r.errors,
+      hist: r.plots.map((p) => [p.title, inked(p.box.querySelector('canvas'))]),
+      scatter: inked(document.querySelector('#scatter canvas')),
+      rate: document.getElementById('rate-text').textContent,
+      failedRows: document.querySelectorAll('#failures tr').length - 1,
+      summary: document.getElementById('summary').textContent,
+    };
+  });
+  const info = await inkAll();
+  check(info.errors.length === 0 && errors.length === 0, `campaign page: no script errors (${[...info.errors, ...errors].join('; ')})`);
+  check(info.hist.length === 5, `5 histograms (2 parameters, 3 metrics): ${info.hist.map(([t]) => t).join(', ')}`);
+  for (const [t, n] of info.hist) check(n > 1500, `histogram "${t}" is drawn (${n} inked pixels)`);
+  check(info.scatter > 1500, `scatter plot is drawn (${info.scatter} inked pixels)`);
+  check(info.rate.startsWith(`${200 - failed} of 200 runs successful`), `success rate text: "${info.rate}"`);
+  check(info.failedRows === failed, `failed-runs table lists the ${failed} failed runs (${info.failedRows})`);
+  check(info.summary.includes('12345'), 'campaign summary.json shown');
+  await page.selectOption('#scatter-y', '1');
+  const after = await inkAll();
+  check(after.scatter > 1500 && after.scatter !== info.scatter, `choosing another y redraws the scatter (${info.scatter} -> ${after.scatter})`);
+  await page.selectOption('#scatter-y', '2');
+  await page.screenshot({ path: path.join(outDir, 'campaign.png'), fullPage: true });
+  await page.screenshot({ path: path.join(outDir, 'campaign-top.png') });
+  check(foreign.length === 0, `campaign page: no network requests (${foreign.join(', ')})`);
+  await page.close();
 }
 
 // ---- checks ---------------------------------------------------------------------------------
@@ -203,6 +271,8 @@ const planar = path.join(outDir, 'planar-run');
 const spatial = path.join(outDir, 'spatial-run');
 writePlanarRun(planar);
 writeSpatialRun(spatial);
+const campaign = path.join(outDir, 'campaign');
+const campaignFailed = writeCampaign(campaign);
 
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'kosmodyn-chromium-'));
 const context = await chromium.launchPersistentContext(profile, {
@@ -223,6 +293,7 @@ try {
     legend: ['tether1.length [m]', 'sat2.r_z [m]', 'hub.w_z [rad/s]'],
     banner: 'All 1 checks met',
   });
+  await inspectCampaign(context, campaign, campaignFailed);
 } finally {
   await context.close();
   fs.rmSync(profile, { recursive: true, force: true });
