@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "kosmodyn/report/assets.hpp"
 #include "kosmodyn/report/campaign.hpp"
 
 using namespace kosmodyn::report;
@@ -101,6 +102,7 @@ TEST(ReportCampaign, HistogramCountsEveryFiniteValueOnce) {
 }
 
 TEST(ReportCampaign, FolderReportPicksTheCampaignPage) {
+  if (assets::uplot_js().empty()) GTEST_SKIP() << "built without report/node_modules (run scripts/install-deps.sh)";
   const fs::path dir = fs::temp_directory_path() / "kosmodyn_test_report_campaign";
   fs::remove_all(dir);
   fs::create_directories(dir);
