@@ -289,7 +289,7 @@ try {
     summary: ['synthetic data: these curves are not a simulation', 'omega_end reached', 'dop853'],
   });
   await inspect(context, spatial, 'spatial.png', {
-    titles: ['Tether length and speed', 'Tensions and forces', 'Spin rates', 'sat1 [m]', 'hub [m]'],
+    titles: ['Tether length and speed', 'Tensions and forces', 'Spin rates', 'sat1.r [m]', 'hub.r [m]'],
     legend: ['tether1.length [m]', 'sat2.r_z [m]', 'hub.w_z [rad/s]'],
     banner: 'All 1 checks met',
   });

@@ -63,9 +63,16 @@ TEST(ReportCsv, HeaderFieldsSplitIntoNameAndUnit) {
   EXPECT_EQ(parse_signal_header("theta_dot [1/s]").unit, "1/s");
   EXPECT_EQ(parse_signal_header("J [kg m^2]").unit, "kg m^2");
   EXPECT_EQ(parse_signal_header("mode").unit, "");
+  // The recorder's component names carry an index: the unit is the last group after a space.
+  EXPECT_EQ(parse_signal_header("body.q_BI[0] [-]").name, "body.q_BI[0]");
+  EXPECT_EQ(parse_signal_header("body.q_BI[0] [-]").unit, "-");
+  EXPECT_EQ(parse_signal_header("body.H_I[2] [N m s]").unit, "N m s");
+  EXPECT_EQ(parse_signal_header("q[1]").name, "q[1]");
+  EXPECT_EQ(parse_signal_header("q[1]").unit, "");
   EXPECT_THROW(parse_signal_header("l [m"), std::invalid_argument);
   EXPECT_THROW(parse_signal_header("[m]"), std::invalid_argument);
   EXPECT_THROW(parse_signal_header("l [m] x"), std::invalid_argument);
+  EXPECT_THROW(parse_signal_header("l [[m]"), std::invalid_argument);
 }
 
 TEST(ReportCsv, ValuesRoundTripAtFullPrecision) {
@@ -112,7 +119,7 @@ TEST(ReportCsv, BadInputNamesFileLineAndColumn) {
   EXPECT_NE(msg.find("run/timeseries.csv:1: column 'l' appears twice"), std::string::npos) << msg;
 
   msg = parse_error("t [s],l [m\n");
-  EXPECT_NE(msg.find("run/timeseries.csv:1: header field 2: '[' without ']'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("run/timeseries.csv:1: header field 2: unbalanced brackets in 'l [m'"), std::string::npos) << msg;
 
   msg = parse_error("");
   EXPECT_NE(msg.find("run/timeseries.csv: the file is empty"), std::string::npos) << msg;
@@ -188,9 +195,21 @@ TEST(ReportLayout, ComponentSignalsGroupByPrefixAndUnit) {
   const auto groups = group_signals(ts.columns);
   // Nine body rates are more than one plot holds: one rate plot per body.
   EXPECT_EQ(titles(groups), (std::vector<std::string>{"Tether length and speed", "Spin rates: hub", "Spin rates: sat1",
-                                                      "Spin rates: sat2", "Tensions and forces", "hub [m]",
-                                                      "sat1 [m]", "sat2 [m]"}));
+                                                      "Spin rates: sat2", "Tensions and forces", "hub.r [m]",
+                                                      "sat1.r [m]", "sat2.r [m]"}));
   EXPECT_EQ(groups[5].columns, (std::vector<std::size_t>{1, 2, 3}));
+}
+
+TEST(ReportLayout, RecorderComponentNamesGroupByVector) {
+  // The signals RigidBodySystem declares (src/kosmodyn/sim/rigid_body_system.cpp).
+  const TimeSeries ts = parse(
+      "t [s],b.q_BI[0] [-],b.q_BI[1] [-],b.q_BI[2] [-],b.q_BI[3] [-],b.w_B[0] [rad/s],b.w_B[1] [rad/s],"
+      "b.w_B[2] [rad/s],b.H_I[0] [N m s],b.H_I[1] [N m s],b.H_I[2] [N m s],b.T [J],b.attitude_defect [-]\n"
+      "0,1,0,0,0,0,0,0,0,0,0,0,0\n");
+  const auto groups = group_signals(ts.columns);
+  EXPECT_EQ(titles(groups), (std::vector<std::string>{"Spin rates", "b.q_BI [-]", "b.H_I [N m s]", "b [J]", "b [-]"}));
+  EXPECT_EQ(groups[1].columns, (std::vector<std::size_t>{1, 2, 3, 4}));
+  EXPECT_EQ(groups[4].columns, (std::vector<std::size_t>{12}));
 }
 
 TEST(ReportLayout, EventRowsAreTheRowsSharingATime) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <tuple>
 
 namespace kosmodyn::report {
 namespace {
@@ -17,6 +18,18 @@ std::string base_name(const std::string& name) {
 std::string prefix_name(const std::string& name) {
   const auto dot = name.find('.');
   return dot == std::string::npos ? std::string() : name.substr(0, dot);
+}
+// The vector a component belongs to: "r_x" -> "r", "q_BI[2]" -> "q_BI"; "" for a scalar.
+std::string vector_stem(const std::string& base) {
+  if (base.size() > 3 && base.back() == ']') {
+    const auto open = base.rfind('[');
+    if (open != std::string::npos && open > 0) return base.substr(0, open);
+  }
+  if (base.size() > 2 && base[base.size() - 2] == '_') {
+    const char c = base.back();
+    if (c == 'x' || c == 'y' || c == 'z') return base.substr(0, base.size() - 2);
+  }
+  return "";
 }
 bool starts_with(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
 
@@ -55,15 +68,18 @@ constexpr std::size_t kMaxSignalsPerPlot = 8;
 
 std::vector<PlotGroup> group_signals(const std::vector<SignalInfo>& columns) {
   std::map<Family, std::vector<std::size_t>> families;
-  std::vector<std::pair<std::string, std::string>> other_keys;  // (prefix, unit), first-seen order
-  std::map<std::pair<std::string, std::string>, std::vector<std::size_t>> others;
+  // Other signals: by (prefix, unit, vector stem), so a vector's components share a plot and
+  // different scalars of one body and unit share another.
+  using Key = std::tuple<std::string, std::string, std::string>;
+  std::vector<Key> other_keys;  // first-seen order
+  std::map<Key, std::vector<std::size_t>> others;
   for (std::size_t c = 1; c < columns.size(); ++c) {
     const Family f = family_of(columns[c]);
     if (f != Family::kOther) {
       families[f].push_back(c);
       continue;
     }
-    const auto key = std::make_pair(prefix_name(columns[c].name), columns[c].unit);
+    const Key key{prefix_name(columns[c].name), columns[c].unit, vector_stem(base_name(columns[c].name))};
     if (!others.count(key)) other_keys.push_back(key);
     others[key].push_back(c);
   }
@@ -86,8 +102,11 @@ std::vector<PlotGroup> group_signals(const std::vector<SignalInfo>& columns) {
       groups.push_back({std::string(family_title(f)) + (p.empty() ? "" : ": " + p), by_prefix[p]});
   }
   for (const auto& key : other_keys) {
-    const std::string unit = key.second.empty() ? "dimensionless" : "[" + key.second + "]";
-    groups.push_back({key.first.empty() ? "Signals " + unit : key.first + " " + unit, others[key]});
+    const auto& [prefix, unit, stem] = key;
+    const std::string unit_text = unit.empty() ? "(no unit)" : "[" + unit + "]";
+    std::string name = prefix;
+    if (!stem.empty()) name += (name.empty() ? "" : ".") + stem;
+    groups.push_back({(name.empty() ? "Signals" : name) + " " + unit_text, others[key]});
   }
   return groups;
 }

@@ -88,23 +88,32 @@ std::size_t TimeSeries::find(std::string_view name) const {
 
 SignalInfo parse_signal_header(std::string_view field) {
   field = trim(field);
-  const auto open = field.find('[');
-  if (open == std::string_view::npos) {
-    if (field.find(']') != std::string_view::npos)
-      throw std::invalid_argument("']' without '[' in '" + std::string(field) + "'");
-    if (field.empty()) throw std::invalid_argument("empty column name");
-    return {std::string(field), ""};
+  if (field.empty()) throw std::invalid_argument("empty column name");
+  // The unit is the bracketed group that ends the field after a space ("q_BI[0] [-]"), so a
+  // name may itself hold an index in brackets ("q_BI[0]").
+  if (field.back() == ']') {
+    const auto open = field.rfind('[');
+    if (open != std::string_view::npos && (open == 0 || field[open - 1] == ' ' || field[open - 1] == '\t')) {
+      SignalInfo info{std::string(trim(field.substr(0, open))),
+                      std::string(trim(field.substr(open + 1, field.size() - open - 2)))};
+      if (info.name.empty())
+        throw std::invalid_argument("no signal name before the unit in '" + std::string(field) + "'");
+      if (info.unit.find_first_of("[]") != std::string::npos)
+        throw std::invalid_argument("unbalanced brackets in '" + std::string(field) + "'");
+      return info;
+    }
   }
-  const auto close = field.find(']', open);
-  if (close == std::string_view::npos)
-    throw std::invalid_argument("'[' without ']' in '" + std::string(field) + "'");
-  if (!trim(field.substr(close + 1)).empty())
-    throw std::invalid_argument("text after the unit in '" + std::string(field) + "'");
-  SignalInfo info{std::string(trim(field.substr(0, open))),
-                  std::string(trim(field.substr(open + 1, close - open - 1)))};
-  if (info.name.empty())
-    throw std::invalid_argument("no signal name before the unit in '" + std::string(field) + "'");
-  return info;
+  // No unit: brackets may only form indices, balanced and closed.
+  int depth = 0;
+  for (const char c : field) {
+    if (c == '[') ++depth;
+    if (c == ']' && --depth < 0) break;
+  }
+  if (depth != 0) throw std::invalid_argument("unbalanced brackets in '" + std::string(field) + "'");
+  for (std::size_t i = 1; i < field.size(); ++i)
+    if (field[i] == '[' && (field[i - 1] == ' ' || field[i - 1] == '\t'))
+      throw std::invalid_argument("text after the unit in '" + std::string(field) + "'");
+  return {std::string(field), ""};
 }
 
 TimeSeries parse_csv_table(std::istream& in, const std::string& source, const std::string& expected_header,

@@ -42,8 +42,9 @@ struct TimeSeries {
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
 };
 
-/// "l [m]" -> {"l", "m"}; "count" -> {"count", ""}. Throws std::invalid_argument on a malformed
-/// field (empty name, unbalanced bracket, text after the unit).
+/// "l [m]" -> {"l", "m"}; "body.q_BI[0] [-]" -> {"body.q_BI[0]", "-"}; "count" -> {"count", ""}.
+/// The unit is the bracketed group ending the field after a space. Throws std::invalid_argument
+/// on a malformed field (empty name, unbalanced brackets).
 SignalInfo parse_signal_header(std::string_view field);
 
 /// Checks run by parse_csv_table: on the header (after the names are split) and on each row
