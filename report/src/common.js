@@ -32,13 +32,17 @@
     }
     return undefined;
   }
-  function badge(ok) { return el('span', { class: 'badge ' + (ok ? 'ok' : 'bad'), text: ok ? 'met' : 'violated' }); }
+  // Badge words follow the key: a check is met or violated, a run is ok or failed.
+  function badge(ok, key) {
+    const runLike = key === 'ok' || key === 'success' || key === 'status' || key === 'result';
+    return el('span', { class: 'badge ' + (ok ? 'ok' : 'bad'), text: runLike ? (ok ? 'ok' : 'failed') : (ok ? 'met' : 'violated') });
+  }
   function isScalar(v) { return v === null || typeof v !== 'object'; }
   function cell(v, key) {
     const td = el('td');
     if (typeof v === 'number') td.className = 'num';
-    if (typeof v === 'boolean' && VERDICT_KEYS.includes(key)) td.append(badge(v));
-    else if (typeof v === 'string' && VERDICT_KEYS.includes(key) && (PASS_RE.test(v) || FAIL_RE.test(v))) td.append(badge(PASS_RE.test(v)));
+    if (typeof v === 'boolean' && VERDICT_KEYS.includes(key)) td.append(badge(v, key));
+    else if (typeof v === 'string' && VERDICT_KEYS.includes(key) && (PASS_RE.test(v) || FAIL_RE.test(v))) td.append(badge(PASS_RE.test(v), key));
     else if (isScalar(v)) td.textContent = v === null ? '—' : fmtNumber(String(v));
     else td.append(renderValue(v, key));
     return td;
@@ -69,6 +73,7 @@
   function renderValue(v, key) {
     if (isScalar(v)) return document.createTextNode(v === null ? '—' : String(v));
     if (Array.isArray(v)) {
+      if (v.length === 0) return el('span', { class: 'muted', text: 'none' });
       if (/warn/i.test(key || '') && v.every(isScalar)) {
         const ul = el('ul', { class: 'warnings' });
         for (const w of v) ul.append(el('li', { text: String(w) }));
@@ -86,7 +91,11 @@
   }
   function collectVerdicts(v, path, out) {
     const verdict = verdictOf(v);
-    if (verdict !== undefined) { out.push([path, verdict]); return; }
+    if (verdict !== undefined) {
+      const why = ['failure', 'reason', 'message'].map((k) => v[k]).find((x) => typeof x === 'string');
+      out.push([why && !verdict ? `${path} (${why})` : path, verdict]);
+      return;
+    }
     if (Array.isArray(v)) {
       v.forEach((x, i) => collectVerdicts(x, x && x.name != null ? String(x.name) : `${path}[${i + 1}]`, out));
     } else if (v && typeof v === 'object') {
@@ -112,7 +121,7 @@
     // Top-level scalars first, as the run's identity card; then one section per structured key.
     const scalars = {};
     for (const [k, v] of Object.entries(s)) if (isScalar(v)) scalars[k] = v;
-    if (Object.keys(scalars).length) { box.append(el('h3', { text: 'Run' })); box.append(keyValueTable(scalars)); }
+    if (Object.keys(scalars).length) { box.append(el('h3', { text: 'General' })); box.append(keyValueTable(scalars)); }
     for (const [k, v] of Object.entries(s)) {
       if (isScalar(v)) continue;
       box.append(el('h3', { text: k.replace(/_/g, ' ') }));

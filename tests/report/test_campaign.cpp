@@ -115,11 +115,11 @@ TEST(ReportCampaign, FolderReportPicksTheCampaignPage) {
   const std::string open = "<script type=\"application/json\" id=\"kosmodyn-data\">";
   const auto b = page.find(open);
   ASSERT_NE(b, std::string::npos);
-  const auto data = nlohmann::json::parse(page.substr(b + open.size(), page.find("</script>", b) - b - open.size()));
+  const auto data = nlohmann::ordered_json::parse(page.substr(b + open.size(), page.find("</script>", b) - b - open.size()));
   EXPECT_EQ(data["kind"], "campaign");
   EXPECT_EQ(data["success"]["successes"], 2);
   EXPECT_EQ(data["success"]["runs"], 3);
-  EXPECT_EQ(data["ok"], nlohmann::json({true, false, true}));
+  EXPECT_EQ(data["ok"], nlohmann::ordered_json({true, false, true}));
   EXPECT_EQ(data["parameters"][0]["name"], "V_r");
-  EXPECT_EQ(data["metrics"][0]["values"], nlohmann::json({0.5, 9.0, 0.2}));
+  EXPECT_EQ(data["metrics"][0]["values"], nlohmann::ordered_json({0.5, 9.0, 0.2}));
 }

@@ -269,7 +269,7 @@ TEST(ReportPlayback, PlanarPositionsFollowPaperEquations2And3) {
 
 TEST(ReportPlayback, PlanarModelUsesNAndHubRadiusFromSummary) {
   const TimeSeries ts = parse("t [s],l [m],theta [deg],theta_t [rad]\n0,10,0,0\n1,20,90,0\n");
-  const nlohmann::json summary = {{"model", {{"N", 4}, {"hub_radius", {{"value", 2.0}, {"unit", "m"}}}}}};
+  const nlohmann::ordered_json summary = {{"model", {{"N", 4}, {"hub_radius", {{"value", 2.0}, {"unit", "m"}}}}}};
   const auto pb = extract_playback(ts, &summary, 2000);
   ASSERT_TRUE(pb.has_value());
   EXPECT_EQ(pb->source, "planar");
@@ -328,12 +328,12 @@ TEST(ReportPlayback, FramesAreThinnedEvenlyAndKeepTheLastRow) {
 
 namespace {
 // The JSON embedded in the page, parsed back.
-nlohmann::json embedded_data(const std::string& page) {
+nlohmann::ordered_json embedded_data(const std::string& page) {
   const std::string open = "<script type=\"application/json\" id=\"kosmodyn-data\">";
   const auto b = page.find(open);
   const auto e = page.find("</script>", b);
   EXPECT_NE(b, std::string::npos);
-  return nlohmann::json::parse(page.substr(b + open.size(), e - b - open.size()));
+  return nlohmann::ordered_json::parse(page.substr(b + open.size(), e - b - open.size()));
 }
 }  // namespace
 
@@ -346,7 +346,7 @@ TEST(ReportHtml, PageEmbedsLibrariesAndTheSeriesAtFullPrecision) {
       "0,0.30000000000000004,1\n"
       "1,2,\n"
       "1,2.5,3\n");
-  run.summary = nlohmann::json{{"N", 3}, {"note", "a </script> in a string"},
+  run.summary = nlohmann::ordered_json{{"N", 3}, {"note", "a </script> in a string"},
                                {"constraints", {{{"name", "F_c >= F_min"}, {"pass", true}}}}};
   run.summary_source = "run/summary.json";
   const std::string page = render_report_html(run, {});
@@ -363,7 +363,7 @@ TEST(ReportHtml, PageEmbedsLibrariesAndTheSeriesAtFullPrecision) {
   EXPECT_EQ(count(page, "</script"), count(assets::template_html(), "</script"));
   EXPECT_EQ(count(assets::template_html(), "</script"), 4u);
 
-  const nlohmann::json data = embedded_data(page);
+  const nlohmann::ordered_json data = embedded_data(page);
   EXPECT_EQ(data["title"], run.title);
   EXPECT_EQ(data["summary"]["note"], "a </script> in a string");
   ASSERT_EQ(data["groups"].size(), 2u);
@@ -372,8 +372,8 @@ TEST(ReportHtml, PageEmbedsLibrariesAndTheSeriesAtFullPrecision) {
   EXPECT_EQ(length["series"][0]["name"], "l");
   EXPECT_EQ(length["series"][0]["unit"], "m");
   EXPECT_EQ(length["series"][0]["values"][0].get<double>(), 0.1 + 0.2);  // 17 digits survive
-  EXPECT_EQ(length["t"], nlohmann::json({0.0, 1.0, 1.0}));
-  EXPECT_EQ(length["events"], nlohmann::json({1.0}));
+  EXPECT_EQ(length["t"], nlohmann::ordered_json({0.0, 1.0, 1.0}));
+  EXPECT_EQ(length["events"], nlohmann::ordered_json({1.0}));
   const auto& force = data["groups"][1];
   EXPECT_TRUE(force["series"][0]["values"][1].is_null());  // missing value -> gap
   EXPECT_TRUE(data["playback"].is_null());
@@ -390,7 +390,7 @@ TEST(ReportHtml, WriteReportAndTheCliCommand) {
   std::ifstream f(out);
   std::stringstream ss;
   ss << f.rdbuf();
-  const nlohmann::json data = embedded_data(ss.str());
+  const nlohmann::ordered_json data = embedded_data(ss.str());
   EXPECT_EQ(data["playback"]["source"], "planar");
   EXPECT_EQ(data["playback"]["bodies"].size(), 4u);
   EXPECT_FALSE(fs::exists(dir / "report.html.tmp"));
@@ -406,4 +406,18 @@ TEST(ReportHtml, WriteReportAndTheCliCommand) {
   std::stringstream ls;
   ls << lf.rdbuf();
   EXPECT_NE(ls.str().find("timeseries.csv:3: column 2 ('l') is 'x', expected a number"), std::string::npos) << ls.str();
+}
+
+TEST(ReportHtml, SummaryKeepsTheFilesKeyOrder) {
+  if (assets::uplot_js().empty()) GTEST_SKIP() << "built without report/node_modules (run scripts/install-deps.sh)";
+  RunData run;
+  run.title = "order";
+  run.series = parse("t [s],x [m]\n0,1\n");
+  run.summary = parse_summary_json("{\"scenario\": 1, \"run\": {\"ok\": true, \"b\": 1, \"a\": 2}, \"final\": 3}", "s.json");
+  const auto data = embedded_data(render_report_html(run, {}));
+  std::vector<std::string> keys, inner;
+  for (const auto& item : data["summary"].items()) keys.push_back(item.key());
+  for (const auto& item : data["summary"]["run"].items()) inner.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"scenario", "run", "final"}));
+  EXPECT_EQ(inner, (std::vector<std::string>{"ok", "b", "a"}));
 }

@@ -105,8 +105,8 @@ Histogram histogram(const std::vector<double>& values, const std::vector<bool>& 
   return h;
 }
 
-nlohmann::json campaign_data(const CampaignTable& c, const std::string& title,
-                             const std::optional<nlohmann::json>& summary) {
+nlohmann::ordered_json campaign_data(const CampaignTable& c, const std::string& title,
+                             const std::optional<nlohmann::ordered_json>& summary) {
   const TimeSeries& t = c.table;
   const std::size_t n = t.row_count();
   std::vector<bool> ok(n);
@@ -117,7 +117,7 @@ nlohmann::json campaign_data(const CampaignTable& c, const std::string& title,
   }
   const Proportion p = wilson_interval(successes, n);
 
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["kind"] = "campaign";
   j["kosmodyn_version"] = kVersion;
   j["uplot_version"] = std::string(assets::uplot_version());
@@ -130,7 +130,7 @@ nlohmann::json campaign_data(const CampaignTable& c, const std::string& title,
   j["run"] = run;
   j["ok"] = ok;
   const auto columns_json = [&](const std::vector<std::size_t>& cols, const char* role) {
-    nlohmann::json arr = nlohmann::json::array();
+    nlohmann::ordered_json arr = nlohmann::ordered_json::array();
     for (const auto col : cols) {
       const Histogram h = histogram(t.values[col], ok, histogram_bins(n));
       arr.push_back({{"name", t.columns[col].name},
@@ -144,12 +144,12 @@ nlohmann::json campaign_data(const CampaignTable& c, const std::string& title,
   };
   j["parameters"] = columns_json(c.parameters, "parameter");
   j["metrics"] = columns_json(c.metrics, "metric");
-  j["summary"] = summary ? *summary : nlohmann::json();
+  j["summary"] = summary ? *summary : nlohmann::ordered_json();
   return j;
 }
 
 std::string render_campaign_html(const CampaignTable& campaign, const std::string& title,
-                                 const std::optional<nlohmann::json>& summary) {
+                                 const std::optional<nlohmann::ordered_json>& summary) {
   std::string html = page::start_page(assets::campaign_html(), title);
   page::fill(html, "CAMPAIGN_JS", assets::campaign_js());
   page::fill(html, "DATA", page::json_for_script(campaign_data(campaign, title, summary)));
@@ -158,7 +158,7 @@ std::string render_campaign_html(const CampaignTable& campaign, const std::strin
 
 std::filesystem::path write_campaign_report(const std::filesystem::path& dir) {
   const CampaignTable campaign = read_campaign_csv(dir / "campaign.csv");
-  std::optional<nlohmann::json> summary;
+  std::optional<nlohmann::ordered_json> summary;
   const auto summary_file = dir / "summary.json";
   if (std::filesystem::exists(summary_file))
     summary = page::parse_summary_json(page::read_text_file(summary_file), summary_file.string());

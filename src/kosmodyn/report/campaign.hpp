@@ -57,12 +57,12 @@ Histogram histogram(const std::vector<double>& values, const std::vector<bool>& 
 std::size_t histogram_bins(std::size_t n);
 
 /// The JSON the campaign page reads.
-nlohmann::json campaign_data(const CampaignTable& campaign, const std::string& title,
-                             const std::optional<nlohmann::json>& summary);
+nlohmann::ordered_json campaign_data(const CampaignTable& campaign, const std::string& title,
+                             const std::optional<nlohmann::ordered_json>& summary);
 
 /// The complete campaign page (throws std::runtime_error without uPlot, as for runs).
 std::string render_campaign_html(const CampaignTable& campaign, const std::string& title,
-                                 const std::optional<nlohmann::json>& summary);
+                                 const std::optional<nlohmann::ordered_json>& summary);
 
 /// Reads CAMPAIGN_DIR/campaign.csv (and summary.json if present) and writes report.html.
 std::filesystem::path write_campaign_report(const std::filesystem::path& dir);

@@ -8,17 +8,17 @@
 namespace kosmodyn::report {
 namespace {
 
-nlohmann::json playback_json(const Playback& pb) {
-  nlohmann::json j;
+nlohmann::ordered_json playback_json(const Playback& pb) {
+  nlohmann::ordered_json j;
   j["source"] = pb.source;
   j["frame"] = pb.frame;
   j["planar"] = pb.planar;
   j["t"] = pb.t;
-  j["bodies"] = nlohmann::json::array();
+  j["bodies"] = nlohmann::ordered_json::array();
   for (const auto& b : pb.bodies) j["bodies"].push_back({{"name", b.name}, {"x", b.x}, {"y", b.y}, {"z", b.z}});
-  j["tethers"] = nlohmann::json::array();
+  j["tethers"] = nlohmann::ordered_json::array();
   for (const auto& t : pb.tethers) {
-    nlohmann::json tj{{"from", t.from_body}, {"to", t.to_body}};
+    nlohmann::ordered_json tj{{"from", t.from_body}, {"to", t.to_body}};
     if (!t.ax.empty()) {
       tj["ax"] = t.ax;
       tj["ay"] = t.ay;
@@ -26,16 +26,16 @@ nlohmann::json playback_json(const Playback& pb) {
     }
     j["tethers"].push_back(std::move(tj));
   }
-  j["hub"] = pb.hub ? nlohmann::json(*pb.hub) : nlohmann::json();
+  j["hub"] = pb.hub ? nlohmann::ordered_json(*pb.hub) : nlohmann::ordered_json();
   j["hub_radius"] = pb.hub_radius_m;
-  j["hub_angle"] = pb.hub_angle.empty() ? nlohmann::json() : nlohmann::json(pb.hub_angle);
+  j["hub_angle"] = pb.hub_angle.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(pb.hub_angle);
   j["notes"] = pb.notes;
   return j;
 }
 
 }  // namespace
 
-nlohmann::json parse_summary_json(const std::string& text, const std::string& source) {
+nlohmann::ordered_json parse_summary_json(const std::string& text, const std::string& source) {
   return page::parse_summary_json(text, source);
 }
 
@@ -61,29 +61,29 @@ RunData read_run(const std::filesystem::path& run_dir) {
   return run;
 }
 
-nlohmann::json report_data(const RunData& run, const ReportOptions& options) {
+nlohmann::ordered_json report_data(const RunData& run, const ReportOptions& options) {
   const TimeSeries& ts = run.series;
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["kosmodyn_version"] = kVersion;
   j["uplot_version"] = std::string(assets::uplot_version());
   j["title"] = run.title;
   j["inputs"] = {{"timeseries", ts.source},
-                 {"summary", run.summary ? nlohmann::json(run.summary_source) : nlohmann::json()},
+                 {"summary", run.summary ? nlohmann::ordered_json(run.summary_source) : nlohmann::ordered_json()},
                  {"rows", ts.row_count()},
                  {"columns", ts.column_count()},
                  {"t_start", ts.values[0].front()},
                  {"t_end", ts.values[0].back()}};
   j["notes"] = run.notes;
-  j["summary"] = run.summary ? *run.summary : nlohmann::json();
+  j["summary"] = run.summary ? *run.summary : nlohmann::ordered_json();
 
   std::vector<double> event_times;
   for (const auto i : event_rows(ts))
     if (event_times.empty() || event_times.back() != ts.values[0][i]) event_times.push_back(ts.values[0][i]);
 
-  j["groups"] = nlohmann::json::array();
+  j["groups"] = nlohmann::ordered_json::array();
   for (const auto& group : group_signals(ts.columns)) {
     const auto rows = plot_rows(ts, group.columns, options.max_plot_points);
-    nlohmann::json g;
+    nlohmann::ordered_json g;
     g["title"] = group.title;
     g["rows_total"] = ts.row_count();
     g["rows_shown"] = rows.size();
@@ -92,7 +92,7 @@ nlohmann::json report_data(const RunData& run, const ReportOptions& options) {
     t.reserve(rows.size());
     for (const auto i : rows) t.push_back(ts.values[0][i]);
     g["t"] = std::move(t);
-    g["series"] = nlohmann::json::array();
+    g["series"] = nlohmann::ordered_json::array();
     for (const auto c : group.columns) {
       std::vector<double> v;
       v.reserve(rows.size());
@@ -102,7 +102,7 @@ nlohmann::json report_data(const RunData& run, const ReportOptions& options) {
     j["groups"].push_back(std::move(g));
   }
   const auto pb = extract_playback(ts, run.summary ? &*run.summary : nullptr, options.max_frames);
-  j["playback"] = pb ? playback_json(*pb) : nlohmann::json();
+  j["playback"] = pb ? playback_json(*pb) : nlohmann::ordered_json();
   return j;
 }
 

@@ -22,7 +22,7 @@ struct ReportOptions {
 struct RunData {
   std::string title;                    ///< shown as the page title (the run folder's name)
   TimeSeries series;
-  std::optional<nlohmann::json> summary;  ///< summary.json, if the run has one
+  std::optional<nlohmann::ordered_json> summary;  ///< summary.json, if the run has one
   std::string summary_source;           ///< its path, for the page header
   std::vector<std::string> notes;       ///< remarks for the reader (e.g. "no summary.json")
 };
@@ -32,10 +32,10 @@ struct RunData {
 RunData read_run(const std::filesystem::path& run_dir);
 
 /// Parses summary.json text; a syntax error becomes an InputError with file, line and column.
-nlohmann::json parse_summary_json(const std::string& text, const std::string& source);
+nlohmann::ordered_json parse_summary_json(const std::string& text, const std::string& source);
 
 /// The JSON the page reads: inputs, notes, summary, plot groups (thinned), playback.
-nlohmann::json report_data(const RunData& run, const ReportOptions& options);
+nlohmann::ordered_json report_data(const RunData& run, const ReportOptions& options);
 
 /// The complete page. Throws std::runtime_error if this kosmodyn was built without uPlot.
 std::string render_report_html(const RunData& run, const ReportOptions& options);

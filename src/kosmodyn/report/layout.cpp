@@ -196,10 +196,10 @@ namespace {
 
 // The first number found under one of `keys`, searching summary.json breadth first (so a
 // top-level "N" wins over a nested one). A value may also be {"value": x, ...}.
-std::optional<double> find_number(const nlohmann::json& j, const std::vector<std::string>& keys) {
-  std::deque<const nlohmann::json*> queue{&j};
+std::optional<double> find_number(const nlohmann::ordered_json& j, const std::vector<std::string>& keys) {
+  std::deque<const nlohmann::ordered_json*> queue{&j};
   while (!queue.empty()) {
-    const nlohmann::json* node = queue.front();
+    const nlohmann::ordered_json* node = queue.front();
     queue.pop_front();
     if (node->is_object()) {
       for (const auto& key : keys) {
@@ -291,7 +291,7 @@ std::optional<Playback> playback_from_positions(const TimeSeries& ts, std::size_
   return pb;
 }
 
-std::optional<Playback> playback_from_planar_model(const TimeSeries& ts, const nlohmann::json* summary,
+std::optional<Playback> playback_from_planar_model(const TimeSeries& ts, const nlohmann::ordered_json* summary,
                                                    std::size_t max_frames) {
   const std::size_t cl = ts.find("l"), cth = ts.find("theta"), ctt = ts.find("theta_t");
   if (cl == TimeSeries::npos || cth == TimeSeries::npos || ctt == TimeSeries::npos) return std::nullopt;
@@ -352,7 +352,7 @@ std::optional<Playback> playback_from_planar_model(const TimeSeries& ts, const n
 
 }  // namespace
 
-std::optional<Playback> extract_playback(const TimeSeries& ts, const nlohmann::json* summary,
+std::optional<Playback> extract_playback(const TimeSeries& ts, const nlohmann::ordered_json* summary,
                                          std::size_t max_frames) {
   if (auto pb = playback_from_positions(ts, max_frames)) return pb;
   return playback_from_planar_model(ts, summary, max_frames);

@@ -71,7 +71,7 @@ std::array<double, 2> planar_satellite_position(double l, double theta, double t
 /// Builds the playback, or nothing when the series holds neither body positions nor the
 /// planar model's l, theta, theta_t. `summary` (may be null) gives N and the hub radius r for
 /// the planar model. At most `max_frames` frames, evenly spaced in row number.
-std::optional<Playback> extract_playback(const TimeSeries& ts, const nlohmann::json* summary,
+std::optional<Playback> extract_playback(const TimeSeries& ts, const nlohmann::ordered_json* summary,
                                          std::size_t max_frames);
 
 }  // namespace kosmodyn::report

@@ -28,8 +28,8 @@ void fill(std::string& page, const std::string& name, std::string_view text) {
 
 // Text placed inside <script> must not close it: "</script" in a string would end the element.
 // In JSON, '<' only occurs inside strings, where \u003c means the same character.
-std::string json_for_script(const nlohmann::json& j) {
-  const std::string dumped = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+std::string json_for_script(const nlohmann::ordered_json& j) {
+  const std::string dumped = j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
   std::string out;
   out.reserve(dumped.size());
   for (const char c : dumped) {
@@ -53,10 +53,10 @@ std::string html_escape(std::string_view s) {
   return out;
 }
 
-nlohmann::json parse_summary_json(const std::string& text, const std::string& source) {
+nlohmann::ordered_json parse_summary_json(const std::string& text, const std::string& source) {
   try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    return nlohmann::ordered_json::parse(text);
+  } catch (const nlohmann::ordered_json::parse_error& e) {
     // nlohmann reports a byte offset; people look for a line and a column.
     std::size_t line = 1, column = 1;
     for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
