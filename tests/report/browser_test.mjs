@@ -253,10 +253,11 @@ async function inspect(context, runDir, shot, expect) {
   check(zoom, 'zooming one plot zooms every plot to the same time span');
   await page.evaluate(() => window.kosmodynReport.playback.setFrame(0));
   await page.locator('#play').click();
-  await page.waitForTimeout(700);
+  // Wait for the animation to move (at most 5 s, so a loaded CI machine does not fail it).
+  await page.waitForFunction(() => window.kosmodynReport.playback.frame > 0, null, { timeout: 5000 }).catch(() => {});
   await page.locator('#play').click();
   const played = await page.evaluate(() => window.kosmodynReport.playback.frame);
-  check(played > 0, `Play advances the playback (frame ${played} after 0.7 s)`);
+  check(played > 0, `Play advances the playback (frame ${played})`);
   await page.evaluate((f) => window.kosmodynReport.playback.setFrame(f), Math.floor(last / 3));
 
   await page.screenshot({ path: path.join(outDir, shot), fullPage: true });
