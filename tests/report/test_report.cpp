@@ -309,6 +309,16 @@ TEST(ReportPlayback, RecordedPositionsAreShownRelativeToTheHub) {
   ASSERT_EQ(pb->tethers.size(), 1u);
   EXPECT_EQ(pb->tethers[0].from_body, 0u);
   EXPECT_EQ(pb->tethers[0].to_body, 1u);
+  // The indexed form of the recorder (B.r_I[0] ...) is read too.
+  const auto indexed = extract_playback(
+      parse("t [s],hub.r_I[0] [m],hub.r_I[1] [m],hub.r_I[2] [m],s.r_I[0] [km],s.r_I[1] [km],s.r_I[2] [km]\n"
+            "0,1,2,3,0.002,0.004,0.006\n"),
+      nullptr, 2000);
+  ASSERT_TRUE(indexed.has_value());
+  ASSERT_EQ(indexed->bodies.size(), 2u);
+  EXPECT_EQ(indexed->bodies[1].name, "s");
+  EXPECT_EQ(indexed->bodies[1].x[0], 1.0);  // 2 m − 1 m, km converted
+  EXPECT_EQ(indexed->bodies[1].z[0], 3.0);
   // No positions and no planar triple: no playback.
   EXPECT_FALSE(extract_playback(parse("t [s],x [m]\n0,1\n"), nullptr, 2000).has_value());
 }

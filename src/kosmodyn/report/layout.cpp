@@ -237,18 +237,40 @@ std::vector<std::size_t> frame_rows(std::size_t n, std::size_t max_frames) {
   return rows;
 }
 
+// Position component names a recorder may use for body B: B.r_x (the report's documented
+// form), B.r_I_x, and the indexed forms of RigidBodySystem's signals, B.r[0], B.r_I[0].
+struct PositionScheme {
+  const char* x;
+  const char* y;
+  const char* z;
+};
+constexpr PositionScheme kPositionSchemes[] = {
+    {"r_x", "r_y", "r_z"}, {"r_I_x", "r_I_y", "r_I_z"}, {"r[0]", "r[1]", "r[2]"}, {"r_I[0]", "r_I[1]", "r_I[2]"}};
+
 std::optional<Playback> playback_from_positions(const TimeSeries& ts, std::size_t max_frames) {
-  // Bodies: every prefix with <body>.r_x and <body>.r_y (r_z optional: planar recordings).
+  // Bodies: every prefix with an x and a y position component (z optional: planar recordings).
   std::vector<std::string> names;
+  std::vector<const PositionScheme*> schemes;
   for (const auto& col : ts.columns) {
-    const auto dot = col.name.rfind('.');
-    if (dot == std::string::npos || col.name.substr(dot + 1) != "r_x") continue;
+    const auto dot = col.name.rfind('.', col.name.find('['));
+    if (dot == std::string::npos) continue;
     const std::string body = col.name.substr(0, dot);
-    if (ts.find(body + ".r_y") != TimeSeries::npos) names.push_back(body);
+    const std::string comp = col.name.substr(dot + 1);
+    for (const auto& scheme : kPositionSchemes) {
+      if (comp != scheme.x || ts.find(body + "." + scheme.y) == TimeSeries::npos) continue;
+      if (std::find(names.begin(), names.end(), body) != names.end()) break;
+      names.push_back(body);
+      schemes.push_back(&scheme);
+      break;
+    }
   }
   if (names.empty()) return std::nullopt;
   const auto hub_it = std::find(names.begin(), names.end(), "hub");
-  if (hub_it != names.end()) std::rotate(names.begin(), hub_it, hub_it + 1);  // hub first
+  if (hub_it != names.end()) {  // hub first
+    const auto k = hub_it - names.begin();
+    std::rotate(names.begin(), hub_it, hub_it + 1);
+    std::rotate(schemes.begin(), schemes.begin() + k, schemes.begin() + k + 1);
+  }
   const bool have_hub = names.front() == "hub";
 
   Playback pb;
@@ -256,9 +278,12 @@ std::optional<Playback> playback_from_positions(const TimeSeries& ts, std::size_
   const auto rows = frame_rows(ts.row_count(), max_frames);
   for (const auto i : rows) pb.t.push_back(ts.values[0][i]);
   bool all_planar = true;
-  for (const auto& name : names) {
+  for (std::size_t n = 0; n < names.size(); ++n) {
+    const std::string& name = names[n];
     PlaybackBody body{name, {}, {}, {}};
-    const std::size_t cx = ts.find(name + ".r_x"), cy = ts.find(name + ".r_y"), cz = ts.find(name + ".r_z");
+    const PositionScheme& sc = *schemes[n];
+    const std::size_t cx = ts.find(name + "." + sc.x), cy = ts.find(name + "." + sc.y),
+                      cz = ts.find(name + "." + sc.z);
     const std::string& where = ts.source;
     const double sx = length_scale(ts.columns[cx], where), sy = length_scale(ts.columns[cy], where);
     const double sz = cz == TimeSeries::npos ? 0.0 : length_scale(ts.columns[cz], where);
