@@ -33,6 +33,9 @@ if command -v npm >/dev/null 2>&1 && [ -f "$report/package-lock.json" ]; then
   stamp="$report/node_modules/.package-lock.json"
   if [ ! -f "$stamp" ] || [ "$report/package-lock.json" -nt "$stamp" ]; then
     echo "kosmodyn: npm ci in report/" >&2
-    (cd "$report" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+    # Not fatal: kosmodyn builds without it; `kosmodyn report` then says what is missing and
+    # the report tests are skipped.
+    (cd "$report" && npm ci --no-audit --no-fund --loglevel=error >/dev/null) ||
+      echo "kosmodyn: WARNING: npm ci in report/ failed; report.html cannot be written until it succeeds" >&2
   fi
 fi
