@@ -59,10 +59,13 @@ TEST_P(EveryStepperSim, ZeroOrderHoldMatchesDiscreteRecursion) {
   ASSERT_TRUE(r.ok) << r.failure;
   const auto samples = rec.of(OutputReason::Sample);
   ASSERT_EQ(samples.size(), 51u);  // ticks 0..50 (t_final = 50 T is a tick)
+  double worst = 0.0;
   for (std::size_t n = 0; n < samples.size(); ++n) {
     EXPECT_DOUBLE_EQ(samples[n].t, 0.1 * static_cast<double>(n));
     EXPECT_NEAR(samples[n].x[0], std::pow(0.8, static_cast<double>(n)), 1e-12) << GetParam() << " tick " << n;
+    worst = std::max(worst, std::abs(samples[n].x[0] - std::pow(0.8, static_cast<double>(n))));
   }
+  std::printf("  %s: ZOH worst deviation from (1 - kT)^n: %.2e\n", GetParam().c_str(), worst);
   EXPECT_EQ(plant.last_tick(), 50);
   // Between ticks x is linear: the grid point t = 0.25 lies in tick 2's hold (u = -2 x_2).
   const auto grid = rec.of(OutputReason::Grid);
@@ -140,6 +143,26 @@ TEST_P(EveryStepperSim, InterleavedRunsEqualSeparateRuns) {
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(sa->x()[i], xa[i]) << GetParam();
     EXPECT_EQ(sb->x()[i], xb[i]) << GetParam();
+  }
+}
+
+// reset() discards history: a used stepper reset to the start repeats a fresh one bit for bit
+// (restart() may keep the step size; simulate() uses it only inside a run).
+TEST_P(EveryStepperSim, ResetDiscardsHistory) {
+  const Kepler sys(0.5), other(0.1);
+  IntegratorOptions o;
+  o.method = GetParam();
+  o.fixed_step_s = 1e-2;
+  auto fresh = make_stepper(o), used = make_stepper(o);
+  used->reset(other, 0.0, other.initial());
+  for (int i = 0; i < 7; ++i) used->step(100.0);
+  used->reset(sys, 0.0, sys.initial());
+  fresh->reset(sys, 0.0, sys.initial());
+  for (int i = 0; i < 5; ++i) {
+    fresh->step(100.0);
+    used->step(100.0);
+    ASSERT_EQ(fresh->t(), used->t()) << GetParam() << " step " << i;
+    for (int j = 0; j < 6; ++j) ASSERT_EQ(fresh->x()[j], used->x()[j]) << GetParam() << " step " << i;
   }
 }
 
@@ -288,6 +311,26 @@ TEST(Simulate, ZenoIsAFailureNotAHang) {
   }
 }
 
+// max_steps reached: a failure with the time, the step size and the component.
+TEST(Simulate, TooManyStepsIsReported) {
+  for (const std::string& m : kMethods) {
+    Kepler sys(0.5);
+    RunOptions o;
+    o.integrator.method = m;
+    o.integrator.max_steps = 10;
+    o.integrator.fixed_step_s = 1e-3;
+    o.t_final_s = 10.0;
+    const RunResult r = simulate(sys, sys.initial(), o, {});
+    EXPECT_FALSE(r.ok) << m;
+    EXPECT_NE(r.failure.find("too many steps (max_steps = 10)"), std::string::npos) << m << ": " << r.failure;
+    EXPECT_NE(r.failure.find("h = "), std::string::npos) << r.failure;
+    EXPECT_EQ(r.stats.steps, 10) << m;
+    if (m != "rk4") {
+      EXPECT_NE(r.failure.find("kepler."), std::string::npos) << m << ": " << r.failure;
+    }
+  }
+}
+
 TEST(Simulate, InconsistentOptionsThrow) {
   Constant sys;
   Vector x0(1);
@@ -333,6 +376,51 @@ TEST(Simulate, StiffProblemCvodeFarFewerStepsThanDopri5) {
   EXPECT_GT(rc.stats.jacobian_evaluations, 0);
   EXPECT_NEAR(rc.x_end[0], sys.exact_x(1.0), 1e-7);
   EXPECT_NEAR(rd.x_end[0], sys.exact_x(1.0), 1e-7);
+}
+
+/// Robertson's chemical kinetics (Hairer & Wanner, Solving ODEs II, IV.1): rate constants
+/// 0.04, 1e4, 3e7; y1 + y2 + y3 = 1 is conserved.
+class Robertson final : public QuietSystem {
+ public:
+  std::size_t state_size() const override { return 3; }
+  std::string state_name(std::size_t i) const override { return "robertson.y" + std::to_string(i + 1); }
+  void absolute_tolerance_scale(Vector& scale) const override {
+    scale.setOnes(3);
+    scale[1] = 1e-4;  // y2 stays below 4e-5
+  }
+  RhsStatus derivatives(double, const Vector& y, Vector& f) const override {
+    f[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+    f[2] = 3e7 * y[1] * y[1];
+    f[1] = -f[0] - f[2];
+    return RhsStatus::Ok;
+  }
+};
+
+// Robertson to t = 40: CVODE at rtol 1e-8 against dopri5 at rtol 1e-11 (an independent method,
+// stability-limited to ~1e5 steps), and the conservation of y1 + y2 + y3.
+TEST(Simulate, RobertsonCvodeAgreesWithExplicitReference) {
+  Robertson sys;
+  Vector y0(3);
+  y0 << 1.0, 0.0, 0.0;
+  RunOptions o;
+  o.t_final_s = 40.0;
+  o.output_interval_s = 40.0;
+  o.integrator.method = "cvode";
+  o.integrator.rtol = 1e-8;
+  o.integrator.atol = 1e-10;
+  const RunResult rc = simulate(sys, y0, o, {});
+  o.integrator.method = "dopri5";
+  o.integrator.rtol = 1e-11;
+  o.integrator.atol = 1e-13;
+  const RunResult rd = simulate(sys, y0, o, {});
+  ASSERT_TRUE(rc.ok && rd.ok) << rc.failure << rd.failure;
+  std::printf("  Robertson t = 40: cvode %ld steps, dopri5 %ld steps; y = %.10f %.6e %.10f\n", rc.stats.steps,
+              rd.stats.steps, rc.x_end[0], rc.x_end[1], rc.x_end[2]);
+  EXPECT_NEAR(rc.x_end[0], rd.x_end[0], 1e-6);
+  EXPECT_NEAR(rc.x_end[1], rd.x_end[1], 1e-6 * rd.x_end[1]);
+  EXPECT_NEAR(rc.x_end[2], rd.x_end[2], 1e-6);
+  EXPECT_NEAR(rc.x_end.sum(), 1.0, 1e-12);
+  EXPECT_LT(rc.stats.steps * 50, rd.stats.steps);
 }
 
 // The audit against closed forms: a free particle under a constant force F (m = 1) at offset
