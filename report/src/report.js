@@ -80,7 +80,8 @@
         side: i % 2 === 0 ? 3 : 1, grid: { show: i === 0 },
       });
     });
-    // Legend: the values under the cursor; with the cursor away, those of the last row.
+    // Legend: the values under the cursor; with the cursor away, those at the playback time
+    // (redrawPlots) or, before any, of the last row.
     const legendValue = (u, v, si, idx) => {
       if (idx == null) { const col = u.data[si]; v = col[col.length - 1]; }
       return v == null ? '—' : String(v);
@@ -125,7 +126,19 @@
       pending = setTimeout(() => { for (const p of state.plots) p.uplot.setSize({ width: plotWidth(p.box), height: 260 }); }, 100);
     });
   }
-  function redrawPlots() { for (const p of state.plots) p.uplot.redraw(false, false); }
+  // Redraws the playback-time line; with the cursor away from a plot its legend shows the
+  // values at the playback time (the last plotted row at or before it).
+  function redrawPlots() {
+    for (const p of state.plots) {
+      const u = p.uplot;
+      u.redraw(false, false);
+      if (state.time === null || (u.cursor.left != null && u.cursor.left >= 0)) continue;
+      const t = u.data[0];
+      let lo = 0, hi = t.length - 1;
+      while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (t[mid] <= state.time) lo = mid; else hi = mid - 1; }
+      u.setLegend({ idx: lo });
+    }
+  }
 
   // ---- playback -------------------------------------------------------------------------------
   function niceStep(x) {
@@ -279,6 +292,7 @@
       if (!fromPlay) playTime = pb.t[frame];
       slider.value = String(frame);
       clock.textContent = `t = ${fmtTime(pb.t[frame])}  (${frame + 1}/${nFrames})`;
+      clock.dataset.t = String(pb.t[frame]);
       state.time = pb.t[frame];
       draw();
       redrawPlots();

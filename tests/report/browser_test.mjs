@@ -236,6 +236,9 @@ async function inspect(context, runDir, shot, expect) {
   await slider.evaluate((s, v) => { s.value = String(v); s.dispatchEvent(new Event('input', { bubbles: true })); }, Math.floor(last / 3));
   const { changed } = await inkScene();
   check(changed > 200, `moving the slider changes the scene (${changed} pixels changed)`);
+  const legendT = await page.evaluate(() => document.querySelector('#plot-0 .u-legend .u-value').textContent);
+  const frameT = await page.evaluate(() => document.getElementById('clock').dataset.t);
+  check(legendT === frameT, `the legends follow the playback time (${legendT} s = ${frameT} s)`);
   const clock = await page.locator('#clock').textContent();
   check(clock.includes(`${Math.floor(last / 3) + 1}/${last + 1}`), `the clock follows the slider (${clock})`);
 
