@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/report.hpp"
 #include "kosmodyn/scenario/node.hpp"
 #include "kosmodyn/sim/system.hpp"
 #include "kosmodyn/version.hpp"
@@ -32,7 +33,8 @@ int main(int argc, char** argv) {
   add_run_command(app, action);
   add_check_command(app, action);
   add_schema_command(app, action);
-  // Subcommands either store an Action (run, check, schema) or do their work in their CLI11
+  add_report_command(app);
+  // Subcommands either store an Action (run, check, schema) or (report) do their work in their CLI11
   // callback and report a failure, already printed, by throwing CLI::RuntimeError(exit code).
   // Every exception ends here, as one line on stderr and an exit code; none escapes main().
   try {
