@@ -1,0 +1,125 @@
+#include "kosmodyn/report/html.hpp"
+
+#include "kosmodyn/report/assets.hpp"
+#include "kosmodyn/report/layout.hpp"
+#include "kosmodyn/report/page.hpp"
+#include "kosmodyn/version.hpp"
+
+namespace kosmodyn::report {
+namespace {
+
+nlohmann::ordered_json playback_json(const Playback& pb) {
+  nlohmann::ordered_json j;
+  j["source"] = pb.source;
+  j["frame"] = pb.frame;
+  j["planar"] = pb.planar;
+  j["t"] = pb.t;
+  j["bodies"] = nlohmann::ordered_json::array();
+  for (const auto& b : pb.bodies) j["bodies"].push_back({{"name", b.name}, {"x", b.x}, {"y", b.y}, {"z", b.z}});
+  j["tethers"] = nlohmann::ordered_json::array();
+  for (const auto& t : pb.tethers) {
+    nlohmann::ordered_json tj{{"from", t.from_body}, {"to", t.to_body}};
+    if (!t.ax.empty()) {
+      tj["ax"] = t.ax;
+      tj["ay"] = t.ay;
+      tj["az"] = t.az;
+    }
+    j["tethers"].push_back(std::move(tj));
+  }
+  j["hub"] = pb.hub ? nlohmann::ordered_json(*pb.hub) : nlohmann::ordered_json();
+  j["hub_radius"] = pb.hub_radius_m;
+  j["hub_angle"] = pb.hub_angle.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(pb.hub_angle);
+  j["notes"] = pb.notes;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json parse_summary_json(const std::string& text, const std::string& source) {
+  return page::parse_summary_json(text, source);
+}
+
+RunData read_run(const std::filesystem::path& run_dir) {
+  if (!std::filesystem::is_directory(run_dir))
+    throw InputError(run_dir.string() + ": not a folder; expected a run folder holding timeseries.csv");
+  RunData run;
+  const auto csv = run_dir / "timeseries.csv";
+  if (!std::filesystem::exists(csv))
+    throw InputError(csv.string() + ": missing; a run folder holds timeseries.csv (and summary.json), "
+                     "a campaign folder campaign.csv");
+  run.series = read_timeseries_csv(csv);
+  const auto summary = run_dir / "summary.json";
+  if (std::filesystem::exists(summary)) {
+    run.summary = parse_summary_json(page::read_text_file(summary), summary.string());
+    run.summary_source = summary.string();
+  } else {
+    run.notes.push_back("no summary.json in " + run_dir.string() + ": no verdicts to show");
+  }
+  auto name = std::filesystem::absolute(run_dir).lexically_normal().filename().string();
+  if (name.empty()) name = std::filesystem::absolute(run_dir).lexically_normal().parent_path().filename().string();
+  run.title = "kosmodyn run: " + name;
+  return run;
+}
+
+nlohmann::ordered_json report_data(const RunData& run, const ReportOptions& options) {
+  const TimeSeries& ts = run.series;
+  nlohmann::ordered_json j;
+  j["kosmodyn_version"] = kVersion;
+  j["uplot_version"] = std::string(assets::uplot_version());
+  j["title"] = run.title;
+  j["inputs"] = {{"timeseries", ts.source},
+                 {"summary", run.summary ? nlohmann::ordered_json(run.summary_source) : nlohmann::ordered_json()},
+                 {"rows", ts.row_count()},
+                 {"columns", ts.column_count()},
+                 {"t_start", ts.values[0].front()},
+                 {"t_end", ts.values[0].back()}};
+  j["notes"] = run.notes;
+  j["summary"] = run.summary ? *run.summary : nlohmann::ordered_json();
+
+  std::vector<double> event_times;
+  for (const auto i : event_rows(ts))
+    if (event_times.empty() || event_times.back() != ts.values[0][i]) event_times.push_back(ts.values[0][i]);
+
+  j["groups"] = nlohmann::ordered_json::array();
+  for (const auto& group : group_signals(ts.columns)) {
+    const auto rows = plot_rows(ts, group.columns, options.max_plot_points);
+    nlohmann::ordered_json g;
+    g["title"] = group.title;
+    g["rows_total"] = ts.row_count();
+    g["rows_shown"] = rows.size();
+    g["events"] = event_times;
+    std::vector<double> t;
+    t.reserve(rows.size());
+    for (const auto i : rows) t.push_back(ts.values[0][i]);
+    g["t"] = std::move(t);
+    g["series"] = nlohmann::ordered_json::array();
+    for (const auto c : group.columns) {
+      std::vector<double> v;
+      v.reserve(rows.size());
+      for (const auto i : rows) v.push_back(ts.values[c][i]);  // NaN becomes null: a gap
+      g["series"].push_back({{"name", ts.columns[c].name}, {"unit", ts.columns[c].unit}, {"values", std::move(v)}});
+    }
+    j["groups"].push_back(std::move(g));
+  }
+  const auto pb = extract_playback(ts, run.summary ? &*run.summary : nullptr, options.max_frames);
+  j["playback"] = pb ? playback_json(*pb) : nlohmann::ordered_json();
+  return j;
+}
+
+std::string render_report_html(const RunData& run, const ReportOptions& options) {
+  std::string html = page::start_page(assets::template_html(), run.title);
+  page::fill(html, "REPORT_JS", assets::report_js());
+  // The data last: its text is the only part that is not ours, so no marker can hide in it.
+  page::fill(html, "DATA", page::json_for_script(report_data(run, options)));
+  return html;
+}
+
+std::filesystem::path write_report(const std::filesystem::path& run_dir, const ReportOptions& options) {
+  const RunData run = read_run(run_dir);
+  const std::string html = render_report_html(run, options);
+  const auto out = run_dir / "report.html";
+  page::write_text_file(out, html);
+  return out;
+}
+
+}  // namespace kosmodyn::report
