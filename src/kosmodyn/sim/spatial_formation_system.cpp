@@ -131,7 +131,9 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
   store3(sep.hub.w_B, p + layout_.hub.w);
   for (std::size_t k = 0; k < n; ++k) {
     const auto& o = layout_.sat[k];
-    store3(sep.satellites[k].R_I - sep.hub.R_I, p + o.r);
+    // Relative position from the assembly geometry, not from the difference of two 7e6 m
+    // absolute positions (that would cost ~1e-9 m, a visible part of a 1 cm tether's stretch).
+    store3(in.satellites[k].body.rho_I - in.hub.rho_I, p + o.r);
     store3(sep.satellites[k].V_I - sep.hub.V_I, p + o.v);
     if (model_.satellites[k].rigid) {
       store_dcm(C_sat[k], p + o.C);

@@ -1,0 +1,80 @@
+// Dispersions of a tether_spatial campaign: reproducible per run index, in bounds, applied to
+// the right parameters; an invalid dispersed case is an "error" row, not a crash.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+
+using namespace kosmodyn;
+
+namespace {
+scenario::TetherSpatialCampaign campaign() {
+  return scenario::load_tether_spatial_campaign(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/fig5_montecarlo.yaml");
+}
+}  // namespace
+
+TEST(Dispersion, SameIndexSameDrawsOtherIndexOtherDraws) {
+  const auto c = campaign();
+  ASSERT_EQ(c.mc.dispersions.size(), 8u);
+  auto s1 = c.spec, s2 = c.spec, s3 = c.spec;
+  const auto d1 = scenario::apply_dispersions(c.mc, 3, s1);
+  const auto d2 = scenario::apply_dispersions(c.mc, 3, s2);
+  const auto d3 = scenario::apply_dispersions(c.mc, 4, s3);
+  EXPECT_EQ(d1.dump(), d2.dump());
+  EXPECT_NE(d1.dump(), d3.dump());
+  // Per-satellite draws are recorded per satellite; the truncated scale stays in [0.7, 1.3] x 0.1 m/s.
+  for (int k = 1; k <= 3; ++k) {
+    const double v = d1["separation.speed#" + std::to_string(k)].get<double>();
+    EXPECT_GE(v, 0.07);
+    EXPECT_LE(v, 0.13);
+  }
+  // The drawn omega0 is the nominal plus the draw, and it is what the compiled case uses.
+  const auto w = d1["separation.omega0"];
+  const auto cs = scenario::compile_tether_spatial(s1);
+  EXPECT_DOUBLE_EQ(cs.ic.w0_B.x(), w[0].get<double>());
+  EXPECT_NEAR(cs.ic.w0_B.z(), 0.1, 0.05);  // sigma 0.005: 10 sigma
+  // The uniform CM offset stays inside its box and moves the attachments.
+  const auto off = d1["hub.cm_offset"];
+  EXPECT_GT(off[0].get<double>(), 0.2 - 0.05);
+  EXPECT_LT(off[0].get<double>(), 0.2 + 0.05);
+  EXPECT_NEAR(cs.model.satellites[0].hub_attach_B.x(), 2.0 - off[0].get<double>(), 1e-15);
+}
+
+TEST(Dispersion, MomentsOverManyRuns) {
+  // satellites.thrust: normal, scale, sigma 0.03 per satellite: over 2000 runs x 3 satellites
+  // the mean factor is 1 within 5 sigma / sqrt(n) = 0.0019 and the sd is 0.03 within 5 %.
+  const auto c = campaign();
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (std::uint64_t i = 0; i < 2000; ++i) {
+    auto spec = c.spec;
+    const auto d = scenario::apply_dispersions(c.mc, i, spec);
+    for (int k = 1; k <= 3; ++k) {
+      const double f = d["satellites.thrust#" + std::to_string(k)].get<double>() / 2.0;
+      s += f;
+      s2 += f * f;
+      ++n;
+    }
+  }
+  const double mean = s / n, sd = std::sqrt(s2 / n - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 0.0019);
+  EXPECT_NEAR(sd, 0.03, 0.0015);
+}
+
+TEST(Dispersion, InvalidDispersedCaseIsAnErrorRow) {
+  auto c = campaign();
+  scenario::DispersionSpec d;
+  d.parameter = "satellites.mass";
+  d.distribution = "uniform";
+  d.mode = "set";
+  d.width = 1;
+  d.low = {-2.0};
+  d.high = {-1.0};  // a negative mass: the compiled case is refused
+  c.mc.dispersions = {d};
+  const auto row = scenario::run_tether_spatial_once(c, 0);
+  EXPECT_EQ(row["status"], "error");
+  EXPECT_FALSE(row["success"].get<bool>());
+  EXPECT_NE(row["reason"].get<std::string>().find("mass"), std::string::npos) << row.dump();
+}

@@ -1,0 +1,113 @@
+// The HybridSystem's discrete state: every mode change is a located event with a handler.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kosmodyn/sim/spatial_formation_system.hpp"
+
+using namespace kosmodyn;
+using math::Vec3;
+
+namespace {
+
+sim::SpatialFormationSystem make_system(bool rigid) {
+  models::SpatialFormationModel m;
+  for (int k = 0; k < 3; ++k) {
+    models::SpatialSatellite s;
+    const double a = 2.0 * math::kPi * k / 3.0;
+    s.hub_attach_B = 2.0 * Vec3(std::cos(a), std::sin(a), 0.0);
+    s.rigid = rigid;
+    if (rigid) {
+      s.attach_B = Vec3(0.2, 0, 0);
+      s.thrust_dir_B = models::nominal_rigid_thrust_dir_B(math::kPi / 3);
+    }
+    m.satellites.push_back(s);
+  }
+  return sim::SpatialFormationSystem(m, control::aligned_nominal_program({}), {control::DeployerLawParams{}});
+}
+
+sim::SpatialInitialConditions paper_ic() {
+  sim::SpatialInitialConditions ic;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2.0 * math::kPi * k / 3.0;
+    const Vec3 u(std::cos(a), std::sin(a), 0.0);
+    ic.tether_dir_B.push_back(u);
+    ic.l0_m.push_back(0.01);
+    ic.V_r_B.push_back(0.1 * u);  // Table 1
+  }
+  return ic;
+}
+
+std::size_t index_of(const sim::HybridSystem& s, const std::string& name) {
+  for (std::size_t i = 0; i < s.event_count(); ++i)
+    if (s.event_decl(i).name == name) return i;
+  ADD_FAILURE() << "no event " << name;
+  return 0;
+}
+
+}  // namespace
+
+TEST(SpatialSystem, InitialStateIsTautPayingAndOnTheOrbit) {
+  auto sys = make_system(true);
+  sim::Vector x = sys.initial_state(paper_ic());
+  sim::Vector g(static_cast<Eigen::Index>(sys.event_count()));
+  sys.event_functions(0.0, x, g);
+  for (Eigen::Index i = 0; i < g.size(); ++i) EXPECT_GT(g[i], 0.0) << sys.event_decl(static_cast<std::size_t>(i)).name;
+  // Circular 500 km orbit (Table 2): |R| = R_E + 500 km, |V| = sqrt(mu / R), at the system CM.
+  const auto& L = sys.layout();
+  const Vec3 r = models::load3(x.data() + L.hub.r);
+  EXPECT_NEAR(r.norm(), 6378137.0 + 500e3, 3.0);  // the hub CM is within metres of the system CM
+  // Each tether starts with the nominal tension 0.42 N (eq. (10) at t = 0).
+  const auto ts = sys.tether_state(x, 0);
+  EXPECT_NEAR(ts.tension, 20.0 * 2.01 * 0.01 + 0.0202, 1e-6);
+  EXPECT_NEAR(ts.d, 0.01, 1e-12);
+  EXPECT_NEAR(ts.alpha_sat, 0.0, 1e-7);
+  EXPECT_EQ(sys.event_count(), 3u * 3u + 3u + 4u);  // tethers, reels, wraps; t1, t2, t_end; 4 bodies
+}
+
+TEST(SpatialSystem, SlackStopReleaseHoldAndOrthonormalise) {
+  auto sys = make_system(true);
+  sim::Vector x = sys.initial_state(paper_ic());
+  sim::Vector g(static_cast<Eigen::Index>(sys.event_count()));
+  const auto& o = sys.layout().sat[0];
+  const auto L0 = static_cast<Eigen::Index>(o.L), Ld0 = static_cast<Eigen::Index>(o.L_dot);
+  const std::size_t slack = index_of(sys, "tether1.slack_taut"), reel = index_of(sys, "reel1.stop_release");
+  // Pay out past the satellite: the slack function goes negative; the handler makes the tether
+  // slack and stops the reel (paper §4: T <= 0 stops deployment).
+  x[L0] *= 1.5;
+  sys.event_functions(0.0, x, g);
+  EXPECT_LT(g[static_cast<Eigen::Index>(slack)], 0.0);
+  sys.handle_event(slack, 0.0, x);
+  EXPECT_EQ(sys.modes().taut[0], 0);
+  EXPECT_EQ(sys.modes().reel[0], models::ReelMode::Stopped);
+  EXPECT_EQ(x[Ld0], 0.0);
+  sys.event_functions(0.0, x, g);
+  EXPECT_GT(g[static_cast<Eigen::Index>(slack)], 0.0);  // now watching for taut again
+  EXPECT_GT(g[static_cast<Eigen::Index>(reel)], 0.0);   // slack: no release
+  // Stretch it hard: taut again, and the tension (>> brake) releases the reel.
+  x[L0] = 0.5 * sys.tether_state(x, 0).d;
+  sys.event_functions(0.0, x, g);
+  EXPECT_LT(g[static_cast<Eigen::Index>(slack)], 0.0);
+  sys.handle_event(slack, 0.0, x);
+  EXPECT_EQ(sys.modes().taut[0], 1);
+  sys.event_functions(0.0, x, g);
+  EXPECT_LT(g[static_cast<Eigen::Index>(reel)], 0.0);
+  sys.handle_event(reel, 0.0, x);
+  EXPECT_EQ(sys.modes().reel[0], models::ReelMode::Paying);
+  // t1: thrust off; t2: thrust on and every reel held with L_dot = 0.
+  sys.handle_event(index_of(sys, "thrust.t1_off"), 200.0, x);
+  EXPECT_FALSE(sys.modes().thrust_on);
+  x[Ld0] = 0.3;
+  sys.handle_event(index_of(sys, "thrust.t2_on_reels_held"), 600.0, x);
+  EXPECT_TRUE(sys.modes().thrust_on);
+  for (auto m : sys.modes().reel) EXPECT_EQ(m, models::ReelMode::Held);
+  EXPECT_EQ(x[Ld0], 0.0);
+  // A drifted DCM is restored to the nearest rotation.
+  const auto hub_C = static_cast<Eigen::Index>(sys.layout().hub.C);
+  x[hub_C] += 1e-7;
+  sys.event_functions(600.0, x, g);
+  const std::size_t orth = index_of(sys, "hub.orthonormalize");
+  EXPECT_LT(g[static_cast<Eigen::Index>(orth)], 0.0);
+  sys.handle_event(orth, 600.0, x);
+  EXPECT_LT(math::dcm_orthonormality_error(models::load_dcm(x.data() + hub_C)), 1e-14);
+}
