@@ -18,6 +18,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# ERFA (Debian liberfa-dev) ships no CMake config: sidereal time, Earth rotation, Sun ephemeris.
+find_path(ERFA_INCLUDE_DIR erfa.h REQUIRED)
+find_library(ERFA_LIBRARY erfa REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -28,7 +31,8 @@ add_library(kosmodyn_core STATIC ${KOSMODYN_SOURCES})
 target_include_directories(kosmodyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp nlohmann_json::nlohmann_json
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared ${ERFA_LIBRARY})
+target_include_directories(kosmodyn_core SYSTEM PUBLIC ${ERFA_INCLUDE_DIR})
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/kosmodyn/version.hpp @ONLY)
 
 # The CLI: main() in apps/kosmodyn.cpp, one file per subcommand in apps/commands/.
