@@ -2,6 +2,7 @@
 // The total disturbance torque of book §2.8.4, M = M_g + M_a + M_c + M_m, with each component
 // switchable, and the breakdown that shows which one dominates.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "kosmodyn/models/disturbances/aerodynamic.hpp"
 #include "kosmodyn/models/disturbances/surfaces.hpp"

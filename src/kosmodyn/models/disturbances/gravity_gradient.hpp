@@ -5,6 +5,7 @@
 // of inertia carried with the minus sign, book §2.1). For a circular orbit mu/r0^3 = omega0^2
 // (eq. (2.20)); the actual r0 is used here, so eccentric orbits are exact too.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace kosmodyn::models::disturbances {
 

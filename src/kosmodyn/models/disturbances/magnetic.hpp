@@ -2,6 +2,7 @@
 // Magnetic disturbance torque of a residual dipole, book §2.8.3 and eq. (6.2): M = P x B,
 // P the spacecraft's magnetic moment [A m^2], B the geomagnetic induction [T], both body axes.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace kosmodyn::models::disturbances {
 

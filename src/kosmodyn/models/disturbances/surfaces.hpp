@@ -5,6 +5,7 @@
 // Assumptions: single-sided plates (a closed body is a set of outward plates, e.g. a box = 6);
 // no shadowing of one plate by another (exact for convex bodies).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 

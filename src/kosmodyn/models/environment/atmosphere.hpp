@@ -10,6 +10,7 @@
 // below 3e-15 kg/m^3 and aerodynamic torques are negligible, book §2.8.4); below 0 km is an error.
 // A scale factor lets a scenario bracket solar activity.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace kosmodyn::models::environment {
 

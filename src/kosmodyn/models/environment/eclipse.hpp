@@ -9,6 +9,7 @@
 //    T_T = (T/pi) arccos( sqrt(1 - R^2/r^2) / sin i ), and no shadow if i < arccos(R/r), with i the
 //    angle between the Sun line and the orbit binormal.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace kosmodyn::models::environment {
 

@@ -3,6 +3,7 @@
 // (t, r_I, v_I): density, velocity relative to the atmosphere, Sun, illumination, field.
 // A pure function: the sample is recomputed from the model and the state at every call.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "kosmodyn/models/environment/atmosphere.hpp"
 #include "kosmodyn/models/environment/geomagnetic.hpp"

@@ -11,6 +11,7 @@
 // IGRF-13 (2020) geomagnetic north pole (80.65 N, 72.68 W).
 // The dipole is fixed in the Earth-fixed frame E (time.hpp) and turns with the Earth.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace kosmodyn::models::environment {
 

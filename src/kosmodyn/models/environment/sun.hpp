@@ -12,6 +12,7 @@
 //    i the angle between the Sun line and the orbit binormal, u = omega0 t with t = 0 at sunrise
 //    over the local horizon plane Ox0y0.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "kosmodyn/models/environment/time.hpp"
 

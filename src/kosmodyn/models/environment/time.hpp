@@ -15,6 +15,7 @@
 // Simulation time t is seconds since the epoch, on the TT scale; UT1 = UTC + dut1 at the epoch
 // and advances at the same rate (a leap second inside a run is not modelled).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 
 namespace kosmodyn::models::environment {

@@ -216,7 +216,11 @@ double sun_synchronous_inclination(double a, double e, const CentralBody& body) 
   const double p = a * (1.0 - e * e);
   const double n = std::sqrt(body.mu_m3_s2 / (a * a * a));
   const double c = -sun_synchronous_nodal_rate_rad_s() / (1.5 * n * body.j2 * (body.radius_m / p) * (body.radius_m / p));
-  if (!(std::abs(c) <= 1.0)) throw bad("no sun-synchronous inclination exists for this orbit (|cos i| > 1); cos i", c);
+  if (!(std::abs(c) <= 1.0)) {
+    std::ostringstream os;
+    os << "no sun-synchronous inclination exists for a = " << a << " m (needs |cos i| <= 1, got " << c << ")";
+    throw std::domain_error(os.str());
+  }
   return std::acos(c);
 }
 

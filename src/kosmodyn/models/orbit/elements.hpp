@@ -15,6 +15,7 @@
 //  * circular and equatorial: Omega = omega = 0, the anomaly is the true longitude.
 // state_from_elements reads the same conventions, so round trips are exact in every case.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 
 #include "kosmodyn/models/orbit/central_body.hpp"

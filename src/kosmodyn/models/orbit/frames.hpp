@@ -16,6 +16,7 @@
 //    normal (binormal), so omega0 is along +y0.
 // Matrices follow docs/conventions.md: C_XY takes Y components to X components.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace kosmodyn::models::orbit {
 

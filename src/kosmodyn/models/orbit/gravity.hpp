@@ -5,6 +5,7 @@
 // Fundamentals of Astrodynamics, 4th ed., eq. 8-30), and the matching potentials so that the
 // energy of a J2 orbit is an invariant that tests can check.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "kosmodyn/models/orbit/central_body.hpp"
 
