@@ -31,8 +31,14 @@ Vec3 sun_position_low_precision_I(const SunEphemeris& eph, double t_s) {
   const double T = tt_centuries_since_j2000(eph.epoch, t_s);
   const double lambda_M = (280.460 + 36000.771 * T) * deg;          // mean longitude
   const double M = (357.5291092 + 35999.05034 * T) * deg;            // mean anomaly
-  const double lambda = lambda_M + (1.914666471 * std::sin(M) + 0.019994643 * std::sin(2.0 * M)) * deg;
-  const double eps = (23.439291 - 0.0130042 * T) * deg;              // mean obliquity
+  double lambda = lambda_M + (1.914666471 * std::sin(M) + 0.019994643 * std::sin(2.0 * M)) * deg;
+  // The formula gives the longitude referred to the equinox of date t; C_IM is held at the
+  // epoch, so refer the longitude back to the equinox of the epoch by the general precession in
+  // longitude, 5028.796195 arcsec per Julian century (IAU 2006, Capitaine et al. 2003); the
+  // ecliptic's own motion (0.47 arcsec/yr) is neglected.
+  const double T_epoch = tt_centuries_since_j2000(eph.epoch, 0.0);
+  lambda -= (5028.796195 / 3600.0) * deg * (T - T_epoch);
+  const double eps = (23.439291 - 0.0130042 * T_epoch) * deg;        // mean obliquity of the epoch
   const double r_au = 1.000140612 - 0.016708617 * std::cos(M) - 0.000139589 * std::cos(2.0 * M);
   const Vec3 r_M = r_au * kAstronomicalUnit_m *
                    Vec3(std::cos(lambda), std::cos(eps) * std::sin(lambda), std::sin(eps) * std::sin(lambda));
