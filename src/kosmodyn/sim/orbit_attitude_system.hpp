@@ -1,0 +1,97 @@
+#pragma once
+// One rigid spacecraft on its orbit: the centre of mass (r_I, v_I, two-body + optional J2, and
+// optionally the aerodynamic and solar-pressure forces) and the attitude (q_BI, w_B, full
+// inertia tensor) integrated together as one state vector, with the switchable disturbance
+// torques of book §2.8 (gravity gradient, aerodynamic, solar pressure, magnetic) and a signal
+// for every torque component and for the environment.
+//
+// State blocks (StateLayout): "sc.r_I" [m], "sc.v_I" [m/s], "sc.q_BI" (or "sc.C_BI"), "sc.w_B" [rad/s].
+// The right-hand side is a pipeline of pure model functions (design.md convention 5):
+//   kinematics (C_BI) -> environment sample -> disturbance torques -> translational and
+//   rotational dynamics -> attitude kinematics.
+// No allocation, no hidden state; an altitude below the surface is a fatal IntegrationError.
+#include <string>
+#include <vector>
+
+#include "kosmodyn/models/disturbances/disturbance_torques.hpp"
+#include "kosmodyn/models/environment/environment.hpp"
+#include "kosmodyn/models/kinematics.hpp"
+#include "kosmodyn/models/orbit/elements.hpp"
+#include "kosmodyn/models/rigid_body.hpp"
+#include "kosmodyn/sim/state_layout.hpp"
+#include "kosmodyn/sim/system.hpp"
+
+namespace kosmodyn::sim {
+
+struct OrbitAttitudeModel {
+  models::environment::EnvironmentModel environment;  ///< constants, epoch, Sun, air, field
+  bool j2 = true;                                     ///< J2 in the orbit (environment.body.j2)
+  models::RigidBodyModel rigid;                       ///< inertia J_B about the centre of mass
+  models::disturbances::DisturbanceBody disturbance;  ///< I_B must equal rigid.J_B (checked)
+  models::disturbances::DisturbanceSwitches torques;  ///< which torques act
+  double mass_kg = 1000.0;                            ///< for the surface forces and the energy
+  bool surface_forces_on_orbit = false;               ///< aerodynamic + solar-pressure forces move the orbit
+  models::AttitudeRepresentation attitude = models::AttitudeRepresentation::Quaternion;
+};
+/// Throws std::invalid_argument for an inconsistent model.
+void validate(const OrbitAttitudeModel& m);
+
+/// Everything one evaluation computes (what derivatives() uses and outputs() records).
+struct OrbitAttitudeEvaluation {
+  math::Vec3 r_I = math::Vec3::Zero(), v_I = math::Vec3::Zero(), w_B = math::Vec3::Zero();
+  math::Mat3 C_BI = math::Mat3::Identity();
+  models::environment::EnvironmentSample env;
+  models::disturbances::DisturbanceBreakdown torque;
+  math::Vec3 a_I = math::Vec3::Zero();      ///< acceleration of the centre of mass [m/s^2]
+  math::Vec3 w_dot_B = math::Vec3::Zero();  ///< angular acceleration [rad/s^2]
+};
+
+/// Where the blocks of one spacecraft are in the state vector (from its StateLayout).
+struct OrbitAttitudeBlocks {
+  FixedBlock<3> r_I, v_I, w_B;
+  Block attitude;
+};
+
+/// The pipeline as a pure function of (model, t, x). Throws std::domain_error below the surface.
+OrbitAttitudeEvaluation evaluate_orbit_attitude(const OrbitAttitudeModel& m, const OrbitAttitudeBlocks& blocks, double t,
+                                                const Vector& x);
+
+class OrbitAttitudeSystem final : public HybridSystem {
+ public:
+  explicit OrbitAttitudeSystem(OrbitAttitudeModel model);
+
+  const OrbitAttitudeModel& model() const { return model_; }
+  const StateLayout& layout() const { return layout_; }
+
+  /// State from an orbit state, an attitude q_BI and a body rate w_B.
+  Vector initial_state(const models::orbit::CartesianState& orbit, const math::Quat& q_BI, const math::Vec3& w_B) const;
+  /// State with the body at attitude C_BA relative to the book's orbital frame F_orb-A (y0
+  /// radial, z0 = -normal) and turning with that frame, plus an extra rate w_BA_B.
+  Vector initial_state_orbital(const models::orbit::CartesianState& orbit, const math::Mat3& C_BA, const math::Vec3& w_BA_B) const;
+
+  std::size_t state_size() const override { return layout_.size(); }
+  std::string state_name(std::size_t i) const override { return layout_.state_name(i); }
+  void absolute_tolerance_scale(Vector& scale) const override { layout_.absolute_tolerance_scale(scale); }
+  RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
+
+  std::vector<SignalDecl> signals() const override { return signals_; }
+  void outputs(double t, const Vector& x, Vector& y) const override;
+
+  /// Invariants hold when no torque acts, J2 is off and no surface force moves the orbit:
+  /// E = m (v^2/2 - mu/r) + w.J w / 2 and H_I = m r x v + C_IB J w.
+  bool has_invariants() const override;
+  double energy(double t, const Vector& x) const override;
+  Eigen::Vector3d angular_momentum_I(double t, const Vector& x) const override;
+
+  /// Body attitude relative to the book's orbital frame F_orb-A, as the book's Krylov angles
+  /// (roll phi about x, yaw psi about y1, pitch theta about z2; book §2.2).
+  math::KrylovAngles attitude_book_a(const Vector& x) const;
+
+ private:
+  OrbitAttitudeModel model_;
+  StateLayout layout_;
+  OrbitAttitudeBlocks blocks_;
+  std::vector<SignalDecl> signals_;
+};
+
+}  // namespace kosmodyn::sim
