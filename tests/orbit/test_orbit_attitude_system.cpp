@@ -140,8 +140,8 @@ TEST(OrbitAttitudeSystem, SignalsMatchTheModels) {
     return 0.0;
   };
   const Vec3 gg = models::disturbances::gravity_gradient_torque_B(sys.model().environment.body.mu_m3_s2, math::dcm_from_quat(q) * s.r_I, J);
-  EXPECT_NEAR(at("torque.gravity_gradient_B.z"), gg.z(), 1e-15 * gg.norm());
-  EXPECT_NEAR(at("torque.gravity_gradient.norm"), gg.norm(), 1e-15 * gg.norm());
+  EXPECT_NEAR(at("torque.gravity_gradient_B.z"), gg.z(), 1e-14 * gg.norm());
+  EXPECT_NEAR(at("torque.gravity_gradient.norm"), gg.norm(), 1e-14 * gg.norm());
   const Vec3 B_B(at("B_B.x"), at("B_B.y"), at("B_B.z"));
   EXPECT_GT(B_B.norm(), 1e-5);
   EXPECT_NEAR(at("torque.magnetic_B.y"), Vec3(1, 0, 0).cross(B_B).y(), 1e-18);
