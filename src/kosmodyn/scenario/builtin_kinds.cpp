@@ -1,12 +1,13 @@
 // The one place where scenario kinds are registered: explicit, in order, no static
 // initialisers. Each kind lives in its own files (scenario/<kind>_scenario.{hpp,cpp}) and adds
 // one line here.
+#include "kosmodyn/scenario/orbit_scenario.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 
 namespace kosmodyn::scenario {
 
 void register_builtin_kinds(Registry& registry) {
-  (void)registry;
+  registry.add(orbit_attitude_kind());
 }
 
 }  // namespace kosmodyn::scenario
