@@ -20,11 +20,11 @@ namespace {
 constexpr double deg = kPi / 180.0;
 
 /// The reference spacecraft: a 2 m cube bus (centre of mass 0.1, 0.2, 0.2 m off its centre)
-/// and a 6 m^2 solar panel on a boom 1.5 m along +z with normals +-y; I = diag(2000, 6000,
-/// 6500) kg m^2; residual dipole 0.5 A m^2 along x.
+/// and a 6 m^2 solar panel on a boom 1.5 m along +z with normals +-y; I = diag(6000, 2000,
+/// 6500) kg m^2 (I_z > I_x > I_y: gravity-gradient stable in book axes); residual dipole 0.5 A m^2 along x.
 DisturbanceBody reference_spacecraft() {
   DisturbanceBody b;
-  b.I_B = kosmodyn::models::InertiaTensor::diagonal(2000, 6000, 6500).matrix();
+  b.I_B = kosmodyn::models::InertiaTensor::diagonal(6000, 2000, 6500).matrix();
   b.surface = box_surface(Vec3(2, 2, 2), Vec3::Zero(), 0.1);
   b.surface.cm_B = Vec3(0.1, 0.2, 0.2);
   for (double sgn : {1.0, -1.0}) {

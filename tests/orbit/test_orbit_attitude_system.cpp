@@ -163,3 +163,26 @@ TEST(OrbitAttitudeSystem, BelowTheSurfaceIsAFatalIntegrationError) {
   bad.disturbance.I_B = Mat3::Identity() * 11;
   EXPECT_THROW(sim::OrbitAttitudeSystem{bad}, std::invalid_argument);
 }
+
+TEST(OrbitAttitudeSystem, HeldAttitudeIntegratesOnlyTheOrbit) {
+  // Ideal stabilisation: the body stays at C_BA relative to F_orb-A; the state is r_I, v_I only
+  // and the gravity-gradient torque is that of the held attitude (book Ex. 2.7 form).
+  const Mat3 J = models::InertiaTensor::diagonal(6000, 2000, 6500).matrix();
+  sim::OrbitAttitudeModel m = make_model(J, true, false);
+  const double th = 2 * deg;
+  m.held_C_BA = math::passive_rotation(3, th);
+  const sim::OrbitAttitudeSystem sys(m);
+  EXPECT_EQ(sys.state_size(), 6u);
+  EXPECT_FALSE(sys.has_invariants());
+  const orb::CentralBody& b = sys.model().environment.body;
+  const double r = b.radius_m + 600e3;
+  const orb::CartesianState s = orb::state_from_elements(orb::circular_elements(r, 1.0, 0.0, 0.0), b.mu_m3_s2);
+  double worst = 0.0;
+  run(sys, sys.initial_state(s, math::quat_identity(), Vec3::Zero()), 3000.0, 100.0, [&](double t, const sim::Vector& x) {
+    EXPECT_NEAR(sys.attitude_book_a(x).pitch_theta, th, 1e-12);
+    const sim::OrbitAttitudeEvaluation e = sim::evaluate_orbit_attitude(sys.model(), sys.blocks(), t, x);
+    const double w2 = b.mu_m3_s2 / std::pow(x.head<3>().norm(), 3);
+    worst = std::max(worst, std::abs(e.torque.gravity_gradient_B.z() - 1.5 * w2 * (2000.0 - 6000.0) * std::sin(2 * th)));
+  });
+  EXPECT_LT(worst, 1e-12);
+}

@@ -125,6 +125,7 @@ const FieldTable<SpacecraftSpec>& spacecraft_table() {
 }
 
 struct AttitudeSpec {
+  std::string mode = "free";
   std::string reference = "orbital_book_a";
   Eigen::Vector3d angles{0, 0, 0}, rate{0, 0, 0};
   std::string representation = "quaternion";
@@ -136,12 +137,19 @@ const FieldTable<AttitudeSpec>& attitude_table() {
       "then the new y, then the new z; book §2.2 Krylov angles roll, yaw, pitch for orbital_book_a; Ex. 2.8 roll, "
       "pitch, yaw for orbital_book_b), and the body rate relative to that frame.",
       {
+          choice(&AttitudeSpec::mode, "mode", {"free", "held"}, "free",
+                 "free: the attitude moves under the torques; held: ideal stabilisation at the initial attitude relative "
+                 "to the orbital frame (only the orbit is integrated; the torques are what a controller must reject)"),
           choice(&AttitudeSpec::reference, "reference", {"orbital_book_a", "orbital_book_b", "inertial"}, "orbital_book_a",
                  "Reference frame: book F_orb-A (y0 radial, z0 = -orbit normal), F_orb-B (z0 radial, y0 = orbit normal) or inertial"),
           vec3(&AttitudeSpec::angles, "angles", dim::angle, Eigen::Vector3d::Zero(), "1-2-3 angles of the body relative to the reference"),
           vec3(&AttitudeSpec::rate, "rate", dim::angular_rate, Eigen::Vector3d::Zero(),
                "Body rate relative to the reference frame, body axes (orbital references add the orbital rate)"),
           choice(&AttitudeSpec::representation, "representation", {"quaternion", "dcm"}, "quaternion", "Integrated attitude representation"),
+      },
+      [](const Node& node, AttitudeSpec& a) {
+        if (a.mode == "held" && a.reference == "inertial") node.child("reference").fail("an orbital reference with mode: held", "inertial");
+        if (a.mode == "held" && a.rate.norm() != 0.0) node.child("rate").fail("no relative rate with mode: held");
       }};
   return t;
 }
@@ -319,6 +327,11 @@ OrbitAttitudeSetup build_setup(const Node& root, const OrbitAttitudeSpec& s) {
   out.reference = s.attitude.reference;
   out.C_BR = math::dcm_from_angles(math::kSeq123, s.attitude.angles);
   out.w_rel_B = s.attitude.rate;
+  if (s.attitude.mode == "held") {
+    Mat3 C_BA = out.C_BR;
+    if (out.reference == "orbital_book_b") C_BA = out.C_BR * orb::book_b_from_orbital() * orb::book_a_from_orbital().transpose();
+    out.model.held_C_BA = C_BA;
+  }
   return out;
 }
 
@@ -339,7 +352,6 @@ class OrbitAttitudeMonitor final : public sim::Observer {
     prev_t_ = t;
     prev_pitch_ = a.pitch_theta;
     have_prev_ = true;
-    x_last_ = x;
   }
   void write(nlohmann::json& results) const {
     nlohmann::json b;
@@ -358,21 +370,12 @@ class OrbitAttitudeMonitor final : public sim::Observer {
   }
 
  private:
-  sim::OrbitAttitudeBlocks blocks() const {
-    const sim::StateLayout& l = sys_.layout();
-    sim::OrbitAttitudeBlocks b;
-    b.r_I = {l.block("sc.r_I").offset};
-    b.v_I = {l.block("sc.v_I").offset};
-    b.w_B = {l.block("sc.w_B").offset};
-    b.attitude = l.block("sc." + models::attitude_block_suffix(sys_.model().attitude));
-    return b;
-  }
+  const sim::OrbitAttitudeBlocks& blocks() const { return sys_.blocks(); }
   const sim::OrbitAttitudeSystem& sys_;
   dist::BreakdownAccumulator acc_;
   double max_roll_ = 0, max_yaw_ = 0, max_pitch_ = 0, prev_t_ = 0, prev_pitch_ = 0;
   bool have_prev_ = false;
   std::vector<double> crossings_;
-  sim::Vector x_last_;
 };
 
 class OrbitAttitudeJob final : public Job {

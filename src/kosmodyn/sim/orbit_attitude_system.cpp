@@ -22,6 +22,9 @@ void validate(const OrbitAttitudeModel& m) {
     throw std::invalid_argument("orbit_attitude: the disturbance model's inertia differs from the rigid body's");
   if (!(m.mass_kg > 0.0) || !std::isfinite(m.mass_kg)) throw std::invalid_argument("orbit_attitude: mass must be finite and > 0 kg");
   env::validate(m.environment.dipole);
+  if (m.held_C_BA && (!m.held_C_BA->allFinite() || math::dcm_orthonormality_error(*m.held_C_BA) > 1e-9 ||
+                      m.held_C_BA->determinant() < 0.0))
+    throw std::invalid_argument("orbit_attitude: the held attitude must be a rotation matrix");
 }
 
 OrbitAttitudeEvaluation evaluate_orbit_attitude(const OrbitAttitudeModel& m, const OrbitAttitudeBlocks& blocks, double t,
@@ -29,10 +32,14 @@ OrbitAttitudeEvaluation evaluate_orbit_attitude(const OrbitAttitudeModel& m, con
   OrbitAttitudeEvaluation e;
   e.r_I = blocks.r_I.of(x);
   e.v_I = blocks.v_I.of(x);
-  const auto att = blocks.attitude.of(x);
-  e.w_B = blocks.w_B.of(x);
   // 1. kinematics
-  e.C_BI = models::dcm_from_attitude_state(m.attitude, att);
+  if (m.held_C_BA) {
+    e.C_BI = *m.held_C_BA * orb::book_a_from_inertial(e.r_I, e.v_I);
+    e.w_B = e.C_BI * orb::orbital_frame_rate_I(e.r_I, e.v_I);
+  } else {
+    e.w_B = blocks.w_B.of(x);
+    e.C_BI = models::dcm_from_attitude_state(m.attitude, blocks.attitude.of(x));
+  }
   // 2. environment (only what the switched-on components need)
   env::EnvironmentNeeds needs = dist::needs_of(m.torques);
   if (m.surface_forces_on_orbit) {
@@ -48,7 +55,7 @@ OrbitAttitudeEvaluation evaluate_orbit_attitude(const OrbitAttitudeModel& m, con
   if (m.j2) e.a_I += orb::j2_acceleration(e.r_I, b, m.environment.earth.pole_I);
   if (m.surface_forces_on_orbit)
     e.a_I += e.C_BI.transpose() * (e.torque.aerodynamic_force_B + e.torque.solar_pressure_force_B) / m.mass_kg;
-  e.w_dot_B = models::angular_acceleration_B(m.rigid, e.w_B, e.torque.total_B);
+  if (!m.held_C_BA) e.w_dot_B = models::angular_acceleration_B(m.rigid, e.w_B, e.torque.total_B);
   return e;
 }
 
@@ -56,9 +63,11 @@ OrbitAttitudeSystem::OrbitAttitudeSystem(OrbitAttitudeModel model) : model_(std:
   validate(model_);
   blocks_.r_I = layout_.add_fixed_block<3>("sc.r_I", 1e6);  // metres: atol scaled to the orbit size
   blocks_.v_I = layout_.add_fixed_block<3>("sc.v_I", 1e3);
-  blocks_.attitude = layout_.add_block("sc." + models::attitude_block_suffix(model_.attitude),
-                                       models::attitude_state_size(model_.attitude));
-  blocks_.w_B = layout_.add_fixed_block<3>("sc.w_B");
+  if (!model_.held_C_BA) {
+    blocks_.attitude = layout_.add_block("sc." + models::attitude_block_suffix(model_.attitude),
+                                         models::attitude_state_size(model_.attitude));
+    blocks_.w_B = layout_.add_fixed_block<3>("sc.w_B");
+  }
   auto vec = [&](const std::string& n, const std::string& unit) {
     for (const char* c : {"x", "y", "z"}) signals_.push_back({n + "." + c, unit});
   };
@@ -84,6 +93,7 @@ Vector OrbitAttitudeSystem::initial_state(const orb::CartesianState& s, const ma
   Vector x = Vector::Zero(static_cast<Eigen::Index>(layout_.size()));
   blocks_.r_I.of(x) = s.r_I;
   blocks_.v_I.of(x) = s.v_I;
+  if (model_.held_C_BA) return x;
   models::set_attitude(model_.attitude, q_BI, blocks_.attitude.of(x));
   blocks_.w_B.of(x) = w_B;
   return x;
@@ -105,14 +115,20 @@ RhsStatus OrbitAttitudeSystem::derivatives(double t, const Vector& x, Vector& xd
   }
   blocks_.r_I.of(xdot) = e.v_I;
   blocks_.v_I.of(xdot) = e.a_I;
+  if (model_.held_C_BA) return RhsStatus::Ok;
   auto att_dot = blocks_.attitude.of(xdot);
   models::attitude_derivative(model_.attitude, blocks_.attitude.of(x), e.w_B, att_dot);
   blocks_.w_B.of(xdot) = e.w_dot_B;
   return RhsStatus::Ok;
 }
 
+Mat3 OrbitAttitudeSystem::attitude_dcm(const Vector& x) const {
+  if (model_.held_C_BA) return *model_.held_C_BA * orb::book_a_from_inertial(blocks_.r_I.of(x), blocks_.v_I.of(x));
+  return models::dcm_from_attitude_state(model_.attitude, blocks_.attitude.of(x));
+}
+
 math::KrylovAngles OrbitAttitudeSystem::attitude_book_a(const Vector& x) const {
-  const Mat3 C_BI = models::dcm_from_attitude_state(model_.attitude, blocks_.attitude.of(x));
+  const Mat3 C_BI = attitude_dcm(x);
   const Mat3 C_AI = orb::book_a_from_inertial(blocks_.r_I.of(x), blocks_.v_I.of(x));
   return math::krylov_from_dcm(C_BI * C_AI.transpose());
 }
@@ -127,7 +143,7 @@ void OrbitAttitudeSystem::outputs(double t, const Vector& x, Vector& y) const {
   put3(e.r_I);
   put3(e.v_I);
   y[k++] = e.env.altitude_m;
-  y.segment<4>(k) = models::quat_from_attitude_state(model_.attitude, blocks_.attitude.of(x));
+  y.segment<4>(k) = model_.held_C_BA ? math::quat_from_dcm(e.C_BI) : models::quat_from_attitude_state(model_.attitude, blocks_.attitude.of(x));
   k += 4;
   put3(e.w_B);
   const math::KrylovAngles a = attitude_book_a(x);
@@ -147,18 +163,21 @@ void OrbitAttitudeSystem::outputs(double t, const Vector& x, Vector& y) const {
 
 bool OrbitAttitudeSystem::has_invariants() const {
   const auto& s = model_.torques;
-  return !s.gravity_gradient && !s.aerodynamic && !s.solar_pressure && !s.magnetic && !model_.j2;
+  return !s.gravity_gradient && !s.aerodynamic && !s.solar_pressure && !s.magnetic && !model_.j2 && !model_.held_C_BA &&
+         !model_.surface_forces_on_orbit;
 }
 
 double OrbitAttitudeSystem::energy(double, const Vector& x) const {
-  const Vec3 r = blocks_.r_I.of(x), v = blocks_.v_I.of(x), w = blocks_.w_B.of(x);
+  const Vec3 r = blocks_.r_I.of(x), v = blocks_.v_I.of(x);
+  const Vec3 w = model_.held_C_BA ? Vec3(attitude_dcm(x) * orb::orbital_frame_rate_I(r, v)) : Vec3(blocks_.w_B.of(x));
   return model_.mass_kg * (0.5 * v.squaredNorm() - model_.environment.body.mu_m3_s2 / r.norm()) +
          models::rotational_kinetic_energy(model_.rigid, w);
 }
 
 Eigen::Vector3d OrbitAttitudeSystem::angular_momentum_I(double, const Vector& x) const {
-  const Vec3 r = blocks_.r_I.of(x), v = blocks_.v_I.of(x), w = blocks_.w_B.of(x);
-  const Mat3 C_BI = models::dcm_from_attitude_state(model_.attitude, blocks_.attitude.of(x));
+  const Vec3 r = blocks_.r_I.of(x), v = blocks_.v_I.of(x);
+  const Mat3 C_BI = attitude_dcm(x);
+  const Vec3 w = model_.held_C_BA ? Vec3(C_BI * orb::orbital_frame_rate_I(r, v)) : Vec3(blocks_.w_B.of(x));
   return model_.mass_kg * r.cross(v) + C_BI.transpose() * models::angular_momentum_B(model_.rigid, w);
 }
 

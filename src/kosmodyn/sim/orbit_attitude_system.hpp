@@ -10,6 +10,7 @@
 //   kinematics (C_BI) -> environment sample -> disturbance torques -> translational and
 //   rotational dynamics -> attitude kinematics.
 // No allocation, no hidden state; an altitude below the surface is a fatal IntegrationError.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,11 @@ struct OrbitAttitudeModel {
   double mass_kg = 1000.0;                            ///< for the surface forces and the energy
   bool surface_forces_on_orbit = false;               ///< aerodynamic + solar-pressure forces move the orbit
   models::AttitudeRepresentation attitude = models::AttitudeRepresentation::Quaternion;
+  /// Ideal stabilisation: when set, the body is held at this attitude C_BA relative to the
+  /// book's orbital frame F_orb-A (turning with it) and only the orbit is integrated; the
+  /// torques are those an attitude controller must reject (book §2.8: disturbances size the
+  /// actuators). The state then has only the blocks "sc.r_I" and "sc.v_I".
+  std::optional<math::Mat3> held_C_BA;
 };
 /// Throws std::invalid_argument for an inconsistent model.
 void validate(const OrbitAttitudeModel& m);
@@ -48,8 +54,8 @@ struct OrbitAttitudeEvaluation {
 
 /// Where the blocks of one spacecraft are in the state vector (from its StateLayout).
 struct OrbitAttitudeBlocks {
-  FixedBlock<3> r_I, v_I, w_B;
-  Block attitude;
+  FixedBlock<3> r_I, v_I, w_B;  ///< w_B unused when the attitude is held
+  Block attitude;               ///< size 0 when the attitude is held
 };
 
 /// The pipeline as a pure function of (model, t, x). Throws std::domain_error below the surface.
@@ -62,8 +68,10 @@ class OrbitAttitudeSystem final : public HybridSystem {
 
   const OrbitAttitudeModel& model() const { return model_; }
   const StateLayout& layout() const { return layout_; }
+  const OrbitAttitudeBlocks& blocks() const { return blocks_; }
 
-  /// State from an orbit state, an attitude q_BI and a body rate w_B.
+  /// State from an orbit state, an attitude q_BI and a body rate w_B (both ignored when the
+  /// attitude is held).
   Vector initial_state(const models::orbit::CartesianState& orbit, const math::Quat& q_BI, const math::Vec3& w_B) const;
   /// State with the body at attitude C_BA relative to the book's orbital frame F_orb-A (y0
   /// radial, z0 = -normal) and turning with that frame, plus an extra rate w_BA_B.
@@ -77,7 +85,8 @@ class OrbitAttitudeSystem final : public HybridSystem {
   std::vector<SignalDecl> signals() const override { return signals_; }
   void outputs(double t, const Vector& x, Vector& y) const override;
 
-  /// Invariants hold when no torque acts, J2 is off and no surface force moves the orbit:
+  /// Invariants hold when no torque acts, J2 is off, no surface force moves the orbit and the
+  /// attitude is free:
   /// E = m (v^2/2 - mu/r) + w.J w / 2 and H_I = m r x v + C_IB J w.
   bool has_invariants() const override;
   double energy(double t, const Vector& x) const override;
@@ -86,6 +95,8 @@ class OrbitAttitudeSystem final : public HybridSystem {
   /// Body attitude relative to the book's orbital frame F_orb-A, as the book's Krylov angles
   /// (roll phi about x, yaw psi about y1, pitch theta about z2; book §2.2).
   math::KrylovAngles attitude_book_a(const Vector& x) const;
+  /// C_BI at state x (the held attitude when held).
+  math::Mat3 attitude_dcm(const Vector& x) const;
 
  private:
   OrbitAttitudeModel model_;
