@@ -59,6 +59,8 @@ TEST(Eclipse, BookClosedFormMatchesCylindricalShadow) {
       return illumination_cylindrical(ri, rs, b.radius_m);
     });
     EXPECT_NEAR(meas, eclipse_duration_book(T, b.radius_m, r, i), 0.2) << "i = " << i / deg;
+    std::printf("[measured] 850 km, i = %.0f deg: shadow %.2f s (cylinder sampled), book formula %.2f s\n", i / deg, meas,
+                eclipse_duration_book(T, b.radius_m, r, i));
   }
 }
 

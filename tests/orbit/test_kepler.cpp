@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "kosmodyn/math/rotation.hpp"
 #include "kosmodyn/models/orbit/kepler.hpp"
@@ -23,6 +24,7 @@ TEST(Kepler, EllipticResidualForEveryEccentricityBelowOne) {
     }
   }
   EXPECT_LT(worst, 1e-13);
+  std::printf("[measured] elliptic Kepler worst residual over e in [0, 1 - 1e-12]: %.2e rad\n", worst);
 }
 
 TEST(Kepler, EllipticTinyMeanAnomalyNearParabolic) {
