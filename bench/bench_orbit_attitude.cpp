@@ -1,0 +1,49 @@
+// Cost of one right-hand side of the orbit + attitude system with every disturbance on
+// (conical eclipse, low-precision Sun, tilted dipole, exponential air, 8 plates), and of the
+// environment sample alone.
+#include <benchmark/benchmark.h>
+
+#include "kosmodyn/math/rotation.hpp"
+#include "kosmodyn/models/disturbances/surfaces.hpp"
+#include "kosmodyn/models/mass_properties.hpp"
+#include "kosmodyn/models/orbit/elements.hpp"
+#include "kosmodyn/sim/orbit_attitude_system.hpp"
+
+namespace {
+using namespace kosmodyn;
+namespace env = models::environment;
+namespace orb = models::orbit;
+
+sim::OrbitAttitudeSystem make_system(bool all) {
+  sim::OrbitAttitudeModel m;
+  m.environment = env::make_environment(env::epoch_from_utc(2026, 3, 20, 0, 0, 0.0), orb::earth_modern());
+  const math::Mat3 J = models::InertiaTensor::diagonal(6000, 2000, 6500).matrix();
+  m.rigid = models::make_rigid_body_model(models::InertiaTensor(J));
+  m.disturbance.I_B = J;
+  m.disturbance.surface = models::disturbances::box_surface(math::Vec3(2, 2, 2), math::Vec3::Zero(), 0.1);
+  m.disturbance.surface.cm_B = math::Vec3(0.1, 0.2, 0.2);
+  m.disturbance.residual_dipole_B = math::Vec3(0.5, 0, 0);
+  m.torques.gravity_gradient = true;
+  m.torques.aerodynamic = m.torques.solar_pressure = m.torques.magnetic = all;
+  return sim::OrbitAttitudeSystem(m);
+}
+
+void run_rhs(benchmark::State& state, bool all) {
+  const sim::OrbitAttitudeSystem sys = make_system(all);
+  const orb::CartesianState s =
+      orb::state_from_elements(orb::circular_elements(6878e3, 0.9, 0.5, 0.3), sys.model().environment.body.mu_m3_s2);
+  const sim::Vector x = sys.initial_state_orbital(s, math::passive_rotation(3, 0.03), math::Vec3::Zero());
+  sim::Vector dx(x.size());
+  double t = 0.0;
+  for (auto _ : state) {
+    sys.derivatives(t, x, dx);
+    benchmark::DoNotOptimize(dx.data());
+    t += 1e-3;
+  }
+}
+
+void BM_OrbitAttitudeRhs_GravityGradientJ2(benchmark::State& state) { run_rhs(state, false); }
+void BM_OrbitAttitudeRhs_AllDisturbances(benchmark::State& state) { run_rhs(state, true); }
+BENCHMARK(BM_OrbitAttitudeRhs_GravityGradientJ2);
+BENCHMARK(BM_OrbitAttitudeRhs_AllDisturbances);
+}  // namespace
