@@ -13,6 +13,7 @@
 #include "kosmodyn/sim/simulate.hpp"
 
 using namespace kosmodyn;
+using kosmodyn::math::Vec3;
 
 namespace {
 const std::string kBook = std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/book/";
@@ -129,4 +130,27 @@ TEST(OrbitScenario, BadKeysAreReportedWithPathAndLine) {
                  "orbit: {semi_major_axis: 7000 km, eccentricity: 0.2, inclination: 1}\n"
                  "spacecraft: {mass: 100 kg, moments_of_inertia: [10, 20, 30]}\n");
   EXPECT_NE(e.find("perigee"), std::string::npos) << e;
+}
+
+TEST(OrbitScenario, RunStopsAtTheGround) {
+  // An orbit whose perigee is below the surface cannot be loaded; a spacecraft dropped from
+  // 200 km with no horizontal speed reaches the ground and the run stops there (event
+  // "sc.ground"), with a warning in the results.
+  const scenario::Registry reg = scenario::builtin_registry();
+  scenario::LoadedScenario ls = scenario::load_scenario_text(kMinimal, "drop.yaml", reg);
+  sim::OrbitAttitudeSystem& sys = dynamic_cast<sim::OrbitAttitudeSystem&>(ls.job->system());
+  const double R = sys.model().environment.body.radius_m;
+  sim::Vector x0 = sys.initial_state({Vec3(0, R + 200e3, 0), Vec3(0, 0, 1.0)}, math::quat_identity(), Vec3::Zero());
+  sim::RunOptions opt = ls.job->run_options();
+  opt.t_final_s = 1000.0;
+  const sim::RunResult r = sim::simulate(sys, x0, opt, {});
+  ASSERT_TRUE(r.ok) << r.failure;
+  ASSERT_EQ(r.events.size(), 1u);
+  EXPECT_EQ(r.events[0].name, "sc.ground");
+  // Free fall from rest at r0 = R + 200 km to R (radial Kepler orbit): t = sqrt(r0^3 / (2 mu))
+  // (acos(sqrt(R/r0)) + sqrt(R/r0 (1 - R/r0))); equatorial start, J2 (on here) shortens it by ~0.1 %.
+  const double mu = sys.model().environment.body.mu_m3_s2, r0 = R + 200e3, k = R / r0;
+  const double t_fall = std::sqrt(r0 * r0 * r0 / (2 * mu)) * (std::acos(std::sqrt(k)) + std::sqrt(k * (1 - k)));
+  EXPECT_NEAR(r.t_end_s, t_fall, 2e-3 * t_fall);
+  std::printf("[measured] drop from 200 km: ground at %.3f s (radial Kepler %.3f s)\n", r.t_end_s, t_fall);
 }

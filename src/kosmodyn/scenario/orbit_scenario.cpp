@@ -395,8 +395,10 @@ class OrbitAttitudeJob final : public Job {
     const double mu = system_.model().environment.body.mu_m3_s2;
     const orb::CartesianState s0 = setup_.orbit;
     results["initial_orbital_rate_rad_s"] = s0.r_I.cross(s0.v_I).norm() / s0.r_I.squaredNorm();
+    for (const sim::EventRecord& ev : r.events)
+      if (ev.name == "sc.ground") warnings.push_back("the spacecraft reached the ground (altitude 0) at t = " + format_number(ev.t_s) + " s");
     if (r.x_end.size() == static_cast<Eigen::Index>(system_.state_size())) {
-      const orb::CartesianState s{r.x_end.segment<3>(0), r.x_end.segment<3>(3)};
+      const orb::CartesianState s{system_.blocks().r_I.of(r.x_end), system_.blocks().v_I.of(r.x_end)};
       try {
         const orb::KeplerianElements el = orb::elements_from_state(s, mu);
         results["final_elements"] = {{"p_m", el.p_m}, {"e", el.e}, {"i_rad", el.i_rad}, {"raan_rad", el.raan_rad},

@@ -127,6 +127,11 @@ Mat3 OrbitAttitudeSystem::attitude_dcm(const Vector& x) const {
   return models::dcm_from_attitude_state(model_.attitude, blocks_.attitude.of(x));
 }
 
+void OrbitAttitudeSystem::event_functions(double, const Vector& x, Vector& g) const {
+  const orb::CentralBody& b = model_.environment.body;
+  g[0] = env::altitude_above_ellipsoid(blocks_.r_I.of(x), model_.environment.earth.pole_I, b.radius_m, b.flattening);
+}
+
 math::KrylovAngles OrbitAttitudeSystem::attitude_book_a(const Vector& x) const {
   const Mat3 C_BI = attitude_dcm(x);
   const Mat3 C_AI = orb::book_a_from_inertial(blocks_.r_I.of(x), blocks_.v_I.of(x));

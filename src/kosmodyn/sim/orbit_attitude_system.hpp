@@ -82,6 +82,13 @@ class OrbitAttitudeSystem final : public HybridSystem {
   void absolute_tolerance_scale(Vector& scale) const override { layout_.absolute_tolerance_scale(scale); }
   RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
 
+  /// One event, "sc.ground": the altitude above the ellipsoid falls through zero; the run stops
+  /// there (re-entry or a mistyped orbit), instead of integrating through the Earth.
+  std::size_t event_count() const override { return 1; }
+  EventDecl event_decl(std::size_t) const override { return {"sc.ground", Crossing::Falling}; }
+  void event_functions(double t, const Vector& x, Vector& g) const override;
+  EventOutcome handle_event(std::size_t, double, Vector&) override { return EventOutcome::Stop; }
+
   std::vector<SignalDecl> signals() const override { return signals_; }
   void outputs(double t, const Vector& x, Vector& y) const override;
 
