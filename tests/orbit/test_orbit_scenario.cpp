@@ -154,3 +154,15 @@ TEST(OrbitScenario, RunStopsAtTheGround) {
   EXPECT_NEAR(r.t_end_s, t_fall, 2e-3 * t_fall);
   std::printf("[measured] drop from 200 km: ground at %.3f s (radial Kepler %.3f s)\n", r.t_end_s, t_fall);
 }
+
+TEST(OrbitScenario, SurveyOfAScenarioFilePrintsTheBreakdown) {
+  // The survey (no integration, attitude held) of the 300 km book file: aerodynamic dominant,
+  // and the printed table names every torque.
+  const scenario::DisturbanceSurveyReport r = scenario::survey_scenario_file(kBook + "disturbance_breakdown_300km.yaml", 180);
+  std::printf("%s", r.text.c_str());
+  EXPECT_EQ(r.breakdown.dominant(), models::disturbances::Component::Aerodynamic);
+  EXPECT_NEAR(r.altitude_m, 300e3, 100.0);
+  for (const char* k : {"gravity_gradient", "aerodynamic", "solar_pressure", "magnetic", "total", "dominant: aerodynamic"})
+    EXPECT_NE(r.text.find(k), std::string::npos) << k;
+  EXPECT_THROW(scenario::survey_scenario_file(kBook + "no_such_file.yaml"), scenario::ScenarioError);
+}

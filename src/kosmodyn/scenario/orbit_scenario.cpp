@@ -6,6 +6,7 @@
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "kosmodyn/models/disturbances/survey.hpp"
@@ -327,11 +328,7 @@ OrbitAttitudeSetup build_setup(const Node& root, const OrbitAttitudeSpec& s) {
   out.reference = s.attitude.reference;
   out.C_BR = math::dcm_from_angles(math::kSeq123, s.attitude.angles);
   out.w_rel_B = s.attitude.rate;
-  if (s.attitude.mode == "held") {
-    Mat3 C_BA = out.C_BR;
-    if (out.reference == "orbital_book_b") C_BA = out.C_BR * orb::book_b_from_orbital() * orb::book_a_from_orbital().transpose();
-    out.model.held_C_BA = C_BA;
-  }
+  if (s.attitude.mode == "held") out.model.held_C_BA = initial_attitude_book_a(out);
   return out;
 }
 
@@ -383,11 +380,9 @@ class OrbitAttitudeJob final : public Job {
   OrbitAttitudeJob(const OrbitAttitudeSetup& s, const CommonSpec& c) : Job(c), setup_(s), system_(s.model), monitor_(system_) {}
   sim::HybridSystem& system() override { return system_; }
   sim::Vector initial_state() const override {
-    if (setup_.reference == "inertial")
-      return system_.initial_state(setup_.orbit, math::quat_from_dcm(setup_.C_BR), setup_.w_rel_B);
-    Mat3 C_BA = setup_.C_BR;
-    if (setup_.reference == "orbital_book_b") C_BA = setup_.C_BR * orb::book_b_from_orbital() * orb::book_a_from_orbital().transpose();
-    return system_.initial_state_orbital(setup_.orbit, C_BA, setup_.w_rel_B);
+    const std::optional<Mat3> C_BA = initial_attitude_book_a(setup_);
+    if (!C_BA) return system_.initial_state(setup_.orbit, math::quat_from_dcm(setup_.C_BR), setup_.w_rel_B);
+    return system_.initial_state_orbital(setup_.orbit, *C_BA, setup_.w_rel_B);
   }
   std::vector<sim::Observer*> observers() override { return {&monitor_}; }
   void add_results(const sim::RunResult& r, nlohmann::json& results, std::vector<std::string>& warnings) const override {
@@ -418,6 +413,45 @@ class OrbitAttitudeJob final : public Job {
 }  // namespace
 
 OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root) { return build_setup(root, orbit_attitude_table().read(root)); }
+
+std::optional<Mat3> initial_attitude_book_a(const OrbitAttitudeSetup& s) {
+  if (s.reference == "inertial") return std::nullopt;
+  if (s.reference == "orbital_book_b") return Mat3(s.C_BR * orb::book_b_from_orbital() * orb::book_a_from_orbital().transpose());
+  return s.C_BR;
+}
+
+std::string format_breakdown(const dist::BreakdownAccumulator& b) {
+  std::string out = "torque              max [N m]     mean [N m]    rms [N m]\n";
+  char line[160];
+  for (dist::Component c : dist::kComponents) {
+    const dist::TorqueStats st = b.stats(c);
+    std::snprintf(line, sizeof line, "%-18s  %-12.4e  %-12.4e  %.4e\n", dist::to_string(c).c_str(), st.max_N_m, st.mean_N_m, st.rms_N_m);
+    out += line;
+  }
+  out += "dominant: " + dist::to_string(b.dominant()) + " (" + std::to_string(b.samples()) + " samples)\n";
+  return out;
+}
+
+DisturbanceSurveyReport survey_scenario_file(const std::string& file, int samples) {
+  const LoadedScenario loaded = load_scenario_file(file, builtin_registry());  // full check of the file
+  const Node root = Node::load_file(file);
+  if (loaded.common.kind != "orbit_attitude")
+    root.child("kind").fail("kind orbit_attitude for a disturbance survey", loaded.common.kind);
+  const OrbitAttitudeSetup setup = read_orbit_attitude_setup(root.with_known_keys(common_table({"orbit_attitude"}).keys()));
+  const std::optional<Mat3> C_BA = initial_attitude_book_a(setup);
+  if (!C_BA) root.child("attitude").child("reference").fail("an orbital attitude reference for a survey along the orbit", "inertial");
+  const env::EnvironmentModel& m = setup.model.environment;
+  const orb::KeplerianElements el = orb::elements_from_state(setup.orbit, m.body.mu_m3_s2);
+  DisturbanceSurveyReport r;
+  r.breakdown = dist::survey_along_orbit(setup.model.disturbance, setup.model.torques, m, el, *C_BA, samples);
+  r.period_s = orb::period(el, m.body.mu_m3_s2);
+  r.altitude_m = env::altitude_above_ellipsoid(setup.orbit.r_I, m.earth.pole_I, m.body.radius_m, m.body.flattening);
+  char head[512];
+  std::snprintf(head, sizeof head, "%s: disturbance torques along one orbit (period %.1f s, initial altitude %.1f km), attitude held\n",
+                file.c_str(), r.period_s, r.altitude_m / 1e3);
+  r.text = head + format_breakdown(r.breakdown);
+  return r;
+}
 
 KindInfo orbit_attitude_kind() {
   return {"orbit_attitude", "One rigid spacecraft: orbit (two-body + J2), environment and the disturbance torques of book §2.8.",

@@ -4,6 +4,7 @@
 // summary.json: the disturbance breakdown along the run (max, mean and RMS of each torque and
 // the dominant one, book §2.8.4), attitude statistics relative to the book's orbital frame
 // F_orb-A (incl. the pitch oscillation frequency from zero crossings) and the final elements.
+#include "kosmodyn/models/disturbances/survey.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 #include "kosmodyn/sim/orbit_attitude_system.hpp"
 
@@ -21,5 +22,23 @@ struct OrbitAttitudeSetup {
 };
 /// Reads the kind's keys from a scenario root (already accepting the common keys).
 OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root);
+
+/// The body attitude relative to the book's orbital frame F_orb-A that the setup starts with
+/// (std::nullopt for an inertial reference).
+std::optional<math::Mat3> initial_attitude_book_a(const OrbitAttitudeSetup& setup);
+
+/// Book §2.8.4 breakdown for an `orbit_attitude` scenario file without integrating: the
+/// disturbances it switches on, sampled along one Kepler orbit from its initial elements with the
+/// body held at its initial attitude relative to F_orb-A. Throws ScenarioError for a bad file,
+/// another kind, an inertial attitude reference or an open orbit.
+struct DisturbanceSurveyReport {
+  models::disturbances::BreakdownAccumulator breakdown;
+  double period_s = 0.0;
+  double altitude_m = 0.0;  ///< initial altitude above the reference ellipsoid
+  std::string text;         ///< the table, one line per torque, and the dominant one
+};
+DisturbanceSurveyReport survey_scenario_file(const std::string& file, int samples = 360);
+/// The table of a breakdown (for the CLI and logs).
+std::string format_breakdown(const models::disturbances::BreakdownAccumulator& b);
 
 }  // namespace kosmodyn::scenario

@@ -1,0 +1,38 @@
+// kosmodyn disturbances SCENARIO.yaml [--samples N]
+// Prints the book §2.8.4 breakdown of the disturbance torques (gravity gradient, aerodynamic,
+// solar pressure, magnetic) along one orbit of an `orbit_attitude` scenario, the body held at its
+// initial attitude relative to the orbital frame (scenario::survey_scenario_file; no physics here).
+//
+// To enable: declare `void add_disturbances_command(CLI::App& app, Action& action);` in
+// commands.hpp and call it in main() beside add_run_command. Until the CLI's commands.hpp is on
+// this branch the file compiles to nothing.
+#if __has_include("commands.hpp")
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "kosmodyn/scenario/orbit_scenario.hpp"
+
+namespace kosmodyn::cli {
+
+void add_disturbances_command(CLI::App& app, Action& action);
+
+void add_disturbances_command(CLI::App& app, Action& action) {
+  struct Args {
+    std::string scenario;
+    int samples = 360;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("disturbances", "Print the disturbance-torque breakdown along one orbit (book §2.8.4)");
+  cmd->add_option("scenario", args->scenario, "Scenario file of kind orbit_attitude (YAML)")->required();
+  cmd->add_option("--samples", args->samples, "Samples along the orbit")->check(CLI::Range(1, 1000000));
+  cmd->callback([args, &action] {
+    action = [args] {
+      std::cout << scenario::survey_scenario_file(args->scenario, args->samples).text;
+      return static_cast<int>(kExitOk);
+    };
+  });
+}
+
+}  // namespace kosmodyn::cli
+#endif
