@@ -18,9 +18,11 @@ double illumination_cylindrical(const Vec3& r_I, const Vec3& r_sun_I, double R) 
 double illumination_conical(const Vec3& r_I, const Vec3& r_sun_I, double R, double R_sun) {
   const Vec3 d = r_sun_I - r_I;  // satellite -> Sun
   const double rn = r_I.norm(), dn = d.norm();
-  if (!(rn > R)) throw std::domain_error("eclipse: the satellite is inside the Earth");
+  if (!(rn > 0.0) || !(dn > 0.0)) throw std::domain_error("eclipse: the satellite is at the centre of the Earth or the Sun");
   const double a = std::asin(std::min(1.0, R_sun / dn));  // apparent radius of the Sun
-  const double b = std::asin(R / rn);                      // apparent radius of the Earth
+  // Apparent radius of the (spherical) Earth; below the sphere of radius R (possible near the
+  // poles of the ellipsoid at low altitude) the Earth fills half the sky.
+  const double b = std::asin(std::min(1.0, R / rn));
   const double c = std::acos(std::clamp(-r_I.dot(d) / (rn * dn), -1.0, 1.0));  // separation
   if (c >= a + b) return 1.0;              // no overlap
   if (c <= b - a) return 0.0;              // umbra: the Earth covers the Sun
