@@ -110,7 +110,9 @@ TEST(Atmosphere, ValladoTable8_4) {
     EXPECT_LT(at, density_exponential(m, prev_h * 1e3));
     prev_h = h;
   }
-  EXPECT_THROW(density_exponential(m, -1.0), std::domain_error);
+  EXPECT_DOUBLE_EQ(density_exponential(m, -1.0), 1.225);  // trial steps near the ground event
+  EXPECT_THROW(density_exponential(m, -200e3), std::domain_error);
+  EXPECT_THROW(density_exponential(m, NAN), std::domain_error);
   ExponentialAtmosphere hi;
   hi.scale = 3.0;
   EXPECT_DOUBLE_EQ(density_exponential(hi, 400e3), 3.0 * 3.725e-12);

@@ -156,7 +156,7 @@ TEST(OrbitAttitudeSystem, BelowTheSurfaceIsAFatalIntegrationError) {
   sim::OrbitAttitudeModel m = make_model(Mat3::Identity() * 10, false, false);
   m.torques.aerodynamic = true;
   const sim::OrbitAttitudeSystem sys(m);
-  const sim::Vector x = sys.initial_state({Vec3(6.0e6, 0, 0), Vec3(0, 7e3, 0)}, math::quat_identity(), Vec3::Zero());
+  const sim::Vector x = sys.initial_state({Vec3(6.0e6, 0, 0), Vec3(0, 7e3, 0)}, math::quat_identity(), Vec3::Zero());  // 370 km deep
   sim::Vector dx(x.size());
   EXPECT_THROW(sys.derivatives(0.0, x, dx), sim::IntegrationError);
   sim::OrbitAttitudeModel bad = make_model(Mat3::Identity() * 10, false, false);

@@ -137,7 +137,13 @@ TEST(OrbitScenario, RunStopsAtTheGround) {
   // 200 km with no horizontal speed reaches the ground and the run stops there (event
   // "sc.ground"), with a warning in the results.
   const scenario::Registry reg = scenario::builtin_registry();
-  scenario::LoadedScenario ls = scenario::load_scenario_text(kMinimal, "drop.yaml", reg);
+  // Aerodynamic torque on (the air model must not refuse the trial steps around the event).
+  scenario::LoadedScenario ls = scenario::load_scenario_text(
+      "name: t\nkind: orbit_attitude\nrun: {t_final: 10 s, output_interval: 1 s}\n"
+      "orbit: {altitude: 500 km, inclination: 51.6 deg}\n"
+      "spacecraft: {mass: 100 kg, moments_of_inertia: [10, 20, 30], box: {edges: [1, 1, 1]}}\n"
+      "disturbances: {aerodynamic: true}\n",
+      "drop.yaml", reg);
   sim::OrbitAttitudeSystem& sys = dynamic_cast<sim::OrbitAttitudeSystem&>(ls.job->system());
   const double R = sys.model().environment.body.radius_m;
   sim::Vector x0 = sys.initial_state({Vec3(0, R + 200e3, 0), Vec3(0, 0, 1.0)}, math::quat_identity(), Vec3::Zero());

@@ -1,5 +1,6 @@
 #include "kosmodyn/models/environment/atmosphere.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -28,12 +29,15 @@ constexpr std::array<Band, 28> kBands{{
 }  // namespace
 
 double density_exponential(const ExponentialAtmosphere& model, double altitude_m) {
-  if (!(altitude_m >= 0.0) || !std::isfinite(altitude_m)) {
+  // A trial step of an integrator, or the located ground event, may put the state slightly
+  // below the surface: the sea-level density is used down to -100 km (so that the ground
+  // event can be found); deeper is a state no model means, an error.
+  if (!(altitude_m >= -100e3) || !std::isfinite(altitude_m)) {
     std::ostringstream os;
-    os << "atmosphere: altitude " << altitude_m << " m is below the surface or not finite";
+    os << "atmosphere: altitude " << altitude_m << " m is far below the surface or not finite";
     throw std::domain_error(os.str());
   }
-  const double h_km = altitude_m * 1e-3;
+  const double h_km = std::max(0.0, altitude_m) * 1e-3;
   std::size_t k = kBands.size() - 1;
   while (k > 0 && h_km < kBands[k].h0_km) --k;
   const Band& b = kBands[k];

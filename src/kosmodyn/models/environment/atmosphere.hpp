@@ -7,7 +7,8 @@
 // Validity: 0 - 1000 km, a static mean atmosphere (no solar activity, no day/night bulge; the book
 // §2.8.2 notes that above 140 km day and night differ "by tens of times", so expect errors of
 // that order at a given time). Above 1000 km the last band is extrapolated (the density is then
-// below 3e-15 kg/m^3 and aerodynamic torques are negligible, book §2.8.4); below 0 km is an error.
+// below 3e-15 kg/m^3 and aerodynamic torques are negligible, book §2.8.4); from 0 down to -100 km
+// the sea-level value is returned (integrator trial steps near a ground event), deeper is an error.
 // A scale factor lets a scenario bracket solar activity.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -21,7 +22,7 @@ struct ExponentialAtmosphere {
 };
 
 /// Density [kg/m^3] at altitude [m] above the reference ellipsoid. Throws std::domain_error for
-/// altitude < 0 or non-finite.
+/// altitude < -100 km or non-finite.
 double density_exponential(const ExponentialAtmosphere& model, double altitude_m);
 
 /// Altitude above an ellipsoid of equatorial radius R and flattening f, to first order in f:
