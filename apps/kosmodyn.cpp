@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   add_run_command(app, action);
   add_check_command(app, action);
   add_schema_command(app, action);
+  add_disturbances_command(app, action);
   add_report_command(app);
   // Subcommands either store an Action (run, check, schema) or (report) do their work in their CLI11
   // callback and report a failure, already printed, by throwing CLI::RuntimeError(exit code).

@@ -22,5 +22,6 @@ using Action = std::function<int()>;
 void add_run_command(CLI::App& app, Action& action);
 void add_check_command(CLI::App& app, Action& action);
 void add_schema_command(CLI::App& app, Action& action);
+void add_disturbances_command(CLI::App& app, Action& action);
 
 }  // namespace kosmodyn::cli
