@@ -231,6 +231,21 @@ TEST(TetherSpatial, EnergyOfTheElasticTetherIsConserved) {
   }
 }
 
+TEST(TetherSpatial, J2FieldIsConservativeAndAxisymmetric) {
+  // With J2 (models/orbit) the field is still conservative, and symmetric about the pole z: the
+  // energy and H_z are conserved (test planet: mu = 2e5, R = 1000 m, J2 = 0.05).
+  auto s = random_setup(13, true);
+  s.model.gravity.j2_enabled = true;
+  s.model.gravity.j2 = 0.05;
+  s.model.gravity.radius_m = 1000.0;
+  const auto xd = rhs(s);
+  const double E_dot = directional(s, xd, 1e-3, [&](const double* x) { return models::total_energy(s.model, s.layout, s.modes, x); });
+  EXPECT_LT(std::abs(E_dot), 1e-6);
+  const Vec3 H_dot = directional(s, xd, 1e-3, [&](const double* x) { return models::angular_momentum_origin_I(s.model, s.layout, x); });
+  EXPECT_LT(std::abs(H_dot.z()), 1e-6);
+  EXPECT_GT(H_dot.head<2>().norm(), 1e-3);  // the J2 torque about x, y is real
+}
+
 TEST(TetherSpatial, AlignmentTorqueIsExternalAndThrustChangesMomentum) {
   // digest §10.16: M_theta acts on the hub alone, so dH/dt = M_theta e_zc; thrust adds sum F_k
   // to dP/dt and its moment to dH/dt.

@@ -1,5 +1,7 @@
 #include "kosmodyn/models/tether_spatial.hpp"
 
+#include "kosmodyn/models/orbit/gravity.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -31,16 +33,30 @@ inline Vec3 euler_rate(const Mat3& J, const Vec3& w, const Vec3& M) {
 
 }  // namespace
 
+namespace {
+orbit::CentralBody central_body(const GravityModel& g) {
+  orbit::CentralBody b;
+  b.mu_m3_s2 = g.mu_m3ps2;
+  b.radius_m = g.radius_m;
+  b.j2 = g.j2;
+  return b;
+}
+}  // namespace
+
 Vec3 gravity_acceleration_I(const GravityModel& g, const Vec3& r_I) {
   if (!g.enabled) return Vec3::Zero();
   const double r2 = r_I.squaredNorm();
   const double r = std::sqrt(r2);
-  return (-g.mu_m3ps2 / (r2 * r)) * r_I;  // paper eq. (12): G = -mu m R / R^3
+  Vec3 a = (-g.mu_m3ps2 / (r2 * r)) * r_I;  // paper eq. (12): G = -mu m R / R^3
+  if (g.j2_enabled) a += orbit::j2_acceleration(r_I, central_body(g));  // pole = OXYZ z (equator plane OXY)
+  return a;
 }
 
 double gravity_potential(const GravityModel& g, const Vec3& r_I) {
   if (!g.enabled) return 0.0;
-  return -g.mu_m3ps2 / r_I.norm();
+  double u = -g.mu_m3ps2 / r_I.norm();
+  if (g.j2_enabled) u += orbit::j2_potential(r_I, central_body(g));
+  return u;
 }
 
 void validate(const SpatialFormationModel& model) {

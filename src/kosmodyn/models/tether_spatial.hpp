@@ -26,11 +26,15 @@ namespace kosmodyn::models {
 using math::Mat3;
 using math::Vec3;
 
-/// Gravity on every body. The hook for the environment module: today a point mass; the J2 term
-/// goes here (one function, gravity_acceleration_I) when models/orbit provides it.
+/// Gravity on every body (paper eq. (12): the point mass G = -mu m R / R^3), optionally with the
+/// J2 term of models/orbit (off by default: the paper does not include it). One function,
+/// gravity_acceleration_I, is the hook for richer fields.
 struct GravityModel {
   double mu_m3ps2 = 3.986004418e14;  ///< WGS-84 / IERS GM of the Earth (the paper gives no value)
   bool enabled = true;
+  bool j2_enabled = false;
+  double j2 = 1.08262668e-3;   ///< EGM2008 (models/orbit/central_body.hpp)
+  double radius_m = 6378137.0;  ///< J2 reference radius (WGS-84)
 };
 Vec3 gravity_acceleration_I(const GravityModel& g, const Vec3& r_I);
 /// Gravitational potential energy per unit mass [J/kg].

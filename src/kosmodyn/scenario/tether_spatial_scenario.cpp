@@ -149,6 +149,7 @@ const FieldTable<SpatialOrbitSpec>& orbit_table() {
           quantity(&O::arg_latitude_rad, "arg_latitude", dim::angle, 0.0, {}, "Argument of latitude at t = 0"),
           quantity(&O::mu_m3ps2, "mu", dim::gravitational_parameter, 3.986004418e14, Range::positive(),
                    "Earth GM (WGS-84)"),
+          boolean(&O::j2, "j2", false, "Add the J2 term (models/orbit; the paper uses a point mass, eq. (12))"),
       }};
   return t;
 }
@@ -224,6 +225,7 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
   m.hub.k_theta_Nms = spec.hub.k_theta_Nms;
   m.gravity.enabled = spec.orbit.enabled;
   m.gravity.mu_m3ps2 = spec.orbit.mu_m3ps2;
+  m.gravity.j2_enabled = spec.orbit.j2;
   m.point_thrust_plane =
       spec.satellites.thrust_plane == "hub_z" ? models::PointThrustPlane::HubZ : models::PointThrustPlane::InertialSpinAxis;
   const double l0 = spec.separation.l0_m.value_or(spec.nominal.l0_m);

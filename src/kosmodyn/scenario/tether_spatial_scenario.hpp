@@ -80,6 +80,7 @@ struct SpatialOrbitSpec {
   double altitude_m = 500e3;  // paper Table 2
   double inclination_rad = 0, raan_rad = 0, arg_latitude_rad = 0;
   double mu_m3ps2 = 3.986004418e14;
+  bool j2 = false;
 };
 
 struct SpatialSuccessSpec {
