@@ -65,10 +65,10 @@ const ConstraintVerdict* PlanarDeploymentResult::first_violation() const {
 
 PlanarDeploymentSystem::PlanarDeploymentSystem(const PlanarDeploymentConfig& config) : config_(config) {
   validate(config_);
-  initial_state();
+  reset();
 }
 
-Vector PlanarDeploymentSystem::initial_state() {
+void PlanarDeploymentSystem::reset() {
   phase_ = config_.program.t1_s > 0.0 ? DeploymentPhase::Thrust : DeploymentPhase::Brake;
   reel_stuck_ = false;
   failed_ = false;
@@ -79,6 +79,9 @@ Vector PlanarDeploymentSystem::initial_state() {
   l_dot_verdict_ = ConstraintVerdict{};
   l_dot_verdict_.name = "l_dot >= 0 (no reel stall before t2)";
   l_dot_verdict_.limit = 0.0;
+}
+
+Vector PlanarDeploymentSystem::initial_state() const {
   Vector x(6);
   // Paper §"Simplified model": theta(0) = theta_t(0) = 0, l_dot(0) = V_r, rates omega0.
   x << config_.initial.l0_m, 0.0, 0.0, config_.initial.separation_speed_mps, config_.initial.omega0_radps,
@@ -279,7 +282,7 @@ std::vector<SignalDecl> PlanarDeploymentSystem::signals() const {
           {"F_c", "N"},
           {"thrust", "N"},
           {"M_theta", "N m"},
-          {"phase", "0 thrust, 1 brake, 2 spin_up, 3 done"},
+          {"phase", "1"},
           {"reel_locked", "1"},
           {"delta", "rad"},
           {"H", "N m s"},
@@ -316,7 +319,7 @@ void PlanarDeploymentSystem::monitor_sample(double t, const Vector& x) {
   result_.max_abs_misalignment_rad = std::max(result_.max_abs_misalignment_rad, std::fabs(x[1] - x[2]));
 }
 
-PlanarDeploymentResult PlanarDeploymentSystem::finish(const RunResult& run, const Vector& x_final) {
+PlanarDeploymentResult PlanarDeploymentSystem::finish(const RunResult& run, const Vector& x_final) const {
   const auto& tg = config_.targets;
   const auto& p = config_.program;
   PlanarDeploymentResult r = result_;
@@ -433,6 +436,7 @@ RunOptions default_planar_run_options(double t_final_s) {
 
 PlanarDeploymentResult run_planar_deployment(PlanarDeploymentSystem& system, const RunOptions& options,
                                              const std::vector<Observer*>& extra_observers) {
+  system.reset();
   const Vector x0 = system.initial_state();
   PlanarDeploymentMonitor monitor(system);
   std::vector<Observer*> observers{&monitor};
@@ -445,6 +449,40 @@ PlanarDeploymentResult run_planar_deployment(const PlanarDeploymentConfig& confi
                                              const std::vector<Observer*>& extra_observers) {
   PlanarDeploymentSystem system(config);
   return run_planar_deployment(system, options, extra_observers);
+}
+
+void NominalTrajectoryRecorder::observe(double t, const Vector& x, OutputReason /*reason*/) {
+  control::NominalSample s;
+  s.t_s = t;
+  s.l_m = x[0];
+  s.l_dot_mps = x[3];
+  s.tension_N = system_.tension(t, x);
+  s.theta_dot_radps = x[4];
+  s.theta_t_dot_radps = x[5];
+  s.phase = system_.phase();
+  s.reel_locked = system_.reel_locked();
+  const std::size_t n = samples_.size();
+  if (n >= 2 && samples_[n - 1].t_s == t && samples_[n - 2].t_s == t) {
+    samples_[n - 1] = s;  // a third sample at one instant: keep the first and the latest
+  } else {
+    samples_.push_back(s);
+  }
+}
+
+NominalRun build_nominal_trajectory(const PlanarDeploymentConfig& config, const RunOptions& options) {
+  PlanarDeploymentSystem system(config);
+  NominalTrajectoryRecorder recorder(system);
+  NominalRun out;
+  out.result = run_planar_deployment(system, options, {&recorder});
+  if (!out.result.failure.empty()) {
+    throw std::runtime_error("nominal trajectory: the planar run failed: " + out.result.failure);
+  }
+  if (!std::isfinite(out.result.t_end_s)) {
+    throw std::runtime_error("nominal trajectory: the planar run did not reach t_end (omega_end) by t = " +
+                             fmt(out.result.t_final_s) + " s");
+  }
+  out.trajectory = control::NominalTrajectory(recorder.samples());
+  return out;
 }
 
 }  // namespace kosmodyn::sim

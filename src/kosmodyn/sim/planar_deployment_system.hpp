@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "kosmodyn/control/nominal_program.hpp"
+#include "kosmodyn/control/nominal_trajectory.hpp"
 #include "kosmodyn/models/tether_planar.hpp"
 #include "kosmodyn/sim/simulate.hpp"
 #include "kosmodyn/sim/system.hpp"
@@ -106,8 +107,10 @@ class PlanarDeploymentSystem final : public HybridSystem {
  public:
   explicit PlanarDeploymentSystem(const PlanarDeploymentConfig& config);
 
-  /// x(0) from the initial conditions; also resets the discrete state and the result.
-  Vector initial_state();
+  /// x(0) from the initial conditions.
+  Vector initial_state() const;
+  /// Back to the start: phase from t1, reel free, no verdicts yet (the constructor calls it).
+  void reset();
 
   std::size_t state_size() const override { return 6; }
   std::string state_name(std::size_t i) const override;
@@ -131,8 +134,8 @@ class PlanarDeploymentSystem final : public HybridSystem {
   double tension(double t, const Vector& x) const;
   /// Called by the monitor at every recorded sample (grid, events, end).
   void monitor_sample(double t, const Vector& x);
-  /// Fills the verdicts and the final values; call once after the run.
-  PlanarDeploymentResult finish(const RunResult& run, const Vector& x_final);
+  /// The verdicts and final values of the run that just ended (the system keeps its state).
+  PlanarDeploymentResult finish(const RunResult& run, const Vector& x_final) const;
 
   enum Event : std::size_t {
     kEventT1 = 0,
@@ -188,5 +191,30 @@ PlanarDeploymentResult run_planar_deployment(const PlanarDeploymentConfig& confi
 /// The same on a system the caller owns (a recorder that reads its outputs needs it).
 PlanarDeploymentResult run_planar_deployment(PlanarDeploymentSystem& system, const RunOptions& options,
                                              const std::vector<Observer*>& extra_observers = {});
+
+/// Observer that tabulates the nominal trajectory from every sample the loop reports (grid,
+/// both sides of each event, end). Several events at one instant keep the first and the last
+/// sample there, so a jump is two samples with equal times.
+class NominalTrajectoryRecorder final : public Observer {
+ public:
+  explicit NominalTrajectoryRecorder(const PlanarDeploymentSystem& system) : system_(system) {}
+  void observe(double t, const Vector& x, OutputReason reason) override;
+  const std::vector<control::NominalSample>& samples() const { return samples_; }
+
+ private:
+  const PlanarDeploymentSystem& system_;
+  std::vector<control::NominalSample> samples_;
+};
+
+struct NominalRun {
+  control::NominalTrajectory trajectory;
+  PlanarDeploymentResult result;
+};
+
+/// Runs the planar program and returns its trajectory as a function of time (for the spatial
+/// model's deployers and thrusters). `options.output_interval_s` sets the table spacing.
+/// Throws std::runtime_error when the run fails or does not reach t_end: a nominal program
+/// must be a completed one.
+NominalRun build_nominal_trajectory(const PlanarDeploymentConfig& config, const RunOptions& options);
 
 }  // namespace kosmodyn::sim
