@@ -2,11 +2,12 @@
 // initialisers. Each kind lives in its own files (scenario/<kind>_scenario.{hpp,cpp}) and adds
 // one line here.
 #include "kosmodyn/scenario/registry.hpp"
+#include "kosmodyn/scenario/tether_planar_scenario.hpp"
 
 namespace kosmodyn::scenario {
 
 void register_builtin_kinds(Registry& registry) {
-  (void)registry;
+  registry.add(tether_planar_kind());
 }
 
 }  // namespace kosmodyn::scenario
