@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "kosmodyn/control/nominal_trajectory.hpp"
@@ -16,6 +18,11 @@ using sim::PlanarDeploymentConfig;
 using sim::PlanarDeploymentResult;
 
 namespace {
+std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 constexpr double kPi = 3.14159265358979323846;
 
 PlanarDeploymentConfig table1(double l0 = 0.2, double k_theta = -100.0) {
@@ -95,6 +102,8 @@ TEST(PlanarDeployment, StiffHubControlConvergesToTheAlignedClosedForm) {
   EXPECT_NEAR(r.end_of_braking_time_s, 600.0, 1e-8);
   EXPECT_NEAR(r.end_of_braking_length_m, l, 0.1);
   EXPECT_NEAR(r.end_of_braking_speed_mps, v, 2e-4);
+  RecordProperty("l_error_m", sci(r.end_of_braking_length_m - l));
+  RecordProperty("l_dot_error_mps", sci(r.end_of_braking_speed_mps - v));
   EXPECT_LT(r.max_abs_misalignment_rad, 1e-3);
 }
 
@@ -122,6 +131,11 @@ TEST(PlanarDeployment, Table1NominalProgram) {
   EXPECT_NEAR(rate, 8.64e-5, 0.01e-5);
   const double measured = (r.theta_t_dot_at_t_end_radps - r.spin_at_end_of_braking_radps) / (r.t_end_s - r.end_of_braking_time_s);
   EXPECT_NEAR(measured / rate, 1.0, 1e-3);
+  RecordProperty("l_t2_m", sci(r.end_of_braking_length_m));
+  RecordProperty("l_dot_t2_mps", sci(r.end_of_braking_speed_mps));
+  RecordProperty("t_end_s", sci(r.t_end_s));
+  RecordProperty("hub_rate_minus_omega_end", sci(r.theta_dot_at_t_end_radps - 0.1));
+  RecordProperty("spin_up_rate_ratio_minus_1", sci(measured / rate - 1.0));
   // Every constraint holds with the paper's F_min = 0.2 N.
   for (const auto& v : r.verdicts) EXPECT_TRUE(v.satisfied) << v.name << ": " << v.detail;
   EXPECT_GT(r.min_tension_N[1], 0.2);
@@ -199,6 +213,8 @@ TEST(PlanarDeployment, AngularMomentumBalanceOverTheWholeProgram) {
     const double H0 = models::angular_momentum(c.model, planar(x0));
     const double H1 = models::angular_momentum(c.model, planar(rr.x_end));
     EXPECT_NEAR(H1 - H0, rr.x_end[6], 1e-7 * std::max(std::fabs(H0), std::fabs(H1))) << "k_theta " << k_theta;
+    RecordProperty(k_theta == 0.0 ? "rel_H_defect_k0" : "rel_H_defect_k100",
+                   sci((H1 - H0 - rr.x_end[6]) / std::max(std::fabs(H0), std::fabs(H1))));
   }
 }
 
@@ -217,6 +233,7 @@ TEST(PlanarDeployment, EnergyBalanceBeforeTheArrest) {
   const double T0 = models::kinetic_energy(c.model, planar(x0));
   const double T1 = models::kinetic_energy(c.model, planar(rr.x_end));
   EXPECT_NEAR(T1 - T0, rr.x_end[7], 1e-7 * std::max(T0, T1));
+  RecordProperty("rel_T_defect", sci((T1 - T0 - rr.x_end[7]) / std::max(T0, T1)));
 }
 
 TEST(PlanarDeployment, NoHubControlHubSwingsAboutTheTethers) {
@@ -257,6 +274,11 @@ TEST(PlanarDeployment, NoHubControlHubSwingsAboutTheTethers) {
   const double Omega = omega * std::sqrt(3 * c.model.satellite_mass_kg * rr * (l + rr) / c.model.hub_inertia_kgm2);
   EXPECT_NEAR(period / (2 * kPi / Omega), 1.0, 0.01);
   EXPECT_NEAR(period, 3.24, 0.05);
+  RecordProperty("period_s", sci(period));
+  RecordProperty("period_ratio", sci(period / (2 * kPi / Omega)));
+  RecordProperty("mean_rate_diff_over_max", sci(sum_rate_diff / n / max_rate_diff));
+  RecordProperty("max_rate_diff", sci(max_rate_diff));
+  RecordProperty("tension_mean_ratio", sci(sum_tension / n / (c.model.satellite_mass_kg * (l + rr) * omega * omega)));
   // Oscillation ABOUT theta_t_dot: the mean difference is small against the amplitude.
   EXPECT_GT(max_rate_diff, 1e-4);
   EXPECT_LT(std::fabs(sum_rate_diff / n), 0.05 * max_rate_diff);
@@ -298,6 +320,8 @@ TEST(PlanarDeployment, TensionViolationIsLocatedExactly) {
     const double F = sys.tension(part.t_final_s, part.run.x_end);
     if (dt == 0.0) {
       EXPECT_NEAR(F, 0.4, 1e-7);
+      RecordProperty("F_at_violation_minus_Fmin", sci(F - 0.4));
+      RecordProperty("t_violation", sci(v.first_violation_time_s));
     } else {
       EXPECT_GT(F, 0.4);
     }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "kosmodyn/sim/program_designer.hpp"
 
@@ -14,6 +16,11 @@ using sim::DesignRequest;
 using sim::DesignResult;
 
 namespace {
+std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 DesignRequest perturbed_table1(int satellites = 3) {
   DesignRequest q;
   q.start.initial.l0_m = 0.2;
@@ -45,6 +52,12 @@ void expect_meets_targets(const DesignResult& d, double speed_bound) {
   EXPECT_NEAR(r.theta_t_dot_at_t_end_radps, 0.1, 1e-9);
   EXPECT_NEAR(r.theta_dot_at_t_end_radps, 0.1, 1e-6);
   for (const auto& v : r.verdicts) EXPECT_TRUE(v.satisfied) << v.name << ": " << v.detail;
+  ::testing::Test::RecordProperty("l_minus_l_end_m", sci(r.end_of_braking_length_m - 1000.0));
+  ::testing::Test::RecordProperty("residual_speed_mps", sci(r.end_of_braking_speed_mps));
+  ::testing::Test::RecordProperty("simulations", sci(d.simulations));
+  std::string ch;
+  for (const auto& c : d.changes) ch += c.name + "=" + sci(c.after) + " ";
+  ::testing::Test::RecordProperty("designed", ch);
 }
 }  // namespace
 
