@@ -391,5 +391,5 @@ TEST(NominalTrajectory, InterpolatesThePlanarRun) {
     EXPECT_NEAR(p.l_dot_mps, part.run.x_end[3], 1e-4) << t;
     EXPECT_NEAR(p.tension_N, sys.tension(t, part.run.x_end), 1e-3) << t;
   }
-  EXPECT_THROW(control::NominalTrajectory(std::vector<control::NominalSample>(1)), std::invalid_argument);
+  EXPECT_THROW(control::NominalTrajectory(std::vector<control::NominalTrajectorySample>(1)), std::invalid_argument);
 }

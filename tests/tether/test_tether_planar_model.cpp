@@ -195,7 +195,7 @@ TEST(TetherPlanarModel, ReelArrestConservesAngularMomentaAndReportsImpulse) {
 TEST(TetherPlanarModel, PerfectAlignmentGivesLinearBrakeDynamics) {
   // Digest §11: with theta == theta_t and theta_dot == theta_t_dot, F_in of eq. (10) cancels the
   // centrifugal term exactly and l_ddot = F cos(phi)/m - (k_v/m) l_dot.
-  const ctl::NominalProgram prog;  // Table 1
+  const ctl::DeploymentProgram prog;  // Table 1
   for (int n = 2; n <= 5; ++n) {
     const TetherPlanarModel model = table1(n);
     for (double l : {0.01, 3.0, 500.0, 1000.0}) {

@@ -21,7 +21,7 @@ std::string phase_name(DeploymentPhase phase) {
   return "unknown";
 }
 
-void validate(const NominalProgram& p) {
+void validate(const DeploymentProgram& p) {
   require(std::isfinite(p.thrust_N) && p.thrust_N >= 0.0, "thrust F0 must be >= 0 N, got " + std::to_string(p.thrust_N));
   require(std::isfinite(p.thrust_angle_rad) && std::fabs(p.thrust_angle_rad) < 3.14159265358979323846,
           "thrust angle phi must be in (-pi, pi) rad, got " + std::to_string(p.thrust_angle_rad));
@@ -41,11 +41,11 @@ bool thrust_on(DeploymentPhase phase) {
   return phase == DeploymentPhase::Thrust || phase == DeploymentPhase::SpinUp;
 }
 
-double thrust_for_phase(const NominalProgram& p, DeploymentPhase phase) {
+double thrust_for_phase(const DeploymentProgram& p, DeploymentPhase phase) {
   return thrust_on(phase) ? p.thrust_N : 0.0;
 }
 
-double thrust_schedule(const NominalProgram& p, double t, double t_end) {
+double thrust_schedule(const DeploymentProgram& p, double t, double t_end) {
   // Paper eq. (9), boundaries exactly as printed.
   if (t < p.t1_s) return p.thrust_N;
   if (t <= p.t2_s) return 0.0;
@@ -62,12 +62,12 @@ double centrifugal_tension_estimate(double m, double l, double r, double thd, do
   return m * (l + r) * w * w / 4.0;  // paper eq. (10)
 }
 
-double brake_force(const NominalProgram& p, double m, double l, double l_dot, double r, double thd,
+double brake_force(const DeploymentProgram& p, double m, double l, double l_dot, double r, double thd,
                    double ttd) {
   return centrifugal_tension_estimate(m, l, r, thd, ttd) + p.brake_gain_kgps * l_dot;  // paper eq. (10)
 }
 
-double hub_torque(const NominalProgram& p, double thd, double ttd) {
+double hub_torque(const DeploymentProgram& p, double thd, double ttd) {
   return p.hub_gain_kgm2ps * (thd - ttd);  // paper eq. (11)
 }
 

@@ -2,6 +2,9 @@
 // The paper's nominal deployment program for the tethered constellation (paper §"Nominal
 // deployment program", eqs. (9)-(11)): a relay thrust schedule on the satellites, a brake law
 // in the hub deployers, and a hub alignment torque. Pure functions: measurements in, commands out.
+// (Named DeploymentProgram, not NominalProgram: the spatial model's tabulated nominal input is
+// control::NominalProgram in control/deployer_law.hpp; control::NominalTrajectory, tabulated
+// from a planar run, is what can fill it.)
 //
 // Phases (the discrete state of a deployment; they change only at located events):
 //   Thrust   arc 1, 0 <= t < t1:       thrust F0, reel free under the brake law (10)
@@ -22,7 +25,7 @@ enum class DeploymentPhase { Thrust = 0, Brake = 1, SpinUp = 2, Done = 3 };
 /// "thrust", "brake", "spin_up", "done".
 std::string phase_name(DeploymentPhase phase);
 
-struct NominalProgram {
+struct DeploymentProgram {
   double thrust_N = 2.0;                          ///< F0 per satellite (paper Table 1)
   double thrust_angle_rad = 3.14159265358979323846 / 3.0;  ///< phi (paper Table 1: pi/3)
   double t1_s = 200.0;                            ///< end of arc 1 (paper Table 1: tau1 = 20, omega0 = 0.1)
@@ -33,14 +36,14 @@ struct NominalProgram {
 };
 
 /// Throws std::invalid_argument naming the bad field (t1 < t2, k_v >= 0, k_theta <= 0, ...).
-void validate(const NominalProgram& program);
+void validate(const DeploymentProgram& program);
 
 /// True when the satellite thrusters fire in this phase (relay schedule (9)).
 bool thrust_on(DeploymentPhase phase);
 /// Thrust magnitude F(t) of eq. (9) in this phase [N].
-double thrust_for_phase(const NominalProgram& program, DeploymentPhase phase);
+double thrust_for_phase(const DeploymentProgram& program, DeploymentPhase phase);
 /// Eq. (9) as a function of time, given the t_end that the run located [N].
-double thrust_schedule(const NominalProgram& program, double t_s, double t_end_s);
+double thrust_schedule(const DeploymentProgram& program, double t_s, double t_end_s);
 /// True while the reel pays out under the brake law (arcs 1 and 2).
 bool reel_free(DeploymentPhase phase);
 
@@ -48,10 +51,10 @@ bool reel_free(DeploymentPhase phase);
 double centrifugal_tension_estimate(double satellite_mass_kg, double l_m, double hub_radius_m,
                                     double theta_dot_radps, double theta_t_dot_radps);
 /// Brake law (10): F_c = F_in + k_v l_dot [N].
-double brake_force(const NominalProgram& program, double satellite_mass_kg, double l_m,
+double brake_force(const DeploymentProgram& program, double satellite_mass_kg, double l_m,
                    double l_dot_mps, double hub_radius_m, double theta_dot_radps,
                    double theta_t_dot_radps);
 /// Hub alignment torque (11): M_theta = k_theta (theta_dot - theta_t_dot) [N m].
-double hub_torque(const NominalProgram& program, double theta_dot_radps, double theta_t_dot_radps);
+double hub_torque(const DeploymentProgram& program, double theta_dot_radps, double theta_t_dot_radps);
 
 }  // namespace kosmodyn::control

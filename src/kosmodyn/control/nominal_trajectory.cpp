@@ -7,7 +7,7 @@
 
 namespace kosmodyn::control {
 
-NominalTrajectory::NominalTrajectory(std::vector<NominalSample> samples) : samples_(std::move(samples)) {
+NominalTrajectory::NominalTrajectory(std::vector<NominalTrajectorySample> samples) : samples_(std::move(samples)) {
   if (samples_.size() < 2) throw std::invalid_argument("nominal trajectory: need at least 2 samples, got " + std::to_string(samples_.size()));
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const auto& s = samples_[i];
@@ -24,9 +24,9 @@ NominalTrajectory::NominalTrajectory(std::vector<NominalSample> samples) : sampl
   }
 }
 
-NominalPoint NominalTrajectory::at(double t) const {
-  NominalPoint p;
-  auto fill = [&p](const NominalSample& s) {
+NominalTrajectoryPoint NominalTrajectory::at(double t) const {
+  NominalTrajectoryPoint p;
+  auto fill = [&p](const NominalTrajectorySample& s) {
     p.l_m = s.l_m;
     p.l_dot_mps = s.l_dot_mps;
     p.tension_N = s.tension_N;
@@ -44,9 +44,9 @@ NominalPoint NominalTrajectory::at(double t) const {
     // First sample with time > t; the segment [i-1, i] has t0 <= t < t1 and t0 < t1, and at a
     // jump time this picks the sample after the jump (right-continuity).
     const auto it = std::upper_bound(samples_.begin(), samples_.end(), t,
-                                     [](double v, const NominalSample& s) { return v < s.t_s; });
-    const NominalSample& b = *it;
-    const NominalSample& a = *(it - 1);
+                                     [](double v, const NominalTrajectorySample& s) { return v < s.t_s; });
+    const NominalTrajectorySample& b = *it;
+    const NominalTrajectorySample& a = *(it - 1);
     const double h = b.t_s - a.t_s;
     const double s = (t - a.t_s) / h;
     // Cubic Hermite basis for l with derivatives l_dot.

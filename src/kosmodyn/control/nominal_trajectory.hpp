@@ -15,7 +15,7 @@
 
 namespace kosmodyn::control {
 
-struct NominalSample {
+struct NominalTrajectorySample {
   double t_s = 0.0;
   double l_m = 0.0;
   double l_dot_mps = 0.0;
@@ -26,7 +26,7 @@ struct NominalSample {
   bool reel_locked = false;
 };
 
-struct NominalPoint {
+struct NominalTrajectoryPoint {
   double l_m = 0.0;
   double l_dot_mps = 0.0;
   double tension_N = 0.0;
@@ -42,17 +42,17 @@ class NominalTrajectory {
   NominalTrajectory() = default;
   /// Throws std::invalid_argument unless there are >= 2 samples with non-decreasing times (at
   /// most two samples at one time) and finite values.
-  explicit NominalTrajectory(std::vector<NominalSample> samples);
+  explicit NominalTrajectory(std::vector<NominalTrajectorySample> samples);
 
   /// The nominal values at time t (no allocation; binary search).
-  NominalPoint at(double t_s) const;
+  NominalTrajectoryPoint at(double t_s) const;
   double t_first_s() const { return samples_.front().t_s; }
   double t_last_s() const { return samples_.back().t_s; }
-  const std::vector<NominalSample>& samples() const { return samples_; }
+  const std::vector<NominalTrajectorySample>& samples() const { return samples_; }
   bool empty() const { return samples_.empty(); }
 
  private:
-  std::vector<NominalSample> samples_;
+  std::vector<NominalTrajectorySample> samples_;
 };
 
 }  // namespace kosmodyn::control

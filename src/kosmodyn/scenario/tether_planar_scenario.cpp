@@ -18,7 +18,7 @@ struct ModelSpecY {
 
 struct TopSpec {
   ModelSpecY model;
-  control::NominalProgram program;
+  control::DeploymentProgram program;
   sim::PlanarDeploymentInitial initial;
   sim::PlanarDeploymentTargets targets;
   bool stop_at_t_end = false;
@@ -57,8 +57,8 @@ const FieldTable<ModelSpecY>& model_table() {
   return t;
 }
 
-const FieldTable<control::NominalProgram>& program_table() {
-  using P = control::NominalProgram;
+const FieldTable<control::DeploymentProgram>& program_table() {
+  using P = control::DeploymentProgram;
   static const FieldTable<P> t{
       "tether_planar.program",
       "The nominal program: relay thrust (paper eq. (9)), brake law (10), hub torque (11).",

@@ -452,7 +452,7 @@ PlanarDeploymentResult run_planar_deployment(const PlanarDeploymentConfig& confi
 }
 
 void NominalTrajectoryRecorder::observe(double t, const Vector& x, OutputReason /*reason*/) {
-  control::NominalSample s;
+  control::NominalTrajectorySample s;
   s.t_s = t;
   s.l_m = x[0];
   s.l_dot_mps = x[3];

@@ -52,7 +52,7 @@ struct PlanarDeploymentTargets {
 
 struct PlanarDeploymentConfig {
   models::TetherPlanarModel model;
-  control::NominalProgram program;
+  control::DeploymentProgram program;
   PlanarDeploymentInitial initial;
   PlanarDeploymentTargets targets;
   bool stop_at_t_end = false;  ///< end the run at t_end (the designer) instead of t_final
@@ -199,11 +199,11 @@ class NominalTrajectoryRecorder final : public Observer {
  public:
   explicit NominalTrajectoryRecorder(const PlanarDeploymentSystem& system) : system_(system) {}
   void observe(double t, const Vector& x, OutputReason reason) override;
-  const std::vector<control::NominalSample>& samples() const { return samples_; }
+  const std::vector<control::NominalTrajectorySample>& samples() const { return samples_; }
 
  private:
   const PlanarDeploymentSystem& system_;
-  std::vector<control::NominalSample> samples_;
+  std::vector<control::NominalTrajectorySample> samples_;
 };
 
 struct NominalRun {
