@@ -252,3 +252,31 @@ TEST(TetherPlanarModel, HubPendulumFrequencyWithoutHubControl) {
     }
   }
 }
+
+TEST(TetherPlanarModel, PaperPrintedBRow1FailsTheNewtonCheck) {
+  // The Newton check above has power: the paper's printed B row 1 (digest §9.5),
+  //   Q_l - m (3 r thd^2 c - 6 r thd ttd c - 3 l ttd^2),
+  // differs from ours by 6 m r thd (thd - ttd) c and makes the satellites' radial Newton balance
+  // fail by far more than the check's tolerance whenever the hub and tethers spin at different rates.
+  const TetherPlanarModel model = table1(3);
+  TetherPlanarState x;
+  x.q = {100.0, 0.2, 0.1};
+  x.q_dot = {1.0, 0.12, 0.08};
+  const TetherPlanarInputs u{2.0, kPi / 3.0, 5.0, 0.0};
+  const double m = model.satellite_mass_kg, r = model.hub_radius_m;
+  const double c = std::cos(x.q[1] - x.q[2]);
+  const double thd = x.q_dot[1], ttd = x.q_dot[2];
+  Eigen::Vector3d B = generalized_forces(model, x.q, u) + velocity_terms(model, x);
+  const double printed_row1 = generalized_forces(model, x.q, u)[0] -
+                              m * (3 * r * thd * thd * c - 6 * r * thd * ttd * c - 3 * x.q[0] * ttd * ttd);
+  EXPECT_NEAR(B[0] - printed_row1, 6 * m * r * thd * (thd - ttd) * c, 1e-12);
+  B[0] = printed_row1;
+  const Eigen::Vector3d qdd = mass_matrix(model, x.q).ldlt().solve(B);
+  // Radial component (along the tether) of m a - F for satellite 0.
+  const double tt = x.q[2], th = x.q[1];
+  const Eigen::Vector2d acc = r * qdd[1] * e_perp(th) - r * thd * thd * e(th) + (qdd[0] - x.q[0] * ttd * ttd) * e(tt) +
+                              (2.0 * x.q_dot[0] * ttd + x.q[0] * qdd[2]) * e_perp(tt);
+  const Eigen::Vector2d force = u.thrust_N * (std::cos(u.thrust_angle_rad) * e(tt) + std::sin(u.thrust_angle_rad) * e_perp(tt)) -
+                                u.tension_N * e(tt);
+  EXPECT_GT((m * acc - force).norm(), 1e-3);
+}
