@@ -279,4 +279,5 @@ TEST(TetherPlanarModel, PaperPrintedBRow1FailsTheNewtonCheck) {
   const Eigen::Vector2d force = u.thrust_N * (std::cos(u.thrust_angle_rad) * e(tt) + std::sin(u.thrust_angle_rad) * e_perp(tt)) -
                                 u.tension_N * e(tt);
   EXPECT_GT((m * acc - force).norm(), 1e-3);
+  RecordProperty("newton_residual_N", std::to_string((m * acc - force).norm()));
 }
