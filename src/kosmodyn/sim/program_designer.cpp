@@ -364,7 +364,11 @@ DesignResult design_program(const DesignRequest& request) {
     lm.parameters.xtol = 1e-10;
     lm.parameters.ftol = 1e-12;
     Eigen::VectorXd u = ctx.u0;
-    lm.minimize(u);
+    const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(u);
+    if (status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation) {
+      out.method += "; the LM stopped on its run budget (" + std::to_string(request.max_function_evaluations) +
+                    "), the best point seen is used";
+    }
     candidate = apply(request.start, params, ctx.best_u);
   }
   // Exact closure of l(t2) = l_end on the closing parameter (its bounds respect t1 < t2).
