@@ -78,7 +78,7 @@ TEST(Registry, CommonKeyErrors) {
   EXPECT_EQ(load_error(replace(kGood, "name: osc\n", "")), "s.yaml:1: name: expected a string, got nothing (key missing)");
   EXPECT_EQ(load_error(replace(kGood, "name: osc", "name: a/b")), "s.yaml:1: name: expected a name of letters, digits, '_', '-' and '.', got \"a/b\"");
   EXPECT_EQ(load_error(replace(kGood, "method: rk4", "method: rk45")),
-            "s.yaml:4: integrator.method: expected one of rk4, dopri5, dop853, cvode, arkode-erk, arkode-dirk (did you mean 'rk4'?), got \"rk45\"");
+            "s.yaml:4: integrator.method: expected one of rk4, dopri5, dop853, cvode, arkode-erk (did you mean 'rk4'?), got \"rk45\"");
   EXPECT_EQ(load_error(replace(kGood, "fixed_step: 1 ms", "fixed_step: 1 mm")),
             "s.yaml:4: integrator.fixed_step: expected a time (s, min, h, day), got \"1 mm\" (a length)");
   EXPECT_EQ(load_error(replace(kGood, "fixed_step: 1 ms", "fixed_step: 1 ms, rtol: -1")),
@@ -114,4 +114,21 @@ TEST(Registry, DuplicateKindIsAProgrammingError) {
   r.add(kosmodyn::test::oscillator_kind());
   EXPECT_THROW(r.add(kosmodyn::test::oscillator_kind()), std::invalid_argument);
   EXPECT_EQ(r.names(), std::vector<std::string>{"oscillator"});
+}
+
+TEST(Registry, AModelConstructorRefusalIsStillOneScenarioLine) {
+  // A kind whose model rejects a value its table let through (std::invalid_argument): the
+  // loader still reports one ScenarioError line with the file, never a crash.
+  ks::Registry r;
+  r.add({"picky", "Rejects everything.", &kosmodyn::test::oscillator_table(),
+         [](const ks::Node&, const ks::CommonSpec&) -> std::unique_ptr<ks::Job> {
+           throw std::invalid_argument("PickyModel: omega must be rational");
+         }});
+  const std::string text = replace(kGood, "kind: oscillator", "kind: picky");
+  try {
+    ks::load_scenario_text(text, "s.yaml", r);
+    ADD_FAILURE() << "no exception";
+  } catch (const ks::ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), "s.yaml:1: (top level): expected a consistent picky scenario, got PickyModel: omega must be rational");
+  }
 }
