@@ -96,8 +96,8 @@ TEST_F(Cli, BadCommandLineIsExit2WithOneLine) {
   }
 }
 
-TEST_F(Cli, CheckDefaultScenario) {
-  const std::string file = source("scenarios/default.yaml");
+TEST_F(Cli, CheckIntermediateAxisExample) {
+  const std::string file = source("scenarios/examples/intermediate_axis_flip.yaml");
   const Result r = run("check '" + file + "'");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "ok: " + file + " (rigid_body)\n");
@@ -203,14 +203,14 @@ TEST_F(Cli, SchemaEqualsCommittedReference) {
   EXPECT_TRUE(r.out == slurp(source("docs/scenario-reference.md"))) << "regenerate: kosmodyn schema --out docs/scenario-reference.md";
 }
 
-// The default scenario: a torque-free body with principal moments I1 < I2 < I3 spun near its
+// The intermediate-axis example: a torque-free body with principal moments I1 < I2 < I3 spun near its
 // intermediate axis. Torque-free motion (Landau & Lifshitz, Mechanics §37): for
 // M^2 > 2 E I2, w2 = c sn(tau, k) with tau = t sqrt((I3 - I2)(M^2 - 2 E I1) / (I1 I2 I3)) and
 // k^2 = (I2 - I1)(2 E I3 - M^2) / ((I3 - I2)(M^2 - 2 E I1)); for M^2 < 2 E I2 the same with
 // I1 and I3 exchanged. sn changes sign every 2 K(k) in tau, so the intermediate-axis rate w2
 // flips sign at intervals of exactly 2 K(k) / (d tau / d t).
-TEST_F(Cli, DefaultScenarioShowsTheIntermediateAxisFlipAtTheAnalyticPeriod) {
-  const Result r = run("run '" + source("scenarios/default.yaml") + "' --out out");
+TEST_F(Cli, IntermediateAxisExampleShowsTheFlipAtTheAnalyticPeriod) {
+  const Result r = run("run '" + source("scenarios/examples/intermediate_axis_flip.yaml") + "' --out out");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(slurp(dir_ / "out" / "summary.json"));
   EXPECT_EQ(s["results"]["invariants_verdict"], "conserved");

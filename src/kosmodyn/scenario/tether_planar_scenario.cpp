@@ -276,6 +276,9 @@ void TetherPlanarJob::add_results(const sim::RunResult& result, nlohmann::json& 
   const sim::Vector x_end = result.x_end.size() == 6 ? result.x_end : system_.initial_state();
   const sim::PlanarDeploymentResult r = system_.finish(result, x_end);
   results = planar_result_json(r);
+  // The geometry a viewer needs to draw the star from l, theta, theta_t (report playback).
+  results["model"] = {{"satellite_count", spec_.config.model.satellite_count},
+                      {"hub_radius", spec_.config.model.hub_radius_m}};
   if (!r.failure.empty()) warnings.push_back("deployment failed: " + r.failure);
   for (const auto& v : r.verdicts) {
     if (!v.satisfied) warnings.push_back("constraint violated: " + v.name + ": " + v.detail);
