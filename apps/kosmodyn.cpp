@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands/commands.hpp"
+#include "commands/design.hpp"
 #include "commands/report.hpp"
 #include "kosmodyn/scenario/node.hpp"
 #include "kosmodyn/sim/system.hpp"
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   add_check_command(app, action);
   add_schema_command(app, action);
   add_disturbances_command(app, action);
+  add_design_command(app, action);
   add_report_command(app);
   add_montecarlo_command(app);
   // Subcommands either store an Action (run, check, schema) or (report) do their work in their CLI11

@@ -4,6 +4,7 @@
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 #include "kosmodyn/scenario/rigid_body_scenario.hpp"
+#include "kosmodyn/scenario/tether_planar_scenario.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 
 namespace kosmodyn::scenario {
@@ -11,6 +12,7 @@ namespace kosmodyn::scenario {
 void register_builtin_kinds(Registry& registry) {
   registry.add(rigid_body_kind());
   registry.add(orbit_attitude_kind());
+  registry.add(tether_planar_kind());
   registry.add(tether_spatial_kind());
 }
 
