@@ -49,3 +49,6 @@ if(KOSMODYN_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+
+# Python bindings (python/CMakeLists.txt; on when pybind11 and python3-dev are found).
+add_subdirectory(python)

@@ -7,7 +7,7 @@ PACKAGES=(
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev librandom123-dev liberfa-dev
   libssl-dev
-  python3
+  python3 python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,0 +1,192 @@
+"""kosmodyn: spacecraft attitude and tethered-formation simulation, from Python.
+
+    import kosmodyn
+    sc = kosmodyn.Scenario.from_file("scenarios/fig3_nominal.yaml")
+    sc.set("run.t_final", "100 s")          # re-checked by the scenario loader
+    run = sc.run()                          # the GIL is released while it runs
+    run.time, run["l"], run.units["l"], run.summary["run"]["ok"]
+
+Bad input raises kosmodyn.ScenarioError (a ValueError) with the loader's one-line message
+"FILE:LINE: KEY.PATH: expected ..., got ...".
+"""
+from __future__ import annotations
+
+import os as _os
+from typing import Any, Dict, Iterator, List, Optional, Tuple
+
+import numpy as _np
+
+from . import _kosmodyn
+from ._kosmodyn import Registry, ScenarioError, builtin_registry
+
+__version__ = _kosmodyn.__version__
+__all__ = ["Scenario", "Run", "ScenarioError", "Registry", "builtin_registry", "kinds", "__version__"]
+
+
+def kinds() -> List[str]:
+    """Names of the built-in scenario kinds (the values `kind:` may take)."""
+    return builtin_registry().kinds()
+
+
+class Run:
+    """The result of one run, held in memory.
+
+    Every array is a numpy array that owns its data (a copy made when the run ended), so it
+    stays valid after the Scenario and the Run are gone.
+
+    Attributes:
+        ok: True when the run reached t_final (or a Stop event) without failing.
+        failure: one line "run failed: t = ... s: ..." when not ok, else "".
+        t_end: time the run ended [s].
+        time: the time column [s] (grid points, events before and after, the end).
+        series: dict signal name -> numpy array, in the system's signal order.
+        units: dict signal name -> SI unit text.
+        reasons: why each row was recorded ("initial", "grid", "event_before", ...).
+        events: list of {"t_s", "name", "index"}.
+        summary: the summary.json document as a dict.
+    """
+
+    def __init__(self, data: Dict[str, Any]):
+        self.ok: bool = data["ok"]
+        self.failure: str = data["failure"]
+        self.t_end: float = data["t_end_s"]
+        self.time: _np.ndarray = data["time"]
+        self.series: Dict[str, _np.ndarray] = data["series"]
+        self.units: Dict[str, str] = data["units"]
+        self.reasons: List[str] = data["reasons"]
+        self.events: List[Dict[str, Any]] = data["events"]
+        self.summary: Dict[str, Any] = data["summary"]
+
+    @property
+    def t(self) -> _np.ndarray:
+        """Same as `time`."""
+        return self.time
+
+    @property
+    def signals(self) -> List[str]:
+        """Signal names in the system's order."""
+        return list(self.series.keys())
+
+    def __getitem__(self, name: str) -> _np.ndarray:
+        try:
+            return self.series[name]
+        except KeyError:
+            raise KeyError(f"no signal '{name}' in this run; signals: {', '.join(self.series)}") from None
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.series
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.series)
+
+    def matching(self, prefix: str) -> List[str]:
+        """Signal names that start with `prefix` (e.g. "tether1." or "body.w_B")."""
+        return [n for n in self.series if n.startswith(prefix)]
+
+    def label(self, name: str) -> str:
+        """"name [unit]" as in the CSV header."""
+        return f"{name} [{self.units[name]}]"
+
+    def to_csv(self, path: str) -> None:
+        """Writes the columns as CSV with the same header as timeseries.csv."""
+        header = ",".join(["t [s]"] + [self.label(n) for n in self.series])
+        data = _np.column_stack([self.time] + [self.series[n] for n in self.series])
+        _np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.17g")
+
+    def __repr__(self) -> str:
+        state = "ok" if self.ok else self.failure
+        return f"<kosmodyn.Run {len(self.time)} rows x {len(self.series)} signals, t_end={self.t_end:g} s, {state}>"
+
+
+class Scenario:
+    """A checked scenario: its YAML text and the loaded, validated result.
+
+    Build one with Scenario.from_file(path) or Scenario.from_string(text). Every change goes
+    through set(), which writes the value into the YAML text and checks the whole scenario
+    again with the same loader as `kosmodyn run`; a bad value raises ScenarioError and leaves
+    the scenario as it was.
+    """
+
+    def __init__(self, handle: "_kosmodyn._Scenario"):
+        self._h = handle
+
+    @classmethod
+    def from_file(cls, path: "str | os.PathLike[str]", registry: Optional[Registry] = None) -> "Scenario":
+        """Loads and checks a scenario file. Messages name the file as given."""
+        return cls(_kosmodyn._Scenario.from_file(_os.fspath(path), registry))
+
+    @classmethod
+    def from_string(cls, text: str, name: str = "<string>", registry: Optional[Registry] = None) -> "Scenario":
+        """Loads and checks a scenario from YAML text; `name` stands for the file in messages."""
+        return cls(_kosmodyn._Scenario(text, name, registry))
+
+    def set(self, path: str, value: Any) -> "Scenario":
+        """Sets the value at a key path ("run.t_final", "satellites[1].mass") and re-checks.
+
+        `value` may be a str with a unit ("100 s", "10 deg/s"), a number (SI), a bool, a list
+        (vectors: [0.1, 0, 0] or ["1 deg/s", 0, 0]) or a dict ({"value": 10, "unit": "deg"}).
+        Returns self, so calls chain. Raises ScenarioError for a bad value or path.
+        """
+        self._h.set(path, value)
+        return self
+
+    def get(self, path: str) -> Any:
+        """The value at a key path as written in the YAML (numbers as numbers, "100 s" as str),
+        or None when the key is absent (the default applies)."""
+        return self._h.get(path)
+
+    def copy(self) -> "Scenario":
+        """An independent scenario with the same text."""
+        return Scenario(_kosmodyn._Scenario(self._h.yaml, self._h.file, self._h.registry))
+
+    def run(self) -> Run:
+        """Runs the scenario from its initial state (a fresh system each call) in memory."""
+        return Run(self._h.run())
+
+    @property
+    def yaml(self) -> str:
+        """The current YAML text (with every set() applied)."""
+        return self._h.yaml
+
+    def save(self, path: "str | os.PathLike[str]") -> None:
+        """Writes the current YAML text, e.g. for `kosmodyn run`."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self._h.yaml)
+
+    @property
+    def file(self) -> str:
+        return self._h.file
+
+    @property
+    def name(self) -> str:
+        return self._h.name
+
+    @property
+    def kind(self) -> str:
+        return self._h.kind
+
+    @property
+    def description(self) -> str:
+        return self._h.description
+
+    @property
+    def t_final(self) -> float:
+        """End time of the run [s]."""
+        return self._h.t_final
+
+    @property
+    def output_interval(self) -> float:
+        """Output grid spacing [s]."""
+        return self._h.output_interval
+
+    @property
+    def integrator(self) -> str:
+        return self._h.integrator
+
+    @property
+    def signals(self) -> List[Tuple[str, str]]:
+        """(name, unit) of every recorded signal."""
+        return self._h.signals
+
+    def __repr__(self) -> str:
+        return f"<kosmodyn.Scenario {self.name!r} kind={self.kind} from {self.file}>"

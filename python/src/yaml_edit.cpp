@@ -1,0 +1,321 @@
+#include "yaml_edit.hpp"
+
+#include <cctype>
+#include <optional>
+#include <stdexcept>
+
+#include "kosmodyn/scenario/node.hpp"
+
+namespace kosmodyn::python {
+
+using scenario::ScenarioError;
+using scenario::format_error;
+
+std::vector<PathStep> parse_key_path(const std::string& path) {
+  std::vector<PathStep> out;
+  std::size_t i = 0;
+  const auto bad = [&](const std::string& why) {
+    throw std::invalid_argument("key path '" + path + "': " + why);
+  };
+  if (path.empty()) bad("expected a key path such as run.t_final, got an empty string");
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos) bad("expected ']' after '['");
+      const std::string digits = path.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+        bad("expected a list index of digits in [], got '" + digits + "'");
+      out.emplace_back(static_cast<std::size_t>(std::stoull(digits)));
+      i = close + 1;
+      if (i < path.size() && path[i] == '.') {
+        ++i;
+        if (i == path.size()) bad("expected a key after the last '.'");
+      }
+      continue;
+    }
+    std::size_t end = path.find_first_of(".[", i);
+    if (end == std::string::npos) end = path.size();
+    const std::string key = path.substr(i, end - i);
+    if (key.empty()) bad("expected a key between separators");
+    out.emplace_back(key);
+    i = end;
+    if (i < path.size() && path[i] == '.') {
+      ++i;
+      if (i == path.size()) bad("expected a key after the last '.'");
+    }
+  }
+  return out;
+}
+
+std::string key_path_text(const std::vector<PathStep>& steps, std::size_t count) {
+  std::string s;
+  for (std::size_t i = 0; i < count && i < steps.size(); ++i) {
+    if (const auto* k = std::get_if<std::string>(&steps[i])) {
+      if (!s.empty()) s += '.';
+      s += *k;
+    } else {
+      s += "[" + std::to_string(std::get<std::size_t>(steps[i])) + "]";
+    }
+  }
+  return s;
+}
+
+std::string flow_text(const YAML::Node& value) {
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << value;
+  return e.c_str();
+}
+
+namespace {
+
+std::string dump(const YAML::Node& n) { return flow_text(n); }
+
+int line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 1; }
+
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined()) return "nothing";
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "an empty value";
+    case YAML::NodeType::Scalar: return "\"" + n.Scalar() + "\"";
+    case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " element" : " elements");
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "nothing";
+  }
+}
+
+// The child under `key` of a mapping, found without creating it (const lookup), together
+// with its key node (whose mark is the key's place in the text).
+struct Found {
+  YAML::Node key, value;
+};
+std::optional<Found> find_key(const YAML::Node& map, const std::string& key) {
+  for (auto it = map.begin(); it != map.end(); ++it)
+    if (it->first.IsScalar() && it->first.Scalar() == key) return Found{it->first, it->second};
+  return std::nullopt;
+}
+
+// Where the walk along the path ended.
+struct Walk {
+  std::vector<YAML::Node> chain;  ///< chain[i] is the node reached after i steps (chain[0] = root)
+  std::size_t found = 0;          ///< number of steps that exist (== steps.size(): target exists)
+};
+
+Walk walk(const YAML::Node& root, const std::vector<PathStep>& steps, const std::string& file) {
+  Walk w;
+  w.chain.push_back(root);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const YAML::Node cur = w.chain.back();
+    const std::string where = key_path_text(steps, i);
+    if (const auto* key = std::get_if<std::string>(&steps[i])) {
+      if (!cur.IsMap()) {
+        throw ScenarioError(format_error(file, line_of(cur), where, "a mapping that can hold the key '" + *key + "'",
+                                         describe(cur)));
+      }
+      const auto f = find_key(cur, *key);
+      if (!f) return w;
+      w.chain.push_back(f->value);
+    } else {
+      const std::size_t idx = std::get<std::size_t>(steps[i]);
+      if (!cur.IsSequence()) {
+        throw ScenarioError(format_error(file, line_of(cur), where, "a list to index with [" + std::to_string(idx) + "]",
+                                         describe(cur)));
+      }
+      if (idx >= cur.size()) {
+        throw ScenarioError(format_error(file, line_of(cur), key_path_text(steps, i + 1),
+                                         "an index below " + std::to_string(cur.size()) + " (the list's length)",
+                                         std::to_string(idx)));
+      }
+      w.chain.push_back(cur[idx]);
+    }
+    ++w.found;
+  }
+  return w;
+}
+
+bool is_flow(const YAML::Node& n) { return n.Style() == YAML::EmitterStyle::Flow; }
+
+// End (one past) of the value text starting at `pos`, or nullopt when it cannot be delimited
+// here (block scalars, anchors, aliases, tags, block collections).
+std::optional<std::size_t> value_end(const std::string& s, std::size_t pos, bool in_flow) {
+  if (pos >= s.size()) return std::nullopt;
+  const char c = s[pos];
+  if (c == '"') {
+    for (std::size_t i = pos + 1; i < s.size(); ++i) {
+      if (s[i] == '\\') ++i;
+      else if (s[i] == '"') return i + 1;
+    }
+    return std::nullopt;
+  }
+  if (c == '\'') {
+    for (std::size_t i = pos + 1; i < s.size(); ++i) {
+      if (s[i] == '\'') {
+        if (i + 1 < s.size() && s[i + 1] == '\'') ++i;
+        else return i + 1;
+      }
+    }
+    return std::nullopt;
+  }
+  if (c == '[' || c == '{') {
+    int depth = 0;
+    for (std::size_t i = pos; i < s.size(); ++i) {
+      const char d = s[i];
+      if (d == '"' || d == '\'') {
+        const auto e = value_end(s, i, true);
+        if (!e) return std::nullopt;
+        i = *e - 1;
+      } else if (d == '#' && i > 0 && std::isspace(static_cast<unsigned char>(s[i - 1]))) {
+        const std::size_t nl = s.find('\n', i);
+        if (nl == std::string::npos) return std::nullopt;
+        i = nl;
+      } else if (d == '[' || d == '{') {
+        ++depth;
+      } else if (d == ']' || d == '}') {
+        if (--depth == 0) return i + 1;
+      }
+    }
+    return std::nullopt;
+  }
+  if (c == '|' || c == '>' || c == '&' || c == '*' || c == '!' || (c == '-' && pos + 1 < s.size() && s[pos + 1] == ' '))
+    return std::nullopt;
+  // A plain scalar: to the end of the line or a comment (" #"), in flow context also to the
+  // next ',', ']' or '}'. Trailing blanks are not part of it.
+  std::size_t i = pos;
+  for (; i < s.size(); ++i) {
+    const char d = s[i];
+    if (d == '\n' || d == '\r') break;
+    if (d == '#' && i > pos && std::isspace(static_cast<unsigned char>(s[i - 1]))) break;
+    if (in_flow && (d == ',' || d == ']' || d == '}')) break;
+  }
+  while (i > pos && std::isspace(static_cast<unsigned char>(s[i - 1]))) --i;
+  return i;
+}
+
+// The node built for the part of the path that does not exist yet: {k1: {k2: value}}.
+YAML::Node nested(const std::vector<PathStep>& steps, std::size_t from, const YAML::Node& value,
+                  const std::string& file, int line) {
+  YAML::Node v = value;
+  for (std::size_t j = steps.size(); j-- > from;) {
+    const auto* key = std::get_if<std::string>(&steps[j]);
+    if (!key) {
+      throw ScenarioError(format_error(file, line, key_path_text(steps, j + 1),
+                                       "a list element that exists (set the whole list instead)", "nothing"));
+    }
+    if (j == from) break;
+    YAML::Node m(YAML::NodeType::Map);
+    m[*key] = v;
+    v = YAML::Node(m);
+  }
+  return v;
+}
+
+// True when `text` parses and holds `value` at `steps`.
+bool holds(const std::string& text, const std::vector<PathStep>& steps, const YAML::Node& value, const std::string& file) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    const Walk w = walk(root, steps, file);
+    return w.found == steps.size() && dump(w.chain.back()) == dump(value);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::optional<std::string> edit_in_place(const std::string& text, const YAML::Node& root, const std::vector<PathStep>& steps,
+                                         const Walk& w, const YAML::Node& value, const std::string& file) {
+  const std::string flow = flow_text(value);
+  if (flow.find('\n') != std::string::npos) return std::nullopt;
+  if (w.found == steps.size()) {
+    // Replace the existing value where it is written.
+    const YAML::Node target = w.chain.back();
+    const YAML::Node parent = w.chain[w.chain.size() - 2];
+    if (!target.IsDefined() || target.IsNull() || target.Mark().pos < 0) return std::nullopt;
+    if ((target.IsMap() || target.IsSequence()) && !is_flow(target)) return std::nullopt;
+    const auto pos = static_cast<std::size_t>(target.Mark().pos);
+    const auto end = value_end(text, pos, is_flow(parent));
+    if (!end) return std::nullopt;
+    // The cut must be exactly the old value (guards against marks that point elsewhere).
+    try {
+      if (dump(YAML::Load(text.substr(pos, *end - pos))) != dump(target)) return std::nullopt;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    return text.substr(0, pos) + flow + text.substr(*end);
+  }
+  // Add the missing key (and any missing sections below it) to the mapping reached so far.
+  const YAML::Node map = w.chain.back();
+  const auto* key = std::get_if<std::string>(&steps[w.found]);
+  if (!key || !map.IsMap() || is_flow(map)) return std::nullopt;
+  const YAML::Node v = nested(steps, w.found, value, file, line_of(map));
+  const std::string entry = flow_text(YAML::Node(*key)) + ": " + flow_text(v);
+  if (entry.find('\n') != std::string::npos) return std::nullopt;
+  if (w.found == 0) {
+    (void)root;
+    std::string out = text;
+    if (!out.empty() && out.back() != '\n') out += '\n';
+    return out + entry + "\n";
+  }
+  // Before the first key of the block mapping that starts its own line (indented only).
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const YAML::Mark m = it->first.Mark();
+    if (m.pos < 0 || m.column < 0 || m.pos < m.column) continue;
+    const auto line_start = static_cast<std::size_t>(m.pos - m.column);
+    const std::string prefix = text.substr(line_start, static_cast<std::size_t>(m.column));
+    if (prefix.find_first_not_of(' ') != std::string::npos) continue;
+    return text.substr(0, line_start) + prefix + entry + "\n" + text.substr(line_start);
+  }
+  return std::nullopt;
+}
+
+std::string re_emit(const std::string& text, const std::vector<PathStep>& steps, const YAML::Node& value,
+                    const std::string& file) {
+  YAML::Node root = YAML::Load(text);
+  const Walk w = walk(root, steps, file);
+  YAML::Node parent = w.chain[w.found == steps.size() ? w.chain.size() - 2 : w.chain.size() - 1];
+  const std::size_t at = w.found == steps.size() ? steps.size() - 1 : w.found;
+  const YAML::Node v = at + 1 == steps.size() ? value : nested(steps, at, value, file, line_of(parent));
+  if (const auto* key = std::get_if<std::string>(&steps[at])) {
+    parent[*key] = v;
+  } else {
+    parent[std::get<std::size_t>(steps[at])] = v;
+  }
+  YAML::Emitter e;
+  e << root;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace
+
+EditResult set_value(const std::string& text, const std::string& file_name, const std::string& path,
+                     const YAML::Node& value) {
+  std::vector<PathStep> steps;
+  try {
+    steps = parse_key_path(path);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(file_name + ": " + e.what());
+  }
+  // Same parse (and parse error message) as the loader.
+  const YAML::Node root = scenario::Node::load_string(text, file_name).yaml();
+  const Walk w = walk(root, steps, file_name);
+  if (auto edited = edit_in_place(text, root, steps, w, value, file_name); edited && holds(*edited, steps, value, file_name))
+    return {*edited, true};
+  std::string out = re_emit(text, steps, value, file_name);
+  if (!holds(out, steps, value, file_name))
+    throw std::logic_error("kosmodyn.Scenario.set: could not write '" + path + "' into the YAML document");
+  return {out, false};
+}
+
+YAML::Node get_value(const std::string& text, const std::string& file_name, const std::string& path) {
+  std::vector<PathStep> steps;
+  try {
+    steps = parse_key_path(path);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(file_name + ": " + e.what());
+  }
+  const YAML::Node root = scenario::Node::load_string(text, file_name).yaml();
+  const Walk w = walk(root, steps, file_name);
+  if (w.found != steps.size()) return YAML::Node(YAML::NodeType::Undefined);
+  return w.chain.back();
+}
+
+}  // namespace kosmodyn::python
