@@ -28,7 +28,8 @@ message(STATUS "kosmodyn: Python bindings for ${Python3_EXECUTABLE} (${Python3_V
 set(KOSMODYN_PY_DIR ${CMAKE_CURRENT_BINARY_DIR})
 set(KOSMODYN_PY_GLUE ${CMAKE_CURRENT_SOURCE_DIR}/src/yaml_edit.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/memory_run.cpp)
 
-pybind11_add_module(_kosmodyn src/bindings.cpp ${KOSMODYN_PY_GLUE})
+# NO_EXTRAS: no LTO (a link of minutes on 2 cores for no measurable gain in glue code).
+pybind11_add_module(_kosmodyn NO_EXTRAS src/bindings.cpp ${KOSMODYN_PY_GLUE})
 target_link_libraries(_kosmodyn PRIVATE kosmodyn_core)
 target_include_directories(_kosmodyn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(_kosmodyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KOSMODYN_PY_DIR}/kosmodyn)
@@ -51,7 +52,7 @@ add_custom_target(kosmodyn_python ALL DEPENDS _kosmodyn kosmodyn_python_files)
 if(KOSMODYN_BUILD_TESTS)
   # Test-only scenario kinds (a torque-free rigid body on sim::RigidBodySystem) in a module of
   # their own, so that the shipped registry holds only the library's kinds.
-  pybind11_add_module(_kosmodyn_testing tests/testing_module.cpp)
+  pybind11_add_module(_kosmodyn_testing NO_EXTRAS tests/testing_module.cpp)
   target_link_libraries(_kosmodyn_testing PRIVATE kosmodyn_core)
   set_target_properties(_kosmodyn_testing PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KOSMODYN_PY_DIR})
   add_dependencies(kosmodyn_python _kosmodyn_testing)

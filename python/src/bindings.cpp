@@ -39,12 +39,12 @@ py::object json_to_py(const nlohmann::json& j) {
     case nlohmann::json::value_t::array: {
       py::list l;
       for (const auto& e : j) l.append(json_to_py(e));
-      return std::move(l);
+      return l;
     }
     case nlohmann::json::value_t::object: {
       py::dict d;
       for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = json_to_py(it.value());
-      return std::move(d);
+      return d;
     }
     default: return py::none();
   }
@@ -73,8 +73,9 @@ YAML::Node py_to_yaml(const py::handle& v) {
     for (auto e : v.cast<py::sequence>()) s.push_back(py_to_yaml(e));
     return s;
   }
-  if (py::hasattr(v, "__index__")) return YAML::Node(py::str(py::int_(v)).cast<std::string>());
-  if (py::hasattr(v, "__float__")) return py_to_yaml(py::float_(v));
+  const py::object o = py::reinterpret_borrow<py::object>(v);
+  if (py::hasattr(o, "__index__")) return YAML::Node(py::str(py::int_(o)).cast<std::string>());
+  if (py::hasattr(o, "__float__")) return py_to_yaml(py::float_(o));
   throw py::type_error("kosmodyn: cannot write a " + py::str(py::type::of(v)).cast<std::string>() +
                        " into a scenario (expected str, int, float, bool, list or dict)");
 }
@@ -103,11 +104,11 @@ py::object yaml_to_py(const YAML::Node& n) {
   if (n.IsSequence()) {
     py::list l;
     for (const auto& e : n) l.append(yaml_to_py(e));
-    return std::move(l);
+    return l;
   }
   py::dict d;
   for (auto it = n.begin(); it != n.end(); ++it) d[py::str(it->first.Scalar())] = yaml_to_py(it->second);
-  return std::move(d);
+  return d;
 }
 
 // A numpy array that owns a copy of `v`.

@@ -54,7 +54,10 @@ std::string key_path_text(const std::vector<PathStep>& steps, std::size_t count)
       if (!s.empty()) s += '.';
       s += *k;
     } else {
-      s += "[" + std::to_string(std::get<std::size_t>(steps[i])) + "]";
+      // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
+      s += '[';
+      s += std::to_string(std::get<std::size_t>(steps[i]));
+      s += ']';
     }
   }
   return s;
@@ -245,10 +248,20 @@ std::optional<std::string> edit_in_place(const std::string& text, const YAML::No
   // Add the missing key (and any missing sections below it) to the mapping reached so far.
   const YAML::Node map = w.chain.back();
   const auto* key = std::get_if<std::string>(&steps[w.found]);
-  if (!key || !map.IsMap() || is_flow(map)) return std::nullopt;
+  if (!key || !map.IsMap()) return std::nullopt;
   const YAML::Node v = nested(steps, w.found, value, file, line_of(map));
   const std::string entry = flow_text(YAML::Node(*key)) + ": " + flow_text(v);
   if (entry.find('\n') != std::string::npos) return std::nullopt;
+  if (is_flow(map)) {
+    // {a: 1, b: 2} -> {a: 1, b: 2, key: value}: before the closing brace.
+    if (map.Mark().pos < 0) return std::nullopt;
+    const auto pos = static_cast<std::size_t>(map.Mark().pos);
+    if (pos >= text.size() || text[pos] != '{') return std::nullopt;
+    const auto end = value_end(text, pos, true);
+    if (!end) return std::nullopt;
+    const std::size_t close = *end - 1;
+    return text.substr(0, close) + (map.size() > 0 ? ", " : "") + entry + text.substr(close);
+  }
   if (w.found == 0) {
     (void)root;
     std::string out = text;
