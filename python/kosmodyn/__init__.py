@@ -57,6 +57,40 @@ class Run:
         self.events: List[Dict[str, Any]] = data["events"]
         self.summary: Dict[str, Any] = data["summary"]
 
+    @classmethod
+    def from_files(cls, csv_path: str, summary_path: Optional[str] = None) -> "Run":
+        """A Run read back from `kosmodyn run` output: timeseries.csv and, when given (or found
+        beside it), summary.json. Reasons are not in the CSV and read as "unknown"."""
+        import json
+
+        with open(csv_path, encoding="utf-8") as f:
+            header = f.readline().rstrip("\n").split(",")
+        data = _np.loadtxt(csv_path, delimiter=",", skiprows=1, ndmin=2)
+        names, units = [], {}
+        for cell in header[1:]:
+            name, _, unit = cell.partition(" [")
+            names.append(name)
+            units[name] = unit[:-1] if unit.endswith("]") else unit
+        if summary_path is None:
+            candidate = _os.path.join(_os.path.dirname(csv_path), "summary.json")
+            summary_path = candidate if _os.path.exists(candidate) else None
+        summary: Dict[str, Any] = {}
+        if summary_path:
+            with open(summary_path, encoding="utf-8") as f:
+                summary = json.load(f)
+        run = summary.get("run", {})
+        return cls({
+            "ok": bool(run.get("ok", True)),
+            "failure": run.get("failure", ""),
+            "t_end_s": float(run.get("t_end_s", data[-1, 0] if len(data) else 0.0)),
+            "time": _np.ascontiguousarray(data[:, 0]),
+            "series": {n: _np.ascontiguousarray(data[:, i + 1]) for i, n in enumerate(names)},
+            "units": units,
+            "reasons": ["unknown"] * len(data),
+            "events": summary.get("events", []),
+            "summary": summary,
+        })
+
     @property
     def t(self) -> _np.ndarray:
         """Same as `time`."""
