@@ -28,6 +28,9 @@ void MemoryRecorder::reserve_for(const RunOptions& options) {
 
 void MemoryRecorder::observe(double t, const Vector& x, OutputReason reason) {
   if (reason == OutputReason::Sample) return;  // as the CSV recorder: ticks are not rows
+  // After a failure the loop reports its last accepted state as Final, which can lie before
+  // grid rows already taken from that step's dense output: time columns stay increasing.
+  if (!t_s_.empty() && t < t_s_.back()) return;
   y_.setZero();
   system_.outputs(t, x, y_);
   check_outputs_finite(signals_, t, y_);

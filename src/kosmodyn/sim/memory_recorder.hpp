@@ -10,6 +10,10 @@
 // events add rows. Used by the Python bindings and Monte Carlo drivers that want results
 // without files.
 //
+// The time column never decreases: a row earlier than the last kept one (the Final state of
+// a failed run, taken at the loop's last accepted step, which may precede grid rows already
+// produced from that step's dense output) is not kept.
+//
 // Like the CSV recorder, a non-finite output is refused: observe() throws IntegrationError
 // naming the signal and the time (sim::check_outputs_finite), and the row is not kept.
 #include <cstddef>
