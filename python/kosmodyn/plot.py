@@ -62,7 +62,8 @@ def save_figure(fig: Figure, stem: str, formats: Sequence[str] = ("png", "svg"),
     paths = []
     for fmt in formats:
         path = f"{stem}.{fmt}"
-        fig.savefig(path, format=fmt, dpi=dpi, bbox_inches="tight")
+        # No bbox_inches="tight": the constrained layout already fits, and tight doubles the drawing.
+        fig.savefig(path, format=fmt, dpi=dpi)
         paths.append(path)
     return paths
 

@@ -46,8 +46,8 @@ def test_axisymmetric_precession_matches_closed_form(registry, torque_free_text)
     run = sc.run()
     lam = (30.0 - 20.0) / 20.0 * 0.05
     t = run.time
-    assert np.max(np.abs(run["body.w_B[0]"] - 0.1 * np.cos(lam * t))) < 1e-9
-    assert np.max(np.abs(run["body.w_B[1]"] - 0.1 * np.sin(lam * t))) < 1e-9
+    assert np.max(np.abs(run["body.w_B[0]"] - 0.1 * np.cos(lam * t))) < 1e-12
+    assert np.max(np.abs(run["body.w_B[1]"] - 0.1 * np.sin(lam * t))) < 1e-12
     assert np.max(np.abs(run["body.w_B[2]"] - 0.05)) < 1e-12
 
 
