@@ -113,7 +113,9 @@ def test_fig3_from_the_planar_scenario(source_dir, tmp_path):
     assert run.ok, run.failure
     # Paper: 1 km tethers at the end of deployment (fig3_nominal reaches 1000.30 m).
     assert abs(run["l"][-1] - 1000.0) < 1.0
-    r0 = sc.copy().set("program.hub_gain", 0).run()
+    # Fig. 3d-3e: the same program without hub control (its own scenario file: l(0) = 20 m).
+    r0 = kosmodyn.Scenario.from_file(os.path.join(source_dir, "scenarios", "paper", "fig3_no_hub_control.yaml")).run()
+    assert r0.ok, r0.failure
     fig = kp.fig3(run, r0, save=str(tmp_path / "fig3"))
     check_files(str(tmp_path / "fig3"))
     np.testing.assert_array_equal(line_data(fig.axes[0])[0], run["l"])
@@ -122,9 +124,16 @@ def test_fig3_from_the_planar_scenario(source_dir, tmp_path):
 @pytest.mark.parametrize("name,fn", [("fig5.yaml", kp.fig5), ("fig6.yaml", kp.fig6)])
 def test_fig5_fig6_from_the_spatial_scenarios(source_dir, tmp_path, name, fn):
     sc = paper_scenario(source_dir, name, "tether_spatial")
-    sc.set("run.t_final", "300 s")  # the deployment's first phase: keeps the suite fast
     run = sc.run()
     assert run.ok, run.failure
-    fig = fn(run, save=str(tmp_path / name[:-5]))
-    check_files(str(tmp_path / name[:-5]))
+    # The tethers follow the nominal program to its end length (paper: 1 km) within 1 %.
+    for k in (1, 2, 3):
+        assert abs(run[f"tether{k}.L"][-1] / run["nominal.l"][-1] - 1.0) < 0.01
+    stem = str(tmp_path / name[:-5])
+    fig = fn(run, save=stem)
+    check_files(stem)
     assert len(fig.axes) == 6
+    if fn is kp.fig5:
+        np.testing.assert_array_equal(line_data(fig.axes[0])[0], run["tether1.L"])
+    else:
+        np.testing.assert_array_equal(line_data(fig.axes[4])[0], run["hub.M_theta"])
