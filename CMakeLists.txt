@@ -49,6 +49,7 @@ if(KOSMODYN_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/report/report.cmake)
 
 # Python bindings (python/CMakeLists.txt; on when pybind11 and python3-dev are found).
 add_subdirectory(python)

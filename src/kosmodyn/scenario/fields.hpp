@@ -67,10 +67,21 @@ template <class T>
 struct Default {
   bool is_required = false;
   T value{};
-  Default(RequiredTag) : is_required(true) {}  // NOLINT(google-explicit-constructor)
+  Default(RequiredTag) : is_required(true), value(zero()) {}  // NOLINT(google-explicit-constructor)
   template <class U>
     requires std::convertible_to<U, T>
   Default(U&& v) : value(std::forward<U>(v)) {}  // NOLINT(google-explicit-constructor)
+
+ private:
+  // Eigen's default constructor leaves the coefficients uninitialised; a required field's
+  // unused value must still be a defined value.
+  static T zero() {
+    if constexpr (requires { T::Zero(); }) {
+      return T::Zero();
+    } else {
+      return T{};
+    }
+  }
 };
 
 template <class S>
@@ -128,7 +139,14 @@ inline std::string with_unit(const std::string& v, const Dimension& d) {
   return u == "1" ? v : v + " " + u;
 }
 inline std::string vec_text(const Eigen::Vector3d& v) {
-  return "[" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + "]";
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
+  std::string s(1, '[');
+  for (int i = 0; i < 3; ++i) {
+    if (i) s += ", ";
+    s += format_number(v[i]);
+  }
+  s += ']';
+  return s;
 }
 inline std::string type_of(const Dimension& d) { return d == dim::none ? "number" : dimension_phrase(d).substr(dimension_phrase(d).find(' ') + 1); }
 inline std::string unit_of(const Dimension& d) {
