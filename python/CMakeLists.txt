@@ -50,12 +50,6 @@ add_dependencies(_kosmodyn kosmodyn_python_files)
 add_custom_target(kosmodyn_python ALL DEPENDS _kosmodyn kosmodyn_python_files)
 
 if(KOSMODYN_BUILD_TESTS)
-  # Test-only scenario kinds (a torque-free rigid body on sim::RigidBodySystem) in a module of
-  # their own, so that the shipped registry holds only the library's kinds.
-  pybind11_add_module(_kosmodyn_testing NO_EXTRAS tests/testing_module.cpp)
-  target_link_libraries(_kosmodyn_testing PRIVATE kosmodyn_core)
-  set_target_properties(_kosmodyn_testing PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KOSMODYN_PY_DIR})
-  add_dependencies(kosmodyn_python _kosmodyn_testing)
   add_test(NAME python_tests
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

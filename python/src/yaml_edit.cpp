@@ -208,7 +208,7 @@ YAML::Node nested(const std::vector<PathStep>& steps, std::size_t from, const YA
     if (j == from) break;
     YAML::Node m(YAML::NodeType::Map);
     m[*key] = v;
-    v = YAML::Node(m);
+    v.reset(m);  // rebind; `v = m` would overwrite the node v refers to (the caller's value)
   }
   return v;
 }

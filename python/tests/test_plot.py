@@ -35,8 +35,8 @@ def line_data(ax):
 PLANAR = ["l", "l_dot", "theta", "theta_t", "theta_dot", "theta_t_dot", "F_c", "M_theta"]
 
 
-def test_signals_plot_any_signals(registry, torque_free_text, tmp_path):
-    run = kosmodyn.Scenario.from_string(torque_free_text, registry=registry).run()
+def test_signals_plot_any_signals(torque_free_text, tmp_path):
+    run = kosmodyn.Scenario.from_string(torque_free_text).run()
     stem = str(tmp_path / "rates")
     fig = kp.signals(run, [["body.w_B[0]", "body.w_B[1]", "body.w_B[2]"], "body.T"], save=stem)
     check_files(stem)

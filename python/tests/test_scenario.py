@@ -1,6 +1,7 @@
 """kosmodyn.Scenario: loading, set(), errors, runs and their arrays."""
 import gc
 import math
+import os
 import threading
 
 import numpy as np
@@ -15,11 +16,11 @@ def rates(run):
     return np.column_stack([run[f"body.w_B[{i}]"] for i in range(3)])
 
 
-def test_torque_free_invariants(registry, torque_free_text):
+def test_torque_free_invariants(torque_free_text):
     """Torque-free motion: kinetic energy and |H| are constant (Euler's equations with M = 0).
     Computed here from the recorded body rates and the inertia, independently of the model's
     own energy output. dop853 at rtol 1e-12 over 200 s: 1e-9 relative is a wide margin."""
-    run = kosmodyn.Scenario.from_string(torque_free_text, registry=registry).run()
+    run = kosmodyn.Scenario.from_string(torque_free_text).run()
     assert run.ok, run.failure
     w = rates(run)
     T = 0.5 * (J * w * w).sum(axis=1)
@@ -38,11 +39,11 @@ def test_torque_free_invariants(registry, torque_free_text):
     assert np.ptp(w[:, 1]) > 0.01
 
 
-def test_axisymmetric_precession_matches_closed_form(registry, torque_free_text):
+def test_axisymmetric_precession_matches_closed_form(torque_free_text):
     """J_x = J_y: w_z is constant and the transverse rate turns at lambda = (J_z - J_x)/J_x w_z
     (book ch. 2, Euler's equations for an axisymmetric body)."""
-    sc = kosmodyn.Scenario.from_string(torque_free_text, registry=registry)
-    sc.set("inertia", [20.0, 20.0, 30.0]).set("initial_rate", [0.1, 0.0, 0.05]).set("run.t_final", "100 s")
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
+    sc.set("body.principal_moments", [20.0, 20.0, 30.0]).set("initial_rate", [0.1, 0.0, 0.05]).set("run.t_final", "100 s")
     run = sc.run()
     lam = (30.0 - 20.0) / 20.0 * 0.05
     t = run.time
@@ -51,8 +52,8 @@ def test_axisymmetric_precession_matches_closed_form(registry, torque_free_text)
     assert np.max(np.abs(run["body.w_B[2]"] - 0.05)) < 1e-12
 
 
-def test_run_arrays_time_units_summary(registry, torque_free_text):
-    run = kosmodyn.Scenario.from_string(torque_free_text, registry=registry).run()
+def test_run_arrays_time_units_summary(torque_free_text):
+    run = kosmodyn.Scenario.from_string(torque_free_text).run()
     # Grid 0, 0.5, ..., 200 s: 401 rows, no events.
     assert len(run.time) == 401
     assert run.time[0] == 0.0 and run.time[-1] == 200.0
@@ -66,14 +67,15 @@ def test_run_arrays_time_units_summary(registry, torque_free_text):
     assert s["run"]["output_rows"] == 401
     assert s["scenario"]["name"] == "torque_free"
     assert s["scenario"]["file"] == "<string>"
+    assert s["scenario"]["kind"] == "rigid_body"
     assert s["integrator"]["method"] == "dop853"
     assert abs(s["invariants"]["energy_drift"]) < 1e-9
     assert s["final"]["body.w_B[2]"]["unit"] == "rad/s"
     assert s["final"]["body.w_B[2]"]["value"] == run["body.w_B[2]"][-1]
 
 
-def test_parameter_change_is_visible(registry, torque_free_text):
-    sc = kosmodyn.Scenario.from_string(torque_free_text, registry=registry)
+def test_parameter_change_is_visible(torque_free_text):
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
     sc.set("run.t_final", "5 s")
     sc.set("initial_rate", ["0.2 rad/s", 0, 0])
     run = sc.run()
@@ -87,34 +89,61 @@ def test_parameter_change_is_visible(registry, torque_free_text):
     sc.set("run.t_final", 30)
     assert sc.t_final == 30.0
     # A constant body torque about z: w_z = M t / J_z exactly (no coupling while w_y = 0, w_x along x).
-    sc.set("torque", [0, 0, "0.3 N m"]).set("initial_rate", [0, 0, 0])
+    sc.set("torque.body", [0, 0, "0.3 N m"]).set("initial_rate", [0, 0, 0])
     run = sc.run()
     assert run["body.w_B[2]"][-1] == pytest.approx(0.3 * 30.0 / 30.0, rel=1e-10)
 
 
-def test_set_keeps_lines_and_comments(registry, torque_free_text):
-    sc = kosmodyn.Scenario.from_string(torque_free_text, registry=registry)
+def test_set_keeps_lines_and_comments(torque_free_text):
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
     sc.set("run.t_final", "50 s")
     sc.set("initial_rate[1]", 0.03)
     sc.set("integrator.max_step", "2 s")  # new key in a flow mapping
     lines = sc.yaml.splitlines()
     assert lines[5] == "  t_final: 50 s"
-    assert lines[8] == "initial_rate: [0.1, 0.03, 0.05]   # near the minor axis: bounded motion"
+    assert lines[9] == "initial_rate: [0.1, 0.03, 0.05]   # near the minor axis: bounded motion"
     assert lines[3] == "integrator: {method: dop853, rtol: 1e-12, atol: 1e-14, max_step: 2 s}"
-    assert "# test-only kind" in lines[2]
+    assert "# built-in kind" in lines[2]
     assert len(lines) == len(torque_free_text.splitlines())
-    # A new top-level key goes to the end: every earlier line keeps its number.
-    sc.set("torque", [0, 0, 0])
-    assert sc.yaml.splitlines()[:9] == lines[:9]
-    assert sc.yaml.splitlines()[9] == "torque: [0, 0, 0]"
+    # A new top-level section goes to the end: every earlier line keeps its number.
+    sc.set("torque.body", [0, 0, 0])
+    assert sc.yaml.splitlines()[:10] == lines[:10]
+    assert sc.yaml.splitlines()[10] == "torque: {body: [0, 0, 0]}"
     # Still the user's line numbers in a later error.
-    with pytest.raises(kosmodyn.ScenarioError, match=r"^<string>:8: inertia: "):
-        sc.set("inertia", [10, 20])
+    with pytest.raises(kosmodyn.ScenarioError, match=r"^<string>:9: body\.principal_moments: "):
+        sc.set("body.principal_moments", [10, 20])
+    assert not sc._h.renumbered
+    # A new key of a nested block section: on a new line before the section's first key.
+    sc.set("body.name", "probe")
+    lines = sc.yaml.splitlines()
+    assert lines[7] == "body:" and lines[8] == "  name: probe" and lines[9].startswith("  principal_moments: ")
+    assert ("probe.w_B[0]", "rad/s") in sc.signals  # the body's name prefixes its signals
     assert not sc._h.renumbered
 
 
-def test_bad_key_raises_with_path_and_line(registry, torque_free_text):
-    sc = kosmodyn.Scenario.from_string(torque_free_text, name="mine.yaml", registry=registry)
+def test_set_list_element_in_a_file(source_dir):
+    """rotors[0].speed in scenarios/examples/gyrostat_stabilised.yaml: a momentum wheel along the
+    intermediate axis keeps the spin about it stable; without it the body flips (the
+    intermediate-axis theorem), so w_y changes sign."""
+    sc = kosmodyn.Scenario.from_file(os.path.join(source_dir, "scenarios", "examples", "gyrostat_stabilised.yaml"))
+    sc.set("run.t_final", "300 s")
+    with_wheel = sc.run()
+    assert "    speed: 3000 rpm" in sc.yaml
+    sc.set("rotors[0].speed", "0 rpm")
+    assert "    speed: 0 rpm" in sc.yaml
+    without = sc.run()
+    assert with_wheel["wheel_y.Omega"][0] == pytest.approx(3000 * 2 * math.pi / 60, rel=1e-15)
+    assert np.all(without["wheel_y.Omega"] == 0.0)
+    assert with_wheel["body.w_B[1]"].min() > 0.15      # stable: stays near 0.2 rad/s
+    assert without["body.w_B[1]"].min() < -0.15        # flipped
+    with pytest.raises(kosmodyn.ScenarioError, match=r"gyrostat_stabilised\.yaml:16: rotors\[0\]\.speed: expected an angular rate"):
+        sc.set("rotors[0].speed", "3000 m")
+    with pytest.raises(kosmodyn.ScenarioError, match=r"rotors\[1\]: expected an index below 1"):
+        sc.set("rotors[1].speed", 0)
+
+
+def test_bad_key_raises_with_path_and_line(torque_free_text):
+    sc = kosmodyn.Scenario.from_string(torque_free_text, name="mine.yaml")
     before = sc.yaml
     with pytest.raises(kosmodyn.ScenarioError) as e:
         sc.set("run.t_finall", "100 s")
@@ -126,8 +155,8 @@ def test_bad_key_raises_with_path_and_line(registry, torque_free_text):
         sc.set("run.t_final", "5 kg")
     with pytest.raises(kosmodyn.ScenarioError, match=r"^mine\.yaml:6: run\.t_final: expected .*> 0"):
         sc.set("run.t_final", -1.0)
-    with pytest.raises(kosmodyn.ScenarioError, match=r"^mine\.yaml:8: inertia\[3\]: expected an index below 3"):
-        sc.set("inertia[3]", 1.0)
+    with pytest.raises(kosmodyn.ScenarioError, match=r"^mine\.yaml:10: initial_rate\[3\]: expected an index below 3"):
+        sc.set("initial_rate[3]", 1.0)
     with pytest.raises(kosmodyn.ScenarioError, match=r"^mine\.yaml:\d+: run\.t_final: expected a list to index"):
         sc.set("run.t_final[0]", 1.0)
     with pytest.raises(kosmodyn.ScenarioError, match=r"key path 'run\.\.x'"):
@@ -137,28 +166,28 @@ def test_bad_key_raises_with_path_and_line(registry, torque_free_text):
     assert issubclass(kosmodyn.ScenarioError, ValueError)
 
 
-def test_load_errors_name_file_and_line(registry, torque_free_text, tmp_path):
+def test_load_errors_name_file_and_line(torque_free_text, tmp_path):
     bad = torque_free_text.replace("output_interval: 0.5 s", "output_interval: fast")
     with pytest.raises(kosmodyn.ScenarioError, match=r"^<string>:7: run\.output_interval: expected a time"):
-        kosmodyn.Scenario.from_string(bad, registry=registry)
+        kosmodyn.Scenario.from_string(bad)
     path = tmp_path / "sc.yaml"
-    path.write_text(torque_free_text.replace("inertia:", "inertai:"))
-    with pytest.raises(kosmodyn.ScenarioError, match=r"sc\.yaml:8: inertai: expected a known key \(did you mean 'inertia'\?\)"):
-        kosmodyn.Scenario.from_file(path, registry=registry)
+    path.write_text(torque_free_text.replace("initial_rate:", "initial_rte:"))
+    with pytest.raises(kosmodyn.ScenarioError, match=r"sc\.yaml:10: initial_rte: expected a known key \(did you mean 'initial_rate'\?\)"):
+        kosmodyn.Scenario.from_file(path)
     with pytest.raises(kosmodyn.ScenarioError, match=r"nope\.yaml: expected a readable scenario file"):
-        kosmodyn.Scenario.from_file(tmp_path / "nope.yaml", registry=registry)
+        kosmodyn.Scenario.from_file(tmp_path / "nope.yaml")
     with pytest.raises(kosmodyn.ScenarioError, match=r"expected valid YAML"):
-        kosmodyn.Scenario.from_string("name: [unclosed\n", registry=registry)
+        kosmodyn.Scenario.from_string("name: [unclosed\n")
     # From a file: the messages name the file, and set() keeps doing so.
     path.write_text(torque_free_text)
-    sc = kosmodyn.Scenario.from_file(path, registry=registry)
-    assert sc.file == str(path) and sc.kind == "rigid_body_test" and sc.name == "torque_free"
-    with pytest.raises(kosmodyn.ScenarioError, match=rf"^{str(path)}:9: initial_rate: "):
+    sc = kosmodyn.Scenario.from_file(path)
+    assert sc.file == str(path) and sc.kind == "rigid_body" and sc.name == "torque_free"
+    with pytest.raises(kosmodyn.ScenarioError, match=rf"^{str(path)}:10: initial_rate: "):
         sc.set("initial_rate", "fast")
 
 
-def test_arrays_survive_deletion(registry, torque_free_text):
-    sc = kosmodyn.Scenario.from_string(torque_free_text, registry=registry)
+def test_arrays_survive_deletion(torque_free_text):
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
     run = sc.run()
     w = run["body.w_B[0]"]
     t = run.time
@@ -168,7 +197,7 @@ def test_arrays_survive_deletion(registry, torque_free_text):
     del sc, run
     gc.collect()
     # Allocate and run again so freed memory would be reused if anything still pointed at it.
-    other = kosmodyn.Scenario.from_string(torque_free_text.replace("0.1, 0.02", "0.3, 0.01"), registry=registry).run()
+    other = kosmodyn.Scenario.from_string(torque_free_text.replace("0.1, 0.02", "0.3, 0.01")).run()
     del other
     gc.collect()
     np.testing.assert_array_equal(w, expected_w)
@@ -177,8 +206,8 @@ def test_arrays_survive_deletion(registry, torque_free_text):
     assert w[0] == 42.0
 
 
-def test_runs_are_independent_and_repeatable(registry, torque_free_text):
-    sc = kosmodyn.Scenario.from_string(torque_free_text, registry=registry)
+def test_runs_are_independent_and_repeatable(torque_free_text):
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
     a = sc.run()
     b = sc.run()
     np.testing.assert_array_equal(a["body.w_B[1]"], b["body.w_B[1]"])
@@ -186,12 +215,12 @@ def test_runs_are_independent_and_repeatable(registry, torque_free_text):
     assert c["body.w_B[0]"][0] == 0.2 and a["body.w_B[0]"][0] == 0.1
 
 
-def test_gil_released_during_run(registry, torque_free_text):
+def test_gil_released_during_run(torque_free_text):
     """While a run is in C++, another Python thread keeps running (the GIL is released).
     A run of ~1e6 steps on fixed-step rk4; the main thread counts its loop iterations
     between "run started" and "run ended": with the GIL held it could do only the few that
     fit in one switch interval before the call."""
-    sc = kosmodyn.Scenario.from_string(torque_free_text, registry=registry)
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
     sc.set("integrator", {"method": "rk4", "fixed_step": "0.0005 s"}).set("run.t_final", "400 s")
     state = {"started": False, "done": False}
     out = {}
@@ -215,7 +244,7 @@ def test_gil_released_during_run(registry, torque_free_text):
     results = [None, None]
 
     def run_into(i):
-        results[i] = kosmodyn.Scenario.from_string(torque_free_text, registry=registry).run()
+        results[i] = kosmodyn.Scenario.from_string(torque_free_text).run()
 
     ths = [threading.Thread(target=run_into, args=(i,)) for i in range(2)]
     for x in ths:
@@ -225,8 +254,8 @@ def test_gil_released_during_run(registry, torque_free_text):
     np.testing.assert_array_equal(results[0]["body.w_B[2]"], results[1]["body.w_B[2]"])
 
 
-def test_csv_round_trip(registry, torque_free_text, tmp_path):
-    run = kosmodyn.Scenario.from_string(torque_free_text, registry=registry).set("run.t_final", "10 s").run()
+def test_csv_round_trip(torque_free_text, tmp_path):
+    run = kosmodyn.Scenario.from_string(torque_free_text).set("run.t_final", "10 s").run()
     run.to_csv(str(tmp_path / "timeseries.csv"))
     back = kosmodyn.Run.from_files(str(tmp_path / "timeseries.csv"))
     np.testing.assert_array_equal(back.time, run.time)
@@ -235,23 +264,22 @@ def test_csv_round_trip(registry, torque_free_text, tmp_path):
         assert back.units[n] == run.units[n]
 
 
-def test_registry_and_kinds(registry):
-    assert registry.kinds() == ["rigid_body_test"]
-    assert "rigid_body_test" not in kosmodyn.kinds()  # test-only kinds stay out of the shipped registry
+def test_registry_and_kinds():
+    assert "rigid_body" in kosmodyn.kinds()
+    assert kosmodyn.builtin_registry().describe("rigid_body")
     with pytest.raises(kosmodyn.ScenarioError, match=r"kind: expected one of"):
-        kosmodyn.Scenario.from_string("name: x\nkind: nothing\nrun: {t_final: 1 s, output_interval: 1 s}\n",
-                                      registry=registry)
+        kosmodyn.Scenario.from_string("name: x\nkind: nothing\nrun: {t_final: 1 s, output_interval: 1 s}\n")
 
 
-def test_value_types(registry, torque_free_text):
-    sc = kosmodyn.Scenario.from_string(torque_free_text, registry=registry)
+def test_value_types(torque_free_text):
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
     sc.set("initial_rate", np.array([0.1, 0.0, 0.0]))           # numpy array
     sc.set("run.t_final", np.float64(12.5))                      # numpy scalar
     sc.set("run.output_interval", {"value": 500, "unit": "ms"})  # value/unit mapping
     assert sc.output_interval == pytest.approx(0.5, rel=1e-15)
     assert sc.t_final == 12.5
     assert sc.get("initial_rate") == [0.1, 0, 0]
-    assert sc.get("torque") is None
+    assert sc.get("torque.body") is None
     with pytest.raises(ValueError, match="finite"):
         sc.set("run.t_final", math.inf)
     with pytest.raises(TypeError):
