@@ -284,3 +284,18 @@ def test_value_types(torque_free_text):
         sc.set("run.t_final", math.inf)
     with pytest.raises(TypeError):
         sc.set("run.t_final", object())
+
+
+def test_failed_run_is_reported_not_raised(torque_free_text):
+    """rk4 with 5 s steps at rates of 10-30 rad/s diverges: the state turns NaN in the second
+    step (t = 10 s). The run comes back with ok False and the loop's one-line reason; the rows
+    recorded before the failure are kept, in time order."""
+    sc = kosmodyn.Scenario.from_string(torque_free_text)
+    sc.set("integrator", {"method": "rk4", "fixed_step": "5 s"}).set("initial_rate", [10, 20, 30]).set("run.t_final", "2000 s")
+    run = sc.run()
+    assert not run.ok
+    assert run.failure.startswith("run failed: t = 10.000000 s: ")
+    assert "is NaN" in run.failure
+    assert run.summary["run"]["ok"] is False
+    assert run.time[-1] == 5.0 and np.all(np.diff(run.time) > 0)
+    assert all(np.all(np.isfinite(a)) for a in run.series.values())
