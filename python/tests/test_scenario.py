@@ -299,3 +299,30 @@ def test_failed_run_is_reported_not_raised(torque_free_text):
     assert run.summary["run"]["ok"] is False
     assert run.time[-1] == 5.0 and np.all(np.diff(run.time) > 0)
     assert all(np.all(np.isfinite(a)) for a in run.series.values())
+
+
+def test_memory_run_equals_the_cli_run(source_dir, tmp_path):
+    """The in-memory run and `kosmodyn run` (CSV recorder, files) give the same rows and the same
+    numbers, bit for bit (the CSV holds shortest round-trip decimals), and the same summary up
+    to the wall time."""
+    binary = os.environ.get("KOSMODYN_BINARY", "")
+    if not binary or not os.path.exists(binary):
+        pytest.skip("kosmodyn binary not given (KOSMODYN_BINARY, set by ctest)")
+    import json
+    import subprocess
+
+    path = os.path.join(source_dir, "scenarios", "default.yaml")
+    out = tmp_path / "out"
+    subprocess.run([binary, "run", path, "--out", str(out)], check=True, capture_output=True)
+    cli = kosmodyn.Run.from_files(str(out / "timeseries.csv"))
+    mem = kosmodyn.Scenario.from_file(path).run()
+    np.testing.assert_array_equal(cli.time, mem.time)
+    assert cli.signals == mem.signals
+    for n in mem.series:
+        np.testing.assert_array_equal(cli[n], mem[n])
+        assert cli.units[n] == mem.units[n]
+    s_cli = json.loads((out / "summary.json").read_text())
+    s_mem = mem.summary
+    for s in (s_cli, s_mem):
+        s["run"].pop("wall_time_s")
+    assert s_cli == s_mem
