@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "kosmodyn/report/html.hpp"
 #include "kosmodyn/scenario/runner.hpp"
 #include "kosmodyn/sim/progress.hpp"
 
@@ -17,21 +18,35 @@ struct RunArgs {
 
 void add_run_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* cmd = app.add_subcommand("run", "Run a scenario; writes timeseries.csv and summary.json");
+  auto no_report = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario; writes timeseries.csv, summary.json and report.html");
   cmd->add_option("scenario", args->scenario, "Scenario file (YAML)")->required();
   cmd->add_option("--out", args->out_dir, "Output directory (default: results/<scenario name>)");
-  cmd->callback([args, &action] {
-    action = [args] {
+  cmd->add_flag("--no-report", *no_report, "Do not write report.html");
+  cmd->callback([args, no_report, &action] {
+    action = [args, no_report] {
       scenario::LoadedScenario s = scenario::load_scenario_file(args->scenario, scenario::builtin_registry());
       scenario::RunSettings settings;
       settings.out_dir = args->out_dir.empty() ? scenario::default_out_dir(s.common) : args->out_dir;
       settings.progress = sim::stderr_is_terminal();
       const scenario::RunOutcome out = scenario::run_scenario(s, settings);
+      // The report is a view of the files just written; it is also useful for a failed run
+      // (partial results), and a failure to write it never changes the run's verdict.
+      std::string report_path;
+      if (!*no_report) {
+        try {
+          report_path = report::write_report(settings.out_dir).string();
+        } catch (const std::exception& e) {
+          std::cerr << "kosmodyn: warning: report not written: " << e.what() << "\n";
+        }
+      }
       if (!out.ok) {
         std::cerr << args->scenario << ": " << out.failure << " (partial results in " << settings.out_dir << ")\n";
         return static_cast<int>(kExitRunFailed);
       }
-      std::cout << "ok: " << args->scenario << " -> " << out.csv_path << ", " << out.summary_path << "\n";
+      std::cout << "ok: " << args->scenario << " -> " << out.csv_path << ", " << out.summary_path;
+      if (!report_path.empty()) std::cout << ", " << report_path;
+      std::cout << "\n";
       return static_cast<int>(kExitOk);
     };
   });
