@@ -4,12 +4,14 @@
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 #include "kosmodyn/scenario/rigid_body_scenario.hpp"
+#include "kosmodyn/scenario/tether_planar_scenario.hpp"
 
 namespace kosmodyn::scenario {
 
 void register_builtin_kinds(Registry& registry) {
   registry.add(rigid_body_kind());
   registry.add(orbit_attitude_kind());
+  registry.add(tether_planar_kind());
 }
 
 }  // namespace kosmodyn::scenario
