@@ -1,7 +1,7 @@
 """kosmodyn: spacecraft attitude and tethered-formation simulation, from Python.
 
     import kosmodyn
-    sc = kosmodyn.Scenario.from_file("scenarios/default.yaml")
+    sc = kosmodyn.Scenario.from_file("scenarios/default.yaml")   # the paper's Fig. 3 deployment
     sc.set("run.t_final", "100 s")          # re-checked by the scenario loader
     run = sc.run()                          # the GIL is released while it runs
     run.time, run["l"], run.units["l"], run.summary["run"]["ok"]

@@ -301,7 +301,8 @@ def test_failed_run_is_reported_not_raised(torque_free_text):
     assert all(np.all(np.isfinite(a)) for a in run.series.values())
 
 
-def test_memory_run_equals_the_cli_run(source_dir, tmp_path):
+@pytest.mark.parametrize("rel", ["examples/intermediate_axis_flip.yaml", "paper/fig3_nominal.yaml"])
+def test_memory_run_equals_the_cli_run(source_dir, tmp_path, rel):
     """The in-memory run and `kosmodyn run` (CSV recorder, files) give the same rows and the same
     numbers, bit for bit (the CSV holds shortest round-trip decimals), and the same summary up
     to the wall time."""
@@ -311,7 +312,9 @@ def test_memory_run_equals_the_cli_run(source_dir, tmp_path):
     import json
     import subprocess
 
-    path = os.path.join(source_dir, "scenarios", "default.yaml")
+    path = os.path.join(source_dir, "scenarios", *rel.split("/"))
+    if not os.path.exists(path):
+        pytest.skip(f"{path} not in this tree")
     out = tmp_path / "out"
     subprocess.run([binary, "run", path, "--out", str(out)], check=True, capture_output=True)
     cli = kosmodyn.Run.from_files(str(out / "timeseries.csv"))
@@ -326,3 +329,4 @@ def test_memory_run_equals_the_cli_run(source_dir, tmp_path):
     for s in (s_cli, s_mem):
         s["run"].pop("wall_time_s")
     assert s_cli == s_mem
+    assert mem.events == s_mem["events"]
