@@ -9,6 +9,7 @@ PACKAGES=(
   libssl-dev
   python3
   chromium chromium-driver
+  python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
 )
 # The report's front end (report/) is an npm project; Node.js 20 and npm come with the machine
 # image. Debian's nodejs/npm are taken only where no node/npm exists at all.
