@@ -485,5 +485,45 @@ TEST(Audit, KeplerInvariantsHeldByDop853) {
   EXPECT_FALSE(empty.report().available);
 }
 
+
+/// An observer that fails (as the CSV recorder does on a non-finite signal) at the first grid
+/// output after t_fail, i.e. part-way through a step that produced several grid rows.
+class FailingObserver final : public Observer {
+ public:
+  explicit FailingObserver(double t_fail) : t_fail_(t_fail) {}
+  void observe(double t, const Vector& x, OutputReason reason) override {
+    if (reason == OutputReason::Grid && t > t_fail_) throw IntegrationError(t, "observer refused the row");
+    rows.push_back({t, x, reason});
+  }
+  std::vector<Recorder::Row> rows;
+
+ private:
+  double t_fail_;
+};
+
+// After an observer failure the loop's rows never go back in time: the Final row (the last
+// accepted state) is dropped when grid rows past it were already delivered. Steps of the
+// adaptive methods on this slow oscillator span many 0.01 s grid intervals.
+TEST(Simulate, FailureInsideGridOutputsNeverGoesBackInTime) {
+  for (const std::string method : {"dopri5", "dop853"}) {
+    Oscillator osc(0.1, Crossing::Either, 5.0);
+    RunOptions o;
+    o.integrator.method = method;
+    o.integrator.rtol = 1e-6;
+    o.t_final_s = 100.0;
+    o.output_interval_s = 0.01;
+    FailingObserver obs(10.0);
+    Vector x0(2);
+    x0 << 1.0, 0.0;
+    const RunResult r = simulate(osc, x0, o, {&obs});
+    EXPECT_FALSE(r.ok) << method;
+    EXPECT_NE(r.failure.find("observer refused the row"), std::string::npos) << r.failure;
+    ASSERT_GT(obs.rows.size(), 2u);
+    for (std::size_t i = 1; i < obs.rows.size(); ++i)
+      EXPECT_GE(obs.rows[i].t, obs.rows[i - 1].t) << method << " row " << i;
+    EXPECT_NEAR(obs.rows.back().t, 10.0, 0.01 + 1e-9) << method;
+  }
+}
+
 }  // namespace
 }  // namespace kosmodyn::sim

@@ -74,7 +74,10 @@ class HybridLoop {
       result.t_end_s = e.time();
       result.x_end = x_;
       result.stats = stepper_->stats();
-      notify(t_, x_, OutputReason::Final);
+      // An observer may have failed part-way through a step's grid outputs (e.g. the
+      // recorder refusing a non-finite signal), so rows later than t_ may already be out:
+      // a Final row at t_ would then go back in time. Report Final only when it does not.
+      if (!notified_ || t_ >= last_notified_t_) notify(t_, x_, OutputReason::Final);
       return;
     }
     result.t_end_s = t_;
@@ -278,9 +281,13 @@ class HybridLoop {
   }
 
   void notify(double t, const Vector& x, OutputReason reason) {
+    notified_ = true;
+    last_notified_t_ = t;
     for (Observer* o : observers_) o->observe(t, x, reason);
   }
 
+  bool notified_ = false;
+  double last_notified_t_ = 0.0;
   HybridSystem& sys_;
   const RunOptions& opt_;
   const std::vector<Observer*>& observers_;
