@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
-# The README's first command: install, build, run the default scenario.
+# The README's first command: install, build, and run the main job, the paper's nominal
+# deployment (scenarios/paper/fig3_nominal.yaml) with its results and plots:
+#   results/fig3_nominal/{timeseries.csv,summary.json,report.html}
+#   results/fig3_no_hub_control/...   (the same program with k_theta = 0, paper Fig. 3d-3e)
+#   results/fig3.png, results/fig3.svg (paper Fig. 3 panels, matplotlib)
+# With arguments, runs SCENARIO [OUT_DIR] instead.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/install-deps.sh"
 "$here/scripts/build.sh"
-scenario="${1:-$here/scenarios/paper/fig3_nominal.yaml}"
-out="${2:-$here/results/fig3_nominal}"
-"$here/build/kosmodyn" run "$scenario" --out "$out"
-echo "kosmodyn: results in $out"
+if [ $# -gt 0 ]; then
+  "$here/build/kosmodyn" run "$1" ${2:+--out "$2"}
+  exit 0
+fi
+results="$here/results"
+"$here/build/kosmodyn" run "$here/scenarios/paper/fig3_nominal.yaml" --out "$results/fig3_nominal"
+"$here/build/kosmodyn" run "$here/scenarios/paper/fig3_no_hub_control.yaml" --out "$results/fig3_no_hub_control"
+if [ -d "$here/build/python/kosmodyn" ]; then
+  PYTHONPATH="$here/build/python" MPLBACKEND=Agg /usr/bin/python3 "$here/scripts/plot-fig3.py" \
+    "$results/fig3_nominal" "$results/fig3_no_hub_control" "$results/fig3"
+fi
+echo "kosmodyn: results in $results/fig3_nominal (open report.html in a browser)"
