@@ -1,6 +1,5 @@
 #pragma once
-// A scenario run held in memory: the same steps as scenario::run_scenario (runner.cpp) --
-// initial state checks, sim::simulate with the kind's observers, kind results, summary --
+// A scenario run held in memory: scenario::run_job (runner.hpp), the same run as the CLI's,
 // with a sim::MemoryRecorder in place of the CSV recorder and no files. Runs without Python
 // (the bindings release the GIL around it).
 #include <string>
