@@ -43,8 +43,19 @@ NominalProgram::NominalProgram(double t0_s, double dt_s, std::vector<double> l_m
     throw std::invalid_argument("NominalProgram: expected thrust schedule t1 <= t2 <= t_end");
 }
 
+NominalProgram::NominalProgram(NominalTrajectory trajectory, ThrustSchedule schedule, std::string source)
+    : trajectory_(std::move(trajectory)), schedule_(schedule), source_(std::move(source)) {
+  if (trajectory_.empty()) throw std::invalid_argument("NominalProgram: expected a non-empty nominal trajectory");
+  if (!(schedule_.t1_s <= schedule_.t2_s && schedule_.t2_s <= schedule_.t_end_s))
+    throw std::invalid_argument("NominalProgram: expected thrust schedule t1 <= t2 <= t_end");
+}
+
 NominalSample NominalProgram::at(double t) const {
   NominalSample s;
+  if (!trajectory_.empty()) {
+    const NominalTrajectoryPoint p = trajectory_.at(t);
+    return {p.l_m, p.l_dot_mps, p.tension_N};
+  }
   if (l_.empty()) return s;
   const double u = (t - t0_) / dt_;
   const std::size_t last = l_.size() - 1;
@@ -62,6 +73,7 @@ NominalSample NominalProgram::at(double t) const {
 }
 
 double NominalProgram::spin_rate(double t) const {
+  if (!trajectory_.empty()) return trajectory_.at(t).theta_t_dot_radps;
   if (spin_.empty()) return 0.0;
   const double u = (t - t0_) / dt_;
   const std::size_t last = spin_.size() - 1;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "kosmodyn/control/nominal_trajectory.hpp"
+
 namespace kosmodyn::control {
 
 /// One instant of the nominal program (per tether; the nominal motion is symmetric).
@@ -41,21 +43,31 @@ class NominalProgram {
   NominalProgram(double t0_s, double dt_s, std::vector<double> l_m, std::vector<double> l_dot_mps,
                  std::vector<double> tension_N, std::vector<double> spin_rate_radps,
                  ThrustSchedule schedule, std::string source);
+  /// The program of a planar run (sim::build_nominal_trajectory), evaluated directly: at() and
+  /// spin_rate() call NominalTrajectory::at (binary search, allocation-free), so the jumps of the
+  /// planar run (l_dot -> 0 at the reel arrest t2) stay exact instead of being smeared over a
+  /// table cell. spin_rate() is the planar tether rate theta_t dot. Throws
+  /// std::invalid_argument for an empty trajectory or a schedule with t1 <= t2 <= t_end violated.
+  NominalProgram(NominalTrajectory trajectory, ThrustSchedule schedule, std::string source);
 
   NominalSample at(double t_s) const;
   /// Nominal formation spin rate (planar theta_t dot), for reports.
   double spin_rate(double t_s) const;
   const ThrustSchedule& schedule() const { return schedule_; }
-  double t0_s() const { return t0_; }
-  double t_last_s() const { return t0_ + dt_ * static_cast<double>(l_.size() - 1); }
-  std::size_t size() const { return l_.size(); }
-  bool empty() const { return l_.empty(); }
+  double t0_s() const { return trajectory_.empty() ? t0_ : trajectory_.t_first_s(); }
+  double t_last_s() const {
+    return trajectory_.empty() ? t0_ + dt_ * static_cast<double>(l_.size() - 1) : trajectory_.t_last_s();
+  }
+  /// Number of samples (table rows, or samples of the planar trajectory).
+  std::size_t size() const { return trajectory_.empty() ? l_.size() : trajectory_.samples().size(); }
+  bool empty() const { return l_.empty() && trajectory_.empty(); }
   /// Where the table came from ("aligned closed form", "planar model ..."), for the manifest.
   const std::string& source() const { return source_; }
 
  private:
   double t0_ = 0.0, dt_ = 1.0;
   std::vector<double> l_, l_dot_, tension_, spin_;
+  NominalTrajectory trajectory_;  ///< non-empty: evaluated instead of the uniform table
   ThrustSchedule schedule_;
   std::string source_;
 };

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kosmodyn/sim/planar_deployment_system.hpp"
+
 namespace kosmodyn::scenario {
 
 using Eigen::Vector3d;
@@ -105,16 +107,21 @@ const FieldTable<SpatialNominalSpec>& nominal_table() {
   static const FieldTable<N> t{
       "tether_spatial.nominal", "The nominal program the deployers track (part 1; paper eq. (9)-(11)).",
       {
-          choice(&N::source, "source", {"aligned"}, "aligned",
-                 "aligned: closed form of the planar program with theta = theta_t (control/deployer_law.hpp)"),
+          choice(&N::source, "source", {"planar", "aligned_closed_form"}, "planar",
+                 "planar: run of the planar model of part 1 (same Table 1 data, l(0) = l0, k_theta = nominal.k_theta); "
+                 "aligned_closed_form: its closed form with theta = theta_t (docs/tether_spatial.md)"),
           quantity(&N::brake_gain_kgps, "brake_gain", dim::damping, 0.202, Range::positive(), "k_v of eq. (10) (Table 1)"),
           quantity(&N::spin_rate0_radps, "spin_rate0", dim::angular_rate, 0.1, Range::positive(), "omega_0 (Table 1)"),
           quantity(&N::spin_rate_end_radps, "spin_rate_end", dim::angular_rate, 0.1, Range::positive(), "omega_end (Table 1)"),
           quantity(&N::separation_speed_mps, "separation_speed", dim::velocity, 0.1, Range::non_negative(), "V_r (Table 1)"),
           quantity(&N::l0_m, "l0", dim::length, 0.01, Range::positive(), "Initial length (not in the paper, digest §10.1)"),
+          quantity(&N::k_theta_Nms, "k_theta", dim::angular_momentum, -100.0, Range{std::nullopt, 0.0},
+                   "source planar: hub gain of eq. (11) in the planar program (Table 1: -100 kg m^2/s; "
+                   "independent of hub.k_theta)"),
           quantity(&N::t1_s, "t1", dim::time, 200.0, Range::non_negative(), "End of thrust arc 1 (Table 1: tau_1 = 20)"),
           quantity(&N::t2_s, "t2", dim::time, 600.0, Range::non_negative(), "Start of arc 3 (Table 1: tau_2 = 60)"),
-          quantity(&N::dt_s, "table_step", dim::time, 0.5, Range::positive(), "Spacing of the tabulated program"),
+          quantity(&N::dt_s, "table_step", dim::time, 0.5, Range::positive(),
+                   "Spacing of the tabulated program (planar: output grid of the planar run, plus its event times)"),
       },
       [](const Node& n, N& v) {
         if (v.t2_s < v.t1_s) n.child("t2").fail("t2 >= t1");
@@ -187,6 +194,70 @@ SpatialSatelliteOverride& override_for(TetherSpatialSpec& spec, std::size_t k) {
   spec.satellites.overrides.push_back({});
   spec.satellites.overrides.back().index = static_cast<long long>(k + 1);
   return spec.satellites.overrides.back();
+}
+
+/// The nominal program of part 1 from the spatial case's own data (symmetric: the common
+/// satellite values; the hub inertia about z).
+control::NominalProgram aligned_program_for(const TetherSpatialSpec& spec, std::size_t N) {
+  control::AlignedProgramParams ap;
+  ap.satellites = static_cast<int>(N);
+  ap.hub_inertia_kgm2 = spec.hub.inertia_kgm2.z();
+  ap.satellite_mass_kg = spec.satellites.mass_kg;
+  ap.hub_radius_m = spec.hub.radius_m;
+  ap.thrust_N = spec.satellites.thrust_N;
+  ap.thrust_angle_rad = spec.satellites.thrust_angle_rad;
+  ap.brake_gain_kgps = spec.nominal.brake_gain_kgps;
+  ap.separation_speed_mps = spec.nominal.separation_speed_mps;
+  ap.spin_rate0_radps = spec.nominal.spin_rate0_radps;
+  ap.spin_rate_end_radps = spec.nominal.spin_rate_end_radps;
+  ap.l0_m = spec.nominal.l0_m;
+  ap.t1_s = spec.nominal.t1_s;
+  ap.t2_s = spec.nominal.t2_s;
+  ap.dt_s = spec.nominal.dt_s;
+  ap.t_final_s = 0.0;  // the table ends 10 steps after t_end (the end values hold afterwards)
+  return control::aligned_nominal_program(ap);
+}
+
+/// The planar model's run (sim::build_nominal_trajectory) on the same data: l(0) = nominal.l0
+/// (the spatial tethers start at the same length), k_theta = nominal.k_theta (eq. (11), Table 1:
+/// -100), J = the hub's z inertia. The run stops at t_end; the end values hold afterwards. The schedule is the
+/// planar run's: t1, the end of braking t2 (the reel arrest) and t_end (omega_end reached).
+control::NominalProgram planar_program_for(const TetherSpatialSpec& spec, std::size_t N) {
+  sim::PlanarDeploymentConfig pc;
+  pc.model.satellite_count = static_cast<int>(N);
+  pc.model.hub_inertia_kgm2 = spec.hub.inertia_kgm2.z();
+  pc.model.hub_radius_m = spec.hub.radius_m;
+  pc.model.satellite_mass_kg = spec.satellites.mass_kg;
+  pc.program.thrust_N = spec.satellites.thrust_N;
+  pc.program.thrust_angle_rad = spec.satellites.thrust_angle_rad;
+  pc.program.t1_s = spec.nominal.t1_s;
+  pc.program.t2_s = spec.nominal.t2_s;
+  pc.program.brake_gain_kgps = spec.nominal.brake_gain_kgps;
+  pc.program.hub_gain_kgm2ps = spec.nominal.k_theta_Nms;
+  pc.program.omega_end_radps = spec.nominal.spin_rate_end_radps;
+  pc.initial.l0_m = spec.nominal.l0_m;
+  pc.initial.separation_speed_mps = spec.nominal.separation_speed_mps;
+  pc.initial.omega0_radps = spec.nominal.spin_rate0_radps;
+  pc.stop_at_t_end = true;
+  // Long enough for any physical spin-up (Table 1: t_end = 1713 s); a program that does not
+  // reach omega_end by then is rejected by build_nominal_trajectory.
+  sim::RunOptions o = sim::default_planar_run_options(spec.nominal.t2_s + 1e5);
+  o.output_interval_s = spec.nominal.dt_s;
+  sim::NominalRun run;
+  try {
+    run = sim::build_nominal_trajectory(pc, o);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("nominal.source = planar: ") + e.what());
+  }
+  control::ThrustSchedule sch;
+  sch.t1_s = spec.nominal.t1_s;
+  sch.t2_s = run.result.end_of_braking_time_s;
+  sch.t_end_s = run.result.t_end_s;
+  return control::NominalProgram(std::move(run.trajectory), sch, "planar model (sim::build_nominal_trajectory)");
+}
+
+control::NominalProgram nominal_program_for(const TetherSpatialSpec& spec, std::size_t N) {
+  return spec.nominal.source == "aligned_closed_form" ? aligned_program_for(spec, N) : planar_program_for(spec, N);
 }
 
 }  // namespace
@@ -268,24 +339,7 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
   }
   models::validate(m);
 
-  // Nominal program (aligned closed form of part 1), symmetric: common satellite values.
-  control::AlignedProgramParams ap;
-  ap.satellites = static_cast<int>(N);
-  ap.hub_inertia_kgm2 = spec.hub.inertia_kgm2.z();
-  ap.satellite_mass_kg = spec.satellites.mass_kg;
-  ap.hub_radius_m = spec.hub.radius_m;
-  ap.thrust_N = spec.satellites.thrust_N;
-  ap.thrust_angle_rad = spec.satellites.thrust_angle_rad;
-  ap.brake_gain_kgps = spec.nominal.brake_gain_kgps;
-  ap.separation_speed_mps = spec.nominal.separation_speed_mps;
-  ap.spin_rate0_radps = spec.nominal.spin_rate0_radps;
-  ap.spin_rate_end_radps = spec.nominal.spin_rate_end_radps;
-  ap.l0_m = spec.nominal.l0_m;
-  ap.t1_s = spec.nominal.t1_s;
-  ap.t2_s = spec.nominal.t2_s;
-  ap.dt_s = spec.nominal.dt_s;
-  ap.t_final_s = 0.0;  // the table ends 10 steps after t_end (the end values hold afterwards)
-  c.program = control::aligned_nominal_program(ap);
+  c.program = nominal_program_for(spec, N);
 
   control::DeployerLawParams law;
   law.form = control::brake_law_form_from_string(spec.deployer.law);

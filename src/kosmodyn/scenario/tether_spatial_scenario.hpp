@@ -58,12 +58,18 @@ struct SpatialDeployerSpec {
 };
 
 struct SpatialNominalSpec {
-  std::string source = "aligned";  ///< aligned closed form (control/deployer_law.hpp)
+  /// planar: the planar Lagrangian model's run (part 1, sim::build_nominal_trajectory);
+  /// aligned_closed_form: its closed form with theta = theta_t (control/deployer_law.hpp)
+  std::string source = "planar";
   double brake_gain_kgps = 0.202;  // k_v, paper Table 1
   double spin_rate0_radps = 0.1;   // omega_0, Table 1
   double spin_rate_end_radps = 0.1;  // omega_end, Table 1
   double separation_speed_mps = 0.1;  // V_r, Table 1
   double l0_m = 0.01;              // not in the paper (digest §10.1)
+  /// k_theta of the planar program's hub torque (11) (source planar). Table 1: -100. Kept apart
+  /// from hub.k_theta: the program is the part-1 design; a case varying the real hub's gain
+  /// (spatial_ktheta0) must not change the program it tracks.
+  double k_theta_Nms = -100;
   double t1_s = 200, t2_s = 600;   // Table 1
   double dt_s = 0.5;
 };
