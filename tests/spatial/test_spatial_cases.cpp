@@ -51,7 +51,7 @@ double metric(const CaseRun& r, const char* k) { return r.row["metrics"][k].get<
 }  // namespace
 
 TEST(SpatialCases, NominalWithoutGravityTracksTheProgramAndStaysSymmetric) {
-  // Reference: the nominal program (aligned closed form of part 1). Without gravity nothing
+  // Reference: the nominal program (the planar model run of part 1). Without gravity nothing
   // breaks the 3-fold symmetry, so the triangle stays exact to round-off.
   const auto r = run_case("spatial_nominal_free.yaml");
   EXPECT_TRUE(r.row["success"].get<bool>()) << r.row.dump();
