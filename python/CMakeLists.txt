@@ -29,7 +29,7 @@ set(KOSMODYN_PY_DIR ${CMAKE_CURRENT_BINARY_DIR})
 set(KOSMODYN_PY_GLUE ${CMAKE_CURRENT_SOURCE_DIR}/src/yaml_edit.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/memory_run.cpp)
 
 # NO_EXTRAS: no LTO (a link of minutes on 2 cores for no measurable gain in glue code).
-pybind11_add_module(_kosmodyn NO_EXTRAS src/bindings.cpp ${KOSMODYN_PY_GLUE})
+pybind11_add_module(_kosmodyn NO_EXTRAS src/bindings.cpp src/montecarlo_bindings.cpp ${KOSMODYN_PY_GLUE})
 target_link_libraries(_kosmodyn PRIVATE kosmodyn_core)
 target_include_directories(_kosmodyn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(_kosmodyn PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KOSMODYN_PY_DIR}/kosmodyn)

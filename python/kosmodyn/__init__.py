@@ -224,3 +224,69 @@ class Scenario:
 
     def __repr__(self) -> str:
         return f"<kosmodyn.Scenario {self.name!r} kind={self.kind} from {self.file}>"
+
+
+class MonteCarlo:
+    """The result of a Monte Carlo campaign run in memory (kosmodyn.monte_carlo).
+
+    Attributes:
+        rows: one dict per run, by index: {"index", "status" (ok | failed | error), "success",
+            "reason", "parameters" (the drawn values), "metrics", ...}, as in runs.jsonl.
+        aggregate: success rate with its Wilson 95 % interval, counts by status and reason, and
+            percentiles of every metric, as in aggregate.json.
+        seed, runs, file, sha256: the campaign's identity.
+    """
+
+    def __init__(self, data: Dict[str, Any]):
+        self.rows: List[Dict[str, Any]] = data["rows"]
+        self.aggregate: Dict[str, Any] = data["aggregate"]
+        self.seed: int = data["seed"]
+        self.runs: int = data["runs"]
+        self.file: str = data["file"]
+        self.sha256: str = data["sha256"]
+
+    def metric(self, name: str) -> _np.ndarray:
+        """One metric of every run, by index (NaN where a run has none)."""
+        return _np.array([r.get("metrics", {}).get(name, _np.nan) for r in self.rows], dtype=float)
+
+    def parameter(self, name: str) -> _np.ndarray:
+        """One drawn parameter of every run, by index (NaN where absent); vectors as rows."""
+        vals = [r.get("parameters", {}).get(name) for r in self.rows]
+        width = next((len(v) for v in vals if isinstance(v, list)), None)
+        if width is None:
+            return _np.array([_np.nan if v is None else v for v in vals], dtype=float)
+        return _np.array([[_np.nan] * width if v is None else v for v in vals], dtype=float)
+
+    @property
+    def success(self) -> _np.ndarray:
+        return _np.array([bool(r.get("success", False)) for r in self.rows])
+
+    def __repr__(self) -> str:
+        return f"<kosmodyn.MonteCarlo {self.runs} runs, seed {self.seed}, {int(self.success.sum())} successful>"
+
+
+def monte_carlo(path: "str | os.PathLike[str]", runs: Optional[int] = None, threads: int = 1,
+                seed: Optional[int] = None) -> MonteCarlo:
+    """Runs the Monte Carlo campaign of a tether_spatial scenario file (its `montecarlo:`
+    section; `runs` and `seed` override it) on `threads` C++ threads, without files.
+    Run i's draws depend only on (seed, i): the rows are the same for any thread count and
+    the same as `kosmodyn montecarlo`'s runs.jsonl rows."""
+    return MonteCarlo(_kosmodyn._monte_carlo(_os.fspath(path), runs, threads, seed))
+
+
+def monte_carlo_run(path: "str | os.PathLike[str]", index: int, seed: Optional[int] = None) -> Run:
+    """Run `index` of the campaign again (same draws) with its full time series in memory.
+    run.summary holds {"row": the campaign row, "scenario": {...}}."""
+    d = _kosmodyn._monte_carlo_rerun(_os.fspath(path), index, seed)
+    row = d["row"]
+    return Run({
+        "ok": row.get("status") == "ok",
+        "failure": "" if row.get("status") == "ok" else str(row.get("reason", "")),
+        "t_end_s": float(d["time"][-1]) if len(d["time"]) else 0.0,
+        "time": d["time"], "series": d["series"], "units": d["units"], "reasons": d["reasons"],
+        "events": [],
+        "summary": {"row": row, "scenario": {"name": d["name"], "kind": "tether_spatial", "file": _os.fspath(path)}},
+    })
+
+
+__all__ += ["MonteCarlo", "monte_carlo", "monte_carlo_run"]

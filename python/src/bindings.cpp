@@ -19,6 +19,7 @@
 #include "kosmodyn/sim/recorder.hpp"
 #include "kosmodyn/version.hpp"
 #include "memory_run.hpp"
+#include "montecarlo_bindings.hpp"
 #include "yaml_edit.hpp"
 
 namespace py = pybind11;
@@ -256,4 +257,6 @@ PYBIND11_MODULE(_kosmodyn, m) {
       .def_property_readonly("integrator", [](const ScenarioHandle& s) { return s.common().integrator.method; })
       .def_property_readonly("signals", &ScenarioHandle::signals)
       .def_property_readonly("registry", &ScenarioHandle::registry);
+
+  python::bind_montecarlo(m, &json_to_py, &owned_array);
 }

@@ -1,0 +1,113 @@
+// Monte Carlo campaigns of kind tether_spatial from Python, in memory: the spatial layer's
+// campaign functions (scenario/tether_spatial_scenario.hpp, sim/montecarlo.hpp) run on C++
+// threads with the GIL released (no files: sim::run_campaign writes runs.jsonl and friends, so
+// the few lines of its worker loop are repeated here without the I/O); rows and the aggregate come back as dicts, and a single run
+// of the campaign (its draws) as a full time series. Only glue: draws, runs, verdicts and
+// statistics are the library's.
+#include "montecarlo_bindings.hpp"
+
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <atomic>
+#include <optional>
+#include <thread>
+
+#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+#include "kosmodyn/sim/memory_recorder.hpp"
+#include "kosmodyn/sim/montecarlo.hpp"
+
+namespace kosmodyn::python {
+
+namespace {
+
+scenario::TetherSpatialCampaign load(const std::string& path, std::optional<long long> runs, std::optional<long long> seed) {
+  scenario::TetherSpatialCampaign c = scenario::load_tether_spatial_campaign(path);
+  if (runs) {
+    if (*runs < 1) throw py::value_error("kosmodyn.monte_carlo: runs must be >= 1, got " + std::to_string(*runs));
+    c.mc.runs = *runs;
+  }
+  if (seed) {
+    // The CLI's --seed takes non-negative values only; the same rule here.
+    if (*seed < 0) throw py::value_error("kosmodyn.monte_carlo: seed must be >= 0, got " + std::to_string(*seed));
+    c.mc.seed = *seed;
+  }
+  return c;
+}
+
+}  // namespace
+
+void bind_montecarlo(py::module_& m, JsonToPy json_to_py, ArrayFromVector owned_array) {
+  m.def(
+      "_monte_carlo",
+      [json_to_py](const std::string& path, std::optional<long long> runs, unsigned threads, std::optional<long long> seed) {
+        const scenario::TetherSpatialCampaign c = load(path, runs, seed);
+        const auto n = static_cast<std::size_t>(c.mc.runs);
+        std::vector<nlohmann::json> rows(n);
+        nlohmann::json aggregate;
+        {
+          py::gil_scoped_release release;
+          std::atomic<std::size_t> next{0};
+          auto worker = [&] {
+            for (std::size_t i = next++; i < n; i = next++) {
+              try {
+                rows[i] = scenario::run_tether_spatial_once(c, i);
+              } catch (const std::exception& e) {  // documented not to throw; keep the campaign going anyway
+                rows[i] = {{"status", "error"}, {"success", false}, {"reason", e.what()}};
+              }
+              rows[i]["index"] = i;
+            }
+          };
+          const unsigned k = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(n)));
+          std::vector<std::thread> pool;
+          for (unsigned j = 1; j < k; ++j) pool.emplace_back(worker);
+          worker();
+          for (auto& t : pool) t.join();
+          aggregate = sim::aggregate_rows(rows);
+        }
+        py::list out_rows;
+        for (const auto& r : rows) out_rows.append(json_to_py(r));
+        py::dict out;
+        out["rows"] = out_rows;
+        out["aggregate"] = json_to_py(aggregate);
+        out["seed"] = c.mc.seed;
+        out["runs"] = c.mc.runs;
+        out["file"] = c.file;
+        out["sha256"] = c.sha256;
+        return out;
+      },
+      py::arg("path"), py::arg("runs") = py::none(), py::arg("threads") = 1u, py::arg("seed") = py::none());
+
+  m.def(
+      "_monte_carlo_rerun",
+      [json_to_py, owned_array](const std::string& path, std::size_t index, std::optional<long long> seed) {
+        const scenario::TetherSpatialCampaign c = load(path, std::nullopt, seed);
+        scenario::PreparedSpatialRun prepared = scenario::prepare_tether_spatial_run(c, index);
+        sim::MemoryRecorder recorder(prepared.job->system());
+        recorder.reserve_for(prepared.job->run_options());
+        nlohmann::json row;
+        {
+          py::gil_scoped_release release;
+          row = scenario::run_prepared(prepared, {&recorder});
+        }
+        row["index"] = index;
+        py::dict series, units;
+        for (std::size_t i = 0; i < recorder.signals().size(); ++i) {
+          series[py::str(recorder.signals()[i].name)] = owned_array(recorder.column(i));
+          units[py::str(recorder.signals()[i].name)] = py::str(recorder.signals()[i].unit);
+        }
+        py::list reasons;
+        for (auto r : recorder.reasons()) reasons.append(py::str(sim::output_reason_name(r)));
+        py::dict out;
+        out["row"] = json_to_py(row);
+        out["time"] = owned_array(recorder.time());
+        out["series"] = series;
+        out["units"] = units;
+        out["reasons"] = reasons;
+        out["name"] = c.common.name;
+        return out;
+      },
+      py::arg("path"), py::arg("index"), py::arg("seed") = py::none());
+}
+
+}  // namespace kosmodyn::python

@@ -1,0 +1,85 @@
+"""kosmodyn.monte_carlo and kosmodyn.monte_carlo_run: tether_spatial campaigns in memory.
+
+The campaign is scenarios/paper/fig5_montecarlo.yaml with only two runs (each a full
+2500 s spatial deployment), so the module takes seconds.
+"""
+import os
+
+import numpy as np
+import pytest
+
+import kosmodyn
+
+
+@pytest.fixture(scope="module")
+def campaign_path():
+    source_dir = os.environ.get("KOSMODYN_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+    return os.path.join(source_dir, "scenarios", "paper", "fig5_montecarlo.yaml")
+
+
+@pytest.fixture(scope="module")
+def one_thread(campaign_path):
+    return kosmodyn.monte_carlo(campaign_path, runs=2, threads=1)
+
+
+def without_timing(row):
+    """A row without its wall-clock entries (the only thing that may differ between runs)."""
+    out = {k: v for k, v in row.items() if k != "timing"}
+    out["metrics"] = {k: v for k, v in row.get("metrics", {}).items() if "wall_time" not in k}
+    return out
+
+
+def test_campaign_rows_do_not_depend_on_threads(campaign_path, one_thread):
+    two = kosmodyn.monte_carlo(campaign_path, runs=2, threads=2)
+    assert [r["index"] for r in one_thread.rows] == [0, 1]
+    assert [r["index"] for r in two.rows] == [0, 1]
+    assert [without_timing(r) for r in one_thread.rows] == [without_timing(r) for r in two.rows]
+    assert one_thread.runs == 2 and one_thread.seed == 20220128  # the file's seed
+    assert one_thread.aggregate == two.aggregate
+    assert one_thread.metric("final_length_error_m").shape == (2,)
+    # Different runs draw different values; a different seed draws different values for run 0.
+    assert one_thread.rows[0]["parameters"] != one_thread.rows[1]["parameters"]
+    other_seed = kosmodyn.monte_carlo(campaign_path, runs=1, seed=one_thread.seed + 1)
+    assert other_seed.seed == one_thread.seed + 1
+    assert other_seed.rows[0]["parameters"] != one_thread.rows[0]["parameters"]
+
+
+def test_aggregate_counts_the_rows(one_thread):
+    ok = int(one_thread.success.sum())
+    assert one_thread.aggregate["runs"] == 2
+    assert one_thread.aggregate["successes"] == ok
+    assert one_thread.aggregate["success_rate"] == pytest.approx(ok / 2, abs=1e-15)
+    lo, hi = one_thread.aggregate["success_rate_wilson95"]
+    assert 0.0 <= lo <= ok / 2 <= hi <= 1.0
+    # hub.cm_offset is drawn uniform in [-0.05, 0.05] x [-0.05, 0.05] x [-0.02, 0.02] m (mode add)
+    # around the nominal [0.2, 0, 0] m of the file.
+    cm = one_thread.parameter("hub.cm_offset")
+    assert cm.shape == (2, 3)
+    assert np.all(np.abs(cm - [0.2, 0.0, 0.0]) <= [0.05, 0.05, 0.02])
+
+
+def test_rerun_gives_the_rows_time_series(campaign_path, one_thread):
+    """Run 1 again with its full time series: its row is the campaign's row, and the row's
+    metrics follow from the arrays (final length error = max_k |L_k - l_end| at the end,
+    with l_end the nominal length at the end; final speed error = max_k |d_dot_k| at the end)."""
+    run = kosmodyn.monte_carlo_run(campaign_path, 1)
+    row = one_thread.rows[1]
+    assert without_timing(run.summary["row"]) == without_timing(row)
+    assert run.ok == (row["status"] == "ok")
+    ks = (1, 2, 3)
+    length_error = max(abs(run[f"tether{k}.L"][-1] - run["nominal.l"][-1]) for k in ks)
+    speed_error = max(abs(run[f"tether{k}.d_dot"][-1]) for k in ks)
+    assert length_error == pytest.approx(row["metrics"]["final_length_error_m"], rel=1e-12, abs=1e-12)
+    assert speed_error == pytest.approx(row["metrics"]["final_speed_error_mps"], rel=1e-12, abs=1e-15)
+    assert run.time[-1] == pytest.approx(row["metrics"]["t_end_s"], abs=1e-9)
+    assert np.all(np.diff(run.time) >= 0) and run.time[-1] > 0
+    assert run.reasons[0] == "initial" and run.reasons[-1] == "final"
+
+
+def test_campaign_errors(campaign_path, source_dir):
+    with pytest.raises(ValueError, match="runs must be >= 1"):
+        kosmodyn.monte_carlo(campaign_path, runs=0)
+    with pytest.raises(ValueError, match="seed must be >= 0"):
+        kosmodyn.monte_carlo(campaign_path, runs=1, seed=-1)
+    with pytest.raises(kosmodyn.ScenarioError):  # kind tether_planar: no campaign
+        kosmodyn.monte_carlo(os.path.join(source_dir, "scenarios", "paper", "fig3_nominal.yaml"))
