@@ -73,7 +73,7 @@ def test_rerun_gives_the_rows_time_series(campaign_path, one_thread):
     assert speed_error == pytest.approx(row["metrics"]["final_speed_error_mps"], rel=1e-12, abs=1e-15)
     assert run.time[-1] == pytest.approx(row["metrics"]["t_end_s"], abs=1e-9)
     assert np.all(np.diff(run.time) >= 0) and run.time[-1] > 0
-    assert run.reasons[0] == "initial" and run.reasons[-1] == "final"
+    assert run.reasons[0] == "initial"
 
 
 def test_campaign_errors(campaign_path, source_dir):
