@@ -261,6 +261,29 @@ class MonteCarlo:
     def success(self) -> _np.ndarray:
         return _np.array([bool(r.get("success", False)) for r in self.rows])
 
+    def to_campaign_csv(self, path: "str | os.PathLike[str]") -> None:
+        """Writes the rows as the campaign.csv that `kosmodyn report DIR` reads (docs/report.md,
+        "Monte Carlo campaigns"): header run,<parameters>,success,<metrics>, vector parameters
+        as name[0], name[1], ...; numbers with 17 significant digits, empty where missing."""
+        def flat(d: Dict[str, Any]) -> Dict[str, Any]:
+            out: Dict[str, Any] = {}
+            for k, v in d.items():
+                if isinstance(v, list):
+                    out.update({f"{k}[{i}]": x for i, x in enumerate(v)})
+                elif isinstance(v, (int, float)) and not isinstance(v, bool):
+                    out[k] = v
+            return out
+        params = [flat(r.get("parameters", {})) for r in self.rows]
+        metrics = [flat(r.get("metrics", {})) for r in self.rows]
+        p_cols = sorted({k for p in params for k in p})
+        m_cols = sorted({k for m in metrics for k in m})
+        cell = lambda v: "" if v is None else format(float(v), ".17g")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(",".join(["run", *p_cols, "success", *m_cols]) + "\n")
+            for r, p, m in zip(self.rows, params, metrics):
+                f.write(",".join([str(r["index"]), *(cell(p.get(k)) for k in p_cols),
+                                  "1" if r.get("success") else "0", *(cell(m.get(k)) for k in m_cols)]) + "\n")
+
     def __repr__(self) -> str:
         return f"<kosmodyn.MonteCarlo {self.runs} runs, seed {self.seed}, {int(self.success.sum())} successful>"
 

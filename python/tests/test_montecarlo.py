@@ -83,3 +83,22 @@ def test_campaign_errors(campaign_path, source_dir):
         kosmodyn.monte_carlo(campaign_path, runs=1, seed=-1)
     with pytest.raises(kosmodyn.ScenarioError):  # kind tether_planar: no campaign
         kosmodyn.monte_carlo(os.path.join(source_dir, "scenarios", "paper", "fig3_nominal.yaml"))
+
+
+def test_campaign_csv_holds_the_rows(one_thread, tmp_path):
+    """campaign.csv (the report's campaign input) read back gives every row's index, drawn
+    parameters, verdict and metrics to the last digit."""
+    import csv
+    path = tmp_path / "campaign.csv"
+    one_thread.to_campaign_csv(path)
+    with open(path, newline="") as f:
+        table = list(csv.DictReader(f))
+    assert len(table) == 2
+    header = list(table[0].keys())
+    assert header[0] == "run" and "success" in header
+    assert header.index("hub.cm_offset[2]") < header.index("success") < header.index("final_length_error_m")
+    for r, t in zip(one_thread.rows, table):
+        assert int(t["run"]) == r["index"]
+        assert t["success"] == ("1" if r["success"] else "0")
+        assert [float(t[f"hub.cm_offset[{i}]"]) for i in range(3)] == r["parameters"]["hub.cm_offset"]
+        assert float(t["final_length_error_m"]) == r["metrics"]["final_length_error_m"]
