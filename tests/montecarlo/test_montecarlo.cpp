@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 
+#include "kosmodyn/report/campaign.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
 
 using namespace kosmodyn;
@@ -145,6 +146,39 @@ TEST(Campaign, SameRowsWhateverTheThreadCountAndFailuresRecorded) {
   EXPECT_NE(csv.find("exception: boom"), std::string::npos);
   fs::remove_all(d1);
   fs::remove_all(d2);
+}
+
+// The campaign also writes campaign.csv, the numeric table the report draws: it parses with
+// the report's own reader, keeps every run with its success flag, and carries the drawn values
+// and metrics at full precision (compared with what the fake run drew from the same stream).
+TEST(Campaign, WritesTheReportTableThatKosmodynReportReads) {
+  const fs::path d = fresh_dir("report_table");
+  sim::CampaignOptions o;
+  o.runs = 12;
+  o.identity = {{"seed", 7}};
+  o.out_dir = d.string();
+  o.threads = 2;
+  const auto r = sim::run_campaign(o, fake_run, nullptr);
+  ASSERT_FALSE(r.interrupted);
+  const report::CampaignTable t = report::read_campaign_csv(d / "campaign.csv");
+  ASSERT_EQ(t.table.row_count(), 12u);
+  ASSERT_TRUE(t.run_column.has_value());
+  const std::size_t cu = t.table.find("u"), cw2 = t.table.find("w[2]"), cerr = t.table.find("err");
+  ASSERT_NE(cu, report::TimeSeries::npos);
+  ASSERT_NE(cw2, report::TimeSeries::npos);
+  ASSERT_NE(cerr, report::TimeSeries::npos);
+  std::size_t successes = 0;
+  for (std::size_t row = 0; row < 12; ++row) {
+    const auto i = static_cast<std::size_t>(t.table.values[*t.run_column][row]);
+    EXPECT_EQ(i, row);
+    successes += t.table.values[t.success_column][row] == 1.0 ? 1 : 0;
+    if (i == 5) continue;  // the throwing run has no parameters
+    sim::CounterRng rng(99, i);  // fake_run draws from seed 99 whatever the campaign seed
+    const double u = rng.uniform01();
+    EXPECT_EQ(t.table.values[cu][row], u) << "run " << i;
+  }
+  EXPECT_EQ(successes, r.aggregate["successes"].get<std::size_t>());
+  fs::remove_all(d);
 }
 
 TEST(Campaign, InterruptedAndTornCampaignResumesWithoutLossOrDuplicates) {

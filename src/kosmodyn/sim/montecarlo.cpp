@@ -1,5 +1,6 @@
 #include "kosmodyn/sim/montecarlo.hpp"
 
+#include <cstdio>
 #include <Random123/philox.h>
 #include <fcntl.h>
 #include <unistd.h>
@@ -177,40 +178,90 @@ std::string csv_cell(const nlohmann::json& v) {
   return v.dump();
 }
 
-void write_summary_csv(const fs::path& p, const std::vector<nlohmann::json>& rows) {
-  // Columns: index, status, success, reason, then parameters.*, then metrics.* (union, sorted).
+// The union of parameter columns (vectors as name[i]) and metric columns over all rows, sorted.
+struct RowColumns {
   std::set<std::string> params, metrics;
+};
+RowColumns row_columns(const std::vector<nlohmann::json>& rows) {
+  RowColumns c;
   for (const auto& r : rows) {
     if (r.contains("parameters"))
       for (const auto& [k, v] : r["parameters"].items()) {
         if (v.is_array())
-          for (std::size_t i = 0; i < v.size(); ++i) params.insert(k + "[" + std::to_string(i) + "]");
+          for (std::size_t i = 0; i < v.size(); ++i) c.params.insert(k + "[" + std::to_string(i) + "]");
         else
-          params.insert(k);
+          c.params.insert(k);
       }
     if (r.contains("metrics"))
-      for (const auto& [k, v] : r["metrics"].items()) metrics.insert(k);
+      for (const auto& [k, v] : r["metrics"].items()) c.metrics.insert(k);
   }
+  return c;
+}
+
+nlohmann::json param_value(const nlohmann::json& r, const std::string& key) {
+  if (!r.contains("parameters")) return nullptr;
+  const auto& P = r["parameters"];
+  const auto br = key.find('[');
+  if (br == std::string::npos) return P.contains(key) ? P[key] : nlohmann::json();
+  const std::string base = key.substr(0, br);
+  const std::size_t i = std::stoul(key.substr(br + 1));
+  if (!P.contains(base) || !P[base].is_array() || i >= P[base].size()) return nullptr;
+  return P[base][i];
+}
+
+nlohmann::json metric_value(const nlohmann::json& r, const std::string& key) {
+  return r.contains("metrics") && r["metrics"].contains(key) ? r["metrics"][key] : nlohmann::json();
+}
+
+void write_summary_csv(const fs::path& p, const std::vector<nlohmann::json>& rows) {
+  // Columns: index, status, success, reason, then parameters.*, then metrics.* (union, sorted).
+  const auto [params, metrics] = row_columns(rows);
   std::ostringstream o;
   o << "index,status,success,reason";
   for (const auto& k : params) o << ",param." << k;
   for (const auto& k : metrics) o << ",metric." << k;
   o << "\n";
-  auto param_value = [](const nlohmann::json& r, const std::string& key) -> nlohmann::json {
-    if (!r.contains("parameters")) return nullptr;
-    const auto& P = r["parameters"];
-    const auto br = key.find('[');
-    if (br == std::string::npos) return P.contains(key) ? P[key] : nlohmann::json();
-    const std::string base = key.substr(0, br);
-    const std::size_t i = std::stoul(key.substr(br + 1));
-    if (!P.contains(base) || !P[base].is_array() || i >= P[base].size()) return nullptr;
-    return P[base][i];
-  };
   for (const auto& r : rows) {
     o << r.value("index", 0) << "," << csv_cell(r.value("status", "")) << "," << (r.value("success", false) ? 1 : 0)
       << "," << csv_cell(r.value("reason", ""));
     for (const auto& k : params) o << "," << csv_cell(param_value(r, k));
-    for (const auto& k : metrics) o << "," << csv_cell(r.contains("metrics") && r["metrics"].contains(k) ? r["metrics"][k] : nlohmann::json());
+    for (const auto& k : metrics) o << "," << csv_cell(metric_value(r, k));
+    o << "\n";
+  }
+  write_file(p, o.str());
+}
+
+// campaign.csv: the numeric table `kosmodyn report DIR` draws (docs/report.md: run,
+// <parameters>, success, <metrics>). Only numeric metrics; full precision; empty where a run
+// has no value (a failed run has no final errors).
+void write_campaign_csv(const fs::path& p, const std::vector<nlohmann::json>& rows) {
+  const auto [params, all_metrics] = row_columns(rows);
+  std::set<std::string> metrics;
+  for (const auto& k : all_metrics) {
+    bool numeric = true;
+    for (const auto& r : rows) {
+      const nlohmann::json v = metric_value(r, k);
+      if (!v.is_null() && !v.is_number()) numeric = false;
+    }
+    if (numeric) metrics.insert(k);
+  }
+  auto number = [](const nlohmann::json& v) -> std::string {
+    if (!v.is_number()) return "";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+    return buf;
+  };
+  std::ostringstream o;
+  o << "run";
+  for (const auto& k : params) o << "," << k;
+  o << ",success";
+  for (const auto& k : metrics) o << "," << k;
+  o << "\n";
+  for (const auto& r : rows) {
+    o << r.value("index", 0);
+    for (const auto& k : params) o << "," << number(param_value(r, k));
+    o << "," << (r.value("success", false) ? 1 : 0);
+    for (const auto& k : metrics) o << "," << number(metric_value(r, k));
     o << "\n";
   }
   write_file(p, o.str());
@@ -308,9 +359,11 @@ CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, 
   manifest["runs_done"] = res.total_done;
   manifest["threads_last_invocation"] = opt.threads;
   manifest["wall_time_last_invocation_s"] = res.wall_time_s;
-  manifest["files"] = {{"rows", "runs.jsonl"}, {"summary", "summary.csv"}, {"aggregate", "aggregate.json"}};
+  manifest["files"] = {{"rows", "runs.jsonl"}, {"summary", "summary.csv"}, {"aggregate", "aggregate.json"},
+                       {"report_table", "campaign.csv"}};
   if (!res.interrupted) {
     write_summary_csv(dir / "summary.csv", rows);
+    write_campaign_csv(dir / "campaign.csv", rows);
     write_file(dir / "aggregate.json", res.aggregate.dump(2) + "\n");
   }
   write_file(manifest_path, manifest.dump(2) + "\n");
