@@ -139,7 +139,7 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
       store_dcm(C_sat[k], p + o.C);
       store3(sep.satellites[k].w_B, p + o.w);
     }
-    p[o.L] = 1.0;  // placeholder for the geometry pass below
+    p[o.L] = 1.0;  // provisional; the unstretched lengths are set from the geometry below
   }
   // Unstretched lengths from the geometry: a pre-tension T0 (the nominal one by default) so the
   // tethers start taut; the reel starts at the tether's own opening rate.
