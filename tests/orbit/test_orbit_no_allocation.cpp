@@ -3,6 +3,8 @@
 // counted with a replaced global operator new armed only around derivatives().
 #include <gtest/gtest.h>
 
+#include "../common/allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -13,18 +15,6 @@
 #include "kosmodyn/models/orbit/elements.hpp"
 #include "kosmodyn/sim/orbit_attitude_system.hpp"
 
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_armed.load()) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace kosmodyn;
 namespace env = kosmodyn::models::environment;

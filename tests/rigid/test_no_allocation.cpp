@@ -2,24 +2,14 @@
 // global operator new that is armed only around derivatives().
 #include <gtest/gtest.h>
 
+#include "../common/allocation_counter.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
 #include "kosmodyn/sim/rigid_body_system.hpp"
 
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_armed.load()) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace km = kosmodyn::models;
 namespace ks = kosmodyn::sim;

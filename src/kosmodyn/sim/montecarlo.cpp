@@ -303,9 +303,9 @@ CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, 
 
   CampaignResult res;
   res.already_done = done.size();
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < opt.runs; ++i)
-    if (!done.count(i)) todo.push_back(i);
+    if (!done.count(i)) pending.push_back(i);
 
   const int fd = ::open(rows_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (fd < 0) throw std::runtime_error("montecarlo: cannot open " + rows_path.string());
@@ -317,8 +317,8 @@ CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, 
     for (;;) {
       if (stop && stop->load()) return;
       const std::size_t j = next.fetch_add(1);
-      if (j >= todo.size()) return;
-      const std::size_t i = todo[j];
+      if (j >= pending.size()) return;
+      const std::size_t i = pending[j];
       nlohmann::json row;
       try {
         row = run(i);
@@ -341,7 +341,7 @@ CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, 
     }
   };
   std::vector<std::thread> pool;
-  const unsigned nt = std::min<unsigned>(opt.threads, static_cast<unsigned>(std::max<std::size_t>(todo.size(), 1)));
+  const unsigned nt = std::min<unsigned>(opt.threads, static_cast<unsigned>(std::max<std::size_t>(pending.size(), 1)));
   for (unsigned t = 0; t < nt; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   ::fsync(fd);
