@@ -3,7 +3,7 @@
 name: spatial_literal_no_hold
 kind: tether_spatial
 description: "literal law (16), reels not held after t2"
-integrator: {method: dopri5, rtol: 1.0e-8, atol: 1.0e-9}
+integrator: {method: dop853, rtol: 1.0e-8, atol: 1.0e-9}
 run: {t_final: 2500 s, output_interval: 1 s}
 satellites: {count: 3, model: point}
 deployer: {law: literal, hold_after_t2: false}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace kosmodyn::control {
 
@@ -21,6 +22,71 @@ NominalTrajectory::NominalTrajectory(std::vector<NominalTrajectorySample> sample
     if (i > 1 && s.t_s == samples_[i - 1].t_s && s.t_s == samples_[i - 2].t_s) {
       throw std::invalid_argument("nominal trajectory: more than two samples at t = " + std::to_string(s.t_s) + " s");
     }
+  }
+  curvature_.assign(samples_.size(), Curvature{});
+  // Runs of strictly increasing times; a repeated time (a jump) starts a new run.
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i <= samples_.size(); ++i) {
+    if (i == samples_.size() || samples_[i].t_s == samples_[i - 1].t_s) {
+      fit_run(begin, i);
+      begin = i;
+    }
+  }
+}
+
+namespace {
+
+/// Second derivatives M of the natural cubic spline through (t[i], y(i)) for i in [b, e)
+/// (the tridiagonal system of e.g. de Boor, A Practical Guide to Splines, ch. IV; Thomas
+/// algorithm). Fewer than 3 points: M = 0 (the spline is linear).
+template <class Y, class Out>
+void natural_spline(const std::vector<NominalTrajectorySample>& s, std::size_t b, std::size_t e, Y y, Out out) {
+  const std::size_t n = e - b;
+  for (std::size_t i = b; i < e; ++i) out(i) = 0.0;
+  if (n < 3) return;
+  std::vector<double> c(n, 0.0), d(n, 0.0);  // forward-eliminated super-diagonal and rhs
+  for (std::size_t j = 1; j + 1 < n; ++j) {
+    const std::size_t i = b + j;
+    const double h0 = s[i].t_s - s[i - 1].t_s, h1 = s[i + 1].t_s - s[i].t_s;
+    const double rhs = 6.0 * ((y(i + 1) - y(i)) / h1 - (y(i) - y(i - 1)) / h0);
+    const double diag = 2.0 * (h0 + h1) - h0 * c[j - 1];
+    c[j] = h1 / diag;
+    d[j] = (rhs - h0 * d[j - 1]) / diag;
+  }
+  double next = 0.0;  // M at the run's end (natural)
+  for (std::size_t j = n - 2; j >= 1; --j) {
+    next = d[j] - c[j] * next;
+    out(b + j) = next;
+  }
+}
+
+}  // namespace
+
+void NominalTrajectory::fit_run(std::size_t b, std::size_t e) {
+  using S = NominalTrajectorySample;
+  auto fit = [&](double S::*field, double Curvature::*m) {
+    natural_spline(samples_, b, e, [&](std::size_t i) { return samples_[i].*field; },
+                   [&](std::size_t i) -> double& { return curvature_[i].*m; });
+  };
+  fit(&S::l_dot_mps, &Curvature::l_dot);
+  fit(&S::tension_N, &Curvature::tension);
+  fit(&S::theta_dot_radps, &Curvature::theta_dot);
+  fit(&S::theta_t_dot_radps, &Curvature::theta_t_dot);
+  // The spline's slope of l_dot at each sample: l_ddot for the quintic Hermite of l.
+  for (std::size_t i = b; i < e; ++i) {
+    double l_ddot = 0.0;
+    if (e - b >= 2) {
+      if (i + 1 < e) {
+        const double h = samples_[i + 1].t_s - samples_[i].t_s;
+        l_ddot = (samples_[i + 1].l_dot_mps - samples_[i].l_dot_mps) / h -
+                 h / 6.0 * (2.0 * curvature_[i].l_dot + curvature_[i + 1].l_dot);
+      } else {
+        const double h = samples_[i].t_s - samples_[i - 1].t_s;
+        l_ddot = (samples_[i].l_dot_mps - samples_[i - 1].l_dot_mps) / h +
+                 h / 6.0 * (curvature_[i - 1].l_dot + 2.0 * curvature_[i].l_dot);
+      }
+    }
+    curvature_[i].l_ddot = l_ddot;
   }
 }
 
@@ -49,15 +115,22 @@ NominalTrajectoryPoint NominalTrajectory::at(double t) const {
     const NominalTrajectorySample& a = *(it - 1);
     const double h = b.t_s - a.t_s;
     const double s = (t - a.t_s) / h;
-    // Cubic Hermite basis for l with derivatives l_dot.
-    const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
-    const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
-    p.l_m = h00 * a.l_m + h10 * h * a.l_dot_mps + h01 * b.l_m + h11 * h * b.l_dot_mps;
-    auto lin = [s](double x0, double x1) { return x0 + s * (x1 - x0); };
-    p.l_dot_mps = lin(a.l_dot_mps, b.l_dot_mps);
-    p.tension_N = lin(a.tension_N, b.tension_N);
-    p.theta_dot_radps = lin(a.theta_dot_radps, b.theta_dot_radps);
-    p.theta_t_dot_radps = lin(a.theta_t_dot_radps, b.theta_t_dot_radps);
+    const Curvature& ka = curvature_[static_cast<std::size_t>(it - samples_.begin()) - 1];
+    const Curvature& kb = curvature_[static_cast<std::size_t>(it - samples_.begin())];
+    // Quintic Hermite basis for l with l_dot and l_ddot at both ends.
+    const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+    const double H0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, H1 = s - 6 * s3 + 8 * s4 - 3 * s5;
+    const double H2 = 0.5 * (s2 - 3 * s3 + 3 * s4 - s5), H3 = 0.5 * (s3 - 2 * s4 + s5);
+    const double H4 = -4 * s3 + 7 * s4 - 3 * s5, H5 = 10 * s3 - 15 * s4 + 6 * s5;
+    p.l_m = H0 * a.l_m + h * H1 * a.l_dot_mps + h * h * H2 * ka.l_ddot + H5 * b.l_m + h * H4 * b.l_dot_mps +
+            h * h * H3 * kb.l_ddot;
+    // Cubic spline between the samples from the second derivatives at both ends.
+    const double u = 1 - s, cu = h * h / 6 * (u * u * u - u), cs = h * h / 6 * (s3 - s);
+    auto spline = [&](double y0, double y1, double m0, double m1) { return u * y0 + s * y1 + cu * m0 + cs * m1; };
+    p.l_dot_mps = spline(a.l_dot_mps, b.l_dot_mps, ka.l_dot, kb.l_dot);
+    p.tension_N = spline(a.tension_N, b.tension_N, ka.tension, kb.tension);
+    p.theta_dot_radps = spline(a.theta_dot_radps, b.theta_dot_radps, ka.theta_dot, kb.theta_dot);
+    p.theta_t_dot_radps = spline(a.theta_t_dot_radps, b.theta_t_dot_radps, ka.theta_t_dot, kb.theta_t_dot);
     p.phase = a.phase;
     p.reel_locked = a.reel_locked;
   }

@@ -4,8 +4,11 @@
 // follow (paper eq. (16): U = K_l (L - l) + K_v (L_dot - l_dot) with l, l_dot "from integrating
 // (5)") and what decides when its thrusters fire.
 //
-// Interpolation: l is cubic Hermite with l_dot as its derivative (l is C^1 inside a phase, so
-// the error is O(h^4) for sample spacing h); l_dot, the tension and the rates are linear.
+// Interpolation, inside each run of samples between jumps: l_dot, the tension and the rates are
+// natural cubic splines (C^2), and l is the quintic Hermite interpolant of l, l_dot and the
+// spline's l_ddot (C^2, its derivative agrees with l_dot at the samples). C^2 matters: the
+// deployers feed these into the reel's acceleration, and a kink at every sample (linear
+// interpolation) cuts an integrator's steps to the sample spacing's error scale.
 // A jump (phase change, reel arrest at t2) is stored as two samples with the same time; the
 // trajectory is right-continuous there (at(t_jump) gives the value after the jump).
 // Outside [t_first, t_last] the end samples are held.
@@ -52,7 +55,14 @@ class NominalTrajectory {
   bool empty() const { return samples_.empty(); }
 
  private:
+  void fit_run(std::size_t begin, std::size_t end);
   std::vector<NominalTrajectorySample> samples_;
+  /// Spline second derivatives at each sample (l_dot, tension, theta_dot, theta_t_dot) and the
+  /// spline's l_ddot at each sample, computed once per run of samples.
+  struct Curvature {
+    double l_dot = 0, tension = 0, theta_dot = 0, theta_t_dot = 0, l_ddot = 0;
+  };
+  std::vector<Curvature> curvature_;
 };
 
 }  // namespace kosmodyn::control

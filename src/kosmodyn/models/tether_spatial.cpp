@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -122,18 +123,25 @@ void SpatialWorkspace::resize(std::size_t n) {
   d_m.assign(n, 0.0);
   tension_N.assign(n, 0.0);
   thrust_I.assign(n, Vec3::Zero());
+  thrust_angle_cached_rad.assign(n, std::numeric_limits<double>::quiet_NaN());  // NaN != any angle
+  cos_phi.assign(n, 1.0);
+  sin_phi.assign(n, 0.0);
   M_sat_B.assign(n, Vec3::Zero());
   C_hub_BI.setIdentity();
   w_hub_I.setZero();
   M_hub_B.setZero();
 }
 
-Vec3 point_mass_thrust_I(double thrust_N, double phi_rad, const Vec3& u_I, const Vec3& normal_I) {
+Vec3 point_mass_thrust_I(double thrust_N, double cos_phi, double sin_phi, const Vec3& u_I, const Vec3& normal_I) {
   Vec3 t = normal_I.cross(u_I);
   const double tn = t.norm();
   if (tn > 1e-12) t /= tn;
   else t.setZero();
-  return thrust_N * (std::cos(phi_rad) * u_I + std::sin(phi_rad) * t);
+  return thrust_N * (cos_phi * u_I + sin_phi * t);
+}
+
+Vec3 point_mass_thrust_I(double thrust_N, double phi_rad, const Vec3& u_I, const Vec3& normal_I) {
+  return point_mass_thrust_I(thrust_N, std::cos(phi_rad), std::sin(phi_rad), u_I, normal_I);
 }
 
 Vec3 nominal_rigid_thrust_dir_B(double phi_rad) { return Vec3(-std::cos(phi_rad), -std::sin(phi_rad), 0.0); }
@@ -263,7 +271,12 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
         F_I = ws.C_sat_BI[k].transpose() * (s.thrust_N * s.thrust_dir_B);
       } else {
         const Vec3 normal_I = model.point_thrust_plane == PointThrustPlane::HubZ ? e_zc_I : model.spin_axis_I;
-        F_I = point_mass_thrust_I(s.thrust_N, s.thrust_angle_rad, ws.dr_I[k] / ws.d_m[k], normal_I);
+        if (ws.thrust_angle_cached_rad[k] != s.thrust_angle_rad) {
+          ws.thrust_angle_cached_rad[k] = s.thrust_angle_rad;
+          ws.cos_phi[k] = std::cos(s.thrust_angle_rad);
+          ws.sin_phi[k] = std::sin(s.thrust_angle_rad);
+        }
+        F_I = point_mass_thrust_I(s.thrust_N, ws.cos_phi[k], ws.sin_phi[k], ws.dr_I[k] / ws.d_m[k], normal_I);
       }
     }
     ws.thrust_I[k] = F_I;

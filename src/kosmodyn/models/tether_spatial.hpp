@@ -128,6 +128,9 @@ struct SpatialWorkspace {
   std::vector<double> tension_N;      ///< T_ck, eq. (13) with the mode
   // -- forces (spatial_forces)
   std::vector<Vec3> thrust_I;         ///< F_k
+  /// cos and sin of each satellite's thrust angle, for the angle in thrust_angle_cached_rad
+  /// (recomputed only when the model's angle differs from it).
+  std::vector<double> thrust_angle_cached_rad, cos_phi, sin_phi;
   double hub_spin_rate = 0, tether_spin_rate = 0;  ///< theta_dot, theta_t dot (digest §10.7)
   double M_theta_Nm = 0;              ///< hub alignment torque about e_zc, eq. (11)
   Vec3 M_hub_B;                       ///< eq. (19), hub axes
@@ -150,6 +153,9 @@ inline double tether_elastic_energy(double stiffness_N, double d_m, double L_m) 
 /// (hub -> satellite), t = unit(normal x u) the in-plane perpendicular in the spin sense.
 /// If normal is parallel to u the tangential part is dropped (measure-zero configuration).
 Vec3 point_mass_thrust_I(double thrust_N, double phi_rad, const Vec3& u_I, const Vec3& normal_I);
+/// The same with cos(phi) and sin(phi) given (the right-hand side keeps them per satellite:
+/// a sincos per call was 8 % of the Fig. 5 right-hand side).
+Vec3 point_mass_thrust_I(double thrust_N, double cos_phi, double sin_phi, const Vec3& u_I, const Vec3& normal_I);
 
 /// Nominal thrust direction of a rigid satellite in its body axes, with e_x toward the hub
 /// (alpha_k = 0 in eq. (21), digest §10.8) and e_z along the spin axis: the thrust

@@ -1,6 +1,7 @@
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -364,9 +365,18 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
   return c;
 }
 
+namespace {
+/// The DCMs drift from orthonormality only by the integration error, so a re-orthonormalisation
+/// below the integrator's rtol changes the results below rtol too, while each one is a located
+/// event that restarts the stepper: Fig. 5 at rtol 1e-8 fired 3760 of them at 1e-10 and 31 at
+/// 1e-8, with every recorded final value the same to 1e-8 (docs/benchmarks.md).
+double orthonormality_tolerance(double rtol) { return std::max(1e-10, rtol); }
+}  // namespace
+
 TetherSpatialJob::TetherSpatialJob(const TetherSpatialCase& c, const CommonSpec& common)
     : Job(common),
-      system_(c.model, c.program, c.deployers, sim::SpatialSystemOptions{1e-10, c.success.alpha_c_max_rad}),
+      system_(c.model, c.program, c.deployers,
+              sim::SpatialSystemOptions{orthonormality_tolerance(common.integrator.rtol), c.success.alpha_c_max_rad}),
       monitor_(system_, c.success) {
   x0_ = system_.initial_state(c.ic);
 }
