@@ -17,6 +17,13 @@ using models::store_dcm;
 
 namespace {
 constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
+
+/// The tension as recorded. The right-hand side keeps the taut branch C (d - L)/L until the
+/// slack event is located (event location needs the continuous branch), so at the located
+/// event d - L is a rounding-level negative number (-8e-13 N was seen in Fig. 5). A one-sided
+/// tether has no negative tension: such values are recorded as 0. Anything below -1 uN would
+/// mean a missed slack event and is recorded as it is, so that it shows.
+double recorded_tension(double T_taut_branch_N) { return T_taut_branch_N < 0.0 && T_taut_branch_N > -1e-6 ? 0.0 : T_taut_branch_N; }
 // Event index layout: [0, N) tethers, [N, 2N) reels, 2N..2N+2 time events, then one
 // wrap event per tether, then one orthonormalisation event per rigid body.
 }
@@ -350,7 +357,7 @@ SpatialFormationSystem::TetherState SpatialFormationSystem::tether_state(const V
   s.L_dot = x[static_cast<Eigen::Index>(o.L_dot)];
   s.d = ws_.d_m[k];
   s.d_dot = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / ws_.d_m[k];
-  s.tension = ws_.tension_N[k];
+  s.tension = recorded_tension(ws_.tension_N[k]);
   s.alpha_sat = model_.satellites[k].rigid ? models::alpha_satellite(ws_.dr_I[k], ws_.C_sat_BI[k].row(0).transpose()) : 0.0;
   s.alpha_hub = models::alpha_hub(ws_.dr_I[k], ws_.hub_attach_I[k]);
   return s;
@@ -413,7 +420,7 @@ void SpatialFormationSystem::outputs(double t, const Vector& x, Vector& y) const
     y[i++] = d;
     y[i++] = x[static_cast<Eigen::Index>(o.L_dot)];
     y[i++] = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / d;
-    y[i++] = ws_.tension_N[k];
+    y[i++] = recorded_tension(ws_.tension_N[k]);
     y[i++] = L - nom.l_m;
     y[i++] = models::alpha_hub(ws_.dr_I[k], ws_.hub_attach_I[k]);
     y[i++] = modes_.taut[k];
