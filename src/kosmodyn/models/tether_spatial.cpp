@@ -62,6 +62,7 @@ double gravity_potential(const GravityModel& g, const Vec3& r_I) {
 void validate(const SpatialFormationModel& model) {
   if (!(model.hub.mass_kg > 0.0)) throw std::invalid_argument("hub.mass: expected > 0 kg");
   check_inertia(model.hub.J_B, "hub.inertia");
+  if (!finite3(model.hub.centre_B)) throw std::invalid_argument("hub.centre: expected a finite vector");
   if (!std::isfinite(model.hub.k_theta_Nms) || model.hub.k_theta_Nms > 0.0)
     throw std::invalid_argument("hub.k_theta: expected <= 0 (paper eq. (11): k_theta < 0 or off)");
   if (model.satellites.empty()) throw std::invalid_argument("satellites: expected at least one satellite");
@@ -155,6 +156,10 @@ double alpha_hub(const Vec3& dr_I, const Vec3& r_ck_I) {
   const double n = dr_I.norm() * r_ck_I.norm();
   if (!(n > 0.0)) return 0.0;
   return std::acos(std::clamp(dr_I.dot(r_ck_I) / n, -1.0, 1.0));  // paper eq. (21)
+}
+
+double hub_surface_angle(const SpatialHub& hub, const SpatialSatellite& sat, const Mat3& C_hub_BI, const Vec3& dr_I) {
+  return alpha_hub(dr_I, C_hub_BI.transpose() * (sat.hub_attach_B - hub.centre_B));
 }
 
 Vec3 formation_spin_rate_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x) {

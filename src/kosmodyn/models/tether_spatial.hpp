@@ -44,6 +44,11 @@ struct SpatialHub {
   double mass_kg = 200.0;      ///< m_c, paper Table 1
   Mat3 J_B = Mat3::Identity() * 320.0;  ///< about the CM, hub axes, paper Table 2
   double k_theta_Nms = -100.0;  ///< alignment torque gain, paper eq. (11), Table 1
+  /// Geometric centre of the (spherical, paper Table 1 "radius r") hub relative to its CM, hub
+  /// axes: -offset of the CM (paper §7: the CM shifted along x_c). The outward surface normal
+  /// at attachment k is unit(r_ck - centre_B); the tether touches the hub when it leans past
+  /// 90 deg from that normal (hub_surface_angle).
+  Vec3 centre_B = Vec3::Zero();
 };
 
 /// How a point-mass satellite's thrust is oriented: at angle phi to its tether, in the plane of
@@ -167,6 +172,12 @@ double tether_spin_rate(const Vec3& dr_I, const Vec3& dr_dot_I, const Vec3& e_zc
 /// attachment radius). Arguments are clamped to [-1, 1] against round-off.
 double alpha_satellite(const Vec3& dr_I, const Vec3& e_xk_I);
 double alpha_hub(const Vec3& dr_I, const Vec3& r_ck_I);
+/// Angle between tether k and the outward normal of the hub surface at its attachment,
+/// n = r_ck - centre (hub axes rotated to OXYZ by C_BI). Unlike alpha_ck of eq. (21) (measured
+/// from the CM), this is the contact geometry: the straight tether leaves the surface point at
+/// this angle, so it lies on the surface at 90 deg and would pass through the hub beyond, at
+/// any length. Equals alpha_ck when the CM is at the centre. 0 for an attachment at the centre.
+double hub_surface_angle(const SpatialHub& hub, const SpatialSatellite& sat, const Mat3& C_hub_BI, const Vec3& dr_I);
 
 /// Formation spin rate: Omega = sum m_k (rho_k x rho_dot_k) / sum m_k |rho_k|^2, rho_k the
 /// satellite CMs relative to the system CM. Exact for a rigid planar formation spinning about its

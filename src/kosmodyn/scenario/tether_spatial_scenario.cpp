@@ -170,8 +170,9 @@ const FieldTable<SpatialSuccessSpec>& success_table() {
           quantity(&S::speed_tol_mps, "speed_tol", dim::velocity, 0.5, Range::positive(), "|d_dot| at the end"),
           quantity(&S::spin_tol, "spin_tol", dim::none, 0.10, Range::positive(), "|Omega - omega_end| / omega_end"),
           quantity(&S::symmetry_tol_rad, "symmetry_tol", dim::angle, 0.1745, Range::positive(), "Spacing error at the end"),
-          quantity(&S::alpha_c_max_rad, "alpha_c_max", dim::angle, 1.5708, Range::positive(),
-                   "Largest alpha_ck; the run stops there (the tether would cross the hub)"),
+          quantity(&S::alpha_c_max_rad, "alpha_c_max", dim::angle, 1.5707963267948966, Range::positive(),
+                   "Largest angle between a tether and the hub surface normal at its attachment; the run stops there "
+                   "(90 deg: the tether touches the hub)"),
       }};
   return t;
 }
@@ -294,6 +295,7 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
   m.hub.mass_kg = spec.hub.mass_kg;
   m.hub.J_B = spec.hub.inertia_kgm2.asDiagonal();
   m.hub.k_theta_Nms = spec.hub.k_theta_Nms;
+  m.hub.centre_B = -spec.hub.cm_offset_m;  // the CM is offset from the geometric centre (paper §7)
   m.gravity.enabled = spec.orbit.enabled;
   m.gravity.mu_m3ps2 = spec.orbit.mu_m3ps2;
   m.gravity.j2_enabled = spec.orbit.j2;
@@ -377,6 +379,7 @@ nlohmann::json summary_json(const sim::SpatialRunSummary& s) {
           {"max_tracking_error_m", s.max_tracking_error_m},
           {"max_alpha_sat_rad", s.max_alpha_sat_rad},
           {"max_alpha_hub_rad", s.max_alpha_hub_rad},
+          {"max_alpha_surface_rad", s.max_alpha_surface_rad},
           {"final_alpha_sat_rad", s.final_alpha_sat_rad},
           {"min_tension_N", s.min_tension_N},
           {"final_spin_rate_radps", s.final_spin_rate_radps},

@@ -91,7 +91,7 @@ struct SpatialOrbitSpec {
 
 struct SpatialSuccessSpec {
   double length_tol = 0.02, speed_tol_mps = 0.5, spin_tol = 0.10;
-  double symmetry_tol_rad = 0.1745, alpha_c_max_rad = 1.5708;
+  double symmetry_tol_rad = 0.1745, alpha_c_max_rad = 1.5707963267948966;  // alpha_c_max: 90 deg to the hub surface normal
 };
 
 struct TetherSpatialSpec {

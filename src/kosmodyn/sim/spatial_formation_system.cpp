@@ -251,13 +251,19 @@ void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& 
   g[b + 1] = sch.t2_s - t;
   g[b + 2] = sch.t_end_s - t;
   const auto w = b + static_cast<Eigen::Index>(kTimeEvents);
-  for (std::size_t k = 0; k < n; ++k)
-    // Only once the satellite is clear of the hub (d > 1 m): right after separation a slack
-    // centimetre-long tether points anywhere while the satellite is still at the hub surface.
-    g[w + static_cast<Eigen::Index>(k)] =
-        options_.stop_alpha_c_rad > 0.0 && ws_.d_m[k] > 1.0
-            ? options_.stop_alpha_c_rad - models::alpha_hub(ws_.dr_I[k], ws_.hub_attach_I[k])
-            : 1.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    // Contact with the hub surface: the tether leaves its attachment on the sphere of radius r
+    // at angle a to the outward normal n; at a = 90 deg it lies on the surface, beyond it the
+    // straight tether would pass through the hub. This holds at every length: a chord of length
+    // d past 90 deg ends inside the sphere when d < 2 r |cos a| (the satellite's attachment point
+    // is inside the hub), so the short tethers right after separation are checked too. The cosine
+    // (not the angle) is the event function: smooth, and the root is the same.
+    const Vec3 n_I = ws_.C_hub_BI.transpose() * (model_.satellites[k].hub_attach_B - model_.hub.centre_B);
+    const double nn = n_I.norm() * ws_.d_m[k];
+    g[w + static_cast<Eigen::Index>(k)] = options_.stop_alpha_c_rad > 0.0 && nn > 0.0
+                                              ? ws_.dr_I[k].dot(n_I) / nn - std::cos(options_.stop_alpha_c_rad)
+                                              : 1.0;
+  }
   const auto ob = w + static_cast<Eigen::Index>(n);
   for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
     g[ob + static_cast<Eigen::Index>(j)] =
@@ -269,12 +275,26 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
   if (i < n) {
     const auto& o = layout_.sat[i];
     if (modes_.taut[i]) {
-      modes_.taut[i] = 0;
-      // A slack tether stops its reel (paper §4: T <= 0 stops deployment).
+      // d fell to L: the tension reached zero. Paper §4: T <= 0 stops a paying reel.
       if (modes_.reel[i] == ReelMode::Paying) {
         modes_.reel[i] = ReelMode::Stopped;
         x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
       }
+      // Slack only if the gap L - d then opens. When the zero tension came from a reel paying
+      // out faster than a satellite that still moves out (L' > d' > 0), stopping the reel
+      // removes the cause: d' > L' = 0, the tether is stretched again at once and stays taut
+      // (at zero tension, with the reel stopped; it releases when T exceeds the brake).
+      // Marking it slack would leave a stretched tether without force, and its slack function
+      // L - d, negative from then on, would never cross zero (fig6_no_damping: tether 2
+      // "slack" from 567 s with d - L growing to 16 km).
+      // "At d = L" means within the stretch the release margin would cause (margin L / C), below
+      // the tension the model resolves; the located root is far closer than that.
+      models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
+      const double L = x[static_cast<Eigen::Index>(o.L)];
+      const double d_dot = ws_.dr_I[i].dot(ws_.dr_dot_I[i]) / ws_.d_m[i];
+      const double at_length = deployers_[i].release_margin_N * L / model_.satellites[i].stiffness_N;
+      const bool restretched = ws_.d_m[i] - L > -at_length && d_dot > x[static_cast<Eigen::Index>(o.L_dot)];
+      if (!restretched) modes_.taut[i] = 0;
     } else {
       modes_.taut[i] = 1;
     }
@@ -353,6 +373,7 @@ SpatialFormationSystem::TetherState SpatialFormationSystem::tether_state(const V
   s.tension = ws_.tension_N[k];
   s.alpha_sat = model_.satellites[k].rigid ? models::alpha_satellite(ws_.dr_I[k], ws_.C_sat_BI[k].row(0).transpose()) : 0.0;
   s.alpha_hub = models::alpha_hub(ws_.dr_I[k], ws_.hub_attach_I[k]);
+  s.alpha_surface = models::hub_surface_angle(model_.hub, model_.satellites[k], ws_.C_hub_BI, ws_.dr_I[k]);
   return s;
 }
 
@@ -447,27 +468,31 @@ SpatialRunMonitor::SpatialRunMonitor(const SpatialFormationSystem& system, Succe
 void SpatialRunMonitor::reset() {
   s_ = SpatialRunSummary{};
   s_.min_tension_N = std::numeric_limits<double>::infinity();
+  taut_last_.clear();
   any_ = false;
 }
 
-void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason reason) {
+void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason /*reason*/) {
   const auto& modes = sys_->modes();
   const double t2 = sys_->program().schedule().t2_s;
   const double l_nom = sys_->program().at(t).l_m;
   for (std::size_t k = 0; k < sys_->model().satellites.size(); ++k) {
     const auto ts = sys_->tether_state(x, k);
     s_.max_alpha_sat_rad = std::max(s_.max_alpha_sat_rad, ts.alpha_sat);
-    if (ts.d > 1.0) s_.max_alpha_hub_rad = std::max(s_.max_alpha_hub_rad, ts.alpha_hub);  // as the stop event
+    s_.max_alpha_hub_rad = std::max(s_.max_alpha_hub_rad, ts.alpha_hub);
+    s_.max_alpha_surface_rad = std::max(s_.max_alpha_surface_rad, ts.alpha_surface);
     if (t >= 1.0) s_.min_tension_N = std::min(s_.min_tension_N, ts.tension);
     if (t <= t2) s_.max_tracking_error_m = std::max(s_.max_tracking_error_m, std::abs(ts.L - l_nom));
   }
   const double sym = sys_->symmetry_error_rad(x);
   if (t >= 1.0) s_.max_symmetry_error_rad = std::max(s_.max_symmetry_error_rad, sym);
-  // A slack event: the mode after the handler is slack.
-  if (reason == OutputReason::EventAfter) {
+  // A slack event is a taut -> slack transition. (Counting every event while a tether is slack
+  // counted each re-orthonormalisation of a tumbling satellite: 253579 "slack events" in
+  // fig6_no_damping for 27 real ones.)
+  if (taut_last_.size() == modes.taut.size())
     for (std::size_t k = 0; k < modes.taut.size(); ++k)
-      if (!modes.taut[k]) ++s_.slack_events;
-  }
+      if (taut_last_[k] && !modes.taut[k]) ++s_.slack_events;
+  taut_last_ = modes.taut;
   x_last_ = x;
   t_last_ = t;
   any_ = true;
@@ -495,10 +520,13 @@ SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
     s.final_spin_error_rel = std::abs(s.final_spin_rate_radps - w_end) / w_end;
     s.final_symmetry_error_rad = sys_->symmetry_error_rad(x);
     // The verdict, first failed criterion named.
+    std::string wrapped;  // the stop event, if it ended the run
+    for (const auto& e : result.events)
+      if (e.name.find(".wraps_hub") != std::string::npos) wrapped = e.name.substr(0, e.name.find('.'));
     if (!result.ok) s.reason = "integration failed: " + result.failure;
-    else if (s.max_alpha_hub_rad >= criteria_.alpha_c_max_rad)
-      s.reason = "tether angle alpha_c reached " + std::to_string(criteria_.alpha_c_max_rad) + " rad (wraps the hub); stopped at t = " +
-                 std::to_string(result.t_end_s) + " s";
+    else if (!wrapped.empty() || s.max_alpha_surface_rad >= criteria_.alpha_c_max_rad)
+      s.reason = (wrapped.empty() ? std::string("a tether") : wrapped) + " touches the hub (angle to the surface normal " +
+                 std::to_string(criteria_.alpha_c_max_rad) + " rad) at t = " + std::to_string(result.t_end_s) + " s";
     else if (!all_taut) s.reason = "a tether is slack at the end";
     else if (s.final_length_error_m > criteria_.length_tol_rel * l_end) s.reason = "final length error";
     else if (s.final_speed_error_mps > criteria_.speed_tol_mps) s.reason = "final tether speed";

@@ -9,12 +9,18 @@
 //                                A slack tether also stops its reel (paper §4: T <= 0 stops it).
 //   * thrust on/off              time events t1, t2, t_end of the nominal schedule (eq. (9));
 //                                at t2 the reels are held for good when the law says so (§10.2)
-//   * "tetherK.wraps_hub" g = alpha_max - alpha_ck: stops the run (the tether would cross the
-//                                hub, outside the model's validity)
+//   * "tetherK.wraps_hub" g = cos(angle to the hub surface normal) - cos(stop angle): stops the
+//                                run when a tether leans onto the hub surface (90 deg from the
+//                                outward normal at its attachment), at any length (the straight
+//                                tether would pass through the hub: outside the model)
+//   A tether reaching d = L while its paying reel overruns the satellite: the reel stops (paper
+//   §4) and the tether stays taut at zero tension if the satellite still moves out (d' > L' = 0);
+//   it is slack only when the gap then opens (docs/tether_spatial.md, "Mode logic").
 //   * attitude re-orthonormalisation: "bodyJ.orthonormalize" g = tol - |C^T C - I|_max restores
 //                                the DCM of (18) by the nearest rotation (paper §5, ref. [27])
 // Every event function is declared with a Falling crossing.
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -64,14 +70,19 @@ struct SuccessCriteria {
   /// Satellite spacing error about the system CM at the end (10 deg). The gravity gradient
   /// alone perturbs the undisturbed case by ~5 deg at 500 km (docs/tether_spatial.md).
   double symmetry_tol_rad = 0.1745;
-  double alpha_c_max_rad = 1.5708;   ///< alpha_ck above this: the tether wraps the hub
+  /// Angle between a tether and the hub surface normal at its attachment above which the tether
+  /// touches the hub (90 deg: it lies on the surface). Not alpha_ck of eq. (21), which is
+  /// measured from the CM and is 0.082 rad off for the Fig. 5 CM offset.
+  double alpha_c_max_rad = 1.5707963267948966;
 };
 
 struct SpatialSystemOptions {
   double orthonormality_tol = 1e-10;
-  /// Stop the run when a tether angle alpha_ck reaches this (the tether would pass through the
-  /// hub: the model is no longer valid), once the tether is longer than 1 m. <= 0: never stop.
-  double stop_alpha_c_rad = 1.5708;
+  /// Stop the run when the angle between a tether and the hub surface normal at its attachment
+  /// (models::hub_surface_angle) reaches this: 90 deg, the tether touches the hub, at any length
+  /// (a short chord past 90 deg means the satellite's attachment point is inside the hub). <= 0:
+  /// never stop.
+  double stop_alpha_c_rad = 1.5707963267948966;
 };
 
 class SpatialFormationSystem final : public HybridSystem {
@@ -117,6 +128,7 @@ class SpatialFormationSystem final : public HybridSystem {
   /// Recorded quantities for satellite k (updates an internal workspace; not thread-safe).
   struct TetherState {
     double L, L_dot, d, d_dot, tension, alpha_sat, alpha_hub;
+    double alpha_surface;  ///< angle to the hub surface normal (models::hub_surface_angle)
   };
   TetherState tether_state(const Vector& x, std::size_t k) const;
   /// Axes of the initial orbital plane (x radial, y along-track at t0), OXYZ: the non-rotating
@@ -150,14 +162,15 @@ struct SpatialRunSummary {
   double final_speed_error_mps = 0;    ///< max_k |d_dot_k| at the end
   double max_tracking_error_m = 0;     ///< max over t <= t2 and k of |L_k - l(t)|
   double max_alpha_sat_rad = 0;        ///< max alpha_k (rigid satellites), eq. (21)
-  double max_alpha_hub_rad = 0;        ///< max alpha_ck, eq. (21)
+  double max_alpha_hub_rad = 0;        ///< max alpha_ck, eq. (21), at every length
+  double max_alpha_surface_rad = 0;    ///< max angle to the hub surface normal (contact at 90 deg)
   double final_alpha_sat_rad = 0;      ///< max_k alpha_k at the end
   double min_tension_N = 0;            ///< over the recorded samples after t = 1 s
   double final_spin_rate_radps = 0;    ///< formation spin rate about the spin axis at the end
   double final_spin_error_rel = 0;     ///< |Omega - omega_end| / omega_end
   double max_symmetry_error_rad = 0;
   double final_symmetry_error_rad = 0;
-  long slack_events = 0;
+  long slack_events = 0;               ///< taut -> slack transitions, all tethers
   double t_end_s = 0;
 };
 
@@ -176,6 +189,7 @@ class SpatialRunMonitor final : public Observer {
   SuccessCriteria criteria_;
   SpatialRunSummary s_;
   Vector x_last_;
+  std::vector<std::uint8_t> taut_last_;  // modes seen at the previous observation
   double t_last_ = 0;
   bool any_ = false;
 };
