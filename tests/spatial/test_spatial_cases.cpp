@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 
@@ -11,7 +12,8 @@ using namespace kosmodyn;
 
 namespace {
 
-// Tracks alpha_c1, alpha_1 and the hub-tether rate difference over time windows.
+// Tracks alpha_c1, alpha_1 and the hub-tether rate difference over time windows, the
+// invariant "a slack tether is not stretched", the satellites' roll rates and the formation spin.
 class Windows final : public sim::Observer {
  public:
   explicit Windows(const sim::SpatialFormationSystem& s) : sys_(s) {}
@@ -21,8 +23,37 @@ class Windows final : public sim::Observer {
     if (t >= 1800) a_c_late = std::max(a_c_late, ts.alpha_hub);
     if (t < 600) a_sat_early = std::max(a_sat_early, ts.alpha_sat);
     if (t >= 2400) a_sat_late = std::max(a_sat_late, ts.alpha_sat);
+    const auto& L = sys_.layout();
+    const std::size_t n = L.sat.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!sys_.modes().taut[k]) {
+        const auto tk = sys_.tether_state(x, k);
+        worst_slack_stretch = std::max(worst_slack_stretch, tk.d - tk.L);
+      }
+      if (L.sat[k].w != models::SpatialLayout::npos) {
+        const double wx = x[static_cast<Eigen::Index>(L.sat[k].w)];
+        if (roll0.size() < n) roll0.push_back(wx);
+        else if (t <= 1000) roll_drift = std::max(roll_drift, std::abs(wx - roll0[k]));
+      }
+    }
+    if (std::abs(t - 200.0) < 1e-9)
+      spin_t1 = models::formation_spin_rate_I(sys_.model(), L, x.data()).dot(sys_.model().spin_axis_I);
+    // Hub libration (k_theta = 0): upward crossings of theta_dot - theta_t_dot through its mean
+    // (the mean is < 3e-3 of the amplitude: taken as 0) and its amplitude in two late windows.
+    sim::Vector y(static_cast<Eigen::Index>(sys_.signals().size()));
+    sys_.outputs(t, x, y);
+    const double dw = y[3] - y[4];  // hub.spin_rate - tethers.spin_rate
+    if (t >= 1800) {
+      if (dw_prev < 0 && dw >= 0) up_crossings.push_back(t);
+      if (t < 2100) amp_a = std::max(amp_a, std::abs(dw));
+      if (t >= 2300) amp_b = std::max(amp_b, std::abs(dw));
+    }
+    dw_prev = dw;
   }
   double a_c_mid = 0, a_c_late = 0, a_sat_early = 0, a_sat_late = 0;
+  double worst_slack_stretch = 0, roll_drift = 0, spin_t1 = 0;
+  std::vector<double> roll0, up_crossings;
+  double dw_prev = 0, amp_a = 0, amp_b = 0;
 
  private:
   const sim::SpatialFormationSystem& sys_;
@@ -31,10 +62,14 @@ class Windows final : public sim::Observer {
 struct CaseRun {
   nlohmann::json row;
   double a_c_mid, a_c_late, a_sat_early, a_sat_late;
+  double worst_slack_stretch, roll_drift, spin_t1;
+  std::vector<double> roll0, up_crossings;
+  double amp_a, amp_b;
 };
 
-CaseRun run_case(const std::string& file) {
-  const auto c = scenario::load_tether_spatial_campaign(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/" + file);
+CaseRun run_case(const std::string& file, double output_interval_s = 0.0) {
+  auto c = scenario::load_tether_spatial_campaign(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/" + file);
+  if (output_interval_s > 0.0) c.common.run.output_interval_s = output_interval_s;
   auto p = scenario::prepare_tether_spatial_run(c, 0);
   Windows w(p.job->formation());
   CaseRun r;
@@ -43,6 +78,13 @@ CaseRun run_case(const std::string& file) {
   r.a_c_late = w.a_c_late;
   r.a_sat_early = w.a_sat_early;
   r.a_sat_late = w.a_sat_late;
+  r.worst_slack_stretch = w.worst_slack_stretch;
+  r.roll_drift = w.roll_drift;
+  r.spin_t1 = w.spin_t1;
+  r.roll0 = w.roll0;
+  r.up_crossings = w.up_crossings;
+  r.amp_a = w.amp_a;
+  r.amp_b = w.amp_b;
   return r;
 }
 
@@ -65,6 +107,7 @@ TEST(SpatialCases, NominalWithoutGravityTracksTheProgramAndStaysSymmetric) {
   // which raises H by 1.009. Expected w_final / omega_end = 0.9495 * 1.009 = 0.958.
   EXPECT_NEAR(metric(r, "final_spin_rate_radps") / 0.1, 0.958, 0.003);
   EXPECT_EQ(metric(r, "slack_events"), 0.0);
+  EXPECT_LE(r.worst_slack_stretch, 1e-6);
 }
 
 TEST(SpatialCases, NominalOnOrbitGravityGradientBreaksTheSymmetryMildly) {
@@ -98,11 +141,54 @@ TEST(SpatialCases, Fig6RateDampingMakesAlpha1Decay) {
 
 TEST(SpatialCases, Fig6WithoutDampingFails) {
   // paper §7: without (25) the satellites' attitude relative to the tethers is unstable, phi
-  // is lost and the formation fails.
+  // is lost and the formation fails. How, in this model: each spherical satellite keeps the roll
+  // rate about its tether axis e_x that the tilted omega_0 gave it, w_x = omega_0 . e_x(0) =
+  // -0.05, +0.0683, -0.0183 1/s (Euler's equation with J = 0.32 I and no torque about e_x: the
+  // tether acts at r_k on e_x, the thrust through the CM). The thrust, fixed in body axes at phi
+  // to e_x, turns about the tether with it, so its tangential part averages out over arc 1 and
+  // the spin-up is lost; the centrifugal tension goes with it, the tethers go slack after t2,
+  // the satellites tumble and a tether lies down on the hub (docs/tether_spatial.md).
   const auto r = run_case("fig6_no_damping.yaml");
   EXPECT_FALSE(r.row["success"].get<bool>());
+  EXPECT_NE(r.row["reason"].get<std::string>().find("touches the hub"), std::string::npos) << r.row.dump();
+  ASSERT_EQ(r.roll0.size(), 3u);
+  EXPECT_NEAR(r.roll0[0], -0.05, 1e-12);
+  EXPECT_NEAR(r.roll0[1], 0.025 + 0.05 * std::sqrt(3.0) / 2.0, 1e-12);
+  EXPECT_NEAR(r.roll0[2], 0.025 - 0.05 * std::sqrt(3.0) / 2.0, 1e-12);
+  EXPECT_LT(r.roll_drift, 1e-9);  // conserved to the integration error up to t = 1000 s
+  // Spin at t1 = 200 s: fig6 (damped) reaches 0.0111 1/s; with the thrust turning about the
+  // tethers (periods 126, 92 and 343 s against a 200 s arc) well under half of that is left.
+  EXPECT_GT(r.spin_t1, 0.0);
+  EXPECT_LT(r.spin_t1, 0.5 * 0.0111);
   EXPECT_GT(metric(r, "max_alpha_sat_rad"), 1.0);  // attitude lost
-  EXPECT_GT(metric(r, "slack_events"), 10.0);
+  EXPECT_GT(metric(r, "t_end_s"), 600.0);           // after the reels are held at t2
+  // A slack tether is never stretched (before the mode fix tether 2 was "slack" from 567 s with
+  // d - L growing to 16 km), and slack_events counts transitions (was 253579: every event,
+  // mostly re-orthonormalisations, while a tether was slack).
+  EXPECT_LE(r.worst_slack_stretch, 1e-6);
+  EXPECT_GT(metric(r, "slack_events"), 0.0);
+  EXPECT_LT(metric(r, "slack_events"), 200.0);
+}
+
+TEST(SpatialCases, KThetaZeroFormsWithABoundedHubLibration) {
+  // paper §7 reports the spatial case with k_theta = 0 unstable; this model forms
+  // (docs/tether_spatial.md, "k_theta = 0"). Without M_theta the hub is a centrifugal pendulum
+  // on the tether tensions, digest §11: Omega = w sqrt(3 m r (l + r) / J). At the end
+  // w = 0.0925 1/s (measured by the verdict) and d = 1027 m (1000 m + elastic stretch), so
+  // 2 pi / Omega = 3.459 s. The pendulum is undamped: its amplitude must neither grow nor decay.
+  const auto r = run_case("spatial_ktheta0.yaml", 0.05);
+  EXPECT_TRUE(r.row["success"].get<bool>()) << r.row.dump();
+  EXPECT_LT(metric(r, "max_alpha_surface_rad"), 1.0);  // far from contact (90 deg), at any length
+  ASSERT_GT(r.up_crossings.size(), 100u);
+  const double period = (r.up_crossings.back() - r.up_crossings.front()) / static_cast<double>(r.up_crossings.size() - 1);
+  const double w = metric(r, "final_spin_rate_radps");
+  const double Omega = w * std::sqrt(3.0 * 20.0 * 2.0 * (1027.0 + 2.0) / 320.0);
+  // 3 %: the formula is the planar, inextensible small-swing limit; the hub also nutates
+  // (its w_x, w_y reach 0.13 1/s with the tilted omega_0).
+  EXPECT_NEAR(period, 2.0 * math::kPi / Omega, 0.03 * 2.0 * math::kPi / Omega);
+  EXPECT_GT(r.amp_a, 0.01);
+  EXPECT_NEAR(r.amp_b / r.amp_a, 1.0, 0.05);
+  EXPECT_LE(r.worst_slack_stretch, 1e-6);
 }
 
 TEST(SpatialCases, LiteralBrakeLawDoesNotTrack) {
@@ -113,4 +199,5 @@ TEST(SpatialCases, LiteralBrakeLawDoesNotTrack) {
   EXPECT_FALSE(r.row["success"].get<bool>());
   EXPECT_GT(metric(r, "slack_events"), 10.0);
   EXPECT_GT(metric(r, "max_tracking_error_m"), 10.0);
+  EXPECT_LE(r.worst_slack_stretch, 1e-6);  // a slack tether is never stretched
 }
