@@ -1,5 +1,9 @@
 # Paper §7, last paragraph: without hub stabilisation (M_theta = 0, k_theta = 0) the spatial
-# case with the Fig. 6 data is unstable.
+# case with the Fig. 6 data is unstable. In this model it forms: the length-tracking deployers
+# (16) keep paying out, and the hub librates as a centrifugal pendulum (period 3.50 s after
+# t_end) with bounded, constant amplitude; max angle of a tether to the hub surface normal
+# 0.607 rad. docs/tether_spatial.md "k_theta = 0 in the spatial model" (with the disturbance map,
+# docs/derivations/ktheta0_disturbance_map.sh) says why and what was checked.
 name: spatial_ktheta0
 kind: tether_spatial
 description: "Fig. 6 data with k_theta = 0 (paper: formation unstable)"
