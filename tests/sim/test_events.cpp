@@ -142,3 +142,55 @@ INSTANTIATE_TEST_SUITE_P(Methods, EveryStepper,
 
 }  // namespace
 }  // namespace kosmodyn::sim
+
+namespace kosmodyn::sim {
+namespace {
+
+/// x' = 1 (x = t) with the event g = (x - 1)(x - 1.05): negative only on (1, 1.05), an
+/// excursion far shorter than the fixed 0.4 s steps, whose ends (0.8, 1.2) both see g > 0.
+class ShortExcursion final : public HybridSystem {
+ public:
+  std::size_t state_size() const override { return 1; }
+  RhsStatus derivatives(double, const Vector&, Vector& xdot) const override {
+    xdot[0] = 1.0;
+    return RhsStatus::Ok;
+  }
+  std::size_t event_count() const override { return 1; }
+  EventDecl event_decl(std::size_t) const override { return {"dip", Crossing::Falling}; }
+  void event_functions(double, const Vector& x, Vector& g) const override { g[0] = (x[0] - 1.0) * (x[0] - 1.05); }
+  EventOutcome handle_event(std::size_t, double, Vector&) override { return EventOutcome::Continue; }
+  std::vector<SignalDecl> signals() const override { return {}; }
+  void outputs(double, const Vector&, Vector&) const override {}
+};
+
+RunResult run_short_excursion(double output_interval_s) {
+  ShortExcursion sys;
+  RunOptions o;
+  o.integrator.method = "rk4";
+  o.integrator.fixed_step_s = 0.4;
+  o.t_final_s = 2.0;
+  o.output_interval_s = output_interval_s;
+  Vector x0(1);
+  x0 << 0.0;
+  return simulate(sys, x0, o, {});
+}
+
+// A crossing that a step's end points miss is found where it covers an output grid time: the
+// recorded state must not contradict the discrete state. rk4 and its Hermite dense output are
+// exact for x = t, so the located time is the root 1.0 to the event tolerance (1e-10 s).
+TEST(ExcursionInsideAStep, FoundAtAGridTime) {
+  const RunResult r = run_short_excursion(0.01);  // grid time 1.01 lies in (1, 1.05)
+  ASSERT_TRUE(r.ok) << r.failure;
+  ASSERT_EQ(r.events.size(), 1u);
+  EXPECT_NEAR(r.events[0].t_s, 1.0, 1e-9);
+}
+
+// The stated limit: with no grid time inside the excursion, it stays unseen (docs/integrators.md).
+TEST(ExcursionInsideAStep, NotSeenWithoutAGridTimeInside) {
+  const RunResult r = run_short_excursion(0.5);
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_TRUE(r.events.empty());
+}
+
+}  // namespace
+}  // namespace kosmodyn::sim

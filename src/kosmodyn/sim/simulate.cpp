@@ -45,6 +45,7 @@ class HybridLoop {
     g_prev_.setZero(static_cast<Eigen::Index>(ne));
     g_new_.setZero(static_cast<Eigen::Index>(ne));
     g_tmp_.setZero(static_cast<Eigen::Index>(ne));
+    g_grid_.setZero(static_cast<Eigen::Index>(ne));
     ref_sign_.assign(ne, 0);
     settle_.assign(ne, 0);
     search_from_.assign(ne, 0.0);
@@ -134,6 +135,12 @@ class HybridLoop {
       t_star = std::min(t_star, locate_crossing(g, t_from, t_b, g_a, g_new_[ii], opt_.event_time_tolerance_s));
     }
 
+    // A function that leaves its side and comes back within one step shows no sign change at
+    // the step's ends. Where such an excursion covers an output grid time, the recorded state
+    // would contradict the discrete state (a taut tether with negative stretch, seen in the
+    // literal-law tether case), so the grid times inside the step are checked too: they need
+    // the dense output anyway, and the check costs one evaluation of g per grid time.
+    if (!std::isfinite(t_star)) t_star = crossing_at_grid_times(t_a, t_b);
     if (std::isfinite(t_star)) return fire_events(t_star, result);
 
     emit_grid(t_b, nullptr);
@@ -150,6 +157,33 @@ class HybridLoop {
       restart();
     }
     return false;
+  }
+
+  /// Earliest located crossing found by sampling g at the grid times strictly inside
+  /// (t_a, t_b), judged against each function's reference sign; +inf if none.
+  double crossing_at_grid_times(double t_a, double t_b) {
+    for (std::int64_t k = grid_k_;; ++k) {
+      const double tg = opt_.t0_s + static_cast<double>(k) * opt_.output_interval_s;
+      if (!(tg < t_b) || tg > opt_.t_final_s) return std::numeric_limits<double>::infinity();
+      if (!(tg > t_a)) continue;
+      stepper_->interpolate(tg, x_tmp_);
+      evaluate_events(tg, x_tmp_, g_grid_);
+      double t_star = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < decls_.size(); ++i) {
+        const auto ii = static_cast<Eigen::Index>(i);
+        const int from = ref_sign_[i];
+        if (from == 0 || settle_[i] || !(tg > search_from_[i]) || sign_of(g_grid_[ii]) == from ||
+            !direction_fires(decls_[i].direction, from)) {
+          continue;
+        }
+        auto g = [this, ii](double t) { return event_value_at(t, ii); };
+        const double t_from = search_from_[i];
+        const double g_from = event_value_at(t_from, ii);
+        const double g_a = g_from != 0.0 && sign_of(g_from) == from ? g_from : static_cast<double>(from);
+        t_star = std::min(t_star, locate_crossing(g, t_from, tg, g_a, g_grid_[ii], opt_.event_time_tolerance_s));
+      }
+      if (std::isfinite(t_star)) return t_star;
+    }
   }
 
   bool fire_events(double t_star, RunResult& result) {
@@ -293,7 +327,7 @@ class HybridLoop {
   const std::vector<Observer*>& observers_;
   std::unique_ptr<Stepper> stepper_;
   std::vector<EventDecl> decls_;
-  Vector g_prev_, g_new_;
+  Vector g_prev_, g_new_, g_grid_;
   mutable Vector g_tmp_;
   std::vector<int> ref_sign_;  // sign of g on the current side; 0 = at zero, not yet left
   std::vector<char> settle_;   // reference sign still to be taken (after a restart)
