@@ -53,8 +53,11 @@ void BM_Fig5Deployment(benchmark::State& state, const std::string& method, const
 }
 BENCHMARK_CAPTURE(BM_Fig5Deployment, dopri5, std::string("dopri5"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Fig5Deployment, dop853, std::string("dop853"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Fig5Deployment, imex_dop853, std::string("imex-dop853"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Fig5Deployment, imex_ark, std::string("imex-ark"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Fig5Deployment, arkode_erk, std::string("arkode-erk"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Fig5Deployment, fig6_dop853, std::string("dop853"), std::string("fig6.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Fig5Deployment, fig6_dopri5, std::string("dopri5"), std::string("fig6.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_Fig5Deployment, fig6_imex_dop853, std::string("imex-dop853"), std::string("fig6.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

@@ -3,7 +3,7 @@
 name: fig5_montecarlo
 kind: tether_spatial
 description: "Fig. 5 with dispersions"
-integrator: {method: dop853, rtol: 1.0e-8, atol: 1.0e-9}
+integrator: {method: imex-dop853, rtol: 1.0e-8, atol: 1.0e-9}
 run: {t_final: 2500 s, output_interval: 5 s}
 hub: {mass: 200 kg, radius: 2 m, inertia: {value: [320, 320, 352], unit: kg m^2}, cm_offset: {value: [0.2, 0, 0], unit: m}, k_theta: -100 kg m^2/s}
 satellites: {count: 3, model: point}

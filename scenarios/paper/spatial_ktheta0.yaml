@@ -7,7 +7,7 @@
 name: spatial_ktheta0
 kind: tether_spatial
 description: "Fig. 6 data with k_theta = 0 (paper: formation unstable)"
-integrator: {method: dop853, rtol: 1.0e-8, atol: 1.0e-9}
+integrator: {method: imex-dop853, rtol: 1.0e-8, atol: 1.0e-9}
 run: {t_final: 2500 s, output_interval: 1 s}
 hub: {mass: 200 kg, radius: 2 m, inertia: {value: [320, 320, 352], unit: kg m^2}, cm_offset: {value: [0.2, 0, 0], unit: m}, k_theta: 0 kg m^2/s}
 satellites: {count: 3, model: rigid, mass: 20 kg, inertia: {value: [0.32, 0.32, 0.32], unit: kg m^2}, size: 0.2 m, rate_damping: -0.1 kg m^2/s}

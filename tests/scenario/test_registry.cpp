@@ -78,7 +78,7 @@ TEST(Registry, CommonKeyErrors) {
   EXPECT_EQ(load_error(replace(kGood, "name: osc\n", "")), "s.yaml:1: name: expected a string, got nothing (key missing)");
   EXPECT_EQ(load_error(replace(kGood, "name: osc", "name: a/b")), "s.yaml:1: name: expected a name of letters, digits, '_', '-' and '.', got \"a/b\"");
   EXPECT_EQ(load_error(replace(kGood, "method: rk4", "method: rk45")),
-            "s.yaml:4: integrator.method: expected one of rk4, dopri5, dop853, cvode, arkode-erk (did you mean 'rk4'?), got \"rk45\"");
+            "s.yaml:4: integrator.method: expected one of rk4, dopri5, dop853, cvode, arkode-erk, imex-ark, imex-dop853 (did you mean 'rk4'?), got \"rk45\"");
   EXPECT_EQ(load_error(replace(kGood, "fixed_step: 1 ms", "fixed_step: 1 mm")),
             "s.yaml:4: integrator.fixed_step: expected a time (s, min, h, day), got \"1 mm\" (a length)");
   EXPECT_EQ(load_error(replace(kGood, "fixed_step: 1 ms", "fixed_step: 1 ms, rtol: -1")),

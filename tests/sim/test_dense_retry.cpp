@@ -13,7 +13,7 @@ namespace {
 
 using namespace kosmodyn::sim::testing;
 
-const std::vector<std::string> kMethods = {"rk4", "dopri5", "dop853", "cvode", "arkode-erk"};
+const std::vector<std::string> kMethods = {"rk4", "dopri5", "dop853", "cvode", "arkode-erk", "imex-ark", "imex-dop853"};
 
 std::string label(const std::string& m) {
   std::string s = m;

@@ -137,7 +137,7 @@ TEST_P(EveryStepper, ZeroAtStartIsNotAnEvent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, EveryStepper,
-                         ::testing::Values("rk4", "dopri5", "dop853", "cvode", "arkode-erk"),
+                         ::testing::Values("rk4", "dopri5", "dop853", "cvode", "arkode-erk", "imex-ark", "imex-dop853"),
                          [](const auto& info) { return label(info.param); });
 
 }  // namespace

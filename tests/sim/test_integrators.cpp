@@ -157,7 +157,8 @@ TEST_P(AdaptiveAccuracy, ContractiveProblemErrorWithinHundredTimesTolerance) {
 // Kepler e = 0.2, one period: the orbit's phase error accumulates, so the global error grows
 // past the local tolerance. The explicit RK methods stay within 100 rtol |x|;
 // CVODE's BDF (order <= 5, variable step) was measured at 800..3200 rtol |x| and is held to
-// 1e4 rtol |x| (docs/integrators.md: prefer an RK method for orbits).
+// 1e4 rtol |x| (docs/integrators.md: prefer an RK method for orbits); imex-ark (no implicit part
+// here: its explicit 4(3) table) was measured at 380..940 and is held to 2e3.
 TEST_P(AdaptiveAccuracy, KeplerErrorFollowsTolerance) {
   const Kepler sys(0.2);
   const double t_end = 2.0 * M_PI;
@@ -179,7 +180,10 @@ TEST_P(AdaptiveAccuracy, KeplerErrorFollowsTolerance) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, AdaptiveAccuracy,
                          ::testing::Values(AccuracyCase{"dopri5", 100.0}, AccuracyCase{"dop853", 100.0},
-                                           AccuracyCase{"cvode", 1e4}, AccuracyCase{"arkode-erk", 100.0}),
+                                           AccuracyCase{"cvode", 1e4}, AccuracyCase{"arkode-erk", 100.0},
+                                           // ARK4(3)7L's explicit table, order 4 with a 3rd-order
+                                           // estimate: measured 380..940 rtol |x| on the orbit
+                                           AccuracyCase{"imex-ark", 2e3}),
                          [](const auto& info) { return method_label(info.param.method); });
 
 }  // namespace

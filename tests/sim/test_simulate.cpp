@@ -21,7 +21,7 @@ std::string label(const std::string& m) {
   return s;
 }
 
-const std::vector<std::string> kMethods = {"rk4", "dopri5", "dop853", "cvode", "arkode-erk"};
+const std::vector<std::string> kMethods = {"rk4", "dopri5", "dop853", "cvode", "arkode-erk", "imex-ark", "imex-dop853"};
 
 /// Records every observation.
 class Recorder final : public Observer {

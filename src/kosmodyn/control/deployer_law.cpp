@@ -168,6 +168,16 @@ double deployer_brake_force(const DeployerLawParams& law, double L_m, double L_d
   return std::max(U, law.min_brake_N);
 }
 
+BrakeForceSlopes deployer_brake_force_slopes(const DeployerLawParams& law, double L_m, double L_dot_mps,
+                                             const NominalSample& nominal) {
+  double U = law.K_l_Npm * (L_m - nominal.l_m) + law.K_v_Nspm * (L_dot_mps - nominal.l_dot_mps);
+  if (law.form == BrakeLawForm::NominalTensionFeedForward) U += nominal.tension_N;
+  // Below min_brake the force is held and moves with neither L nor L_dot (as in
+  // deployer_brake_force); at the kink itself the law's side is taken.
+  if (U < law.min_brake_N) return {law.min_brake_N, 0.0, 0.0};
+  return {U, law.K_l_Npm, law.K_v_Nspm};
+}
+
 const char* to_string(BrakeLawForm f) {
   switch (f) {
     case BrakeLawForm::Literal: return "literal";

@@ -134,6 +134,16 @@ struct DeployerLawParams {
 /// "deployers only brake", §4). L, L_dot: the reel's unstretched length and rate.
 double deployer_brake_force(const DeployerLawParams& law, double L_m, double L_dot_mps, const NominalSample& nominal);
 
+/// The brake force with its partial derivatives in L and L_dot (for an implicit integrator):
+/// K_l and K_v where the law is active, zero where U is held at min_brake_N.
+struct BrakeForceSlopes {
+  double U_N = 0.0;
+  double dU_dL_Npm = 0.0;
+  double dU_dLdot_Nspm = 0.0;
+};
+BrakeForceSlopes deployer_brake_force_slopes(const DeployerLawParams& law, double L_m, double L_dot_mps,
+                                             const NominalSample& nominal);
+
 const char* to_string(BrakeLawForm f);
 /// Throws std::invalid_argument naming the accepted values.
 BrakeLawForm brake_law_form_from_string(const std::string& s);

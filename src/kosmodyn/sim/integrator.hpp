@@ -5,6 +5,8 @@
 //   "dop853"  adaptive Dormand-Prince 8(5,3) with 7th-order dense output (tight tolerances)
 //   "cvode"   SUNDIALS CVODE, BDF with Newton and a dense linear solver (stiff systems)
 //   "arkode-erk" SUNDIALS ARKODE ERKStep, explicit RK with a named Butcher table
+//   "imex-ark" additive IMEX Runge-Kutta (Kennedy-Carpenter ARK5(4)8L[2]SA, SUNDIALS' tables):
+//             the system's stiff part f_I implicit (HybridSystem::split_derivatives), the rest explicit
 // (An "arkode-dirk" was tried and left out: ARKODE 6.4.1's DIRK missed the closed form of
 // y' = -y + sin t by up to 7000 x the tolerance; see docs/integrators.md.)
 // Each is a Stepper: it takes one internal step at a time and can interpolate inside the last
@@ -35,6 +37,9 @@ struct IntegratorOptions {
   /// default when empty), "ARKODE_VERNER_8_5_6".
   std::string arkode_table;
   int cvode_max_order = 5;  ///< BDF order limit, 1..5
+  /// imex-ark: the Kennedy-Carpenter pair, "ARK548L2SA" (the default when empty), "ARK548L2SAb",
+  /// "ARK436L2SA" or "ARK437L2SA".
+  std::string imex_table;
 };
 
 /// Names accepted by make_stepper, for the scenario loader's error messages.

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "kosmodyn/sim/tether_stage.hpp"
+
 namespace kosmodyn::sim {
 
 using math::Mat3;
@@ -46,6 +48,7 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
   layout_ = models::make_spatial_layout(model_);
   ws_.resize(n);
   brake_.assign(n, 0.0);
+  stage_.assign(n, TetherStageSolution{});
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_.schedule().on(0.0);
@@ -217,6 +220,86 @@ RhsStatus SpatialFormationSystem::derivatives(double t, const Vector& x, Vector&
   brake_forces(t, x, brake_);
   const models::SpatialInputs in{brake_.data()};
   if (!models::spatial_derivatives(model_, layout_, modes_, in, x.data(), xdot.data(), ws_)) return RhsStatus::Retry;
+  return RhsStatus::Ok;
+}
+
+std::vector<std::size_t> SpatialFormationSystem::implicit_components() const {
+  std::vector<std::size_t> rows;
+  for (const auto& o : layout_.sat) {
+    for (std::size_t j = 0; j < 3; ++j) rows.push_back(o.r + j);
+    for (std::size_t j = 0; j < 3; ++j) rows.push_back(o.v + j);
+    rows.push_back(o.L);
+    rows.push_back(o.L_dot);
+  }
+  return rows;
+}
+
+bool SpatialFormationSystem::implicit_part_active() const {
+  // The stiffness is the short tethers and the paying reels: until the reels are held at t2.
+  for (const ReelMode m : modes_.reel)
+    if (m != ReelMode::Held) return true;
+  return false;
+}
+
+RhsStatus SpatialFormationSystem::split_derivatives(double t, const Vector& x, Vector& f, Vector& f_I) const {
+  if (derivatives(t, x, f) == RhsStatus::Retry) return RhsStatus::Retry;
+  f_I.setZero(static_cast<Eigen::Index>(layout_.size));
+  const double inv_m_hub = 1.0 / model_.hub.mass_kg;
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& o = layout_.sat[k];
+    // derivatives() left this tether's tension and geometry in the workspace.
+    const Vec3 pull = -(ws_.tension_N[k] / ws_.d_m[k]) * (1.0 / model_.satellites[k].mass_kg + inv_m_hub) * ws_.dr_I[k];
+    for (int j = 0; j < 3; ++j) {
+      f_I[static_cast<Eigen::Index>(o.r) + j] = x[static_cast<Eigen::Index>(o.v) + j];
+      f_I[static_cast<Eigen::Index>(o.v) + j] = pull[j];
+    }
+    const auto iL = static_cast<Eigen::Index>(o.L), iV = static_cast<Eigen::Index>(o.L_dot);
+    f_I[iL] = f[iL];  // L_dot while paying, 0 otherwise (eq. (15))
+    f_I[iV] = f[iV];
+  }
+  return RhsStatus::Ok;
+}
+
+RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const Vector& a, Vector& z) const {
+  if (!(gamma > 0.0)) {
+    z = a;
+    return RhsStatus::Ok;
+  }
+  const double* pa = a.data();
+  const double* pg = z.data();  // the integrator's predictor
+  const Mat3 C_hub = load_dcm(pa + layout_.hub.C);
+  const control::NominalSample nom = program_.at(t);
+  const double inv_m_hub = 1.0 / model_.hub.mass_kg;
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& s = model_.satellites[k];
+    const auto& o = layout_.sat[k];
+    TetherStageProblem p;
+    p.a_r = load3(pa + o.r);
+    p.a_v = load3(pa + o.v);
+    p.a_L = pa[o.L];
+    p.a_V = pa[o.L_dot];
+    p.guess_r = load3(pg + o.r);
+    p.guess_V = pg[o.L_dot];
+    p.gamma_s = gamma;
+    p.hub_attach_I = C_hub.transpose() * s.hub_attach_B;
+    p.sat_attach_I = s.rigid ? Vec3(load_dcm(pa + o.C).transpose() * s.attach_B) : s.attach_B;
+    p.stiffness_N = s.stiffness_N;
+    p.reel_inertia_kg = s.reel_inertia_kg;
+    p.inv_reduced_mass_1pkg = 1.0 / s.mass_kg + inv_m_hub;
+    p.taut = modes_.taut[k] != 0;
+    p.paying = modes_.reel[k] == ReelMode::Paying;
+    stage_[k] = solve_tether_stage(p, deployers_[k], nom);
+    if (!stage_[k].ok) return RhsStatus::Retry;
+  }
+  z = a;  // f_I vanishes outside the tethers' rows (the guesses in z are read above)
+  double* pz = z.data();
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& o = layout_.sat[k];
+    store3(stage_[k].r, pz + o.r);
+    store3(stage_[k].v, pz + o.v);
+    pz[o.L] = stage_[k].L;
+    pz[o.L_dot] = stage_[k].V;
+  }
   return RhsStatus::Ok;
 }
 

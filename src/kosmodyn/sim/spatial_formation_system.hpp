@@ -31,6 +31,7 @@
 #include "kosmodyn/models/tether_spatial.hpp"
 #include "kosmodyn/sim/simulate.hpp"
 #include "kosmodyn/sim/system.hpp"
+#include "kosmodyn/sim/tether_stage.hpp"
 
 namespace kosmodyn::sim {
 
@@ -101,6 +102,11 @@ class SpatialFormationSystem final : public HybridSystem {
   std::string state_name(std::size_t i) const override;
   void absolute_tolerance_scale(Vector& scale) const override;
   RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
+  /// The stiff part for imex-ark (sim/tether_stage.hpp): per satellite r_SH, v_SH, L, L_dot.
+  std::vector<std::size_t> implicit_components() const override;
+  bool implicit_part_active() const override;
+  RhsStatus split_derivatives(double t, const Vector& x, Vector& f, Vector& f_I) const override;
+  RhsStatus solve_implicit(double t, double gamma, const Vector& a, Vector& z) const override;
   std::size_t event_count() const override;
   EventDecl event_decl(std::size_t i) const override;
   void event_functions(double t, const Vector& x, Vector& g) const override;
@@ -152,6 +158,7 @@ class SpatialFormationSystem final : public HybridSystem {
   // Preallocated workspace (one system per thread).
   mutable models::SpatialWorkspace ws_;
   mutable std::vector<double> brake_;
+  mutable std::vector<TetherStageSolution> stage_;  // solve_implicit's per-tether results
 };
 
 /// What one deployment run achieved (a Monte Carlo summary row, docs/montecarlo.md).

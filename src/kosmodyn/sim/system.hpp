@@ -74,6 +74,27 @@ class HybridSystem {
   virtual void absolute_tolerance_scale(Vector& scale) const { scale.setOnes(state_size()); }
   virtual RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const = 0;
 
+  // ---- implicit part (the IMEX integrator, sim/steppers/imex_ark.cpp) ------------------
+  /// An additive split f = f_E + f_I for "imex-ark": f_I holds the stiff terms and is nonzero
+  /// only on implicit_components(); f_E = derivatives() - f_I. Default: no implicit part
+  /// (imex-ark is then its explicit table alone).
+  virtual std::vector<std::size_t> implicit_components() const { return {}; }
+  /// Whether f_I is nonzero under the current discrete state (e.g. a deployer still paying
+  /// out). The "auto" integrator uses imex-ark while it is, an explicit method otherwise.
+  virtual bool implicit_part_active() const { return false; }
+  /// f = derivatives(t, x) and its implicit part f_I in one evaluation.
+  virtual RhsStatus split_derivatives(double t, const Vector& x, Vector& f, Vector& f_I) const {
+    f_I.setZero(static_cast<Eigen::Index>(state_size()));
+    return derivatives(t, x, f);
+  }
+  /// Solve z = a + gamma f_I(t, z), gamma = h a_ii >= 0. On entry z holds a guess (the
+  /// integrator's predictor); on return z equals a outside the implicit components (f_I
+  /// vanishes there). Returns Retry when it cannot (the step is shrunk).
+  virtual RhsStatus solve_implicit(double /*t*/, double /*gamma*/, const Vector& a, Vector& z) const {
+    z = a;
+    return RhsStatus::Ok;
+  }
+
   // ---- events (zero crossings) ---------------------------------------------------------
   virtual std::size_t event_count() const { return 0; }
   virtual EventDecl event_decl(std::size_t /*i*/) const { return {}; }

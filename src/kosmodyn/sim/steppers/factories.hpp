@@ -11,5 +11,7 @@ std::unique_ptr<Stepper> make_dopri5_stepper(const IntegratorOptions& options);
 std::unique_ptr<Stepper> make_dop853_stepper(const IntegratorOptions& options);
 std::unique_ptr<Stepper> make_cvode_stepper(const IntegratorOptions& options);
 std::unique_ptr<Stepper> make_arkode_erk_stepper(const IntegratorOptions& options);
+std::unique_ptr<Stepper> make_imex_ark_stepper(const IntegratorOptions& options);
+std::unique_ptr<Stepper> make_imex_dop853_stepper(const IntegratorOptions& options);
 
 }  // namespace kosmodyn::sim::detail

@@ -1,0 +1,127 @@
+#include "kosmodyn/sim/tether_stage.hpp"
+
+#include <cmath>
+
+#include "kosmodyn/models/tether_spatial.hpp"
+
+namespace kosmodyn::sim {
+
+using math::Vec3;
+
+namespace {
+
+/// Residual of (r, V) at one iterate, with what the Newton step needs. The Jacobian has the
+/// structure [[A, b_s u], [c_s u^T, delta]] with A = alpha I + beta u u^T (the tether acts along
+/// u only), so the step is solved in closed form (Sherman-Morrison) instead of by a 4 x 4 LU.
+struct Iterate {
+  bool ok = true;
+  Vec3 R_r = Vec3::Zero();
+  double R_V = 0.0;
+  Vec3 u = Vec3::UnitX(), g = Vec3::Zero();  // g = -inv_mu T u
+  double alpha = 1.0, beta = 0.0, b_s = 0.0, c_s = 0.0, delta = 1.0;
+  double muT_d = 0.0, mu_dTdd = 0.0, mu_dTdL = 0.0;  // for the first-order update of g
+};
+
+Iterate evaluate(const TetherStageProblem& p, const control::DeployerLawParams& law,
+                 const control::NominalSample& nominal, const Vec3& r, double V) {
+  Iterate it;
+  const double gm = p.gamma_s, g2 = gm * gm, mu = p.inv_reduced_mass_1pkg;
+  const double L = p.paying ? p.a_L + gm * V : p.a_L;
+  const Vec3 dr = r + p.sat_attach_I - p.hub_attach_I;
+  const double d = dr.norm();
+  if (!(L > 0.0) || !(d > 0.0) || !std::isfinite(d)) {
+    it.ok = false;
+    return it;
+  }
+  it.u = dr / d;
+  double T = 0.0, dT_dd = 0.0, dT_dL = 0.0;
+  if (p.taut) {
+    T = models::tether_tension_taut(p.stiffness_N, d, L);
+    dT_dd = p.stiffness_N / L;
+    dT_dL = -p.stiffness_N * d / (L * L);
+  }
+  it.g = (-mu * T) * it.u;
+  it.muT_d = mu * T / d;
+  it.mu_dTdd = mu * dT_dd;
+  it.mu_dTdL = mu * dT_dL;
+  it.R_r = r - p.a_r - gm * p.a_v - g2 * it.g;
+  // d(R_r)/dr = I - g2 dg/dr, dg/dr = -mu (dT/dd u u^T + (T/d)(I - u u^T)).
+  it.alpha = 1.0 + g2 * mu * T / d;
+  it.beta = g2 * mu * (dT_dd - T / d);
+  if (p.paying) {
+    const control::BrakeForceSlopes U = control::deployer_brake_force_slopes(law, L, V, nominal);
+    const double k = gm / p.reel_inertia_kg;
+    it.R_V = V - p.a_V - k * (T - U.U_N);
+    it.b_s = g2 * gm * mu * dT_dL;  // d(R_r)/dV = -g2 dg/dL dL/dV, dg/dL = -mu dT/dL u, dL/dV = gamma
+    it.c_s = -k * dT_dd;            // d(R_V)/dr = -k dT/dd u^T
+    it.delta = 1.0 - k * (gm * dT_dL - gm * U.dU_dL_Npm - U.dU_dLdot_Nspm);
+  }
+  return it;
+}
+
+/// The Newton step (dr, dV) solving J (dr, dV) = (R_r, R_V).
+void newton_step(const Iterate& it, bool paying, Vec3& dr, double& dV) {
+  const double ab = it.alpha + it.beta;
+  const double uR = it.u.dot(it.R_r);
+  dV = 0.0;
+  if (paying) dV = (it.R_V - it.c_s * uR / ab) / (it.delta - it.c_s * it.b_s / ab);
+  const Vec3 w = it.R_r - (it.b_s * dV) * it.u;
+  dr = (w - (it.beta / ab) * it.u.dot(w) * it.u) / it.alpha;  // A^-1 w
+}
+
+}  // namespace
+
+TetherStageSolution solve_tether_stage(const TetherStageProblem& p, const control::DeployerLawParams& law,
+                                       const control::NominalSample& nominal) {
+  TetherStageSolution s;
+  Vec3 r = p.guess_r;
+  double V = p.paying ? p.guess_V : p.a_V;
+  constexpr int kMaxIterations = 30;
+  Iterate it = evaluate(p, law, nominal, r, V);
+  if (!it.ok) return s;
+  const double scale_r = 1.0 + r.cwiseAbs().maxCoeff(), scale_V = 1.0 + std::abs(V);
+  auto converged = [&](const Iterate& x, double tol) {
+    return x.R_r.cwiseAbs().maxCoeff() <= tol * scale_r && std::abs(x.R_V) <= tol * scale_V;
+  };
+  for (int n = 1; n <= kMaxIterations && !converged(it, 1e-13); ++n) {
+    Vec3 dr;
+    double dV;
+    newton_step(it, p.paying, dr, dV);
+    if (dr.cwiseAbs().maxCoeff() <= 1e-9 * scale_r && std::abs(dV) <= 1e-9 * scale_V) {
+      // A step this small leaves a residual of its square (Newton converges quadratically):
+      // take it without another evaluation, with g updated to first order (the O(step^2)
+      // remainder is far below rounding of r).
+      const Vec3 d_r = -dr;
+      const double d_L = p.paying ? -p.gamma_s * dV : 0.0;
+      const Vec3 g = it.g - (it.muT_d * d_r + (it.mu_dTdd - it.muT_d) * it.u.dot(d_r) * it.u) - (it.mu_dTdL * d_L) * it.u;
+      s.ok = true;
+      s.iterations = n;
+      s.r = r + d_r;
+      s.V = p.paying ? V - dV : p.a_V;
+      s.L = p.paying ? p.a_L + p.gamma_s * s.V : p.a_L;
+      s.v = p.a_v + p.gamma_s * g;
+      return s;
+    }
+    double step = 1.0;
+    Iterate trial;
+    for (int halvings = 0; halvings < 30; ++halvings, step *= 0.5) {
+      trial = evaluate(p, law, nominal, r - step * dr, V - step * dV);
+      if (trial.ok) break;  // stay inside L > 0, d > 0
+    }
+    if (!trial.ok) return s;
+    r -= step * dr;
+    V -= step * dV;
+    it = trial;
+    s.iterations = n;
+  }
+  // Rounding can keep the residual a few ulp above 1e-13 of the scale; accept 1e-12.
+  if (!converged(it, 1e-12)) return s;
+  s.ok = true;
+  s.r = r;
+  s.V = V;
+  s.L = p.paying ? p.a_L + p.gamma_s * V : p.a_L;
+  s.v = p.a_v + p.gamma_s * it.g;
+  return s;
+}
+
+}  // namespace kosmodyn::sim

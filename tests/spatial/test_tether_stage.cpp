@@ -1,0 +1,171 @@
+// The implicit stage equation of one tether (sim/tether_stage.hpp), checked by substituting the
+// solution back into its defining equations with the tension and the brake force computed
+// independently (models::tether_tension_taut, control::deployer_brake_force).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "kosmodyn/control/deployer_law.hpp"
+#include "kosmodyn/models/tether_spatial.hpp"
+#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+#include "kosmodyn/sim/tether_stage.hpp"
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+using namespace kosmodyn;
+using math::Vec3;
+
+namespace {
+
+// A 100 m tether of the paper's Table 2 (C = 7070 N, m_in = 0.2 kg, m = 20 kg, m_hub = 200 kg),
+// 5 mm stretched, a stage of gamma = 0.03 s (h = 0.24 s with ARK4(3)7L's 0.1235).
+sim::TetherStageProblem table2_problem() {
+  sim::TetherStageProblem p;
+  p.a_r = Vec3(101.0, 3.0, -0.2);
+  p.a_v = Vec3(0.31, 0.05, 0.0);
+  p.hub_attach_I = Vec3(2.0, 0.0, 0.0);
+  p.sat_attach_I = Vec3::Zero();
+  p.a_L = (p.a_r - p.hub_attach_I).norm() - 0.005;
+  p.a_V = 0.30;
+  p.gamma_s = 0.03;
+  p.stiffness_N = 7070.0;
+  p.reel_inertia_kg = 0.2;
+  p.inv_reduced_mass_1pkg = 1.0 / 20.0 + 1.0 / 200.0;
+  p.guess_r = p.a_r + p.gamma_s * p.a_v;
+  p.guess_V = p.a_V;
+  return p;
+}
+
+control::DeployerLawParams law() {
+  control::DeployerLawParams d;  // feed-forward, K_l = 0.2, K_v = 7.8 (Table 2)
+  return d;
+}
+
+control::NominalSample nominal() { return {99.0, 0.3, 1.2}; }
+
+/// Max relative violation of the four stage equations by (r, v, L, V).
+double violation(const sim::TetherStageProblem& p, const sim::TetherStageSolution& s) {
+  const Vec3 dr = s.r + p.sat_attach_I - p.hub_attach_I;
+  const double d = dr.norm();
+  const double T = p.taut ? models::tether_tension_taut(p.stiffness_N, d, s.L) : 0.0;
+  const Vec3 g = -p.inv_reduced_mass_1pkg * T * dr / d;
+  double worst = (s.r - p.a_r - p.gamma_s * s.v).cwiseAbs().maxCoeff() / (1.0 + s.r.norm());
+  worst = std::max(worst, (s.v - p.a_v - p.gamma_s * g).cwiseAbs().maxCoeff() / (1.0 + s.v.norm()));
+  if (p.paying) {
+    const double U = control::deployer_brake_force(law(), s.L, s.V, nominal());
+    worst = std::max(worst, std::abs(s.L - p.a_L - p.gamma_s * s.V) / (1.0 + s.L));
+    worst = std::max(worst, std::abs(s.V - p.a_V - p.gamma_s * (T - U) / p.reel_inertia_kg) / (1.0 + std::abs(s.V)));
+  } else {
+    worst = std::max(worst, std::abs(s.L - p.a_L) + std::abs(s.V - p.a_V));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(TetherStage, TautPayingTetherSatisfiesTheStageEquations) {
+  const auto p = table2_problem();
+  const auto s = sim::solve_tether_stage(p, law(), nominal());
+  ASSERT_TRUE(s.ok);
+  EXPECT_LT(violation(p, s), 1e-12);
+  // Quadratic convergence from the explicit predictor: a wrong Jacobian would need many more.
+  EXPECT_LE(s.iterations, 4);
+  // The reel is stiff here (m_in against K_v and C/L): the stage moves L_dot far from a_V.
+  EXPECT_GT(std::abs(s.V - p.a_V), 1e-3);
+}
+
+TEST(TetherStage, ConvergesFromAPoorGuess) {
+  auto p = table2_problem();
+  p.guess_r = p.a_r + Vec3(0.3, -0.2, 0.1);
+  p.guess_V = 2.0;
+  const auto s = sim::solve_tether_stage(p, law(), nominal());
+  ASSERT_TRUE(s.ok);
+  EXPECT_LT(violation(p, s), 1e-12);
+  const auto s0 = sim::solve_tether_stage(table2_problem(), law(), nominal());
+  EXPECT_LT((s.r - s0.r).norm(), 1e-9);
+  EXPECT_NEAR(s.V, s0.V, 1e-9);
+}
+
+TEST(TetherStage, ShortTetherAtOneCentimetre) {
+  // Separation: 1 cm, C / L = 7e5 N/m, the stiffest case of the run.
+  auto p = table2_problem();
+  p.a_r = Vec3(2.011, 0.0, 0.0);
+  p.a_v = Vec3(0.1, 0.02, 0.0);
+  p.a_L = 0.0109;
+  p.a_V = 0.1;
+  p.guess_r = p.a_r + p.gamma_s * p.a_v;
+  p.guess_V = p.a_V;
+  const auto s = sim::solve_tether_stage(p, law(), nominal());
+  ASSERT_TRUE(s.ok);
+  // The last Newton step is taken without a further evaluation (its residual is the square of
+  // the step); at C / L = 7e5 N/m that leaves 1.6e-12, a thousandth of the integrator's
+  // tolerance on v (1e-9 + 1e-8 |v|).
+  EXPECT_LT(violation(p, s), 1e-11);
+  EXPECT_GT(s.L, 0.0);
+}
+
+TEST(TetherStage, SlackTetherAndHeldReelAreExplicit) {
+  auto p = table2_problem();
+  p.taut = false;
+  p.paying = false;
+  const auto s = sim::solve_tether_stage(p, law(), nominal());
+  ASSERT_TRUE(s.ok);
+  // No tension, no reel motion: r = a_r + gamma a_v, v = a_v, L and V unchanged.
+  EXPECT_LT((s.r - (p.a_r + p.gamma_s * p.a_v)).norm(), 1e-13);
+  EXPECT_LT((s.v - p.a_v).norm(), 1e-15);
+  EXPECT_EQ(s.L, p.a_L);
+  EXPECT_EQ(s.V, p.a_V);
+}
+
+TEST(TetherStage, BrakeClampedAtItsMinimum) {
+  // A brake commanding less than min_brake holds at min_brake (no slope): still solved.
+  auto p = table2_problem();
+  control::DeployerLawParams d = law();
+  d.min_brake_N = 50.0;
+  const auto s = sim::solve_tether_stage(p, d, nominal());
+  ASSERT_TRUE(s.ok);
+  const Vec3 dr = s.r - p.hub_attach_I;
+  const double T = models::tether_tension_taut(p.stiffness_N, dr.norm(), s.L);
+  EXPECT_NEAR(s.V, p.a_V + p.gamma_s * (T - 50.0) / p.reel_inertia_kg, 1e-12 * (1.0 + std::abs(s.V)));
+}
+
+namespace {
+std::string source_dir() {
+  std::string f = __FILE__;
+  return f.substr(0, f.rfind("/tests/"));
+}
+nlohmann::json fig5_final(const std::string& method, double rtol) {
+  auto c = scenario::load_tether_spatial_campaign(source_dir() + "/scenarios/paper/fig5.yaml");
+  c.common.integrator.method = method;
+  c.common.integrator.rtol = rtol;
+  c.common.integrator.atol = rtol / 10.0;
+  c.common.run.output_interval_s = 50.0;
+  return scenario::run_tether_spatial_once(c, 0);
+}
+}  // namespace
+
+// The whole Fig. 5 deployment with imex-dop853 at rtol 1e-8 against dop853 at rtol 1e-11 (the
+// reference): the two integrators agree to the tolerance's scale on what the paper plots.
+TEST(TetherStage, ImexFig5AgreesWithTheExplicitReference) {
+  const auto ref = fig5_final("dop853", 1e-11);
+  const auto imex = fig5_final("imex-dop853", 1e-8);
+  ASSERT_TRUE(ref["success"].get<bool>());
+  ASSERT_TRUE(imex["success"].get<bool>());
+  const auto& a = ref["metrics"];
+  const auto& b = imex["metrics"];
+  for (const char* key : {"final_length_error_m", "max_tracking_error_m", "max_alpha_hub_rad", "final_symmetry_error_rad",
+                          "final_spin_rate_radps"})
+    std::printf("  %s: imex-dop853 %.12g, reference %.12g, difference %.2e\n", key, b[key].get<double>(),
+                a[key].get<double>(), b[key].get<double>() - a[key].get<double>());
+  // Measured: 1.5e-10 m, 7.4e-10 m, 6.0e-9 rad, 2.5e-10 rad, 5.8e-11 1/s.
+  for (const char* key : {"final_length_error_m", "max_tracking_error_m"})
+    EXPECT_NEAR(b[key].get<double>(), a[key].get<double>(), 1e-7) << key;
+  for (const char* key : {"max_alpha_hub_rad", "final_symmetry_error_rad"})
+    EXPECT_NEAR(b[key].get<double>(), a[key].get<double>(), 1e-7) << key;
+  EXPECT_NEAR(b["final_spin_rate_radps"].get<double>(), a["final_spin_rate_radps"].get<double>(), 1e-9);
+  // and with far fewer right-hand sides than dop853 at the same rtol (docs/benchmarks.md)
+  const auto expl = fig5_final("dop853", 1e-8);
+  EXPECT_LT(b["rhs_evaluations"].get<double>(), 0.6 * expl["metrics"]["rhs_evaluations"].get<double>());
+}
