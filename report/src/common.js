@@ -15,6 +15,25 @@
     return e;
   }
   function fmtNumber(v) { return typeof v === 'number' ? String(v) : v; }
+
+  // Axis tick labels. uPlot's default prints ticks with fixed decimals from the tick spacing,
+  // so an axis of values ~1e-13 (a rounding-level residual) read "0, 0, 0". Here: exponents
+  // for very small or very large magnitudes, with as many digits as the spacing needs, and
+  // fixed decimals otherwise.
+  function tickLabels(splits) {
+    const finite = splits.filter((v) => v != null && isFinite(v));
+    const big = finite.reduce((m, v) => Math.max(m, Math.abs(v)), 0);
+    let step = Infinity;
+    for (let i = 1; i < finite.length; i++) step = Math.min(step, Math.abs(finite[i] - finite[i - 1]));
+    if (!isFinite(step) || step === 0) step = big || 1;
+    if (big !== 0 && (big < 1e-3 || big >= 1e6)) {
+      const exponent = (x) => Math.floor(Math.log10(x) + 1e-9);
+      const digits = Math.min(6, Math.max(0, exponent(big) - exponent(step)));
+      return splits.map((v) => (v == null ? '' : v === 0 ? '0' : v.toExponential(digits)));
+    }
+    const decimals = Math.min(12, Math.max(0, -Math.floor(Math.log10(step) + 1e-9)));
+    return splits.map((v) => (v == null ? '' : v.toFixed(decimals)));
+  }
   // ---- summary.json -------------------------------------------------------------------------
   const PASS_RE = /^(pass|passed|ok|met|satisfied|success|succeeded|true|yes)$/i;
   const FAIL_RE = /^(fail|failed|violated|not[ _]met|unsatisfied|failure|false|no|error)$/i;
@@ -129,5 +148,5 @@
     }
   }
 
-  window.kosmodynCommon = { el, fmtNumber, PALETTE, renderSummary, badge };
+  window.kosmodynCommon = { el, fmtNumber, tickLabels, PALETTE, renderSummary, badge };
 })();

@@ -11,7 +11,7 @@
   const state = { ready: false, errors: [], plots: [], playback: null, time: null };
   window.kosmodynReport = state;
 
-  const { el, PALETTE, renderSummary: renderSummaryInto } = window.kosmodynCommon;
+  const { el, PALETTE, tickLabels, renderSummary: renderSummaryInto } = window.kosmodynCommon;
 
   function fmtTime(t) { return (Math.abs(t) >= 1e4 ? t.toFixed(0) : t.toPrecision(6).replace(/\.?0+$/, '')) + ' s'; }
 
@@ -77,6 +77,7 @@
     units.forEach((u, i) => {
       axes.push({
         scale: 'u:' + u, label: u ? `[${u}]` : '[-]', labelSize: 20, size: 64,
+        values: (_u, splits) => tickLabels(splits),
         side: i % 2 === 0 ? 3 : 1, grid: { show: i === 0 },
       });
     });

@@ -208,6 +208,15 @@ async function inspect(context, runDir, shot, expect) {
     };
   });
   check(info.errors.length === 0 && errors.length === 0, `no script errors (${[...info.errors, ...errors].join('; ')})`);
+  // Axis ticks of a rounding-level axis are told apart (uPlot's default printed "0" for all).
+  const ticks = await page.evaluate(() => ({
+    tiny: window.kosmodynCommon.tickLabels([-2e-13, 0, 2e-13, 4e-13]),
+    plain: window.kosmodynCommon.tickLabels([0, 0.5, 1, 1.5]),
+    big: window.kosmodynCommon.tickLabels([6.9e6, 6.95e6, 7e6]),
+  }));
+  check(JSON.stringify(ticks.tiny) === JSON.stringify(['-2e-13', '0', '2e-13', '4e-13']), `tiny ticks: ${ticks.tiny}`);
+  check(JSON.stringify(ticks.plain) === JSON.stringify(['0.0', '0.5', '1.0', '1.5']), `plain ticks: ${ticks.plain}`);
+  check(JSON.stringify(ticks.big) === JSON.stringify(['6.90e+6', '6.95e+6', '7.00e+6']), `large ticks: ${ticks.big}`);
   for (const title of expect.titles) check(info.plots.some((p) => p.title === title), `plot "${title}" present`);
   for (const p of info.plots) check(p.inked > 2000, `plot "${p.title}" is drawn (${p.inked} inked pixels)`);
   for (const s of expect.legend) check(info.legend.includes(s), `series "${s}" in a legend`);

@@ -194,11 +194,7 @@ class ImexArkStepper final : public ExplicitRkBase {
 
   void prepare_dense(double /*h*/) const override {}
   void evaluate_dense(double s, double h, Vector& out) const override {
-    const double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
-    const double h10 = s * (1.0 - s) * (1.0 - s);
-    const double h01 = s * s * (3.0 - 2.0 * s);
-    const double h11 = s * s * (s - 1.0);
-    out = h00 * x_prev_ + (h10 * h) * f_prev_ + h01 * x_ + (h11 * h) * f_;
+    cubic_hermite(s, h, x_prev_, f_prev_, x_, f_, out);
   }
   Vector& f_new() override { return k_[0]; }
   void allocate_method(Eigen::Index n) override {

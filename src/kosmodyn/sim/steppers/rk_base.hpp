@@ -96,20 +96,8 @@ class ExplicitRkBase : public Stepper {
   const Vector& x() const override { return x_; }
 
   void interpolate(double t, Vector& x_out) const override {
-    if (t == t_) {
-      x_out = x_;
-      return;
-    }
-    if (t == t_prev_) {
-      x_out = x_prev_;
-      return;
-    }
+    if (interpolation_at_step_ends(name_, t, t_prev_, t_, x_prev_, x_, x_out)) return;
     const double h = t_ - t_prev_;
-    const double fuzz = 1e-12 * std::abs(h);
-    if (!(h > 0.0) || t < t_prev_ - fuzz || t > t_ + fuzz) {
-      throw std::invalid_argument(format("%s interpolate: t = %.17g s outside the last step [%.17g, %.17g] s",
-                                         name_, t, t_prev_, t_));
-    }
     if (!dense_valid_) {
       prepare_dense(h);
       dense_valid_ = true;

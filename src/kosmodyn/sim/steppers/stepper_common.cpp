@@ -75,4 +75,32 @@ void validate_options(const IntegratorOptions& o) {
     throw std::invalid_argument("integrator cvode_max_order must be in 1..5");
 }
 
+bool interpolation_at_step_ends(const char* stepper, double t, double t_prev, double t_now, const Vector& x_prev,
+                                const Vector& x_now, Vector& x_out) {
+  if (t == t_now) {
+    x_out = x_now;
+    return true;
+  }
+  if (t == t_prev) {
+    x_out = x_prev;
+    return true;
+  }
+  const double h = t_now - t_prev;
+  const double fuzz = 1e-12 * std::abs(h);
+  if (!(h > 0.0) || t < t_prev - fuzz || t > t_now + fuzz) {
+    throw std::invalid_argument(format("%s interpolate: t = %.17g s outside the last step [%.17g, %.17g] s", stepper,
+                                       t, t_prev, t_now));
+  }
+  return false;
+}
+
+void cubic_hermite(double s, double h, const Vector& x0, const Vector& f0, const Vector& x1, const Vector& f1,
+                   Vector& out) {
+  const double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
+  const double h10 = s * (1.0 - s) * (1.0 - s);
+  const double h01 = s * s * (3.0 - 2.0 * s);
+  const double h11 = s * s * (s - 1.0);
+  out = h00 * x0 + (h10 * h) * f0 + h01 * x1 + (h11 * h) * f1;
+}
+
 }  // namespace kosmodyn::sim::detail

@@ -150,20 +150,7 @@ class SundialsStepper : public Stepper {
   const Vector& x() const override { return x_; }
 
   void interpolate(double t, Vector& x_out) const override {
-    if (t == t_) {
-      x_out = x_;
-      return;
-    }
-    if (t == t_prev_) {
-      x_out = x_prev_;
-      return;
-    }
-    const double h = t_ - t_prev_;
-    const double fuzz = 1e-12 * std::abs(h);
-    if (!(h > 0.0) || t < t_prev_ - fuzz || t > t_ + fuzz) {
-      throw std::invalid_argument(format("%s interpolate: t = %.17g s outside the last step [%.17g, %.17g] s",
-                                         name_, t, t_prev_, t_));
-    }
+    if (interpolation_at_step_ends(name_, t, t_prev_, t_, x_prev_, x_, x_out)) return;
     // The solver's own interpolant covers its last internal step [t_cur - h_last, t_cur];
     // keep t inside it (they differ from [t_prev, t] only by rounding).
     const double t_cur = current_time();
