@@ -201,13 +201,8 @@ TEST(Clocks, TicksAndEventsInterleave) {
 
 /// x' = 1 from 0, an event at x = 0.7 and a 10 Hz clock: the event, tick 7 (7 * 0.1 =
 /// 0.7000000000000001) and t_final = 0.7 all fall on one instant. No failure, no lost tick.
-class CoincidingInstants final : public QuietSystem {
+class CoincidingInstants final : public testing::UnitRate {
  public:
-  std::size_t state_size() const override { return 1; }
-  RhsStatus derivatives(double, const Vector&, Vector& xdot) const override {
-    xdot[0] = 1.0;
-    return RhsStatus::Ok;
-  }
   std::size_t event_count() const override { return 1; }
   EventDecl event_decl(std::size_t) const override { return {"level", Crossing::Rising}; }
   void event_functions(double, const Vector& x, Vector& g) const override { g[0] = x[0] - 0.7; }

@@ -148,19 +148,12 @@ namespace {
 
 /// x' = 1 (x = t) with the event g = (x - 1)(x - 1.05): negative only on (1, 1.05), an
 /// excursion far shorter than the fixed 0.4 s steps, whose ends (0.8, 1.2) both see g > 0.
-class ShortExcursion final : public HybridSystem {
+class ShortExcursion final : public testing::UnitRate {
  public:
-  std::size_t state_size() const override { return 1; }
-  RhsStatus derivatives(double, const Vector&, Vector& xdot) const override {
-    xdot[0] = 1.0;
-    return RhsStatus::Ok;
-  }
   std::size_t event_count() const override { return 1; }
   EventDecl event_decl(std::size_t) const override { return {"dip", Crossing::Falling}; }
   void event_functions(double, const Vector& x, Vector& g) const override { g[0] = (x[0] - 1.0) * (x[0] - 1.05); }
   EventOutcome handle_event(std::size_t, double, Vector&) override { return EventOutcome::Continue; }
-  std::vector<SignalDecl> signals() const override { return {}; }
-  void outputs(double, const Vector&, Vector&) const override {}
 };
 
 RunResult run_short_excursion(double output_interval_s) {

@@ -18,6 +18,16 @@ class QuietSystem : public HybridSystem {
   void outputs(double, const Vector&, Vector&) const override {}
 };
 
+/// One state with x' = 1 (x = t + x0): a clock for event and sampling tests.
+class UnitRate : public QuietSystem {
+ public:
+  std::size_t state_size() const override { return 1; }
+  RhsStatus derivatives(double, const Vector&, Vector& xdot) const override {
+    xdot[0] = 1.0;
+    return RhsStatus::Ok;
+  }
+};
+
 /// Kepler problem, mu = 1, state (r_I, v_I) in 3-D. Orbit in the x-y plane with eccentricity
 /// e, semi-major axis 1, periapsis on +x at t = 0. Closed form via Kepler's equation.
 class Kepler final : public QuietSystem {

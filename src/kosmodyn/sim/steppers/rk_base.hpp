@@ -43,12 +43,8 @@ class ExplicitRkBase : public Stepper {
   }
 
   void start(const HybridSystem& system, double t, const Vector& x, bool keep_step_size) {
+    require_valid_start(name_, system, t, x);
     const auto n = static_cast<Eigen::Index>(system.state_size());
-    if (x.size() != n) {
-      throw std::invalid_argument(format("%s reset: state has %ld entries, the system has %ld",
-                                         name_, static_cast<long>(x.size()), static_cast<long>(n)));
-    }
-    if (!std::isfinite(t)) throw std::invalid_argument(std::string(name_) + " reset: t is not finite");
     sys_ = &system;
     if (x_.size() != n) allocate(n);
     atol_ = absolute_tolerances(system, opt_);

@@ -4,6 +4,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace kosmodyn::sim::detail {
 
@@ -73,6 +74,15 @@ void validate_options(const IntegratorOptions& o) {
   if (o.max_steps <= 0) throw std::invalid_argument("integrator max_steps must be > 0");
   if (o.cvode_max_order < 1 || o.cvode_max_order > 5)
     throw std::invalid_argument("integrator cvode_max_order must be in 1..5");
+}
+
+void require_valid_start(const char* stepper, const HybridSystem& system, double t, const Vector& x) {
+  const auto n = static_cast<Eigen::Index>(system.state_size());
+  if (x.size() != n) {
+    throw std::invalid_argument(format("%s reset: state has %ld entries, the system has %ld", stepper,
+                                       static_cast<long>(x.size()), static_cast<long>(n)));
+  }
+  if (!std::isfinite(t)) throw std::invalid_argument(std::string(stepper) + " reset: t is not finite");
 }
 
 bool interpolation_at_step_ends(const char* stepper, double t, double t_prev, double t_now, const Vector& x_prev,

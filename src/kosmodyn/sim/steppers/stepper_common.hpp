@@ -26,6 +26,10 @@ void validate_options(const IntegratorOptions& options);
 /// printf-style formatting into a std::string (for the one-line failure messages).
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/// The checks of Stepper::reset/restart: x has the system's size and t is finite (throws
+/// std::invalid_argument naming the stepper).
+void require_valid_start(const char* stepper, const HybridSystem& system, double t, const Vector& x);
+
 /// The common part of Stepper::interpolate over the last step [t_prev, t_now]: at either end
 /// x_out is that end's state and the function returns true; a t outside the step (beyond a
 /// 1e-12 h rounding margin) throws std::invalid_argument naming the stepper; otherwise false

@@ -66,12 +66,8 @@ class SundialsStepper : public Stepper {
   void restart(const HybridSystem& system, double t, const Vector& x) override { start(system, t, x, true); }
 
   void start(const HybridSystem& system, double t, const Vector& x, bool keep_step_size) {
+    require_valid_start(name_, system, t, x);
     const auto n = static_cast<Eigen::Index>(system.state_size());
-    if (x.size() != n) {
-      throw std::invalid_argument(format("%s reset: state has %ld entries, the system has %ld",
-                                         name_, static_cast<long>(x.size()), static_cast<long>(n)));
-    }
-    if (!std::isfinite(t)) throw std::invalid_argument(std::string(name_) + " reset: t is not finite");
     if (n == 0) throw std::invalid_argument(std::string(name_) + ": the system has no states");
     sys_ = &system;
     require_finite(system, t, x, "initial value");
