@@ -10,44 +10,17 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "../common/cli_runner.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = kosmodyn::testing::CliResult;
+using kosmodyn::testing::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class TetherCli : public ::testing::Test {
+class TetherCli : public kosmodyn::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("kosmodyn_test_tether_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  Result run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(KOSMODYN_BINARY) + "' " + args +
-                            " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-  static std::string paper(const std::string& f) { return std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/" + f; }
-  fs::path dir_;
+  static std::string paper(const std::string& f) { return source("scenarios/paper/" + f); }
 };
 }  // namespace
 
