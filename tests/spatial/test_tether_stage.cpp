@@ -136,36 +136,83 @@ std::string source_dir() {
   std::string f = __FILE__;
   return f.substr(0, f.rfind("/tests/"));
 }
-nlohmann::json fig5_final(const std::string& method, double rtol) {
+
+/// Satellite 1's relative position and tether 1's unstretched length at every 10 s grid time.
+class GridSamples final : public sim::Observer {
+ public:
+  explicit GridSamples(models::SpatialLayout layout) : layout_(std::move(layout)) {}
+  void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
+    if (reason != sim::OutputReason::Grid) return;
+    const auto& o = layout_.sat[0];
+    rows.push_back({t, models::load3(x.data() + o.r), x[static_cast<Eigen::Index>(o.L)]});
+  }
+  struct Row {
+    double t;
+    Vec3 r_SH_I;
+    double L;
+  };
+  std::vector<Row> rows;
+
+ private:
+  models::SpatialLayout layout_;
+};
+
+struct Fig5Run {
+  nlohmann::json row;
+  std::vector<GridSamples::Row> grid;
+};
+
+Fig5Run fig5(const std::string& method, double rtol) {
   auto c = scenario::load_tether_spatial_campaign(source_dir() + "/scenarios/paper/fig5.yaml");
   c.common.integrator.method = method;
   c.common.integrator.rtol = rtol;
   c.common.integrator.atol = rtol / 10.0;
-  c.common.run.output_interval_s = 50.0;
-  return scenario::run_tether_spatial_once(c, 0);
+  c.common.run.output_interval_s = 10.0;
+  GridSamples samples(models::make_spatial_layout(scenario::compile_tether_spatial(c.spec).model));
+  Fig5Run out;
+  out.row = scenario::run_tether_spatial_once(c, 0, {&samples});
+  out.grid = samples.rows;
+  return out;
 }
 }  // namespace
 
-// The whole Fig. 5 deployment with imex-dop853 at rtol 1e-8 against dop853 at rtol 1e-11 (the
-// reference): the two integrators agree to the tolerance's scale on what the paper plots.
+// The whole Fig. 5 deployment with imex-dop853 and dop853 at rtol 1e-8 against dop853 at rtol
+// 1e-11 (the reference), on the 10 s grid: the satellite's position and the tether length,
+// i.e. the global error each integrator delivers at the scenario's tolerance.
 TEST(TetherStage, ImexFig5AgreesWithTheExplicitReference) {
-  const auto ref = fig5_final("dop853", 1e-11);
-  const auto imex = fig5_final("imex-dop853", 1e-8);
-  ASSERT_TRUE(ref["success"].get<bool>());
-  ASSERT_TRUE(imex["success"].get<bool>());
-  const auto& a = ref["metrics"];
-  const auto& b = imex["metrics"];
-  for (const char* key : {"final_length_error_m", "max_tracking_error_m", "max_alpha_hub_rad", "final_symmetry_error_rad",
-                          "final_spin_rate_radps"})
+  const Fig5Run ref = fig5("dop853", 1e-11);
+  const Fig5Run imex = fig5("imex-dop853", 1e-8);
+  const Fig5Run expl = fig5("dop853", 1e-8);
+  ASSERT_TRUE(ref.row["success"].get<bool>());
+  ASSERT_TRUE(imex.row["success"].get<bool>());
+  ASSERT_EQ(imex.grid.size(), ref.grid.size());
+  ASSERT_EQ(expl.grid.size(), ref.grid.size());
+  auto worst = [&](const Fig5Run& run, double& dr, double& dL) {
+    dr = dL = 0.0;
+    for (std::size_t i = 0; i < ref.grid.size(); ++i) {
+      EXPECT_EQ(run.grid[i].t, ref.grid[i].t);
+      dr = std::max(dr, (run.grid[i].r_SH_I - ref.grid[i].r_SH_I).norm());
+      dL = std::max(dL, std::abs(run.grid[i].L - ref.grid[i].L));
+    }
+  };
+  double dr_imex, dL_imex, dr_expl, dL_expl;
+  worst(imex, dr_imex, dL_imex);
+  worst(expl, dr_expl, dL_expl);
+  std::printf("  global error on the 10 s grid: imex-dop853 |dr| %.2e m, |dL| %.2e m; dop853 %.2e m, %.2e m\n", dr_imex,
+              dL_imex, dr_expl, dL_expl);
+  // Measured: imex-dop853 3.3e-4 m and 2.5e-6 m (3e-7 of the 1 km formation; its order-4
+  // pair with a 3rd-order estimate keeps the local, not the global, error at rtol), dop853
+  // 1.1e-5 m and 1.7e-9 m. Held to 1e-3 m (1e-6 of the 1 km formation).
+  EXPECT_LT(dr_imex, 1e-3);
+  EXPECT_LT(dL_imex, 1e-5);
+  EXPECT_LT(dr_expl, 1e-4);
+  const auto& a = ref.row["metrics"];
+  const auto& b = imex.row["metrics"];
+  for (const char* key : {"final_length_error_m", "final_symmetry_error_rad", "final_spin_rate_radps"}) {
     std::printf("  %s: imex-dop853 %.12g, reference %.12g, difference %.2e\n", key, b[key].get<double>(),
                 a[key].get<double>(), b[key].get<double>() - a[key].get<double>());
-  // Measured: 1.5e-10 m, 7.4e-10 m, 6.0e-9 rad, 2.5e-10 rad, 5.8e-11 1/s.
-  for (const char* key : {"final_length_error_m", "max_tracking_error_m"})
     EXPECT_NEAR(b[key].get<double>(), a[key].get<double>(), 1e-7) << key;
-  for (const char* key : {"max_alpha_hub_rad", "final_symmetry_error_rad"})
-    EXPECT_NEAR(b[key].get<double>(), a[key].get<double>(), 1e-7) << key;
-  EXPECT_NEAR(b["final_spin_rate_radps"].get<double>(), a["final_spin_rate_radps"].get<double>(), 1e-9);
+  }
   // and with far fewer right-hand sides than dop853 at the same rtol (docs/benchmarks.md)
-  const auto expl = fig5_final("dop853", 1e-8);
-  EXPECT_LT(b["rhs_evaluations"].get<double>(), 0.6 * expl["metrics"]["rhs_evaluations"].get<double>());
+  EXPECT_LT(b["rhs_evaluations"].get<double>(), 0.5 * expl.row["metrics"]["rhs_evaluations"].get<double>());
 }

@@ -53,12 +53,17 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_.schedule().on(0.0);
   rigid_dcm_offsets_.push_back(layout_.hub.C);
+  rigid_w_offsets_.push_back(layout_.hub.w);
   rigid_names_.push_back("hub");
+  rigid_index_.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k)
     if (model_.satellites[k].rigid) {
+      rigid_index_[k] = rigid_dcm_offsets_.size();
       rigid_dcm_offsets_.push_back(layout_.sat[k].C);
+      rigid_w_offsets_.push_back(layout_.sat[k].w);
       rigid_names_.push_back("sat" + std::to_string(k + 1));
     }
+  dcm_stage_.assign(rigid_dcm_offsets_.size(), Mat3::Identity());
 }
 
 Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic, models::SeparationResult* sep_out) {
@@ -231,6 +236,11 @@ std::vector<std::size_t> SpatialFormationSystem::implicit_components() const {
     rows.push_back(o.L);
     rows.push_back(o.L_dot);
   }
+  // The attitude kinematics dC/dt = -[w x] C of every rigid body (w explicit): not stiff, but
+  // the tethers' attachment points move with C, and the stiff tether must see C at the
+  // implicit method's stage accuracy, not the explicit table's.
+  for (const std::size_t off : rigid_dcm_offsets_)
+    for (std::size_t j = 0; j < 9; ++j) rows.push_back(off + j);
   return rows;
 }
 
@@ -257,6 +267,8 @@ RhsStatus SpatialFormationSystem::split_derivatives(double t, const Vector& x, V
     f_I[iL] = f[iL];  // L_dot while paying, 0 otherwise (eq. (15))
     f_I[iV] = f[iV];
   }
+  for (const std::size_t off : rigid_dcm_offsets_)
+    for (std::size_t j = 0; j < 9; ++j) f_I[static_cast<Eigen::Index>(off + j)] = f[static_cast<Eigen::Index>(off + j)];
   return RhsStatus::Ok;
 }
 
@@ -267,7 +279,15 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
   }
   const double* pa = a.data();
   const double* pg = z.data();  // the integrator's predictor
-  const Mat3 C_hub = load_dcm(pa + layout_.hub.C);
+  // Attitudes first: C = a_C - gamma [w x] C with w explicit (known), i.e.
+  // C = (I + gamma [w x])^-1 a_C, a linear 3 x 3 solve per body.
+  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j) {
+    const std::size_t off = rigid_dcm_offsets_[j];
+    const std::size_t w_off = rigid_w_offsets_[j];
+    const Mat3 M = Mat3::Identity() + gamma * math::skew(load3(pa + w_off));
+    dcm_stage_[j] = M.inverse() * load_dcm(pa + off);
+  }
+  const Mat3& C_hub = dcm_stage_[0];
   const control::NominalSample nom = program_.at(t);
   const double inv_m_hub = 1.0 / model_.hub.mass_kg;
   for (std::size_t k = 0; k < n_sat(); ++k) {
@@ -282,7 +302,7 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     p.guess_V = pg[o.L_dot];
     p.gamma_s = gamma;
     p.hub_attach_I = C_hub.transpose() * s.hub_attach_B;
-    p.sat_attach_I = s.rigid ? Vec3(load_dcm(pa + o.C).transpose() * s.attach_B) : s.attach_B;
+    p.sat_attach_I = s.rigid ? Vec3(dcm_stage_[rigid_index_[k]].transpose() * s.attach_B) : s.attach_B;
     p.stiffness_N = s.stiffness_N;
     p.reel_inertia_kg = s.reel_inertia_kg;
     p.inv_reduced_mass_1pkg = 1.0 / s.mass_kg + inv_m_hub;
@@ -300,6 +320,7 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     pz[o.L] = stage_[k].L;
     pz[o.L_dot] = stage_[k].V;
   }
+  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j) store_dcm(dcm_stage_[j], pz + rigid_dcm_offsets_[j]);
   return RhsStatus::Ok;
 }
 
