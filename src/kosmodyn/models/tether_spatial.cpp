@@ -196,7 +196,7 @@ bool spatial_kinematics(const SpatialFormationModel& model, const SpatialLayout&
                         const double* x, SpatialWorkspace& ws) {
   // Attitudes: the integrated DCM drifts from orthonormality only at the integration-error
   // level; the system restores it at a located event (paper §5, ref. [27]).
-  ws.C_hub_BI = load_dcm(x + layout.hub.C);
+  ws.C_hub_BI = nearest_rotation_step(load_dcm(x + layout.hub.C));
   const Vec3 w_hub_B = load3(x + layout.hub.w);
   ws.w_hub_I = ws.C_hub_BI.transpose() * w_hub_B;
   for (std::size_t k = 0; k < layout.sat.size(); ++k) {
@@ -204,7 +204,7 @@ bool spatial_kinematics(const SpatialFormationModel& model, const SpatialLayout&
     const auto& o = layout.sat[k];
     ws.hub_attach_I[k] = ws.C_hub_BI.transpose() * s.hub_attach_B;
     if (s.rigid) {
-      ws.C_sat_BI[k] = load_dcm(x + o.C);
+      ws.C_sat_BI[k] = nearest_rotation_step(load_dcm(x + o.C));
       ws.w_sat_I[k] = ws.C_sat_BI[k].transpose() * load3(x + o.w);
       ws.sat_attach_I[k] = ws.C_sat_BI[k].transpose() * s.attach_B;
     } else {
@@ -261,7 +261,9 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
   store3(load3(x + layout.hub.v), xdot + layout.hub.r);
   store3(a_hub_I, xdot + layout.hub.v);
   const Vec3 w_hub_B = load3(x + layout.hub.w);
-  store_dcm(-math::skew(w_hub_B) * ws.C_hub_BI, xdot + layout.hub.C);
+  // The kinematics (18) of the stored DCM itself (linear in it; the implicit stage solve of
+  // imex-ark relies on that).
+  store_dcm(-math::skew(w_hub_B) * load_dcm(x + layout.hub.C), xdot + layout.hub.C);
   store3(euler_rate(hub.J_B, w_hub_B, ws.M_hub_B), xdot + layout.hub.w);
 
   for (std::size_t k = 0; k < n; ++k) {
@@ -298,7 +300,7 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
       // and the rate damping (25) M = K_omega w in body axes.
       const Vec3 F_B = C * F_I;
       ws.M_sat_B[k] = s.attach_B.cross(C * T_kc_I) + s.thrust_point_B.cross(F_B) + s.rate_damping_Nms * w_B;
-      store_dcm(-math::skew(w_B) * C, xdot + o.C);
+      store_dcm(-math::skew(w_B) * load_dcm(x + o.C), xdot + o.C);
       store3(euler_rate(s.J_B, w_B, ws.M_sat_B[k]), xdot + o.w);
     }
     // Deployer, eq. (15): m_in L'' = T - U while paying out; stopped or held: L' = L'' = 0.
@@ -323,14 +325,14 @@ Vec3 linear_momentum_I(const SpatialFormationModel& model, const SpatialLayout& 
 
 Vec3 angular_momentum_origin_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x) {
   const Vec3 r_hub = load3(x + layout.hub.r), v_hub = load3(x + layout.hub.v);
-  const Mat3 C_hub = load_dcm(x + layout.hub.C);
+  const Mat3 C_hub = nearest_rotation_step(load_dcm(x + layout.hub.C));
   Vec3 H = model.hub.mass_kg * r_hub.cross(v_hub) + C_hub.transpose() * (model.hub.J_B * load3(x + layout.hub.w));
   for (std::size_t k = 0; k < layout.sat.size(); ++k) {
     const auto& s = model.satellites[k];
     const auto& o = layout.sat[k];
     const Vec3 r = r_hub + load3(x + o.r), v = v_hub + load3(x + o.v);
     H += s.mass_kg * r.cross(v);
-    if (s.rigid) H += load_dcm(x + o.C).transpose() * (s.J_B * load3(x + o.w));
+    if (s.rigid) H += nearest_rotation_step(load_dcm(x + o.C)).transpose() * (s.J_B * load3(x + o.w));
   }
   return H;
 }
@@ -341,7 +343,7 @@ double total_energy(const SpatialFormationModel& model, const SpatialLayout& lay
   const Vec3 w_hub = load3(x + layout.hub.w);
   double E = 0.5 * model.hub.mass_kg * v_hub.squaredNorm() + 0.5 * w_hub.dot(model.hub.J_B * w_hub) +
              model.hub.mass_kg * gravity_potential(model.gravity, r_hub);
-  const Mat3 C_hub = load_dcm(x + layout.hub.C);
+  const Mat3 C_hub = nearest_rotation_step(load_dcm(x + layout.hub.C));
   for (std::size_t k = 0; k < layout.sat.size(); ++k) {
     const auto& s = model.satellites[k];
     const auto& o = layout.sat[k];
@@ -352,7 +354,7 @@ double total_energy(const SpatialFormationModel& model, const SpatialLayout& lay
     if (s.rigid) {
       const Vec3 w = load3(x + o.w);
       E += 0.5 * w.dot(s.J_B * w);
-      attach_I = load_dcm(x + o.C).transpose() * s.attach_B;
+      attach_I = nearest_rotation_step(load_dcm(x + o.C)).transpose() * s.attach_B;
     }
     const double d = (r_SH + attach_I - C_hub.transpose() * s.hub_attach_B).norm();
     if (modes.taut[k]) E += tether_elastic_energy(s.stiffness_N, d, x[o.L]);

@@ -217,6 +217,13 @@ inline Mat3 load_dcm(const double* p) {
   C << p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8];
   return C;
 }
+/// The attitude the physics uses: the stored (integrated) DCM after one Bjorck-Bowie step
+/// C (3 I - C^T C)/2, which turns an orthonormality defect eps into O(eps^2). The integrated
+/// DCM drifts from orthonormality by the integration error (and is restored at a located
+/// event, paper §5, ref. [27]); with this step the drift does not reach the forces, torques or
+/// angles until it is large (1e-6 -> 1e-12), so the restoring events can be rare.
+inline Mat3 nearest_rotation_step(const Mat3& C) { return 1.5 * C - 0.5 * (C * C.transpose()) * C; }
+
 inline void store_dcm(const Mat3& C, double* p) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) p[3 * i + j] = C(i, j);

@@ -287,7 +287,7 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     const Mat3 M = Mat3::Identity() + gamma * math::skew(load3(pa + w_off));
     dcm_stage_[j] = M.inverse() * load_dcm(pa + off);
   }
-  const Mat3& C_hub = dcm_stage_[0];
+  const Mat3 C_hub = models::nearest_rotation_step(dcm_stage_[0]);  // as the RHS sees it
   const control::NominalSample nom = program_.at(t);
   const double inv_m_hub = 1.0 / model_.hub.mass_kg;
   for (std::size_t k = 0; k < n_sat(); ++k) {
@@ -302,7 +302,8 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     p.guess_V = pg[o.L_dot];
     p.gamma_s = gamma;
     p.hub_attach_I = C_hub.transpose() * s.hub_attach_B;
-    p.sat_attach_I = s.rigid ? Vec3(dcm_stage_[rigid_index_[k]].transpose() * s.attach_B) : s.attach_B;
+    p.sat_attach_I =
+        s.rigid ? Vec3(models::nearest_rotation_step(dcm_stage_[rigid_index_[k]]).transpose() * s.attach_B) : s.attach_B;
     p.stiffness_N = s.stiffness_N;
     p.reel_inertia_kg = s.reel_inertia_kg;
     p.inv_reduced_mass_1pkg = 1.0 / s.mass_kg + inv_m_hub;
