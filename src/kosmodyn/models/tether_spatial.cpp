@@ -28,8 +28,19 @@ void check_inertia(const Mat3& J, const std::string& who) {
 }
 
 // Euler's equation (paper eq. (17), the "x" restored, digest §9.12): J w' = M - w x J w.
-inline Vec3 euler_rate(const Mat3& J, const Vec3& w, const Vec3& M) {
-  return J.inverse() * (M - w.cross(J * w));  // 3x3 closed-form inverse
+// J_inv is J's inverse, kept in the workspace (InverseCache).
+inline Vec3 euler_rate(const Mat3& J, const Mat3& J_inv, const Vec3& w, const Vec3& M) {
+  return J_inv * (M - w.cross(J * w));
+}
+
+// J^-1 recomputed only when the model's J differs from the one it was computed for (the
+// right-hand side must not depend on a set-up call; the comparison costs 9 compares).
+const Mat3& inverse_of(const Mat3& J, Mat3& J_cached, Mat3& J_inv_cached) {
+  if (J != J_cached) {
+    J_inv_cached = J.inverse();  // 3x3 closed form
+    J_cached = J;
+  }
+  return J_inv_cached;
 }
 
 }  // namespace
@@ -124,6 +135,9 @@ void SpatialWorkspace::resize(std::size_t n) {
   d_m.assign(n, 0.0);
   tension_N.assign(n, 0.0);
   thrust_I.assign(n, Vec3::Zero());
+  J_hub_cached.setZero();  // zero is never a valid inertia: the first call computes
+  J_sat_cached.assign(n, Mat3::Zero());
+  J_sat_inv.assign(n, Mat3::Identity());
   thrust_angle_cached_rad.assign(n, std::numeric_limits<double>::quiet_NaN());  // NaN != any angle
   cos_phi.assign(n, 1.0);
   sin_phi.assign(n, 0.0);
@@ -131,14 +145,6 @@ void SpatialWorkspace::resize(std::size_t n) {
   C_hub_BI.setIdentity();
   w_hub_I.setZero();
   M_hub_B.setZero();
-}
-
-Vec3 point_mass_thrust_I(double thrust_N, double cos_phi, double sin_phi, const Vec3& u_I, const Vec3& normal_I) {
-  Vec3 t = normal_I.cross(u_I);
-  const double tn = t.norm();
-  if (tn > 1e-12) t /= tn;
-  else t.setZero();
-  return thrust_N * (cos_phi * u_I + sin_phi * t);
 }
 
 Vec3 point_mass_thrust_I(double thrust_N, double phi_rad, const Vec3& u_I, const Vec3& normal_I) {
@@ -264,7 +270,8 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
   // The kinematics (18) of the stored DCM itself (linear in it; the implicit stage solve of
   // imex-ark relies on that).
   store_dcm(-math::skew(w_hub_B) * load_dcm(x + layout.hub.C), xdot + layout.hub.C);
-  store3(euler_rate(hub.J_B, w_hub_B, ws.M_hub_B), xdot + layout.hub.w);
+  store3(euler_rate(hub.J_B, inverse_of(hub.J_B, ws.J_hub_cached, ws.J_hub_inv), w_hub_B, ws.M_hub_B),
+         xdot + layout.hub.w);
 
   for (std::size_t k = 0; k < n; ++k) {
     const auto& s = model.satellites[k];
@@ -301,7 +308,8 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
       const Vec3 F_B = C * F_I;
       ws.M_sat_B[k] = s.attach_B.cross(C * T_kc_I) + s.thrust_point_B.cross(F_B) + s.rate_damping_Nms * w_B;
       store_dcm(-math::skew(w_B) * load_dcm(x + o.C), xdot + o.C);
-      store3(euler_rate(s.J_B, w_B, ws.M_sat_B[k]), xdot + o.w);
+      store3(euler_rate(s.J_B, inverse_of(s.J_B, ws.J_sat_cached[k], ws.J_sat_inv[k]), w_B, ws.M_sat_B[k]),
+             xdot + o.w);
     }
     // Deployer, eq. (15): m_in L'' = T - U while paying out; stopped or held: L' = L'' = 0.
     if (modes.reel[k] == ReelMode::Paying) {

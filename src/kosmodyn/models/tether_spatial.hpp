@@ -136,6 +136,9 @@ struct SpatialWorkspace {
   /// cos and sin of each satellite's thrust angle, for the angle in thrust_angle_cached_rad
   /// (recomputed only when the model's angle differs from it).
   std::vector<double> thrust_angle_cached_rad, cos_phi, sin_phi;
+  /// Inverse inertias for Euler's equation, for the inertias in *_cached (as the angles above).
+  Mat3 J_hub_cached = Mat3::Zero(), J_hub_inv = Mat3::Identity();
+  std::vector<Mat3> J_sat_cached, J_sat_inv;
   double hub_spin_rate = 0, tether_spin_rate = 0;  ///< theta_dot, theta_t dot (digest §10.7)
   double M_theta_Nm = 0;              ///< hub alignment torque about e_zc, eq. (11)
   Vec3 M_hub_B;                       ///< eq. (19), hub axes
@@ -160,7 +163,14 @@ inline double tether_elastic_energy(double stiffness_N, double d_m, double L_m) 
 Vec3 point_mass_thrust_I(double thrust_N, double phi_rad, const Vec3& u_I, const Vec3& normal_I);
 /// The same with cos(phi) and sin(phi) given (the right-hand side keeps them per satellite:
 /// a sincos per call was 8 % of the Fig. 5 right-hand side).
-Vec3 point_mass_thrust_I(double thrust_N, double cos_phi, double sin_phi, const Vec3& u_I, const Vec3& normal_I);
+inline Vec3 point_mass_thrust_I(double thrust_N, double cos_phi, double sin_phi, const Vec3& u_I,
+                                const Vec3& normal_I) {
+  Vec3 t = normal_I.cross(u_I);
+  const double tn = t.norm();
+  if (tn > 1e-12) t /= tn;
+  else t.setZero();
+  return thrust_N * (cos_phi * u_I + sin_phi * t);
+}
 
 /// Nominal thrust direction of a rigid satellite in its body axes, with e_x toward the hub
 /// (alpha_k = 0 in eq. (21), digest §10.8) and e_z along the spin axis: the thrust

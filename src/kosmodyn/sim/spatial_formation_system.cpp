@@ -222,7 +222,9 @@ void SpatialFormationSystem::brake_forces(double t, const Vector& x, std::vector
 }
 
 RhsStatus SpatialFormationSystem::derivatives(double t, const Vector& x, Vector& xdot) const {
-  brake_forces(t, x, brake_);
+  // The brake forces are read only while a reel pays out (and a stopped one may release);
+  // once every reel is held (t2) the program lookup is skipped.
+  if (implicit_part_active()) brake_forces(t, x, brake_);
   const models::SpatialInputs in{brake_.data()};
   if (!models::spatial_derivatives(model_, layout_, modes_, in, x.data(), xdot.data(), ws_)) return RhsStatus::Retry;
   return RhsStatus::Ok;
@@ -340,7 +342,7 @@ EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
 
 void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& g) const {
   const std::size_t n = n_sat();
-  brake_forces(t, x, brake_);
+  if (implicit_part_active()) brake_forces(t, x, brake_);
   models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
   for (std::size_t k = 0; k < n; ++k) {
     const auto& o = layout_.sat[k];
