@@ -35,6 +35,16 @@ void BM_SpatialRhsFig5(benchmark::State& state) {
 }
 BENCHMARK(BM_SpatialRhsFig5);
 
+// Loading the Fig. 5 file: parsing, checking and building the deployers' nominal program (the
+// planar model of part 1 at rtol 1e-10), which every run of the campaign then shares.
+void BM_Fig5LoadAndPlan(benchmark::State& state) {
+  for (auto _ : state) {
+    auto c = fig5();
+    benchmark::DoNotOptimize(c.nominal_program.get());
+  }
+}
+BENCHMARK(BM_Fig5LoadAndPlan)->Unit(benchmark::kMillisecond);
+
 void BM_Fig5Deployment(benchmark::State& state, const std::string& method, const std::string& file) {
   auto c = scenario::load_tether_spatial_campaign(std::string(KOSMODYN_SOURCE_DIR_BENCH) + "/scenarios/paper/" + file);
   c.common.integrator.method = method;

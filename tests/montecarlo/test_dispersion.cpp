@@ -78,3 +78,23 @@ TEST(Dispersion, InvalidDispersedCaseIsAnErrorRow) {
   EXPECT_FALSE(row["success"].get<bool>());
   EXPECT_NE(row["reason"].get<std::string>().find("mass"), std::string::npos) << row.dump();
 }
+
+// The deployers track the program planned from the design values, whatever a run disperses:
+// fig5_montecarlo disperses the hub inertia (from which the planar program is computed), and a
+// dispersed run's program is still the undispersed one. Built from the dispersed spec instead,
+// the program would differ (the check that the dispersion matters).
+TEST(Dispersion, RunsTrackTheUndispersedProgram) {
+  const auto c = campaign();
+  ASSERT_TRUE(c.nominal_program);
+  auto p = scenario::prepare_tether_spatial_run(c, 3);
+  const auto& sys = dynamic_cast<const sim::SpatialFormationSystem&>(p.job->system());
+  const auto& planned = *c.nominal_program;
+  EXPECT_EQ(sys.program().schedule().t2_s, planned.schedule().t2_s);
+  EXPECT_EQ(sys.program().schedule().t_end_s, planned.schedule().t_end_s);
+  for (double t : {10.0, 300.0, 1000.0}) EXPECT_EQ(sys.program().at(t).l_m, planned.at(t).l_m) << t;
+  auto spec = c.spec;
+  (void)scenario::apply_dispersions(c.mc, 3, spec);
+  EXPECT_NE(spec.hub.inertia_kgm2.z(), c.spec.hub.inertia_kgm2.z());
+  const auto from_dispersed = scenario::compile_tether_spatial(spec).program;
+  EXPECT_NE(from_dispersed.schedule().t_end_s, planned.schedule().t_end_s);
+}

@@ -287,7 +287,9 @@ const FieldTable<TetherSpatialSpec>& tether_spatial_table() {
   return t;
 }
 
-TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
+namespace {
+/// The compiled case; the program is built from spec unless given.
+TetherSpatialCase compile_case(const TetherSpatialSpec& spec, const control::NominalProgram* program) {
   TetherSpatialCase c;
   const auto N = static_cast<std::size_t>(spec.satellites.count);
   require(N >= 1, "satellites.count must be >= 1");
@@ -342,7 +344,7 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
   }
   models::validate(m);
 
-  c.program = nominal_program_for(spec, N);
+  c.program = program != nullptr ? *program : nominal_program_for(spec, N);
 
   control::DeployerLawParams law;
   law.form = control::brake_law_form_from_string(spec.deployer.law);
@@ -365,6 +367,13 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) {
   c.success.symmetry_tol_rad = spec.success.symmetry_tol_rad;
   c.success.alpha_c_max_rad = spec.success.alpha_c_max_rad;
   return c;
+}
+}  // namespace
+
+TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) { return compile_case(spec, nullptr); }
+
+TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec, const control::NominalProgram& program) {
+  return compile_case(spec, &program);
 }
 
 namespace {
@@ -546,7 +555,8 @@ TetherSpatialCampaign load_tether_spatial_campaign(const std::string& file_path)
   c.spec = tether_spatial_table().read(root.with_known_keys(common_keys));
   if (c.spec.montecarlo) c.mc = *c.spec.montecarlo;
   try {
-    (void)compile_tether_spatial(c.spec);  // the undispersed case must be valid
+    // The undispersed case must be valid; its program is the one every run tracks.
+    c.nominal_program = std::make_shared<const control::NominalProgram>(compile_tether_spatial(c.spec).program);
   } catch (const std::invalid_argument& e) {
     root.fail("a physical tether_spatial scenario", e.what());
   }
@@ -557,7 +567,8 @@ PreparedSpatialRun prepare_tether_spatial_run(const TetherSpatialCampaign& c, st
   PreparedSpatialRun p;
   TetherSpatialSpec spec = c.spec;
   p.parameters = apply_dispersions(c.mc, index, spec);
-  p.job = std::make_unique<TetherSpatialJob>(compile_tether_spatial(spec), c.common);
+  p.job = std::make_unique<TetherSpatialJob>(
+      c.nominal_program ? compile_tether_spatial(spec, *c.nominal_program) : compile_tether_spatial(spec), c.common);
   return p;
 }
 

@@ -4,6 +4,7 @@
 // Keys: docs/tether_spatial.md and the generated scenario reference (field tables below).
 #include <cstdint>
 #include <optional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,9 @@ struct TetherSpatialCase {
 
 /// Throws std::invalid_argument (relations between keys) with the key path.
 TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec);
+/// The same with the deployers' nominal program given (not built from spec): a Monte Carlo
+/// run disperses the physics, while the program is the one planned from the design values.
+TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec, const control::NominalProgram& program);
 
 /// A ready-to-run job (system, initial state, monitor) from a compiled case.
 class TetherSpatialJob final : public Job {
@@ -154,6 +158,10 @@ struct TetherSpatialCampaign {
   CommonSpec common;
   TetherSpatialSpec spec;
   MonteCarloSpec mc;  ///< empty dispersions if the file has no `montecarlo` section
+  /// The deployers' nominal program from the undispersed values, built once at load and
+  /// shared (read-only) by every run: the flight software plans with the design values, not
+  /// with a run's dispersed ones (docs/montecarlo.md).
+  std::shared_ptr<const control::NominalProgram> nominal_program;
 };
 /// Throws ScenarioError (one line, file and key) for bad input or another kind.
 TetherSpatialCampaign load_tether_spatial_campaign(const std::string& file_path);
