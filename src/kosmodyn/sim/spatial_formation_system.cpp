@@ -259,7 +259,10 @@ RhsStatus SpatialFormationSystem::split_derivatives(double t, const Vector& x, V
   const double inv_m_hub = 1.0 / model_.hub.mass_kg;
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
-    // derivatives() left this tether's tension and geometry in the workspace.
+    // derivatives() left this tether's tension and geometry in the workspace. Implicit: the
+    // relative kinematics r' = v and this tether's pull on the reduced mass of satellite and
+    // hub, -(1/m_k + 1/m_hub) T_k u_k; explicit: gravity, thrust, the other tethers' pull on
+    // the hub (making those implicit too was measured and did not help, docs/benchmarks.md).
     const Vec3 pull = -(ws_.tension_N[k] / ws_.d_m[k]) * (1.0 / model_.satellites[k].mass_kg + inv_m_hub) * ws_.dr_I[k];
     for (int j = 0; j < 3; ++j) {
       f_I[static_cast<Eigen::Index>(o.r) + j] = x[static_cast<Eigen::Index>(o.v) + j];

@@ -102,7 +102,8 @@ class SpatialFormationSystem final : public HybridSystem {
   std::string state_name(std::size_t i) const override;
   void absolute_tolerance_scale(Vector& scale) const override;
   RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
-  /// The stiff part for imex-ark (sim/tether_stage.hpp): per satellite r_SH, v_SH, L, L_dot.
+  /// The stiff part for imex-ark (sim/tether_stage.hpp): per satellite r_SH, v_SH, L, L_dot, and
+  /// every rigid body's DCM (its kinematics; the tethers' attachment points move with it).
   std::vector<std::size_t> implicit_components() const override;
   bool implicit_part_active() const override;
   RhsStatus split_derivatives(double t, const Vector& x, Vector& f, Vector& f_I) const override;
