@@ -109,3 +109,17 @@ TEST(NominalInterpolation, EachRunFittedAloneAndRightContinuous) {
     EXPECT_NEAR(tr.at(t).l_m, 60.0 + 0.5 * (t - 20.0), 1e-12) << t;
   }
 }
+
+TEST(NominalInterpolation, SearchHintGivesTheSameValues) {
+  // The segment hint only starts the search elsewhere: the same values for forward steps,
+  // backward jumps, repeated times and the jump at 20 s.
+  const auto tr = make_trajectory(0.5);
+  std::size_t hint = 0;
+  for (double t : {0.1, 0.2, 0.7, 0.71, 5.3, 2.0, 19.99, 20.0, 20.0, 20.01, 25.0, 3.0, 30.0, 35.0, -1.0, 0.0}) {
+    const auto a = tr.at(t), b = tr.at(t, &hint);
+    EXPECT_EQ(a.l_m, b.l_m) << t;
+    EXPECT_EQ(a.l_dot_mps, b.l_dot_mps) << t;
+    EXPECT_EQ(a.tension_N, b.tension_N) << t;
+    EXPECT_EQ(a.reel_locked, b.reel_locked) << t;
+  }
+}

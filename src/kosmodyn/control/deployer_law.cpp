@@ -50,10 +50,10 @@ NominalProgram::NominalProgram(NominalTrajectory trajectory, ThrustSchedule sche
     throw std::invalid_argument("NominalProgram: expected thrust schedule t1 <= t2 <= t_end");
 }
 
-NominalSample NominalProgram::at(double t) const {
+NominalSample NominalProgram::at(double t, std::size_t* segment_hint) const {
   NominalSample s;
   if (!trajectory_.empty()) {
-    const NominalTrajectoryPoint p = trajectory_.at(t);
+    const NominalTrajectoryPoint p = trajectory_.at(t, segment_hint);
     return {p.l_m, p.l_dot_mps, p.tension_N};
   }
   if (l_.empty()) return s;

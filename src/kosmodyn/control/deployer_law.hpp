@@ -50,7 +50,9 @@ class NominalProgram {
   /// std::invalid_argument for an empty trajectory or a schedule with t1 <= t2 <= t_end violated.
   NominalProgram(NominalTrajectory trajectory, ThrustSchedule schedule, std::string source);
 
-  NominalSample at(double t_s) const;
+  NominalSample at(double t_s) const { return at(t_s, nullptr); }
+  /// The same with the caller's search hint (NominalTrajectory::at).
+  NominalSample at(double t_s, std::size_t* segment_hint) const;
   /// Nominal formation spin rate (planar theta_t dot), for reports.
   double spin_rate(double t_s) const;
   const ThrustSchedule& schedule() const { return schedule_; }

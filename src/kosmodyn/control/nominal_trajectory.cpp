@@ -90,7 +90,7 @@ void NominalTrajectory::fit_run(std::size_t b, std::size_t e) {
   }
 }
 
-NominalTrajectoryPoint NominalTrajectory::at(double t) const {
+NominalTrajectoryPoint NominalTrajectory::at(double t, std::size_t* segment_hint) const {
   NominalTrajectoryPoint p;
   auto fill = [&p](const NominalTrajectorySample& s) {
     p.l_m = s.l_m;
@@ -109,8 +109,20 @@ NominalTrajectoryPoint NominalTrajectory::at(double t) const {
   } else {
     // First sample with time > t; the segment [i-1, i] has t0 <= t < t1 and t0 < t1, and at a
     // jump time this picks the sample after the jump (right-continuity).
-    const auto it = std::upper_bound(samples_.begin(), samples_.end(), t,
-                                     [](double v, const NominalTrajectorySample& s) { return v < s.t_s; });
+    // (With a hint: the same index when the hinted segment, or the next one, holds t.)
+    auto holds = [&](std::size_t i) { return i >= 1 && i < samples_.size() && samples_[i - 1].t_s <= t && t < samples_[i].t_s; };
+    std::size_t i = segment_hint != nullptr ? *segment_hint : 0;
+    if (!holds(i)) {
+      if (holds(i + 1)) {
+        ++i;
+      } else {
+        i = static_cast<std::size_t>(std::upper_bound(samples_.begin(), samples_.end(), t,
+                                                      [](double v, const NominalTrajectorySample& s) { return v < s.t_s; }) -
+                                     samples_.begin());
+      }
+    }
+    if (segment_hint != nullptr) *segment_hint = i;
+    const auto it = samples_.begin() + static_cast<std::ptrdiff_t>(i);
     const NominalTrajectorySample& b = *it;
     const NominalTrajectorySample& a = *(it - 1);
     const double h = b.t_s - a.t_s;

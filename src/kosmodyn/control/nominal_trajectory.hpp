@@ -48,7 +48,10 @@ class NominalTrajectory {
   explicit NominalTrajectory(std::vector<NominalTrajectorySample> samples);
 
   /// The nominal values at time t (no allocation; binary search).
-  NominalTrajectoryPoint at(double t_s) const;
+  NominalTrajectoryPoint at(double t_s) const { return at(t_s, nullptr); }
+  /// The same, starting the search at *segment_hint (the caller's, updated): an integrator
+  /// asks for nearby times, so the segment is usually the last one or the next.
+  NominalTrajectoryPoint at(double t_s, std::size_t* segment_hint) const;
   double t_first_s() const { return samples_.front().t_s; }
   double t_last_s() const { return samples_.back().t_s; }
   const std::vector<NominalTrajectorySample>& samples() const { return samples_; }

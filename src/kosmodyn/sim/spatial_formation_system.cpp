@@ -213,7 +213,7 @@ void SpatialFormationSystem::absolute_tolerance_scale(Vector& scale) const {
 }
 
 void SpatialFormationSystem::brake_forces(double t, const Vector& x, std::vector<double>& U) const {
-  const control::NominalSample nom = program_.at(t);
+  const control::NominalSample nom = program_.at(t, &program_hint_);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     U[k] = control::deployer_brake_force(deployers_[k], x[static_cast<Eigen::Index>(o.L)],
@@ -293,7 +293,7 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     dcm_stage_[j] = M.inverse() * load_dcm(pa + off);
   }
   const Mat3 C_hub = models::nearest_rotation_step(dcm_stage_[0]);  // as the RHS sees it
-  const control::NominalSample nom = program_.at(t);
+  const control::NominalSample nom = program_.at(t, &program_hint_);
   const double inv_m_hub = 1.0 / model_.hub.mass_kg;
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& s = model_.satellites[k];
@@ -527,7 +527,7 @@ void SpatialFormationSystem::outputs(double t, const Vector& x, Vector& y) const
   const bool ok = models::spatial_derivatives(model_, layout_, modes_, in, x.data(), xd.data(), ws_);
   const Vec3 w_hub = load3(x.data() + layout_.hub.w);
   const Vec3 Om = models::formation_spin_rate_I(model_, layout_, x.data());
-  const control::NominalSample nom = program_.at(t);
+  const control::NominalSample nom = program_.at(t, &program_hint_);
   Eigen::Index i = 0;
   y[i++] = w_hub.x();
   y[i++] = w_hub.y();

@@ -157,6 +157,7 @@ class SpatialFormationSystem final : public HybridSystem {
   std::vector<std::size_t> rigid_w_offsets_;    // their rates, same order
   std::vector<std::size_t> rigid_index_;        // satellite k -> its entry above (rigid only)
   mutable std::vector<math::Mat3> dcm_stage_;   // solve_implicit's attitudes
+  mutable std::size_t program_hint_ = 0;        // the nominal program's last segment
   std::vector<std::string> rigid_names_;
   math::Vec3 plane_x_I_ = math::Vec3::UnitX(), plane_y_I_ = math::Vec3::UnitY();  // orbital plane at t0
   // Preallocated workspace (one system per thread).
