@@ -216,3 +216,37 @@ TEST(TetherStage, ImexFig5AgreesWithTheExplicitReference) {
   // and with far fewer right-hand sides than dop853 at the same rtol (docs/benchmarks.md)
   EXPECT_LT(b["rhs_evaluations"].get<double>(), 0.5 * expl.row["metrics"]["rhs_evaluations"].get<double>());
 }
+
+// The closed-form error filter equals the derivative of the stage solve: (I - gamma J_I)^-1 err
+// against [z(a + eps err) - z(a)] / eps on the Table 2 tether (a paying reel, taut).
+TEST(TetherStage, ClosedFormFilterIsTheStageSolvesDerivative) {
+  const auto p = table2_problem();
+  const auto z = sim::solve_tether_stage(p, law(), nominal());
+  ASSERT_TRUE(z.ok);
+  const sim::TetherRowsError err{Vec3(2e-9, -1e-9, 5e-10), Vec3(1e-8, 3e-9, -2e-9), 4e-9, 3e-8};
+  // The filter at the solved point.
+  auto at = p;
+  at.a_r = z.r;
+  at.a_L = z.L;
+  at.a_V = z.V;
+  const auto e = sim::filter_tether_error(at, law(), nominal(), err);
+  // The stage solve's response to a = (a_r, a_v, a_L, a_V) + eps err.
+  const double eps = 1e3;  // err ~1e-8: a perturbation of ~1e-5, well inside the linear range
+  auto q = p;
+  q.a_r += eps * err.r;
+  q.a_v += eps * err.v;
+  q.a_L += eps * err.L;
+  q.a_V += eps * err.V;
+  q.guess_r = z.r;
+  q.guess_V = z.V;
+  const auto z2 = sim::solve_tether_stage(q, law(), nominal());
+  ASSERT_TRUE(z2.ok);
+  const Vec3 dr = (z2.r - z.r) / eps, dv = (z2.v - z.v) / eps;
+  const double dL = (z2.L - z.L) / eps, dV = (z2.V - z.V) / eps;
+  EXPECT_LT((e.r - dr).norm(), 1e-3 * dr.norm());
+  EXPECT_LT((e.v - dv).norm(), 1e-3 * dv.norm());
+  EXPECT_NEAR(e.L, dL, 1e-3 * std::abs(dL));
+  EXPECT_NEAR(e.V, dV, 1e-3 * std::abs(dV));
+  // and the filter does change the stiff rows (the reel is stiff here)
+  EXPECT_GT(std::abs(e.V - err.V), 0.1 * std::abs(err.V));
+}

@@ -330,6 +330,43 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
   return RhsStatus::Ok;
 }
 
+bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const Vector& x, Vector& err) const {
+  if (!(gamma > 0.0)) return true;
+  const double* px = x.data();
+  double* pe = err.data();
+  // Attitude rows: f_I = -[w x] C is linear in C, so (I - gamma J) e = err is (I + gamma [w x]) e = err.
+  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j) {
+    const Mat3 M = Mat3::Identity() + gamma * math::skew(load3(px + rigid_w_offsets_[j]));
+    store_dcm(M.inverse() * load_dcm(pe + rigid_dcm_offsets_[j]), pe + rigid_dcm_offsets_[j]);
+  }
+  const Mat3 C_hub = models::nearest_rotation_step(load_dcm(px + layout_.hub.C));
+  const control::NominalSample nom = program_.at(t, &program_hint_);
+  const double inv_m_hub = 1.0 / model_.hub.mass_kg;
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& s = model_.satellites[k];
+    const auto& o = layout_.sat[k];
+    TetherStageProblem p;
+    p.a_r = load3(px + o.r);
+    p.a_L = px[o.L];
+    p.a_V = px[o.L_dot];
+    p.gamma_s = gamma;
+    p.hub_attach_I = C_hub.transpose() * s.hub_attach_B;
+    p.sat_attach_I = s.rigid ? Vec3(models::nearest_rotation_step(load_dcm(px + o.C)).transpose() * s.attach_B) : s.attach_B;
+    p.stiffness_N = s.stiffness_N;
+    p.reel_inertia_kg = s.reel_inertia_kg;
+    p.inv_reduced_mass_1pkg = 1.0 / s.mass_kg + inv_m_hub;
+    p.taut = modes_.taut[k] != 0;
+    p.paying = modes_.reel[k] == ReelMode::Paying;
+    TetherRowsError e{load3(pe + o.r), load3(pe + o.v), pe[o.L], pe[o.L_dot]};
+    e = filter_tether_error(p, deployers_[k], nom, e);
+    store3(e.r, pe + o.r);
+    store3(e.v, pe + o.v);
+    pe[o.L] = e.L;
+    pe[o.L_dot] = e.V;
+  }
+  return true;
+}
+
 std::size_t SpatialFormationSystem::event_count() const { return 3 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size(); }
 
 EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {

@@ -108,6 +108,7 @@ class SpatialFormationSystem final : public HybridSystem {
   bool implicit_part_active() const override;
   RhsStatus split_derivatives(double t, const Vector& x, Vector& f, Vector& f_I) const override;
   RhsStatus solve_implicit(double t, double gamma, const Vector& a, Vector& z) const override;
+  bool filter_implicit_error(double t, double gamma, const Vector& x, Vector& err) const override;
   std::size_t event_count() const override;
   EventDecl event_decl(std::size_t i) const override;
   void event_functions(double t, const Vector& x, Vector& g) const override;

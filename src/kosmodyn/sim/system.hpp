@@ -95,6 +95,13 @@ class HybridSystem {
     return RhsStatus::Ok;
   }
 
+  /// Optional: Shampine's error filter err <- (I - gamma J_I)^-1 err at (t, x) in closed form.
+  /// Returns false when not provided (the integrator then takes the difference of two stage
+  /// solves, which has the same derivative).
+  virtual bool filter_implicit_error(double /*t*/, double /*gamma*/, const Vector& /*x*/, Vector& /*err*/) const {
+    return false;
+  }
+
   // ---- events (zero crossings) ---------------------------------------------------------
   virtual std::size_t event_count() const { return 0; }
   virtual EventDecl event_decl(std::size_t /*i*/) const { return {}; }

@@ -124,4 +124,39 @@ TetherStageSolution solve_tether_stage(const TetherStageProblem& p, const contro
   return s;
 }
 
+TetherRowsError filter_tether_error(const TetherStageProblem& p, const control::DeployerLawParams& law,
+                                    const control::NominalSample& nominal, const TetherRowsError& err) {
+  // (I - gamma J) e = err with f_I = (v, g(r, L), V, (T - U)/m_in) reduces, by e_v = (e_r -
+  // err_r)/gamma and e_L = err_L + gamma e_V, to the Newton system J_N (e_r, e_V) = (R_r, R_V)
+  // with R_r = err_r + gamma err_v + gamma^2 dg/dL err_L, R_V = err_V + (gamma/m)(dT/dL - dU/dL) err_L.
+  const double g = p.gamma_s;
+  TetherRowsError e = err;
+  if (!(g > 0.0)) return e;
+  // The Jacobian at the point itself: evaluate() with V = a_V puts L at a_L + gamma a_V, so
+  // shift a_L back to have L = a_L there.
+  TetherStageProblem q = p;
+  if (q.paying) q.a_L = p.a_L - g * p.a_V;
+  Iterate it = evaluate(q, law, nominal, p.a_r, p.a_V);
+  if (!it.ok) return e;
+  const double k = g / p.reel_inertia_kg;
+  double dT_dL_minus_dU_dL = 0.0;
+  if (q.paying) {
+    const double L = p.a_L;
+    const control::BrakeForceSlopes U = control::deployer_brake_force_slopes(law, L, p.a_V, nominal);
+    dT_dL_minus_dU_dL = it.mu_dTdL / p.inv_reduced_mass_1pkg - U.dU_dL_Npm;
+  }
+  it.R_r = err.r + g * err.v + (g * g) * (-it.mu_dTdL * err.L) * it.u;
+  it.R_V = q.paying ? err.V + k * dT_dL_minus_dU_dL * err.L : 0.0;
+  Vec3 e_r;
+  double e_V;
+  newton_step(it, q.paying, e_r, e_V);
+  e.r = e_r;
+  e.v = (e_r - err.r) / g;
+  if (q.paying) {
+    e.V = e_V;
+    e.L = err.L + g * e_V;
+  }
+  return e;
+}
+
 }  // namespace kosmodyn::sim

@@ -43,4 +43,15 @@ struct TetherStageSolution {
 TetherStageSolution solve_tether_stage(const TetherStageProblem& p, const control::DeployerLawParams& law,
                                        const control::NominalSample& nominal);
 
+/// Shampine's error filter e = (I - gamma J_I)^-1 err on one tether's implicit rows
+/// (r, v, L, V), J_I the Jacobian of the stage equation's f_I at the state (r, L, V) given in
+/// p.a_r, p.a_L, p.a_V (the integrator's new point). Solved with the same closed-form step as
+/// the Newton iteration (one linear solve, no residual evaluations).
+struct TetherRowsError {
+  math::Vec3 r = math::Vec3::Zero(), v = math::Vec3::Zero();
+  double L = 0.0, V = 0.0;
+};
+TetherRowsError filter_tether_error(const TetherStageProblem& p, const control::DeployerLawParams& law,
+                                    const control::NominalSample& nominal, const TetherRowsError& err);
+
 }  // namespace kosmodyn::sim

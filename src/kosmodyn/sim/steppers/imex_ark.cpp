@@ -219,6 +219,7 @@ class ImexArkStepper final : public ExplicitRkBase {
     const double gamma = h * tab_.ai(tab_.stages - 1, tab_.stages - 1);
     if (rows_.empty() || !(gamma > 0.0)) return;
     const double t_new = t_ + h;
+    if (sys_->filter_implicit_error(t_new, gamma, x_new_, err_)) return;  // the system's closed form
     z_ = x_new_ + gamma * I_new_;
     if (sys_->solve_implicit(t_new, gamma, x_new_, z_) == RhsStatus::Retry) return;
     tmp_ = x_new_ + err_;
