@@ -160,18 +160,23 @@ NominalProgram aligned_nominal_program(const AlignedProgramParams& p) {
                         "aligned closed form (theta == theta_t), control/deployer_law.hpp");
 }
 
-double deployer_brake_force(const DeployerLawParams& law, double L_m, double L_dot_mps, const NominalSample& nominal) {
-  // Paper eq. (16); the feed-forward form adds the nominal tension (digest §10.6).
+namespace {
+/// Paper eq. (16); the feed-forward form adds the nominal tension (digest §10.6).
+double brake_law(const DeployerLawParams& law, double L_m, double L_dot_mps, const NominalSample& nominal) {
   double U = law.K_l_Npm * (L_m - nominal.l_m) + law.K_v_Nspm * (L_dot_mps - nominal.l_dot_mps);
   if (law.form == BrakeLawForm::NominalTensionFeedForward) U += nominal.tension_N;
+  return U;
+}
+}  // namespace
+
+double deployer_brake_force(const DeployerLawParams& law, double L_m, double L_dot_mps, const NominalSample& nominal) {
   // A brake only brakes (paper §4, "the deployers only brake"): it cannot pull the tether out.
-  return std::max(U, law.min_brake_N);
+  return std::max(brake_law(law, L_m, L_dot_mps, nominal), law.min_brake_N);
 }
 
 BrakeForceSlopes deployer_brake_force_slopes(const DeployerLawParams& law, double L_m, double L_dot_mps,
                                              const NominalSample& nominal) {
-  double U = law.K_l_Npm * (L_m - nominal.l_m) + law.K_v_Nspm * (L_dot_mps - nominal.l_dot_mps);
-  if (law.form == BrakeLawForm::NominalTensionFeedForward) U += nominal.tension_N;
+  const double U = brake_law(law, L_m, L_dot_mps, nominal);
   // Below min_brake the force is held and moves with neither L nor L_dot (as in
   // deployer_brake_force); at the kink itself the law's side is taken.
   if (U < law.min_brake_N) return {law.min_brake_N, 0.0, 0.0};

@@ -277,6 +277,32 @@ RhsStatus SpatialFormationSystem::split_derivatives(double t, const Vector& x, V
   return RhsStatus::Ok;
 }
 
+namespace {
+/// (I + gamma [w x])^-1: the implicit stage of dC/dt = -[w x] C with w known, and the same
+/// matrix filters that row block's error.
+Mat3 attitude_stage_factor(double gamma, const Vec3& w_B) { return (Mat3::Identity() + gamma * math::skew(w_B)).inverse(); }
+}  // namespace
+
+TetherStageProblem SpatialFormationSystem::tether_stage_problem(std::size_t k, const double* x, const Mat3& C_hub_BI,
+                                                                const Mat3& C_sat_BI, double gamma) const {
+  const auto& s = model_.satellites[k];
+  const auto& o = layout_.sat[k];
+  TetherStageProblem p;
+  p.a_r = load3(x + o.r);
+  p.a_v = load3(x + o.v);
+  p.a_L = x[o.L];
+  p.a_V = x[o.L_dot];
+  p.gamma_s = gamma;
+  p.hub_attach_I = C_hub_BI.transpose() * s.hub_attach_B;
+  p.sat_attach_I = s.rigid ? Vec3(C_sat_BI.transpose() * s.attach_B) : s.attach_B;
+  p.stiffness_N = s.stiffness_N;
+  p.reel_inertia_kg = s.reel_inertia_kg;
+  p.inv_reduced_mass_1pkg = 1.0 / s.mass_kg + 1.0 / model_.hub.mass_kg;
+  p.taut = modes_.taut[k] != 0;
+  p.paying = modes_.reel[k] == ReelMode::Paying;
+  return p;
+}
+
 RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const Vector& a, Vector& z) const {
   if (!(gamma > 0.0)) {
     z = a;
@@ -286,34 +312,17 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
   const double* pg = z.data();  // the integrator's predictor
   // Attitudes first: C = a_C - gamma [w x] C with w explicit (known), i.e.
   // C = (I + gamma [w x])^-1 a_C, a linear 3 x 3 solve per body.
-  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j) {
-    const std::size_t off = rigid_dcm_offsets_[j];
-    const std::size_t w_off = rigid_w_offsets_[j];
-    const Mat3 M = Mat3::Identity() + gamma * math::skew(load3(pa + w_off));
-    dcm_stage_[j] = M.inverse() * load_dcm(pa + off);
-  }
+  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
+    dcm_stage_[j] = attitude_stage_factor(gamma, load3(pa + rigid_w_offsets_[j])) * load_dcm(pa + rigid_dcm_offsets_[j]);
   const Mat3 C_hub = models::nearest_rotation_step(dcm_stage_[0]);  // as the RHS sees it
   const control::NominalSample nom = program_.at(t, &program_hint_);
-  const double inv_m_hub = 1.0 / model_.hub.mass_kg;
   for (std::size_t k = 0; k < n_sat(); ++k) {
-    const auto& s = model_.satellites[k];
     const auto& o = layout_.sat[k];
-    TetherStageProblem p;
-    p.a_r = load3(pa + o.r);
-    p.a_v = load3(pa + o.v);
-    p.a_L = pa[o.L];
-    p.a_V = pa[o.L_dot];
+    const Mat3 C_sat =
+        model_.satellites[k].rigid ? models::nearest_rotation_step(dcm_stage_[rigid_index_[k]]) : Mat3::Identity();
+    TetherStageProblem p = tether_stage_problem(k, pa, C_hub, C_sat, gamma);
     p.guess_r = load3(pg + o.r);
     p.guess_V = pg[o.L_dot];
-    p.gamma_s = gamma;
-    p.hub_attach_I = C_hub.transpose() * s.hub_attach_B;
-    p.sat_attach_I =
-        s.rigid ? Vec3(models::nearest_rotation_step(dcm_stage_[rigid_index_[k]]).transpose() * s.attach_B) : s.attach_B;
-    p.stiffness_N = s.stiffness_N;
-    p.reel_inertia_kg = s.reel_inertia_kg;
-    p.inv_reduced_mass_1pkg = 1.0 / s.mass_kg + inv_m_hub;
-    p.taut = modes_.taut[k] != 0;
-    p.paying = modes_.reel[k] == ReelMode::Paying;
     stage_[k] = solve_tether_stage(p, deployers_[k], nom);
     if (!stage_[k].ok) return RhsStatus::Retry;
   }
@@ -335,28 +344,16 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
   const double* px = x.data();
   double* pe = err.data();
   // Attitude rows: f_I = -[w x] C is linear in C, so (I - gamma J) e = err is (I + gamma [w x]) e = err.
-  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j) {
-    const Mat3 M = Mat3::Identity() + gamma * math::skew(load3(px + rigid_w_offsets_[j]));
-    store_dcm(M.inverse() * load_dcm(pe + rigid_dcm_offsets_[j]), pe + rigid_dcm_offsets_[j]);
-  }
+  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
+    store_dcm(attitude_stage_factor(gamma, load3(px + rigid_w_offsets_[j])) * load_dcm(pe + rigid_dcm_offsets_[j]),
+              pe + rigid_dcm_offsets_[j]);
   const Mat3 C_hub = models::nearest_rotation_step(load_dcm(px + layout_.hub.C));
   const control::NominalSample nom = program_.at(t, &program_hint_);
-  const double inv_m_hub = 1.0 / model_.hub.mass_kg;
   for (std::size_t k = 0; k < n_sat(); ++k) {
-    const auto& s = model_.satellites[k];
     const auto& o = layout_.sat[k];
-    TetherStageProblem p;
-    p.a_r = load3(px + o.r);
-    p.a_L = px[o.L];
-    p.a_V = px[o.L_dot];
-    p.gamma_s = gamma;
-    p.hub_attach_I = C_hub.transpose() * s.hub_attach_B;
-    p.sat_attach_I = s.rigid ? Vec3(models::nearest_rotation_step(load_dcm(px + o.C)).transpose() * s.attach_B) : s.attach_B;
-    p.stiffness_N = s.stiffness_N;
-    p.reel_inertia_kg = s.reel_inertia_kg;
-    p.inv_reduced_mass_1pkg = 1.0 / s.mass_kg + inv_m_hub;
-    p.taut = modes_.taut[k] != 0;
-    p.paying = modes_.reel[k] == ReelMode::Paying;
+    const Mat3 C_sat =
+        model_.satellites[k].rigid ? models::nearest_rotation_step(load_dcm(px + layout_.sat[k].C)) : Mat3::Identity();
+    const TetherStageProblem p = tether_stage_problem(k, px, C_hub, C_sat, gamma);
     TetherRowsError e{load3(pe + o.r), load3(pe + o.v), pe[o.L], pe[o.L_dot]};
     e = filter_tether_error(p, deployers_[k], nom, e);
     store3(e.r, pe + o.r);

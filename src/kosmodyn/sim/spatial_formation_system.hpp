@@ -146,6 +146,10 @@ class SpatialFormationSystem final : public HybridSystem {
 
  private:
   std::size_t n_sat() const { return model_.satellites.size(); }
+  /// Tether k's stage problem with its known part read from x (the a of the stage, or the
+  /// point the error filter linearises at) and the attitudes given (C_sat unused for a point mass).
+  TetherStageProblem tether_stage_problem(std::size_t k, const double* x, const math::Mat3& C_hub_BI,
+                                          const math::Mat3& C_sat_BI, double gamma) const;
   void time_events(double& t1, double& t2, double& tend) const;
 
   models::SpatialFormationModel model_;
