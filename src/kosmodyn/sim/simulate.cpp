@@ -112,7 +112,7 @@ class HybridLoop {
         const int from = ref_sign_[i];
         const int s_s = sign_of(g_s);
         if (settle_until_ <= t_b) settle_[i] = false;
-        if (from != 0 && s_s != from && direction_fires(decls_[i].direction, from)) {
+        if (leaves_reference(i, g_s)) {
           search_from_[i] = t_a;
           auto g = [this, ii](double t) { return event_value_at(t, ii); };
           const double g_a = g_prev_[ii] != 0.0 ? g_prev_[ii] : static_cast<double>(from);
@@ -125,10 +125,7 @@ class HybridLoop {
       }
       search_from_[i] = t_from;
       const int from = ref_sign_[i];
-      if (from == 0 || t_from >= t_b || sign_of(g_new_[ii]) == from ||
-          !direction_fires(decls_[i].direction, from)) {
-        continue;
-      }
+      if (t_from >= t_b || !leaves_reference(i, g_new_[ii])) continue;
       // After a restart at zero the start value is the reference sign itself.
       const double g_a = g_from != 0.0 ? g_from : static_cast<double>(from);
       auto g = [this, ii](double t) { return event_value_at(t, ii); };
@@ -159,6 +156,12 @@ class HybridLoop {
     return false;
   }
 
+  /// Whether function i's value g has left its reference sign in a direction that fires.
+  bool leaves_reference(std::size_t i, double g) const {
+    const int from = ref_sign_[i];
+    return from != 0 && sign_of(g) != from && direction_fires(decls_[i].direction, from);
+  }
+
   /// Earliest located crossing found by sampling g at the grid times strictly inside
   /// (t_a, t_b), judged against each function's reference sign; +inf if none.
   double crossing_at_grid_times(double t_a, double t_b) {
@@ -171,11 +174,8 @@ class HybridLoop {
       double t_star = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < decls_.size(); ++i) {
         const auto ii = static_cast<Eigen::Index>(i);
+        if (settle_[i] || !(tg > search_from_[i]) || !leaves_reference(i, g_grid_[ii])) continue;
         const int from = ref_sign_[i];
-        if (from == 0 || settle_[i] || !(tg > search_from_[i]) || sign_of(g_grid_[ii]) == from ||
-            !direction_fires(decls_[i].direction, from)) {
-          continue;
-        }
         auto g = [this, ii](double t) { return event_value_at(t, ii); };
         const double t_from = search_from_[i];
         const double g_from = event_value_at(t_from, ii);
@@ -193,11 +193,7 @@ class HybridLoop {
     evaluate_events(t_star, x_star, g_tmp_);
     std::vector<std::size_t> fired;
     for (std::size_t i = 0; i < decls_.size(); ++i) {
-      const int from = ref_sign_[i];
-      if (from != 0 && t_star > search_from_[i] && sign_of(g_tmp_[static_cast<Eigen::Index>(i)]) != from &&
-          direction_fires(decls_[i].direction, from)) {
-        fired.push_back(i);
-      }
+      if (t_star > search_from_[i] && leaves_reference(i, g_tmp_[static_cast<Eigen::Index>(i)])) fired.push_back(i);
     }
     // Zeno guard: events piling up at one instant.
     if (t_star - last_event_t_ <= opt_.event_time_tolerance_s) {
