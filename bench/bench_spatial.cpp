@@ -45,6 +45,18 @@ void BM_Fig5LoadAndPlan(benchmark::State& state) {
 }
 BENCHMARK(BM_Fig5LoadAndPlan)->Unit(benchmark::kMillisecond);
 
+// What a run costs besides its integration: compiling the case from the campaign (dispersions,
+// the model, the deployers) and building the job and its system, i.e. a run to t = 1 ms.
+void BM_Fig5RunSetup(benchmark::State& state) {
+  auto c = fig5();
+  c.common.run.t_final_s = 1e-3;
+  for (auto _ : state) {
+    auto row = scenario::run_tether_spatial_once(c, 0);
+    benchmark::DoNotOptimize(row);
+  }
+}
+BENCHMARK(BM_Fig5RunSetup)->Unit(benchmark::kMicrosecond);
+
 void BM_Fig5Deployment(benchmark::State& state, const std::string& method, const std::string& file) {
   auto c = scenario::load_tether_spatial_campaign(std::string(KOSMODYN_SOURCE_DIR_BENCH) + "/scenarios/paper/" + file);
   c.common.integrator.method = method;

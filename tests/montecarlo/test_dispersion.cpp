@@ -89,12 +89,14 @@ TEST(Dispersion, RunsTrackTheUndispersedProgram) {
   auto p = scenario::prepare_tether_spatial_run(c, 3);
   const auto& sys = dynamic_cast<const sim::SpatialFormationSystem&>(p.job->system());
   const auto& planned = *c.nominal_program;
+  // Shared, not copied: the run's system reads the campaign's program itself.
+  EXPECT_EQ(&sys.program(), c.nominal_program.get());
   EXPECT_EQ(sys.program().schedule().t2_s, planned.schedule().t2_s);
   EXPECT_EQ(sys.program().schedule().t_end_s, planned.schedule().t_end_s);
   for (double t : {10.0, 300.0, 1000.0}) EXPECT_EQ(sys.program().at(t).l_m, planned.at(t).l_m) << t;
   auto spec = c.spec;
   (void)scenario::apply_dispersions(c.mc, 3, spec);
   EXPECT_NE(spec.hub.inertia_kgm2.z(), c.spec.hub.inertia_kgm2.z());
-  const auto from_dispersed = scenario::compile_tether_spatial(spec).program;
+  const auto from_dispersed = *scenario::compile_tether_spatial(spec).program;
   EXPECT_NE(from_dispersed.schedule().t_end_s, planned.schedule().t_end_s);
 }

@@ -54,14 +54,14 @@ TEST(NominalSource, DefaultIsThePlanarModelAndAlignedClosedFormStaysAvailable) {
   auto spec = read_file("spatial_nominal_free.yaml");
   EXPECT_EQ(spec.nominal.source, "planar");
   const auto planar = scenario::compile_tether_spatial(spec);
-  EXPECT_NE(planar.program.source().find("planar"), std::string::npos);
+  EXPECT_NE(planar.program->source().find("planar"), std::string::npos);
   spec.nominal.source = "aligned_closed_form";
   const auto aligned = scenario::compile_tether_spatial(spec);
-  EXPECT_NE(aligned.program.source().find("aligned"), std::string::npos);
+  EXPECT_NE(aligned.program->source().find("aligned"), std::string::npos);
   // The two programs differ only by the hub misalignment the planar run keeps (k_theta = -100:
   // l(t2) 1000.08 m planar vs 992.50 + (l0 = 0.01 m) aligned, docs/tether_planar.md) and t_end
   // (1713 vs 1703.5 s).
-  EXPECT_NEAR(planar.program.at(600.0).l_m - aligned.program.at(600.0).l_m, 7.6, 0.5);
+  EXPECT_NEAR(planar.program->at(600.0).l_m - aligned.program->at(600.0).l_m, 7.6, 0.5);
 }
 
 TEST(NominalSource, PlanarProgramIsThePlanarRunAtTheEndOfBraking) {
@@ -72,16 +72,16 @@ TEST(NominalSource, PlanarProgramIsThePlanarRunAtTheEndOfBraking) {
   const auto c = scenario::compile_tether_spatial(spec);
   const auto r = sim::run_planar_deployment(table1(0.2), sim::default_planar_run_options(2500.0));
   ASSERT_TRUE(r.completed) << r.failure;
-  const auto& sch = c.program.schedule();
+  const auto& sch = c.program->schedule();
   EXPECT_EQ(sch.t1_s, 200.0);
   EXPECT_NEAR(sch.t2_s, r.end_of_braking_time_s, 1e-9);
   EXPECT_NEAR(sch.t_end_s, r.t_end_s, 1e-6);
-  EXPECT_NEAR(c.program.at(sch.t2_s).l_m, r.end_of_braking_length_m, 1e-6);
-  EXPECT_NEAR(c.program.at(sch.t2_s).l_m, 1000.298, 1e-3);
+  EXPECT_NEAR(c.program->at(sch.t2_s).l_m, r.end_of_braking_length_m, 1e-6);
+  EXPECT_NEAR(c.program->at(sch.t2_s).l_m, 1000.298, 1e-3);
   // Right-continuous at the arrest: l_dot jumps from the residual ~0.077 m/s to 0.
-  EXPECT_EQ(c.program.at(sch.t2_s).l_dot_mps, 0.0);
-  EXPECT_NEAR(c.program.at(sch.t2_s - 1e-9).l_dot_mps, r.end_of_braking_speed_mps, 1e-6);
-  EXPECT_NEAR(c.program.spin_rate(sch.t_end_s + 100.0), 0.1, 1e-6);
+  EXPECT_EQ(c.program->at(sch.t2_s).l_dot_mps, 0.0);
+  EXPECT_NEAR(c.program->at(sch.t2_s - 1e-9).l_dot_mps, r.end_of_braking_speed_mps, 1e-6);
+  EXPECT_NEAR(c.program->spin_rate(sch.t_end_s + 100.0), 0.1, 1e-6);
 }
 
 TEST(NominalSource, FreeSpatialModelTracksThePlanarProgram) {

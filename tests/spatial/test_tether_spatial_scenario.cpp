@@ -49,7 +49,7 @@ TEST(TetherSpatialScenario, Fig5CompilesToThePaperData) {
   EXPECT_FALSE(c.model.satellites[0].rigid);
   EXPECT_NEAR(c.model.satellites[0].stiffness_N, 7070.0, 0.0);  // Table 2
   EXPECT_NEAR(c.deployers[0].K_v_Nspm, 7.8, 0.0);               // Table 2
-  EXPECT_NEAR(c.program.schedule().t1_s, 200.0, 0.0);            // Table 1
+  EXPECT_NEAR(c.program->schedule().t1_s, 200.0, 0.0);            // Table 1
   EXPECT_NEAR(c.ic.altitude_m, 500e3, 0.0);                      // Table 2
 }
 

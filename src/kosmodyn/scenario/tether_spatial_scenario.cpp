@@ -289,7 +289,7 @@ const FieldTable<TetherSpatialSpec>& tether_spatial_table() {
 
 namespace {
 /// The compiled case; the program is built from spec unless given.
-TetherSpatialCase compile_case(const TetherSpatialSpec& spec, const control::NominalProgram* program) {
+TetherSpatialCase compile_case(const TetherSpatialSpec& spec, std::shared_ptr<const control::NominalProgram> program) {
   TetherSpatialCase c;
   const auto N = static_cast<std::size_t>(spec.satellites.count);
   require(N >= 1, "satellites.count must be >= 1");
@@ -344,7 +344,7 @@ TetherSpatialCase compile_case(const TetherSpatialSpec& spec, const control::Nom
   }
   models::validate(m);
 
-  c.program = program != nullptr ? *program : nominal_program_for(spec, N);
+  c.program = program != nullptr ? std::move(program) : std::make_shared<const control::NominalProgram>(nominal_program_for(spec, N));
 
   control::DeployerLawParams law;
   law.form = control::brake_law_form_from_string(spec.deployer.law);
@@ -372,8 +372,9 @@ TetherSpatialCase compile_case(const TetherSpatialSpec& spec, const control::Nom
 
 TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec) { return compile_case(spec, nullptr); }
 
-TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec, const control::NominalProgram& program) {
-  return compile_case(spec, &program);
+TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec,
+                                        std::shared_ptr<const control::NominalProgram> program) {
+  return compile_case(spec, std::move(program));
 }
 
 namespace {
@@ -556,7 +557,7 @@ TetherSpatialCampaign load_tether_spatial_campaign(const std::string& file_path)
   if (c.spec.montecarlo) c.mc = *c.spec.montecarlo;
   try {
     // The undispersed case must be valid; its program is the one every run tracks.
-    c.nominal_program = std::make_shared<const control::NominalProgram>(compile_tether_spatial(c.spec).program);
+    c.nominal_program = compile_tether_spatial(c.spec).program;
   } catch (const std::invalid_argument& e) {
     root.fail("a physical tether_spatial scenario", e.what());
   }
@@ -568,7 +569,7 @@ PreparedSpatialRun prepare_tether_spatial_run(const TetherSpatialCampaign& c, st
   TetherSpatialSpec spec = c.spec;
   p.parameters = apply_dispersions(c.mc, index, spec);
   p.job = std::make_unique<TetherSpatialJob>(
-      c.nominal_program ? compile_tether_spatial(spec, *c.nominal_program) : compile_tether_spatial(spec), c.common);
+      c.nominal_program ? compile_tether_spatial(spec, c.nominal_program) : compile_tether_spatial(spec), c.common);
   return p;
 }
 

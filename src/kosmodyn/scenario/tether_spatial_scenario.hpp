@@ -111,7 +111,7 @@ const FieldTable<TetherSpatialSpec>& tether_spatial_table();
 /// The compiled case: everything a run needs, in SI.
 struct TetherSpatialCase {
   models::SpatialFormationModel model;
-  control::NominalProgram program;
+  std::shared_ptr<const control::NominalProgram> program;  ///< never null; shared, not copied, by runs
   std::vector<control::DeployerLawParams> deployers;
   sim::SpatialInitialConditions ic;
   sim::SuccessCriteria success;
@@ -121,7 +121,8 @@ struct TetherSpatialCase {
 TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec);
 /// The same with the deployers' nominal program given (not built from spec): a Monte Carlo
 /// run disperses the physics, while the program is the one planned from the design values.
-TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec, const control::NominalProgram& program);
+TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec,
+                                        std::shared_ptr<const control::NominalProgram> program);
 
 /// A ready-to-run job (system, initial state, monitor) from a compiled case.
 class TetherSpatialJob final : public Job {

@@ -30,12 +30,13 @@ double recorded_tension(double T_taut_branch_N) { return T_taut_branch_N < 0.0 &
 // wrap event per tether, then one orthonormalisation event per rigid body.
 }
 
-SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel model, control::NominalProgram program,
+SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel model,
+                                               std::shared_ptr<const control::NominalProgram> program,
                                                std::vector<control::DeployerLawParams> deployers,
                                                SpatialSystemOptions options)
     : model_(std::move(model)), program_(std::move(program)), deployers_(std::move(deployers)), options_(options) {
   models::validate(model_);
-  if (program_.empty()) throw std::invalid_argument("spatial formation: the nominal program is empty");
+  if (program_ == nullptr || program_->empty()) throw std::invalid_argument("spatial formation: the nominal program is empty");
   const std::size_t n = n_sat();
   if (deployers_.size() == 1 && n > 1) deployers_.assign(n, deployers_.front());
   if (deployers_.size() != n)
@@ -51,7 +52,7 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
   stage_.assign(n, TetherStageSolution{});
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
-  modes_.thrust_on = program_.schedule().on(0.0);
+  modes_.thrust_on = program_->schedule().on(0.0);
   rigid_dcm_offsets_.push_back(layout_.hub.C);
   rigid_w_offsets_.push_back(layout_.hub.w);
   rigid_names_.push_back("hub");
@@ -160,9 +161,9 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
   // tethers start taut; the reel starts at the tether's own opening rate.
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
-  modes_.thrust_on = program_.schedule().on(0.0);
+  modes_.thrust_on = program_->schedule().on(0.0);
   models::spatial_kinematics(model_, layout_, modes_, p, ws_);
-  const double T0 = std::isnan(ic.initial_tension_N) ? program_.at(0.0).tension_N : ic.initial_tension_N;
+  const double T0 = std::isnan(ic.initial_tension_N) ? program_->at(0.0).tension_N : ic.initial_tension_N;
   if (!(T0 >= 0.0)) throw std::invalid_argument("initial conditions: initial tension must be >= 0");
   for (std::size_t k = 0; k < n; ++k) {
     const auto& o = layout_.sat[k];
@@ -213,7 +214,7 @@ void SpatialFormationSystem::absolute_tolerance_scale(Vector& scale) const {
 }
 
 void SpatialFormationSystem::brake_forces(double t, const Vector& x, std::vector<double>& U) const {
-  const control::NominalSample nom = program_.at(t, &program_hint_);
+  const control::NominalSample nom = program_->at(t, &program_hint_);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     U[k] = control::deployer_brake_force(deployers_[k], x[static_cast<Eigen::Index>(o.L)],
@@ -315,7 +316,7 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
   for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
     dcm_stage_[j] = attitude_stage_factor(gamma, load3(pa + rigid_w_offsets_[j])) * load_dcm(pa + rigid_dcm_offsets_[j]);
   const Mat3 C_hub = models::nearest_rotation_step(dcm_stage_[0]);  // as the RHS sees it
-  const control::NominalSample nom = program_.at(t, &program_hint_);
+  const control::NominalSample nom = program_->at(t, &program_hint_);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     const Mat3 C_sat =
@@ -348,7 +349,7 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
     store_dcm(attitude_stage_factor(gamma, load3(px + rigid_w_offsets_[j])) * load_dcm(pe + rigid_dcm_offsets_[j]),
               pe + rigid_dcm_offsets_[j]);
   const Mat3 C_hub = models::nearest_rotation_step(load_dcm(px + layout_.hub.C));
-  const control::NominalSample nom = program_.at(t, &program_hint_);
+  const control::NominalSample nom = program_->at(t, &program_hint_);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     const Mat3 C_sat =
@@ -396,7 +397,7 @@ void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& 
       case ReelMode::Held: g[er] = 1.0; break;
     }
   }
-  const auto& sch = program_.schedule();
+  const auto& sch = program_->schedule();
   const auto b = static_cast<Eigen::Index>(2 * n);
   g[b] = sch.t1_s - t;
   g[b + 1] = sch.t2_s - t;
@@ -462,7 +463,7 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
   } else if (i == 2 * n) {
     modes_.thrust_on = false;
   } else if (i == 2 * n + 1) {
-    modes_.thrust_on = t < program_.schedule().t_end_s;
+    modes_.thrust_on = t < program_->schedule().t_end_s;
     for (std::size_t k = 0; k < n; ++k)
       if (deployers_[k].hold_after_t2) {
         modes_.reel[k] = ReelMode::Held;  // digest §10.2: the reel is locked at t2 (impulsive arrest)
@@ -561,7 +562,7 @@ void SpatialFormationSystem::outputs(double t, const Vector& x, Vector& y) const
   const bool ok = models::spatial_derivatives(model_, layout_, modes_, in, x.data(), xd.data(), ws_);
   const Vec3 w_hub = load3(x.data() + layout_.hub.w);
   const Vec3 Om = models::formation_spin_rate_I(model_, layout_, x.data());
-  const control::NominalSample nom = program_.at(t, &program_hint_);
+  const control::NominalSample nom = program_->at(t, &program_hint_);
   Eigen::Index i = 0;
   y[i++] = w_hub.x();
   y[i++] = w_hub.y();
@@ -574,7 +575,7 @@ void SpatialFormationSystem::outputs(double t, const Vector& x, Vector& y) const
   y[i++] = nom.l_m;
   y[i++] = nom.l_dot_mps;
   y[i++] = nom.tension_N;
-  y[i++] = program_.spin_rate(t);
+  y[i++] = program_->spin_rate(t);
   y[i++] = modes_.thrust_on ? 1.0 : 0.0;
   const auto rho = satellites_about_cm(x);
   for (std::size_t k = 0; k < n_sat(); ++k) {

@@ -90,8 +90,14 @@ class SpatialFormationSystem final : public HybridSystem {
  public:
   /// deployers: one per satellite, or one for all. Throws std::invalid_argument for an invalid
   /// model, an empty nominal program, or a size mismatch.
-  SpatialFormationSystem(models::SpatialFormationModel model, control::NominalProgram program,
+  /// The program is shared, not copied: every run of a Monte Carlo campaign tracks the same one
+  /// (a copy per run cost 0.8 ms of page faults and copying, docs/benchmarks.md).
+  SpatialFormationSystem(models::SpatialFormationModel model, std::shared_ptr<const control::NominalProgram> program,
                          std::vector<control::DeployerLawParams> deployers, SpatialSystemOptions options = {});
+  SpatialFormationSystem(models::SpatialFormationModel model, control::NominalProgram program,
+                         std::vector<control::DeployerLawParams> deployers, SpatialSystemOptions options = {})
+      : SpatialFormationSystem(std::move(model), std::make_shared<const control::NominalProgram>(std::move(program)),
+                               std::move(deployers), options) {}
 
   /// Initial state after separation, and the initial discrete state (all taut, paying, thrust
   /// per schedule). Also returns the separation details.
@@ -123,7 +129,7 @@ class SpatialFormationSystem final : public HybridSystem {
   const models::SpatialLayout& layout() const { return layout_; }
   const models::SpatialModes& modes() const { return modes_; }
   void set_modes(const models::SpatialModes& m) { modes_ = m; }
-  const control::NominalProgram& program() const { return program_; }
+  const control::NominalProgram& program() const { return *program_; }
   /// Brake forces U_k the deployers would command at (t, x) (the flight-software side).
   void brake_forces(double t, const Vector& x, std::vector<double>& U) const;
 
@@ -153,7 +159,7 @@ class SpatialFormationSystem final : public HybridSystem {
   void time_events(double& t1, double& t2, double& tend) const;
 
   models::SpatialFormationModel model_;
-  control::NominalProgram program_;
+  std::shared_ptr<const control::NominalProgram> program_;  // never null
   std::vector<control::DeployerLawParams> deployers_;
   SpatialSystemOptions options_;
   models::SpatialLayout layout_;
