@@ -138,6 +138,61 @@ TEST(SpatialHubContact, ContactIsMeasuredFromTheSurfaceNormalNotFromTheCm) {
   EXPECT_NEAR(c.alpha_paper_at_stop, math::kPi / 2 - offset_angle, 1e-8);
 }
 
+TEST(SpatialBodyContact, GapIsTheDistanceBetweenTheSpheres) {
+  // Hub centre at -0.2 m x_c from the CM (Fig. 5's offset), hub turned 90 deg about z, the
+  // attachment at r = 2 m from the centre along the hub's y; a rigid satellite with r_k = 0.2 m.
+  models::SpatialHub hub;
+  hub.centre_B = Vec3(-0.2, 0.0, 0.0);
+  models::SpatialSatellite sat;
+  sat.rigid = true;
+  sat.attach_B = Vec3(0.2, 0.0, 0.0);
+  sat.hub_attach_B = hub.centre_B + Vec3(0.0, 2.0, 0.0);
+  math::Mat3 C_BI;  // hub axes = OXYZ turned +90 deg about z: x_c = Y, y_c = -X
+  C_BI << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  // The centre in OXYZ: C^T (-0.2, 0, 0) = (0, -0.2, 0). A satellite CM at (3, -0.2, 4) is
+  // 5 m from it: gap 5 - (2 + 0.2).
+  EXPECT_NEAR(models::hub_body_gap_m(hub, sat, C_BI, Vec3(3.0, -0.2, 4.0)), 2.8, 1e-14);
+  EXPECT_NEAR(models::hub_body_gap_m(hub, sat, C_BI, Vec3(0.0, 1.9, 0.0)), 2.1 - 2.2, 1e-14);  // overlap
+  sat.rigid = false;  // a point mass has no body
+  EXPECT_TRUE(std::isinf(models::hub_body_gap_m(hub, sat, C_BI, Vec3(0.0, 1.9, 0.0))));
+}
+
+TEST(SpatialBodyContact, SatelliteDriftingIntoTheHubStopsAtTheCollision) {
+  // A rigid satellite (r_k = 0.5 m, attachment on its far side: e_x away from the hub) drifting
+  // straight at the fixed hub at 0.1 m/s on a slack tether: no force, no torque, so its CM moves
+  // uniformly and the tether chord stays along the surface normal (no wrap). The spheres touch
+  // when the CM is at r + r_k = 2.5 m from the centre: from 3.0 m, at t* = 0.5 / 0.1 = 5 s.
+  auto model = one_satellite_model(Vec3(2, 0, 0), Vec3::Zero());
+  model.satellites[0].rigid = true;
+  model.satellites[0].attach_B = Vec3(0.5, 0.0, 0.0);
+  model.satellites[0].J_B = math::Mat3::Identity() * 0.32;
+  sim::SpatialFormationSystem sys(model, constant_program(0.0, 0.0), {control::DeployerLawParams{}});
+  sim::Vector x = hub_at_rest(sys);
+  const auto& o = sys.layout().sat[0];
+  models::store3(Vec3(3.0, 0, 0), x.data() + o.r);
+  models::store3(Vec3(-0.1, 0, 0), x.data() + o.v);
+  models::store_dcm(math::Mat3::Identity(), x.data() + o.C);  // e_x = +X, away from the hub
+  x[static_cast<Eigen::Index>(o.L)] = 10.0;                  // d = 1.5 m: slack
+  auto modes = sys.modes();
+  modes.taut[0] = 0;
+  modes.reel[0] = models::ReelMode::Held;
+  sys.set_modes(modes);
+  const auto r = sim::simulate(sys, x, run_options(10.0), {});
+  ASSERT_TRUE(r.ok) << r.failure;
+  ASSERT_FALSE(r.events.empty());
+  EXPECT_EQ(r.events.back().name, "sat1.touches_hub");
+  EXPECT_NEAR(r.t_end_s, 5.0, 1e-9);  // uniform motion: only the root finder's tolerance
+  const auto ts = sys.tether_state(r.x_end, 0);
+  EXPECT_LT(ts.alpha_surface, 1e-9);  // the tether never leaned: the body, not the tether, hit
+
+  // The run's verdict names the collision.
+  sim::SpatialRunMonitor monitor(sys, sim::SuccessCriteria{});
+  monitor.observe(r.t_end_s, r.x_end, sim::OutputReason::Final);
+  const auto summary = monitor.summary(r);
+  EXPECT_FALSE(summary.success);
+  EXPECT_NE(summary.reason.find("sat1 collides with the hub"), std::string::npos) << summary.reason;
+}
+
 TEST(SpatialModes, ReelOverrunningAnOutboundSatelliteStopsAndTheTetherStaysTaut) {
   // A satellite coasting outward at v0 = 0.1 m/s on a 100 m tether whose reel pays out faster
   // (L' = 0.15 m/s). The tension falls to zero, the event stops the reel (paper §4: T <= 0 stops

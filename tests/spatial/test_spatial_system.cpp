@@ -62,7 +62,12 @@ TEST(SpatialSystem, InitialStateIsTautPayingAndOnTheOrbit) {
   EXPECT_NEAR(ts.tension, 20.0 * 2.01 * 0.01 + 0.0202, 1e-6);
   EXPECT_NEAR(ts.d, 0.01, 1e-12);
   EXPECT_NEAR(ts.alpha_sat, 0.0, 1e-7);
-  EXPECT_EQ(sys.event_count(), 3u * 3u + 3u + 4u);  // tethers, reels, wraps; t1, t2, t_end; 4 bodies
+  // tethers, reels, wraps, body contacts; t1, t2, t_end; 4 bodies to re-orthonormalise
+  EXPECT_EQ(sys.event_count(), 4u * 3u + 3u + 4u);
+  // Separation leaves the rigid satellites' spheres l0 = 1 cm from the hub's (paper §7: the
+  // tether starts at l0 along the surface normal, the CM r_k = 0.2 m behind its attachment).
+  for (int k = 1; k <= 3; ++k)
+    EXPECT_NEAR(g[static_cast<Eigen::Index>(index_of(sys, "sat" + std::to_string(k) + ".touches_hub"))], 0.01, 1e-9);
 }
 
 TEST(SpatialSystem, SlackStopReleaseHoldAndOrthonormalise) {

@@ -176,6 +176,13 @@ double hub_surface_angle(const SpatialHub& hub, const SpatialSatellite& sat, con
   return alpha_hub(dr_I, C_hub_BI.transpose() * (sat.hub_attach_B - hub.centre_B));
 }
 
+double hub_body_gap_m(const SpatialHub& hub, const SpatialSatellite& sat, const Mat3& C_hub_BI, const Vec3& r_SH_I) {
+  if (!sat.rigid) return std::numeric_limits<double>::infinity();
+  const double R_hub = (sat.hub_attach_B - hub.centre_B).norm();
+  const double R_sat = sat.attach_B.norm();
+  return (r_SH_I - C_hub_BI.transpose() * hub.centre_B).norm() - (R_hub + R_sat);
+}
+
 Vec3 formation_spin_rate_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x) {
   // System CM and its velocity.
   double M = model.hub.mass_kg;

@@ -195,6 +195,15 @@ double alpha_hub(const Vec3& dr_I, const Vec3& r_ck_I);
 /// any length. Equals alpha_ck when the CM is at the centre. 0 for an attachment at the centre.
 double hub_surface_angle(const SpatialHub& hub, const SpatialSatellite& sat, const Mat3& C_hub_BI, const Vec3& dr_I);
 
+/// Gap between the bodies of rigid satellite k and the hub, both taken as spheres (paper Table 1:
+/// the hub's "radius r"; Table 2: r_k the satellite's "characteristic size"): the hub's radius
+/// is |r_ck - centre| (its attachment lies on the surface), the satellite's |attach_B| (the
+/// tether leaves its surface at r_k from its CM). gap = |r_SH - C^T centre| - (R_hub + R_sat),
+/// r_SH the satellite CM relative to the hub CM in OXYZ. Negative: the bodies overlap. A point
+/// mass has no body (and its attachment entering the hub turns its tether past 90 deg from the
+/// surface normal, hub_surface_angle): +infinity.
+double hub_body_gap_m(const SpatialHub& hub, const SpatialSatellite& sat, const Mat3& C_hub_BI, const Vec3& r_SH_I);
+
 /// Formation spin rate: Omega = sum m_k (rho_k x rho_dot_k) / sum m_k |rho_k|^2, rho_k the
 /// satellite CMs relative to the system CM. Exact for a rigid planar formation spinning about its
 /// normal; its component along the spin axis is the recorded "formation spin rate".

@@ -27,7 +27,8 @@ constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
 /// mean a missed slack event and is recorded as it is, so that it shows.
 double recorded_tension(double T_taut_branch_N) { return T_taut_branch_N < 0.0 && T_taut_branch_N > -1e-6 ? 0.0 : T_taut_branch_N; }
 // Event index layout: [0, N) tethers, [N, 2N) reels, 2N..2N+2 time events, then one
-// wrap event per tether, then one orthonormalisation event per rigid body.
+// wrap event per tether, one body-contact event per satellite, then one orthonormalisation
+// event per rigid body.
 }
 
 SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel model,
@@ -365,7 +366,7 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
   return true;
 }
 
-std::size_t SpatialFormationSystem::event_count() const { return 3 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size(); }
+std::size_t SpatialFormationSystem::event_count() const { return 4 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size(); }
 
 EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
   const std::size_t n = n_sat();
@@ -375,7 +376,8 @@ EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
   if (i == 2 * n + 1) return {"thrust.t2_on_reels_held", Crossing::Falling};
   if (i == 2 * n + 2) return {"thrust.t_end_off", Crossing::Falling};
   if (i < 3 * n + kTimeEvents) return {"tether" + std::to_string(i - 2 * n - kTimeEvents + 1) + ".wraps_hub", Crossing::Falling};
-  return {rigid_names_.at(i - 3 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
+  if (i < 4 * n + kTimeEvents) return {"sat" + std::to_string(i - 3 * n - kTimeEvents + 1) + ".touches_hub", Crossing::Falling};
+  return {rigid_names_.at(i - 4 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
 }
 
 void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& g) const {
@@ -416,7 +418,18 @@ void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& 
                                               ? ws_.dr_I[k].dot(n_I) / nn - std::cos(options_.stop_alpha_c_rad)
                                               : 1.0;
   }
-  const auto ob = w + static_cast<Eigen::Index>(n);
+  // Body contact: a rigid satellite's sphere against the hub's (models::hub_body_gap_m). Its
+  // attachment can stay outside the hub, and its tether within 90 deg of the surface normal,
+  // while the body swings into the hub (a short tether and a tumbling satellite).
+  const auto bc = w + static_cast<Eigen::Index>(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double gap = model_.satellites[k].rigid
+                           ? models::hub_body_gap_m(model_.hub, model_.satellites[k], ws_.C_hub_BI,
+                                                    load3(x.data() + layout_.sat[k].r))
+                           : 1.0;
+    g[bc + static_cast<Eigen::Index>(k)] = gap;
+  }
+  const auto ob = bc + static_cast<Eigen::Index>(n);
   for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
     g[ob + static_cast<Eigen::Index>(j)] =
         options_.orthonormality_tol - math::dcm_orthonormality_error(load_dcm(x.data() + rigid_dcm_offsets_[j]));
@@ -473,8 +486,10 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     modes_.thrust_on = false;
   } else if (i < 3 * n + kTimeEvents) {
     return EventOutcome::Stop;  // a tether reaches the hub surface: outside the model
+  } else if (i < 4 * n + kTimeEvents) {
+    return EventOutcome::Stop;  // a satellite's body reaches the hub: a collision, outside the model
   } else {
-    const std::size_t off = rigid_dcm_offsets_.at(i - 3 * n - kTimeEvents);
+    const std::size_t off = rigid_dcm_offsets_.at(i - 4 * n - kTimeEvents);
     store_dcm(math::orthonormalize(load_dcm(x.data() + off)).C, x.data() + off);
   }
   return EventOutcome::Continue;
@@ -672,10 +687,15 @@ SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
     s.final_spin_error_rel = std::abs(s.final_spin_rate_radps - w_end) / w_end;
     s.final_symmetry_error_rad = sys_->symmetry_error_rad(x);
     // The verdict, first failed criterion named.
-    std::string wrapped;  // the stop event, if it ended the run
-    for (const auto& e : result.events)
+    std::string wrapped, collided;  // the stop event, if it ended the run
+    for (const auto& e : result.events) {
       if (e.name.find(".wraps_hub") != std::string::npos) wrapped = e.name.substr(0, e.name.find('.'));
+      if (e.name.find(".touches_hub") != std::string::npos) collided = e.name.substr(0, e.name.find('.'));
+    }
     if (!result.ok) s.reason = "integration failed: " + result.failure;
+    else if (!collided.empty())
+      s.reason = collided + " collides with the hub (the bodies as spheres of radius r and r_k) at t = " +
+                 std::to_string(result.t_end_s) + " s";
     else if (!wrapped.empty() || s.max_alpha_surface_rad >= criteria_.alpha_c_max_rad)
       s.reason = (wrapped.empty() ? std::string("a tether") : wrapped) + " touches the hub (angle to the surface normal " +
                  std::to_string(criteria_.alpha_c_max_rad) + " rad) at t = " + std::to_string(result.t_end_s) + " s";

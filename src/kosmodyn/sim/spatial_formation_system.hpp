@@ -13,6 +13,8 @@
 //                                run when a tether leans onto the hub surface (90 deg from the
 //                                outward normal at its attachment), at any length (the straight
 //                                tether would pass through the hub: outside the model)
+//   * "satK.touches_hub" g = the gap between a rigid satellite's body and the hub, both spheres
+//                                (models::hub_body_gap_m): stops the run at the collision
 //   A tether reaching d = L while its paying reel overruns the satellite: the reel stops (paper
 //   §4) and the tether stays taut at zero tension if the satellite still moves out (d' > L' = 0);
 //   it is slack only when the gap then opens (docs/tether_spatial.md, "Mode logic").
