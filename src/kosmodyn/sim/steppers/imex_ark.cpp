@@ -147,9 +147,7 @@ class ImexArkStepper final : public ExplicitRkBase {
       }
       const double ti = t_ + tab_.c[static_cast<std::size_t>(i)] * h;
       const double gamma = h * tab_.ai(i, i);
-      // Predictor: the previous stage's implicit derivative (Hairer & Wanner, Solving ODEs II,
-      // IV.8, "starting values").
-      z_ = a + gamma * I_[static_cast<std::size_t>(i - 1)];
+      predict_stage(i, a, gamma);
       if (sys_->solve_implicit(ti, gamma, a, z_) == RhsStatus::Retry) return RhsStatus::Retry;
       Vector& Ei = E_[static_cast<std::size_t>(i)];
       Vector& Ii = I_[static_cast<std::size_t>(i)];
@@ -207,6 +205,26 @@ class ImexArkStepper final : public ExplicitRkBase {
   RhsStatus split(double t, const Vector& x, Vector& f, Vector& f_I) const {
     ++stats_.rhs_evaluations;
     return sys_->split_derivatives(t, x, f, f_I);
+  }
+
+  /// Starting value of stage i's solve, z = a + gamma I_pred (Hairer & Wanner, Solving ODEs II,
+  /// IV.8, "starting values"): the implicit derivative extrapolated linearly in time from the
+  /// two previous stages (c_{i-1}, c_{i-2} at least 0.05 apart), else the previous stage's own.
+  /// On Fig. 5 this cuts the Newton steps per tether solve from 1.96 to 1.35 (the residual
+  /// evaluations stay at 2: docs/benchmarks.md).
+  void predict_stage(int i, const Vector& a, double gamma) {
+    const auto j1 = static_cast<std::size_t>(i - 1);
+    const double c1 = tab_.c[j1];
+    if (i >= 2) {
+      const auto j2 = static_cast<std::size_t>(i - 2);
+      const double c2 = tab_.c[j2];
+      if (std::abs(c1 - c2) > 0.05) {
+        const double q = (tab_.c[static_cast<std::size_t>(i)] - c1) / (c1 - c2);
+        z_ = a + gamma * ((1.0 + q) * I_[j1] - q * I_[j2]);
+        return;
+      }
+    }
+    z_ = a + gamma * I_[j1];
   }
 
   /// The embedded implicit method is not L-stable (|R_hat(-inf)| = 0.20 for ARK548L2SA, 0.15
