@@ -297,19 +297,32 @@ std::string re_emit(const std::string& text, const std::vector<PathStep>& steps,
   return std::string(e.c_str()) + "\n";
 }
 
-}  // namespace
-
-EditResult set_value(const std::string& text, const std::string& file_name, const std::string& path,
-                     const YAML::Node& value) {
+/// A key path parsed and walked in the parsed document: what set_value and get_value share.
+struct PathInDocument {
   std::vector<PathStep> steps;
+  YAML::Node root;
+  Walk walk;
+};
+
+PathInDocument locate(const std::string& text, const std::string& file_name, const std::string& path) {
+  PathInDocument d;
   try {
-    steps = parse_key_path(path);
+    d.steps = parse_key_path(path);
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(file_name + ": " + e.what());
   }
   // Same parse (and parse error message) as the loader.
-  const YAML::Node root = scenario::Node::load_string(text, file_name).yaml();
-  const Walk w = walk(root, steps, file_name);
+  d.root = scenario::Node::load_string(text, file_name).yaml();
+  d.walk = walk(d.root, d.steps, file_name);
+  return d;
+}
+
+}  // namespace
+
+EditResult set_value(const std::string& text, const std::string& file_name, const std::string& path,
+                     const YAML::Node& value) {
+  const PathInDocument d = locate(text, file_name, path);
+  const auto& [steps, root, w] = d;
   if (auto edited = edit_in_place(text, root, steps, w, value, file_name); edited && holds(*edited, steps, value, file_name))
     return {*edited, true};
   std::string out = re_emit(text, steps, value, file_name);
@@ -319,14 +332,8 @@ EditResult set_value(const std::string& text, const std::string& file_name, cons
 }
 
 YAML::Node get_value(const std::string& text, const std::string& file_name, const std::string& path) {
-  std::vector<PathStep> steps;
-  try {
-    steps = parse_key_path(path);
-  } catch (const std::invalid_argument& e) {
-    throw ScenarioError(file_name + ": " + e.what());
-  }
-  const YAML::Node root = scenario::Node::load_string(text, file_name).yaml();
-  const Walk w = walk(root, steps, file_name);
+  const PathInDocument d = locate(text, file_name, path);
+  const auto& [steps, root, w] = d;
   if (w.found != steps.size()) return YAML::Node(YAML::NodeType::Undefined);
   return w.chain.back();
 }

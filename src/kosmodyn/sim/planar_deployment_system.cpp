@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 
 namespace kosmodyn::sim {
@@ -21,6 +22,26 @@ std::string fmt(double v) {
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("planar deployment: " + what);
+}
+
+/// A target the run must meet at one instant t_at (t2 or t_end): |value| <= limit, violated at
+/// t_at; when the run ended before that instant, not evaluated and not satisfied.
+ConstraintVerdict end_target_verdict(std::string name, double limit, bool reached, double value, double t_at,
+                                     std::string detail, std::string detail_not_reached) {
+  ConstraintVerdict v;
+  v.name = std::move(name);
+  v.limit = limit;
+  v.evaluated = reached;
+  if (reached) {
+    v.worst_value = value;
+    v.satisfied = std::fabs(value) <= limit;
+    v.detail = std::move(detail);
+    if (!v.satisfied) v.first_violation_time_s = t_at;
+  } else {
+    v.satisfied = false;
+    v.detail = std::move(detail_not_reached);
+  }
+  return v;
 }
 }  // namespace
 
@@ -347,64 +368,30 @@ PlanarDeploymentResult PlanarDeploymentSystem::finish(const RunResult& run, cons
   r.verdicts.push_back(lv);
 
   const bool braked = std::isfinite(r.end_of_braking_time_s);
-  ConstraintVerdict le;
-  le.name = "l(t2) = l_end";
-  le.limit = tg.l_end_tolerance_m;
-  le.evaluated = braked;
-  if (braked) {
-    le.worst_value = r.end_of_braking_length_m - tg.l_end_m;
-    le.satisfied = std::fabs(le.worst_value) <= tg.l_end_tolerance_m;
-    le.detail = "l(t2) - l_end = " + fmt(le.worst_value) + " m (tolerance " + fmt(tg.l_end_tolerance_m) + " m)";
-  } else {
-    le.satisfied = false;
-    le.detail = "end of braking t2 not reached";
-  }
-  if (!le.satisfied && braked) le.first_violation_time_s = r.end_of_braking_time_s;
-  r.verdicts.push_back(le);
-
-  ConstraintVerdict ve;
-  ve.name = "l_dot(t2) = 0 (residual speed within bound)";
-  ve.limit = tg.residual_speed_bound_mps;
-  ve.evaluated = braked;
-  if (braked) {
-    ve.worst_value = r.end_of_braking_speed_mps;
-    ve.satisfied = std::fabs(r.end_of_braking_speed_mps) <= tg.residual_speed_bound_mps;
-    ve.detail = "l_dot(t2) = " + fmt(r.end_of_braking_speed_mps) + " m/s (bound " + fmt(tg.residual_speed_bound_mps) +
-                " m/s), arrest impulse " + fmt(r.arrest_impulse_Ns) + " N s per tether";
-    if (!ve.satisfied) ve.first_violation_time_s = r.end_of_braking_time_s;
-  } else {
-    ve.satisfied = false;
-    ve.detail = "end of braking t2 not reached";
-  }
-  r.verdicts.push_back(ve);
+  const std::string no_t2 = "end of braking t2 not reached";
+  const double dl = r.end_of_braking_length_m - tg.l_end_m;
+  r.verdicts.push_back(end_target_verdict(
+      "l(t2) = l_end", tg.l_end_tolerance_m, braked, dl, r.end_of_braking_time_s,
+      "l(t2) - l_end = " + fmt(dl) + " m (tolerance " + fmt(tg.l_end_tolerance_m) + " m)", no_t2));
+  r.verdicts.push_back(end_target_verdict(
+      "l_dot(t2) = 0 (residual speed within bound)", tg.residual_speed_bound_mps, braked,
+      r.end_of_braking_speed_mps, r.end_of_braking_time_s,
+      "l_dot(t2) = " + fmt(r.end_of_braking_speed_mps) + " m/s (bound " + fmt(tg.residual_speed_bound_mps) +
+          " m/s), arrest impulse " + fmt(r.arrest_impulse_Ns) + " N s per tether",
+      no_t2));
 
   const bool reached = std::isfinite(r.t_end_s);
-  ConstraintVerdict wt;
-  wt.name = "theta_t_dot(t_end) = omega_end";
-  wt.limit = tg.omega_end_tolerance_radps;
-  wt.evaluated = reached;
-  ConstraintVerdict wh;
-  wh.name = "theta_dot(t_end) = omega_end (hub)";
-  wh.limit = tg.omega_end_tolerance_radps;
-  wh.evaluated = reached;
-  if (reached) {
-    wt.worst_value = r.theta_t_dot_at_t_end_radps - p.omega_end_radps;
-    wt.satisfied = std::fabs(wt.worst_value) <= tg.omega_end_tolerance_radps;
-    wt.detail = "theta_t_dot(t_end) - omega_end = " + fmt(wt.worst_value) + " 1/s";
-    if (!wt.satisfied) {
-      wt.first_violation_time_s = r.t_end_s;
-      wt.detail += " (spin at the end of braking already above omega_end; arc 3 can only spin up)";
-    }
-    wh.worst_value = r.theta_dot_at_t_end_radps - p.omega_end_radps;
-    wh.satisfied = std::fabs(wh.worst_value) <= tg.omega_end_tolerance_radps;
-    wh.detail = "theta_dot(t_end) - omega_end = " + fmt(wh.worst_value) + " 1/s";
-    if (!wh.satisfied) wh.first_violation_time_s = r.t_end_s;
-  } else {
-    wt.satisfied = wh.satisfied = false;
-    wt.detail = wh.detail = "omega_end not reached by the end of the run (t = " + fmt(run.t_end_s) + " s)";
-  }
+  const std::string no_t_end = "omega_end not reached by the end of the run (t = " + fmt(run.t_end_s) + " s)";
+  const double dwt = r.theta_t_dot_at_t_end_radps - p.omega_end_radps;
+  ConstraintVerdict wt = end_target_verdict("theta_t_dot(t_end) = omega_end", tg.omega_end_tolerance_radps, reached,
+                                            dwt, r.t_end_s, "theta_t_dot(t_end) - omega_end = " + fmt(dwt) + " 1/s",
+                                            no_t_end);
+  if (reached && !wt.satisfied) wt.detail += " (spin at the end of braking already above omega_end; arc 3 can only spin up)";
   r.verdicts.push_back(wt);
-  r.verdicts.push_back(wh);
+  const double dwh = r.theta_dot_at_t_end_radps - p.omega_end_radps;
+  r.verdicts.push_back(end_target_verdict("theta_dot(t_end) = omega_end (hub)", tg.omega_end_tolerance_radps, reached,
+                                          dwh, r.t_end_s, "theta_dot(t_end) - omega_end = " + fmt(dwh) + " 1/s",
+                                          no_t_end));
 
   ConstraintVerdict ok;
   ok.name = "run completed (no slack, no hub contact, integration ok)";
