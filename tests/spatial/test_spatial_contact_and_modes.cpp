@@ -193,6 +193,50 @@ TEST(SpatialBodyContact, SatelliteDriftingIntoTheHubStopsAtTheCollision) {
   EXPECT_NE(summary.reason.find("sat1 collides with the hub"), std::string::npos) << summary.reason;
 }
 
+TEST(SpatialBodyContact, TwoSatellitesDriftingTogetherStopAtTheirCollision) {
+  // Two rigid satellites (r_k = 0.3 m and 0.2 m) far from a fixed hub, on slack tethers, closing
+  // at 0.1 + 0.15 m/s along Y from 2.0 m apart: the spheres touch at a centre distance of
+  // 0.5 m, at t* = 1.5 / 0.25 = 6 s. Their tethers' chords point away from the hub throughout.
+  auto model = one_satellite_model(Vec3(2, 0, 0), Vec3::Zero());
+  models::SpatialSatellite s2 = model.satellites[0];
+  s2.hub_attach_B = Vec3(2, 0, 0) * 1.0;
+  model.satellites.push_back(s2);
+  for (auto& s : model.satellites) {
+    s.rigid = true;
+    s.J_B = math::Mat3::Identity() * 0.32;
+  }
+  model.satellites[0].attach_B = Vec3(-0.3, 0.0, 0.0);  // e_x = +X: attachment toward the hub
+  model.satellites[1].attach_B = Vec3(-0.2, 0.0, 0.0);
+  sim::SpatialFormationSystem sys(model, constant_program(0.0, 0.0), {control::DeployerLawParams{}});
+  ASSERT_EQ(sys.event_decl(sys.event_count() - 1).name, "sat1.touches_sat2");
+  sim::Vector x = hub_at_rest(sys);
+  auto modes = sys.modes();
+  const double Y[2] = {-1.0, 1.0}, V[2] = {0.1, -0.15};
+  for (int k = 0; k < 2; ++k) {
+    const auto& o = sys.layout().sat[static_cast<std::size_t>(k)];
+    models::store3(Vec3(20.0, Y[k], 0.0), x.data() + o.r);
+    models::store3(Vec3(0.0, V[k], 0.0), x.data() + o.v);
+    models::store_dcm(math::Mat3::Identity(), x.data() + o.C);
+    x[static_cast<Eigen::Index>(o.L)] = 100.0;  // slack
+    modes.taut[static_cast<std::size_t>(k)] = 0;
+    modes.reel[static_cast<std::size_t>(k)] = models::ReelMode::Held;
+  }
+  sys.set_modes(modes);
+  const auto r = sim::simulate(sys, x, run_options(10.0), {});
+  ASSERT_TRUE(r.ok) << r.failure;
+  ASSERT_FALSE(r.events.empty());
+  EXPECT_EQ(r.events.back().name, "sat1.touches_sat2");
+  EXPECT_NEAR(r.t_end_s, 6.0, 1e-9);
+  sim::SpatialRunMonitor monitor(sys, sim::SuccessCriteria{});
+  monitor.observe(r.t_end_s, r.x_end, sim::OutputReason::Final);
+  const auto summary = monitor.summary(r);
+  EXPECT_NE(summary.reason.find("sat1 collides with sat2"), std::string::npos) << summary.reason;
+  EXPECT_NEAR(models::satellite_body_gap_m(model.satellites[0], Vec3(0, 0, 0), model.satellites[1], Vec3(3, 4, 0)),
+              5.0 - 0.5, 1e-15);
+  model.satellites[1].rigid = false;
+  EXPECT_TRUE(std::isinf(models::satellite_body_gap_m(model.satellites[0], Vec3::Zero(), model.satellites[1], Vec3::Zero())));
+}
+
 TEST(SpatialModes, ReelOverrunningAnOutboundSatelliteStopsAndTheTetherStaysTaut) {
   // A satellite coasting outward at v0 = 0.1 m/s on a 100 m tether whose reel pays out faster
   // (L' = 0.15 m/s). The tension falls to zero, the event stops the reel (paper §4: T <= 0 stops

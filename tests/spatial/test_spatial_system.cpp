@@ -62,8 +62,12 @@ TEST(SpatialSystem, InitialStateIsTautPayingAndOnTheOrbit) {
   EXPECT_NEAR(ts.tension, 20.0 * 2.01 * 0.01 + 0.0202, 1e-6);
   EXPECT_NEAR(ts.d, 0.01, 1e-12);
   EXPECT_NEAR(ts.alpha_sat, 0.0, 1e-7);
-  // tethers, reels, wraps, body contacts; t1, t2, t_end; 4 bodies to re-orthonormalise
-  EXPECT_EQ(sys.event_count(), 4u * 3u + 3u + 4u);
+  // tethers, reels, wraps, body contacts with the hub; t1, t2, t_end; 4 bodies to
+  // re-orthonormalise; 3 pairs of rigid satellites
+  EXPECT_EQ(sys.event_count(), 4u * 3u + 3u + 4u + 3u);
+  // The satellites' spheres start 2 (r + l0 + r_k) sin(60 deg) - 2 r_k = 3.428 m apart.
+  EXPECT_NEAR(g[static_cast<Eigen::Index>(index_of(sys, "sat1.touches_sat2"))], 2.0 * 2.21 * std::sin(math::kPi / 3.0) - 0.4,
+              1e-9);
   // Separation leaves the rigid satellites' spheres l0 = 1 cm from the hub's (paper §7: the
   // tether starts at l0 along the surface normal, the CM r_k = 0.2 m behind its attachment).
   for (int k = 1; k <= 3; ++k)

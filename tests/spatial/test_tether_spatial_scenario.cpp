@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
@@ -103,4 +104,24 @@ TEST(TetherSpatialScenario, BadInputNamesFileLineAndKey) {
                scenario::ScenarioError);
   EXPECT_THROW(read_text("montecarlo: {dispersions: [{parameter: hub.cm_offset, distribution: normal, sigma: 1 m, per_satellite: true}]}\n"),
                scenario::ScenarioError);
+}
+
+TEST(TetherSpatialScenario, OverlappingBodiesAtSeparationAreAnError) {
+  // 40 rigid satellites of r_k = 0.2 m on the 2 m hub: their centres sit on a circle of radius
+  // r + l0 + r_k = 2.21 m, 2 x 2.21 sin(pi / 40) = 0.347 m apart, less than 2 r_k = 0.4 m.
+  auto spec = read_text("satellites: {count: 40, model: rigid}\n");
+  const auto c = scenario::compile_tether_spatial(spec);
+  sim::SpatialFormationSystem sys(c.model, c.program, c.deployers);
+  try {
+    (void)sys.initial_state(c.ic);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("satellites 1 and 2 overlap at separation (gap -0.0532 m"), std::string::npos) << m;
+  }
+  // 30 fit (0.462 m apart) and start 0.062 m apart.
+  auto ok = read_text("satellites: {count: 30, model: rigid}\n");
+  const auto c30 = scenario::compile_tether_spatial(ok);
+  sim::SpatialFormationSystem sys30(c30.model, c30.program, c30.deployers);
+  EXPECT_NO_THROW((void)sys30.initial_state(c30.ic));
 }

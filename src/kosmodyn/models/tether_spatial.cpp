@@ -183,6 +183,12 @@ double hub_body_gap_m(const SpatialHub& hub, const SpatialSatellite& sat, const 
   return (r_SH_I - C_hub_BI.transpose() * hub.centre_B).norm() - (R_hub + R_sat);
 }
 
+double satellite_body_gap_m(const SpatialSatellite& a, const Vec3& r_a_I, const SpatialSatellite& b, const Vec3& r_b_I) {
+  const double R_a = a.attach_B.norm(), R_b = b.attach_B.norm();
+  if (!a.rigid || !b.rigid || !(R_a > 0.0) || !(R_b > 0.0)) return std::numeric_limits<double>::infinity();
+  return (r_a_I - r_b_I).norm() - (R_a + R_b);
+}
+
 Vec3 formation_spin_rate_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x) {
   // System CM and its velocity.
   double M = model.hub.mass_kg;

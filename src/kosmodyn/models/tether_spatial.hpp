@@ -204,6 +204,11 @@ double hub_surface_angle(const SpatialHub& hub, const SpatialSatellite& sat, con
 /// surface normal, hub_surface_angle): +infinity.
 double hub_body_gap_m(const SpatialHub& hub, const SpatialSatellite& sat, const Mat3& C_hub_BI, const Vec3& r_SH_I);
 
+/// Gap between the bodies of two rigid satellites, spheres of radius |attach_B| about their CMs
+/// at r_a, r_b (relative to the hub CM, OXYZ): |r_a - r_b| - (R_a + R_b). +infinity when either
+/// is a point mass or has no size.
+double satellite_body_gap_m(const SpatialSatellite& a, const Vec3& r_a_I, const SpatialSatellite& b, const Vec3& r_b_I);
+
 /// Formation spin rate: Omega = sum m_k (rho_k x rho_dot_k) / sum m_k |rho_k|^2, rho_k the
 /// satellite CMs relative to the system CM. Exact for a rigid planar formation spinning about its
 /// normal; its component along the spin axis is the recorded "formation spin rate".

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <utility>
 
@@ -25,6 +26,14 @@ constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
 /// event d - L is a rounding-level negative number (-8e-13 N was seen in Fig. 5). A one-sided
 /// tether has no negative tension: such values are recorded as 0. Anything below -1 uN would
 /// mean a missed slack event and is recorded as it is, so that it shows.
+/// "initial conditions: <who> overlap at separation (gap -0.12 m)".
+std::string format_gap(const std::string& who, double gap_m) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g m", gap_m);
+  return "initial conditions: the bodies of " + who + " overlap at separation (gap " + buf +
+         "; the bodies are spheres of radius r_k about the satellites' CMs and r about the hub's centre)";
+}
+
 double recorded_tension(double T_taut_branch_N) { return T_taut_branch_N < 0.0 && T_taut_branch_N > -1e-6 ? 0.0 : T_taut_branch_N; }
 // Event index layout: [0, N) tethers, [N, 2N) reels, 2N..2N+2 time events, then one
 // wrap event per tether, one body-contact event per satellite, then one orthonormalisation
@@ -66,6 +75,10 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
       rigid_names_.push_back("sat" + std::to_string(k + 1));
     }
   dcm_stage_.assign(rigid_dcm_offsets_.size(), Mat3::Identity());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (std::isfinite(models::satellite_body_gap_m(model_.satellites[i], Vec3::Zero(), model_.satellites[j], Vec3::Zero())))
+        body_pairs_.emplace_back(i, j);
 }
 
 Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic, models::SeparationResult* sep_out) {
@@ -173,6 +186,20 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
     const double d_dot = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / d;
     p[o.L_dot] = std::max(d_dot, 0.0);
     if (!(d_dot > 0.0)) modes_.reel[k] = ReelMode::Stopped;
+  }
+  // The assembly must be physical: no two bodies overlapping at separation (many satellites or
+  // large ones on a small hub, or attachment angles too close).
+  for (std::size_t k = 0; k < n; ++k) {
+    const double gap = models::hub_body_gap_m(model_.hub, model_.satellites[k], C_hub, load3(p + layout_.sat[k].r));
+    if (!(gap > 0.0))
+      throw std::invalid_argument(format_gap("satellite " + std::to_string(k + 1) + " and the hub", gap));
+  }
+  for (const auto& [i, j] : body_pairs_) {
+    const double gap = models::satellite_body_gap_m(model_.satellites[i], load3(p + layout_.sat[i].r),
+                                                    model_.satellites[j], load3(p + layout_.sat[j].r));
+    if (!(gap > 0.0))
+      throw std::invalid_argument(
+          format_gap("satellites " + std::to_string(i + 1) + " and " + std::to_string(j + 1), gap));
   }
   return x;
 }
@@ -366,7 +393,9 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
   return true;
 }
 
-std::size_t SpatialFormationSystem::event_count() const { return 4 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size(); }
+std::size_t SpatialFormationSystem::event_count() const {
+  return 4 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size() + body_pairs_.size();
+}
 
 EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
   const std::size_t n = n_sat();
@@ -377,7 +406,10 @@ EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
   if (i == 2 * n + 2) return {"thrust.t_end_off", Crossing::Falling};
   if (i < 3 * n + kTimeEvents) return {"tether" + std::to_string(i - 2 * n - kTimeEvents + 1) + ".wraps_hub", Crossing::Falling};
   if (i < 4 * n + kTimeEvents) return {"sat" + std::to_string(i - 3 * n - kTimeEvents + 1) + ".touches_hub", Crossing::Falling};
-  return {rigid_names_.at(i - 4 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
+  const std::size_t pair0 = 4 * n + kTimeEvents + rigid_dcm_offsets_.size();
+  if (i < pair0) return {rigid_names_.at(i - 4 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
+  const auto& [a, b] = body_pairs_.at(i - pair0);
+  return {"sat" + std::to_string(a + 1) + ".touches_sat" + std::to_string(b + 1), Crossing::Falling};
 }
 
 void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& g) const {
@@ -433,6 +465,12 @@ void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& 
   for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
     g[ob + static_cast<Eigen::Index>(j)] =
         options_.orthonormality_tol - math::dcm_orthonormality_error(load_dcm(x.data() + rigid_dcm_offsets_[j]));
+  const auto pb = ob + static_cast<Eigen::Index>(rigid_dcm_offsets_.size());
+  for (std::size_t q = 0; q < body_pairs_.size(); ++q) {
+    const auto& [a, b2] = body_pairs_[q];
+    g[pb + static_cast<Eigen::Index>(q)] = models::satellite_body_gap_m(
+        model_.satellites[a], load3(x.data() + layout_.sat[a].r), model_.satellites[b2], load3(x.data() + layout_.sat[b2].r));
+  }
 }
 
 EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vector& x) {
@@ -488,6 +526,8 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     return EventOutcome::Stop;  // a tether reaches the hub surface: outside the model
   } else if (i < 4 * n + kTimeEvents) {
     return EventOutcome::Stop;  // a satellite's body reaches the hub: a collision, outside the model
+  } else if (i >= 4 * n + kTimeEvents + rigid_dcm_offsets_.size()) {
+    return EventOutcome::Stop;  // two satellites' bodies meet: a collision, outside the model
   } else {
     const std::size_t off = rigid_dcm_offsets_.at(i - 4 * n - kTimeEvents);
     store_dcm(math::orthonormalize(load_dcm(x.data() + off)).C, x.data() + off);
@@ -690,11 +730,13 @@ SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
     std::string wrapped, collided;  // the stop event, if it ended the run
     for (const auto& e : result.events) {
       if (e.name.find(".wraps_hub") != std::string::npos) wrapped = e.name.substr(0, e.name.find('.'));
-      if (e.name.find(".touches_hub") != std::string::npos) collided = e.name.substr(0, e.name.find('.'));
+      if (e.name.find(".touches_hub") != std::string::npos) collided = e.name.substr(0, e.name.find('.')) + " collides with the hub";
+      if (e.name.find(".touches_sat") != std::string::npos)
+        collided = e.name.substr(0, e.name.find('.')) + " collides with " + e.name.substr(e.name.find(".touches_") + 9);
     }
     if (!result.ok) s.reason = "integration failed: " + result.failure;
     else if (!collided.empty())
-      s.reason = collided + " collides with the hub (the bodies as spheres of radius r and r_k) at t = " +
+      s.reason = collided + " (the bodies as spheres of radius r and r_k) at t = " +
                  std::to_string(result.t_end_s) + " s";
     else if (!wrapped.empty() || s.max_alpha_surface_rad >= criteria_.alpha_c_max_rad)
       s.reason = (wrapped.empty() ? std::string("a tether") : wrapped) + " touches the hub (angle to the surface normal " +

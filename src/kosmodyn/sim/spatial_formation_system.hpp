@@ -15,6 +15,8 @@
 //                                tether would pass through the hub: outside the model)
 //   * "satK.touches_hub" g = the gap between a rigid satellite's body and the hub, both spheres
 //                                (models::hub_body_gap_m): stops the run at the collision
+//   * "satI.touches_satJ" g = the gap between two rigid satellites' bodies (spheres of r_k,
+//                                models::satellite_body_gap_m): stops the run at the collision
 //   A tether reaching d = L while its paying reel overruns the satellite: the reel stops (paper
 //   §4) and the tether stays taut at zero tension if the satellite still moves out (d' > L' = 0);
 //   it is slack only when the gap then opens (docs/tether_spatial.md, "Mode logic").
@@ -26,6 +28,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kosmodyn/control/deployer_law.hpp"
@@ -172,6 +175,7 @@ class SpatialFormationSystem final : public HybridSystem {
   mutable std::vector<math::Mat3> dcm_stage_;   // solve_implicit's attitudes
   mutable std::size_t program_hint_ = 0;        // the nominal program's last segment
   std::vector<std::string> rigid_names_;
+  std::vector<std::pair<std::size_t, std::size_t>> body_pairs_;  // rigid satellites with a size, i < j
   math::Vec3 plane_x_I_ = math::Vec3::UnitX(), plane_y_I_ = math::Vec3::UnitY();  // orbital plane at t0
   // Preallocated workspace (one system per thread).
   mutable models::SpatialWorkspace ws_;
