@@ -115,6 +115,23 @@ fs::path fresh_dir(const std::string& name) {
 
 }  // namespace
 
+TEST(Statistics, FailuresAreCountedByTheirKindNotTheirText) {
+  // Two runs whose tether touched the hub at different times and through different tethers are
+  // one reason for a campaign; a row without a class (older runs.jsonl) counts by its text.
+  std::vector<nlohmann::json> rows = {
+      {{"status", "ok"}, {"success", false}, {"reason", "tether2 touches the hub (...) at t = 946.7 s"},
+       {"reason_class", "tether touches the hub"}},
+      {{"status", "ok"}, {"success", false}, {"reason", "tether1 touches the hub (...) at t = 812.3 s"},
+       {"reason_class", "tether touches the hub"}},
+      {{"status", "ok"}, {"success", true}, {"reason", "ok"}, {"reason_class", "ok"}},
+      {{"status", "failed"}, {"success", false}, {"reason", "integration failed: step size underflow"}}};
+  const auto a = sim::aggregate_rows(rows);
+  EXPECT_EQ(a["by_reason"].size(), 3u) << a["by_reason"].dump();
+  EXPECT_EQ(a["by_reason"]["tether touches the hub"], 2);
+  EXPECT_EQ(a["by_reason"]["ok"], 1);
+  EXPECT_EQ(a["by_reason"]["integration failed: step size underflow"], 1);
+}
+
 TEST(Campaign, SameRowsWhateverTheThreadCountAndFailuresRecorded) {
   const fs::path d1 = fresh_dir("t1"), d2 = fresh_dir("t2");
   sim::CampaignOptions o;

@@ -191,6 +191,7 @@ TEST(SpatialBodyContact, SatelliteDriftingIntoTheHubStopsAtTheCollision) {
   const auto summary = monitor.summary(r);
   EXPECT_FALSE(summary.success);
   EXPECT_NE(summary.reason.find("sat1 collides with the hub"), std::string::npos) << summary.reason;
+  EXPECT_EQ(summary.reason_class, "satellite collides with the hub");
 }
 
 TEST(SpatialBodyContact, TwoSatellitesDriftingTogetherStopAtTheirCollision) {
@@ -231,6 +232,7 @@ TEST(SpatialBodyContact, TwoSatellitesDriftingTogetherStopAtTheirCollision) {
   monitor.observe(r.t_end_s, r.x_end, sim::OutputReason::Final);
   const auto summary = monitor.summary(r);
   EXPECT_NE(summary.reason.find("sat1 collides with sat2"), std::string::npos) << summary.reason;
+  EXPECT_EQ(summary.reason_class, "satellites collide");
   EXPECT_NEAR(models::satellite_body_gap_m(model.satellites[0], Vec3(0, 0, 0), model.satellites[1], Vec3(3, 4, 0)),
               5.0 - 0.5, 1e-15);
   model.satellites[1].rigid = false;

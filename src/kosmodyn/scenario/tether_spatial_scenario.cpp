@@ -582,6 +582,7 @@ nlohmann::json run_prepared(PreparedSpatialRun& p, const std::vector<sim::Observ
   row["status"] = res.ok ? "ok" : "failed";
   row["success"] = s.success;
   row["reason"] = s.reason;
+  row["reason_class"] = s.reason_class;
   row["metrics"] = summary_json(s);
   row["metrics"]["steps"] = res.stats.steps;
   row["metrics"]["rhs_evaluations"] = res.stats.rhs_evaluations;
@@ -595,7 +596,10 @@ nlohmann::json run_tether_spatial_once(const TetherSpatialCampaign& c, std::size
     PreparedSpatialRun p = prepare_tether_spatial_run(c, index);
     return run_prepared(p, observers);
   } catch (const std::exception& e) {
-    return {{"status", "error"}, {"success", false}, {"reason", std::string("invalid run: ") + e.what()}};
+    return {{"status", "error"},
+            {"success", false},
+            {"reason", std::string("invalid run: ") + e.what()},
+            {"reason_class", "invalid run"}};
   }
 }
 

@@ -98,7 +98,9 @@ nlohmann::json aggregate_rows(const std::vector<nlohmann::json>& rows) {
   for (const auto& r : rows) {
     if (r.value("success", false)) ++k;
     ++by_status[r.value("status", "?")];
-    ++by_reason[r.value("reason", "?")];
+    // Count the kind of failure, not its text: "tether2 touches the hub ... at t = 946.7 s" and
+    // "tether1 ... at t = 812.3 s" are the same reason for a campaign.
+    ++by_reason[r.contains("reason_class") ? r.value("reason_class", "?") : r.value("reason", "?")];
     if (r.contains("metrics"))
       for (const auto& [key, val] : r["metrics"].items())
         if (val.is_number() && std::isfinite(val.get<double>())) metric[key].push_back(val.get<double>());
@@ -323,7 +325,8 @@ CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, 
       try {
         row = run(i);
       } catch (const std::exception& e) {
-        row = {{"status", "error"}, {"success", false}, {"reason", std::string("exception: ") + e.what()}};
+        row = {{"status", "error"}, {"success", false}, {"reason", std::string("exception: ") + e.what()},
+               {"reason_class", "exception"}};
       }
       row["index"] = i;
       const std::string line = row.dump() + "\n";

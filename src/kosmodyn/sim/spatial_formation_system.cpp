@@ -727,27 +727,40 @@ SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
     s.final_spin_error_rel = std::abs(s.final_spin_rate_radps - w_end) / w_end;
     s.final_symmetry_error_rad = sys_->symmetry_error_rad(x);
     // The verdict, first failed criterion named.
-    std::string wrapped, collided;  // the stop event, if it ended the run
+    std::string wrapped, collided, collision_class;  // the stop event, if it ended the run
     for (const auto& e : result.events) {
       if (e.name.find(".wraps_hub") != std::string::npos) wrapped = e.name.substr(0, e.name.find('.'));
-      if (e.name.find(".touches_hub") != std::string::npos) collided = e.name.substr(0, e.name.find('.')) + " collides with the hub";
-      if (e.name.find(".touches_sat") != std::string::npos)
+      if (e.name.find(".touches_hub") != std::string::npos) {
+        collided = e.name.substr(0, e.name.find('.')) + " collides with the hub";
+        collision_class = "satellite collides with the hub";
+      }
+      if (e.name.find(".touches_sat") != std::string::npos) {
         collided = e.name.substr(0, e.name.find('.')) + " collides with " + e.name.substr(e.name.find(".touches_") + 9);
+        collision_class = "satellites collide";
+      }
     }
-    if (!result.ok) s.reason = "integration failed: " + result.failure;
+    auto verdict = [&s](std::string cls, std::string reason) {
+      s.reason_class = std::move(cls);
+      s.reason = std::move(reason);
+    };
+    if (!result.ok) verdict("integration failed", "integration failed: " + result.failure);
     else if (!collided.empty())
-      s.reason = collided + " (the bodies as spheres of radius r and r_k) at t = " +
-                 std::to_string(result.t_end_s) + " s";
+      verdict(collision_class, collided + " (the bodies as spheres of radius r and r_k) at t = " +
+                                   std::to_string(result.t_end_s) + " s");
     else if (!wrapped.empty() || s.max_alpha_surface_rad >= criteria_.alpha_c_max_rad)
-      s.reason = (wrapped.empty() ? std::string("a tether") : wrapped) + " touches the hub (angle to the surface normal " +
-                 std::to_string(criteria_.alpha_c_max_rad) + " rad) at t = " + std::to_string(result.t_end_s) + " s";
-    else if (!all_taut) s.reason = "a tether is slack at the end";
-    else if (s.final_length_error_m > criteria_.length_tol_rel * l_end) s.reason = "final length error";
-    else if (s.final_speed_error_mps > criteria_.speed_tol_mps) s.reason = "final tether speed";
-    else if (s.final_spin_error_rel > criteria_.spin_tol_rel) s.reason = "final spin rate";
-    else if (s.final_symmetry_error_rad > criteria_.symmetry_tol_rad) s.reason = "triangle not symmetric at the end";
-    else s.reason = "ok";
+      verdict("tether touches the hub", (wrapped.empty() ? std::string("a tether") : wrapped) +
+                                            " touches the hub (angle to the surface normal " +
+                                            std::to_string(criteria_.alpha_c_max_rad) + " rad) at t = " +
+                                            std::to_string(result.t_end_s) + " s");
+    else if (!all_taut) verdict("a tether is slack at the end", "a tether is slack at the end");
+    else if (s.final_length_error_m > criteria_.length_tol_rel * l_end) verdict("final length error", "final length error");
+    else if (s.final_speed_error_mps > criteria_.speed_tol_mps) verdict("final tether speed", "final tether speed");
+    else if (s.final_spin_error_rel > criteria_.spin_tol_rel) verdict("final spin rate", "final spin rate");
+    else if (s.final_symmetry_error_rad > criteria_.symmetry_tol_rad)
+      verdict("triangle not symmetric at the end", "triangle not symmetric at the end");
+    else verdict("ok", "ok");
   } else {
+    s.reason_class = result.ok ? "no final state" : "integration failed";
     s.reason = result.ok ? "no final state" : "integration failed: " + result.failure;
   }
   s.success = s.reason == "ok";

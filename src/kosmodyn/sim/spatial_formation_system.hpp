@@ -186,7 +186,10 @@ class SpatialFormationSystem final : public HybridSystem {
 /// What one deployment run achieved (a Monte Carlo summary row, docs/montecarlo.md).
 struct SpatialRunSummary {
   bool success = false;
-  std::string reason;                  ///< why not, or "ok"
+  std::string reason;                  ///< why not, or "ok" (with the names, times and numbers)
+  /// The reason's kind, the same for every run that failed the same way ("ok", "tether touches
+  /// the hub", "satellite collides with the hub", ...): what a campaign counts (by_reason).
+  std::string reason_class;
   double final_length_error_m = 0;     ///< max_k |L_k - l_end| at the end
   double final_speed_error_mps = 0;    ///< max_k |d_dot_k| at the end
   double max_tracking_error_m = 0;     ///< max over t <= t2 and k of |L_k - l(t)|
