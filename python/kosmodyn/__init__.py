@@ -231,8 +231,10 @@ class MonteCarlo:
 
     Attributes:
         rows: one dict per run, by index: {"index", "status" (ok | failed | error), "success",
-            "reason", "parameters" (the drawn values), "metrics", ...}, as in runs.jsonl.
-        aggregate: success rate with its Wilson 95 % interval, counts by status and reason, and
+            "reason", "reason_class", "parameters" (the drawn values), "metrics", ...}, as in
+            runs.jsonl.
+        aggregate: success rate with its Wilson 95 % interval, counts by status and by reason
+            class (docs/montecarlo.md), and
             percentiles of every metric, as in aggregate.json.
         seed, runs, file, sha256: the campaign's identity.
     """
