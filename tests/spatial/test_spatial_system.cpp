@@ -120,3 +120,60 @@ TEST(SpatialSystem, SlackStopReleaseHoldAndOrthonormalise) {
   sys.handle_event(orth, 600.0, x);
   EXPECT_LT(math::dcm_orthonormality_error(models::load_dcm(x.data() + hub_C)), 1e-14);
 }
+
+TEST(SpatialSystem, GravityGradientTorqueActsOnTheHubAndTheRigidSatellites) {
+  // The hub (J = diag(320, 352, 400) kg m^2) and one rigid satellite (J = diag(0.3, 0.5, 0.7))
+  // at rest, turned 30 deg about Z, on a slack tether 7000 km from the Earth's centre: the only
+  // torque is the gravity gradient, M = 3 mu / R^3 u x (J u) with u the unit radius in body axes
+  // (book §2.8.1), so w_dot = J^-1 M. Off by default: then w_dot = 0.
+  models::SpatialFormationModel m;
+  m.hub.J_B = Vec3(320.0, 352.0, 400.0).asDiagonal();
+  m.hub.k_theta_Nms = 0.0;
+  models::SpatialSatellite s;
+  s.rigid = true;
+  s.attach_B = Vec3(0.2, 0, 0);
+  s.J_B = Vec3(0.3, 0.5, 0.7).asDiagonal();
+  s.hub_attach_B = Vec3(2.0, 0.0, 0.0);
+  s.thrust_N = 0.0;
+  m.satellites.push_back(s);
+  const double R = 7.0e6, mu = m.gravity.mu_m3ps2, c = std::cos(math::kPi / 6), sn = std::sin(math::kPi / 6);
+  math::Mat3 C;  // OXYZ -> body: turned +30 deg about Z
+  C << c, sn, 0, -sn, c, 0, 0, 0, 1;
+  const Vec3 r_SH(0.0, 50.0, 20.0);  // the satellite 54 m from the hub, off the radius
+  for (const bool on : {false, true}) {
+    SCOPED_TRACE(on);
+    m.gravity.gravity_gradient = on;
+    sim::SpatialFormationSystem sys(m, control::aligned_nominal_program({}), {control::DeployerLawParams{}});
+    const auto& L = sys.layout();
+    sim::Vector x = sim::Vector::Zero(static_cast<Eigen::Index>(sys.state_size()));
+    models::store3(Vec3(R, 0, 0), x.data() + L.hub.r);
+    models::store_dcm(C, x.data() + L.hub.C);
+    models::store3(r_SH, x.data() + L.sat[0].r);
+    models::store_dcm(C, x.data() + L.sat[0].C);
+    x[static_cast<Eigen::Index>(L.sat[0].L)] = 100.0;
+    auto modes = sys.modes();
+    modes.taut[0] = 0;
+    modes.reel[0] = models::ReelMode::Held;
+    modes.thrust_on = false;
+    sys.set_modes(modes);
+    sim::Vector xd(x.size());
+    ASSERT_EQ(sys.derivatives(0.0, x, xd), sim::RhsStatus::Ok);
+    auto expected = [&](const Vec3& r_I, const math::Mat3& J) -> Vec3 {
+      if (!on) return Vec3::Zero();
+      const Vec3 u = C * r_I.normalized();
+      const double n = r_I.norm();
+      return J.inverse() * (3.0 * mu / (n * n * n) * u.cross(J * u));
+    };
+    const Vec3 wd_hub = models::load3(xd.data() + L.hub.w), wd_sat = models::load3(xd.data() + L.sat[0].w);
+    const Vec3 e_hub = expected(Vec3(R, 0, 0), m.hub.J_B), e_sat = expected(Vec3(R, 0, 0) + r_SH, s.J_B);
+    // Hub: only M_z = 3 mu / R^3 (J_yy - J_xx) u_x u_y, u = (cos 30, -sin 30, 0):
+    // w_dot_z = -1.2077e-7 1/s^2.
+    if (on) EXPECT_NEAR(e_hub.z(), 3.0 * mu / (R * R * R) * (352.0 - 320.0) * c * (-sn) / 400.0, 1e-20);
+    if (on) EXPECT_NEAR(e_hub.z(), -1.2077e-7, 1e-11);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(wd_hub[i], e_hub[i], 1e-12 * (1e-8 + e_hub.norm())) << i;
+      EXPECT_NEAR(wd_sat[i], e_sat[i], 1e-12 * (1e-8 + e_sat.norm())) << i;
+    }
+    if (on) EXPECT_GT(std::abs(wd_sat.x()), 0.0);  // the satellite, off the radius, turns about all axes
+  }
+}

@@ -1,5 +1,6 @@
 #include "kosmodyn/models/tether_spatial.hpp"
 
+#include "kosmodyn/models/disturbances/gravity_gradient.hpp"
 #include "kosmodyn/models/orbit/gravity.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -274,6 +275,8 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
     M_hub_I += ws.hub_attach_I[k].cross(T_ck_I);
   }
   ws.M_hub_B = ws.C_hub_BI * M_hub_I + Vec3(0.0, 0.0, ws.M_theta_Nm);
+  if (model.gravity.enabled && model.gravity.gravity_gradient)
+    ws.M_hub_B += disturbances::gravity_gradient_torque_B(model.gravity.mu_m3ps2, ws.C_hub_BI * r_hub_I, hub.J_B);
   const Vec3 a_hub_I = g_hub_I + F_hub_I / hub.mass_kg;
 
   // Hub: translation (12), kinematics (18) as dC_BI/dt = -[w x] C_BI, Euler (17).
@@ -320,6 +323,8 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
       // and the rate damping (25) M = K_omega w in body axes.
       const Vec3 F_B = C * F_I;
       ws.M_sat_B[k] = s.attach_B.cross(C * T_kc_I) + s.thrust_point_B.cross(F_B) + s.rate_damping_Nms * w_B;
+      if (model.gravity.enabled && model.gravity.gravity_gradient)
+        ws.M_sat_B[k] += disturbances::gravity_gradient_torque_B(model.gravity.mu_m3ps2, C * (r_hub_I + r_SH_I), s.J_B);
       store_dcm(-math::skew(w_B) * load_dcm(x + o.C), xdot + o.C);
       store3(euler_rate(s.J_B, inverse_of(s.J_B, ws.J_sat_cached[k], ws.J_sat_inv[k]), w_B, ws.M_sat_B[k]),
              xdot + o.w);

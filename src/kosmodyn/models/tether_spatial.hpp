@@ -33,6 +33,9 @@ struct GravityModel {
   double mu_m3ps2 = 3.986004418e14;  ///< WGS-84 / IERS GM of the Earth (the paper gives no value)
   bool enabled = true;
   bool j2_enabled = false;
+  /// Gravity-gradient torque on the hub and the rigid satellites (book §2.8.1,
+  /// models/disturbances/gravity_gradient.hpp). The paper neglects it (digest §9, item 21).
+  bool gravity_gradient = false;
   double j2 = 1.08262668e-3;   ///< EGM2008 (models/orbit/central_body.hpp)
   double radius_m = 6378137.0;  ///< J2 reference radius (WGS-84)
 };

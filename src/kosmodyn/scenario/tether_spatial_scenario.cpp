@@ -158,6 +158,8 @@ const FieldTable<SpatialOrbitSpec>& orbit_table() {
           quantity(&O::mu_m3ps2, "mu", dim::gravitational_parameter, 3.986004418e14, Range::positive(),
                    "Earth GM (WGS-84)"),
           boolean(&O::j2, "j2", false, "Add the J2 term (models/orbit; the paper uses a point mass, eq. (12))"),
+          boolean(&O::gravity_gradient, "gravity_gradient", false,
+                  "Gravity-gradient torque on the hub and rigid satellites (book §2.8.1; the paper neglects it)"),
       }};
   return t;
 }
@@ -302,6 +304,7 @@ TetherSpatialCase compile_case(const TetherSpatialSpec& spec, std::shared_ptr<co
   m.gravity.enabled = spec.orbit.enabled;
   m.gravity.mu_m3ps2 = spec.orbit.mu_m3ps2;
   m.gravity.j2_enabled = spec.orbit.j2;
+  m.gravity.gravity_gradient = spec.orbit.gravity_gradient;
   m.point_thrust_plane =
       spec.satellites.thrust_plane == "hub_z" ? models::PointThrustPlane::HubZ : models::PointThrustPlane::InertialSpinAxis;
   const double l0 = spec.separation.l0_m.value_or(spec.nominal.l0_m);

@@ -88,6 +88,7 @@ struct SpatialOrbitSpec {
   double inclination_rad = 0, raan_rad = 0, arg_latitude_rad = 0;
   double mu_m3ps2 = 3.986004418e14;
   bool j2 = false;
+  bool gravity_gradient = false;
 };
 
 struct SpatialSuccessSpec {
