@@ -27,16 +27,22 @@ if [ ${#missing[@]} -ne 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# report/node_modules: uPlot (inlined into kosmodyn at build time) and playwright-core (browser
-# test), exactly as pinned in report/package-lock.json. Skipped when already up to date.
-report="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/report"
-if command -v npm >/dev/null 2>&1 && [ -f "$report/package-lock.json" ]; then
-  stamp="$report/node_modules/.package-lock.json"
-  if [ ! -f "$stamp" ] || [ "$report/package-lock.json" -nt "$stamp" ]; then
-    echo "kosmodyn: npm ci in report/" >&2
-    # Not fatal: kosmodyn builds without it; `kosmodyn report` then says what is missing and
-    # the report tests are skipped.
-    (cd "$report" && npm ci --no-audit --no-fund --loglevel=error >/dev/null) ||
-      echo "kosmodyn: WARNING: npm ci in report/ failed; report.html cannot be written until it succeeds" >&2
+# The npm projects, each installed exactly as pinned in its package-lock.json (skipped when
+# already up to date):
+#   report/: uPlot (inlined into kosmodyn at build time) and playwright-core (browser test);
+#   data/geomag/: the World Magnetic Model's coefficients (embedded into kosmodyn at build time)
+#   and NOAA's test values (read by the tests).
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+for project in report data/geomag; do
+  dir="$root/$project"
+  if command -v npm >/dev/null 2>&1 && [ -f "$dir/package-lock.json" ]; then
+    stamp="$dir/node_modules/.package-lock.json"
+    if [ ! -f "$stamp" ] || [ "$dir/package-lock.json" -nt "$stamp" ]; then
+      echo "kosmodyn: npm ci in $project/" >&2
+      # Not fatal: kosmodyn builds without it; `kosmodyn report` (report/) or the field model
+      # wmm (data/geomag/) then says what is missing, and their tests are skipped.
+      (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error >/dev/null) ||
+        echo "kosmodyn: WARNING: npm ci in $project/ failed; see README (what needs it)" >&2
+    fi
   fi
-fi
+done

@@ -177,10 +177,11 @@ struct FieldSpec {
 const FieldTable<FieldSpec>& field_table() {
   static const FieldTable<FieldSpec> t{
       "field",
-      "Geomagnetic dipole (book §6.2.2), fixed in the Earth and turning with it.",
+      "Geomagnetic field, fixed in the Earth and turning with it: the book's dipole (§6.2.2) or the WMM.",
       {
-          choice(&FieldSpec::model, "model", {"tilted_dipole", "aligned_dipole"}, "tilted_dipole",
-                 "Tilted dipole, or the dipole along the Earth's axis (book eq. (6.1))"),
+          choice(&FieldSpec::model, "model", {"tilted_dipole", "aligned_dipole", "wmm"}, "tilted_dipole",
+                 "Tilted dipole, the dipole along the Earth's axis (book eq. (6.1)), or the World Magnetic "
+                 "Model (WMM-2020/2025, degree 12, picked by the epoch; the other keys do not apply)"),
           quantity(&FieldSpec::tilt_rad, "tilt", dim::angle, 11.5 * kDeg, Range::closed(0, 3.14159265358979323846), "Dipole tilt (book: about 11.5 deg)"),
           quantity(&FieldSpec::pole_longitude_rad, "pole_longitude", dim::angle, -72.68 * kDeg, Range{},
                    "East longitude of the north geomagnetic pole (IGRF-13 2020: -72.68 deg; not in the book)"),
@@ -260,7 +261,7 @@ const FieldTable<OrbitAttitudeSpec>& orbit_attitude_table() {
   return t;
 }
 
-OrbitAttitudeSetup build_setup(const Node& root, const OrbitAttitudeSpec& s) {
+OrbitAttitudeSetup build_setup(const Node& root, const OrbitAttitudeSpec& s, double run_end_s) {
   OrbitAttitudeSetup out;
   env::Epoch epoch;
   try {
@@ -279,7 +280,25 @@ OrbitAttitudeSetup build_setup(const Node& root, const OrbitAttitudeSpec& s) {
   m.environment.atmosphere.scale = s.environment.atmosphere.scale;
   m.environment.corotating_atmosphere = s.environment.atmosphere.corotating;
   const FieldSpec& f = s.environment.field;
-  m.environment.field_model = f.model == "aligned_dipole" ? env::FieldModel::AlignedDipole : env::FieldModel::TiltedDipole;
+  m.environment.field_model = f.model == "aligned_dipole" ? env::FieldModel::AlignedDipole
+                              : f.model == "wmm"          ? env::FieldModel::Wmm
+                                                          : env::FieldModel::TiltedDipole;
+  if (m.environment.field_model == env::FieldModel::Wmm) {
+    // The model in force at the epoch must cover the whole run: the WMM is not extrapolated.
+    const Node fn = root.find("environment") && root.child("environment").find("field")
+                        ? root.child("environment").child("field").child("model")
+                        : root;
+    try {
+      const double y0 = env::decimal_year_utc(epoch, 0.0), y1 = env::decimal_year_utc(epoch, run_end_s);
+      m.environment.wmm = &env::world_magnetic_model_for(y0);
+      if (y1 > m.environment.wmm->valid_to_year)
+        throw std::invalid_argument("the run ends at " + std::to_string(y1) + " (decimal year), after the end of " +
+                                    m.environment.wmm->name + "'s validity (" +
+                                    std::to_string(m.environment.wmm->valid_to_year) + ")");
+    } catch (const std::invalid_argument& e) {
+      fn.fail("a field model valid over the run", e.what());
+    }
+  }
   m.environment.dipole.tilt_rad = f.tilt_rad;
   m.environment.dipole.pole_longitude_rad = f.pole_longitude_rad;
   m.environment.dipole.P3_T_m3 = f.B0_T * f.R0_m * f.R0_m * f.R0_m;  // book [6.2-f]: B0 = P3 / r^3
@@ -412,7 +431,9 @@ class OrbitAttitudeJob final : public Job {
 
 }  // namespace
 
-OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root) { return build_setup(root, orbit_attitude_table().read(root)); }
+OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root, double run_end_s) {
+  return build_setup(root, orbit_attitude_table().read(root), run_end_s);
+}
 
 std::optional<Mat3> initial_attitude_book_a(const OrbitAttitudeSetup& s) {
   if (s.reference == "inertial") return std::nullopt;
@@ -456,7 +477,7 @@ DisturbanceSurveyReport survey_scenario_file(const std::string& file, int sample
 KindInfo orbit_attitude_kind() {
   return {"orbit_attitude", "One rigid spacecraft: orbit (two-body + J2), environment and the disturbance torques of book §2.8.",
           &orbit_attitude_table(), [](const Node& root, const CommonSpec& common) -> std::unique_ptr<Job> {
-            return std::make_unique<OrbitAttitudeJob>(read_orbit_attitude_setup(root), common);
+            return std::make_unique<OrbitAttitudeJob>(read_orbit_attitude_setup(root, common.run.t_final_s), common);
           }};
 }
 

@@ -20,8 +20,9 @@ struct OrbitAttitudeSetup {
   std::string reference;                     ///< "orbital_book_a", "orbital_book_b" or "inertial"
   math::Vec3 w_rel_B = math::Vec3::Zero();   ///< body rate relative to the reference frame
 };
-/// Reads the kind's keys from a scenario root (already accepting the common keys).
-OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root);
+/// Reads the kind's keys from a scenario root (already accepting the common keys). run_end_s:
+/// how long the run lasts (for checking that time-bounded models, the WMM, cover it).
+OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root, double run_end_s = 0.0);
 
 /// The body attitude relative to the book's orbital frame F_orb-A that the setup starts with
 /// (std::nullopt for an inertial reference).

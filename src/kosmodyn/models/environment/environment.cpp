@@ -37,6 +37,10 @@ EnvironmentSample sample_environment(const EnvironmentModel& m, const Environmen
   if (needs.field) {
     if (m.field_model == FieldModel::AlignedDipole) {
       s.B_I = dipole_field(r_I, m.earth.pole_I, m.dipole.P3_T_m3);
+    } else if (m.field_model == FieldModel::Wmm) {
+      if (m.wmm == nullptr) throw std::logic_error("environment: field model wmm without coefficients");
+      const Mat3 C_EI = earth_fixed_from_inertial(m.earth, t);
+      s.B_I = C_EI.transpose() * spherical_harmonic_field_E(*m.wmm, C_EI * r_I, decimal_year_utc(m.earth.epoch, t));
     } else {
       s.B_I = dipole_field_I(m.dipole, earth_fixed_from_inertial(m.earth, t), r_I);
     }

@@ -7,6 +7,7 @@
 
 #include "kosmodyn/models/environment/atmosphere.hpp"
 #include "kosmodyn/models/environment/geomagnetic.hpp"
+#include "kosmodyn/models/environment/spherical_harmonic_field.hpp"
 #include "kosmodyn/models/environment/sun.hpp"
 #include "kosmodyn/models/environment/time.hpp"
 #include "kosmodyn/models/orbit/central_body.hpp"
@@ -15,7 +16,7 @@ namespace kosmodyn::models::environment {
 
 enum class SunModel { LowPrecision, Erfa };
 enum class EclipseModel { None, Cylindrical, Conical };
-enum class FieldModel { TiltedDipole, AlignedDipole };
+enum class FieldModel { TiltedDipole, AlignedDipole, Wmm };
 
 struct EnvironmentModel {
   orbit::CentralBody body;  ///< modern constants by default
@@ -28,6 +29,8 @@ struct EnvironmentModel {
   bool corotating_atmosphere = true;  ///< the air turns with the Earth (v_rel = v - w_E x r)
   FieldModel field_model = FieldModel::TiltedDipole;
   DipoleField dipole;  ///< AlignedDipole uses its P3 with zero tilt
+  /// Wmm: the World Magnetic Model in force at the epoch (world_magnetic_model_for; static data).
+  const GaussCoefficients* wmm = nullptr;
 };
 
 /// Builds the model for an epoch with the given constants (and defaults for the rest).

@@ -65,6 +65,20 @@ double tt_centuries_since_j2000(const Epoch& ep, double t_s) {
   return ((ep.tt_jd1 - ERFA_DJ00) + ep.tt_jd2 + t_s / ERFA_DAYSEC) / ERFA_DJC;
 }
 
+double decimal_year_utc(const Epoch& ep, double t_s) {
+  // Calendar date of the UTC quasi-JD (a leap second inside the run shifts this by 1 s: far
+  // below what a field model's secular variation resolves).
+  int y = 0, mo = 0, d = 0;
+  double fd = 0.0;
+  if (eraJd2cal(ep.utc_jd1, ep.utc_jd2 + t_s / ERFA_DAYSEC, &y, &mo, &d, &fd) != 0)
+    throw std::invalid_argument("decimal_year_utc: date outside ERFA's calendar");
+  double jan1_a = 0.0, jan1_b = 0.0, day_a = 0.0, day_b = 0.0;
+  eraCal2jd(y, 1, 1, &jan1_a, &jan1_b);
+  eraCal2jd(y, mo, d, &day_a, &day_b);
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  return y + ((day_a - jan1_a) + (day_b - jan1_b) + fd) / (leap ? 366.0 : 365.0);
+}
+
 double earth_rotation_angle(const Epoch& ep, double t_s) { return eraEra00(ep.ut1_jd1, ep.ut1_jd2 + t_s / ERFA_DAYSEC); }
 
 double greenwich_mean_sidereal_time(const Epoch& ep, double t_s) {

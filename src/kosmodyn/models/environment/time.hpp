@@ -41,6 +41,9 @@ Epoch epoch_j2000();
 
 /// Julian centuries of TT since J2000.0 at t seconds after the epoch.
 double tt_centuries_since_j2000(const Epoch& epoch, double t_s);
+/// UTC decimal year at t seconds after the epoch: year + (day of year - 1 + fraction of the day)
+/// / days in the year (the convention of the World Magnetic Model's dates).
+double decimal_year_utc(const Epoch& epoch, double t_s);
 /// Earth rotation angle (IAU 2000) at t seconds after the epoch [rad, 0..2pi).
 double earth_rotation_angle(const Epoch& epoch, double t_s);
 /// Greenwich mean sidereal time (IAU 2006) at t seconds after the epoch [rad, 0..2pi).
