@@ -1,6 +1,6 @@
 // Cost of one right-hand side of the orbit + attitude system with every disturbance on
 // (conical eclipse, low-precision Sun, tilted dipole, exponential air, 8 plates), and of the
-// environment sample alone.
+// environment sample alone; the World Magnetic Model field on its own.
 #include <benchmark/benchmark.h>
 
 #include "kosmodyn/math/rotation.hpp"
@@ -14,9 +14,14 @@ using namespace kosmodyn;
 namespace env = models::environment;
 namespace orb = models::orbit;
 
-sim::OrbitAttitudeSystem make_system(bool all) {
+sim::OrbitAttitudeSystem make_system(bool all, bool wmm = false) {
   sim::OrbitAttitudeModel m;
-  m.environment = env::make_environment(env::epoch_from_utc(2026, 3, 20, 0, 0, 0.0), orb::earth_modern());
+  const env::Epoch epoch = env::epoch_from_utc(2026, 3, 20, 0, 0, 0.0);
+  m.environment = env::make_environment(epoch, orb::earth_modern());
+  if (wmm) {
+    m.environment.field_model = env::FieldModel::Wmm;
+    m.environment.wmm = &env::world_magnetic_model_for(env::decimal_year_utc(epoch, 0.0));
+  }
   const math::Mat3 J = models::InertiaTensor::diagonal(6000, 2000, 6500).matrix();
   m.rigid = models::make_rigid_body_model(models::InertiaTensor(J));
   m.disturbance.I_B = J;
@@ -28,8 +33,8 @@ sim::OrbitAttitudeSystem make_system(bool all) {
   return sim::OrbitAttitudeSystem(m);
 }
 
-void run_rhs(benchmark::State& state, bool all) {
-  const sim::OrbitAttitudeSystem sys = make_system(all);
+void run_rhs(benchmark::State& state, bool all, bool wmm = false) {
+  const sim::OrbitAttitudeSystem sys = make_system(all, wmm);
   const orb::CartesianState s =
       orb::state_from_elements(orb::circular_elements(6878e3, 0.9, 0.5, 0.3), sys.model().environment.body.mu_m3_s2);
   const sim::Vector x = sys.initial_state_orbital(s, math::passive_rotation(3, 0.03), math::Vec3::Zero());
@@ -46,4 +51,18 @@ void BM_OrbitAttitudeRhs_GravityGradientJ2(benchmark::State& state) { run_rhs(st
 void BM_OrbitAttitudeRhs_AllDisturbances(benchmark::State& state) { run_rhs(state, true); }
 BENCHMARK(BM_OrbitAttitudeRhs_GravityGradientJ2);
 BENCHMARK(BM_OrbitAttitudeRhs_AllDisturbances);
+// The same with the World Magnetic Model (degree 12) instead of the dipole.
+void BM_OrbitAttitudeRhs_AllDisturbancesWmm(benchmark::State& state) { run_rhs(state, true, true); }
+BENCHMARK(BM_OrbitAttitudeRhs_AllDisturbancesWmm);
+
+// One evaluation of the WMM-2025 field (degree and order 12).
+void BM_WmmField(benchmark::State& state) {
+  const env::GaussCoefficients& c = env::world_magnetic_model_for(2026.2);
+  math::Vec3 r(3.0e6, -5.5e6, 2.9e6);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(env::spherical_harmonic_field_E(c, r, 2026.2));
+    r.x() += 1.0;
+  }
+}
+BENCHMARK(BM_WmmField);
 }  // namespace

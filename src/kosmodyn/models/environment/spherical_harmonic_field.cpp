@@ -13,6 +13,24 @@ namespace kosmodyn::models::environment {
 
 namespace {
 
+constexpr int kMaxDegree = 30;
+
+/// S_n^m = sqrt((2 - delta_m0) (n - m)! / (n + m)!) by k = n (n + 1) / 2 + m, up to kMaxDegree.
+const std::vector<double>& schmidt_factors() {
+  static const std::vector<double> S = [] {
+    std::vector<double> v(GaussCoefficients::index(kMaxDegree, kMaxDegree) + 1);
+    for (int n = 0; n <= kMaxDegree; ++n) {
+      double ratio = 1.0;  // (n - m)! / (n + m)!
+      for (int m = 0; m <= n; ++m) {
+        if (m > 0) ratio /= (n - m + 1.0) * (n + m);
+        v[GaussCoefficients::index(n, m)] = std::sqrt((m == 0 ? 1.0 : 2.0) * ratio);
+      }
+    }
+    return v;
+  }();
+  return S;
+}
+
 /// "2024-11-13T03:00:00.000Z" -> decimal year (the WMM's convention: day of year / days in year).
 double decimal_year_of_iso(const std::string& iso, const std::string& source, const char* key) {
   int y = 0, mo = 0, d = 0, h = 0, mi = 0;
@@ -61,7 +79,7 @@ GaussCoefficients parse_wmm_json(std::string_view text, const std::string& sourc
   c.name = string("name");
   c.epoch_year = number("epoch");
   const double n_max = number("n_max");
-  if (!(n_max >= 1 && n_max <= 30) || n_max != std::floor(n_max))
+  if (!(n_max >= 1 && n_max <= kMaxDegree) || n_max != std::floor(n_max))
     throw std::invalid_argument(source + ": n_max: expected an integer from 1 to 30");
   c.n_max = static_cast<int>(n_max);
   const std::size_t size = GaussCoefficients::index(c.n_max, c.n_max) + 1;
@@ -112,46 +130,52 @@ Eigen::Vector3d spherical_harmonic_field_E(const GaussCoefficients& c, const Eig
   const double phi = std::atan2(r_E.y(), r_E.x());
   const double dt = decimal_year - c.epoch_year;
   const int N = c.n_max;
+  if (N > kMaxDegree) throw std::invalid_argument("spherical harmonic field: degree above 30");
 
   // Unnormalised P_n^m(cos theta) (no Condon-Shortley phase) and dP_n^m/dtheta by the standard
   // recursions; the Schmidt factors S_n^m = sqrt((2 - delta_m0) (n - m)! / (n + m)!) are applied
-  // in the sum. P and dP are (N + 2) x (N + 2): dP_n^m needs P_n^{m+1}.
-  const int M = N + 2;
-  std::vector<double> P(static_cast<std::size_t>(M * M), 0.0), dP(static_cast<std::size_t>(M * M), 0.0);
-  auto at = [M](std::vector<double>& v, int n, int m) -> double& { return v[static_cast<std::size_t>(n * M + m)]; };
-  at(P, 0, 0) = 1.0;
-  for (int m = 1; m <= N + 1; ++m) at(P, m, m) = (2.0 * m - 1.0) * sin_t * at(P, m - 1, m - 1);
+  // in the sum. P and dP are (N + 2) x (N + 2): dP_n^m needs P_n^{m+1}. Fixed-size arrays and
+  // cos/sin(m phi) by the angle-addition recurrence keep one evaluation allocation-free with two
+  // trigonometric calls (docs/benchmarks.md, BM_WmmField).
+  constexpr int kMax = kMaxDegree + 2;
+  double P[kMax][kMax], dP[kMax][kMax];  // every entry read below is written first
+  P[0][0] = 1.0;
+  for (int m = 1; m <= N + 1; ++m) P[m][m] = (2.0 * m - 1.0) * sin_t * P[m - 1][m - 1];
   for (int m = 0; m <= N; ++m) {
-    at(P, m + 1, m) = (2.0 * m + 1.0) * cos_t * at(P, m, m);
-    for (int n = m + 2; n <= N; ++n)
-      at(P, n, m) = ((2.0 * n - 1.0) * cos_t * at(P, n - 1, m) - (n + m - 1.0) * at(P, n - 2, m)) / (n - m);
+    P[m + 1][m] = (2.0 * m + 1.0) * cos_t * P[m][m];
+    for (int n = m + 2; n <= N; ++n) P[n][m] = ((2.0 * n - 1.0) * cos_t * P[n - 1][m] - (n + m - 1.0) * P[n - 2][m]) / (n - m);
   }
   // dP_n^m/dtheta = ((n + m)(n - m + 1) P_n^{m-1} - P_n^{m+1}) / 2, and -P_n^1 for m = 0.
   for (int n = 1; n <= N; ++n) {
-    at(dP, n, 0) = -at(P, n, 1);
-    for (int m = 1; m <= n; ++m)
-      at(dP, n, m) = 0.5 * ((n + m) * (n - m + 1.0) * at(P, n, m - 1) - (m + 1 <= n ? at(P, n, m + 1) : 0.0));
+    dP[n][0] = -P[n][1];
+    for (int m = 1; m <= n; ++m) dP[n][m] = 0.5 * ((n + m) * (n - m + 1.0) * P[n][m - 1] - (m + 1 <= n ? P[n][m + 1] : 0.0));
   }
+  double cos_m[kMax], sin_m[kMax];
+  cos_m[0] = 1.0;
+  sin_m[0] = 0.0;
+  const double c1 = std::cos(phi), s1 = std::sin(phi);
+  for (int m = 1; m <= N; ++m) {
+    cos_m[m] = cos_m[m - 1] * c1 - sin_m[m - 1] * s1;
+    sin_m[m] = sin_m[m - 1] * c1 + cos_m[m - 1] * s1;
+  }
+  const std::vector<double>& S = schmidt_factors();
 
   double B_r = 0.0, B_t = 0.0, B_p = 0.0;
   const double ar = c.reference_radius_m / r;
   double ar_n2 = ar * ar;  // (a/r)^(n+2), from n = 1
   for (int n = 1; n <= N; ++n) {
     ar_n2 *= ar;
-    double factorial_ratio = 1.0;  // (n - m)! / (n + m)!, from m = 0
     for (int m = 0; m <= n; ++m) {
-      if (m > 0) factorial_ratio /= (n - m + 1.0) * (n + m);
-      const double S = std::sqrt((m == 0 ? 1.0 : 2.0) * factorial_ratio);
       const std::size_t k = GaussCoefficients::index(n, m);
       const double g = c.g_nT[k] + dt * c.g_dot_nTpy[k], h = c.h_nT[k] + dt * c.h_dot_nTpy[k];
-      const double cm = std::cos(m * phi), sm = std::sin(m * phi);
-      const double Pn = S * at(P, n, m), dPn = S * at(dP, n, m);
-      B_r += ar_n2 * (n + 1.0) * (g * cm + h * sm) * Pn;
-      B_t -= ar_n2 * (g * cm + h * sm) * dPn;
+      const double gc = g * cos_m[m] + h * sin_m[m];
+      const double Pn = S[k] * P[n][m], dPn = S[k] * dP[n][m];
+      B_r += ar_n2 * (n + 1.0) * gc * Pn;
+      B_t -= ar_n2 * gc * dPn;
       // m P_n^m / sin(theta): P_n^m carries sin^m(theta), so at the pole only m = 1 stays, with
       // the limit dP_n^1/dtheta / cos(theta).
       const double P_over_sin = sin_t > 1e-12 ? Pn / sin_t : (m == 1 ? dPn / cos_t : 0.0);
-      B_p -= ar_n2 * m * (-g * sm + h * cm) * P_over_sin;
+      B_p -= ar_n2 * m * (-g * sin_m[m] + h * cos_m[m]) * P_over_sin;
     }
   }
   // Spherical components (r, theta, phi) to Earth-fixed Cartesian; nT to T.
