@@ -258,6 +258,17 @@ TEST(Wmm, ScenarioRefusesARunOutsideTheModel) {
   };
   const auto reg = kosmodyn::scenario::builtin_registry();
   EXPECT_NO_THROW((void)kosmodyn::scenario::load_scenario_text(scenario("2026-03-20T00:00:00Z", "1 day"), "w.yaml", reg));
+  // A dipole key with the WMM is an error, not ignored.
+  try {
+    (void)kosmodyn::scenario::load_scenario_text(
+        replace(scenario("2026-03-20T00:00:00Z", "1 day"), "field: {model: wmm}", "field: {model: wmm, tilt: 5 deg}"),
+        "w.yaml", reg);
+    ADD_FAILURE() << "tilt with wmm accepted";
+  } catch (const kosmodyn::scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("environment.field.tilt: expected no dipole key with field model wmm"),
+              std::string::npos)
+        << e.what();
+  }
   for (const auto& [epoch, t_final, says] :
        {std::tuple{"2035-01-01T00:00:00Z", "100 s", "not extrapolated"},
         std::tuple{"2029-11-13T02:00:00Z", "1 day", "after the end of WMM-2025's validity"}}) {

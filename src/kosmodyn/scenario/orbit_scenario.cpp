@@ -285,9 +285,11 @@ OrbitAttitudeSetup build_setup(const Node& root, const OrbitAttitudeSpec& s, dou
                                                           : env::FieldModel::TiltedDipole;
   if (m.environment.field_model == env::FieldModel::Wmm) {
     // The model in force at the epoch must cover the whole run: the WMM is not extrapolated.
-    const Node fn = root.find("environment") && root.child("environment").find("field")
-                        ? root.child("environment").child("field").child("model")
-                        : root;
+    const Node field = root.child("environment").child("field");
+    const Node fn = field.child("model");
+    // The dipole's keys mean nothing to the WMM: say so rather than ignore them.
+    for (const char* key : {"tilt", "pole_longitude", "equatorial_field", "reference_radius"})
+      if (const auto k = field.find(key)) k->fail("no dipole key with field model wmm (it has its own coefficients)", key);
     try {
       const double y0 = env::decimal_year_utc(epoch, 0.0), y1 = env::decimal_year_utc(epoch, run_end_s);
       m.environment.wmm = &env::world_magnetic_model_for(y0);
