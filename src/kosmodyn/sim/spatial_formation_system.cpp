@@ -21,11 +21,6 @@ using models::store_dcm;
 namespace {
 constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
 
-/// The tension as recorded. The right-hand side keeps the taut branch C (d - L)/L until the
-/// slack event is located (event location needs the continuous branch), so at the located
-/// event d - L is a rounding-level negative number (-8e-13 N was seen in Fig. 5). A one-sided
-/// tether has no negative tension: such values are recorded as 0. Anything below -1 uN would
-/// mean a missed slack event and is recorded as it is, so that it shows.
 /// "initial conditions: <who> overlap at separation (gap -0.12 m)".
 std::string format_gap(const std::string& who, double gap_m) {
   char buf[64];
@@ -34,10 +29,15 @@ std::string format_gap(const std::string& who, double gap_m) {
          "; the bodies are spheres of radius r_k about the satellites' CMs and r about the hub's centre)";
 }
 
+/// The tension as recorded. The right-hand side keeps the taut branch C (d - L)/L until the
+/// slack event is located (event location needs the continuous branch), so at the located
+/// event d - L is a rounding-level negative number (-8e-13 N was seen in Fig. 5). A one-sided
+/// tether has no negative tension: such values are recorded as 0. Anything below -1 uN would
+/// mean a missed slack event and is recorded as it is, so that it shows.
 double recorded_tension(double T_taut_branch_N) { return T_taut_branch_N < 0.0 && T_taut_branch_N > -1e-6 ? 0.0 : T_taut_branch_N; }
 // Event index layout: [0, N) tethers, [N, 2N) reels, 2N..2N+2 time events, then one
-// wrap event per tether, one body-contact event per satellite, then one orthonormalisation
-// event per rigid body.
+// wrap event per tether, one body-contact event per satellite, one orthonormalisation event
+// per rigid body, then one body-contact event per pair of rigid satellites.
 }
 
 SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel model,
