@@ -46,7 +46,12 @@ void add_run_command(CLI::App& app, Action& action) {
       }
       std::cout << "ok: " << args->scenario << " -> " << out.csv_path << ", " << out.summary_path;
       if (!report_path.empty()) std::cout << ", " << report_path;
-      std::cout << "\n";
+      std::cout << "\n" << std::flush;  // before the warnings on stderr, in a terminal's order
+      // The run completed, but its verdict may be negative (a formation not achieved, a
+      // constraint violated): say so here, not only inside summary.json.
+      if (out.summary.contains("warnings") && out.summary["warnings"].is_array())
+        for (const auto& w : out.summary["warnings"])
+          if (w.is_string()) std::cerr << "kosmodyn: warning: " << w.get<std::string>() << "\n";
       return static_cast<int>(kExitOk);
     };
   });

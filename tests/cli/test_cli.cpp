@@ -137,6 +137,19 @@ TEST_F(Cli, RunWithOutDir) {
   EXPECT_FALSE(fs::exists(dir_ / "results"));
 }
 
+TEST_F(Cli, CompletedRunWithANegativeVerdictSaysSo) {
+  // fig6_no_damping completes (exit 0) but the formation fails (paper §7): the verdict is on
+  // stderr, not only in summary.json. A run with a positive verdict prints no warning.
+  const Result r = run("run '" + source("scenarios/paper/fig6_no_damping.yaml") + "' --out nd --no-report");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("ok: ", 0), 0u) << r.out;
+  EXPECT_NE(r.err.find("kosmodyn: warning: formation not achieved: tether"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("touches the hub"), std::string::npos) << r.err;
+  const Result ok = run("run '" + source("scenarios/paper/fig6.yaml") + "' --out f6 --no-report");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
+}
+
 TEST_F(Cli, UnwritableOutputIsExit1WithOneLine) {
   write("small.yaml", kSmall);
   write("blocker", "a file where the output directory would go");
