@@ -132,6 +132,38 @@ TEST(Statistics, FailuresAreCountedByTheirKindNotTheirText) {
   EXPECT_EQ(a["by_reason"]["integration failed: step size underflow"], 1);
 }
 
+TEST(Statistics, SensitivityRanksTheParameterThatDecidesSuccess) {
+  // 8 runs: success exactly when a < 0.5 (a = 0.05, 0.15, ..., 0.75: 5 successes with mean 0.25,
+  // 3 failures with mean 0.65); c[1] = 2 a of a vector parameter follows a; b has the same mean
+  // (2) over the successes (0..4) and the failures (1..3); c[0] is constant. The point-biserial
+  // r of a is Pearson's r of a and the 0/1 success: -0.8451543 (numpy.corrcoef of the same
+  // numbers), for b and c[0] 0.
+  const double b[8] = {0, 1, 2, 3, 4, 1, 2, 3};
+  std::vector<nlohmann::json> rows;
+  for (int i = 0; i < 8; ++i) {
+    const double a = 0.05 + 0.1 * i;
+    rows.push_back({{"status", "ok"}, {"success", a < 0.5}, {"parameters", {{"a", a}, {"b", b[i]}, {"c", {1.0, 2.0 * a}}}}});
+  }
+  const auto s = sim::success_sensitivity(rows);
+  ASSERT_EQ(s.size(), 4u) << s.dump();
+  const std::set<std::string> top = {s[0]["parameter"].get<std::string>(), s[1]["parameter"].get<std::string>()};
+  EXPECT_EQ(top, (std::set<std::string>{"a", "c[1]"})) << s.dump();
+  for (const auto& e : s) {
+    const std::string name = e["parameter"];
+    const double r = e["r_point_biserial"];
+    if (name == "a" || name == "c[1]") EXPECT_NEAR(r, -0.8451543, 1e-7) << name;
+    if (name == "b" || name == "c[0]") EXPECT_NEAR(r, 0.0, 1e-12) << name;
+    if (name == "a") {
+      EXPECT_NEAR(e["mean_success"].get<double>(), 0.25, 1e-12);
+      EXPECT_NEAR(e["mean_failure"].get<double>(), 0.65, 1e-12);
+      EXPECT_EQ(e["n"], 8);
+    }
+  }
+  // All successful: nothing to correlate.
+  for (auto& r : rows) r["success"] = true;
+  EXPECT_TRUE(sim::success_sensitivity(rows).empty());
+}
+
 TEST(Campaign, SameRowsWhateverTheThreadCountAndFailuresRecorded) {
   const fs::path d1 = fresh_dir("t1"), d2 = fresh_dir("t2");
   sim::CampaignOptions o;

@@ -89,6 +89,59 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+nlohmann::json success_sensitivity(const std::vector<nlohmann::json>& rows) {
+  // Each drawn scalar (a vector parameter gives one entry per component, "name[i]") against the
+  // success indicator: the point-biserial correlation r = (mean_ok - mean_failed) / sd *
+  // sqrt(p (1 - p)) with sd the population standard deviation over all runs and p the success
+  // rate (Tate 1954; it is Pearson's r with a 0/1 variable), and the means on either side.
+  // Ranked by |r|: which dispersions the failures go with. Empty when all runs succeeded or all
+  // failed (nothing to correlate).
+  std::map<std::string, std::vector<std::pair<double, bool>>> samples;
+  for (const auto& r : rows) {
+    if (!r.contains("parameters") || !r["parameters"].is_object()) continue;
+    const bool ok = r.value("success", false);
+    for (const auto& [key, val] : r["parameters"].items()) {
+      if (val.is_number()) {
+        samples[key].emplace_back(val.get<double>(), ok);
+      } else if (val.is_array()) {
+        for (std::size_t i = 0; i < val.size(); ++i)
+          if (val[i].is_number()) samples[key + "[" + std::to_string(i) + "]"].emplace_back(val[i].get<double>(), ok);
+      }
+    }
+  }
+  struct Entry {
+    std::string name;
+    double r, mean_ok, mean_failed;
+    std::size_t n;
+  };
+  std::vector<Entry> entries;
+  for (const auto& [name, v] : samples) {
+    double sum = 0, sum_ok = 0, sum_failed = 0;
+    std::size_t n_ok = 0;
+    for (const auto& [x, ok] : v) {
+      sum += x;
+      (ok ? sum_ok : sum_failed) += x;
+      n_ok += ok ? 1 : 0;
+    }
+    const std::size_t n = v.size(), n_failed = n - n_ok;
+    if (n_ok == 0 || n_failed == 0) continue;
+    const double mean = sum / static_cast<double>(n);
+    double var = 0;
+    for (const auto& [x, ok] : v) var += (x - mean) * (x - mean);
+    var /= static_cast<double>(n);
+    const double mean_ok = sum_ok / static_cast<double>(n_ok), mean_failed = sum_failed / static_cast<double>(n_failed);
+    const double p = static_cast<double>(n_ok) / static_cast<double>(n);
+    const double r = var > 0 ? (mean_ok - mean_failed) / std::sqrt(var) * std::sqrt(p * (1.0 - p)) : 0.0;
+    entries.push_back({name, r, mean_ok, mean_failed, n});
+  }
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) { return std::abs(x.r) > std::abs(y.r); });
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& e : entries)
+    out.push_back({{"parameter", e.name}, {"r_point_biserial", e.r}, {"mean_success", e.mean_ok},
+                   {"mean_failure", e.mean_failed}, {"n", e.n}});
+  return out;
+}
+
 nlohmann::json aggregate_rows(const std::vector<nlohmann::json>& rows) {
   nlohmann::json a;
   std::size_t n = rows.size(), k = 0;
@@ -125,6 +178,7 @@ nlohmann::json aggregate_rows(const std::vector<nlohmann::json>& rows) {
               {"max", *std::max_element(vals.begin(), vals.end())}};
   }
   a["metrics"] = m;
+  a["sensitivity"] = success_sensitivity(rows);
   return a;
 }
 

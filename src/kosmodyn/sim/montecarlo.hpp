@@ -98,9 +98,15 @@ struct CampaignResult {
 /// problems or a resume that does not match.
 CampaignResult run_campaign(const CampaignOptions& options, const RunFunction& run, std::atomic<bool>* stop);
 
-/// Aggregate statistics of finished rows (success rate, Wilson 95 % interval, count by status,
-/// percentiles 5/50/95, min, max, mean of every numeric metric).
+/// Aggregate statistics of finished rows (success rate, Wilson 95 % interval, count by status
+/// and reason class, percentiles 5/50/95, min, max, mean of every numeric metric, and the
+/// success sensitivity below).
 nlohmann::json aggregate_rows(const std::vector<nlohmann::json>& rows);
+
+/// Each drawn parameter (vector components apart) against success: the point-biserial
+/// correlation and the means over the successful and the failed runs, ranked by |r|. An empty
+/// array when every run succeeded or every run failed.
+nlohmann::json success_sensitivity(const std::vector<nlohmann::json>& rows);
 
 /// Reads runs.jsonl; a torn last line (no newline, or not JSON) is dropped and, when
 /// `truncate` is set, cut from the file. Rows are returned in file order.
