@@ -1,6 +1,6 @@
-// kosmodyn campaign page: success rate with its confidence interval, histograms of every
-// parameter and metric split by success, a scatter of any two columns, the failed runs, and the
-// campaign's summary.json. The numbers (rate, interval, bins) come computed from kosmodyn.
+// kosmodyn campaign page: success rate with its confidence interval, the parameters ranked by
+// how they separate success from failure, histograms of every parameter and metric split by
+// success, a scatter of any two columns, the failed runs, and the campaign's summary.json. The numbers (rate, interval, bins) come computed from kosmodyn.
 (function () {
   'use strict';
 
@@ -130,11 +130,35 @@
     if (failed.length > LIMIT) box.append(el('p', { class: 'muted', text: `${failed.length - LIMIT} more failed runs not listed` }));
   }
 
+  function renderSensitivity() {
+    const box = document.getElementById('sensitivity');
+    const rows = data.sensitivity || [];
+    if (!rows.length) {
+      box.append(el('p', { class: 'muted', text: 'Nothing to compare: every run succeeded, or every run failed.' }));
+      return;
+    }
+    const fmt = (x) => (Math.abs(x) >= 1e-3 && Math.abs(x) < 1e4 ? x.toPrecision(4) : x.toExponential(3));
+    const t = el('table');
+    t.append(el('tr', null, ...['parameter', 'KS distance', 'p-value', 'r (success)', 'mean, successful', 'mean, failed']
+      .map((h) => el('th', { text: h }))));
+    for (const s of rows) {
+      t.append(el('tr', null,
+        el('td', { text: s.unit ? `${s.name} [${s.unit}]` : s.name }),
+        el('td', { class: 'num', text: s.ks_distance.toFixed(3) }),
+        el('td', { class: 'num', text: fmt(s.ks_p_value) }),
+        el('td', { class: 'num', text: s.r_point_biserial.toFixed(3) }),
+        el('td', { class: 'num', text: fmt(s.mean_success) }),
+        el('td', { class: 'num', text: fmt(s.mean_failure) })));
+    }
+    box.append(t);
+  }
+
   function guarded(name, fn) {
     try { fn(); } catch (e) { state.errors.push(`${name}: ${e && e.message ? e.message : e}`); }
   }
   guarded('the header', renderHeader);
   guarded('the success rate', renderRate);
+  guarded('the sensitivity table', renderSensitivity);
   guarded('the scatter plot', renderScatter);
   guarded('the histograms', () => columns.forEach(renderHistogram));
   guarded('the failed runs', renderFailures);

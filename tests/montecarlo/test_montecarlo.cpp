@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 
+#include "kosmodyn/math/statistics.hpp"
 #include "kosmodyn/report/campaign.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
 
@@ -133,35 +134,71 @@ TEST(Statistics, FailuresAreCountedByTheirKindNotTheirText) {
 }
 
 TEST(Statistics, SensitivityRanksTheParameterThatDecidesSuccess) {
-  // 8 runs: success exactly when a < 0.5 (a = 0.05, 0.15, ..., 0.75: 5 successes with mean 0.25,
-  // 3 failures with mean 0.65); c[1] = 2 a of a vector parameter follows a; b has the same mean
-  // (2) over the successes (0..4) and the failures (1..3); c[0] is constant. The point-biserial
-  // r of a is Pearson's r of a and the 0/1 success: -0.8451543 (numpy.corrcoef of the same
-  // numbers), for b and c[0] 0.
+  // 8 runs, success exactly when a < 0.5 (a = 0.05, 0.15, ..., 0.75: 5 successes with mean 0.25,
+  // 3 failures with mean 0.65).
+  //   a, c[1] = 2 a: fully separated, KS distance D = 1; point-biserial r = Pearson's r of a
+  //     and the 0/1 success = -0.8451543 (numpy.corrcoef of the same numbers).
+  //   e: failures at both ends (-2, 0, 2), successes near 0: equal means, r = 0, but D = 1/3
+  //     (the empirical distributions differ by 1/3 below -0.1 and above 0.05).
+  //   b: the same mean (2) in both groups, D = 0.2 (at x = 0 and x = 3).
+  //   c[0]: constant, D = 0, r = 0.
+  // KS p-value of a: Q(sqrt(15/8) * 1) = 0.04703 (the series summed in Python; Smirnov's exact
+  // two-sample value for 5 and 3 is 2/56 = 0.036: the asymptotic one is rough for such groups).
   const double b[8] = {0, 1, 2, 3, 4, 1, 2, 3};
+  const double e[8] = {-0.1, 0.0, 0.1, 0.05, -0.05, -2.0, 0.0, 2.0};
   std::vector<nlohmann::json> rows;
   for (int i = 0; i < 8; ++i) {
     const double a = 0.05 + 0.1 * i;
-    rows.push_back({{"status", "ok"}, {"success", a < 0.5}, {"parameters", {{"a", a}, {"b", b[i]}, {"c", {1.0, 2.0 * a}}}}});
+    rows.push_back({{"status", "ok"},
+                    {"success", a < 0.5},
+                    {"parameters", {{"a", a}, {"b", b[i]}, {"c", {1.0, 2.0 * a}}, {"e", e[i]}}}});
   }
   const auto s = sim::success_sensitivity(rows);
-  ASSERT_EQ(s.size(), 4u) << s.dump();
+  ASSERT_EQ(s.size(), 5u) << s.dump();
   const std::set<std::string> top = {s[0]["parameter"].get<std::string>(), s[1]["parameter"].get<std::string>()};
   EXPECT_EQ(top, (std::set<std::string>{"a", "c[1]"})) << s.dump();
-  for (const auto& e : s) {
-    const std::string name = e["parameter"];
-    const double r = e["r_point_biserial"];
-    if (name == "a" || name == "c[1]") EXPECT_NEAR(r, -0.8451543, 1e-7) << name;
-    if (name == "b" || name == "c[0]") EXPECT_NEAR(r, 0.0, 1e-12) << name;
+  EXPECT_EQ(s[2]["parameter"], "e");
+  EXPECT_EQ(s[3]["parameter"], "b");
+  EXPECT_EQ(s[4]["parameter"], "c[0]");
+  for (const auto& x : s) {
+    const std::string name = x["parameter"];
+    const double r = x["r_point_biserial"], D = x["ks_distance"];
+    if (name == "a" || name == "c[1]") {
+      EXPECT_NEAR(r, -0.8451543, 1e-7) << name;
+      EXPECT_DOUBLE_EQ(D, 1.0) << name;
+      EXPECT_NEAR(x["ks_p_value"].get<double>(), 0.04703, 1e-5) << name;
+    }
+    if (name == "e") {
+      EXPECT_NEAR(r, 0.0, 1e-12);
+      EXPECT_NEAR(D, 1.0 / 3.0, 1e-12);
+    }
+    if (name == "b") {
+      EXPECT_NEAR(r, 0.0, 1e-12);
+      EXPECT_NEAR(D, 0.2, 1e-12);
+    }
+    if (name == "c[0]") {
+      EXPECT_NEAR(r, 0.0, 1e-12);
+      EXPECT_NEAR(D, 0.0, 1e-12);
+    }
     if (name == "a") {
-      EXPECT_NEAR(e["mean_success"].get<double>(), 0.25, 1e-12);
-      EXPECT_NEAR(e["mean_failure"].get<double>(), 0.65, 1e-12);
-      EXPECT_EQ(e["n"], 8);
+      EXPECT_NEAR(x["mean_success"].get<double>(), 0.25, 1e-12);
+      EXPECT_NEAR(x["mean_failure"].get<double>(), 0.65, 1e-12);
+      EXPECT_EQ(x["n_success"], 5);
+      EXPECT_EQ(x["n_failure"], 3);
     }
   }
-  // All successful: nothing to correlate.
+  // All successful: nothing to compare.
   for (auto& r : rows) r["success"] = true;
   EXPECT_TRUE(sim::success_sensitivity(rows).empty());
+}
+
+TEST(Statistics, KolmogorovTailIsTheTabulatedDistribution) {
+  // Kolmogorov's Q(lambda) = 1 - K(lambda): the familiar critical values 1.3581 (5 %) and
+  // 1.6276 (1 %) (Smirnov 1948, Table 1 of "Table for estimating the goodness of fit").
+  EXPECT_NEAR(math::kolmogorov_tail(1.3581), 0.05, 1e-4);
+  EXPECT_NEAR(math::kolmogorov_tail(1.6276), 0.01, 1e-4);
+  EXPECT_DOUBLE_EQ(math::kolmogorov_tail(0.0), 1.0);
+  EXPECT_LT(math::kolmogorov_tail(5.0), 1e-20);
 }
 
 TEST(Campaign, SameRowsWhateverTheThreadCountAndFailuresRecorded) {

@@ -146,6 +146,7 @@ async function inspectCampaign(context, dir, failed) {
       rate: document.getElementById('rate-text').textContent,
       failedRows: document.querySelectorAll('#failures tr').length - 1,
       summary: document.getElementById('summary').textContent,
+      sensitivity: [...document.querySelectorAll('#sensitivity tr')].slice(1).map((tr) => [...tr.children].map((td) => td.textContent)),
     };
   });
   const info = await inkAll();
@@ -156,6 +157,13 @@ async function inspectCampaign(context, dir, failed) {
   check(info.rate.startsWith(`${200 - failed} of 200 runs successful`), `success rate text: "${info.rate}"`);
   check(info.failedRows === failed, `failed-runs table lists the ${failed} failed runs (${info.failedRows})`);
   check(info.summary.includes('12345'), 'campaign summary.json shown');
+  // The runs fail on both sides of the nominal V_r (|V_r - 0.1| too large): a two-sided split
+  // that the KS distance ranks first although V_r's means over the two groups are close.
+  // (Measured: D = 0.467 with p 7e-10, while r = 0.047; phi: D = 0.142, p 0.26.)
+  check(info.sensitivity.length === 2 && info.sensitivity[0][0].startsWith('V_r') && Number(info.sensitivity[0][1]) > 0.4 &&
+        Number(info.sensitivity[0][2]) < 1e-6 && Math.abs(Number(info.sensitivity[0][3])) < 0.1 &&
+        Number(info.sensitivity[1][1]) < 0.3,
+        `sensitivity table ranks V_r first (${JSON.stringify(info.sensitivity)})`);
   await page.selectOption('#scatter-y', '1');
   const after = await inkAll();
   check(after.scatter > 1500 && after.scatter !== info.scatter, `choosing another y redraws the scatter (${info.scatter} -> ${after.scatter})`);

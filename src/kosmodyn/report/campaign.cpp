@@ -1,5 +1,7 @@
 #include "kosmodyn/report/campaign.hpp"
 
+#include "kosmodyn/math/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -144,6 +146,23 @@ nlohmann::ordered_json campaign_data(const CampaignTable& c, const std::string& 
   };
   j["parameters"] = columns_json(c.parameters, "parameter");
   j["metrics"] = columns_json(c.metrics, "metric");
+  // The parameters ranked by how differently they are distributed over the successful and the
+  // failed runs (math/statistics.hpp; the same numbers as aggregate.json's sensitivity).
+  std::vector<std::pair<std::size_t, math::SuccessSplit>> ranked;
+  for (const auto col : c.parameters)
+    if (const auto split = math::split_by_success(t.values[col], ok)) ranked.emplace_back(col, *split);
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.second.ks_distance > b.second.ks_distance; });
+  nlohmann::ordered_json sens = nlohmann::ordered_json::array();
+  for (const auto& [col, e] : ranked)
+    sens.push_back({{"name", t.columns[col].name},
+                    {"unit", t.columns[col].unit},
+                    {"ks_distance", e.ks_distance},
+                    {"ks_p_value", e.ks_p_value},
+                    {"r_point_biserial", e.r_point_biserial},
+                    {"mean_success", e.mean_success},
+                    {"mean_failure", e.mean_failure}});
+  j["sensitivity"] = sens;
   j["summary"] = summary ? *summary : nlohmann::ordered_json();
   return j;
 }

@@ -1,5 +1,7 @@
 #include "kosmodyn/sim/montecarlo.hpp"
 
+#include "kosmodyn/math/statistics.hpp"
+
 #include <cstdio>
 #include <Random123/philox.h>
 #include <fcntl.h>
@@ -90,55 +92,42 @@ double percentile(std::vector<double> v, double p) {
 }
 
 nlohmann::json success_sensitivity(const std::vector<nlohmann::json>& rows) {
-  // Each drawn scalar (a vector parameter gives one entry per component, "name[i]") against the
-  // success indicator: the point-biserial correlation r = (mean_ok - mean_failed) / sd *
-  // sqrt(p (1 - p)) with sd the population standard deviation over all runs and p the success
-  // rate (Tate 1954; it is Pearson's r with a 0/1 variable), and the means on either side.
-  // Ranked by |r|: which dispersions the failures go with. Empty when all runs succeeded or all
-  // failed (nothing to correlate).
-  std::map<std::string, std::vector<std::pair<double, bool>>> samples;
+  // Each drawn scalar (a vector parameter gives one entry per component, "name[i]") split by
+  // the runs' success (math::split_by_success: the Kolmogorov-Smirnov distance of the two
+  // groups' distributions, its asymptotic p-value, the point-biserial r and the group means),
+  // ranked by the KS distance: which dispersions the failures go with, one-sided or not.
+  std::map<std::string, std::pair<std::vector<double>, std::vector<bool>>> samples;
   for (const auto& r : rows) {
     if (!r.contains("parameters") || !r["parameters"].is_object()) continue;
     const bool ok = r.value("success", false);
+    auto add = [&](const std::string& name, const nlohmann::json& v) {
+      if (!v.is_number()) return;
+      samples[name].first.push_back(v.get<double>());
+      samples[name].second.push_back(ok);
+    };
     for (const auto& [key, val] : r["parameters"].items()) {
-      if (val.is_number()) {
-        samples[key].emplace_back(val.get<double>(), ok);
-      } else if (val.is_array()) {
-        for (std::size_t i = 0; i < val.size(); ++i)
-          if (val[i].is_number()) samples[key + "[" + std::to_string(i) + "]"].emplace_back(val[i].get<double>(), ok);
-      }
+      if (val.is_array())
+        for (std::size_t i = 0; i < val.size(); ++i) add(key + "[" + std::to_string(i) + "]", val[i]);
+      else
+        add(key, val);
     }
   }
-  struct Entry {
-    std::string name;
-    double r, mean_ok, mean_failed;
-    std::size_t n;
-  };
-  std::vector<Entry> entries;
-  for (const auto& [name, v] : samples) {
-    double sum = 0, sum_ok = 0, sum_failed = 0;
-    std::size_t n_ok = 0;
-    for (const auto& [x, ok] : v) {
-      sum += x;
-      (ok ? sum_ok : sum_failed) += x;
-      n_ok += ok ? 1 : 0;
-    }
-    const std::size_t n = v.size(), n_failed = n - n_ok;
-    if (n_ok == 0 || n_failed == 0) continue;
-    const double mean = sum / static_cast<double>(n);
-    double var = 0;
-    for (const auto& [x, ok] : v) var += (x - mean) * (x - mean);
-    var /= static_cast<double>(n);
-    const double mean_ok = sum_ok / static_cast<double>(n_ok), mean_failed = sum_failed / static_cast<double>(n_failed);
-    const double p = static_cast<double>(n_ok) / static_cast<double>(n);
-    const double r = var > 0 ? (mean_ok - mean_failed) / std::sqrt(var) * std::sqrt(p * (1.0 - p)) : 0.0;
-    entries.push_back({name, r, mean_ok, mean_failed, n});
-  }
-  std::stable_sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) { return std::abs(x.r) > std::abs(y.r); });
+  std::vector<std::pair<std::string, math::SuccessSplit>> entries;
+  for (const auto& [name, v] : samples)
+    if (const auto split = math::split_by_success(v.first, v.second)) entries.emplace_back(name, *split);
+  std::stable_sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
+    return x.second.ks_distance > y.second.ks_distance;
+  });
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& e : entries)
-    out.push_back({{"parameter", e.name}, {"r_point_biserial", e.r}, {"mean_success", e.mean_ok},
-                   {"mean_failure", e.mean_failed}, {"n", e.n}});
+  for (const auto& [name, e] : entries)
+    out.push_back({{"parameter", name},
+                   {"ks_distance", e.ks_distance},
+                   {"ks_p_value", e.ks_p_value},
+                   {"r_point_biserial", e.r_point_biserial},
+                   {"mean_success", e.mean_success},
+                   {"mean_failure", e.mean_failure},
+                   {"n_success", e.n_success},
+                   {"n_failure", e.n_failure}});
   return out;
 }
 

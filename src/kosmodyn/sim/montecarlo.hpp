@@ -103,9 +103,10 @@ CampaignResult run_campaign(const CampaignOptions& options, const RunFunction& r
 /// success sensitivity below).
 nlohmann::json aggregate_rows(const std::vector<nlohmann::json>& rows);
 
-/// Each drawn parameter (vector components apart) against success: the point-biserial
-/// correlation and the means over the successful and the failed runs, ranked by |r|. An empty
-/// array when every run succeeded or every run failed.
+/// Each drawn parameter (vector components apart) against success (math/statistics.hpp): the
+/// Kolmogorov-Smirnov distance between its distributions over the successful and the failed
+/// runs with its p-value, the point-biserial correlation and the two means, ranked by the KS
+/// distance. An empty array when every run succeeded or every run failed.
 nlohmann::json success_sensitivity(const std::vector<nlohmann::json>& rows);
 
 /// Reads runs.jsonl; a torn last line (no newline, or not JSON) is dropped and, when
