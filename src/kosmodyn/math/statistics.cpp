@@ -47,7 +47,12 @@ std::optional<SuccessSplit> split_by_success(const std::vector<double>& values, 
   double Fs = 0.0, Ff = 0.0, D = 0.0;
   for (std::size_t i = 0; i < v.size();) {
     const double x = v[i].first;
-    for (; i < v.size() && v[i].first == x; ++i) (v[i].second ? Fs : Ff) += v[i].second ? 1.0 / ns : 1.0 / nf;
+    for (; i < v.size() && v[i].first == x; ++i) {
+      if (v[i].second)
+        Fs += 1.0 / ns;
+      else
+        Ff += 1.0 / nf;
+    }
     D = std::max(D, std::abs(Fs - Ff));
   }
   s.ks_distance = std::min(D, 1.0);

@@ -179,8 +179,7 @@ Eigen::Vector3d spherical_harmonic_field_E(const GaussCoefficients& c, const Eig
     }
   }
   // Spherical components (r, theta, phi) to Earth-fixed Cartesian; nT to T.
-  const double cp = std::cos(phi), sp = std::sin(phi);
-  const Eigen::Vector3d e_r(sin_t * cp, sin_t * sp, cos_t), e_t(cos_t * cp, cos_t * sp, -sin_t), e_p(-sp, cp, 0.0);
+  const Eigen::Vector3d e_r(sin_t * c1, sin_t * s1, cos_t), e_t(cos_t * c1, cos_t * s1, -sin_t), e_p(-s1, c1, 0.0);
   return 1e-9 * (B_r * e_r + B_t * e_t + B_p * e_p);
 }
 
