@@ -4,6 +4,7 @@
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 #include "kosmodyn/scenario/rigid_body_scenario.hpp"
+#include "kosmodyn/scenario/spacecraft_scenario.hpp"
 #include "kosmodyn/scenario/tether_planar_scenario.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 
@@ -14,6 +15,7 @@ void register_builtin_kinds(Registry& registry) {
   registry.add(orbit_attitude_kind());
   registry.add(tether_planar_kind());
   registry.add(tether_spatial_kind());
+  registry.add(spacecraft_kind());
 }
 
 }  // namespace kosmodyn::scenario

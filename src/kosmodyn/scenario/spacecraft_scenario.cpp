@@ -1,0 +1,1018 @@
+// GCC 12 reports a false -Wrestrict inside std::string operator+ (GCC bug 105329).
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include "kosmodyn/scenario/spacecraft_scenario.hpp"
+
+#include <climits>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "kosmodyn/models/orbit/frames.hpp"
+#include "kosmodyn/scenario/orbit_scenario.hpp"
+
+namespace kosmodyn::scenario {
+namespace {
+
+namespace sc = sim::spacecraft;
+namespace act = models::actuators;
+using math::Mat3;
+using math::Vec3;
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- a wired input -------------------------------------------------------------------------------
+
+struct InputSpec {
+  std::string signal;  ///< "component.port" or "component.port[i]"; empty when not wired
+  bool delayed = false;
+  std::optional<Node> node;  ///< where it was written (messages)
+};
+
+/// An input key: a signal name, or {signal: name, delay: one_tick}.
+template <class S>
+Field<S> input(InputSpec S::*member, std::string key, std::string expected, std::string description) {
+  FieldDoc doc{key, "signal", "", "", "optional", description + " (" + expected + "; `{signal: ..., delay: one_tick}` reads the previous tick)"};
+  return {doc, [=](const Node& parent, S& out) {
+            const auto c = parent.find(key);
+            if (!c) return;
+            InputSpec in;
+            in.node = *c;
+            if (c->is_map()) {
+              c->reject_unknown_keys({"signal", "delay"});
+              in.signal = c->child("signal", "a signal name component.port").as_string();
+              if (const auto d = c->find("delay")) {
+                const std::string v = d->as_choice({"none", "one_tick"});
+                in.delayed = v == "one_tick";
+              }
+            } else {
+              in.signal = c->as_string();
+            }
+            if (in.signal.find('.') == std::string::npos) c->fail("a signal name component.port (e.g. truth.w_B)", "'" + in.signal + "'");
+            out.*member = in;
+          }};
+}
+
+/// A list of names.
+template <class S>
+Field<S> name_list(std::vector<std::string> S::*member, std::string key, std::string description) {
+  FieldDoc doc{key, "list of names", "", "", "required", std::move(description)};
+  return {doc, [=](const Node& parent, S& out) {
+            const Node c = parent.child(key, "a list of component names");
+            for (const Node& e : c.elements("a list of component names")) (out.*member).push_back(e.as_string());
+            if ((out.*member).empty()) c.fail("at least one name");
+          }};
+}
+
+// ---- component tables ------------------------------------------------------------------------------
+
+struct FrictionSpec {
+  double coulomb = 0, stat = 0, stribeck = 0, viscous = 0;
+};
+const FieldTable<FrictionSpec>& friction_table() {
+  static const FieldTable<FrictionSpec> t{
+      "friction",
+      "Bearing friction: the book's dry M_T and viscous k_B (§4.3), and a Stribeck peak (beyond the book). Stick at "
+      "zero speed and breakaway are located events.",
+      {
+          quantity(&FrictionSpec::coulomb, "coulomb", dim::torque, 0.0, Range::non_negative(), "Dry (Coulomb) friction M_c = the book's M_T"),
+          quantity(&FrictionSpec::stat, "static", dim::torque, 0.0, Range::non_negative(), "Breakaway torque M_s >= coulomb (0: equal to coulomb)"),
+          quantity(&FrictionSpec::stribeck, "stribeck_speed", dim::angular_rate, 0.0, Range::non_negative(),
+                   "Stribeck speed Omega_s: friction falls from M_s to M_c as exp(-(Omega/Omega_s)^2)"),
+          quantity(&FrictionSpec::viscous, "viscous", dim::torsional_damping, 0.0, Range::non_negative(), "Viscous coefficient k_B"),
+      },
+      [](const Node& node, FrictionSpec& f) {
+        if (f.stat > 0 && f.stat < f.coulomb) node.child("static").fail("a breakaway torque >= coulomb", format_number(f.stat) + " N m");
+        if (f.stribeck > 0 && !(f.stat > f.coulomb)) node.child("stribeck_speed").fail("a static torque above coulomb with a Stribeck speed");
+      }};
+  return t;
+}
+
+struct CoggingSpec {
+  double amplitude = 0;
+  long long pole_pairs = 0;
+};
+const FieldTable<CoggingSpec>& cogging_table() {
+  static const FieldTable<CoggingSpec> t{
+      "cogging",
+      "Positional (cogging) torque: M_e = (1 + a sin n gamma) k(Omega) M(u), book §4.3, gamma the rotor angle.",
+      {
+          quantity(&CoggingSpec::amplitude, "amplitude", dim::none, 0.0, Range::closed(0.0, 0.9), "Relative amplitude a"),
+          integer(&CoggingSpec::pole_pairs, "pole_pairs", 0LL, Range::closed(0, 1000), "Number of magnet pole pairs n"),
+      },
+      [](const Node& node, CoggingSpec& c) {
+        if (c.amplitude > 0 && c.pole_pairs == 0) node.child("pole_pairs").fail("a number of pole pairs > 0 with a cogging amplitude");
+      }};
+  return t;
+}
+
+struct ImbalanceSpec {
+  double stat = 0, dyn = 0;
+  Eigen::Vector3d position{0, 0, 0};
+};
+const FieldTable<ImbalanceSpec>& imbalance_table() {
+  static const FieldTable<ImbalanceSpec> t{
+      "imbalance",
+      "Rotor imbalance (jitter, as Basilisk's and 42's wheels): F = U_s Omega^2 and tau = r x F + U_d Omega^2, "
+      "turning with the rotor angle. Not in the book.",
+      {
+          quantity(&ImbalanceSpec::stat, "static", dim::mass * dim::length, 0.0, Range::non_negative(), "Static imbalance U_s (rotor mass x offset)"),
+          quantity(&ImbalanceSpec::dyn, "dynamic", dim::inertia, 0.0, Range::non_negative(), "Dynamic imbalance U_d (rotor product of inertia)"),
+          vec3(&ImbalanceSpec::position, "position", dim::length, Eigen::Vector3d::Zero(), "Wheel centre relative to the centre of mass, body axes"),
+      }};
+  return t;
+}
+
+struct PowerSpec {
+  double motor = 1, drive = 1, idle = 0;
+  bool regen = false;
+};
+const FieldTable<PowerSpec>& power_table() {
+  static const FieldTable<PowerSpec> t{
+      "power",
+      "Electrical power: P = idle + M_e Omega / (eta_motor eta_drive) when motoring; braking costs nothing, or returns "
+      "M_e Omega eta_motor eta_drive with regeneration (book §4.7 end).",
+      {
+          quantity(&PowerSpec::motor, "motor_efficiency", dim::none, 1.0, Range{0.0, 1.0, true, false}, "Motor efficiency"),
+          quantity(&PowerSpec::drive, "drive_efficiency", dim::none, 1.0, Range{0.0, 1.0, true, false}, "Drive electronics efficiency"),
+          quantity(&PowerSpec::idle, "idle", dim::power, 0.0, Range::non_negative(), "Standby power"),
+          boolean(&PowerSpec::regen, "regenerative", false, "Braking returns power"),
+      }};
+  return t;
+}
+
+struct WheelSpec {
+  std::string name, preset, curve = "none", mode = "torque";
+  Eigen::Vector3d axis{1, 0, 0};
+  std::optional<double> inertia, max_speed, max_torque, threshold, max_momentum;
+  double gain = 1, lag = 0, knee = 0, speed_gain = 0, initial_speed = 0;
+  std::vector<double> table_speeds, table_factors;
+  InputSpec command;
+  FrictionSpec friction;
+  CoggingSpec cogging;
+  ImbalanceSpec imbalance;
+  PowerSpec power;
+};
+std::string preset_choices() {
+  std::string s;
+  for (const auto& p : act::wheel_preset_names()) s += (s.empty() ? "" : ", ") + p;
+  return s;
+}
+const FieldTable<WheelSpec>& wheel_table() {
+  static const FieldTable<WheelSpec> t{
+      "reaction_wheel",
+      "A reaction wheel (book §1.11, §4.3, Fig. 4.11). Its command is the control torque on the body along +axis "
+      "(M = -dH/dt), or the wheel speed in speed mode.",
+      {
+          text(&WheelSpec::name, "name", required, "Component name (signals <name>.Omega, ...)"),
+          text(&WheelSpec::preset, "preset", "", "A wheel of the book: " + preset_choices() + " (fills inertia, max_speed, max_torque)"),
+          vec3(&WheelSpec::axis, "axis", dim::none, required, "Spin axis in body axes (normalised)"),
+          optional_quantity(&WheelSpec::inertia, "inertia", dim::inertia, Range::positive(), "Axial rotor inertia J_m"),
+          optional_quantity(&WheelSpec::max_speed, "max_speed", dim::angular_rate, Range::positive(), "Speed limit (a located event)"),
+          optional_quantity(&WheelSpec::max_momentum, "max_momentum", dim::angular_momentum, Range::positive(),
+                            "Momentum at the speed limit (sets max_speed = max_momentum / inertia)"),
+          optional_quantity(&WheelSpec::max_torque, "max_torque", dim::torque, Range::positive(), "Saturation of the input characteristic"),
+          optional_quantity(&WheelSpec::threshold, "threshold", dim::torque, Range::non_negative(), "Smallest torque the drive gives (dead zone)"),
+          quantity(&WheelSpec::gain, "gain", dim::none, 1.0, Range::positive(), "Slope k_M of the input characteristic"),
+          quantity(&WheelSpec::lag, "lag", dim::time, 0.0, Range::non_negative(), "First-order lag tau of the drive"),
+          choice(&WheelSpec::curve, "torque_speed_curve", {"none", "linear", "table"}, "none",
+                 "k(Omega), book Fig. 1.46: none (k = 1), linear (1 up to knee_speed, 0 at max_speed), table"),
+          quantity(&WheelSpec::knee, "knee_speed", dim::angular_rate, 0.0, Range::non_negative(), "Linear curve: where k starts to fall"),
+          quantity_list(&WheelSpec::table_speeds, "torque_speed_speeds", dim::angular_rate, Range::non_negative(), "Table curve: |Omega| knots from 0"),
+          quantity_list(&WheelSpec::table_factors, "torque_speed_factors", dim::none, Range::closed(0, 1), "Table curve: k at the knots"),
+          choice(&WheelSpec::mode, "mode", {"torque", "speed"}, "torque", "Command: torque on the body, or wheel speed through an inner loop"),
+          quantity(&WheelSpec::speed_gain, "speed_loop_gain", dim::torsional_damping, 0.0, Range::non_negative(),
+                   "Speed mode: rotor torque = gain (Omega_cmd - Omega)"),
+          input(&WheelSpec::command, "command", "N m, or rad/s in speed mode", "The command signal"),
+          quantity(&WheelSpec::initial_speed, "initial_speed", dim::angular_rate, 0.0, Range{}, "Speed relative to the body at t = 0"),
+          section(&WheelSpec::friction, "friction", friction_table(), "Bearing friction"),
+          section(&WheelSpec::cogging, "cogging", cogging_table(), "Cogging torque"),
+          section(&WheelSpec::imbalance, "imbalance", imbalance_table(), "Imbalance (jitter)"),
+          section(&WheelSpec::power, "power", power_table(), "Electrical power"),
+      }};
+  return t;
+}
+
+struct TruthSpec {
+  std::string name;
+  std::optional<double> period;
+};
+const FieldTable<TruthSpec>& truth_table() {
+  static const FieldTable<TruthSpec> t{
+      "truth",
+      "The exact state at each tick: outputs q_BI, w_B, r_I, v_I, sun_B (unit), B_B (T), wheel_speed (one per wheel, in the "
+      "order of `actuators`), h_wheels_B.",
+      {
+          text(&TruthSpec::name, "name", required, "Component name"),
+          optional_quantity(&TruthSpec::period, "period", dim::time, Range::positive(), "Sample period (a multiple of clock.base_period)"),
+      }};
+  return t;
+}
+
+struct SlewSpec {
+  Eigen::Vector3d axis{0, 0, 1};
+  double angle = 0, start = 0, max_rate = 0, max_accel = 0;
+};
+const FieldTable<SlewSpec>& slew_table() {
+  static const FieldTable<SlewSpec> t{
+      "slew",
+      "A rest-to-rest slew of the commanded frame about a fixed axis with the book's profile (§4.7): acceleration to "
+      "max_rate, coast, braking (a triangle when the angle is short).",
+      {
+          vec3(&SlewSpec::axis, "axis", dim::none, required, "Slew axis in the target frame"),
+          quantity(&SlewSpec::angle, "angle", dim::angle, required, Range{}, "Slew angle phi_n"),
+          quantity(&SlewSpec::start, "start", dim::time, 0.0, Range::non_negative(), "Start time"),
+          quantity(&SlewSpec::max_rate, "max_rate", dim::angular_rate, required, Range::positive(), "Coast rate omega_n"),
+          quantity(&SlewSpec::max_accel, "max_acceleration", dim::angular_acceleration, required, Range::positive(), "Acceleration epsilon"),
+      },
+      [](const Node& node, SlewSpec& s) {
+        if (!(s.axis.norm() > 0)) node.child("axis").fail("a non-zero vector");
+        s.axis.normalize();
+      }};
+  return t;
+}
+
+struct AttitudePdSpec {
+  std::string name, reference = "orbital_book_a";
+  std::optional<double> period, nu, xi;
+  std::optional<Eigen::Vector3d> kp, kd;
+  Eigen::Vector3d target{0, 0, 0};
+  bool gyro = false;
+  std::optional<SlewSpec> slew;
+  InputSpec attitude, rate, position, velocity, wheel_momentum;
+};
+const FieldTable<AttitudePdSpec>& attitude_pd_table() {
+  static const FieldTable<AttitudePdSpec> t{
+      "attitude_pd",
+      "Three-axis quaternion-error PD, M = -Kp e - Kd (w - w_c) [+ w x h]: attitude hold about the orbital frame or an "
+      "inertial attitude, optionally with a slew. Outputs torque_B, error_B (2 q_vec of the error, rad), rate_error_B.",
+      {
+          text(&AttitudePdSpec::name, "name", required, "Component name"),
+          optional_quantity(&AttitudePdSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          choice(&AttitudePdSpec::reference, "reference", {"inertial", "orbital_book_a"}, "orbital_book_a",
+                 "Frame of the target: inertial, or the book's orbital frame F_orb-A (needs position and velocity)"),
+          vec3(&AttitudePdSpec::target, "target_angles", dim::angle, Eigen::Vector3d::Zero(), "Target relative to the reference, 1-2-3 angles"),
+          optional_quantity(&AttitudePdSpec::nu, "natural_frequency", dim::rate, Range::positive(),
+                            "nu: Kp = J_ii nu^2, Kd = 2 xi nu J_ii per axis (book §4.5.1 per axis)"),
+          optional_quantity(&AttitudePdSpec::xi, "damping", dim::none, Range::positive(), "xi (with natural_frequency)"),
+          optional_vec3(&AttitudePdSpec::kp, "kp", dim::torque, "Proportional gains per body axis [N m/rad] (instead of natural_frequency)"),
+          optional_vec3(&AttitudePdSpec::kd, "kd", dim::torque * dim::time, "Derivative gains per body axis [N m s/rad]"),
+          boolean(&AttitudePdSpec::gyro, "gyroscopic_compensation", false, "Add w x h_wheels (needs wheel_momentum)"),
+          optional_section(&AttitudePdSpec::slew, "slew", slew_table(), "A rest-to-rest slew"),
+          input(&AttitudePdSpec::attitude, "attitude", "q_BI, e.g. truth.q_BI", "Measured attitude"),
+          input(&AttitudePdSpec::rate, "rate", "rad/s, body axes, e.g. truth.w_B", "Measured body rate"),
+          input(&AttitudePdSpec::position, "position", "m, inertial", "Position (orbital reference)"),
+          input(&AttitudePdSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
+          input(&AttitudePdSpec::wheel_momentum, "wheel_momentum", "N m s, body axes", "Wheel momentum (gyroscopic compensation)"),
+      },
+      [](const Node& node, AttitudePdSpec& s) {
+        const bool by_freq = s.nu.has_value() || s.xi.has_value();
+        const bool by_gain = s.kp.has_value() || s.kd.has_value();
+        if (by_freq == by_gain) node.fail("gains as natural_frequency + damping, or as kp + kd", by_freq ? "both" : "neither");
+        if (by_freq && !(s.nu && s.xi)) node.fail("both natural_frequency and damping");
+        if (by_gain && !(s.kp && s.kd)) node.fail("both kp and kd");
+      }};
+  return t;
+}
+
+struct AxisPdSpec {
+  std::string name, reference = "inertial", axis = "x";
+  std::optional<double> period, k1, k2, nu, xi;
+  double commanded = 0, step_time = 0;
+  InputSpec attitude, rate, position, velocity;
+};
+const FieldTable<AxisPdSpec>& axis_pd_table() {
+  static const FieldTable<AxisPdSpec> t{
+      "axis_pd",
+      "The book's single-axis PD (§4.5.1): M = -k1 (phi - phi_n) - k2 phi' about one body axis. Outputs torque (N m), "
+      "torque_B, angle.",
+      {
+          text(&AxisPdSpec::name, "name", required, "Component name"),
+          optional_quantity(&AxisPdSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          choice(&AxisPdSpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
+          choice(&AxisPdSpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+          optional_quantity(&AxisPdSpec::k1, "k1", dim::torque, Range::positive(), "Angle gain k1 k_M [N m/rad]"),
+          optional_quantity(&AxisPdSpec::k2, "k2", dim::torque * dim::time, Range::non_negative(), "Rate gain k2 k_M [N m s/rad]"),
+          optional_quantity(&AxisPdSpec::nu, "natural_frequency", dim::rate, Range::positive(), "nu: k1 = I nu^2, k2 = 2 xi I nu (A2)"),
+          optional_quantity(&AxisPdSpec::xi, "damping", dim::none, Range::positive(), "xi (with natural_frequency)"),
+          quantity(&AxisPdSpec::commanded, "commanded_angle", dim::angle, 0.0, Range{}, "phi_n, applied from step_time"),
+          quantity(&AxisPdSpec::step_time, "step_time", dim::time, 0.0, Range::non_negative(), "When phi_n is commanded"),
+          input(&AxisPdSpec::attitude, "attitude", "q_BI", "Measured attitude"),
+          input(&AxisPdSpec::rate, "rate", "rad/s, body axes", "Measured body rate"),
+          input(&AxisPdSpec::position, "position", "m, inertial", "Position (orbital reference)"),
+          input(&AxisPdSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
+      },
+      [](const Node& node, AxisPdSpec& s) {
+        const bool by_freq = s.nu.has_value() || s.xi.has_value();
+        const bool by_gain = s.k1.has_value() || s.k2.has_value();
+        if (by_freq == by_gain) node.fail("gains as natural_frequency + damping, or as k1 + k2", by_freq ? "both" : "neither");
+        if (by_freq && !(s.nu && s.xi)) node.fail("both natural_frequency and damping");
+        if (by_gain && !(s.k1 && s.k2)) node.fail("both k1 and k2");
+      }};
+  return t;
+}
+
+struct TachoSpec {
+  std::string name, reference = "inertial", axis = "x", wheel;
+  std::optional<double> period, k, T, R, v;
+  InputSpec attitude, wheel_speed, position, velocity;
+};
+const FieldTable<TachoSpec>& tacho_table() {
+  static const FieldTable<TachoSpec> t{
+      "tachometric",
+      "The book's tachometric loop (§4.5.3): M = -k (phi + (1/T) int phi dt - R Omega), the wheel speed standing in for "
+      "the rate gyro. Gains k, T, R, or the triple-root tuning k = 3 v^2 I, T = 3/v, R = I_M/(I v). Outputs torque, "
+      "angle, integral.",
+      {
+          text(&TachoSpec::name, "name", required, "Component name"),
+          optional_quantity(&TachoSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          choice(&TachoSpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
+          choice(&TachoSpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+          text(&TachoSpec::wheel, "wheel", required, "The wheel of this channel (its inertia I_M for the tuning)"),
+          optional_quantity(&TachoSpec::k, "k", dim::torque, Range::positive(), "Gain k [N m/rad]"),
+          optional_quantity(&TachoSpec::T, "T", dim::time, Range::positive(), "Integrator time constant T"),
+          optional_quantity(&TachoSpec::R, "R", dim::time, Range::non_negative(), "Tachometer coefficient R [s]"),
+          optional_quantity(&TachoSpec::v, "triple_root", dim::rate, Range::positive(), "v: place the three poles at -v"),
+          input(&TachoSpec::attitude, "attitude", "q_BI", "Measured attitude"),
+          input(&TachoSpec::wheel_speed, "wheel_speed", "rad/s, e.g. truth.wheel_speed[0]", "Measured wheel speed"),
+          input(&TachoSpec::position, "position", "m, inertial", "Position (orbital reference)"),
+          input(&TachoSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
+      },
+      [](const Node& node, TachoSpec& s) {
+        const bool by_gain = s.k || s.T || s.R;
+        if (by_gain == s.v.has_value()) node.fail("gains k, T, R or triple_root", by_gain ? "both" : "neither");
+        if (by_gain && !(s.k && s.T && s.R)) node.fail("all of k, T and R");
+      }};
+  return t;
+}
+
+struct DistSpec {
+  std::string name;
+  std::optional<double> period;
+  std::vector<std::string> wheels;
+  InputSpec torque;
+};
+const FieldTable<DistSpec>& dist_table() {
+  static const FieldTable<DistSpec> t{
+      "wheel_distribution",
+      "Minimum-norm distribution of a body torque over wheels, m = A^T (A A^T)^-1 M (book §4.6.1, the digest's corrected "
+      "(4.8)); scaled down as a whole when a wheel would exceed its max_torque. Output wheel_torque (one per listed wheel).",
+      {
+          text(&DistSpec::name, "name", required, "Component name"),
+          optional_quantity(&DistSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          name_list(&DistSpec::wheels, "wheels", "The wheels, in the order of the output"),
+          input(&DistSpec::torque, "torque", "N m, body axes", "Commanded body torque"),
+      }};
+  return t;
+}
+
+struct RelaySpec {
+  std::string name, reference = "inertial", axis = "x";
+  double k1 = 1, k2 = 0, sigma_on = 0, sigma_off = 0, delay = 0, min_on = 0, torque = 0;
+};
+const FieldTable<RelaySpec>& relay_table() {
+  static const FieldTable<RelaySpec> t{
+      "relay",
+      "The three-position relay of book A1 (§3.2, §4.4) in continuous time: sigma = k1 phi + k2 phi' from the true angle "
+      "and rate of one axis; on at |sigma| = sigma_on, off at |sigma| = sigma_off (hysteresis), the output following "
+      "after `delay`, pulses at least `min_on` long. Every switching is a located event. Outputs torque (-M0, 0, +M0) and state.",
+      {
+          text(&RelaySpec::name, "name", required, "Component name"),
+          choice(&RelaySpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
+          choice(&RelaySpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+          quantity(&RelaySpec::k1, "k1", dim::none, 1.0, Range::positive(), "Angle gain (sigma per rad)"),
+          quantity(&RelaySpec::k2, "k2", dim::time, 0.0, Range::non_negative(), "Rate gain (sigma per rad/s)"),
+          quantity(&RelaySpec::sigma_on, "sigma_on", dim::none, required, Range::positive(), "Switch-on threshold sigma2 (dead zone)"),
+          quantity(&RelaySpec::sigma_off, "sigma_off", dim::none, required, Range::positive(), "Switch-off threshold sigma1 <= sigma2"),
+          quantity(&RelaySpec::delay, "delay", dim::time, 0.0, Range::non_negative(), "Switching delay h"),
+          quantity(&RelaySpec::min_on, "min_on", dim::time, 0.0, Range::non_negative(), "Minimum pulse Delta t"),
+          quantity(&RelaySpec::torque, "torque", dim::torque, required, Range::positive(), "Output level M0"),
+      },
+      [](const Node& node, RelaySpec& r) {
+        if (r.sigma_off > r.sigma_on) node.child("sigma_off").fail("sigma_off <= sigma_on", format_number(r.sigma_off));
+      }};
+  return t;
+}
+
+struct ClockSpec {
+  double base_period = 0.1;
+  bool renormalize = true;
+};
+const FieldTable<ClockSpec>& clock_table() {
+  static const FieldTable<ClockSpec> t{
+      "clock",
+      "The flight-software clock: every sensor and module runs at a whole multiple of base_period.",
+      {
+          quantity(&ClockSpec::base_period, "base_period", dim::time, 0.1, Range::positive(), "Base tick"),
+          boolean(&ClockSpec::renormalize, "renormalize_attitude", true, "Re-normalise the attitude at every tick"),
+      }};
+  return t;
+}
+
+struct ExtraSpec {
+  ClockSpec clock;
+  bool energy = true;
+};
+const FieldTable<ExtraSpec>& extra_table() {
+  static const FieldTable<ExtraSpec> t{
+      "spacecraft_extra",
+      "",
+      {
+          section(&ExtraSpec::clock, "clock", clock_table(), "Flight-software clock"),
+          boolean(&ExtraSpec::energy, "energy_accounting", true, "Integrate each wheel's electrical energy, motor and friction work"),
+      }};
+  return t;
+}
+
+// ---- documentation of the typed lists and of the kind ---------------------------------------------
+
+class TypedListDoc final : public TableDoc {
+ public:
+  TypedListDoc(std::string name, std::string description, std::vector<const TableDoc*> types)
+      : name_(std::move(name)), description_(std::move(description)), types_(std::move(types)) {}
+  const std::string& name() const override { return name_; }
+  const std::string& description() const override { return description_; }
+  std::vector<FieldDoc> field_docs() const override {
+    std::vector<FieldDoc> out;
+    for (const TableDoc* t : types_)
+      out.push_back(FieldDoc{"type: " + t->name(), "section", "", "", "", t->description().substr(0, t->description().find(". ") + 1), t});
+    return out;
+  }
+  std::vector<std::string> keys() const override { return {}; }
+
+ private:
+  std::string name_, description_;
+  std::vector<const TableDoc*> types_;
+};
+
+const TypedListDoc& actuators_doc() {
+  static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.", {&wheel_table()}};
+  return d;
+}
+const TypedListDoc& sensors_doc() {
+  static const TypedListDoc d{"sensors", "Sampled sensors; each element picks its keys by `type:`.", {&truth_table()}};
+  return d;
+}
+const TypedListDoc& fsw_doc() {
+  static const TypedListDoc d{"flight_software",
+                              "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
+                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table()}};
+  return d;
+}
+
+const std::vector<std::string>& list_keys() {
+  static const std::vector<std::string> k{"actuators", "sensors", "flight_software"};
+  return k;
+}
+
+class SpacecraftKindDoc final : public TableDoc {
+ public:
+  const std::string& name() const override { return name_; }
+  const std::string& description() const override { return description_; }
+  std::vector<FieldDoc> field_docs() const override {
+    std::vector<FieldDoc> out = orbit_attitude_kind().table->field_docs();
+    for (const FieldDoc& f : extra_table().field_docs()) out.push_back(f);
+    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel)", &actuators_doc()});
+    out.push_back(FieldDoc{"sensors", "list", "", "", "empty", "Sensors (truth)", &sensors_doc()});
+    out.push_back(FieldDoc{"flight_software", "list", "", "", "empty", "Flight-software modules in tick order", &fsw_doc()});
+    return out;
+  }
+  std::vector<std::string> keys() const override {
+    std::vector<std::string> k = orbit_attitude_kind().table->keys();
+    for (const std::string& s : extra_table().keys()) k.push_back(s);
+    for (const std::string& s : list_keys()) k.push_back(s);
+    return k;
+  }
+
+ private:
+  std::string name_ = "spacecraft";
+  std::string description_ =
+      "Top-level keys of kind `spacecraft`: the keys of `orbit_attitude` (the body, its orbit, environment and "
+      "disturbances; attitude.mode must be free) and the assembly: clock, actuators, sensors, flight_software.";
+};
+const SpacecraftKindDoc& kind_doc() {
+  static const SpacecraftKindDoc d;
+  return d;
+}
+
+// ---- assembly: slots, wiring ---------------------------------------------------------------------
+
+struct Element {
+  std::string type;
+  Node node;
+};
+
+class Assembler {
+ public:
+  explicit Assembler(sc::SpacecraftModel& m) : m_(m) {}
+
+  void declare_name(const std::string& name, const Node& element) {
+    const Node n = element.child("name");
+    if (name.empty() || name.find('.') != std::string::npos || name.find('[') != std::string::npos)
+      n.fail("a name without '.', '[' (it prefixes the component's signals)", "'" + name + "'");
+    if (const auto it = names_.find(name); it != names_.end())
+      n.fail("a name used once", "'" + name + "', already the name of the element at line " + std::to_string(it->second));
+    names_[name] = element.line();
+  }
+
+  std::size_t add_slot(const std::string& comp, const std::string& port, const std::string& unit, const std::string& frame,
+                       std::size_t size, int producer_order) {
+    sc::Slot s{comp + "." + port, unit, frame, m_.bus_size, size, producer_order};
+    m_.bus_size += size;
+    m_.slots.push_back(s);
+    return s.offset;
+  }
+
+  /// Resolves an input against the slots. expected_size 0: any size.
+  sc::SignalRef resolve(const InputSpec& in, const Node& element, const std::string& key, const std::string& unit,
+                        const std::string& frame, std::size_t expected_size, int reader_order, bool required) {
+    if (in.signal.empty()) {
+      if (required) element.fail("an input `" + key + "` wired to a signal (" + unit + ")", "no `" + key + "` key");
+      return {};
+    }
+    const Node& n = *in.node;
+    std::string name = in.signal;
+    std::optional<std::size_t> index;
+    if (const auto lb = name.find('['); lb != std::string::npos) {
+      const auto rb = name.find(']', lb);
+      if (rb != name.size() - 1) n.fail("component.port or component.port[i]", "'" + in.signal + "'");
+      const std::string idx = name.substr(lb + 1, rb - lb - 1);
+      if (idx.empty() || idx.size() > 6 || idx.find_first_not_of("0123456789") != std::string::npos)
+        n.fail("an index of digits in component.port[i]", "'" + in.signal + "'");
+      index = static_cast<std::size_t>(std::stoul(idx));
+      name = name.substr(0, lb);
+    }
+    const std::string comp = name.substr(0, name.find('.'));
+    const sc::Slot* slot = nullptr;
+    std::vector<std::string> ports;
+    for (const sc::Slot& s : m_.slots) {
+      if (s.name == name) slot = &s;
+      if (s.name.substr(0, s.name.find('.')) == comp) ports.push_back(s.name);
+    }
+    if (slot == nullptr) {
+      if (ports.empty()) {
+        std::vector<std::string> comps;
+        for (const auto& [c, line] : names_) comps.push_back(c);
+        const auto hint = closest_match(comp, comps);
+        n.fail("a signal of a component with outputs" + (hint ? " (did you mean '" + *hint + "'?)" : std::string()),
+               "'" + in.signal + "' (no component '" + comp + "' has outputs)");
+      }
+      std::string list;
+      for (const auto& p : ports) list += (list.empty() ? "" : ", ") + p;
+      n.fail("one of " + list, "'" + in.signal + "'");
+    }
+    std::size_t offset = slot->offset, size = slot->size;
+    std::string got_frame = slot->frame;
+    if (index) {
+      if (*index >= slot->size) n.fail("an index below " + std::to_string(slot->size) + " for " + slot->name, "'" + in.signal + "'");
+      offset += *index;
+      size = 1;
+      got_frame = "";
+    }
+    if (slot->unit != unit) n.fail("a signal in " + unit + " for `" + key + "`", "'" + in.signal + "' in " + slot->unit);
+    if (expected_size != 0 && size != expected_size)
+      n.fail("a signal of " + std::to_string(expected_size) + " value(s) for `" + key + "`", "'" + in.signal + "' with " + std::to_string(size));
+    if (got_frame != frame)
+      n.fail("a signal in frame '" + frame + "' for `" + key + "`", "'" + in.signal + "' in frame '" + got_frame + "'");
+    if (!in.delayed && slot->producer_order >= reader_order)
+      n.fail("a signal computed earlier in the tick, or {signal: " + in.signal + ", delay: one_tick}",
+             "'" + in.signal + "', which '" + comp + "' computes " + (slot->producer_order == reader_order ? "in this module" : "later in the tick"));
+    if (in.delayed) m_.any_delayed_input = true;
+    return {offset, size, in.delayed};
+  }
+
+  int every_ticks(const std::optional<double>& period, const Node& element) const {
+    if (!period) return 1;
+    const double n = std::round(*period / m_.base_period_s);
+    if (n < 1 || std::abs(n * m_.base_period_s - *period) > 1e-9 * *period || n > 1e9)
+      element.child("period").fail("a whole multiple of clock.base_period = " + format_number(m_.base_period_s) + " s",
+                                   format_number(*period) + " s");
+    return static_cast<int>(n);
+  }
+
+ private:
+  sc::SpacecraftModel& m_;
+  std::map<std::string, int> names_;
+};
+
+sc::Reference reference_of(const std::string& s) { return s == "inertial" ? sc::Reference::Inertial : sc::Reference::OrbitalBookA; }
+int axis_of(const std::string& s) { return s == "x" ? 0 : (s == "y" ? 1 : 2); }
+
+std::vector<Element> typed_elements(const Node& root, const std::string& key, const std::vector<std::string>& types) {
+  std::vector<Element> out;
+  const auto list = root.find(key);
+  if (!list || list->is_null()) return out;
+  for (const Node& e : list->elements("a list of components")) {
+    e.require_map("keys of a component");
+    const std::string type = e.child("type", "a component type (" + [&] {
+                                std::string s;
+                                for (const auto& t : types) s += (s.empty() ? "" : ", ") + t;
+                                return s;
+                              }() + ")")
+                                 .as_choice(types);
+    out.push_back({type, e.with_known_keys({"type"})});
+  }
+  return out;
+}
+
+}  // namespace
+
+SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
+  std::vector<std::string> extra_keys = extra_table().keys();
+  for (const std::string& k : list_keys()) extra_keys.push_back(k);
+  const OrbitAttitudeSetup oa = read_orbit_attitude_setup(root.with_known_keys(extra_keys), run_end_s);
+  if (oa.model.held_C_BA) root.child("attitude").child("mode").fail("mode: free (the actuators hold the attitude)", "held");
+  std::vector<std::string> known = orbit_attitude_kind().table->keys();
+  for (const std::string& k : list_keys()) known.push_back(k);
+  const ExtraSpec extra = extra_table().read(root.with_known_keys(known));
+
+  SpacecraftSetup out;
+  sc::SpacecraftModel& m = out.model;
+  m.base = oa.model;
+  m.base_period_s = extra.clock.base_period;
+  m.renormalize_at_tick = extra.clock.renormalize;
+  m.energy_accounting = extra.energy;
+  out.orbit = oa.orbit;
+  if (const std::optional<Mat3> C_BA = initial_attitude_book_a(oa)) {
+    const Mat3 C_BI = *C_BA * models::orbit::book_a_from_inertial(oa.orbit.r_I, oa.orbit.v_I);
+    out.q_BI = math::quat_from_dcm(C_BI);
+    out.w_B = C_BI * models::orbit::orbital_frame_rate_I(oa.orbit.r_I, oa.orbit.v_I) + oa.w_rel_B;
+  } else {
+    out.q_BI = math::quat_from_dcm(oa.C_BR);
+    out.w_B = oa.w_rel_B;
+  }
+
+  Assembler as(m);
+  const std::vector<Element> actuators = typed_elements(root, "actuators", {"reaction_wheel"});
+  const std::vector<Element> sensors = typed_elements(root, "sensors", {"truth"});
+  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay"});
+
+  // actuators: parameters now, wiring after every slot exists
+  std::vector<WheelSpec> wheel_specs;
+  std::map<std::string, std::size_t> wheel_index;
+  for (const Element& e : actuators) {
+    const WheelSpec s = wheel_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::WheelComponent w;
+    try {
+      w.params = s.preset.empty() ? act::ReactionWheelParams{} : act::wheel_preset(s.preset);
+    } catch (const std::invalid_argument& err) {
+      e.node.child("preset").fail("a preset (" + preset_choices() + ")", "'" + s.preset + "'");
+    }
+    auto& p = w.params;
+    p.name = s.name;
+    p.axis_B = s.axis;
+    if (!(s.axis.norm() > 0)) e.node.child("axis").fail("a non-zero vector");
+    if (s.inertia) p.inertia_kgm2 = *s.inertia;
+    if (!(p.inertia_kgm2 > 0)) e.node.fail("an `inertia` (or a preset)", "none");
+    if (s.max_speed && s.max_momentum) e.node.child("max_momentum").fail("one of max_speed and max_momentum", "both");
+    if (s.max_speed) p.max_speed_rad_s = *s.max_speed;
+    if (s.max_momentum) p.max_speed_rad_s = *s.max_momentum / p.inertia_kgm2;
+    if (s.inertia && s.preset.size() && !s.max_speed && !s.max_momentum) {
+      // a preset's momentum stays the book's figure when only the inertia is overridden
+      p.max_speed_rad_s = act::wheel_preset(s.preset).max_momentum_Nms() / p.inertia_kgm2;
+    }
+    if (s.max_torque) p.drive.max_torque_Nm = *s.max_torque;
+    if (s.threshold) p.drive.threshold_Nm = *s.threshold;
+    p.drive.gain = s.gain;
+    p.drive.lag_s = s.lag;
+    p.drive.curve = s.curve == "linear" ? act::TorqueSpeedCurve::Linear : s.curve == "table" ? act::TorqueSpeedCurve::Table : act::TorqueSpeedCurve::None;
+    p.drive.knee_speed_rad_s = s.knee;
+    p.drive.table_speed_rad_s = s.table_speeds;
+    p.drive.table_factor = s.table_factors;
+    p.mode = s.mode == "speed" ? act::WheelCommandMode::Speed : act::WheelCommandMode::Torque;
+    p.drive.speed_loop_gain_Nm_s = s.speed_gain;
+    p.friction = {s.friction.coulomb, s.friction.stat, s.friction.stribeck, s.friction.viscous};
+    p.cogging = {s.cogging.amplitude, static_cast<int>(s.cogging.pole_pairs)};
+    p.imbalance.static_kg_m = s.imbalance.stat;
+    p.imbalance.dynamic_kg_m2 = s.imbalance.dyn;
+    p.imbalance.position_B = s.imbalance.position;
+    p.power = {s.power.motor, s.power.drive, s.power.idle, s.power.regen};
+    w.initial_speed_rad_s = s.initial_speed;
+    try {
+      act::validate(p);
+    } catch (const std::invalid_argument& err) {
+      e.node.fail("consistent wheel parameters", err.what());
+    }
+    if (std::abs(s.initial_speed) > p.max_speed_rad_s)
+      e.node.child("initial_speed").fail("a speed within max_speed = " + format_number(p.max_speed_rad_s) + " rad/s", format_number(s.initial_speed) + " rad/s");
+    wheel_index[s.name] = m.wheels.size();
+    m.wheels.push_back(w);
+    wheel_specs.push_back(s);
+  }
+  const std::size_t n_wheels = m.wheels.size();
+
+  for (const Element& e : sensors) {
+    const TruthSpec s = truth_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::TruthSensor t;
+    t.name = s.name;
+    t.every_ticks = as.every_ticks(s.period, e.node);
+    t.q_BI = as.add_slot(s.name, "q_BI", "1", "BI", 4, -1);
+    t.w_B = as.add_slot(s.name, "w_B", "rad/s", "B", 3, -1);
+    t.r_I = as.add_slot(s.name, "r_I", "m", "I", 3, -1);
+    t.v_I = as.add_slot(s.name, "v_I", "m/s", "I", 3, -1);
+    t.sun_B = as.add_slot(s.name, "sun_B", "1", "B", 3, -1);
+    t.B_B = as.add_slot(s.name, "B_B", "T", "B", 3, -1);
+    if (n_wheels > 0) t.wheel_speed = as.add_slot(s.name, "wheel_speed", "rad/s", "", n_wheels, -1);
+    t.h_wheels_B = as.add_slot(s.name, "h_wheels_B", "N m s", "B", 3, -1);
+    m.truth_sensors.push_back(t);
+  }
+
+  // modules: outputs first (in list order), so that wiring can see every slot and its producer
+  std::vector<AttitudePdSpec> pd_specs;
+  std::vector<AxisPdSpec> axis_specs;
+  std::vector<TachoSpec> tacho_specs;
+  std::vector<DistSpec> dist_specs;
+  const Mat3& J = m.base.rigid.J_B;
+  int order = 0;
+  std::vector<int> orders;
+  for (const Element& e : fsw) {
+    const int my_order = e.type == "relay" ? -1 : order++;
+    orders.push_back(my_order);
+    if (e.type == "attitude_pd") {
+      const AttitudePdSpec s = attitude_pd_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::AttitudePdModule pd;
+      pd.name = s.name;
+      pd.every_ticks = as.every_ticks(s.period, e.node);
+      pd.reference = reference_of(s.reference);
+      pd.C_TR = math::dcm_from_angles(math::kSeq123, s.target);
+      const Vec3 Jd = J.diagonal();
+      if (s.nu) {
+        pd.kp = Jd * (*s.nu * *s.nu);
+        pd.kd = Jd * (2.0 * *s.xi * *s.nu);
+      } else {
+        pd.kp = *s.kp;
+        pd.kd = *s.kd;
+      }
+      pd.gyroscopic_compensation = s.gyro;
+      if (s.slew) {
+        pd.slew = true;
+        pd.slew_axis_T = s.slew->axis;
+        pd.slew_start_s = s.slew->start;
+        pd.slew_profile = {s.slew->angle, s.slew->max_rate, s.slew->max_accel};
+      }
+      pd.J_B = J;
+      pd.out_torque_B = as.add_slot(s.name, "torque_B", "N m", "B", 3, my_order);
+      pd.out_error_B = as.add_slot(s.name, "error_B", "rad", "B", 3, my_order);
+      pd.out_rate_error_B = as.add_slot(s.name, "rate_error_B", "rad/s", "B", 3, my_order);
+      m.schedule.push_back({sc::ModuleType::AttitudePd, m.attitude_pds.size()});
+      m.attitude_pds.push_back(pd);
+      pd_specs.push_back(s);
+    } else if (e.type == "axis_pd") {
+      const AxisPdSpec s = axis_pd_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::AxisPdModule pd;
+      pd.name = s.name;
+      pd.every_ticks = as.every_ticks(s.period, e.node);
+      pd.reference = reference_of(s.reference);
+      pd.axis = axis_of(s.axis);
+      const double I = J(pd.axis, pd.axis);
+      if (s.nu) {
+        pd.k1 = I * *s.nu * *s.nu;        // digest A2 step 3 with k_M = 1
+        pd.k2 = 2.0 * *s.xi * I * *s.nu;
+      } else {
+        pd.k1 = *s.k1;
+        pd.k2 = *s.k2;
+      }
+      pd.commanded_angle_rad = s.commanded;
+      pd.step_time_s = s.step_time;
+      pd.out_torque = as.add_slot(s.name, "torque", "N m", "", 1, my_order);
+      pd.out_torque_B = as.add_slot(s.name, "torque_B", "N m", "B", 3, my_order);
+      pd.out_angle = as.add_slot(s.name, "angle", "rad", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::AxisPd, m.axis_pds.size()});
+      m.axis_pds.push_back(pd);
+      axis_specs.push_back(s);
+    } else if (e.type == "tachometric") {
+      const TachoSpec s = tacho_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::TachometricModule tm;
+      tm.name = s.name;
+      tm.every_ticks = as.every_ticks(s.period, e.node);
+      tm.reference = reference_of(s.reference);
+      tm.axis = axis_of(s.axis);
+      const auto wi = wheel_index.find(s.wheel);
+      if (wi == wheel_index.end()) e.node.child("wheel").fail("the name of a reaction wheel in `actuators`", "'" + s.wheel + "'");
+      if (s.v) {
+        const double I = J(tm.axis, tm.axis), I_M = m.wheels[wi->second].params.inertia_kgm2, v = *s.v;
+        tm.k = 3.0 * v * v * I;  // book §4.5.3 triple root (digest §2.7, corrected)
+        tm.T_s = 3.0 / v;
+        tm.R_s = I_M / (I * v);
+      } else {
+        tm.k = *s.k;
+        tm.T_s = *s.T;
+        tm.R_s = *s.R;
+      }
+      tm.out_torque = as.add_slot(s.name, "torque", "N m", "", 1, my_order);
+      tm.out_angle = as.add_slot(s.name, "angle", "rad", "", 1, my_order);
+      tm.out_integral = as.add_slot(s.name, "integral", "rad s", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::Tachometric, m.tachometrics.size()});
+      m.tachometrics.push_back(tm);
+      tacho_specs.push_back(s);
+    } else if (e.type == "wheel_distribution") {
+      const DistSpec s = dist_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::DistributionModule d;
+      d.name = s.name;
+      d.every_ticks = as.every_ticks(s.period, e.node);
+      Eigen::MatrixXd A(3, static_cast<Eigen::Index>(s.wheels.size()));
+      d.limit_Nm.resize(static_cast<Eigen::Index>(s.wheels.size()));
+      std::set<std::string> seen;
+      for (std::size_t i = 0; i < s.wheels.size(); ++i) {
+        const auto wi = wheel_index.find(s.wheels[i]);
+        const Node wn = e.node.child("wheels").elements()[i];
+        if (wi == wheel_index.end()) wn.fail("the name of a reaction wheel in `actuators`", "'" + s.wheels[i] + "'");
+        if (!seen.insert(s.wheels[i]).second) wn.fail("each wheel once", "'" + s.wheels[i] + "' twice");
+        const auto& p = m.wheels[wi->second].params;
+        A.col(static_cast<Eigen::Index>(i)) = p.axis_B;
+        d.limit_Nm[static_cast<Eigen::Index>(i)] = p.drive.max_torque_Nm / p.drive.gain;
+      }
+      const Mat3 AAt = A * A.transpose();
+      if (std::abs(AAt.determinant()) < 1e-9)
+        e.node.child("wheels").fail("wheels whose axes span all three body axes", "axes of rank < 3");
+      d.pinv = A.transpose() * AAt.inverse();
+      d.wheel_count = s.wheels.size();
+      d.out_wheel_torque = as.add_slot(s.name, "wheel_torque", "N m", "", s.wheels.size(), my_order);
+      m.schedule.push_back({sc::ModuleType::Distribution, m.distributions.size()});
+      m.distributions.push_back(d);
+      dist_specs.push_back(s);
+    } else {
+      const RelaySpec s = relay_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::RelayModule r;
+      r.name = s.name;
+      r.reference = reference_of(s.reference);
+      r.axis = axis_of(s.axis);
+      r.k1 = s.k1;
+      r.k2 = s.k2;
+      r.sigma_on = s.sigma_on;
+      r.sigma_off = s.sigma_off;
+      r.delay_s = s.delay;
+      r.min_on_s = s.min_on;
+      r.torque_Nm = s.torque;
+      r.out_torque = as.add_slot(s.name, "torque", "N m", "", 1, -1);  // continuous: readable by everyone
+      r.out_state = as.add_slot(s.name, "state", "1", "", 1, -1);
+      m.relays.push_back(r);
+    }
+  }
+
+  // wiring
+  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0;
+  for (std::size_t k = 0; k < fsw.size(); ++k) {
+    const Element& e = fsw[k];
+    const int ord = orders[k];
+    if (e.type == "attitude_pd") {
+      sc::AttitudePdModule& pd = m.attitude_pds[i_pd];
+      const AttitudePdSpec& s = pd_specs[i_pd++];
+      const bool orbital = pd.reference == sc::Reference::OrbitalBookA;
+      pd.attitude = as.resolve(s.attitude, e.node, "attitude", "1", "BI", 4, ord, true);
+      pd.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, true);
+      pd.position = as.resolve(s.position, e.node, "position", "m", "I", 3, ord, orbital);
+      pd.velocity = as.resolve(s.velocity, e.node, "velocity", "m/s", "I", 3, ord, orbital);
+      pd.wheel_momentum = as.resolve(s.wheel_momentum, e.node, "wheel_momentum", "N m s", "B", 3, ord, pd.gyroscopic_compensation);
+    } else if (e.type == "axis_pd") {
+      sc::AxisPdModule& pd = m.axis_pds[i_axis];
+      const AxisPdSpec& s = axis_specs[i_axis++];
+      const bool orbital = pd.reference == sc::Reference::OrbitalBookA;
+      pd.attitude = as.resolve(s.attitude, e.node, "attitude", "1", "BI", 4, ord, true);
+      pd.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, true);
+      pd.position = as.resolve(s.position, e.node, "position", "m", "I", 3, ord, orbital);
+      pd.velocity = as.resolve(s.velocity, e.node, "velocity", "m/s", "I", 3, ord, orbital);
+    } else if (e.type == "tachometric") {
+      sc::TachometricModule& tm = m.tachometrics[i_tacho];
+      const TachoSpec& s = tacho_specs[i_tacho++];
+      const bool orbital = tm.reference == sc::Reference::OrbitalBookA;
+      tm.attitude = as.resolve(s.attitude, e.node, "attitude", "1", "BI", 4, ord, true);
+      tm.wheel_speed = as.resolve(s.wheel_speed, e.node, "wheel_speed", "rad/s", "", 1, ord, true);
+      tm.position = as.resolve(s.position, e.node, "position", "m", "I", 3, ord, orbital);
+      tm.velocity = as.resolve(s.velocity, e.node, "velocity", "m/s", "I", 3, ord, orbital);
+    } else if (e.type == "wheel_distribution") {
+      sc::DistributionModule& d = m.distributions[i_dist];
+      const DistSpec& s = dist_specs[i_dist++];
+      d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
+    }
+  }
+  for (std::size_t k = 0; k < n_wheels; ++k) {
+    const bool speed = m.wheels[k].params.mode == act::WheelCommandMode::Speed;
+    m.wheels[k].command = as.resolve(wheel_specs[k].command, actuators[k].node, "command", speed ? "rad/s" : "N m", "", 1, INT_MAX, false);
+  }
+  try {
+    sc::validate(m);
+  } catch (const std::invalid_argument& err) {
+    root.fail("a consistent spacecraft", err.what());
+  }
+  return out;
+}
+
+namespace {
+
+/// Pointing, wheel and momentum statistics for summary.json.
+class SpacecraftMonitor final : public sim::Observer {
+ public:
+  explicit SpacecraftMonitor(const sc::SpacecraftSystem& sys, double t_final) : sys_(sys), t_final_(t_final) {
+    max_speed_.assign(sys.model().wheels.size(), 0.0);
+    max_err_half_.assign(sys.model().attitude_pds.size(), 0.0);
+  }
+  void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
+    if (reason == sim::OutputReason::EventBefore) return;
+    const auto& m = sys_.model();
+    const auto& layout = sys_.layout();
+    Vec3 h = Vec3::Zero();
+    for (std::size_t k = 0; k < m.wheels.size(); ++k) {
+      const double Om = x[static_cast<Eigen::Index>(layout.block(m.wheels[k].params.name + ".Omega").offset)];
+      max_speed_[k] = std::max(max_speed_[k], std::abs(Om));
+      h += (m.wheels[k].params.inertia_kgm2 * Om) * m.wheels[k].params.axis_B;
+    }
+    max_h_ = std::max(max_h_, h.norm());
+    final_h_ = h;
+    if (reason != sim::OutputReason::Sample && reason != sim::OutputReason::Final && reason != sim::OutputReason::Grid) return;
+    for (std::size_t i = 0; i < m.attitude_pds.size(); ++i) {
+      const std::size_t off = m.attitude_pds[i].out_error_B;
+      const Vec3 e(sys_.bus()[off], sys_.bus()[off + 1], sys_.bus()[off + 2]);
+      if (t >= 0.5 * t_final_) max_err_half_[i] = std::max(max_err_half_[i], e.norm());
+    }
+  }
+  void write(const sim::RunResult& r, nlohmann::json& results) const {
+    const auto& m = sys_.model();
+    nlohmann::json wheels = nlohmann::json::array();
+    for (std::size_t k = 0; k < m.wheels.size(); ++k) {
+      const auto& p = m.wheels[k].params;
+      nlohmann::json w{{"name", p.name}, {"max_abs_speed_rad_s", max_speed_[k]}, {"speed_limit_rad_s", p.max_speed_rad_s},
+                       {"max_speed_fraction", max_speed_[k] / p.max_speed_rad_s}};
+      if (m.energy_accounting && r.x_end.size() == static_cast<Eigen::Index>(sys_.state_size())) {
+        const auto en = sys_.wheel_energy(r.x_end, k);
+        w["electrical_energy_J"] = en[0];
+        w["motor_work_J"] = en[1];
+        w["friction_work_J"] = en[2];
+      }
+      wheels.push_back(w);
+    }
+    results["wheels"] = wheels;
+    results["wheel_momentum"] = {{"max_norm_N_m_s", max_h_}, {"final_B_N_m_s", {final_h_.x(), final_h_.y(), final_h_.z()}}};
+    nlohmann::json pds = nlohmann::json::array();
+    for (std::size_t i = 0; i < m.attitude_pds.size(); ++i) {
+      const std::size_t off = m.attitude_pds[i].out_error_B;
+      const Vec3 e(sys_.bus()[off], sys_.bus()[off + 1], sys_.bus()[off + 2]);
+      pds.push_back({{"name", m.attitude_pds[i].name}, {"final_error_rad", e.norm()}, {"max_error_second_half_rad", max_err_half_[i]}});
+    }
+    results["attitude_control"] = pds;
+    std::map<std::string, int> counts;
+    for (const sim::EventRecord& ev : r.events) counts[ev.name]++;
+    results["event_counts"] = counts;
+  }
+
+ private:
+  const sc::SpacecraftSystem& sys_;
+  double t_final_;
+  std::vector<double> max_speed_, max_err_half_;
+  double max_h_ = 0.0;
+  Vec3 final_h_ = Vec3::Zero();
+};
+
+class SpacecraftJob final : public Job {
+ public:
+  SpacecraftJob(SpacecraftSetup s, const CommonSpec& c)
+      : Job(c), setup_(std::move(s)), system_(setup_.model), monitor_(system_, c.run.t_final_s) {
+    x0_ = system_.initial_state(setup_.orbit, setup_.q_BI, setup_.w_B);
+  }
+  sim::HybridSystem& system() override { return system_; }
+  sim::Vector initial_state() const override { return x0_; }
+  std::vector<sim::Observer*> observers() override { return {&monitor_}; }
+  void add_results(const sim::RunResult& r, nlohmann::json& results, std::vector<std::string>& warnings) const override {
+    monitor_.write(r, results);
+    for (const sim::EventRecord& ev : r.events)
+      if (ev.name == "sc.ground") warnings.push_back("the spacecraft reached the ground (altitude 0) at t = " + format_number(ev.t_s) + " s");
+    for (const auto& w : system_.model().wheels) {
+      int n = 0;
+      for (const sim::EventRecord& ev : r.events) n += ev.name == w.params.name + ".speed_limit";
+      if (n > 0) warnings.push_back("wheel " + w.params.name + " reached its speed limit " + std::to_string(n) + " time(s): the momentum needs unloading");
+    }
+  }
+
+ private:
+  SpacecraftSetup setup_;
+  sc::SpacecraftSystem system_;
+  sim::Vector x0_;
+  mutable SpacecraftMonitor monitor_;
+};
+
+}  // namespace
+
+SpacecraftSetup load_spacecraft_file(const std::string& file, sim::RunOptions* options) {
+  const LoadedScenario loaded = load_scenario_file(file, builtin_registry());
+  const Node root = Node::load_file(file);
+  if (loaded.common.kind != "spacecraft") root.child("kind").fail("kind spacecraft", loaded.common.kind);
+  if (options) *options = loaded.job->run_options();
+  return read_spacecraft_setup(root.with_known_keys(common_table(builtin_registry().names()).keys()), loaded.common.run.t_final_s);
+}
+
+KindInfo spacecraft_kind() {
+  return {"spacecraft",
+          "The attitude-control assembly: one rigid body on its orbit with reaction wheels, sensors and flight software wired by name.",
+          &kind_doc(), [](const Node& root, const CommonSpec& common) -> std::unique_ptr<Job> {
+            return std::make_unique<SpacecraftJob>(read_spacecraft_setup(root, common.run.t_final_s), common);
+          }};
+}
+
+}  // namespace kosmodyn::scenario

@@ -1,0 +1,179 @@
+#pragma once
+// The spacecraft assembly's const model: one rigid body on its orbit (the orbit_attitude model),
+// and flat, per-type arrays of components in four roles (design.md, "Composing a spacecraft"):
+//
+//   state components   own continuous states and exchange momentum with the body
+//                      (reaction wheels now; CMG gimbals, array drives, gyro frames later);
+//   force/torque       components without state (the disturbance torques now; jets and
+//                      magnetorquers later) add to the body's sums;
+//   sensors            sampled at their ticks through their error models (the `truth` sensor now);
+//   flight software    sampled modules reading sensor and module outputs, writing held commands.
+//
+// Sensors and modules talk over a bus of named, typed slots (unit, frame, size), resolved at load
+// into offsets (SignalRef); at run time only offsets remain. A component type is a struct here,
+// its parameters plain data, its law a pure function in models/ or control/; the right-hand side
+// and the tick loop dispatch over the closed set of types by a switch, never a virtual call.
+//
+// How to add a component type: docs/acs.md ("Adding a component type").
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kosmodyn/control/attitude_laws.hpp"
+#include "kosmodyn/models/actuators/reaction_wheel.hpp"
+#include "kosmodyn/sim/orbit_attitude_system.hpp"
+
+namespace kosmodyn::sim::spacecraft {
+
+using math::Mat3;
+using math::Vec3;
+
+// ---- the bus -----------------------------------------------------------------------------------
+
+/// One named slot: "gyro.rate_B" with its unit, frame and size. Frames: "B" (body axes), "I"
+/// (inertial axes), "BI" (an attitude q_BI), "" (a scalar or a per-wheel list without a frame).
+struct Slot {
+  std::string name;
+  std::string unit;
+  std::string frame;
+  std::size_t offset = 0;
+  std::size_t size = 1;
+  int producer_order = -1;  ///< position of the producing module in the tick (-1: a sensor)
+};
+
+/// A resolved input: where to read, how many numbers, and whether it reads the previous tick's
+/// value (a declared one-tick delay).
+struct SignalRef {
+  std::size_t offset = 0;
+  std::size_t size = 0;
+  bool delayed = false;
+  bool wired() const { return size > 0; }
+};
+
+// ---- state components ----------------------------------------------------------------------------
+
+struct WheelComponent {
+  models::actuators::ReactionWheelParams params;
+  SignalRef command;           ///< torque [N m] (control torque on the body) or speed [rad/s]
+  double initial_speed_rad_s = 0.0;
+};
+
+// ---- sensors -------------------------------------------------------------------------------------
+
+/// The exact state, until the sensor models of part 3: attitude, rate, position, velocity, the
+/// Sun direction and the geomagnetic field in body axes (both evaluated at every tick), the wheel
+/// speeds and the wheels' momentum.
+struct TruthSensor {
+  std::string name;
+  int every_ticks = 1;
+  std::size_t q_BI = 0, w_B = 0, r_I = 0, v_I = 0, sun_B = 0, B_B = 0, wheel_speed = 0, h_wheels_B = 0;
+};
+
+// ---- flight software -------------------------------------------------------------------------------
+
+/// Which frame a law's target is given relative to.
+enum class Reference { Inertial, OrbitalBookA };
+
+/// Three-axis quaternion-error PD with an optional rest-to-rest slew of the commanded frame.
+struct AttitudePdModule {
+  std::string name;
+  int every_ticks = 1;
+  Reference reference = Reference::OrbitalBookA;
+  Mat3 C_TR = Mat3::Identity();  ///< target frame relative to the reference
+  Vec3 kp = Vec3::Zero(), kd = Vec3::Zero();  ///< per body axis [N m/rad], [N m s/rad]
+  bool gyroscopic_compensation = false;       ///< adds w x h (needs wheel_momentum)
+  bool slew = false;
+  Vec3 slew_axis_T = Vec3::UnitZ();  ///< slew axis in the target frame (unit)
+  double slew_start_s = 0.0;
+  control::SlewProfile slew_profile;
+  Mat3 J_B = Mat3::Identity();  ///< the body's inertia for the slew's feed-forward
+  SignalRef attitude, rate, position, velocity, wheel_momentum;
+  std::size_t out_torque_B = 0, out_error_B = 0, out_rate_error_B = 0;
+};
+
+/// The book's single-axis PD (§4.5.1): M = -k1 (phi - phi_n) - k2 phi' about one body axis, phi the
+/// error angle of that axis relative to the reference (small angles), phi_n stepped at step_time.
+struct AxisPdModule {
+  std::string name;
+  int every_ticks = 1;
+  Reference reference = Reference::Inertial;
+  int axis = 0;
+  double k1 = 0.0, k2 = 0.0;  ///< [N m/rad], [N m s/rad] (the book's k1 k_M, k2 k_M)
+  double commanded_angle_rad = 0.0, step_time_s = 0.0;
+  SignalRef attitude, rate, position, velocity;
+  std::size_t out_torque = 0, out_torque_B = 0, out_angle = 0;
+};
+
+/// The book's tachometric loop (§4.5.3): M = -k (phi + (1/T) int phi dt - R Omega), the integral
+/// kept by the rectangle rule at the module's period.
+struct TachometricModule {
+  std::string name;
+  int every_ticks = 1;
+  Reference reference = Reference::Inertial;
+  int axis = 0;
+  double k = 0.0, T_s = 1.0, R_s = 0.0;
+  SignalRef attitude, position, velocity, wheel_speed;
+  std::size_t out_torque = 0, out_angle = 0, out_integral = 0;
+};
+
+/// Minimum-norm distribution of a body torque over a set of wheels (book §4.6.1).
+struct DistributionModule {
+  std::string name;
+  int every_ticks = 1;
+  Eigen::MatrixXd pinv;      ///< n x 3, A^T (A A^T)^-1
+  Eigen::VectorXd limit_Nm;  ///< per wheel
+  SignalRef torque;
+  std::size_t out_wheel_torque = 0;
+  std::size_t wheel_count = 0;
+};
+
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution };
+struct ScheduleEntry {
+  ModuleType type;
+  std::size_t index;  ///< into the array of its type
+};
+
+// ---- continuous relay (book A1, §3.2, §4.4) -----------------------------------------------------
+
+/// A three-position relay evaluated in continuous time: sigma = k1 phi + k2 phi' from the true
+/// angle and rate about one axis; switching on at |sigma| = sigma_on, off at |sigma| = sigma_off,
+/// the actuator following after the delay h, a pulse lasting at least min_on. Every switching is a
+/// located event (never a sample of a step): the relay of the book's analog electronics.
+struct RelayModule {
+  std::string name;
+  Reference reference = Reference::Inertial;
+  int axis = 0;
+  double k1 = 1.0, k2 = 0.0;
+  double sigma_on = 0.0, sigma_off = 0.0;  ///< sigma2 >= sigma1 > 0 (dead zone, hysteresis)
+  double delay_s = 0.0, min_on_s = 0.0;
+  double torque_Nm = 0.0;  ///< M0, the output level (a wheel command or a jet pair)
+  std::size_t out_torque = 0, out_state = 0, out_sigma = 0;
+};
+
+// ---- the whole model -------------------------------------------------------------------------------
+
+struct SpacecraftModel {
+  /// The body, orbit, environment and disturbance torques (held attitude not allowed).
+  OrbitAttitudeModel base;
+  std::vector<WheelComponent> wheels;
+  std::vector<TruthSensor> truth_sensors;
+  std::vector<AttitudePdModule> attitude_pds;
+  std::vector<AxisPdModule> axis_pds;
+  std::vector<TachometricModule> tachometrics;
+  std::vector<DistributionModule> distributions;
+  std::vector<RelayModule> relays;
+  std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick
+  std::vector<Slot> slots;
+  std::size_t bus_size = 0;
+  bool any_delayed_input = false;
+  double base_period_s = 0.1;  ///< the flight-software clock
+  bool renormalize_at_tick = true;
+  bool energy_accounting = true;  ///< per-wheel electrical, motor and friction energy states
+};
+
+/// Checks what the loader cannot see per field (wheel parameters, inertia with the wheels,
+/// offsets inside the bus). Throws std::invalid_argument.
+void validate(SpacecraftModel& m);
+
+}  // namespace kosmodyn::sim::spacecraft

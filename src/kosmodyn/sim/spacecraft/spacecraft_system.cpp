@@ -1,0 +1,821 @@
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+#include "kosmodyn/models/orbit/frames.hpp"
+#include "kosmodyn/models/orbit/gravity.hpp"
+
+namespace kosmodyn::sim::spacecraft {
+
+namespace env = models::environment;
+namespace dist = models::disturbances;
+namespace orb = models::orbit;
+namespace act = models::actuators;
+
+namespace {
+int sign_of(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
+bool locked(WheelMode m) { return m != WheelMode::Free; }
+}  // namespace
+
+void validate(SpacecraftModel& m) {
+  if (m.base.held_C_BA) throw std::invalid_argument("spacecraft: the attitude cannot be held (mode: held); it is controlled by the actuators");
+  sim::validate(m.base);
+  if (!(std::isfinite(m.base_period_s) && m.base_period_s > 0.0)) throw std::invalid_argument("spacecraft: the base period must be finite and > 0 s");
+  Mat3 J_free = m.base.rigid.J_B;
+  for (WheelComponent& w : m.wheels) {
+    act::validate(w.params);
+    if (!std::isfinite(w.initial_speed_rad_s) || std::abs(w.initial_speed_rad_s) > w.params.max_speed_rad_s)
+      throw std::invalid_argument("reaction wheel '" + w.params.name + "': the initial speed must be within the speed limit");
+    J_free -= w.params.inertia_kgm2 * w.params.axis_B * w.params.axis_B.transpose();
+  }
+  // The wheels' axial inertia is part of J (rotors counted as locked); without it the body would
+  // have a non-positive inertia about some axis.
+  Eigen::SelfAdjointEigenSolver<Mat3> es(J_free);
+  if (es.eigenvalues().minCoeff() <= 0.0)
+    throw std::invalid_argument("spacecraft: the wheels' axial inertia exceeds the spacecraft's inertia (moments_of_inertia include the wheels)");
+  for (const Slot& s : m.slots)
+    if (s.offset + s.size > m.bus_size) throw std::invalid_argument("spacecraft: bus slot '" + s.name + "' lies outside the bus");
+}
+
+SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(model)) {
+  validate(model_);
+  build_layout_and_signals();
+  bus_.assign(model_.bus_size, 0.0);
+  bus_prev_.assign(model_.bus_size, 0.0);
+  wheel_state_.assign(model_.wheels.size(), WheelDiscrete{});
+  relay_state_.assign(model_.relays.size(), RelayDiscrete{});
+  tacho_integral_.assign(model_.tachometrics.size(), 0.0);
+  wheel_eval_.assign(model_.wheels.size(), WheelEvaluation{});
+  std::size_t n_dist = 0;
+  for (const DistributionModule& d : model_.distributions) n_dist = std::max(n_dist, d.wheel_count);
+  dist_work_.setZero(static_cast<Eigen::Index>(n_dist));
+  has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || !model_.wheels.empty() || model_.renormalize_at_tick;
+  recompute_reduced_inertia();
+}
+
+void SpacecraftSystem::build_layout_and_signals() {
+  body_.r_I = layout_.add_fixed_block<3>("sc.r_I", 1e6);
+  body_.v_I = layout_.add_fixed_block<3>("sc.v_I", 1e3);
+  body_.attitude = layout_.add_block("sc." + models::attitude_block_suffix(model_.base.attitude), models::attitude_state_size(model_.base.attitude));
+  body_.w_B = layout_.add_fixed_block<3>("sc.w_B");
+  for (const WheelComponent& w : model_.wheels) {
+    const auto& p = w.params;
+    WheelBlocks b;
+    b.Omega = layout_.add_block(p.name + ".Omega", 1).offset;
+    if (p.needs_angle()) b.gamma = static_cast<int>(layout_.add_block(p.name + ".gamma", 1, 1e3).offset);
+    if (p.has_lag()) b.lag = static_cast<int>(layout_.add_block(p.name + ".torque_lag", 1).offset);
+    if (model_.energy_accounting) b.energy = static_cast<int>(layout_.add_block(p.name + ".energy", 3, 1e3).offset);
+    wheel_blocks_.push_back(b);
+  }
+
+  // events, by typed id
+  events_.push_back({EventKind::Ground, 0});
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const auto& p = model_.wheels[k].params;
+    const auto i = static_cast<std::uint32_t>(k);
+    if (p.friction.has_dry()) {
+      events_.push_back({EventKind::WheelStops, i});
+      events_.push_back({EventKind::WheelBreaksAway, i});
+    }
+    if (std::isfinite(p.max_speed_rad_s)) {
+      events_.push_back({EventKind::WheelOverspeed, i});
+      events_.push_back({EventKind::WheelUnsaturates, i});
+    }
+  }
+  for (std::size_t k = 0; k < model_.relays.size(); ++k) {
+    const auto i = static_cast<std::uint32_t>(k);
+    for (EventKind kind : {EventKind::RelayOn, EventKind::RelayOff, EventKind::RelayMinOn, EventKind::RelayApply}) events_.push_back({kind, i});
+  }
+
+  // signals
+  auto vec = [&](const std::string& n, const std::string& unit) {
+    for (const char* c : {"x", "y", "z"}) signals_.push_back({n + "." + c, unit});
+  };
+  vec("r_I", "m");
+  vec("v_I", "m/s");
+  signals_.push_back({"altitude", "m"});
+  for (const char* c : {"q0", "q1", "q2", "q3"}) signals_.push_back({std::string("q_BI.") + c, "1"});
+  vec("w_B", "rad/s");
+  signals_.push_back({"book_a.roll", "rad"});
+  signals_.push_back({"book_a.yaw", "rad"});
+  signals_.push_back({"book_a.pitch", "rad"});
+  vec("torque.disturbance_B", "N m");
+  vec("torque.gravity_gradient_B", "N m");
+  vec("torque.wheels_B", "N m");
+  vec("torque.jitter_B", "N m");
+  vec("force.jitter_B", "N");
+  vec("h_wheels_B", "N m s");
+  vec("H_I", "N m s");
+  signals_.push_back({"H.norm", "N m s"});
+  signals_.push_back({"kinetic_energy", "J"});
+  signals_.push_back({"power", "W"});
+  vec("sun_B", "1");
+  vec("B_B", "T");
+  for (const WheelComponent& w : model_.wheels) {
+    const std::string& n = w.params.name;
+    signals_.push_back({n + ".Omega", "rad/s"});
+    signals_.push_back({n + ".momentum", "N m s"});
+    signals_.push_back({n + ".torque", "N m"});        // on the body along +axis
+    signals_.push_back({n + ".command", w.params.mode == act::WheelCommandMode::Speed ? "rad/s" : "N m"});
+    signals_.push_back({n + ".motor_torque", "N m"});  // electromagnetic, on the rotor
+    signals_.push_back({n + ".friction", "N m"});
+    signals_.push_back({n + ".power", "W"});
+    signals_.push_back({n + ".mode", "1"});
+    if (model_.energy_accounting) {
+      signals_.push_back({n + ".electrical_energy", "J"});
+      signals_.push_back({n + ".motor_work", "J"});
+      signals_.push_back({n + ".friction_work", "J"});
+    }
+  }
+  for (const RelayModule& r : model_.relays) {
+    signals_.push_back({r.name + ".sigma", "1"});
+    signals_.push_back({r.name + ".angle", "rad"});
+    signals_.push_back({r.name + ".rate", "rad/s"});
+  }
+  for (const Slot& s : model_.slots) {
+    if (s.size == 1) {
+      signals_.push_back({s.name, s.unit});
+    } else if (s.size == 4 && s.frame == "BI") {
+      for (const char* c : {"q0", "q1", "q2", "q3"}) signals_.push_back({s.name + "." + c, s.unit});
+    } else if (s.size == 3 && !s.frame.empty()) {
+      vec(s.name, s.unit);
+    } else {
+      for (std::size_t i = 0; i < s.size; ++i) signals_.push_back({s.name + "[" + std::to_string(i) + "]", s.unit});
+    }
+  }
+}
+
+void SpacecraftSystem::recompute_reduced_inertia() {
+  Mat3 J = model_.base.rigid.J_B;
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    if (locked(wheel_state_[k].mode)) continue;
+    const auto& p = model_.wheels[k].params;
+    J -= p.inertia_kgm2 * p.axis_B * p.axis_B.transpose();
+  }
+  J_reduced_inv_B_ = J.inverse();
+}
+
+Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math::Quat& q_BI, const Vec3& w_B) {
+  Vector x = Vector::Zero(static_cast<Eigen::Index>(layout_.size()));
+  body_.r_I.of(x) = s.r_I;
+  body_.v_I.of(x) = s.v_I;
+  auto att = body_.attitude.of(x);
+  models::set_attitude(model_.base.attitude, q_BI, att);
+  body_.w_B.of(x) = w_B;
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)] = model_.wheels[k].initial_speed_rad_s;
+    wheel_state_[k] = WheelDiscrete{};
+    wheel_state_[k].direction = model_.wheels[k].initial_speed_rad_s < 0.0 ? -1 : 1;
+  }
+  std::fill(bus_.begin(), bus_.end(), 0.0);
+  std::fill(bus_prev_.begin(), bus_prev_.end(), 0.0);
+  std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
+  for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
+  recompute_reduced_inertia();
+  return x;
+}
+
+double SpacecraftSystem::wheel_rotor_demand(std::size_t k, double Omega) const {
+  const auto& p = model_.wheels[k].params;
+  const double c = wheel_state_[k].command;
+  if (p.mode == act::WheelCommandMode::Speed) return act::input_characteristic_Nm(p.drive, p.drive.speed_loop_gain_Nm_s * (c - Omega));
+  return act::input_characteristic_Nm(p.drive, -c);  // the command is the torque on the body: the rotor gets its opposite
+}
+
+void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
+  const OrbitAttitudeModel& m = model_.base;
+  e.r_I = body_.r_I.of(x);
+  e.v_I = body_.v_I.of(x);
+  e.w_B = body_.w_B.of(x);
+  e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
+  env::EnvironmentNeeds needs = dist::needs_of(m.torques);
+  if (m.surface_forces_on_orbit) {
+    needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
+    needs.sun = needs.sun || m.torques.solar_pressure;
+  }
+  e.env = env::sample_environment(m.environment, needs, t, e.r_I, e.v_I);
+  e.disturbance = dist::disturbance_torques(m.disturbance, m.torques, m.environment, e.env, e.r_I, e.C_BI);
+  const orb::CentralBody& b = m.environment.body;
+  e.a_I = orb::two_body_acceleration(e.r_I, b.mu_m3_s2);
+  if (m.j2) e.a_I += orb::j2_acceleration(e.r_I, b, m.environment.earth.pole_I);
+  if (m.surface_forces_on_orbit)
+    e.a_I += e.C_BI.transpose() * (e.disturbance.aerodynamic_force_B + e.disturbance.solar_pressure_force_B) / m.mass_kg;
+
+  // wheels: drive and friction torques
+  e.h_wheels_B.setZero();
+  e.jitter_torque_B.setZero();
+  e.jitter_force_B.setZero();
+  Vec3 free_reaction_B = Vec3::Zero();  // sum over free wheels of a M_m
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const auto& p = model_.wheels[k].params;
+    const WheelBlocks& blk = wheel_blocks_[k];
+    WheelEvaluation& w = we[k];
+    w.Omega = x[static_cast<Eigen::Index>(blk.Omega)];
+    w.gamma = blk.gamma >= 0 ? x[blk.gamma] : 0.0;
+    e.h_wheels_B += (p.inertia_kgm2 * w.Omega) * p.axis_B;
+    w.demand_Nm = wheel_rotor_demand(k, w.Omega);
+    w.lagged_Nm = blk.lag >= 0 ? x[blk.lag] : w.demand_Nm;
+    w.electromagnetic_Nm = act::cogging_factor(p.cogging, w.gamma) * act::torque_speed_factor(p, w.Omega, w.lagged_Nm) * w.lagged_Nm;
+    const WheelDiscrete& ws = wheel_state_[k];
+    if (!locked(ws.mode)) {
+      w.friction_Nm = p.friction.has_dry() ? act::sliding_friction_Nm(p.friction, w.Omega, ws.direction) : p.friction.viscous_Nm_s * w.Omega;
+      w.rotor_torque_Nm = w.electromagnetic_Nm - w.friction_Nm;
+      free_reaction_B += w.rotor_torque_Nm * p.axis_B;
+    }
+    if (p.imbalance.any()) {
+      const act::ImbalanceLoad l = act::imbalance_load_B(p, w.Omega, w.gamma);
+      e.jitter_torque_B += l.torque_B;
+      e.jitter_force_B += l.force_B;
+    }
+  }
+  // body: (J - sum_free I_a a a^T) w_dot = M - w x (J w + h) - sum_free a M_m
+  const Vec3 M_B = e.disturbance.total_B + e.jitter_torque_B;
+  e.w_dot_B = J_reduced_inv_B_ * (M_B - e.w_B.cross(m.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B);
+  e.wheel_torque_B.setZero();
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const auto& p = model_.wheels[k].params;
+    WheelEvaluation& w = we[k];
+    const WheelDiscrete& ws = wheel_state_[k];
+    if (locked(ws.mode)) {
+      // The rotor turns with the body: the stator supplies I_a a.w_dot (Omega_dot = 0).
+      w.rotor_torque_Nm = p.inertia_kgm2 * p.axis_B.dot(e.w_dot_B);
+      w.Omega_dot = 0.0;
+      if (ws.mode == WheelMode::Stuck) {
+        w.friction_Nm = w.electromagnetic_Nm - w.rotor_torque_Nm;  // what static friction holds
+      } else {
+        // Held at the limit: the drive gives what holding needs against friction.
+        w.friction_Nm = p.friction.has_dry() ? act::sliding_friction_Nm(p.friction, w.Omega, sign_of(w.Omega))
+                                             : p.friction.viscous_Nm_s * w.Omega;
+        w.electromagnetic_Nm = w.rotor_torque_Nm + w.friction_Nm;
+      }
+    } else {
+      w.Omega_dot = w.rotor_torque_Nm / p.inertia_kgm2 - p.axis_B.dot(e.w_dot_B);
+    }
+    w.power_W = act::electrical_power_W(p.power, w.electromagnetic_Nm, w.Omega);
+    e.wheel_torque_B -= w.rotor_torque_Nm * p.axis_B;
+  }
+}
+
+RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot) const {
+  try {
+    evaluate(t, x, eval_, wheel_eval_);
+  } catch (const std::domain_error& err) {
+    throw IntegrationError(t, std::string("spacecraft: ") + err.what());
+  }
+  const SpacecraftEvaluation& e = eval_;
+  body_.r_I.of(xdot) = e.v_I;
+  body_.v_I.of(xdot) = e.a_I;
+  auto att_dot = body_.attitude.of(xdot);
+  models::attitude_derivative(model_.base.attitude, body_.attitude.of(x), e.w_B, att_dot);
+  body_.w_B.of(xdot) = e.w_dot_B;
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const WheelBlocks& blk = wheel_blocks_[k];
+    const WheelEvaluation& w = wheel_eval_[k];
+    xdot[static_cast<Eigen::Index>(blk.Omega)] = w.Omega_dot;
+    if (blk.gamma >= 0) xdot[blk.gamma] = w.Omega;
+    if (blk.lag >= 0) xdot[blk.lag] = (w.demand_Nm - w.lagged_Nm) / model_.wheels[k].params.drive.lag_s;
+    if (blk.energy >= 0) {
+      xdot[blk.energy] = w.power_W;
+      xdot[blk.energy + 1] = w.electromagnetic_Nm * w.Omega;
+      xdot[blk.energy + 2] = w.friction_Nm * w.Omega;
+    }
+  }
+  return RhsStatus::Ok;
+}
+
+// ---- events ------------------------------------------------------------------------------------
+
+EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
+  const EventId id = events_[i];
+  const std::string wn = id.kind >= EventKind::WheelStops && id.kind <= EventKind::WheelUnsaturates ? model_.wheels[id.index].params.name : "";
+  const std::string rn = id.kind >= EventKind::RelayOn ? model_.relays[id.index].name : "";
+  switch (id.kind) {
+    case EventKind::Ground: return {"sc.ground", Crossing::Falling};
+    case EventKind::WheelStops: return {wn + ".stops", Crossing::Falling};
+    case EventKind::WheelBreaksAway: return {wn + ".breaks_away", Crossing::Rising};
+    case EventKind::WheelOverspeed: return {wn + ".speed_limit", Crossing::Falling};
+    case EventKind::WheelUnsaturates: return {wn + ".leaves_speed_limit", Crossing::Falling};
+    case EventKind::RelayOn: return {rn + ".on", Crossing::Rising};
+    case EventKind::RelayOff: return {rn + ".off", Crossing::Either};
+    case EventKind::RelayMinOn: return {rn + ".min_on_elapsed", Crossing::Rising};
+    case EventKind::RelayApply: return {rn + ".applied", Crossing::Rising};
+  }
+  return {};
+}
+
+double SpacecraftSystem::relay_sigma(const RelayModule& r, const Vector& x) const {
+  const Mat3 C_BI = models::dcm_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
+  Mat3 C_RI = Mat3::Identity();
+  Vec3 w_RI_I = Vec3::Zero();
+  if (r.reference == Reference::OrbitalBookA) {
+    const Vec3 rr = body_.r_I.of(x), vv = body_.v_I.of(x);
+    C_RI = orb::book_a_from_inertial(rr, vv);
+    w_RI_I = orb::orbital_frame_rate_I(rr, vv);
+  }
+  const Vec3 e = control::attitude_error_B(C_BI, C_RI);
+  const Vec3 de = Vec3(body_.w_B.of(x)) - C_BI * w_RI_I;
+  return r.k1 * e[r.axis] + r.k2 * de[r.axis];
+}
+
+void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) const {
+  bool evaluated = false;
+  auto ensure = [&]() {
+    if (!evaluated) evaluate(t, x, eval_, wheel_eval_);
+    evaluated = true;
+  };
+  for (std::size_t i = 0; i < events_.size(); ++i) {
+    const EventId id = events_[i];
+    const auto ii = static_cast<Eigen::Index>(i);
+    switch (id.kind) {
+      case EventKind::Ground: {
+        const orb::CentralBody& b = model_.base.environment.body;
+        g[ii] = env::altitude_above_ellipsoid(body_.r_I.of(x), model_.base.environment.earth.pole_I, b.radius_m, b.flattening);
+        break;
+      }
+      case EventKind::WheelStops: {
+        const WheelDiscrete& ws = wheel_state_[id.index];
+        g[ii] = ws.mode == WheelMode::Free ? x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)] * ws.direction : 1.0;
+        break;
+      }
+      case EventKind::WheelBreaksAway: {
+        if (wheel_state_[id.index].mode != WheelMode::Stuck) {
+          g[ii] = -1.0;
+          break;
+        }
+        ensure();
+        const auto& f = model_.wheels[id.index].params.friction;
+        g[ii] = std::abs(wheel_eval_[id.index].friction_Nm) - act::breakaway_torque_Nm(f);
+        break;
+      }
+      case EventKind::WheelOverspeed: {
+        g[ii] = wheel_state_[id.index].mode == WheelMode::Free
+                    ? model_.wheels[id.index].params.max_speed_rad_s - std::abs(x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)])
+                    : 1.0;
+        break;
+      }
+      case EventKind::WheelUnsaturates: {
+        const WheelMode mode = wheel_state_[id.index].mode;
+        if (mode != WheelMode::SaturatedPositive && mode != WheelMode::SaturatedNegative) {
+          g[ii] = 1.0;
+          break;
+        }
+        ensure();
+        const double s = mode == WheelMode::SaturatedPositive ? 1.0 : -1.0;
+        g[ii] = s * wheel_eval_[id.index].lagged_Nm;
+        // a demand of exactly zero keeps the wheel at the limit; only a braking demand frees it
+        if (g[ii] == 0.0) g[ii] = 1e-300;
+        break;
+      }
+      case EventKind::RelayOn: {
+        const RelayModule& r = model_.relays[id.index];
+        g[ii] = relay_state_[id.index].logical == 0 ? std::abs(relay_sigma(r, x)) - r.sigma_on : -1.0;
+        break;
+      }
+      case EventKind::RelayOff: {
+        const RelayModule& r = model_.relays[id.index];
+        const RelayDiscrete& rs = relay_state_[id.index];
+        g[ii] = rs.logical != 0 ? r.sigma_off + rs.logical * relay_sigma(r, x) : -1.0;
+        break;
+      }
+      case EventKind::RelayMinOn: {
+        const RelayModule& r = model_.relays[id.index];
+        const RelayDiscrete& rs = relay_state_[id.index];
+        g[ii] = (rs.logical != 0 && r.min_on_s > 0.0 && t <= rs.t_on + r.min_on_s + 1e-9) ? t - (rs.t_on + r.min_on_s) : -1.0;
+        break;
+      }
+      case EventKind::RelayApply: {
+        const RelayDiscrete& rs = relay_state_[id.index];
+        g[ii] = rs.pending_count > 0 ? t - rs.pending_t[static_cast<std::size_t>(rs.pending_head)] : -1.0;
+        break;
+      }
+    }
+  }
+}
+
+void SpacecraftSystem::relay_switch(std::size_t k, int logical, double t) {
+  const RelayModule& r = model_.relays[k];
+  RelayDiscrete& rs = relay_state_[k];
+  rs.logical = logical;
+  rs.off_wanted = false;
+  if (logical != 0) rs.t_on = t;
+  if (r.delay_s <= 0.0) {
+    rs.applied = logical;
+    bus_[r.out_torque] = r.torque_Nm * logical;
+    bus_[r.out_state] = logical;
+    latch_commands();
+    return;
+  }
+  if (rs.pending_count == static_cast<int>(rs.pending_t.size()))
+    throw IntegrationError(t, "relay '" + r.name + "': more than 8 switchings inside its delay of " + std::to_string(r.delay_s) + " s");
+  const auto slot = static_cast<std::size_t>((rs.pending_head + rs.pending_count) % static_cast<int>(rs.pending_t.size()));
+  rs.pending_t[slot] = t + r.delay_s;
+  rs.pending_value[slot] = logical;
+  ++rs.pending_count;
+}
+
+EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) {
+  const EventId id = events_[i];
+  switch (id.kind) {
+    case EventKind::Ground: return EventOutcome::Stop;
+    case EventKind::WheelStops: {
+      WheelDiscrete& ws = wheel_state_[id.index];
+      x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)] = 0.0;
+      ws.mode = WheelMode::Stuck;
+      recompute_reduced_inertia();
+      evaluate(t, x, eval_, wheel_eval_);
+      const double held = wheel_eval_[id.index].friction_Nm;  // friction needed to hold it
+      if (std::abs(held) > act::breakaway_torque_Nm(model_.wheels[id.index].params.friction)) {
+        ws.mode = WheelMode::Free;
+        ws.direction = sign_of(held) != 0 ? sign_of(held) : -ws.direction;
+        recompute_reduced_inertia();
+      }
+      return EventOutcome::Continue;
+    }
+    case EventKind::WheelBreaksAway: {
+      WheelDiscrete& ws = wheel_state_[id.index];
+      evaluate(t, x, eval_, wheel_eval_);
+      const int s = sign_of(wheel_eval_[id.index].friction_Nm);
+      ws.mode = WheelMode::Free;
+      ws.direction = s != 0 ? s : 1;
+      recompute_reduced_inertia();
+      return EventOutcome::Continue;
+    }
+    case EventKind::WheelOverspeed: {
+      const double lim = model_.wheels[id.index].params.max_speed_rad_s;
+      double& Om = x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)];
+      const bool positive = Om > 0.0;
+      Om = positive ? lim : -lim;
+      wheel_state_[id.index].mode = positive ? WheelMode::SaturatedPositive : WheelMode::SaturatedNegative;
+      recompute_reduced_inertia();
+      return EventOutcome::Continue;
+    }
+    case EventKind::WheelUnsaturates: {
+      WheelDiscrete& ws = wheel_state_[id.index];
+      ws.direction = ws.mode == WheelMode::SaturatedPositive ? 1 : -1;
+      ws.mode = WheelMode::Free;
+      recompute_reduced_inertia();
+      return EventOutcome::Continue;
+    }
+    case EventKind::RelayOn: {
+      const double sigma = relay_sigma(model_.relays[id.index], x);
+      relay_switch(id.index, sigma > 0.0 ? -1 : 1, t);  // torque opposite to sigma (A1 step 2)
+      return EventOutcome::Continue;
+    }
+    case EventKind::RelayOff: {
+      const RelayModule& r = model_.relays[id.index];
+      RelayDiscrete& rs = relay_state_[id.index];
+      if (rs.off_wanted) {  // back above the off threshold before the minimum on-time elapsed
+        rs.off_wanted = false;
+      } else if (t >= rs.t_on + r.min_on_s - 1e-9) {
+        relay_switch(id.index, 0, t);
+      } else {
+        rs.off_wanted = true;
+      }
+      return EventOutcome::Continue;
+    }
+    case EventKind::RelayMinOn: {
+      if (relay_state_[id.index].off_wanted) relay_switch(id.index, 0, t);
+      return EventOutcome::Continue;
+    }
+    case EventKind::RelayApply: {
+      const RelayModule& r = model_.relays[id.index];
+      RelayDiscrete& rs = relay_state_[id.index];
+      const auto head = static_cast<std::size_t>(rs.pending_head);
+      rs.applied = rs.pending_value[head];
+      rs.pending_head = (rs.pending_head + 1) % static_cast<int>(rs.pending_t.size());
+      --rs.pending_count;
+      bus_[r.out_torque] = r.torque_Nm * rs.applied;
+      bus_[r.out_state] = rs.applied;
+      latch_commands();
+      return EventOutcome::Continue;
+    }
+  }
+  return EventOutcome::Continue;
+}
+
+// ---- ticks -------------------------------------------------------------------------------------
+
+double SpacecraftSystem::read(const SignalRef& r, std::size_t i) const {
+  return r.delayed ? bus_prev_[r.offset + i] : bus_[r.offset + i];
+}
+Vec3 SpacecraftSystem::read3(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2)}; }
+math::Quat SpacecraftSystem::read_quat(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2), read(r, 3)}; }
+
+void SpacecraftSystem::reference_frame(Reference ref, const SignalRef& pos, const SignalRef& vel, Mat3& C_RI, Vec3& w_RI_I) const {
+  if (ref == Reference::Inertial) {
+    C_RI.setIdentity();
+    w_RI_I.setZero();
+    return;
+  }
+  const Vec3 r = read3(pos), v = read3(vel);
+  C_RI = orb::book_a_from_inertial(r, v);
+  w_RI_I = orb::orbital_frame_rate_I(r, v);
+}
+
+void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Vector& x) {
+  const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
+  const math::Quat q = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
+  const Mat3 C_BI = math::dcm_from_quat(q);
+  env::EnvironmentNeeds needs;
+  needs.atmosphere = false;
+  const env::EnvironmentSample es = env::sample_environment(model_.base.environment, needs, t, r, v);
+  auto put = [&](std::size_t off, const auto& vecv) {
+    for (Eigen::Index i = 0; i < vecv.size(); ++i) bus_[off + static_cast<std::size_t>(i)] = vecv[i];
+  };
+  put(s.q_BI, q);
+  put(s.w_B, Vec3(body_.w_B.of(x)));
+  put(s.r_I, r);
+  put(s.v_I, v);
+  put(s.sun_B, Vec3(C_BI * es.s_I));
+  put(s.B_B, Vec3(C_BI * es.B_I));
+  Vec3 h = Vec3::Zero();
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const double Om = x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)];
+    bus_[s.wheel_speed + k] = Om;
+    h += (model_.wheels[k].params.inertia_kgm2 * Om) * model_.wheels[k].params.axis_B;
+  }
+  put(s.h_wheels_B, h);
+}
+
+void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tick*/, double t) {
+  switch (entry.type) {
+    case ModuleType::AttitudePd: {
+      const AttitudePdModule& m = model_.attitude_pds[entry.index];
+      const Mat3 C_BI = math::dcm_from_quat(read_quat(m.attitude));
+      const Vec3 w_B = read3(m.rate);
+      Mat3 C_RI;
+      Vec3 w_RI_I;
+      reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
+      Mat3 C_CI = m.C_TR * C_RI;
+      Vec3 w_CT_C = Vec3::Zero(), a_CT_C = Vec3::Zero();
+      if (m.slew) {
+        const control::SlewSample s = control::slew_sample(m.slew_profile, t - m.slew_start_s);
+        C_CI = math::dcm_from_quat(math::quat_from_axis_angle(m.slew_axis_T, s.angle)) * C_CI;
+        w_CT_C = s.rate * m.slew_axis_T;
+        a_CT_C = s.accel * m.slew_axis_T;
+      }
+      const Vec3 e = control::attitude_error_B(C_BI, C_CI);
+      const Mat3 C_BC = C_BI * C_CI.transpose();
+      const Vec3 w_C_B = C_BC * (C_CI * w_RI_I + w_CT_C);
+      Vec3 ff = Vec3::Zero();
+      if (m.gyroscopic_compensation) ff += w_B.cross(read3(m.wheel_momentum));
+      if (m.slew) ff += m.J_B * (C_BC * a_CT_C);
+      const Vec3 M = control::quaternion_pd_torque_B(m.kp, m.kd, e, w_B - w_C_B, ff);
+      for (int i = 0; i < 3; ++i) {
+        bus_[m.out_torque_B + static_cast<std::size_t>(i)] = M[i];
+        bus_[m.out_error_B + static_cast<std::size_t>(i)] = e[i];
+        bus_[m.out_rate_error_B + static_cast<std::size_t>(i)] = w_B[i] - w_C_B[i];
+      }
+      return;
+    }
+    case ModuleType::AxisPd: {
+      const AxisPdModule& m = model_.axis_pds[entry.index];
+      const Mat3 C_BI = math::dcm_from_quat(read_quat(m.attitude));
+      Mat3 C_RI;
+      Vec3 w_RI_I;
+      reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
+      const Vec3 e = control::attitude_error_B(C_BI, C_RI);
+      const Vec3 de = read3(m.rate) - C_BI * w_RI_I;
+      const double phi_n = t >= m.step_time_s - 1e-12 ? m.commanded_angle_rad : 0.0;
+      const double M = -m.k1 * (e[m.axis] - phi_n) - m.k2 * de[m.axis];  // book §4.5.1
+      bus_[m.out_torque] = M;
+      for (int i = 0; i < 3; ++i) bus_[m.out_torque_B + static_cast<std::size_t>(i)] = i == m.axis ? M : 0.0;
+      bus_[m.out_angle] = e[m.axis];
+      return;
+    }
+    case ModuleType::Tachometric: {
+      const TachometricModule& m = model_.tachometrics[entry.index];
+      const Mat3 C_BI = math::dcm_from_quat(read_quat(m.attitude));
+      Mat3 C_RI;
+      Vec3 w_RI_I;
+      reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
+      const double phi = control::attitude_error_B(C_BI, C_RI)[m.axis];
+      double& integral = tacho_integral_[entry.index];
+      const double M = control::tachometric_torque(m.k, m.T_s, m.R_s, phi, integral, read(m.wheel_speed));
+      integral += phi * model_.base_period_s * m.every_ticks;  // rectangle rule over the module's period
+      bus_[m.out_torque] = M;
+      bus_[m.out_angle] = phi;
+      bus_[m.out_integral] = integral;
+      return;
+    }
+    case ModuleType::Distribution: {
+      const DistributionModule& m = model_.distributions[entry.index];
+      auto out = dist_work_.head(static_cast<Eigen::Index>(m.wheel_count));
+      control::distribute_minimum_norm(m.pinv, read3(m.torque), m.limit_Nm, out);
+      for (std::size_t i = 0; i < m.wheel_count; ++i) bus_[m.out_wheel_torque + i] = out[static_cast<Eigen::Index>(i)];
+      return;
+    }
+  }
+}
+
+void SpacecraftSystem::latch_commands() {
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const WheelComponent& w = model_.wheels[k];
+    if (!w.command.wired()) continue;
+    double c = read(w.command);
+    // limits at the latch: the drive cannot be asked for more than it has
+    if (w.params.mode == act::WheelCommandMode::Speed) {
+      c = std::clamp(c, -w.params.max_speed_rad_s, w.params.max_speed_rad_s);
+    } else {
+      const double lim = w.params.drive.max_torque_Nm / w.params.drive.gain;
+      c = std::clamp(c, -lim, lim);
+    }
+    wheel_state_[k].command = c;
+  }
+}
+
+void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
+  if (model_.wheels.empty()) return;
+  bool changed = false;
+  for (int pass = 0; pass < 2; ++pass) {
+    evaluate(t, x, eval_, wheel_eval_);
+    changed = false;
+    for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+      const auto& p = model_.wheels[k].params;
+      WheelDiscrete& ws = wheel_state_[k];
+      const WheelEvaluation& w = wheel_eval_[k];
+      if (ws.mode == WheelMode::Free && p.friction.has_dry() && w.Omega == 0.0) {
+        // at rest with dry friction: stuck unless the drive overcomes breakaway
+        ws.mode = WheelMode::Stuck;
+        changed = true;
+      } else if (ws.mode == WheelMode::Stuck) {
+        if (std::abs(w.friction_Nm) > act::breakaway_torque_Nm(p.friction)) {
+          ws.mode = WheelMode::Free;
+          ws.direction = sign_of(w.friction_Nm) != 0 ? sign_of(w.friction_Nm) : 1;
+          changed = true;
+        }
+      } else if (ws.mode == WheelMode::SaturatedPositive || ws.mode == WheelMode::SaturatedNegative) {
+        const double s = ws.mode == WheelMode::SaturatedPositive ? 1.0 : -1.0;
+        if (s * w.lagged_Nm < 0.0) {
+          ws.direction = static_cast<int>(s);
+          ws.mode = WheelMode::Free;
+          changed = true;
+        }
+      }
+    }
+    if (changed) recompute_reduced_inertia();
+    if (!changed) break;
+  }
+}
+
+void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vector& x) {
+  // 1. renormalise the attitude (a handling point)
+  if (model_.renormalize_at_tick) {
+    auto att = body_.attitude.of(x);
+    models::normalize_attitude(model_.base.attitude, att);
+  }
+  // 2. previous-tick values for declared one-tick delays
+  if (model_.any_delayed_input) std::copy(bus_.begin(), bus_.end(), bus_prev_.begin());
+  // 3. sensors
+  for (const TruthSensor& s : model_.truth_sensors)
+    if (tick % s.every_ticks == 0) run_truth_sensor(s, t, x);
+  // 4. flight software in the declared order
+  for (const ScheduleEntry& e : model_.schedule) {
+    const int every = e.type == ModuleType::AttitudePd    ? model_.attitude_pds[e.index].every_ticks
+                      : e.type == ModuleType::AxisPd      ? model_.axis_pds[e.index].every_ticks
+                      : e.type == ModuleType::Tachometric ? model_.tachometrics[e.index].every_ticks
+                                                          : model_.distributions[e.index].every_ticks;
+    if (tick % every == 0) run_module(e, tick, t);
+  }
+  // 5. commands latched, wheel modes settled
+  latch_commands();
+  settle_wheel_modes(t, x);
+}
+
+// ---- outputs and invariants ----------------------------------------------------------------------
+
+Mat3 SpacecraftSystem::attitude_dcm(const Vector& x) const {
+  return models::dcm_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
+}
+
+double SpacecraftSystem::rotational_kinetic_energy(const Vector& x) const {
+  const Vec3 w = body_.w_B.of(x);
+  double T = 0.5 * w.dot(model_.base.rigid.J_B * w);
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const auto& p = model_.wheels[k].params;
+    const double Om = x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)];
+    T += p.inertia_kgm2 * Om * (p.axis_B.dot(w) + 0.5 * Om);
+  }
+  return T;
+}
+
+Vec3 SpacecraftSystem::attitude_momentum_I(const Vector& x) const {
+  const Vec3 w = body_.w_B.of(x);
+  Vec3 H = model_.base.rigid.J_B * w;
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const auto& p = model_.wheels[k].params;
+    H += (p.inertia_kgm2 * x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)]) * p.axis_B;
+  }
+  return attitude_dcm(x).transpose() * H;
+}
+
+std::array<double, 3> SpacecraftSystem::wheel_energy(const Vector& x, std::size_t k) const {
+  const int e = wheel_blocks_[k].energy;
+  if (e < 0) return {0.0, 0.0, 0.0};
+  return {x[e], x[e + 1], x[e + 2]};
+}
+
+bool SpacecraftSystem::has_invariants() const {
+  const auto& s = model_.base.torques;
+  if (s.gravity_gradient || s.aerodynamic || s.solar_pressure || s.magnetic || model_.base.j2 || model_.base.surface_forces_on_orbit)
+    return false;
+  for (const WheelComponent& w : model_.wheels) {
+    if (w.params.imbalance.any()) return false;
+    // without the energy states the motors' work is not known
+    if (!model_.energy_accounting) return false;
+  }
+  return true;
+}
+
+double SpacecraftSystem::energy(double, const Vector& x) const {
+  const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
+  double E = model_.base.mass_kg * (0.5 * v.squaredNorm() - model_.base.environment.body.mu_m3_s2 / r.norm()) + rotational_kinetic_energy(x);
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const auto en = wheel_energy(x, k);
+    E += -en[1] + en[2];  // less the motors' work, plus what friction dissipated
+  }
+  return E;
+}
+
+Eigen::Vector3d SpacecraftSystem::angular_momentum_I(double, const Vector& x) const {
+  const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
+  return model_.base.mass_kg * r.cross(v) + attitude_momentum_I(x);
+}
+
+void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
+  evaluate(t, x, eval_, wheel_eval_);
+  const SpacecraftEvaluation& e = eval_;
+  Eigen::Index k = 0;
+  auto put3 = [&](const Vec3& v) {
+    y.segment<3>(k) = v;
+    k += 3;
+  };
+  put3(e.r_I);
+  put3(e.v_I);
+  const orb::CentralBody& b = model_.base.environment.body;
+  y[k++] = env::altitude_above_ellipsoid(e.r_I, model_.base.environment.earth.pole_I, b.radius_m, b.flattening);
+  y.segment<4>(k) = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
+  k += 4;
+  put3(e.w_B);
+  const Mat3 C_AI = orb::book_a_from_inertial(e.r_I, e.v_I);
+  const math::KrylovAngles a = math::krylov_from_dcm(e.C_BI * C_AI.transpose());
+  y[k++] = a.roll_phi;
+  y[k++] = a.yaw_psi;
+  y[k++] = a.pitch_theta;
+  put3(e.disturbance.total_B);
+  put3(e.disturbance.gravity_gradient_B);
+  put3(e.wheel_torque_B);
+  put3(e.jitter_torque_B);
+  put3(e.jitter_force_B);
+  put3(e.h_wheels_B);
+  const Vec3 H_I = attitude_momentum_I(x);
+  put3(H_I);
+  y[k++] = H_I.norm();
+  y[k++] = rotational_kinetic_energy(x);
+  double P = 0.0;
+  for (const WheelEvaluation& w : wheel_eval_) P += w.power_W;
+  y[k++] = P;
+  env::EnvironmentNeeds needs;
+  needs.atmosphere = false;
+  const env::EnvironmentSample es = env::sample_environment(model_.base.environment, needs, t, e.r_I, e.v_I);
+  put3(e.C_BI * es.s_I);
+  put3(e.C_BI * es.B_I);
+  for (std::size_t i = 0; i < model_.wheels.size(); ++i) {
+    const auto& p = model_.wheels[i].params;
+    const WheelEvaluation& w = wheel_eval_[i];
+    y[k++] = w.Omega;
+    y[k++] = p.inertia_kgm2 * w.Omega;
+    y[k++] = -w.rotor_torque_Nm;
+    y[k++] = wheel_state_[i].command;
+    y[k++] = w.electromagnetic_Nm;
+    y[k++] = w.friction_Nm;
+    y[k++] = w.power_W;
+    y[k++] = static_cast<double>(wheel_state_[i].mode);
+    if (model_.energy_accounting) {
+      const auto en = wheel_energy(x, i);
+      for (double v : en) y[k++] = v;
+    }
+  }
+  for (const RelayModule& r : model_.relays) {
+    const double sigma = relay_sigma(r, x);
+    y[k++] = sigma;
+    // angle and rate: sigma's parts
+    const Mat3 C_BI = attitude_dcm(x);
+    Mat3 C_RI = Mat3::Identity();
+    Vec3 w_RI_I = Vec3::Zero();
+    if (r.reference == Reference::OrbitalBookA) {
+      C_RI = C_AI;
+      w_RI_I = orb::orbital_frame_rate_I(e.r_I, e.v_I);
+    }
+    y[k++] = control::attitude_error_B(C_BI, C_RI)[r.axis];
+    y[k++] = (e.w_B - C_BI * w_RI_I)[r.axis];
+  }
+  for (const Slot& s : model_.slots)
+    for (std::size_t i = 0; i < s.size; ++i) y[k++] = bus_[s.offset + i];
+}
+
+}  // namespace kosmodyn::sim::spacecraft

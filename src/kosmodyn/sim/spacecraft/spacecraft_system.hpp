@@ -1,0 +1,184 @@
+#pragma once
+// The spacecraft assembly as one HybridSystem (sim/system.hpp).
+//
+// State blocks: "sc.r_I", "sc.v_I", "sc.q_BI" (or "sc.C_BI"), "sc.w_B", then per wheel <w>:
+// "<w>.Omega" (speed relative to the body), "<w>.gamma" (rotor angle, with cogging or imbalance),
+// "<w>.torque_lag" (the drive's lagged torque, with a lag), "<w>.energy" (electrical energy drawn,
+// motor work on the rotor, friction work; with energy accounting).
+//
+// Right-hand side, one fixed pipeline over the component arrays (no virtual call, no allocation):
+//   kinematics (C_BI) -> environment -> disturbance torques -> wheels' drive and friction torques
+//   -> body (w_dot, with the free wheels' axial inertia removed) -> wheels' derivatives
+//   -> attitude kinematics and orbit.
+// A wheel is free (Omega integrated) or locked to the body (stuck by dry friction at Omega = 0, or
+// held at its speed limit): a locked wheel's rotor is part of the body until a located event frees it.
+//
+// One flight-software clock (period base_period_s). At each tick, in this documented order:
+//   1. the attitude is renormalised (a handling point, never inside the right-hand side);
+//   2. the bus is copied to the previous-tick buffer (for inputs with a declared one-tick delay);
+//   3. sensors due at this tick sample the truth;
+//   4. modules due at this tick run in the order of `flight_software`;
+//   5. the wheels latch their commands (limits applied at the latch) and their modes settle.
+// Relays are continuous: their switchings and delays are located events (typed ids below).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "kosmodyn/sim/spacecraft/spacecraft_model.hpp"
+#include "kosmodyn/sim/state_layout.hpp"
+#include "kosmodyn/sim/system.hpp"
+
+namespace kosmodyn::sim::spacecraft {
+
+/// How a wheel moves relative to the body.
+enum class WheelMode : std::uint8_t { Free, Stuck, SaturatedPositive, SaturatedNegative };
+
+/// Events, dispatched by these ids (never by name).
+enum class EventKind : std::uint8_t {
+  Ground,          ///< altitude 0: the run stops
+  WheelStops,      ///< a free wheel with dry friction reaches Omega = 0
+  WheelBreaksAway, ///< a stuck wheel's drive torque exceeds the breakaway torque
+  WheelOverspeed,  ///< a free wheel reaches its speed limit
+  WheelUnsaturates,///< a saturated wheel's drive demands a slower speed
+  RelayOn,         ///< |sigma| reaches sigma_on (relay off)
+  RelayOff,        ///< |sigma| falls to sigma_off (relay on)
+  RelayMinOn,      ///< the minimum on-time has elapsed
+  RelayApply,      ///< a switching reaches the actuator after the delay
+};
+struct EventId {
+  EventKind kind;
+  std::uint32_t index;  ///< wheel or relay index
+};
+
+/// What one evaluation computes (derivatives, outputs and events use the same function).
+struct SpacecraftEvaluation {
+  Vec3 r_I = Vec3::Zero(), v_I = Vec3::Zero(), w_B = Vec3::Zero(), w_dot_B = Vec3::Zero(), a_I = Vec3::Zero();
+  Mat3 C_BI = Mat3::Identity();
+  models::environment::EnvironmentSample env;
+  models::disturbances::DisturbanceBreakdown disturbance;
+  Vec3 h_wheels_B = Vec3::Zero();       ///< wheels' momentum relative to the body
+  Vec3 wheel_torque_B = Vec3::Zero();   ///< sum of the wheels' torques on the body
+  Vec3 jitter_torque_B = Vec3::Zero(), jitter_force_B = Vec3::Zero();
+};
+
+/// Per-wheel results of an evaluation.
+struct WheelEvaluation {
+  double Omega = 0, gamma = 0;
+  double demand_Nm = 0;      ///< M(u) on the rotor (before the lag)
+  double lagged_Nm = 0;      ///< the torque after the lag (= demand without lag)
+  double electromagnetic_Nm = 0;  ///< M_e on the rotor
+  double friction_Nm = 0;    ///< M_f opposing the rotor (for a stuck wheel: what friction holds)
+  double rotor_torque_Nm = 0;  ///< M_m = M_e - M_f on the rotor; the body gets -M_m a
+  double Omega_dot = 0;
+  double power_W = 0;
+};
+
+class SpacecraftSystem final : public HybridSystem {
+ public:
+  explicit SpacecraftSystem(SpacecraftModel model);
+
+  const SpacecraftModel& model() const { return model_; }
+  const StateLayout& layout() const { return layout_; }
+
+  /// Initial state from an orbit state, attitude q_BI and body rate w_B (wheels at their
+  /// initial speeds). Also resets the discrete state (bus, modes, memories).
+  Vector initial_state(const models::orbit::CartesianState& orbit, const math::Quat& q_BI, const Vec3& w_B);
+
+  std::size_t state_size() const override { return layout_.size(); }
+  std::string state_name(std::size_t i) const override { return layout_.state_name(i); }
+  void absolute_tolerance_scale(Vector& scale) const override { layout_.absolute_tolerance_scale(scale); }
+  RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
+
+  std::size_t event_count() const override { return events_.size(); }
+  EventDecl event_decl(std::size_t i) const override;
+  void event_functions(double t, const Vector& x, Vector& g) const override;
+  EventOutcome handle_event(std::size_t i, double t, Vector& x) override;
+  const std::vector<EventId>& event_ids() const { return events_; }
+
+  std::size_t sample_clock_count() const override { return has_clock_ ? 1u : 0u; }
+  SampleClockDecl sample_clock(std::size_t) const override { return {"fsw", model_.base_period_s}; }
+  void on_sample(std::size_t k, std::int64_t tick, double t, Vector& x) override;
+
+  std::vector<SignalDecl> signals() const override { return signals_; }
+  void outputs(double t, const Vector& x, Vector& y) const override;
+
+  /// Invariants hold with no torque from outside (no disturbance, no J2, no surface force) and no
+  /// friction: then E = m (v^2/2 - mu/r) + T_rot - W_motor (kinetic energy less the motors' work,
+  /// when energy accounting is on) and H_I = m r x v + C_IB (J w + h).
+  bool has_invariants() const override;
+  double energy(double t, const Vector& x) const override;
+  Eigen::Vector3d angular_momentum_I(double t, const Vector& x) const override;
+
+  // ---- views ---------------------------------------------------------------------------------
+  math::Mat3 attitude_dcm(const Vector& x) const;
+  /// The body's rotational kinetic energy with the wheels: 0.5 w.J w + w.h + 0.5 sum I_a Omega^2.
+  double rotational_kinetic_energy(const Vector& x) const;
+  /// H_I = C_IB (J w + h) about the centre of mass [N m s].
+  Vec3 attitude_momentum_I(const Vector& x) const;
+  WheelMode wheel_mode(std::size_t k) const { return wheel_state_[k].mode; }
+  const std::vector<double>& bus() const { return bus_; }
+  /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
+  std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
+
+  /// The pipeline as a function (for tests). `wheels` must have one entry per wheel.
+  void evaluate(double t, const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& wheels) const;
+
+ private:
+  struct WheelBlocks {
+    std::size_t Omega = 0;
+    int gamma = -1, lag = -1, energy = -1;
+  };
+  struct WheelDiscrete {
+    WheelMode mode = WheelMode::Free;
+    int direction = 1;       ///< sign of the motion for Coulomb friction while free
+    double command = 0.0;    ///< latched command
+  };
+  struct RelayDiscrete {
+    int logical = 0;          ///< relay output r in {-1, 0, +1} (torque opposite to sigma)
+    int applied = 0;          ///< what the actuator sees (after the delay)
+    double t_on = -1e300;     ///< when the current pulse started
+    bool off_wanted = false;  ///< sigma asked for off before the minimum on-time
+    // pending applications (switchings in the delay line), FIFO
+    std::array<double, 8> pending_t{};
+    std::array<int, 8> pending_value{};
+    int pending_head = 0, pending_count = 0;
+  };
+
+  void build_layout_and_signals();
+  void recompute_reduced_inertia();
+  void latch_commands();
+  void settle_wheel_modes(double t, const Vector& x);
+  void run_truth_sensor(const TruthSensor& s, double t, const Vector& x);
+  void run_module(const ScheduleEntry& e, std::int64_t tick, double t);
+  double read(const SignalRef& r, std::size_t i = 0) const;
+  Vec3 read3(const SignalRef& r) const;
+  math::Quat read_quat(const SignalRef& r) const;
+  /// Reference frame C_RI and its rate in inertial axes from the position and velocity inputs.
+  void reference_frame(Reference ref, const SignalRef& pos, const SignalRef& vel, Mat3& C_RI, Vec3& w_RI_I) const;
+  /// Relay signal sigma and the angle, rate from the true state.
+  double relay_sigma(const RelayModule& r, const Vector& x) const;
+  void relay_switch(std::size_t k, int logical, double t);
+  double wheel_rotor_demand(std::size_t k, double Omega) const;
+
+  SpacecraftModel model_;
+  StateLayout layout_;
+  OrbitAttitudeBlocks body_;
+  std::vector<WheelBlocks> wheel_blocks_;
+  std::vector<SignalDecl> signals_;
+  std::vector<EventId> events_;
+  bool has_clock_ = false;
+
+  // discrete state (changes at ticks and events only)
+  std::vector<double> bus_, bus_prev_;
+  std::vector<WheelDiscrete> wheel_state_;
+  std::vector<RelayDiscrete> relay_state_;
+  std::vector<double> tacho_integral_;
+  Mat3 J_reduced_inv_B_ = Mat3::Identity();  ///< (J - sum_free I_a a a^T)^-1
+
+  // workspace (one system per thread)
+  mutable SpacecraftEvaluation eval_;
+  mutable std::vector<WheelEvaluation> wheel_eval_;
+  mutable Eigen::VectorXd dist_work_;
+};
+
+}  // namespace kosmodyn::sim::spacecraft
