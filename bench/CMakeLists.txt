@@ -2,4 +2,5 @@ file(GLOB KOSMODYN_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 if(KOSMODYN_BENCH_SOURCES)
   add_executable(kosmodyn_bench ${KOSMODYN_BENCH_SOURCES})
   target_link_libraries(kosmodyn_bench PRIVATE kosmodyn_core benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(kosmodyn_bench PRIVATE KOSMODYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

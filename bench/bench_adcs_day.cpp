@@ -35,3 +35,46 @@ void BM_AdcsDayBaselineOrbit(benchmark::State& state) {
 BENCHMARK(BM_AdcsDayBaselineOrbit)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// ---- the same day through the general assembly (scenarios/acs/adcs_day.yaml) --------------------
+
+#include "kosmodyn/scenario/spacecraft_scenario.hpp"
+#include "kosmodyn/sim/simulate.hpp"
+
+namespace {
+
+/// Keeps the state on the output grid (every 10 s), as the baseline keeps its rows.
+class GridKeeper final : public kosmodyn::sim::Observer {
+ public:
+  explicit GridKeeper(std::size_t rows) { x_.reserve(rows); }
+  void observe(double, const kosmodyn::sim::Vector& x, kosmodyn::sim::OutputReason reason) override {
+    if (reason == kosmodyn::sim::OutputReason::Grid) x_.push_back(x[0]);
+  }
+  double last() const { return x_.empty() ? 0.0 : x_.back(); }
+
+ private:
+  std::vector<double> x_;
+};
+
+void run_assembly(benchmark::State& state, double duration_s) {
+  kosmodyn::sim::RunOptions options;
+  const kosmodyn::scenario::SpacecraftSetup setup =
+      kosmodyn::scenario::load_spacecraft_file(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/adcs_day.yaml", &options);
+  options.t_final_s = duration_s;
+  for (auto _ : state) {
+    kosmodyn::sim::spacecraft::SpacecraftSystem system(setup.model);
+    const kosmodyn::sim::Vector x0 = system.initial_state(setup.orbit, setup.q_BI, setup.w_B);
+    GridKeeper keeper(static_cast<std::size_t>(duration_s / options.output_interval_s) + 2);
+    const kosmodyn::sim::RunResult r = kosmodyn::sim::simulate(system, x0, options, {&keeper});
+    benchmark::DoNotOptimize(keeper.last());
+    benchmark::DoNotOptimize(r.x_end.data());
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(std::round(duration_s / options.integrator.fixed_step_s), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+/// The ADCS day through the assembly: the ratio to BM_AdcsDayBaseline is the cost of generality.
+void BM_AdcsDayAssembly(benchmark::State& state) { run_assembly(state, 86400.0); }
+BENCHMARK(BM_AdcsDayAssembly)->Unit(benchmark::kMillisecond);
+
+}  // namespace

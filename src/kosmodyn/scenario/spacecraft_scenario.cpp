@@ -193,6 +193,22 @@ const FieldTable<WheelSpec>& wheel_table() {
   return t;
 }
 
+struct ConstantTorqueSpec {
+  std::string name;
+  Eigen::Vector3d torque_B{0, 0, 0}, torque_I{0, 0, 0};
+};
+const FieldTable<ConstantTorqueSpec>& constant_torque_table() {
+  static const FieldTable<ConstantTorqueSpec> t{
+      "constant_torque",
+      "A constant external torque from t = 0 (the book's step disturbance M_B, §4.5.1), in body and/or inertial axes.",
+      {
+          text(&ConstantTorqueSpec::name, "name", required, "Component name"),
+          vec3(&ConstantTorqueSpec::torque_B, "torque_B", dim::torque, Eigen::Vector3d::Zero(), "Torque in body axes"),
+          vec3(&ConstantTorqueSpec::torque_I, "torque_I", dim::torque, Eigen::Vector3d::Zero(), "Torque in inertial axes"),
+      }};
+  return t;
+}
+
 struct TruthSpec {
   std::string name;
   std::optional<double> period;
@@ -366,6 +382,26 @@ const FieldTable<DistSpec>& dist_table() {
   return t;
 }
 
+struct ProfileSpec {
+  std::string name, unit = "N m";
+  std::optional<double> period, final;
+  double initial = 0, step_time = 0;
+};
+const FieldTable<ProfileSpec>& profile_table() {
+  static const FieldTable<ProfileSpec> t{
+      "command_profile",
+      "A test signal: `initial` until step_time, then `final` (e.g. a wheel's torque or speed command). Output value.",
+      {
+          text(&ProfileSpec::name, "name", required, "Component name"),
+          optional_quantity(&ProfileSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          choice(&ProfileSpec::unit, "unit", {"N m", "rad/s"}, "N m", "Unit of the signal: a torque or a wheel speed (values in SI)"),
+          quantity(&ProfileSpec::initial, "initial", dim::none, 0.0, Range{}, "Value before step_time (SI)"),
+          optional_quantity(&ProfileSpec::final, "final", dim::none, Range{}, "Value from step_time (SI; default: initial)"),
+          quantity(&ProfileSpec::step_time, "step_time", dim::time, 0.0, Range::non_negative(), "Time of the step"),
+      }};
+  return t;
+}
+
 struct RelaySpec {
   std::string name, reference = "inertial", axis = "x";
   double k1 = 1, k2 = 0, sigma_on = 0, sigma_off = 0, delay = 0, min_on = 0, torque = 0;
@@ -446,7 +482,8 @@ class TypedListDoc final : public TableDoc {
 };
 
 const TypedListDoc& actuators_doc() {
-  static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.", {&wheel_table()}};
+  static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.",
+                                {&wheel_table(), &constant_torque_table()}};
   return d;
 }
 const TypedListDoc& sensors_doc() {
@@ -456,7 +493,7 @@ const TypedListDoc& sensors_doc() {
 const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
-                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table()}};
+                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table()}};
   return d;
 }
 
@@ -472,7 +509,7 @@ class SpacecraftKindDoc final : public TableDoc {
   std::vector<FieldDoc> field_docs() const override {
     std::vector<FieldDoc> out = orbit_attitude_kind().table->field_docs();
     for (const FieldDoc& f : extra_table().field_docs()) out.push_back(f);
-    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel)", &actuators_doc()});
+    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque)", &actuators_doc()});
     out.push_back(FieldDoc{"sensors", "list", "", "", "empty", "Sensors (truth)", &sensors_doc()});
     out.push_back(FieldDoc{"flight_software", "list", "", "", "empty", "Flight-software modules in tick order", &fsw_doc()});
     return out;
@@ -643,9 +680,19 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   Assembler as(m);
-  const std::vector<Element> actuators = typed_elements(root, "actuators", {"reaction_wheel"});
+  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque"});
+  std::vector<Element> actuators;  // the wheels, in order
+  for (const Element& e : all_actuators) {
+    if (e.type == "reaction_wheel") {
+      actuators.push_back(e);
+      continue;
+    }
+    const ConstantTorqueSpec s = constant_torque_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    m.constant_torques.push_back({s.name, s.torque_B, s.torque_I});
+  }
   const std::vector<Element> sensors = typed_elements(root, "sensors", {"truth"});
-  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay"});
+  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile"});
 
   // actuators: parameters now, wiring after every slot exists
   std::vector<WheelSpec> wheel_specs;
@@ -837,6 +884,18 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       m.schedule.push_back({sc::ModuleType::Distribution, m.distributions.size()});
       m.distributions.push_back(d);
       dist_specs.push_back(s);
+    } else if (e.type == "command_profile") {
+      const ProfileSpec s = profile_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::CommandProfileModule cp;
+      cp.name = s.name;
+      cp.every_ticks = as.every_ticks(s.period, e.node);
+      cp.initial = s.initial;
+      cp.final = s.final.value_or(s.initial);
+      cp.step_time_s = s.step_time;
+      cp.out_value = as.add_slot(s.name, "value", s.unit, "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::CommandProfile, m.command_profiles.size()});
+      m.command_profiles.push_back(cp);
     } else {
       const RelaySpec s = relay_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -912,15 +971,15 @@ class SpacecraftMonitor final : public sim::Observer {
  public:
   explicit SpacecraftMonitor(const sc::SpacecraftSystem& sys, double t_final) : sys_(sys), t_final_(t_final) {
     max_speed_.assign(sys.model().wheels.size(), 0.0);
+    for (const auto& w : sys.model().wheels) omega_offset_.push_back(sys.layout().block(w.params.name + ".Omega").offset);
     max_err_half_.assign(sys.model().attitude_pds.size(), 0.0);
   }
   void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
     if (reason == sim::OutputReason::EventBefore) return;
     const auto& m = sys_.model();
-    const auto& layout = sys_.layout();
     Vec3 h = Vec3::Zero();
     for (std::size_t k = 0; k < m.wheels.size(); ++k) {
-      const double Om = x[static_cast<Eigen::Index>(layout.block(m.wheels[k].params.name + ".Omega").offset)];
+      const double Om = x[static_cast<Eigen::Index>(omega_offset_[k])];
       max_speed_[k] = std::max(max_speed_[k], std::abs(Om));
       h += (m.wheels[k].params.inertia_kgm2 * Om) * m.wheels[k].params.axis_B;
     }
@@ -938,8 +997,11 @@ class SpacecraftMonitor final : public sim::Observer {
     nlohmann::json wheels = nlohmann::json::array();
     for (std::size_t k = 0; k < m.wheels.size(); ++k) {
       const auto& p = m.wheels[k].params;
-      nlohmann::json w{{"name", p.name}, {"max_abs_speed_rad_s", max_speed_[k]}, {"speed_limit_rad_s", p.max_speed_rad_s},
-                       {"max_speed_fraction", max_speed_[k] / p.max_speed_rad_s}};
+      nlohmann::json w{{"name", p.name}, {"max_abs_speed_rad_s", max_speed_[k]}};
+      if (std::isfinite(p.max_speed_rad_s)) {
+        w["speed_limit_rad_s"] = p.max_speed_rad_s;
+        w["max_speed_fraction"] = max_speed_[k] / p.max_speed_rad_s;
+      }
       if (m.energy_accounting && r.x_end.size() == static_cast<Eigen::Index>(sys_.state_size())) {
         const auto en = sys_.wheel_energy(r.x_end, k);
         w["electrical_energy_J"] = en[0];
@@ -966,6 +1028,7 @@ class SpacecraftMonitor final : public sim::Observer {
   const sc::SpacecraftSystem& sys_;
   double t_final_;
   std::vector<double> max_speed_, max_err_half_;
+  std::vector<std::size_t> omega_offset_;
   double max_h_ = 0.0;
   Vec3 final_h_ = Vec3::Zero();
 };

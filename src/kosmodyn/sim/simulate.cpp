@@ -49,6 +49,8 @@ class HybridLoop {
     ref_sign_.assign(ne, 0);
     settle_.assign(ne, 0);
     search_from_.assign(ne, 0.0);
+    fired_.reserve(ne);
+    fired_from_.assign(ne, 0);
     const std::size_t nc = system.sample_clock_count();
     for (std::size_t k = 0; k < nc; ++k) {
       const SampleClockDecl clock = system.sample_clock(k);
@@ -60,7 +62,13 @@ class HybridLoop {
     next_tick_.assign(nc, 0);
   }
 
+  /// The event records get their names once, at the end (the event path does not allocate).
+  void name_events(RunResult& result) const {
+    for (EventRecord& e : result.events) e.name = decls_[e.index].name;
+  }
+
   void run(const Vector& x0, RunResult& result) {
+    result.events.reserve(256);
     t_ = opt_.t0_s;
     x_ = x0;
     try {
@@ -79,12 +87,14 @@ class HybridLoop {
       // recorder refusing a non-finite signal), so rows later than t_ may already be out:
       // a Final row at t_ would then go back in time. Report Final only when it does not.
       if (!notified_ || t_ >= last_notified_t_) notify(t_, x_, OutputReason::Final);
+      name_events(result);
       return;
     }
     result.t_end_s = t_;
     result.x_end = x_;
     result.stats = stepper_->stats();
     notify(t_, x_, OutputReason::Final);
+    name_events(result);
   }
 
  private:
@@ -187,13 +197,15 @@ class HybridLoop {
   }
 
   bool fire_events(double t_star, RunResult& result) {
-    Vector x_star;
+    // No allocation on this path (a relay may switch thousands of times): the buffers are
+    // members, and an event's record gets its name only when the run ends.
+    Vector& x_star = x_star_;
     stepper_->interpolate(t_star, x_star);
     emit_grid(t_star, &x_star);
     evaluate_events(t_star, x_star, g_tmp_);
-    std::vector<std::size_t> fired;
+    fired_.clear();
     for (std::size_t i = 0; i < decls_.size(); ++i) {
-      if (t_star > search_from_[i] && leaves_reference(i, g_tmp_[static_cast<Eigen::Index>(i)])) fired.push_back(i);
+      if (t_star > search_from_[i] && leaves_reference(i, g_tmp_[static_cast<Eigen::Index>(i)])) fired_.push_back(i);
     }
     // Zeno guard: events piling up at one instant.
     if (t_star - last_event_t_ <= opt_.event_time_tolerance_s) {
@@ -201,28 +213,28 @@ class HybridLoop {
         throw IntegrationError(t_star, format("%d events within %.3g s of each other (last: '%s'); "
                                               "Zeno behaviour or a chattering switch",
                                               events_in_a_row_, opt_.event_time_tolerance_s,
-                                              fired.empty() ? "?" : decls_[fired.front()].name.c_str()));
+                                              fired_.empty() ? "?" : decls_[fired_.front()].name.c_str()));
       }
     } else {
       events_in_a_row_ = 0;
     }
     last_event_t_ = t_star;
 
-    std::vector<int> fired_from(decls_.size(), 0);
-    for (std::size_t i : fired) fired_from[i] = ref_sign_[i];
+    std::fill(fired_from_.begin(), fired_from_.end(), 0);
+    for (std::size_t i : fired_) fired_from_[i] = ref_sign_[i];
     bool stop = false;
-    for (std::size_t i : fired) {
+    for (std::size_t i : fired_) {
       notify(t_star, x_star, OutputReason::EventBefore);
       if (sys_.handle_event(i, t_star, x_star) == EventOutcome::Stop) stop = true;
       detail::require_finite(sys_, t_star, x_star, "value after the event handler");
       notify(t_star, x_star, OutputReason::EventAfter);
-      result.events.push_back(EventRecord{t_star, i, decls_[i].name});
+      result.events.push_back(EventRecord{t_star, i, {}});
     }
     t_ = t_star;
     x_ = x_star;
     if (stop) return true;
     if (has_tick_at(t_)) run_ticks();
-    if (before_end(t_)) restart(&fired_from);
+    if (before_end(t_)) restart(&fired_from_);
     return false;
   }
 
@@ -328,6 +340,9 @@ class HybridLoop {
   std::vector<int> ref_sign_;  // sign of g on the current side; 0 = at zero, not yet left
   std::vector<char> settle_;   // reference sign still to be taken (after a restart)
   std::vector<double> search_from_;  // start of the crossing search in the current step
+  std::vector<std::size_t> fired_;   // events firing at the current instant
+  std::vector<int> fired_from_;      // the sign each came from (0 for the others)
+  Vector x_star_;                    // the state at a located event
   double settle_until_ = 0.0;
   /// The settle window after a restart, in event-time tolerances: long enough for a function
   /// whose handler reversed it (overshoot <= tol |g'|) to get back over zero even when the

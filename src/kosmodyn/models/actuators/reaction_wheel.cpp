@@ -72,14 +72,7 @@ void validate(ReactionWheelParams& w) {
   w.e2_B = w.axis_B.cross(w.e1_B);
 }
 
-double input_characteristic_Nm(const WheelDriveParams& d, double u_Nm) {
-  const double m = d.gain * u_Nm;
-  if (std::abs(m) < d.threshold_Nm) return 0.0;
-  return std::clamp(m, -d.max_torque_Nm, d.max_torque_Nm);
-}
-
-double torque_speed_factor(const ReactionWheelParams& w, double Omega, double M_demand) {
-  if (w.drive.curve == TorqueSpeedCurve::None || M_demand * Omega <= 0.0) return 1.0;
+double torque_speed_factor_curve(const ReactionWheelParams& w, double Omega) {
   const double s = std::abs(Omega);
   if (w.drive.curve == TorqueSpeedCurve::Linear) {
     if (s <= w.drive.knee_speed_rad_s) return 1.0;
@@ -94,8 +87,7 @@ double torque_speed_factor(const ReactionWheelParams& w, double Omega, double M_
   return k[i - 1] + f * (k[i] - k[i - 1]);
 }
 
-double cogging_factor(const WheelCoggingParams& c, double gamma) {
-  if (c.amplitude == 0.0) return 1.0;
+double cogging_factor_sine(const WheelCoggingParams& c, double gamma) {
   return 1.0 + c.amplitude * std::sin(static_cast<double>(c.pole_pairs) * gamma);
 }
 

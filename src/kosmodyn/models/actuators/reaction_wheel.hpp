@@ -118,14 +118,25 @@ void validate(ReactionWheelParams& w);
 
 /// The input characteristic M(u) of the drive (book Fig. 4.10, §4.3 item 1): k_M u saturated at
 /// max_torque, zero below threshold. In the rotor's sign: u is the torque demanded on the rotor.
-double input_characteristic_Nm(const WheelDriveParams& d, double u_Nm);
+inline double input_characteristic_Nm(const WheelDriveParams& d, double u_Nm) {
+  const double m = d.gain * u_Nm;
+  if (m < d.threshold_Nm && m > -d.threshold_Nm) return 0.0;
+  return m > d.max_torque_Nm ? d.max_torque_Nm : (m < -d.max_torque_Nm ? -d.max_torque_Nm : m);
+}
 
 /// k(Omega) for a demanded rotor torque M: the back-EMF limit acts only when the torque would
 /// raise |Omega| (motoring); braking keeps k = 1.
-double torque_speed_factor(const ReactionWheelParams& w, double Omega_rad_s, double M_demand_Nm);
+double torque_speed_factor_curve(const ReactionWheelParams& w, double Omega_rad_s);
+inline double torque_speed_factor(const ReactionWheelParams& w, double Omega_rad_s, double M_demand_Nm) {
+  if (w.drive.curve == TorqueSpeedCurve::None || M_demand_Nm * Omega_rad_s <= 0.0) return 1.0;
+  return torque_speed_factor_curve(w, Omega_rad_s);
+}
 
 /// The cogging factor 1 + a sin(n gamma).
-double cogging_factor(const WheelCoggingParams& c, double gamma_rad);
+double cogging_factor_sine(const WheelCoggingParams& c, double gamma_rad);
+inline double cogging_factor(const WheelCoggingParams& c, double gamma_rad) {
+  return c.amplitude == 0.0 ? 1.0 : cogging_factor_sine(c, gamma_rad);
+}
 
 /// Sliding friction torque opposing the motion in `direction` (+1, -1) at speed Omega; the
 /// Stribeck and Coulomb parts take the sign of `direction` (which is sign(Omega) while sliding, and

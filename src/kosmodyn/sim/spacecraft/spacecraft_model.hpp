@@ -59,6 +59,16 @@ struct WheelComponent {
   double initial_speed_rad_s = 0.0;
 };
 
+// ---- force/torque components (no state) ------------------------------------------------------------
+
+/// A constant external torque (the book's step disturbance M_B of §4.5.1, or a test load): body
+/// axes plus inertial axes carried into the body. Jets and magnetorquers join this role later.
+struct ConstantTorqueComponent {
+  std::string name;
+  Vec3 torque_B = Vec3::Zero();
+  Vec3 torque_I = Vec3::Zero();
+};
+
 // ---- sensors -------------------------------------------------------------------------------------
 
 /// The exact state, until the sensor models of part 3: attitude, rate, position, velocity, the
@@ -128,7 +138,15 @@ struct DistributionModule {
   std::size_t wheel_count = 0;
 };
 
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution };
+/// A test signal: `initial` until step_time, then `final` (a commanded wheel torque or speed).
+struct CommandProfileModule {
+  std::string name;
+  int every_ticks = 1;
+  double initial = 0.0, final = 0.0, step_time_s = 0.0;
+  std::size_t out_value = 0;
+};
+
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -157,11 +175,13 @@ struct SpacecraftModel {
   /// The body, orbit, environment and disturbance torques (held attitude not allowed).
   OrbitAttitudeModel base;
   std::vector<WheelComponent> wheels;
+  std::vector<ConstantTorqueComponent> constant_torques;
   std::vector<TruthSensor> truth_sensors;
   std::vector<AttitudePdModule> attitude_pds;
   std::vector<AxisPdModule> axis_pds;
   std::vector<TachometricModule> tachometrics;
   std::vector<DistributionModule> distributions;
+  std::vector<CommandProfileModule> command_profiles;
   std::vector<RelayModule> relays;
   std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick
   std::vector<Slot> slots;

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "kosmodyn/models/orbit/frames.hpp"
+#include "kosmodyn/models/environment/sun.hpp"
 #include "kosmodyn/models/orbit/gravity.hpp"
 
 namespace kosmodyn::sim::spacecraft {
@@ -17,6 +18,8 @@ namespace orb = models::orbit;
 namespace act = models::actuators;
 
 namespace {
+/// Below this height above the equatorial radius the ground event uses the ellipsoid's altitude.
+constexpr double kGroundWatchAltitude_m = 100e3;
 int sign_of(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
 bool locked(WheelMode m) { return m != WheelMode::Free; }
 }  // namespace
@@ -197,7 +200,9 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
     needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
     needs.sun = needs.sun || m.torques.solar_pressure;
   }
-  e.env = env::sample_environment(m.environment, needs, t, e.r_I, e.v_I);
+  // Only what the switched-on torques need; with none (gravity gradient alone) the sample, and its
+  // altitude, is skipped: the ground is watched by the "sc.ground" event.
+  if (needs.atmosphere || needs.sun || needs.field) e.env = env::sample_environment(m.environment, needs, t, e.r_I, e.v_I);
   e.disturbance = dist::disturbance_torques(m.disturbance, m.torques, m.environment, e.env, e.r_I, e.C_BI);
   const orb::CentralBody& b = m.environment.body;
   e.a_I = orb::two_body_acceleration(e.r_I, b.mu_m3_s2);
@@ -233,7 +238,8 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
     }
   }
   // body: (J - sum_free I_a a a^T) w_dot = M - w x (J w + h) - sum_free a M_m
-  const Vec3 M_B = e.disturbance.total_B + e.jitter_torque_B;
+  Vec3 M_B = e.disturbance.total_B + e.jitter_torque_B;
+  for (const ConstantTorqueComponent& c : model_.constant_torques) M_B += c.torque_B + e.C_BI * c.torque_I;
   e.w_dot_B = J_reduced_inv_B_ * (M_B - e.w_B.cross(m.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B);
   e.wheel_torque_B.setZero();
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
@@ -332,8 +338,14 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
     const auto ii = static_cast<Eigen::Index>(i);
     switch (id.kind) {
       case EventKind::Ground: {
+        // The altitude above the ellipsoid near the ground; far above it the cheaper |r| - R_eq,
+        // which is positive there too, so the switch between the two never makes a crossing.
         const orb::CentralBody& b = model_.base.environment.body;
-        g[ii] = env::altitude_above_ellipsoid(body_.r_I.of(x), model_.base.environment.earth.pole_I, b.radius_m, b.flattening);
+        const Vec3 r = body_.r_I.of(x);
+        const double rn = r.norm();
+        g[ii] = rn > b.radius_m + kGroundWatchAltitude_m
+                    ? rn - b.radius_m
+                    : env::altitude_above_ellipsoid(r, model_.base.environment.earth.pole_I, b.radius_m, b.flattening);
         break;
       }
       case EventKind::WheelStops: {
@@ -520,9 +532,12 @@ void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Ve
   const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
   const math::Quat q = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
   const Mat3 C_BI = math::dcm_from_quat(q);
-  env::EnvironmentNeeds needs;
-  needs.atmosphere = false;
-  const env::EnvironmentSample es = env::sample_environment(model_.base.environment, needs, t, r, v);
+  // The Sun direction and the field (the Sun's occultation is a sensor's business, part 3).
+  const env::EnvironmentModel& em = model_.base.environment;
+  const env::EnvironmentNeeds needs{false, false, true};
+  const env::EnvironmentSample es = env::sample_environment(em, needs, t, r, v);
+  const Vec3 r_sun_I = em.sun_model == env::SunModel::Erfa ? env::sun_position_erfa_I(em.earth.epoch, t) : env::sun_position_low_precision_I(em.sun, t);
+  const Vec3 s_I = (r_sun_I - r).normalized();
   auto put = [&](std::size_t off, const auto& vecv) {
     for (Eigen::Index i = 0; i < vecv.size(); ++i) bus_[off + static_cast<std::size_t>(i)] = vecv[i];
   };
@@ -530,7 +545,7 @@ void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Ve
   put(s.w_B, Vec3(body_.w_B.of(x)));
   put(s.r_I, r);
   put(s.v_I, v);
-  put(s.sun_B, Vec3(C_BI * es.s_I));
+  put(s.sun_B, Vec3(C_BI * s_I));
   put(s.B_B, Vec3(C_BI * es.B_I));
   Vec3 h = Vec3::Zero();
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
@@ -602,6 +617,11 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
       bus_[m.out_integral] = integral;
       return;
     }
+    case ModuleType::CommandProfile: {
+      const CommandProfileModule& m = model_.command_profiles[entry.index];
+      bus_[m.out_value] = t >= m.step_time_s - 1e-12 ? m.final : m.initial;
+      return;
+    }
     case ModuleType::Distribution: {
       const DistributionModule& m = model_.distributions[entry.index];
       auto out = dist_work_.head(static_cast<Eigen::Index>(m.wheel_count));
@@ -629,7 +649,15 @@ void SpacecraftSystem::latch_commands() {
 }
 
 void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
-  if (model_.wheels.empty()) return;
+  // Only a wheel that is locked, or at rest with dry friction, can change its mode at a tick; the
+  // evaluation below is skipped otherwise (it would cost a right-hand side per tick).
+  bool any = false;
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const WheelDiscrete& ws = wheel_state_[k];
+    any = any || locked(ws.mode) ||
+          (model_.wheels[k].params.friction.has_dry() && x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)] == 0.0);
+  }
+  if (!any) return;
   bool changed = false;
   for (int pass = 0; pass < 2; ++pass) {
     evaluate(t, x, eval_, wheel_eval_);
@@ -675,15 +703,26 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
     if (tick % s.every_ticks == 0) run_truth_sensor(s, t, x);
   // 4. flight software in the declared order
   for (const ScheduleEntry& e : model_.schedule) {
-    const int every = e.type == ModuleType::AttitudePd    ? model_.attitude_pds[e.index].every_ticks
-                      : e.type == ModuleType::AxisPd      ? model_.axis_pds[e.index].every_ticks
-                      : e.type == ModuleType::Tachometric ? model_.tachometrics[e.index].every_ticks
-                                                          : model_.distributions[e.index].every_ticks;
+    int every = 1;
+    switch (e.type) {
+      case ModuleType::AttitudePd: every = model_.attitude_pds[e.index].every_ticks; break;
+      case ModuleType::AxisPd: every = model_.axis_pds[e.index].every_ticks; break;
+      case ModuleType::Tachometric: every = model_.tachometrics[e.index].every_ticks; break;
+      case ModuleType::Distribution: every = model_.distributions[e.index].every_ticks; break;
+      case ModuleType::CommandProfile: every = model_.command_profiles[e.index].every_ticks; break;
+    }
     if (tick % every == 0) run_module(e, tick, t);
   }
   // 5. commands latched, wheel modes settled
   latch_commands();
   settle_wheel_modes(t, x);
+  // 6. a relay already past its threshold (at the start) switches now: a crossing cannot show it
+  for (std::size_t k = 0; k < model_.relays.size(); ++k) {
+    const RelayModule& r = model_.relays[k];
+    if (relay_state_[k].logical != 0) continue;
+    const double sigma = relay_sigma(r, x);
+    if (std::abs(sigma) >= r.sigma_on) relay_switch(k, sigma > 0.0 ? -1 : 1, t);
+  }
 }
 
 // ---- outputs and invariants ----------------------------------------------------------------------
@@ -723,6 +762,7 @@ bool SpacecraftSystem::has_invariants() const {
   const auto& s = model_.base.torques;
   if (s.gravity_gradient || s.aerodynamic || s.solar_pressure || s.magnetic || model_.base.j2 || model_.base.surface_forces_on_orbit)
     return false;
+  if (!model_.constant_torques.empty()) return false;
   for (const WheelComponent& w : model_.wheels) {
     if (w.params.imbalance.any()) return false;
     // without the energy states the motors' work is not known

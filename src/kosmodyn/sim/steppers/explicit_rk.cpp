@@ -155,10 +155,13 @@ constexpr std::array<std::array<double, 16>, 4> kDop853D{{
 class Rk4Stepper final : public ExplicitRkBase {
  public:
   explicit Rk4Stepper(const IntegratorOptions& o)
-      : ExplicitRkBase(o, 5, false, ControllerConstants{}, "rk4") {}
+      : ExplicitRkBase(o, 5, false, ControllerConstants{}, "rk4") {
+    lazy_end_derivative_ = true;
+  }
 
  protected:
   RhsStatus attempt(double h, double t_new) override {
+    ensure_end_derivative();  // the previous step's end, unless a restart computed it
     const double t = t_;
     tmp_ = x_ + (0.5 * h) * f_;
     if (eval(t + 0.5 * h, tmp_, k_[1]) == RhsStatus::Retry) return RhsStatus::Retry;
@@ -167,11 +170,13 @@ class Rk4Stepper final : public ExplicitRkBase {
     tmp_ = x_ + h * k_[2];
     if (eval(t_new, tmp_, k_[3]) == RhsStatus::Retry) return RhsStatus::Retry;
     x_new_ = x_ + (h / 6.0) * (f_ + 2.0 * (k_[1] + k_[2]) + k_[3]);
+    if (skip_end_) return RhsStatus::Ok;
     return eval(t_new, x_new_, k_[4]);
   }
   double error_norm(double /*h*/) override { return 0.0; }
   void prepare_dense(double /*h*/) const override {}
   void evaluate_dense(double s, double h, Vector& out) const override {
+    ensure_end_derivative();
     cubic_hermite(s, h, x_prev_, f_prev_, x_, f_, out);
   }
   Vector& f_new() override { return k_[4]; }

@@ -45,9 +45,12 @@ class ExplicitRkBase : public Stepper {
   void start(const HybridSystem& system, double t, const Vector& x, bool keep_step_size) {
     require_valid_start(name_, system, t, x);
     const auto n = static_cast<Eigen::Index>(system.state_size());
+    // A restart of the same system (every sample tick) keeps the tolerances: recomputing them
+    // would allocate at every tick.
+    const bool same_system = sys_ == &system && x_.size() == n && atol_.size() == n;
     sys_ = &system;
     if (x_.size() != n) allocate(n);
-    atol_ = absolute_tolerances(system, opt_);
+    if (!same_system) atol_ = absolute_tolerances(system, opt_);
     t_ = t_prev_ = t;
     x_ = x;
     x_prev_ = x;
@@ -58,6 +61,7 @@ class ExplicitRkBase : public Stepper {
     }
     require_finite(system, t, f_, "derivative");
     f_prev_ = f_;
+    f_pending_ = false;
     fixed_base_t_ = t;
     fixed_count_ = 0;
     facold_ = 1e-4;
@@ -138,7 +142,22 @@ class ExplicitRkBase : public Stepper {
   const char* name_;
   Vector atol_;
   double t_ = 0.0, t_prev_ = 0.0;
-  Vector x_, x_prev_, x_new_, f_, f_prev_, err_, tmp_;
+  Vector x_, x_prev_, x_new_, f_prev_, err_, tmp_;
+  /// Derivative at (t_, x_). Mutable: a stepper that computes it lazily (rk4) fills it on demand.
+  mutable Vector f_;
+  /// rk4: the derivative at the end of a step is not computed with the step, because the hybrid
+  /// loop restarts the stepper at every sample tick (which recomputes it from the new discrete
+  /// state anyway); it is computed when the next step or the dense output needs it.
+  bool lazy_end_derivative_ = false;
+  bool skip_end_ = false;  ///< this attempt need not compute the end derivative
+  mutable bool f_pending_ = false;
+  void ensure_end_derivative() const {
+    if (!f_pending_) return;
+    f_pending_ = false;
+    if (eval(t_, x_, f_) == RhsStatus::Retry)
+      throw IntegrationError(t_, std::string(name_) + ": the right-hand side refuses the state at the end of a step (RhsStatus::Retry)");
+    require_finite(*sys_, t_, f_, "derivative");
+  }
   std::vector<Vector> k_;  // stage derivatives 1..S-1 of the current attempt
   mutable StepperStats stats_;
   mutable bool dense_valid_ = false;
@@ -203,14 +222,19 @@ class ExplicitRkBase : public Stepper {
     const bool land = t_new + kLandingSlack * h0 >= t_limit;
     if (land) t_new = t_limit;
     const double h = t_new - t_;
+    // rk4 skips the end derivative only on a step that lands on t_limit (a sample tick or the
+    // end), where the loop restarts and evaluates it anyway from the new discrete state; inside
+    // the interval it is computed and checked with the step, as before.
+    skip_end_ = lazy_end_derivative_ && land;
     if (attempt(h, t_new) == RhsStatus::Retry) {
       throw IntegrationError(t_, format("the right-hand side asked for a smaller step "
                                         "(RhsStatus::Retry) at h = %.3g s, but %s runs at a fixed step",
                                         h, name_));
     }
     require_finite(*sys_, t_new, x_new_, "value");
-    require_finite(*sys_, t_new, f_new(), "derivative");
+    if (!skip_end_) require_finite(*sys_, t_new, f_new(), "derivative");
     accept(t_new);
+    f_pending_ = skip_end_;
     if (land) {
       fixed_base_t_ = t_limit;
       fixed_count_ = 0;

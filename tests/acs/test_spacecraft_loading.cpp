@@ -1,0 +1,172 @@
+// The spacecraft kind's loader: wiring by name refused with file:line:key for every class of
+// mistake the issue names, and the assembly's hot paths free of allocation.
+#include <gtest/gtest.h>
+
+#include "../common/allocation_counter.hpp"
+#include "kosmodyn/scenario/node.hpp"
+#include "spacecraft_fixture.hpp"
+
+namespace kosmodyn {
+namespace {
+
+using testing::load;
+using testing::spacecraft_head;
+
+const std::string kHead = spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[10, 20, 30]");
+const std::string kWheel = "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01, command: pd.torque}\n";
+const std::string kWheels3 =
+    "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01, command: pd.torque}\n"
+    "  - {type: reaction_wheel, name: rwy, axis: [0, 1, 0], inertia: 0.01}\n  - {type: reaction_wheel, name: rwz, axis: [0, 0, 1], inertia: 0.01}\n";
+const std::string kTruth = "sensors: [{type: truth, name: truth}]\n";
+const std::string kPd = "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI, rate: truth.w_B}\n";
+
+std::string error_of(const std::string& text) {
+  try {
+    load(text);
+  } catch (const scenario::ScenarioError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SpacecraftLoading, AWellWiredScenarioLoads) { EXPECT_NO_THROW(load(kHead + kWheel + kTruth + kPd)); }
+
+TEST(SpacecraftLoading, UnknownNameIsRefusedWithASuggestion) {
+  const std::string e = error_of(kHead + kWheel + kTruth +
+                                 "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truht.q_BI, rate: truth.w_B}\n");
+  EXPECT_NE(e.find("test.yaml:15: flight_software[0].attitude"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'truth'"), std::string::npos) << e;
+}
+
+TEST(SpacecraftLoading, UnknownPortListsThePorts) {
+  const std::string e = error_of(kHead + kWheel + kTruth +
+                                 "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q, rate: truth.w_B}\n");
+  EXPECT_NE(e.find("one of truth.q_BI, truth.w_B"), std::string::npos) << e;
+}
+
+TEST(SpacecraftLoading, UnitAndFrameMismatchesAreRefused) {
+  const std::string unit = error_of(kHead + kWheel + kTruth +
+                                    "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI, rate: truth.h_wheels_B}\n");
+  EXPECT_NE(unit.find("flight_software[0].rate: expected a signal in rad/s"), std::string::npos) << unit;
+  EXPECT_NE(unit.find("in N m s"), std::string::npos) << unit;
+  // a wheel speed list has no frame: it cannot stand for a body rate
+  const std::string frame = error_of(kHead + kWheel + kTruth +
+                                     "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI,"
+                                     " rate: truth.wheel_speed}\n");
+  EXPECT_NE(frame.find("expected a signal of 3 value(s)"), std::string::npos) << frame;
+  const std::string frame2 = error_of(kHead + kWheel + kTruth +
+                                      "flight_software:\n  - {type: attitude_pd, name: pd2, reference: inertial, kp: [1, 1, 1], kd: [1, 1, 1],"
+                                      " attitude: truth.q_BI, rate: truth.sun_B}\n" +
+                                      "  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI, rate: truth.w_B}\n");
+  EXPECT_NE(frame2.find("expected a signal in rad/s"), std::string::npos) << frame2;
+  const std::string frame3 = error_of(kHead + kWheels3 + kTruth +
+                                      "flight_software:\n  - {type: attitude_pd, name: pd2, reference: orbital_book_a, kp: [1, 1, 1], kd: [1, 1, 1],"
+                                      " attitude: truth.q_BI, rate: truth.w_B, position: truth.r_I, velocity: truth.v_I}\n"
+                                      "  - {type: wheel_distribution, name: d, wheels: [rw, rwy, rwz], torque: truth.h_wheels_B}\n" +
+                                      "  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI, rate: truth.w_B}\n");
+  EXPECT_NE(frame3.find("torque: expected a signal in N m"), std::string::npos) << frame3;
+}
+
+TEST(SpacecraftLoading, UnwiredRequiredInputIsRefused) {
+  const std::string e = error_of(kHead + kWheel + kTruth + "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI}\n");
+  EXPECT_NE(e.find("flight_software[0]: expected an input `rate` wired to a signal"), std::string::npos) << e;
+}
+
+TEST(SpacecraftLoading, InputWrittenTwiceIsRefused) {
+  const std::string e = error_of(kHead + kWheel + kTruth +
+                                 "flight_software:\n  - type: axis_pd\n    name: pd\n    axis: x\n    k1: 1\n    k2: 10\n"
+                                 "    attitude: truth.q_BI\n    rate: truth.w_B\n    rate: truth.w_B\n");
+  EXPECT_NE(e.find("test.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("rate"), std::string::npos) << e;
+}
+
+TEST(SpacecraftLoading, ReadingALaterModuleNeedsADeclaredDelay) {
+  const std::string order = "flight_software:\n"
+                            "  - {type: wheel_distribution, name: d, wheels: [rw, rwy, rwz], torque: pd2.torque_B}\n"
+                            "  - {type: attitude_pd, name: pd2, reference: inertial, kp: [1, 1, 1], kd: [1, 1, 1], attitude: truth.q_BI, rate: truth.w_B}\n"
+                            "  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI, rate: truth.w_B}\n";
+  const std::string e = error_of(kHead + kWheels3 + kTruth + order);
+  EXPECT_NE(e.find("flight_software[0].torque: expected a signal computed earlier in the tick"), std::string::npos) << e;
+  EXPECT_NE(e.find("later in the tick"), std::string::npos) << e;
+  std::string delayed = order;
+  delayed.replace(delayed.find("torque: pd2.torque_B"), 20, "torque: {signal: pd2.torque_B, delay: one_tick}");
+  EXPECT_NO_THROW(load(kHead + kWheels3 + kTruth + delayed));
+}
+
+TEST(SpacecraftLoading, PeriodMustBeAMultipleOfTheBaseClock) {
+  const std::string e = error_of(kHead + kWheel + "sensors: [{type: truth, name: truth, period: 0.25 s}]\n" + kPd);
+  EXPECT_NE(e.find("sensors[0].period: expected a whole multiple of clock.base_period = 0.1 s"), std::string::npos) << e;
+  EXPECT_NO_THROW(load(kHead + kWheel + "sensors: [{type: truth, name: truth, period: 0.3 s}]\n" + kPd));
+}
+
+TEST(SpacecraftLoading, DuplicateNamesAndUnknownTypesAreRefused) {
+  const std::string e = error_of(kHead + kWheel + "sensors: [{type: truth, name: rw}]\n" + kPd);
+  EXPECT_NE(e.find("sensors[0].name: expected a name used once"), std::string::npos) << e;
+  const std::string t = error_of(kHead + "actuators:\n  - {type: reaction_wheal, name: rw, axis: [1, 0, 0], inertia: 0.01}\n");
+  EXPECT_NE(t.find("actuators[0].type"), std::string::npos) << t;
+  EXPECT_NE(t.find("reaction_wheel"), std::string::npos) << t;
+  const std::string k = error_of(kHead + "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01, intertia: 2}\n");
+  EXPECT_NE(k.find("actuators[0].intertia"), std::string::npos) << k;
+}
+
+TEST(SpacecraftLoading, HeldAttitudeAndTooMuchWheelInertiaAreRefused) {
+  std::string held = kHead;
+  held.replace(held.find("attitude: {reference: inertial"), 30, "attitude: {mode: held, reference: orbital_book_a");
+  EXPECT_NE(error_of(held).find("attitude.mode: expected mode: free"), std::string::npos) << error_of(held);
+  const std::string e = error_of(kHead + "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 11}\n");
+  EXPECT_NE(e.find("the wheels' axial inertia exceeds the spacecraft's inertia"), std::string::npos) << e;
+}
+
+TEST(SpacecraftLoading, TheRightHandSideAndATickDoNotAllocate) {
+  auto r = load(spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[10, 20, 30]") +
+                "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01, command: pd.torque, lag: 0.1 s,"
+                " friction: {coulomb: 1e-4, static: 2e-4, stribeck_speed: 1, viscous: 1e-6}, cogging: {amplitude: 0.01, pole_pairs: 8},"
+                " imbalance: {static: 1e-6, dynamic: 1e-7}}\n"
+                "  - {type: reaction_wheel, name: rw2, axis: [0, 1, 0], inertia: 0.01, command: \"d.wheel_torque[0]\"}\n"
+                "  - {type: reaction_wheel, name: rw3, axis: [0, 0, 1], inertia: 0.01, command: \"d.wheel_torque[1]\"}\n" +
+                kTruth +
+                "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI, rate: truth.w_B}\n"
+                "  - {type: attitude_pd, name: ap, reference: orbital_book_a, natural_frequency: 0.1, damping: 0.7, gyroscopic_compensation: true,"
+                " attitude: truth.q_BI, rate: {signal: truth.w_B, delay: one_tick}, position: truth.r_I, velocity: truth.v_I, wheel_momentum: truth.h_wheels_B,"
+                " slew: {axis: [0, 0, 1], angle: 30 deg, max_rate: 1 deg/s, max_acceleration: 0.1 deg/s^2}}\n"
+                "  - {type: wheel_distribution, name: d, wheels: [rw2, rw3, rw], torque: ap.torque_B}\n"
+                "  - {type: tachometric, name: ta, axis: y, wheel: rw2, triple_root: 0.1, attitude: truth.q_BI, wheel_speed: \"truth.wheel_speed[1]\"}\n"
+                "  - {type: relay, name: re, axis: z, sigma_on: 0.01, sigma_off: 0.005, delay: 0.1 s, torque: 0.01}\n");
+  sim::HybridSystem& sys = *r.system;
+  sim::Vector x = r.loaded.job->initial_state();
+  sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
+  sys.on_sample(0, 0, 0.0, x);  // warm up
+  g_allocations = 0;
+  g_armed = true;
+  for (int i = 1; i < 50; ++i) {
+    sys.derivatives(0.1 * i, x, xdot);
+    sys.event_functions(0.1 * i, x, g);
+    sys.on_sample(0, i, 0.1 * i, x);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(SpacecraftLoading, TheEventPathDoesNotAllocatePerEvent) {
+  // A relay switching about a hundred times: the allocations of the whole run must not grow with
+  // the number of events (the loop's buffers are members; only the events list grows, amortised).
+  auto count = [](double t_final) {
+    auto r = load(spacecraft_head("{method: dop853, rtol: 1e-9, atol: 1e-12}", t_final, 1000, "[10, 10, 10]", "[0.02 rad, 0, 0]", "[0, 0, 0]", 1.0) +
+                  "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01, command: relay.torque}\n"
+                  "flight_software:\n  - {type: relay, name: relay, axis: x, k1: 1, k2: 0 s, sigma_on: 0.01, sigma_off: 0.005, torque: 0.001}\n");
+    const sim::Vector x0 = r.loaded.job->initial_state();
+    g_allocations = 0;
+    g_armed = true;
+    const sim::RunResult res = sim::simulate(*r.system, x0, r.loaded.job->run_options(), {});
+    g_armed = false;
+    EXPECT_TRUE(res.ok) << res.failure;
+    return std::make_pair(g_allocations.load(), res.events.size());
+  };
+  const auto [a1, n1] = count(200.0);
+  const auto [a2, n2] = count(2000.0);
+  ASSERT_GT(n2, 5 * n1);
+  EXPECT_LT(a2 - a1, 30 + static_cast<long>(n2 - n1) / 10) << n1 << " events: " << a1 << " allocations; " << n2 << " events: " << a2;
+}
+
+}  // namespace
+}  // namespace kosmodyn
