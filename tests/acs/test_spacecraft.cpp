@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "../../bench/adcs_day_baseline.hpp"
 #include "kosmodyn/control/linear_loop.hpp"
@@ -60,6 +62,32 @@ TEST(SpacecraftAssembly, AdcsDayAgreesWithTheHandWrittenLoop) {
   EXPECT_LT(dOm, 1e-10);
   std::printf("[measured] ADCS day 3000 s, assembly vs hand-written: |dr| %.2e m, |dq| %.2e, |dw| %.2e rad/s, |dOmega| %.2e rad/s\n", dr, dq,
               dw, dOm);
+}
+
+TEST(SpacecraftAssembly, AdcsDayRk4AgreesWithDop853) {
+  // What RK4 at 0.1 s costs in accuracy on the ADCS day: against dop853 at rtol 1e-12 (restarted
+  // at every tick as well), over 6000 s. The whole day measures 1.5e-4 m, 7e-12 in q (benchmarks.md).
+  sim::RunOptions opt;
+  const scenario::SpacecraftSetup setup =
+      scenario::load_spacecraft_file(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/adcs_day.yaml", &opt);
+  opt.t_final_s = 6000.0;
+  auto final_state = [&](const sim::RunOptions& o) {
+    sc::SpacecraftSystem sys(setup.model);
+    const sim::RunResult r = sim::simulate(sys, sys.initial_state(setup.orbit, setup.q_BI, setup.w_B), o, {});
+    EXPECT_TRUE(r.ok) << r.failure;
+    return r.x_end;
+  };
+  const sim::Vector a = final_state(opt);
+  sim::RunOptions ref = opt;
+  ref.integrator.method = "dop853";
+  ref.integrator.rtol = 1e-12;
+  ref.integrator.atol = 1e-14;
+  const sim::Vector b = final_state(ref);
+  EXPECT_LT((a.head<3>() - b.head<3>()).norm(), 1e-4);
+  EXPECT_LT((a.segment<4>(6) - b.segment<4>(6)).norm(), 1e-11);
+  EXPECT_LT((a.segment<4>(13) - b.segment<4>(13)).norm(), 1e-10);
+  std::printf("[measured] ADCS day 6000 s, rk4 0.1 s vs dop853 1e-12: |dr| %.2e m, |dq| %.2e, |dOmega| %.2e rad/s\n",
+              (a.head<3>() - b.head<3>()).norm(), (a.segment<4>(6) - b.segment<4>(6)).norm(), (a.segment<4>(13) - b.segment<4>(13)).norm());
 }
 
 // ---- conservation -----------------------------------------------------------------------------
@@ -344,6 +372,54 @@ TEST(BookLoops, RelaySwitchingIsLocatedWithItsDelay) {
     (sigma(th(mid), thd(mid)) > 0.008 ? lo : hi) = mid;
   }
   EXPECT_NEAR(event_time(res, "relay.off"), 0.5 * (lo + hi), 1e-7);
+}
+
+}  // namespace
+}  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+
+testing::LoadedRun load_file(const std::string& name) {
+  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return testing::load(ss.str());
+}
+
+TEST(AcsScenarios, TheShippedScenariosDoWhatTheirHeadersSay) {
+  {  // pd_step: overshoot exp(-pi) of the 1 deg step (100 Hz loop: to ~1e-3 of the overshoot)
+    auto r = load_file("pd_step.yaml");
+    RowKeeper rows(*r.system);
+    run(r, {&rows});
+    const std::vector<double> phi = rows.series("pd.angle");
+    const double step = 2.0 * std::sin(0.5 * kPi / 180.0);  // the PD's angle is 2 sin(theta/2)
+    EXPECT_NEAR(*std::max_element(phi.begin(), phi.end()) / step - 1.0, std::exp(-kPi), 2e-4);
+  }
+  {  // tachometric: phi_st = T R M_B / I_M = 3.000e-3 rad
+    auto r = load_file("tachometric.yaml");
+    RowKeeper rows(*r.system);
+    run(r, {&rows});
+    EXPECT_NEAR(rows.series("tacho.angle").back(), 3.0e-3, 1e-9);
+  }
+  {  // slew: at the end the body is at 60 deg about z (the error is the PD's, to 1e-4 rad)
+    auto r = load_file("slew.yaml");
+    const sim::RunResult res = run(r);
+    const Eigen::Matrix3d C = r.system->attitude_dcm(res.x_end);
+    EXPECT_NEAR(std::atan2(C(0, 1), C(0, 0)), 60.0 * kPi / 180.0, 1e-4);
+  }
+  {  // relay wheel: pulses (located switchings), and the angle kept within the dead zone band
+    auto r = load_file("relay_wheel.yaml");
+    RowKeeper rows(*r.system);
+    const sim::RunResult res = run(r, {&rows});
+    int pulses = 0;
+    for (const auto& e : res.events) pulses += e.name == "relay.on";
+    EXPECT_GT(pulses, 5);
+    const std::vector<double> phi = rows.series("relay.angle");
+    double late = 0;
+    for (std::size_t i = phi.size() / 2; i < phi.size(); ++i) late = std::max(late, std::abs(phi[i]));
+    EXPECT_LT(late, 0.2 * kPi / 180.0 * 1.5);  // within 1.5 sigma_on of zero in the limit cycle
+  }
 }
 
 }  // namespace
