@@ -1019,6 +1019,19 @@ class SpacecraftMonitor final : public sim::Observer {
       pds.push_back({{"name", m.attitude_pds[i].name}, {"final_error_rad", e.norm()}, {"max_error_second_half_rad", max_err_half_[i]}});
     }
     results["attitude_control"] = pds;
+    // Relays (book §4.4): the switching lines for the phase plane, the duty cycle t_on / T and,
+    // where the relay drives a wheel with energy accounting, the energy per pulse.
+    nlohmann::json relays = nlohmann::json::array();
+    for (std::size_t k = 0; k < m.relays.size(); ++k) {
+      const sc::RelayModule& rl = m.relays[k];
+      const double on = sys_.relay_on_time_s(k, r.t_end_s);
+      nlohmann::json j{{"name", rl.name}, {"axis", std::string(1, "xyz"[rl.axis])}, {"k1", rl.k1}, {"k2_s", rl.k2},
+                       {"sigma_on", rl.sigma_on}, {"sigma_off", rl.sigma_off}, {"delay_s", rl.delay_s}, {"min_on_s", rl.min_on_s},
+                       {"torque_Nm", rl.torque_Nm}, {"pulses", sys_.relay_pulses(k)}, {"on_time_s", on},
+                       {"duty_cycle", r.t_end_s > 0 ? on / r.t_end_s : 0.0}};
+      relays.push_back(j);
+    }
+    results["relays"] = relays;
     std::map<std::string, int> counts;
     for (const sim::EventRecord& ev : r.events) counts[ev.name]++;
     results["event_counts"] = counts;

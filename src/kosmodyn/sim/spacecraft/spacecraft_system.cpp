@@ -415,10 +415,7 @@ void SpacecraftSystem::relay_switch(std::size_t k, int logical, double t) {
   rs.off_wanted = false;
   if (logical != 0) rs.t_on = t;
   if (r.delay_s <= 0.0) {
-    rs.applied = logical;
-    bus_[r.out_torque] = r.torque_Nm * logical;
-    bus_[r.out_state] = logical;
-    latch_commands();
+    relay_apply(k, logical, t);
     return;
   }
   if (rs.pending_count == static_cast<int>(rs.pending_t.size()))
@@ -427,6 +424,23 @@ void SpacecraftSystem::relay_switch(std::size_t k, int logical, double t) {
   rs.pending_t[slot] = t + r.delay_s;
   rs.pending_value[slot] = logical;
   ++rs.pending_count;
+}
+
+void SpacecraftSystem::relay_apply(std::size_t k, int value, double t) {
+  const RelayModule& r = model_.relays[k];
+  RelayDiscrete& rs = relay_state_[k];
+  if (rs.applied != 0) rs.on_time_s += t - rs.applied_since;
+  if (value != 0 && value != rs.applied) ++rs.pulses;
+  rs.applied = value;
+  rs.applied_since = t;
+  bus_[r.out_torque] = r.torque_Nm * value;
+  bus_[r.out_state] = value;
+  latch_commands();
+}
+
+double SpacecraftSystem::relay_on_time_s(std::size_t k, double t) const {
+  const RelayDiscrete& rs = relay_state_[k];
+  return rs.on_time_s + (rs.applied != 0 ? t - rs.applied_since : 0.0);
 }
 
 EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) {
@@ -497,12 +511,11 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
       const RelayModule& r = model_.relays[id.index];
       RelayDiscrete& rs = relay_state_[id.index];
       const auto head = static_cast<std::size_t>(rs.pending_head);
-      rs.applied = rs.pending_value[head];
+      const int value = rs.pending_value[head];
       rs.pending_head = (rs.pending_head + 1) % static_cast<int>(rs.pending_t.size());
       --rs.pending_count;
-      bus_[r.out_torque] = r.torque_Nm * rs.applied;
-      bus_[r.out_state] = rs.applied;
-      latch_commands();
+      (void)r;
+      relay_apply(id.index, value, t);
       return EventOutcome::Continue;
     }
   }

@@ -117,6 +117,9 @@ class SpacecraftSystem final : public HybridSystem {
   Vec3 attitude_momentum_I(const Vector& x) const;
   WheelMode wheel_mode(std::size_t k) const { return wheel_state_[k].mode; }
   const std::vector<double>& bus() const { return bus_; }
+  /// Relay k: total time the actuator was on up to t, and the number of pulses applied.
+  double relay_on_time_s(std::size_t k, double t) const;
+  long relay_pulses(std::size_t k) const { return relay_state_[k].pulses; }
   /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
   std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
 
@@ -142,6 +145,9 @@ class SpacecraftSystem final : public HybridSystem {
     std::array<double, 8> pending_t{};
     std::array<int, 8> pending_value{};
     int pending_head = 0, pending_count = 0;
+    double applied_since = 0.0;  ///< when `applied` last changed
+    double on_time_s = 0.0;      ///< total time with the actuator on, up to applied_since
+    long pulses = 0;             ///< applications of +-1
   };
 
   void build_layout_and_signals();
@@ -158,6 +164,7 @@ class SpacecraftSystem final : public HybridSystem {
   /// Relay signal sigma and the angle, rate from the true state.
   double relay_sigma(const RelayModule& r, const Vector& x) const;
   void relay_switch(std::size_t k, int logical, double t);
+  void relay_apply(std::size_t k, int value, double t);
   double wheel_rotor_demand(std::size_t k, double Omega) const;
 
   SpacecraftModel model_;
