@@ -78,3 +78,42 @@ void BM_AdcsDayAssembly(benchmark::State& state) { run_assembly(state, 86400.0);
 BENCHMARK(BM_AdcsDayAssembly)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+namespace {
+
+struct AdcsParts {
+  kosmodyn::scenario::SpacecraftSetup setup;
+  kosmodyn::sim::RunOptions options;
+  AdcsParts() { setup = kosmodyn::scenario::load_spacecraft_file(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/adcs_day.yaml", &options); }
+};
+
+/// One right-hand side of the ADCS day's assembly (17 states, 4 wheels, gravity gradient).
+void BM_AdcsDayAssemblyRhs(benchmark::State& state) {
+  const AdcsParts p;
+  kosmodyn::sim::spacecraft::SpacecraftSystem sys(p.setup.model);
+  kosmodyn::sim::Vector x = sys.initial_state(p.setup.orbit, p.setup.q_BI, p.setup.w_B);
+  kosmodyn::sim::Vector xdot(x.size());
+  sys.on_sample(0, 0, 0.0, x);
+  for (auto _ : state) {
+    sys.derivatives(0.0, x, xdot);
+    benchmark::DoNotOptimize(xdot.data());
+  }
+}
+BENCHMARK(BM_AdcsDayAssemblyRhs);
+
+/// One flight-software tick of the ADCS day (renormalise, truth sensor with Sun and field, PD,
+/// distribution, latch).
+void BM_AdcsDayAssemblyTick(benchmark::State& state) {
+  const AdcsParts p;
+  kosmodyn::sim::spacecraft::SpacecraftSystem sys(p.setup.model);
+  kosmodyn::sim::Vector x = sys.initial_state(p.setup.orbit, p.setup.q_BI, p.setup.w_B);
+  std::int64_t tick = 0;
+  for (auto _ : state) {
+    sys.on_sample(0, tick, 0.1 * static_cast<double>(tick), x);
+    ++tick;
+    benchmark::DoNotOptimize(x.data());
+  }
+}
+BENCHMARK(BM_AdcsDayAssemblyTick);
+
+}  // namespace

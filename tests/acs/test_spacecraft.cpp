@@ -165,11 +165,12 @@ TEST(ReactionWheel, CoulombFrictionStopsTheWheelAtTheClosedFormTimeAndItSticks) 
                 " friction: {coulomb: 0.001}}\n");
   const sim::RunResult res = run(r);
   const double t_star = Om0 * Ia * (Jx - Ia) / (Mc * Jx);
-  EXPECT_NEAR(event_time(res, "rw.stops"), t_star, 1e-8);
+  EXPECT_NEAR(event_time(res, "rw.stiction"), t_star, 1e-8);
   EXPECT_EQ(r.system->wheel_mode(0), sc::WheelMode::Stuck);
+  EXPECT_EQ(r.system->wheel_transitions(0).stops, 1);
   EXPECT_EQ(res.x_end[13], 0.0);
   EXPECT_NEAR(res.x_end[10], Om0 * Ia / Jx, 1e-12);
-  std::printf("[measured] Coulomb stop at %.10f s (closed form %.10f s)\n", event_time(res, "rw.stops"), t_star);
+  std::printf("[measured] Coulomb stop at %.10f s (closed form %.10f s)\n", event_time(res, "rw.stiction"), t_star);
 }
 
 TEST(ReactionWheel, BreakawayThroughTheDriveLagIsLocated) {
@@ -183,8 +184,9 @@ TEST(ReactionWheel, BreakawayThroughTheDriveLagIsLocated) {
                 "flight_software:\n  - {type: command_profile, name: prof, initial: 0.01}\n");
   const sim::RunResult res = run(r);
   const double t_star = -tau * std::log(1.0 - Ms / c);
-  EXPECT_NEAR(event_time(res, "rw.breaks_away"), t_star, 1e-8);
+  EXPECT_NEAR(event_time(res, "rw.stiction"), t_star, 1e-8);
   EXPECT_EQ(r.system->wheel_mode(0), sc::WheelMode::Free);
+  EXPECT_EQ(r.system->wheel_transitions(0).breakaways, 1);
   EXPECT_LT(res.x_end[13], 0.0);  // the command is the torque on the body: the rotor turns the other way
 }
 
@@ -203,6 +205,8 @@ TEST(ReactionWheel, Dm120SaturatesInFiftySecondsAndLeavesTheLimitWhenTheCommandR
   EXPECT_NEAR(event_time(res, "rw.speed_limit"), 50.0 * (1.0 - p.inertia_kgm2 / J), 1e-8);
   // From 60 s the command brakes: the wheel is free again and its speed has left the limit.
   EXPECT_EQ(r.system->wheel_mode(0), sc::WheelMode::Free);
+  EXPECT_EQ(r.system->wheel_transitions(0).limit_reached, 1);
+  EXPECT_EQ(r.system->wheel_transitions(0).limit_left, 1);
   const double Om_end = res.x_end[13];
   const double rate = 0.02 / p.inertia_kgm2 / (1.0 - p.inertia_kgm2 / J);  // |Omega'| free: 0.02 J / (J_m (J - J_m))
   EXPECT_NEAR(Om_end, -p.max_speed_rad_s + rate * 20.0, 1e-9 * p.max_speed_rad_s);

@@ -168,12 +168,16 @@ TEST(SpatialSystem, GravityGradientTorqueActsOnTheHubAndTheRigidSatellites) {
     const Vec3 e_hub = expected(Vec3(R, 0, 0), m.hub.J_B), e_sat = expected(Vec3(R, 0, 0) + r_SH, s.J_B);
     // Hub: only M_z = 3 mu / R^3 (J_yy - J_xx) u_x u_y, u = (cos 30, -sin 30, 0):
     // w_dot_z = -1.2077e-7 1/s^2.
-    if (on) EXPECT_NEAR(e_hub.z(), 3.0 * mu / (R * R * R) * (352.0 - 320.0) * c * (-sn) / 400.0, 1e-20);
-    if (on) EXPECT_NEAR(e_hub.z(), -1.2077e-7, 1e-11);
+    if (on) {
+      EXPECT_NEAR(e_hub.z(), 3.0 * mu / (R * R * R) * (352.0 - 320.0) * c * (-sn) / 400.0, 1e-20);
+      EXPECT_NEAR(e_hub.z(), -1.2077e-7, 1e-11);
+    }
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(wd_hub[i], e_hub[i], 1e-12 * (1e-8 + e_hub.norm())) << i;
       EXPECT_NEAR(wd_sat[i], e_sat[i], 1e-12 * (1e-8 + e_sat.norm())) << i;
     }
-    if (on) EXPECT_GT(std::abs(wd_sat.x()), 0.0);  // the satellite, off the radius, turns about all axes
+    if (on) {
+      EXPECT_GT(std::abs(wd_sat.x()), 0.0);  // the satellite, off the radius, turns about all axes
+    }
   }
 }

@@ -68,12 +68,6 @@ Vec3 rotation_vector_from_quat(const Quat& q_in) {
   return q.tail<3>() * (angle / s);
 }
 
-Quat quat_derivative(const Quat& q, const Vec3& w_B) {
-  Quat r;
-  r[0] = -0.5 * q.tail<3>().dot(w_B);
-  r.tail<3>() = 0.5 * (q[0] * w_B + q.tail<3>().cross(w_B));
-  return r;
-}
 
 double quat_angle_between(const Quat& a, const Quat& b) {
   const double d = std::abs(quat_normalized(a).dot(quat_normalized(b)));
@@ -82,12 +76,6 @@ double quat_angle_between(const Quat& a, const Quat& b) {
   return 2.0 * std::atan2(e.tail<3>().norm(), std::min(1.0, d));
 }
 
-Mat3 dcm_from_quat(const Quat& q_in) {
-  const Quat q = q_in;  // callers keep q normalised; we do not renormalise silently
-  const double q0 = q[0];
-  const Vec3 v = q.tail<3>();
-  return (q0 * q0 - v.squaredNorm()) * Mat3::Identity() + 2.0 * v * v.transpose() - 2.0 * q0 * skew(v);
-}
 
 Quat quat_from_dcm(const Mat3& C) {
   // Shepperd (1978): pick the largest of 4 q_i^2 to divide by. With C = C_BI (passive),

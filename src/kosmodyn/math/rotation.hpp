@@ -45,12 +45,30 @@ Quat quat_from_axis_angle(const Vec3& axis_unit, double angle_rad);
 /// Rotation vector (axis * angle) of q, angle in [0, pi].
 Vec3 rotation_vector_from_quat(const Quat& q);
 /// dq/dt = 0.5 q (x) (0, w_B).
-Quat quat_derivative(const Quat& q_BI, const Vec3& w_BI_B);
+inline Quat quat_derivative(const Quat& q, const Vec3& w_B) {
+  Quat r;
+  r[0] = -0.5 * (q[1] * w_B[0] + q[2] * w_B[1] + q[3] * w_B[2]);
+  r[1] = 0.5 * (q[0] * w_B[0] + q[2] * w_B[2] - q[3] * w_B[1]);
+  r[2] = 0.5 * (q[0] * w_B[1] + q[3] * w_B[0] - q[1] * w_B[2]);
+  r[3] = 0.5 * (q[0] * w_B[2] + q[1] * w_B[1] - q[2] * w_B[0]);
+  return r;
+}
 /// Shortest angle between two attitudes [rad].
 double quat_angle_between(const Quat& a, const Quat& b);
 
 // ---- direction-cosine matrices ----------------------------------------------------------------
-Mat3 dcm_from_quat(const Quat& q_BI);
+/// Written out per element (inline): it sits in every attitude right-hand side, where the
+/// expression form with a skew matrix cost about 20 ns.
+inline Mat3 dcm_from_quat(const Quat& q) {
+  const double q0 = q[0], q1 = q[1], q2 = q[2], q3 = q[3];
+  const double s00 = q0 * q0, s11 = q1 * q1, s22 = q2 * q2, s33 = q3 * q3;
+  const double q01 = q0 * q1, q02 = q0 * q2, q03 = q0 * q3, q12 = q1 * q2, q13 = q1 * q3, q23 = q2 * q3;
+  Mat3 C;
+  C << s00 + s11 - s22 - s33, 2.0 * (q12 + q03), 2.0 * (q13 - q02),  //
+      2.0 * (q12 - q03), s00 - s11 + s22 - s33, 2.0 * (q23 + q01),  //
+      2.0 * (q13 + q02), 2.0 * (q23 - q01), s00 - s11 - s22 + s33;
+  return C;
+}
 /// Shepperd's method: numerically stable for every attitude; result has q0 >= 0.
 Quat quat_from_dcm(const Mat3& C_BI);
 /// dC/dt = -[w x] C.

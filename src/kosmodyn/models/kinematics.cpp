@@ -47,7 +47,14 @@ void set_attitude(AttitudeRepresentation rep, const Quat& q_BI, AttitudeView att
 
 Mat3 dcm_from_attitude_state(AttitudeRepresentation rep, const ConstAttitudeView& att) {
   check_size(rep, att.size(), "dcm_from_attitude_state");
-  if (rep == AttitudeRepresentation::Quaternion) return math::dcm_from_quat(math::quat_normalized(Quat(att)));
+  if (rep == AttitudeRepresentation::Quaternion) {
+    // The DCM of q/|q| without the square root: its entries are quadratic in q, so dividing the
+    // DCM of q by |q|^2 is the same rotation (this sits in every attitude right-hand side).
+    const Quat q(att);
+    const double n2 = q.squaredNorm();
+    if (!(n2 > 0.0) || !std::isfinite(n2)) throw std::domain_error("quaternion of zero or non-finite norm");
+    return math::dcm_from_quat(q) * (1.0 / n2);
+  }
   return load_dcm(att);
 }
 

@@ -997,7 +997,10 @@ class SpacecraftMonitor final : public sim::Observer {
     nlohmann::json wheels = nlohmann::json::array();
     for (std::size_t k = 0; k < m.wheels.size(); ++k) {
       const auto& p = m.wheels[k].params;
-      nlohmann::json w{{"name", p.name}, {"max_abs_speed_rad_s", max_speed_[k]}};
+      const auto& tr = sys_.wheel_transitions(k);
+      nlohmann::json w{{"name", p.name}, {"max_abs_speed_rad_s", max_speed_[k]},
+                       {"transitions", {{"stops", tr.stops}, {"breakaways", tr.breakaways}, {"reversals_at_zero", tr.reversals},
+                                        {"limit_reached", tr.limit_reached}, {"limit_left", tr.limit_left}}}};
       if (std::isfinite(p.max_speed_rad_s)) {
         w["speed_limit_rad_s"] = p.max_speed_rad_s;
         w["max_speed_fraction"] = max_speed_[k] / p.max_speed_rad_s;
@@ -1059,10 +1062,11 @@ class SpacecraftJob final : public Job {
     monitor_.write(r, results);
     for (const sim::EventRecord& ev : r.events)
       if (ev.name == "sc.ground") warnings.push_back("the spacecraft reached the ground (altitude 0) at t = " + format_number(ev.t_s) + " s");
-    for (const auto& w : system_.model().wheels) {
-      int n = 0;
-      for (const sim::EventRecord& ev : r.events) n += ev.name == w.params.name + ".speed_limit";
-      if (n > 0) warnings.push_back("wheel " + w.params.name + " reached its speed limit " + std::to_string(n) + " time(s): the momentum needs unloading");
+    for (std::size_t k = 0; k < system_.model().wheels.size(); ++k) {
+      const long n = system_.wheel_transitions(k).limit_reached;
+      if (n > 0)
+        warnings.push_back("wheel " + system_.model().wheels[k].params.name + " reached its speed limit " + std::to_string(n) +
+                           " time(s): the momentum needs unloading");
     }
   }
 

@@ -7,7 +7,9 @@
 #include <Eigen/Eigenvalues>
 
 #include "kosmodyn/models/orbit/frames.hpp"
+#include "kosmodyn/models/environment/geomagnetic.hpp"
 #include "kosmodyn/models/environment/sun.hpp"
+#include "kosmodyn/models/environment/time.hpp"
 #include "kosmodyn/models/orbit/gravity.hpp"
 
 namespace kosmodyn::sim::spacecraft {
@@ -58,6 +60,7 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   dist_work_.setZero(static_cast<Eigen::Index>(n_dist));
   has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || !model_.wheels.empty() || model_.renormalize_at_tick;
   recompute_reduced_inertia();
+  dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
 }
 
 void SpacecraftSystem::build_layout_and_signals() {
@@ -80,14 +83,8 @@ void SpacecraftSystem::build_layout_and_signals() {
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const auto& p = model_.wheels[k].params;
     const auto i = static_cast<std::uint32_t>(k);
-    if (p.friction.has_dry()) {
-      events_.push_back({EventKind::WheelStops, i});
-      events_.push_back({EventKind::WheelBreaksAway, i});
-    }
-    if (std::isfinite(p.max_speed_rad_s)) {
-      events_.push_back({EventKind::WheelOverspeed, i});
-      events_.push_back({EventKind::WheelUnsaturates, i});
-    }
+    if (p.friction.has_dry()) events_.push_back({EventKind::WheelStiction, i});
+    if (std::isfinite(p.max_speed_rad_s)) events_.push_back({EventKind::WheelSpeedLimit, i});
   }
   for (std::size_t k = 0; k < model_.relays.size(); ++k) {
     const auto i = static_cast<std::uint32_t>(k);
@@ -182,12 +179,6 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   return x;
 }
 
-double SpacecraftSystem::wheel_rotor_demand(std::size_t k, double Omega) const {
-  const auto& p = model_.wheels[k].params;
-  const double c = wheel_state_[k].command;
-  if (p.mode == act::WheelCommandMode::Speed) return act::input_characteristic_Nm(p.drive, p.drive.speed_loop_gain_Nm_s * (c - Omega));
-  return act::input_characteristic_Nm(p.drive, -c);  // the command is the torque on the body: the rotor gets its opposite
-}
 
 void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
   const OrbitAttitudeModel& m = model_.base;
@@ -261,7 +252,8 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
     } else {
       w.Omega_dot = w.rotor_torque_Nm / p.inertia_kgm2 - p.axis_B.dot(e.w_dot_B);
     }
-    w.power_W = act::electrical_power_W(p.power, w.electromagnetic_Nm, w.Omega);
+    // electrical power: for the energy states, or when outputs() asks (power_wanted_)
+    w.power_W = model_.energy_accounting || power_wanted_ ? act::electrical_power_W(p.power, w.electromagnetic_Nm, w.Omega) : 0.0;
     e.wheel_torque_B -= w.rotor_torque_Nm * p.axis_B;
   }
 }
@@ -297,14 +289,12 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
 
 EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
   const EventId id = events_[i];
-  const std::string wn = id.kind >= EventKind::WheelStops && id.kind <= EventKind::WheelUnsaturates ? model_.wheels[id.index].params.name : "";
+  const std::string wn = id.kind == EventKind::WheelStiction || id.kind == EventKind::WheelSpeedLimit ? model_.wheels[id.index].params.name : "";
   const std::string rn = id.kind >= EventKind::RelayOn ? model_.relays[id.index].name : "";
   switch (id.kind) {
     case EventKind::Ground: return {"sc.ground", Crossing::Falling};
-    case EventKind::WheelStops: return {wn + ".stops", Crossing::Falling};
-    case EventKind::WheelBreaksAway: return {wn + ".breaks_away", Crossing::Rising};
-    case EventKind::WheelOverspeed: return {wn + ".speed_limit", Crossing::Falling};
-    case EventKind::WheelUnsaturates: return {wn + ".leaves_speed_limit", Crossing::Falling};
+    case EventKind::WheelStiction: return {wn + ".stiction", Crossing::Falling};
+    case EventKind::WheelSpeedLimit: return {wn + ".speed_limit", Crossing::Falling};
     case EventKind::RelayOn: return {rn + ".on", Crossing::Rising};
     case EventKind::RelayOff: return {rn + ".off", Crossing::Either};
     case EventKind::RelayMinOn: return {rn + ".min_on_elapsed", Crossing::Rising};
@@ -348,38 +338,32 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
                     : env::altitude_above_ellipsoid(r, model_.base.environment.earth.pole_I, b.radius_m, b.flattening);
         break;
       }
-      case EventKind::WheelStops: {
+      case EventKind::WheelStiction: {
         const WheelDiscrete& ws = wheel_state_[id.index];
-        g[ii] = ws.mode == WheelMode::Free ? x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)] * ws.direction : 1.0;
-        break;
-      }
-      case EventKind::WheelBreaksAway: {
-        if (wheel_state_[id.index].mode != WheelMode::Stuck) {
-          g[ii] = -1.0;
-          break;
-        }
-        ensure();
-        const auto& f = model_.wheels[id.index].params.friction;
-        g[ii] = std::abs(wheel_eval_[id.index].friction_Nm) - act::breakaway_torque_Nm(f);
-        break;
-      }
-      case EventKind::WheelOverspeed: {
-        g[ii] = wheel_state_[id.index].mode == WheelMode::Free
-                    ? model_.wheels[id.index].params.max_speed_rad_s - std::abs(x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)])
-                    : 1.0;
-        break;
-      }
-      case EventKind::WheelUnsaturates: {
-        const WheelMode mode = wheel_state_[id.index].mode;
-        if (mode != WheelMode::SaturatedPositive && mode != WheelMode::SaturatedNegative) {
+        if (ws.mode == WheelMode::Free) {
+          g[ii] = x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)] * ws.direction;  // falls to 0 at the stop
+        } else if (ws.mode == WheelMode::Stuck) {
+          ensure();
+          const auto& f = model_.wheels[id.index].params.friction;
+          g[ii] = act::breakaway_torque_Nm(f) - std::abs(wheel_eval_[id.index].friction_Nm);  // falls to 0 at breakaway
+        } else {
           g[ii] = 1.0;
-          break;
         }
-        ensure();
-        const double s = mode == WheelMode::SaturatedPositive ? 1.0 : -1.0;
-        g[ii] = s * wheel_eval_[id.index].lagged_Nm;
-        // a demand of exactly zero keeps the wheel at the limit; only a braking demand frees it
-        if (g[ii] == 0.0) g[ii] = 1e-300;
+        break;
+      }
+      case EventKind::WheelSpeedLimit: {
+        const WheelMode mode = wheel_state_[id.index].mode;
+        if (mode == WheelMode::Free) {
+          g[ii] = model_.wheels[id.index].params.max_speed_rad_s - std::abs(x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)]);
+        } else if (mode == WheelMode::SaturatedPositive || mode == WheelMode::SaturatedNegative) {
+          ensure();
+          const double s = mode == WheelMode::SaturatedPositive ? 1.0 : -1.0;
+          g[ii] = s * wheel_eval_[id.index].lagged_Nm;
+          // a demand of exactly zero keeps the wheel at the limit; only a braking demand frees it
+          if (g[ii] == 0.0) g[ii] = 1e-300;
+        } else {
+          g[ii] = 1.0;
+        }
         break;
       }
       case EventKind::RelayOn: {
@@ -447,42 +431,46 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
   const EventId id = events_[i];
   switch (id.kind) {
     case EventKind::Ground: return EventOutcome::Stop;
-    case EventKind::WheelStops: {
+    case EventKind::WheelStiction: {
       WheelDiscrete& ws = wheel_state_[id.index];
-      x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)] = 0.0;
-      ws.mode = WheelMode::Stuck;
-      recompute_reduced_inertia();
-      evaluate(t, x, eval_, wheel_eval_);
-      const double held = wheel_eval_[id.index].friction_Nm;  // friction needed to hold it
-      if (std::abs(held) > act::breakaway_torque_Nm(model_.wheels[id.index].params.friction)) {
+      if (ws.mode == WheelMode::Free) {  // the wheel stops: it sticks unless the drive overcomes breakaway
+        x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)] = 0.0;
+        ws.mode = WheelMode::Stuck;
+        recompute_reduced_inertia();
+        evaluate(t, x, eval_, wheel_eval_);
+        const double held = wheel_eval_[id.index].friction_Nm;  // friction needed to hold it
+        if (std::abs(held) > act::breakaway_torque_Nm(model_.wheels[id.index].params.friction)) {
+          ws.mode = WheelMode::Free;
+          ws.direction = sign_of(held) != 0 ? sign_of(held) : -ws.direction;
+          ++ws.transitions.reversals;
+          recompute_reduced_inertia();
+        } else {
+          ++ws.transitions.stops;
+        }
+      } else if (ws.mode == WheelMode::Stuck) {  // breakaway
+        evaluate(t, x, eval_, wheel_eval_);
+        const int sgn = sign_of(wheel_eval_[id.index].friction_Nm);
         ws.mode = WheelMode::Free;
-        ws.direction = sign_of(held) != 0 ? sign_of(held) : -ws.direction;
+        ws.direction = sgn != 0 ? sgn : 1;
+        ++ws.transitions.breakaways;
         recompute_reduced_inertia();
       }
       return EventOutcome::Continue;
     }
-    case EventKind::WheelBreaksAway: {
+    case EventKind::WheelSpeedLimit: {
       WheelDiscrete& ws = wheel_state_[id.index];
-      evaluate(t, x, eval_, wheel_eval_);
-      const int s = sign_of(wheel_eval_[id.index].friction_Nm);
-      ws.mode = WheelMode::Free;
-      ws.direction = s != 0 ? s : 1;
-      recompute_reduced_inertia();
-      return EventOutcome::Continue;
-    }
-    case EventKind::WheelOverspeed: {
-      const double lim = model_.wheels[id.index].params.max_speed_rad_s;
-      double& Om = x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)];
-      const bool positive = Om > 0.0;
-      Om = positive ? lim : -lim;
-      wheel_state_[id.index].mode = positive ? WheelMode::SaturatedPositive : WheelMode::SaturatedNegative;
-      recompute_reduced_inertia();
-      return EventOutcome::Continue;
-    }
-    case EventKind::WheelUnsaturates: {
-      WheelDiscrete& ws = wheel_state_[id.index];
-      ws.direction = ws.mode == WheelMode::SaturatedPositive ? 1 : -1;
-      ws.mode = WheelMode::Free;
+      if (ws.mode == WheelMode::Free) {  // the limit is reached: held there
+        const double lim = model_.wheels[id.index].params.max_speed_rad_s;
+        double& Om = x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)];
+        const bool positive = Om > 0.0;
+        Om = positive ? lim : -lim;
+        ws.mode = positive ? WheelMode::SaturatedPositive : WheelMode::SaturatedNegative;
+        ++ws.transitions.limit_reached;
+      } else if (ws.mode == WheelMode::SaturatedPositive || ws.mode == WheelMode::SaturatedNegative) {  // asked to slow down
+        ws.direction = ws.mode == WheelMode::SaturatedPositive ? 1 : -1;
+        ws.mode = WheelMode::Free;
+        ++ws.transitions.limit_left;
+      }
       recompute_reduced_inertia();
       return EventOutcome::Continue;
     }
@@ -524,11 +512,6 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
 
 // ---- ticks -------------------------------------------------------------------------------------
 
-double SpacecraftSystem::read(const SignalRef& r, std::size_t i) const {
-  return r.delayed ? bus_prev_[r.offset + i] : bus_[r.offset + i];
-}
-Vec3 SpacecraftSystem::read3(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2)}; }
-math::Quat SpacecraftSystem::read_quat(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2), read(r, 3)}; }
 
 void SpacecraftSystem::reference_frame(Reference ref, const SignalRef& pos, const SignalRef& vel, Mat3& C_RI, Vec3& w_RI_I) const {
   if (ref == Reference::Inertial) {
@@ -547,8 +530,14 @@ void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Ve
   const Mat3 C_BI = math::dcm_from_quat(q);
   // The Sun direction and the field (the Sun's occultation is a sensor's business, part 3).
   const env::EnvironmentModel& em = model_.base.environment;
-  const env::EnvironmentNeeds needs{false, false, true};
-  const env::EnvironmentSample es = env::sample_environment(em, needs, t, r, v);
+  Vec3 B_I;
+  if (em.field_model == env::FieldModel::TiltedDipole) {
+    // the tilted dipole with its axis computed once (environment.cpp recomputes it per call)
+    B_I = env::dipole_field(r, env::earth_fixed_from_inertial(em.earth, t).transpose() * dipole_axis_E_, em.dipole.P3_T_m3);
+  } else {
+    const env::EnvironmentNeeds needs{false, false, true};
+    B_I = env::sample_environment(em, needs, t, r, v).B_I;
+  }
   const Vec3 r_sun_I = em.sun_model == env::SunModel::Erfa ? env::sun_position_erfa_I(em.earth.epoch, t) : env::sun_position_low_precision_I(em.sun, t);
   const Vec3 s_I = (r_sun_I - r).normalized();
   auto put = [&](std::size_t off, const auto& vecv) {
@@ -559,7 +548,7 @@ void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Ve
   put(s.r_I, r);
   put(s.v_I, v);
   put(s.sun_B, Vec3(C_BI * s_I));
-  put(s.B_B, Vec3(C_BI * es.B_I));
+  put(s.B_B, Vec3(C_BI * B_I));
   Vec3 h = Vec3::Zero();
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const double Om = x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)];
@@ -682,11 +671,13 @@ void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
       if (ws.mode == WheelMode::Free && p.friction.has_dry() && w.Omega == 0.0) {
         // at rest with dry friction: stuck unless the drive overcomes breakaway
         ws.mode = WheelMode::Stuck;
+        ++ws.transitions.stops;
         changed = true;
       } else if (ws.mode == WheelMode::Stuck) {
         if (std::abs(w.friction_Nm) > act::breakaway_torque_Nm(p.friction)) {
           ws.mode = WheelMode::Free;
           ws.direction = sign_of(w.friction_Nm) != 0 ? sign_of(w.friction_Nm) : 1;
+          ++ws.transitions.breakaways;
           changed = true;
         }
       } else if (ws.mode == WheelMode::SaturatedPositive || ws.mode == WheelMode::SaturatedNegative) {
@@ -694,6 +685,7 @@ void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
         if (s * w.lagged_Nm < 0.0) {
           ws.direction = static_cast<int>(s);
           ws.mode = WheelMode::Free;
+          ++ws.transitions.limit_left;
           changed = true;
         }
       }
@@ -800,7 +792,9 @@ Eigen::Vector3d SpacecraftSystem::angular_momentum_I(double, const Vector& x) co
 }
 
 void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
+  power_wanted_ = true;
   evaluate(t, x, eval_, wheel_eval_);
+  power_wanted_ = false;
   const SpacecraftEvaluation& e = eval_;
   Eigen::Index k = 0;
   auto put3 = [&](const Vec3& v) {

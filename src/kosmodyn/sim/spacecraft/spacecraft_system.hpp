@@ -36,10 +36,11 @@ enum class WheelMode : std::uint8_t { Free, Stuck, SaturatedPositive, SaturatedN
 /// Events, dispatched by these ids (never by name).
 enum class EventKind : std::uint8_t {
   Ground,          ///< altitude 0: the run stops
-  WheelStops,      ///< a free wheel with dry friction reaches Omega = 0
-  WheelBreaksAway, ///< a stuck wheel's drive torque exceeds the breakaway torque
-  WheelOverspeed,  ///< a free wheel reaches its speed limit
-  WheelUnsaturates,///< a saturated wheel's drive demands a slower speed
+  /// Dry friction: a free wheel reaches Omega = 0 (it sticks or reverses), or a stuck wheel's
+  /// drive torque exceeds the breakaway torque. One function per wheel, chosen by its mode.
+  WheelStiction,
+  /// The speed limit: a free wheel reaches it, or a wheel held there is asked to slow down.
+  WheelSpeedLimit,
   RelayOn,         ///< |sigma| reaches sigma_on (relay off)
   RelayOff,        ///< |sigma| falls to sigma_off (relay on)
   RelayMinOn,      ///< the minimum on-time has elapsed
@@ -120,6 +121,11 @@ class SpacecraftSystem final : public HybridSystem {
   /// Relay k: total time the actuator was on up to t, and the number of pulses applied.
   double relay_on_time_s(std::size_t k, double t) const;
   long relay_pulses(std::size_t k) const { return relay_state_[k].pulses; }
+  /// Wheel k's mode changes so far: stops (stuck at 0), breakaways, limit reached, limit left.
+  struct WheelTransitions {
+    long stops = 0, breakaways = 0, reversals = 0, limit_reached = 0, limit_left = 0;
+  };
+  const WheelTransitions& wheel_transitions(std::size_t k) const { return wheel_state_[k].transitions; }
   /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
   std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
 
@@ -135,6 +141,7 @@ class SpacecraftSystem final : public HybridSystem {
     WheelMode mode = WheelMode::Free;
     int direction = 1;       ///< sign of the motion for Coulomb friction while free
     double command = 0.0;    ///< latched command
+    WheelTransitions transitions;
   };
   struct RelayDiscrete {
     int logical = 0;          ///< relay output r in {-1, 0, +1} (torque opposite to sigma)
@@ -156,16 +163,22 @@ class SpacecraftSystem final : public HybridSystem {
   void settle_wheel_modes(double t, const Vector& x);
   void run_truth_sensor(const TruthSensor& s, double t, const Vector& x);
   void run_module(const ScheduleEntry& e, std::int64_t tick, double t);
-  double read(const SignalRef& r, std::size_t i = 0) const;
-  Vec3 read3(const SignalRef& r) const;
-  math::Quat read_quat(const SignalRef& r) const;
+  double read(const SignalRef& r, std::size_t i = 0) const { return r.delayed ? bus_prev_[r.offset + i] : bus_[r.offset + i]; }
+  Vec3 read3(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2)}; }
+  math::Quat read_quat(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2), read(r, 3)}; }
   /// Reference frame C_RI and its rate in inertial axes from the position and velocity inputs.
   void reference_frame(Reference ref, const SignalRef& pos, const SignalRef& vel, Mat3& C_RI, Vec3& w_RI_I) const;
   /// Relay signal sigma and the angle, rate from the true state.
   double relay_sigma(const RelayModule& r, const Vector& x) const;
   void relay_switch(std::size_t k, int logical, double t);
   void relay_apply(std::size_t k, int value, double t);
-  double wheel_rotor_demand(std::size_t k, double Omega) const;
+  double wheel_rotor_demand(std::size_t k, double Omega) const {
+    const auto& p = model_.wheels[k].params;
+    const double c = wheel_state_[k].command;
+    if (p.mode == models::actuators::WheelCommandMode::Speed)
+      return models::actuators::input_characteristic_Nm(p.drive, p.drive.speed_loop_gain_Nm_s * (c - Omega));
+    return models::actuators::input_characteristic_Nm(p.drive, -c);  // the command is the torque on the body: the rotor gets its opposite
+  }
 
   SpacecraftModel model_;
   StateLayout layout_;
@@ -181,11 +194,13 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<RelayDiscrete> relay_state_;
   std::vector<double> tacho_integral_;
   Mat3 J_reduced_inv_B_ = Mat3::Identity();  ///< (J - sum_free I_a a a^T)^-1
+  Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
 
   // workspace (one system per thread)
   mutable SpacecraftEvaluation eval_;
   mutable std::vector<WheelEvaluation> wheel_eval_;
   mutable Eigen::VectorXd dist_work_;
+  mutable bool power_wanted_ = false;  ///< outputs() wants the wheels' power without energy states
 };
 
 }  // namespace kosmodyn::sim::spacecraft
