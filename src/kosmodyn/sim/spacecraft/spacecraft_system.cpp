@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "kosmodyn/models/disturbances/gravity_gradient.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/models/environment/geomagnetic.hpp"
 #include "kosmodyn/models/environment/sun.hpp"
@@ -61,6 +62,8 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || !model_.wheels.empty() || model_.renormalize_at_tick;
   recompute_reduced_inertia();
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
+  const auto& on = model_.base.torques;
+  gravity_gradient_only_ = on.gravity_gradient && !on.aerodynamic && !on.solar_pressure && !on.magnetic;
 }
 
 void SpacecraftSystem::build_layout_and_signals() {
@@ -185,7 +188,15 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
   e.r_I = body_.r_I.of(x);
   e.v_I = body_.v_I.of(x);
   e.w_B = body_.w_B.of(x);
-  e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
+  if (m.attitude == models::AttitudeRepresentation::Quaternion) {
+    // models::dcm_from_attitude_state's quaternion branch, written here for the hot path
+    const math::Quat q = x.segment<4>(static_cast<Eigen::Index>(body_.attitude.offset));
+    const double n2 = q.squaredNorm();
+    if (!(n2 > 0.0) || !std::isfinite(n2)) throw std::domain_error("quaternion of zero or non-finite norm");
+    e.C_BI = math::dcm_from_quat(q) * (1.0 / n2);
+  } else {
+    e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
+  }
   env::EnvironmentNeeds needs = dist::needs_of(m.torques);
   if (m.surface_forces_on_orbit) {
     needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
@@ -194,7 +205,13 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
   // Only what the switched-on torques need; with none (gravity gradient alone) the sample, and its
   // altitude, is skipped: the ground is watched by the "sc.ground" event.
   if (needs.atmosphere || needs.sun || needs.field) e.env = env::sample_environment(m.environment, needs, t, e.r_I, e.v_I);
-  e.disturbance = dist::disturbance_torques(m.disturbance, m.torques, m.environment, e.env, e.r_I, e.C_BI);
+  if (gravity_gradient_only_) {
+    // the other torques' fields stay zero (never written while they are switched off)
+    e.disturbance.gravity_gradient_B = dist::gravity_gradient_torque_B(m.environment.body.mu_m3_s2, e.C_BI * e.r_I, m.disturbance.I_B);
+    e.disturbance.total_B = e.disturbance.gravity_gradient_B;
+  } else {
+    e.disturbance = dist::disturbance_torques(m.disturbance, m.torques, m.environment, e.env, e.r_I, e.C_BI);
+  }
   const orb::CentralBody& b = m.environment.body;
   e.a_I = orb::two_body_acceleration(e.r_I, b.mu_m3_s2);
   if (m.j2) e.a_I += orb::j2_acceleration(e.r_I, b, m.environment.earth.pole_I);
@@ -267,8 +284,13 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
   const SpacecraftEvaluation& e = eval_;
   body_.r_I.of(xdot) = e.v_I;
   body_.v_I.of(xdot) = e.a_I;
-  auto att_dot = body_.attitude.of(xdot);
-  models::attitude_derivative(model_.base.attitude, body_.attitude.of(x), e.w_B, att_dot);
+  if (model_.base.attitude == models::AttitudeRepresentation::Quaternion) {
+    const auto off = static_cast<Eigen::Index>(body_.attitude.offset);
+    xdot.segment<4>(off) = math::quat_derivative(x.segment<4>(off), e.w_B);
+  } else {
+    auto att_dot = body_.attitude.of(xdot);
+    models::attitude_derivative(model_.base.attitude, body_.attitude.of(x), e.w_B, att_dot);
+  }
   body_.w_B.of(xdot) = e.w_dot_B;
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const WheelBlocks& blk = wheel_blocks_[k];
@@ -526,7 +548,10 @@ void SpacecraftSystem::reference_frame(Reference ref, const SignalRef& pos, cons
 
 void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Vector& x) {
   const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
-  const math::Quat q = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
+  // At a tick the attitude was just renormalised (step 1): read it as it is.
+  const math::Quat q = model_.renormalize_at_tick && model_.base.attitude == models::AttitudeRepresentation::Quaternion
+                           ? math::Quat(x.segment<4>(static_cast<Eigen::Index>(body_.attitude.offset)))
+                           : models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
   const Mat3 C_BI = math::dcm_from_quat(q);
   // The Sun direction and the field (the Sun's occultation is a sensor's business, part 3).
   const env::EnvironmentModel& em = model_.base.environment;

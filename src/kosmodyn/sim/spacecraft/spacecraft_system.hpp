@@ -195,6 +195,7 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<double> tacho_integral_;
   Mat3 J_reduced_inv_B_ = Mat3::Identity();  ///< (J - sum_free I_a a a^T)^-1
   Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
+  bool gravity_gradient_only_ = false;       ///< the disturbance sum is the gravity gradient alone
 
   // workspace (one system per thread)
   mutable SpacecraftEvaluation eval_;

@@ -22,11 +22,8 @@ std::string describe_component(const HybridSystem& system, std::size_t i) {
 }
 
 std::size_t first_non_finite(const Vector& v) {
-  // The common case, all finite, with one branch-free pass (x - x is 0 for a finite x and NaN
-  // otherwise, so the sum is finite exactly when every entry is); the index only when not.
-  double probe = 0.0;
-  for (Eigen::Index i = 0; i < v.size(); ++i) probe += v[i] - v[i];
-  if (probe == 0.0) return static_cast<std::size_t>(v.size());
+  // The common case, all finite, by Eigen's vectorised test; the index only when not.
+  if (v.allFinite()) return static_cast<std::size_t>(v.size());
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) return static_cast<std::size_t>(i);
   }
