@@ -212,6 +212,66 @@ TEST(ReactionWheel, Dm120SaturatesInFiftySecondsAndLeavesTheLimitWhenTheCommandR
   EXPECT_NEAR(Om_end, -p.max_speed_rad_s + rate * 20.0, 1e-9 * p.max_speed_rad_s);
 }
 
+TEST(ReactionWheel, Dm20250PresetIsTheBooksWheelV9) {
+  // book §4.2 (digest V9): 20 N m s at 1100 rpm, torque from 0.002 (breakaway) to 0.25 N m, so
+  // J_m = 20 / (1100 2 pi/60) = 0.1736 kg m^2 and a torque range ratio n = 125.
+  const act::ReactionWheelParams p = act::wheel_preset("DM20-250");
+  EXPECT_NEAR(p.inertia_kgm2, 20.0 / (1100.0 * 2.0 * kPi / 60.0), 1e-15);
+  EXPECT_NEAR(p.inertia_kgm2, 0.1736, 5e-5);
+  EXPECT_NEAR(p.max_momentum_Nms(), 20.0, 1e-12);
+  EXPECT_DOUBLE_EQ(p.drive.max_torque_Nm / p.drive.threshold_Nm, 125.0);
+  EXPECT_THROW(act::wheel_preset("DM3-30"), std::invalid_argument);
+}
+
+TEST(ReactionWheel, ElectricalEnergyWithAndWithoutRegenerativeBraking) {
+  // Spin up with c for 20 s, brake with -c for 20 s (on a body of 1e6 kg m^2, so Omega' = c/I_a
+  // to 1e-8): the motor's work up is W = I_a Omega^2 / 2 = (c t)^2 / (2 I_a); the electrical energy
+  // is W/eta going up, and braking returns W eta with regeneration, nothing without (book §4.7 end).
+  const double c = 0.05, Ia = 0.02, eta = 0.8 * 0.9, T = 20.0, J = 1e6;
+  auto energy = [&](bool regen) {
+    auto r = load(spacecraft_head("{method: dop853, rtol: 1e-12, atol: 1e-14}", 2 * T, 1, "[1e6, 1e6, 1e6]") +
+                  "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.02, command: prof.value,"
+                  " power: {motor_efficiency: 0.8, drive_efficiency: 0.9, regenerative: " + std::string(regen ? "true" : "false") + "}}\n"
+                  "flight_software:\n  - {type: command_profile, name: prof, initial: -0.05, final: 0.05, step_time: 20 s}\n");
+    const sim::RunResult res = run(r);
+    return r.system->wheel_energy(res.x_end, 0);
+  };
+  const double k = 1.0 / (1.0 - Ia / J);  // Omega' = c / I_a * k on the free body
+  const double Om = c / Ia * k * T, W = 0.5 * Ia * Om * Om / k;  // the motor's work up (the body takes 1/k)
+  const auto with = energy(true), without = energy(false);
+  EXPECT_NEAR(with[1], 0.0, 1e-9 * W);  // the motor's work over up and down: zero
+  EXPECT_NEAR(without[0], W / eta, 1e-9 * W);
+  EXPECT_NEAR(with[0], W / eta - W * eta, 1e-9 * W);
+}
+
+TEST(ReactionWheel, SpeedModeFollowsTheInnerLoopFirstOrderResponse) {
+  // Speed mode: rotor torque K (Omega_c - Omega); on a body of 1e6 kg m^2 the wheel obeys
+  // I_eff Omega' = K (Omega_c - Omega), I_eff = I_a (1 - I_a/J): Omega(t) = Omega_c (1 - e^(-K t / I_eff)).
+  const double Ia = 0.02, K = 0.01, Oc = 50.0, J = 1e6;
+  auto r = load(spacecraft_head("{method: dop853, rtol: 1e-12, atol: 1e-14}", 3, 0.1, "[1e6, 1e6, 1e6]") +
+                "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.02, mode: speed, speed_loop_gain: 0.01,"
+                " command: prof.value}\n"
+                "flight_software:\n  - {type: command_profile, name: prof, unit: rad/s, initial: 50}\n");
+  const sim::RunResult res = run(r);
+  const double Ieff = Ia * (1.0 - Ia / J);
+  EXPECT_NEAR(res.x_end[13], Oc * (1.0 - std::exp(-K * 3.0 / Ieff)), 1e-8);
+}
+
+TEST(ReactionWheel, LinearTorqueSpeedCurveApproachesTheLimitExponentially) {
+  // k(Omega) = (Omega_max - Omega)/(Omega_max - Omega_k) above the knee (book Fig. 1.46, the
+  // back-EMF limited drive): from the knee on, Omega_max - Omega = (Omega_max - Omega_k) e^(-a (t - t_k)),
+  // a = c / (I_eff (Omega_max - Omega_k)); the hard limit is never reached.
+  const double c = 0.01, Ia = 0.01, Omax = 100.0, Ok = 60.0, J = 1e6;
+  auto r = load(spacecraft_head("{method: dop853, rtol: 1e-12, atol: 1e-14}", 300, 1, "[1e6, 1e6, 1e6]") +
+                "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01, max_speed: 100 rad/s,"
+                " torque_speed_curve: linear, knee_speed: 60 rad/s, command: prof.value}\n"
+                "flight_software:\n  - {type: command_profile, name: prof, initial: -0.01}\n");
+  const sim::RunResult res = run(r);
+  const double Ieff = Ia * (1.0 - Ia / J), tk = Ok * Ieff / c, a = c / (Ieff * (Omax - Ok));
+  EXPECT_NEAR(res.x_end[13], Omax - (Omax - Ok) * std::exp(-a * (300.0 - tk)), 1e-7);
+  EXPECT_EQ(r.system->wheel_transitions(0).limit_reached, 0);
+}
+
 TEST(ReactionWheel, ImbalanceLoadsMatchTheSpinningRotorClosedForm) {
   act::ReactionWheelParams p;
   p.name = "rw";
