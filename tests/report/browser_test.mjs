@@ -286,6 +286,193 @@ async function inspect(context, runDir, shot, expect) {
   await page.close();
 }
 
+// ---- spacecraft runs: the attitude-control section ------------------------------------------
+// Real runs of scenarios/acs/{relay_wheel,adcs_day}.yaml, shortened to 600 s with 10 s output.
+function writeSpacecraftRun(name, dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  const yaml = fs.readFileSync(path.join(repo, 'scenarios', 'acs', `${name}.yaml`), 'utf8');
+  const short = yaml.replace(/^run:.*$/m, 'run: {t_final: 600 s, output_interval: 10 s}');
+  if (short === yaml) throw new Error(`scenarios/acs/${name}.yaml: no 'run:' line to shorten`);
+  const file = path.join(dir, `${name}-600s.yaml`);
+  fs.writeFileSync(file, short);
+  const out = execFileSync(kosmodyn, ['run', file, '--out', path.join(dir, 'run')], { encoding: 'utf8' });
+  check(out.includes('report.html'), `kosmodyn run ${name} (600 s) wrote its report`);
+  return path.join(dir, 'run');
+}
+
+async function inspectSpacecraft(context, runDir, shot, expect) {
+  const html = path.join(runDir, 'report.html');
+  const page = await context.newPage();
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const foreign = [];
+  const errors = [];
+  page.on('request', (r) => { if (!/^(file|data|blob|about):/.test(r.url())) foreign.push(r.url()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  await page.goto(pathToFileURL(html).href);
+  await page.waitForFunction(() => window.kosmodynReport && window.kosmodynReport.ready, null, { timeout: 20000 });
+
+  const info = await page.evaluate((colours) => {
+    const r = window.kosmodynReport;
+    const background = (d, i) => !(d[i + 3] > 0 && (d[i] < 235 || d[i + 1] < 235 || d[i + 2] < 235));
+    const inked = (c) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (!background(d, i)) n++;
+      return n;
+    };
+    const rgb = (hex) => [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16));
+    const near = (d, i, c) => Math.abs(d[i] - c[0]) + Math.abs(d[i + 1] - c[1]) + Math.abs(d[i + 2] - c[2]) < 90 && d[i + 3] > 128;
+    const section = document.getElementById('attitude-section');
+    const plotsSection = document.getElementById('plots-section');
+    const att = r.attitude;
+    const plots = att ? att.plots.map((p) => ({ id: p.id, title: p.title, series: p.series, inked: inked(p.box.querySelector('canvas')),
+      legend: [...p.box.querySelectorAll('.u-legend .u-label')].map((e) => e.textContent) })) : [];
+    // Limit lines: the share of the plot width that is inked along each drawn line's pixel row.
+    let limits = [];
+    const speeds = att && att.plots.find((p) => p.id === 'wheel_speeds');
+    if (speeds) {
+      const c = speeds.box.querySelector('canvas');
+      const u = speeds.uplot;
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      limits = speeds.drawnLimits.map((l) => {
+        const y = Math.floor(l.y);
+        let ink = 0;
+        const x0 = Math.ceil(u.bbox.left), x1 = Math.floor(u.bbox.left + u.bbox.width);
+        for (let x = x0; x < x1; x++) if (!background(d, (y * c.width + x) * 4)) ink++;
+        return { label: l.label, value: l.value, share: ink / (x1 - x0) };
+      });
+    }
+    // Phase planes: samples along each switching line in its colour; trajectory-coloured pixels.
+    const phase = att ? att.phasePlanes.map((pp) => {
+      const d = pp.canvas.getContext('2d').getImageData(0, 0, pp.canvas.width, pp.canvas.height).data;
+      const lines = pp.lines.map((ln) => {
+        const c = rgb(colours[ln.kind]);
+        let hits = 0;
+        const n = 200;
+        for (let k = 1; k < n; k++) {
+          const x = Math.round(ln.from[0] + (ln.to[0] - ln.from[0]) * k / n), y = Math.round(ln.from[1] + (ln.to[1] - ln.from[1]) * k / n);
+          let hit = false;
+          for (let dy = -1; dy <= 1 && !hit; dy++) for (let dx = -1; dx <= 1 && !hit; dx++) hit = near(d, ((y + dy) * pp.canvas.width + x + dx) * 4, c);
+          if (hit) hits++;
+        }
+        return { label: ln.label, kind: ln.kind, share: hits / (n - 1) };
+      });
+      const blue = rgb(colours.trajectory);
+      let trajectory = 0;
+      for (let i = 0; i < d.length; i += 4) if (near(d, i, blue)) trajectory++;
+      return { relay: pp.relay, points: pp.points, lines, trajectory, inked: inked(pp.canvas) };
+    }) : [];
+    return {
+      errors: r.errors,
+      shown: !!section && !section.hidden,
+      first: !!section && !!plotsSection && !!(section.compareDocumentPosition(plotsSection) & Node.DOCUMENT_POSITION_FOLLOWING),
+      genericPlots: r.plots.length - plots.length,
+      plots, limits, phase,
+      playback: !!(att && att.playback),
+      frames: att && att.playback ? att.playback.frames : 0,
+      legend: [...document.querySelectorAll('#att-legend .key')].map((e) => e.textContent),
+      caption: document.getElementById('attitude-caption').textContent,
+    };
+  }, { on: '#d62728', off: '#9467bd', trajectory: '#1f77b4' });
+
+  const tag = expect.name;
+  check(info.errors.length === 0 && errors.length === 0, `${tag}: no script errors (${[...info.errors, ...errors].join('; ')})`);
+  check(info.shown && info.first, `${tag}: the attitude section is shown, above the generic plots`);
+  check(info.genericPlots > 10, `${tag}: the generic plots are still there (${info.genericPlots})`);
+  const ids = info.plots.map((p) => p.id).join(',');
+  check(ids === 'error,rates,wheel_speeds,wheel_torques,momentum,power', `${tag}: attitude plots ${ids}`);
+  for (const p of info.plots) check(p.inked > 2000, `${tag}: attitude plot "${p.title}" is drawn (${p.inked} inked pixels)`);
+  const byId = Object.fromEntries(info.plots.map((p) => [p.id, p]));
+  check(JSON.stringify(byId.error.series) === JSON.stringify(expect.error), `${tag}: attitude error series ${byId.error.series}`);
+  check(byId.error.legend.every((l, i) => i === 0 || l.endsWith('[deg]')), `${tag}: attitude error in deg (${byId.error.legend.slice(1)})`);
+  const wheelSeries = expect.wheels.map((w) => `${w}.Omega`);
+  check(JSON.stringify(byId.wheel_speeds.series) === JSON.stringify(wheelSeries), `${tag}: one wheel-speed series per wheel (${byId.wheel_speeds.series})`);
+  check(byId.wheel_speeds.legend.slice(1).every((l) => l.endsWith('[rpm]')), `${tag}: wheel speeds in rpm`);
+  // Each wheel's limit, + and -, at ±6000 rpm (max_speed in the scenario), drawn dashed across the plot.
+  check(info.limits.length === 2 * expect.wheels.length, `${tag}: ${info.limits.length} limit lines drawn (2 per wheel)`);
+  check(info.limits.every((l) => Math.abs(Math.abs(l.value) - 6000) < 1e-6), `${tag}: limits at ±6000 rpm (${info.limits.map((l) => l.value)})`);
+  check(info.limits.every((l) => l.share > 0.4 && l.share < 0.95), `${tag}: limit lines are dashed and span the plot (${info.limits.map((l) => l.share.toFixed(2))})`);
+  check(info.playback && info.frames === 61 + expect.extraFrames, `${tag}: attitude playback with ${info.frames} frames`);
+  for (const k of ['body x', 'body y', 'body z', 'h_wheels', 'Sun', 'nadir'])
+    check(info.legend.some((l) => l.startsWith(k)), `${tag}: playback legend names ${k}`);
+
+  // The attitude scene: drawn, and different after moving its slider.
+  const inkScene = () => page.evaluate(() => {
+    const c = document.getElementById('att-scene');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let inked = 0, changed = 0;
+    const prev = window.__attBefore;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) inked++;
+      if (prev && (prev[i] !== d[i] || prev[i + 1] !== d[i + 1] || prev[i + 2] !== d[i + 2])) changed++;
+    }
+    window.__attBefore = d;
+    return { inked, changed };
+  });
+  const before = await inkScene();
+  check(before.inked > 1500, `${tag}: attitude playback canvas is drawn (${before.inked} inked pixels)`);
+  const slider = page.locator('#att-slider');
+  const last = Number(await slider.getAttribute('max'));
+  await slider.evaluate((el, v) => { el.value = String(v); el.dispatchEvent(new Event('input', { bubbles: true })); }, Math.floor(last / 4));
+  const { changed } = await inkScene();
+  check(changed > 200, `${tag}: moving the attitude slider changes the scene (${changed} pixels changed)`);
+  const clock = await page.locator('#att-clock').textContent();
+  check(clock.includes(`${Math.floor(last / 4) + 1}/${last + 1}`), `${tag}: the attitude clock follows its slider (${clock})`);
+
+  // Unticking "y range includes the limits" scales to the data (the wheels here stay far below
+  // their limits, so the lines leave the view).
+  const unticked = await page.evaluate(async () => {
+    const p = window.kosmodynReport.attitude.plots.find((q) => q.id === 'wheel_speeds');
+    const box = p.box.querySelector('input[type=checkbox]');
+    box.checked = false; box.dispatchEvent(new Event('change'));
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+    const out = { drawn: p.drawnLimits.length, max: p.uplot.scales['u:rpm'].max };
+    box.checked = true; box.dispatchEvent(new Event('change'));
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+    out.again = p.drawnLimits.length;
+    return out;
+  });
+  check(unticked.drawn === 0 && unticked.max < 6000 && unticked.again === 2 * expect.wheels.length,
+    `${tag}: the limits tick box rescales to the data and back (${JSON.stringify(unticked)})`);
+
+  check(info.phase.length === expect.relays.length, `${tag}: ${info.phase.length} phase plane(s) for relays [${expect.relays}]`);
+  for (const pp of info.phase) {
+    check(pp.points > 60 && pp.trajectory > 300, `${pp.relay}: phase plane trajectory drawn (${pp.points} points, ${pp.trajectory} pixels)`);
+    const labels = pp.lines.map((l) => l.label).join(' ');
+    check(labels === '+σ_on −σ_on +σ_off −σ_off', `${pp.relay}: four switching lines in view (${labels})`);
+    for (const l of pp.lines)
+      check(l.share > (l.kind === 'on' ? 0.7 : 0.35), `${pp.relay}: switching line ${l.label} is drawn (${(100 * l.share).toFixed(0)} % of its samples)`);
+  }
+  if (info.phase.length) {
+    // Zooming the plots to the last half of the run leaves only that part of the trajectory.
+    const zoomed = await page.evaluate(async () => {
+      const r = window.kosmodynReport;
+      const pp = r.attitude.phasePlanes[0];
+      const blueCount = () => {
+        const d = pp.canvas.getContext('2d').getImageData(0, 0, pp.canvas.width, pp.canvas.height).data;
+        let n = 0;
+        for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - 0x1f) + Math.abs(d[i + 1] - 0x77) + Math.abs(d[i + 2] - 0xb4) < 90 && d[i + 3] > 128) n++;
+        return n;
+      };
+      const full = blueCount();
+      const u = r.plots[0].uplot, t = u.data[0];
+      u.setScale('x', { min: t[0] + 0.5 * (t[t.length - 1] - t[0]), max: t[t.length - 1] });
+      await new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res)));
+      const half = blueCount();
+      u.setScale('x', { min: t[0], max: t[t.length - 1] });
+      await new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res)));
+      return { full, half, back: blueCount() };
+    });
+    check(zoomed.half < 0.7 * zoomed.full && Math.abs(zoomed.back - zoomed.full) < 0.05 * zoomed.full,
+      `${tag}: the phase plane follows the time zoom (${JSON.stringify(zoomed)})`);
+  }
+  await page.screenshot({ path: path.join(outDir, shot), fullPage: true });
+  await page.locator('#attitude-section').screenshot({ path: path.join(outDir, shot.replace('.png', '-attitude.png')) });
+  check(foreign.length === 0, `${tag}: no network requests (${foreign.join(', ')})`);
+  await page.close();
+}
+
 fs.rmSync(outDir, { recursive: true, force: true });
 fs.mkdirSync(outDir, { recursive: true });
 const planar = path.join(outDir, 'planar-run');
@@ -294,6 +481,8 @@ writePlanarRun(planar);
 writeSpatialRun(spatial);
 const campaign = path.join(outDir, 'campaign');
 const campaignFailed = writeCampaign(campaign);
+const relayRun = writeSpacecraftRun('relay_wheel', path.join(outDir, 'relay_wheel'));
+const adcsRun = writeSpacecraftRun('adcs_day', path.join(outDir, 'adcs_day'));
 
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'kosmodyn-chromium-'));
 const context = await chromium.launchPersistentContext(profile, {
@@ -315,6 +504,10 @@ try {
     banner: 'All 1 checks met',
   });
   await inspectCampaign(context, campaign, campaignFailed);
+  await inspectSpacecraft(context, relayRun, 'relay_wheel.png',
+    { name: 'relay_wheel', wheels: ['rw'], error: ['relay.angle'], relays: ['relay'], extraFrames: 22 });
+  await inspectSpacecraft(context, adcsRun, 'adcs_day.png',
+    { name: 'adcs_day', wheels: ['rw1', 'rw2', 'rw3', 'rw4'], error: ['pd.error_B.x', 'pd.error_B.y', 'pd.error_B.z'], relays: [], extraFrames: 0 });
 } finally {
   await context.close();
   fs.rmSync(profile, { recursive: true, force: true });

@@ -1,6 +1,7 @@
 #include "kosmodyn/report/html.hpp"
 
 #include "kosmodyn/report/assets.hpp"
+#include "kosmodyn/report/attitude.hpp"
 #include "kosmodyn/report/layout.hpp"
 #include "kosmodyn/report/page.hpp"
 #include "kosmodyn/version.hpp"
@@ -30,6 +31,74 @@ nlohmann::ordered_json playback_json(const Playback& pb) {
   j["hub_radius"] = pb.hub_radius_m;
   j["hub_angle"] = pb.hub_angle.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(pb.hub_angle);
   j["notes"] = pb.notes;
+  return j;
+}
+
+// One plot: the thinned rows of `columns` (plot_rows), with the run's event times.
+nlohmann::ordered_json plot_json(const TimeSeries& ts, const std::string& title, const std::vector<std::size_t>& columns,
+                                 const std::vector<double>& event_times, std::size_t max_points) {
+  const auto rows = plot_rows(ts, columns, max_points);
+  nlohmann::ordered_json g;
+  g["title"] = title;
+  g["rows_total"] = ts.row_count();
+  g["rows_shown"] = rows.size();
+  g["events"] = event_times;
+  std::vector<double> t;
+  t.reserve(rows.size());
+  for (const auto i : rows) t.push_back(ts.values[0][i]);
+  g["t"] = std::move(t);
+  g["series"] = nlohmann::ordered_json::array();
+  for (const auto c : columns) {
+    std::vector<double> v;
+    v.reserve(rows.size());
+    for (const auto i : rows) v.push_back(ts.values[c][i]);  // NaN becomes null: a gap
+    g["series"].push_back({{"name", ts.columns[c].name}, {"unit", ts.columns[c].unit}, {"values", std::move(v)}});
+  }
+  return g;
+}
+
+nlohmann::ordered_json attitude_json(const TimeSeries& ts, const AttitudeSection& s, const std::vector<double>& event_times,
+                                     std::size_t max_points) {
+  nlohmann::ordered_json j;
+  j["detected_by"] = s.detected_by;
+  j["wheels"] = s.wheels;
+  j["notes"] = s.notes;
+  j["plots"] = nlohmann::ordered_json::array();
+  for (const auto& p : s.plots) {
+    auto g = plot_json(ts, p.title, p.columns, event_times, max_points);
+    g["id"] = p.id;
+    if (!p.display_unit.empty())
+      g["display"] = {{"from", p.recorded_unit}, {"unit", p.display_unit}, {"factor", p.display_factor}};
+    g["limits"] = nlohmann::ordered_json::array();
+    for (const auto& l : p.limits) g["limits"].push_back({{"value", l.value}, {"label", l.label}, {"series", l.series}});
+    j["plots"].push_back(std::move(g));
+  }
+  if (s.playback) {
+    const AttitudePlayback& pb = *s.playback;
+    nlohmann::ordered_json pj;
+    pj["t"] = pb.t;
+    pj["max_momentum"] = pb.max_momentum_N_m_s;
+    pj["arrows"] = nlohmann::ordered_json::array();
+    for (const auto& a : pb.arrows)
+      pj["arrows"].push_back({{"name", a.name}, {"kind", a.kind}, {"x", a.x}, {"y", a.y}, {"z", a.z}});
+    pj["notes"] = pb.notes;
+    j["playback"] = std::move(pj);
+  } else {
+    j["playback"] = nullptr;
+  }
+  j["phase_planes"] = nlohmann::ordered_json::array();
+  for (const auto& pp : s.phase_planes) {
+    const auto rows = plot_rows(ts, {pp.angle_column, pp.rate_column}, max_points);
+    std::vector<double> t, a, r;
+    for (const auto i : rows) {
+      t.push_back(ts.values[0][i]);
+      a.push_back(ts.values[pp.angle_column][i]);
+      r.push_back(ts.values[pp.rate_column][i]);
+    }
+    j["phase_planes"].push_back({{"relay", pp.relay}, {"k1", pp.k1}, {"k2_s", pp.k2_s}, {"sigma_on", pp.sigma_on},
+                                 {"sigma_off", pp.sigma_off}, {"rows_total", ts.row_count()}, {"rows_shown", rows.size()},
+                                 {"t", std::move(t)}, {"angle", std::move(a)}, {"rate", std::move(r)}});
+  }
   return j;
 }
 
@@ -81,28 +150,13 @@ nlohmann::ordered_json report_data(const RunData& run, const ReportOptions& opti
     if (event_times.empty() || event_times.back() != ts.values[0][i]) event_times.push_back(ts.values[0][i]);
 
   j["groups"] = nlohmann::ordered_json::array();
-  for (const auto& group : group_signals(ts.columns)) {
-    const auto rows = plot_rows(ts, group.columns, options.max_plot_points);
-    nlohmann::ordered_json g;
-    g["title"] = group.title;
-    g["rows_total"] = ts.row_count();
-    g["rows_shown"] = rows.size();
-    g["events"] = event_times;
-    std::vector<double> t;
-    t.reserve(rows.size());
-    for (const auto i : rows) t.push_back(ts.values[0][i]);
-    g["t"] = std::move(t);
-    g["series"] = nlohmann::ordered_json::array();
-    for (const auto c : group.columns) {
-      std::vector<double> v;
-      v.reserve(rows.size());
-      for (const auto i : rows) v.push_back(ts.values[c][i]);  // NaN becomes null: a gap
-      g["series"].push_back({{"name", ts.columns[c].name}, {"unit", ts.columns[c].unit}, {"values", std::move(v)}});
-    }
-    j["groups"].push_back(std::move(g));
-  }
-  const auto pb = extract_playback(ts, run.summary ? &*run.summary : nullptr, options.max_frames);
+  for (const auto& group : group_signals(ts.columns))
+    j["groups"].push_back(plot_json(ts, group.title, group.columns, event_times, options.max_plot_points));
+  const nlohmann::ordered_json* summary = run.summary ? &*run.summary : nullptr;
+  const auto pb = extract_playback(ts, summary, options.max_frames);
   j["playback"] = pb ? playback_json(*pb) : nlohmann::ordered_json();
+  const auto att = extract_attitude(ts, summary, options.max_frames);
+  j["attitude"] = att ? attitude_json(ts, *att, event_times, options.max_plot_points) : nlohmann::ordered_json();
   return j;
 }
 

@@ -34,7 +34,8 @@ RunData read_run(const std::filesystem::path& run_dir);
 /// Parses summary.json text; a syntax error becomes an InputError with file, line and column.
 nlohmann::ordered_json parse_summary_json(const std::string& text, const std::string& source);
 
-/// The JSON the page reads: inputs, notes, summary, plot groups (thinned), playback.
+/// The JSON the page reads: inputs, notes, summary, plot groups (thinned), playback, and for
+/// spacecraft runs the attitude-control section (attitude.hpp; null otherwise).
 nlohmann::ordered_json report_data(const RunData& run, const ReportOptions& options);
 
 /// The complete page. Throws std::runtime_error if this kosmodyn was built without uPlot.

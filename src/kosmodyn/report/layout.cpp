@@ -185,6 +185,15 @@ std::vector<std::size_t> plot_rows(const TimeSeries& ts, const std::vector<std::
   return rows;
 }
 
+std::vector<std::size_t> frame_rows(std::size_t n, std::size_t max_frames) {
+  std::vector<std::size_t> rows;
+  if (n == 0) return rows;
+  const std::size_t stride = std::max<std::size_t>(1, (n + max_frames - 1) / std::max<std::size_t>(1, max_frames));
+  for (std::size_t i = 0; i < n; i += stride) rows.push_back(i);
+  if (rows.back() != n - 1) rows.push_back(n - 1);
+  return rows;
+}
+
 std::array<double, 2> planar_satellite_position(double l, double theta, double theta_t, double r,
                                                 int k, int n) {
   const double theta_ok = 2.0 * (k - 1) * std::numbers::pi / n;  // paper eq. (2)-(3), digest §9
@@ -226,15 +235,6 @@ double angle_scale(const SignalInfo& s, const std::string& where) {
   if (s.unit == "rad") return 1.0;
   if (s.unit == "deg") return std::numbers::pi / 180.0;
   throw InputError(where + ": signal '" + s.name + "' is in [" + s.unit + "], expected [rad] or [deg]");
-}
-
-std::vector<std::size_t> frame_rows(std::size_t n, std::size_t max_frames) {
-  std::vector<std::size_t> rows;
-  if (n == 0) return rows;
-  const std::size_t stride = std::max<std::size_t>(1, (n + max_frames - 1) / std::max<std::size_t>(1, max_frames));
-  for (std::size_t i = 0; i < n; i += stride) rows.push_back(i);
-  if (rows.back() != n - 1) rows.push_back(n - 1);
-  return rows;
 }
 
 // Position component names a recorder may use for body B: B.r_x (the report's documented

@@ -34,6 +34,10 @@ std::vector<std::size_t> event_rows(const TimeSeries& ts);
 std::vector<std::size_t> plot_rows(const TimeSeries& ts, const std::vector<std::size_t>& columns,
                                    std::size_t max_points);
 
+/// Rows used as playback frames: at most about `max_frames`, evenly spaced in row number, plus
+/// the last row.
+std::vector<std::size_t> frame_rows(std::size_t n, std::size_t max_frames);
+
 /// One body drawn in the playback; positions in metres, one entry per frame.
 struct PlaybackBody {
   std::string name;

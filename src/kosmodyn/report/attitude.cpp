@@ -1,0 +1,257 @@
+#include "kosmodyn/report/attitude.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "kosmodyn/math/rotation.hpp"
+#include "kosmodyn/report/layout.hpp"
+
+namespace kosmodyn::report {
+namespace {
+
+constexpr std::size_t npos = TimeSeries::npos;
+constexpr const char* kXYZ[] = {"x", "y", "z"};
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The column `name` when it exists with unit `unit` ("" = any unit), else npos.
+std::size_t column(const TimeSeries& ts, const std::string& name, const std::string& unit = "") {
+  const std::size_t c = ts.find(name);
+  if (c == npos || (!unit.empty() && ts.columns[c].unit != unit)) return npos;
+  return c;
+}
+
+// Appends the columns of `names` that exist (in `unit`, when given).
+void add_existing(const TimeSeries& ts, std::vector<std::size_t>& out, const std::vector<std::string>& names,
+                  const std::string& unit = "") {
+  for (const auto& n : names)
+    if (const std::size_t c = column(ts, n, unit); c != npos) out.push_back(c);
+}
+
+std::vector<std::string> components(const std::string& vec) {
+  return {vec + ".x", vec + ".y", vec + ".z"};
+}
+
+// summary.json's results.<key> as an array (a run's summary nests it under "results"; a
+// hand-written one may have it at the top).
+const nlohmann::ordered_json* results_array(const nlohmann::ordered_json* summary, const char* key) {
+  if (!summary || !summary->is_object()) return nullptr;
+  for (const auto* node : {summary->contains("results") ? &(*summary)["results"] : nullptr, summary}) {
+    if (node && node->is_object() && node->contains(key) && (*node)[key].is_array()) return &(*node)[key];
+  }
+  return nullptr;
+}
+
+std::optional<double> number_field(const nlohmann::ordered_json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return std::nullopt;
+  const double v = j[key].get<double>();
+  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+}
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kRadPerSToRpm = 60.0 / (2.0 * std::numbers::pi);
+
+AttitudePlot error_plot(const TimeSeries& ts, std::vector<std::string>& notes) {
+  AttitudePlot p{"error", "Attitude error", {}, "rad", "deg", kRadToDeg, {}};
+  // attitude_pd modules: <pd>.error_B.{x,y,z} [rad]
+  for (const auto& col : ts.columns) {
+    if (col.unit != "rad" || !ends_with(col.name, ".error_B.x")) continue;
+    const std::string stem = col.name.substr(0, col.name.size() - 2);
+    add_existing(ts, p.columns, components(stem), "rad");
+  }
+  // single-axis modules (relay, single-axis PD, tachometric): <name>.angle [rad], one dot
+  for (std::size_t c = 1; c < ts.columns.size(); ++c) {
+    const auto& col = ts.columns[c];
+    if (col.unit == "rad" && ends_with(col.name, ".angle") && col.name.find('.') == col.name.size() - 6)
+      p.columns.push_back(c);
+  }
+  if (p.columns.empty()) {
+    add_existing(ts, p.columns, {"book_a.roll", "book_a.yaw", "book_a.pitch"}, "rad");
+    if (!p.columns.empty()) {
+      p.title = "Attitude angles (book sequence a: roll, yaw, pitch)";
+      notes.push_back("no attitude-control module records an error: the book's angles are shown instead");
+    }
+  }
+  return p;
+}
+
+AttitudePlot wheel_speed_plot(const TimeSeries& ts, const std::vector<std::string>& wheels,
+                              const nlohmann::ordered_json* summary, std::vector<std::string>& notes) {
+  AttitudePlot p{"wheel_speeds", "Wheel speeds", {}, "rad/s", "rpm", kRadPerSToRpm, {}};
+  for (const auto& w : wheels) add_existing(ts, p.columns, {w + ".Omega"});
+  const auto* listed = results_array(summary, "wheels");
+  if (!listed && !wheels.empty()) notes.push_back("summary.json lists no wheels: no speed limits drawn");
+  for (std::size_t i = 0; listed && i < p.columns.size(); ++i) {
+    const std::string& name = ts.columns[p.columns[i]].name;
+    const std::string wheel = name.substr(0, name.size() - std::string(".Omega").size());
+    if (ts.columns[p.columns[i]].unit != "rad/s") continue;  // the limit is in rad/s
+    for (const auto& w : *listed) {
+      if (!w.is_object() || !w.contains("name") || w["name"] != wheel) continue;
+      if (const auto lim = number_field(w, "speed_limit_rad_s"); lim && *lim > 0) {
+        p.limits.push_back({*lim, wheel, i});
+        p.limits.push_back({-*lim, wheel, i});
+      }
+    }
+  }
+  return p;
+}
+
+std::optional<AttitudePlayback> attitude_playback(const TimeSeries& ts, std::size_t max_frames) {
+  std::size_t cq[4];
+  for (int i = 0; i < 4; ++i)
+    if ((cq[i] = column(ts, "q_BI.q" + std::to_string(i))) == npos) return std::nullopt;
+  auto vec_columns = [&](const std::string& stem, const std::string& unit, std::size_t (&c)[3]) {
+    for (int i = 0; i < 3; ++i)
+      if ((c[i] = column(ts, stem + "." + kXYZ[i], unit)) == npos) return false;
+    return true;
+  };
+  std::size_t ch[3], cs[3], cr[3];
+  const bool have_h = vec_columns("h_wheels_B", "N m s", ch);
+  const bool have_sun = vec_columns("sun_B", "", cs);
+  const bool have_r = vec_columns("r_I", "m", cr);
+
+  AttitudePlayback pb;
+  const char* axis_names[] = {"body x", "body y", "body z"};
+  for (const char* n : axis_names) pb.arrows.push_back({n, "axis", {}, {}, {}});
+  if (have_h) pb.arrows.push_back({"h_wheels", "momentum", {}, {}, {}});
+  if (have_sun) pb.arrows.push_back({"Sun", "direction", {}, {}, {}});
+  if (have_r) pb.arrows.push_back({"nadir", "direction", {}, {}, {}});
+  bool sun_seen = false;
+  const double nan = std::nan("");
+  auto push = [](AttitudeArrow& a, const math::Vec3& v) {
+    a.x.push_back(v.x());
+    a.y.push_back(v.y());
+    a.z.push_back(v.z());
+  };
+  auto read3 = [&](const std::size_t (&c)[3], std::size_t row) {
+    return math::Vec3(ts.values[c[0]][row], ts.values[c[1]][row], ts.values[c[2]][row]);
+  };
+  for (const std::size_t row : frame_rows(ts.row_count(), max_frames)) {
+    pb.t.push_back(ts.values[0][row]);
+    const math::Quat q(ts.values[cq[0]][row], ts.values[cq[1]][row], ts.values[cq[2]][row], ts.values[cq[3]][row]);
+    const bool q_ok = q.allFinite() && q.norm() > 0.0;
+    // C_BI takes inertial components to body components (math/rotation.hpp); its rows are the
+    // body axes in inertial components, and C_BI^T carries a body-frame vector to inertial.
+    const math::Mat3 C_BI = q_ok ? math::dcm_from_quat(math::quat_normalized(q)) : math::Mat3::Constant(nan);
+    std::size_t k = 0;
+    for (int i = 0; i < 3; ++i) push(pb.arrows[k++], C_BI.row(i).transpose());
+    if (have_h) {
+      const math::Vec3 h_I = C_BI.transpose() * read3(ch, row);
+      push(pb.arrows[k++], h_I);
+      if (h_I.allFinite()) pb.max_momentum_N_m_s = std::max(pb.max_momentum_N_m_s, h_I.norm());
+    }
+    if (have_sun) {
+      const math::Vec3 s_B = read3(cs, row);
+      const bool ok = s_B.allFinite() && s_B.norm() > 0.0;
+      sun_seen = sun_seen || ok;
+      push(pb.arrows[k++], ok ? math::Vec3(C_BI.transpose() * s_B.normalized()) : math::Vec3::Constant(nan));
+    }
+    if (have_r) {
+      const math::Vec3 r_I = read3(cr, row);
+      push(pb.arrows[k++], r_I.allFinite() && r_I.norm() > 0.0 ? math::Vec3(-r_I.normalized()) : math::Vec3::Constant(nan));
+    }
+  }
+  if (have_sun && !sun_seen) pb.notes.push_back("sun_B is zero throughout (no Sun model in this run): no Sun arrow");
+  if (!have_h) pb.notes.push_back("no h_wheels_B recorded: no momentum arrow");
+  return pb;
+}
+
+std::vector<PhasePlane> phase_planes(const TimeSeries& ts, const nlohmann::ordered_json* summary,
+                                     std::vector<std::string>& notes) {
+  std::vector<PhasePlane> out;
+  const auto* relays = results_array(summary, "relays");
+  if (!relays) return out;
+  for (const auto& r : *relays) {
+    if (!r.is_object() || !r.contains("name") || !r["name"].is_string()) continue;
+    const std::string name = r["name"].get<std::string>();
+    const auto k1 = number_field(r, "k1"), k2 = number_field(r, "k2_s");
+    const auto on = number_field(r, "sigma_on"), off = number_field(r, "sigma_off");
+    const std::size_t ca = column(ts, name + ".angle", "rad"), cr = column(ts, name + ".rate", "rad/s");
+    if (!k1 || !k2 || !on || !off) {
+      notes.push_back("relay " + name + ": summary.json lacks k1, k2_s, sigma_on or sigma_off: no phase plane");
+      continue;
+    }
+    if (ca == npos || cr == npos) {
+      notes.push_back("relay " + name + ": no " + name + ".angle [rad] and " + name + ".rate [rad/s] recorded: no phase plane");
+      continue;
+    }
+    out.push_back({name, *k1, *k2, *on, *off, ca, cr});
+  }
+  return out;
+}
+
+}  // namespace
+
+bool is_spacecraft_run(const TimeSeries& ts, const nlohmann::ordered_json* summary, std::string* why) {
+  if (summary && summary->is_object()) {
+    const auto kind_is_spacecraft = [](const nlohmann::ordered_json& j) {
+      return j.is_object() && j.contains("kind") && j["kind"] == "spacecraft";
+    };
+    if ((summary->contains("scenario") && kind_is_spacecraft((*summary)["scenario"])) || kind_is_spacecraft(*summary)) {
+      if (why) *why = "summary.json: scenario kind spacecraft";
+      return true;
+    }
+  }
+  if (ts.find("q_BI.q0") != npos && ts.find("h_wheels_B.x") != npos) {
+    if (why) *why = "signals q_BI.q0 and h_wheels_B.x";
+    return true;
+  }
+  return false;
+}
+
+std::vector<std::string> wheel_names(const TimeSeries& ts) {
+  std::vector<std::string> out;
+  for (const auto& col : ts.columns) {
+    if (!ends_with(col.name, ".Omega")) continue;
+    const std::string prefix = col.name.substr(0, col.name.size() - 6);
+    if (!prefix.empty() && ts.find(prefix + ".mode") != npos) out.push_back(prefix);
+  }
+  return out;
+}
+
+std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nlohmann::ordered_json* summary,
+                                                std::size_t max_frames) {
+  AttitudeSection s;
+  if (!is_spacecraft_run(ts, summary, &s.detected_by)) return std::nullopt;
+  s.wheels = wheel_names(ts);
+  if (!summary) s.notes.push_back("no summary.json: no wheel speed limits and no relay phase planes");
+
+  std::vector<AttitudePlot> plots;
+  plots.push_back(error_plot(ts, s.notes));
+  {
+    AttitudePlot p{"rates", "Body rates w_B", {}, "rad/s", "deg/s", kRadToDeg, {}};
+    add_existing(ts, p.columns, components("w_B"));
+    plots.push_back(std::move(p));
+  }
+  plots.push_back(wheel_speed_plot(ts, s.wheels, summary, s.notes));
+  {
+    AttitudePlot p{"wheel_torques", "Wheel torques on the body", {}, "", "", 1.0, {}};
+    for (const auto& w : s.wheels) add_existing(ts, p.columns, {w + ".torque"});
+    plots.push_back(std::move(p));
+  }
+  {
+    AttitudePlot p{"momentum", "Angular momentum: wheels (body axes), total (inertial)", {}, "", "", 1.0, {}};
+    add_existing(ts, p.columns, components("h_wheels_B"));
+    add_existing(ts, p.columns, components("H_I"));
+    add_existing(ts, p.columns, {"H.norm"});
+    plots.push_back(std::move(p));
+  }
+  {
+    AttitudePlot p{"power", "Power", {}, "", "", 1.0, {}};
+    add_existing(ts, p.columns, {"power"});
+    for (const auto& w : s.wheels) add_existing(ts, p.columns, {w + ".power"});
+    plots.push_back(std::move(p));
+  }
+  for (auto& p : plots)
+    if (!p.columns.empty()) s.plots.push_back(std::move(p));
+
+  s.playback = attitude_playback(ts, max_frames);
+  if (!s.playback) s.notes.push_back("no q_BI.q0 ... q_BI.q3 recorded: no attitude playback");
+  s.phase_planes = phase_planes(ts, summary, s.notes);
+  return s;
+}
+
+}  // namespace kosmodyn::report
