@@ -5,12 +5,15 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 #include "kosmodyn/sim/audit.hpp"
 #include "kosmodyn/sim/simulate.hpp"
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 using namespace kosmodyn;
 using kosmodyn::math::Vec3;
@@ -144,8 +147,8 @@ TEST(OrbitScenario, RunStopsAtTheGround) {
       "spacecraft: {mass: 100 kg, moments_of_inertia: [10, 20, 30], box: {edges: [1, 1, 1]}}\n"
       "disturbances: {aerodynamic: true}\n",
       "drop.yaml", reg);
-  sim::OrbitAttitudeSystem& sys = dynamic_cast<sim::OrbitAttitudeSystem&>(ls.job->system());
-  const double R = sys.model().environment.body.radius_m;
+  sim::spacecraft::SpacecraftSystem& sys = dynamic_cast<sim::spacecraft::SpacecraftSystem&>(ls.job->system());
+  const double R = sys.model().base.environment.body.radius_m;
   sim::Vector x0 = sys.initial_state({Vec3(0, R + 200e3, 0), Vec3(0, 0, 1.0)}, math::quat_identity(), Vec3::Zero());
   sim::RunOptions opt = ls.job->run_options();
   opt.t_final_s = 1000.0;
@@ -155,7 +158,7 @@ TEST(OrbitScenario, RunStopsAtTheGround) {
   EXPECT_EQ(r.events[0].name, "sc.ground");
   // Free fall from rest at r0 = R + 200 km to R (radial Kepler orbit): t = sqrt(r0^3 / (2 mu))
   // (acos(sqrt(R/r0)) + sqrt(R/r0 (1 - R/r0))); equatorial start, J2 (on here) shortens it by ~0.1 %.
-  const double mu = sys.model().environment.body.mu_m3_s2, r0 = R + 200e3, k = R / r0;
+  const double mu = sys.model().base.environment.body.mu_m3_s2, r0 = R + 200e3, k = R / r0;
   const double t_fall = std::sqrt(r0 * r0 * r0 / (2 * mu)) * (std::acos(std::sqrt(k)) + std::sqrt(k * (1 - k)));
   EXPECT_NEAR(r.t_end_s, t_fall, 2e-3 * t_fall);
   std::printf("[measured] drop from 200 km: ground at %.3f s (radial Kepler %.3f s)\n", r.t_end_s, t_fall);
@@ -172,3 +175,70 @@ TEST(OrbitScenario, SurveyOfAScenarioFilePrintsTheBreakdown) {
     EXPECT_NE(r.text.find(k), std::string::npos) << k;
   EXPECT_THROW(scenario::survey_scenario_file(kBook + "no_such_file.yaml"), scenario::ScenarioError);
 }
+
+namespace kosmodyn {
+namespace {
+
+// The kind orbit_attitude is a preset of the spacecraft assembly. Every shipped orbit_attitude
+// scenario (scenarios/book/*.yaml) and a held-attitude case must give the same trajectory as the
+// former hand-written OrbitAttitudeSystem (kept for this comparison until it is retired).
+sim::Vector final_state_old_system(const std::string& text, double t_final) {
+  const scenario::Node root = scenario::Node::load_string(text, "x.yaml").with_known_keys(
+      scenario::common_table(scenario::builtin_registry().names()).keys());
+  const scenario::OrbitAttitudeSetup setup = scenario::read_orbit_attitude_setup(root, t_final);
+  sim::OrbitAttitudeSystem sys(setup.model);
+  const std::optional<math::Mat3> C_BA = scenario::initial_attitude_book_a(setup);
+  const sim::Vector x0 = C_BA ? sys.initial_state_orbital(setup.orbit, *C_BA, setup.w_rel_B)
+                              : sys.initial_state(setup.orbit, math::quat_from_dcm(setup.C_BR), setup.w_rel_B);
+  const scenario::LoadedScenario ls = scenario::load_scenario_text(text, "x.yaml", scenario::builtin_registry());
+  sim::RunOptions opt = ls.job->run_options();
+  opt.t_final_s = t_final;
+  const sim::RunResult r = sim::simulate(sys, x0, opt, {});
+  EXPECT_TRUE(r.ok) << r.failure;
+  return r.x_end;
+}
+sim::Vector final_state_preset(const std::string& text, double t_final) {
+  scenario::LoadedScenario ls = scenario::load_scenario_text(text, "x.yaml", scenario::builtin_registry());
+  EXPECT_NE(dynamic_cast<sim::spacecraft::SpacecraftSystem*>(&ls.job->system()), nullptr);
+  sim::RunOptions opt = ls.job->run_options();
+  opt.t_final_s = t_final;
+  const sim::RunResult r = sim::simulate(ls.job->system(), ls.job->initial_state(), opt, {});
+  EXPECT_TRUE(r.ok) << r.failure;
+  return r.x_end;
+}
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(OrbitAttitudePreset, ShippedScenariosMatchTheFormerSystem) {
+  const std::string dir = std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/book/";
+  for (const char* f : {"pitch_libration.yaml", "disturbance_breakdown_300km.yaml", "disturbance_breakdown_500km.yaml",
+                        "disturbance_breakdown_850km.yaml", "disturbance_breakdown_geo.yaml"}) {
+    const std::string text = slurp(dir + f);
+    const sim::Vector a = final_state_old_system(text, 6000.0), b = final_state_preset(text, 6000.0);
+    ASSERT_EQ(a.size(), b.size()) << f;
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]) / std::max(1.0, std::abs(a[i])));
+    EXPECT_LT(worst, 1e-12) << f;
+    std::printf("[measured] %s: preset vs former system, largest relative difference %.2e\n", f, worst);
+  }
+}
+
+TEST(OrbitAttitudePreset, HeldAttitudeMatchesTheFormerSystem) {
+  const std::string text =
+      "name: h\nkind: orbit_attitude\nintegrator: {method: dop853, rtol: 1e-11, atol: 1e-11}\nrun: {t_final: 3000 s, output_interval: 100 s}\n"
+      "orbit: {altitude: 400 km, inclination: 51.6 deg}\n"
+      "spacecraft: {mass: 1000 kg, moments_of_inertia: [1000, 2000, 2500], box: {edges: [2, 3, 4]}}\n"
+      "attitude: {mode: held, angles: [0, 0, 10 deg]}\n"
+      "disturbances: {gravity_gradient: true, aerodynamic: true, forces_on_orbit: true}\n";
+  const sim::Vector a = final_state_old_system(text, 3000.0), b = final_state_preset(text, 3000.0);
+  ASSERT_EQ(a.size(), 6);
+  ASSERT_EQ(b.size(), 6);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12 * a.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+}  // namespace kosmodyn

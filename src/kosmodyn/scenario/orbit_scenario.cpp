@@ -12,6 +12,7 @@
 #include "kosmodyn/models/disturbances/survey.hpp"
 #include "kosmodyn/models/mass_properties.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 namespace kosmodyn::scenario {
 namespace {
@@ -356,10 +357,10 @@ OrbitAttitudeSetup build_setup(const Node& root, const OrbitAttitudeSpec& s, dou
 /// Accumulates the disturbance breakdown and the attitude relative to F_orb-A at every output.
 class OrbitAttitudeMonitor final : public sim::Observer {
  public:
-  explicit OrbitAttitudeMonitor(const sim::OrbitAttitudeSystem& sys) : sys_(sys) {}
+  explicit OrbitAttitudeMonitor(const sim::spacecraft::SpacecraftSystem& sys) : sys_(sys) {}
   void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
     if (reason == sim::OutputReason::EventBefore) return;
-    const sim::OrbitAttitudeEvaluation e = sim::evaluate_orbit_attitude(sys_.model(), blocks(), t, x);
+    const sim::OrbitAttitudeEvaluation e = sim::evaluate_orbit_attitude(sys_.model().base, blocks(), t, x);
     acc_.add(e.torque);
     const math::KrylovAngles a = sys_.attitude_book_a(x);
     max_roll_ = std::max(max_roll_, std::abs(a.roll_phi));
@@ -388,33 +389,49 @@ class OrbitAttitudeMonitor final : public sim::Observer {
   }
 
  private:
-  const sim::OrbitAttitudeBlocks& blocks() const { return sys_.blocks(); }
-  const sim::OrbitAttitudeSystem& sys_;
+  const sim::OrbitAttitudeBlocks& blocks() const { return sys_.body_blocks(); }
+  const sim::spacecraft::SpacecraftSystem& sys_;
   dist::BreakdownAccumulator acc_;
   double max_roll_ = 0, max_yaw_ = 0, max_pitch_ = 0, prev_t_ = 0, prev_pitch_ = 0;
   bool have_prev_ = false;
   std::vector<double> crossings_;
 };
 
+/// The kind `orbit_attitude` is a preset of the spacecraft assembly: the body, its orbit and the
+/// disturbances with no components, no clock (no renormalisation), the same state layout and
+/// the same recorded signals first (tests/orbit: equal to the former OrbitAttitudeSystem).
+sim::spacecraft::SpacecraftModel preset_model(const sim::OrbitAttitudeModel& m) {
+  sim::spacecraft::SpacecraftModel sc;
+  sc.base = m;
+  sc.renormalize_at_tick = false;
+  return sc;
+}
+
 class OrbitAttitudeJob final : public Job {
  public:
-  OrbitAttitudeJob(const OrbitAttitudeSetup& s, const CommonSpec& c) : Job(c), setup_(s), system_(s.model), monitor_(system_) {}
-  sim::HybridSystem& system() override { return system_; }
-  sim::Vector initial_state() const override {
+  OrbitAttitudeJob(const OrbitAttitudeSetup& s, const CommonSpec& c)
+      : Job(c), setup_(s), system_(preset_model(s.model)), monitor_(system_) {
     const std::optional<Mat3> C_BA = initial_attitude_book_a(setup_);
-    if (!C_BA) return system_.initial_state(setup_.orbit, math::quat_from_dcm(setup_.C_BR), setup_.w_rel_B);
-    return system_.initial_state_orbital(setup_.orbit, *C_BA, setup_.w_rel_B);
+    if (!C_BA) {
+      x0_ = system_.initial_state(setup_.orbit, math::quat_from_dcm(setup_.C_BR), setup_.w_rel_B);
+    } else {
+      const Mat3 C_BI = *C_BA * orb::book_a_from_inertial(setup_.orbit.r_I, setup_.orbit.v_I);
+      const Vec3 w_B = C_BI * orb::orbital_frame_rate_I(setup_.orbit.r_I, setup_.orbit.v_I) + setup_.w_rel_B;
+      x0_ = system_.initial_state(setup_.orbit, math::quat_from_dcm(C_BI), w_B);
+    }
   }
+  sim::HybridSystem& system() override { return system_; }
+  sim::Vector initial_state() const override { return x0_; }
   std::vector<sim::Observer*> observers() override { return {&monitor_}; }
   void add_results(const sim::RunResult& r, nlohmann::json& results, std::vector<std::string>& warnings) const override {
     monitor_.write(results);
-    const double mu = system_.model().environment.body.mu_m3_s2;
+    const double mu = system_.model().base.environment.body.mu_m3_s2;
     const orb::CartesianState s0 = setup_.orbit;
     results["initial_orbital_rate_rad_s"] = s0.r_I.cross(s0.v_I).norm() / s0.r_I.squaredNorm();
     for (const sim::EventRecord& ev : r.events)
       if (ev.name == "sc.ground") warnings.push_back("the spacecraft reached the ground (altitude 0) at t = " + format_number(ev.t_s) + " s");
     if (r.x_end.size() == static_cast<Eigen::Index>(system_.state_size())) {
-      const orb::CartesianState s{system_.blocks().r_I.of(r.x_end), system_.blocks().v_I.of(r.x_end)};
+      const orb::CartesianState s{system_.body_blocks().r_I.of(r.x_end), system_.body_blocks().v_I.of(r.x_end)};
       try {
         const orb::KeplerianElements el = orb::elements_from_state(s, mu);
         results["final_elements"] = {{"p_m", el.p_m}, {"e", el.e}, {"i_rad", el.i_rad}, {"raan_rad", el.raan_rad},
@@ -427,7 +444,8 @@ class OrbitAttitudeJob final : public Job {
 
  private:
   OrbitAttitudeSetup setup_;
-  sim::OrbitAttitudeSystem system_;
+  sim::spacecraft::SpacecraftSystem system_;
+  sim::Vector x0_;
   mutable OrbitAttitudeMonitor monitor_;
 };
 

@@ -28,7 +28,9 @@ bool locked(WheelMode m) { return m != WheelMode::Free; }
 }  // namespace
 
 void validate(SpacecraftModel& m) {
-  if (m.base.held_C_BA) throw std::invalid_argument("spacecraft: the attitude cannot be held (mode: held); it is controlled by the actuators");
+  if (m.base.held_C_BA && (!m.wheels.empty() || !m.constant_torques.empty() || !m.truth_sensors.empty() || !m.schedule.empty() ||
+                           !m.relays.empty()))
+    throw std::invalid_argument("spacecraft: a held attitude (ideal stabilisation) takes no actuators, sensors or flight software");
   sim::validate(m.base);
   if (!(std::isfinite(m.base_period_s) && m.base_period_s > 0.0)) throw std::invalid_argument("spacecraft: the base period must be finite and > 0 s");
   Mat3 J_free = m.base.rigid.J_B;
@@ -69,8 +71,10 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
 void SpacecraftSystem::build_layout_and_signals() {
   body_.r_I = layout_.add_fixed_block<3>("sc.r_I", 1e6);
   body_.v_I = layout_.add_fixed_block<3>("sc.v_I", 1e3);
-  body_.attitude = layout_.add_block("sc." + models::attitude_block_suffix(model_.base.attitude), models::attitude_state_size(model_.base.attitude));
-  body_.w_B = layout_.add_fixed_block<3>("sc.w_B");
+  if (!model_.base.held_C_BA) {
+    body_.attitude = layout_.add_block("sc." + models::attitude_block_suffix(model_.base.attitude), models::attitude_state_size(model_.base.attitude));
+    body_.w_B = layout_.add_fixed_block<3>("sc.w_B");
+  }
   for (const WheelComponent& w : model_.wheels) {
     const auto& p = w.params;
     WheelBlocks b;
@@ -106,18 +110,29 @@ void SpacecraftSystem::build_layout_and_signals() {
   signals_.push_back({"book_a.roll", "rad"});
   signals_.push_back({"book_a.yaw", "rad"});
   signals_.push_back({"book_a.pitch", "rad"});
-  vec("torque.disturbance_B", "N m");
-  vec("torque.gravity_gradient_B", "N m");
-  vec("torque.wheels_B", "N m");
-  vec("torque.jitter_B", "N m");
-  vec("force.jitter_B", "N");
-  vec("h_wheels_B", "N m s");
+  // the signals of orbit_attitude, in its order, so that its scenarios record the same columns
+  for (const char* t : {"torque.gravity_gradient", "torque.aerodynamic", "torque.solar_pressure", "torque.magnetic", "torque.total"}) {
+    vec(std::string(t) + "_B", "N m");
+    signals_.push_back({std::string(t) + ".norm", "N m"});
+  }
+  vec("B_B", "T");
+  signals_.push_back({"density", "kg/m^3"});
+  signals_.push_back({"illumination", "1"});
+  vec("sun_B", "1");
+  // then the assembly's
   vec("H_I", "N m s");
   signals_.push_back({"H.norm", "N m s"});
   signals_.push_back({"kinetic_energy", "J"});
-  signals_.push_back({"power", "W"});
-  vec("sun_B", "1");
-  vec("B_B", "T");
+  if (!model_.wheels.empty()) {
+    vec("torque.wheels_B", "N m");
+    vec("h_wheels_B", "N m s");
+    signals_.push_back({"power", "W"});
+  }
+  for (const WheelComponent& w : model_.wheels) any_imbalance_ = any_imbalance_ || w.params.imbalance.any();
+  if (any_imbalance_) {
+    vec("torque.jitter_B", "N m");
+    vec("force.jitter_B", "N");
+  }
   for (const WheelComponent& w : model_.wheels) {
     const std::string& n = w.params.name;
     signals_.push_back({n + ".Omega", "rad/s"});
@@ -166,9 +181,11 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   Vector x = Vector::Zero(static_cast<Eigen::Index>(layout_.size()));
   body_.r_I.of(x) = s.r_I;
   body_.v_I.of(x) = s.v_I;
-  auto att = body_.attitude.of(x);
-  models::set_attitude(model_.base.attitude, q_BI, att);
-  body_.w_B.of(x) = w_B;
+  if (!model_.base.held_C_BA) {
+    auto att = body_.attitude.of(x);
+    models::set_attitude(model_.base.attitude, q_BI, att);
+    body_.w_B.of(x) = w_B;
+  }
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)] = model_.wheels[k].initial_speed_rad_s;
     wheel_state_[k] = WheelDiscrete{};
@@ -187,14 +204,19 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
   const OrbitAttitudeModel& m = model_.base;
   e.r_I = body_.r_I.of(x);
   e.v_I = body_.v_I.of(x);
-  e.w_B = body_.w_B.of(x);
-  if (m.attitude == models::AttitudeRepresentation::Quaternion) {
+  if (m.held_C_BA) {
+    // ideal stabilisation: the body turns with the book's orbital frame F_orb-A
+    e.C_BI = *m.held_C_BA * orb::book_a_from_inertial(e.r_I, e.v_I);
+    e.w_B = e.C_BI * orb::orbital_frame_rate_I(e.r_I, e.v_I);
+  } else if (m.attitude == models::AttitudeRepresentation::Quaternion) {
+    e.w_B = body_.w_B.of(x);
     // models::dcm_from_attitude_state's quaternion branch, written here for the hot path
     const math::Quat q = x.segment<4>(static_cast<Eigen::Index>(body_.attitude.offset));
     const double n2 = q.squaredNorm();
     if (!(n2 > 0.0) || !std::isfinite(n2)) throw std::domain_error("quaternion of zero or non-finite norm");
     e.C_BI = math::dcm_from_quat(q) * (1.0 / n2);
   } else {
+    e.w_B = body_.w_B.of(x);
     e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
   }
   env::EnvironmentNeeds needs = dist::needs_of(m.torques);
@@ -248,7 +270,7 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
   // body: (J - sum_free I_a a a^T) w_dot = M - w x (J w + h) - sum_free a M_m
   Vec3 M_B = e.disturbance.total_B + e.jitter_torque_B;
   for (const ConstantTorqueComponent& c : model_.constant_torques) M_B += c.torque_B + e.C_BI * c.torque_I;
-  e.w_dot_B = J_reduced_inv_B_ * (M_B - e.w_B.cross(m.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B);
+  e.w_dot_B = m.held_C_BA ? Vec3::Zero() : Vec3(J_reduced_inv_B_ * (M_B - e.w_B.cross(m.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B));
   e.wheel_torque_B.setZero();
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const auto& p = model_.wheels[k].params;
@@ -284,6 +306,7 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
   const SpacecraftEvaluation& e = eval_;
   body_.r_I.of(xdot) = e.v_I;
   body_.v_I.of(xdot) = e.a_I;
+  if (model_.base.held_C_BA) return RhsStatus::Ok;
   if (model_.base.attitude == models::AttitudeRepresentation::Quaternion) {
     const auto off = static_cast<Eigen::Index>(body_.attitude.offset);
     xdot.segment<4>(off) = math::quat_derivative(x.segment<4>(off), e.w_B);
@@ -722,7 +745,7 @@ void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
 
 void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vector& x) {
   // 1. renormalise the attitude (a handling point)
-  if (model_.renormalize_at_tick) {
+  if (model_.renormalize_at_tick && !model_.base.held_C_BA) {
     auto att = body_.attitude.of(x);
     models::normalize_attitude(model_.base.attitude, att);
   }
@@ -758,11 +781,22 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
 // ---- outputs and invariants ----------------------------------------------------------------------
 
 Mat3 SpacecraftSystem::attitude_dcm(const Vector& x) const {
+  if (model_.base.held_C_BA) return *model_.base.held_C_BA * orb::book_a_from_inertial(body_.r_I.of(x), body_.v_I.of(x));
   return models::dcm_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
 }
 
+Vec3 SpacecraftSystem::body_rate_B(const Vector& x) const {
+  if (model_.base.held_C_BA) return attitude_dcm(x) * orb::orbital_frame_rate_I(body_.r_I.of(x), body_.v_I.of(x));
+  return body_.w_B.of(x);
+}
+
+math::KrylovAngles SpacecraftSystem::attitude_book_a(const Vector& x) const {
+  const Mat3 C_AI = orb::book_a_from_inertial(body_.r_I.of(x), body_.v_I.of(x));
+  return math::krylov_from_dcm(attitude_dcm(x) * C_AI.transpose());
+}
+
 double SpacecraftSystem::rotational_kinetic_energy(const Vector& x) const {
-  const Vec3 w = body_.w_B.of(x);
+  const Vec3 w = body_rate_B(x);
   double T = 0.5 * w.dot(model_.base.rigid.J_B * w);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const auto& p = model_.wheels[k].params;
@@ -773,7 +807,7 @@ double SpacecraftSystem::rotational_kinetic_energy(const Vector& x) const {
 }
 
 Vec3 SpacecraftSystem::attitude_momentum_I(const Vector& x) const {
-  const Vec3 w = body_.w_B.of(x);
+  const Vec3 w = body_rate_B(x);
   Vec3 H = model_.base.rigid.J_B * w;
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const auto& p = model_.wheels[k].params;
@@ -790,7 +824,8 @@ std::array<double, 3> SpacecraftSystem::wheel_energy(const Vector& x, std::size_
 
 bool SpacecraftSystem::has_invariants() const {
   const auto& s = model_.base.torques;
-  if (s.gravity_gradient || s.aerodynamic || s.solar_pressure || s.magnetic || model_.base.j2 || model_.base.surface_forces_on_orbit)
+  if (s.gravity_gradient || s.aerodynamic || s.solar_pressure || s.magnetic || model_.base.j2 || model_.base.surface_forces_on_orbit ||
+      model_.base.held_C_BA)
     return false;
   if (!model_.constant_torques.empty()) return false;
   for (const WheelComponent& w : model_.wheels) {
@@ -830,7 +865,8 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
   put3(e.v_I);
   const orb::CentralBody& b = model_.base.environment.body;
   y[k++] = env::altitude_above_ellipsoid(e.r_I, model_.base.environment.earth.pole_I, b.radius_m, b.flattening);
-  y.segment<4>(k) = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
+  y.segment<4>(k) = model_.base.held_C_BA ? math::quat_from_dcm(e.C_BI)
+                                           : models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
   k += 4;
   put3(e.w_B);
   const Mat3 C_AI = orb::book_a_from_inertial(e.r_I, e.v_I);
@@ -838,24 +874,34 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
   y[k++] = a.roll_phi;
   y[k++] = a.yaw_psi;
   y[k++] = a.pitch_theta;
-  put3(e.disturbance.total_B);
-  put3(e.disturbance.gravity_gradient_B);
-  put3(e.wheel_torque_B);
-  put3(e.jitter_torque_B);
-  put3(e.jitter_force_B);
-  put3(e.h_wheels_B);
+  // the environment as orbit_attitude records it (the disturbances' own sample when they need one)
+  env::EnvironmentNeeds needs = dist::needs_of(model_.base.torques);
+  needs.sun = needs.field = true;
+  const env::EnvironmentSample es = env::sample_environment(model_.base.environment, needs, t, e.r_I, e.v_I);
+  for (const Vec3* v : {&e.disturbance.gravity_gradient_B, &e.disturbance.aerodynamic_B, &e.disturbance.solar_pressure_B,
+                        &e.disturbance.magnetic_B, &e.disturbance.total_B}) {
+    put3(*v);
+    y[k++] = v->norm();
+  }
+  put3(e.C_BI * es.B_I);
+  y[k++] = es.density_kg_m3;
+  y[k++] = es.illumination;
+  put3(e.C_BI * es.s_I);
   const Vec3 H_I = attitude_momentum_I(x);
   put3(H_I);
   y[k++] = H_I.norm();
   y[k++] = rotational_kinetic_energy(x);
-  double P = 0.0;
-  for (const WheelEvaluation& w : wheel_eval_) P += w.power_W;
-  y[k++] = P;
-  env::EnvironmentNeeds needs;
-  needs.atmosphere = false;
-  const env::EnvironmentSample es = env::sample_environment(model_.base.environment, needs, t, e.r_I, e.v_I);
-  put3(e.C_BI * es.s_I);
-  put3(e.C_BI * es.B_I);
+  if (!model_.wheels.empty()) {
+    put3(e.wheel_torque_B);
+    put3(e.h_wheels_B);
+    double P = 0.0;
+    for (const WheelEvaluation& w : wheel_eval_) P += w.power_W;
+    y[k++] = P;
+  }
+  if (any_imbalance_) {
+    put3(e.jitter_torque_B);
+    put3(e.jitter_force_B);
+  }
   for (std::size_t i = 0; i < model_.wheels.size(); ++i) {
     const auto& p = model_.wheels[i].params;
     const WheelEvaluation& w = wheel_eval_[i];

@@ -112,6 +112,12 @@ class SpacecraftSystem final : public HybridSystem {
 
   // ---- views ---------------------------------------------------------------------------------
   math::Mat3 attitude_dcm(const Vector& x) const;
+  /// w_B at state x (the orbital frame's rate when the attitude is held).
+  Vec3 body_rate_B(const Vector& x) const;
+  /// The body relative to the book's orbital frame F_orb-A as Krylov angles (book §2.2).
+  math::KrylovAngles attitude_book_a(const Vector& x) const;
+  /// Where the body's blocks are (attitude and w_B of size 0 when held).
+  const OrbitAttitudeBlocks& body_blocks() const { return body_; }
   /// The body's rotational kinetic energy with the wheels: 0.5 w.J w + w.h + 0.5 sum I_a Omega^2.
   double rotational_kinetic_energy(const Vector& x) const;
   /// H_I = C_IB (J w + h) about the centre of mass [N m s].
@@ -196,6 +202,7 @@ class SpacecraftSystem final : public HybridSystem {
   Mat3 J_reduced_inv_B_ = Mat3::Identity();  ///< (J - sum_free I_a a a^T)^-1
   Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
   bool gravity_gradient_only_ = false;       ///< the disturbance sum is the gravity gradient alone
+  bool any_imbalance_ = false;               ///< some wheel has an imbalance (jitter signals recorded)
 
   // workspace (one system per thread)
   mutable SpacecraftEvaluation eval_;
