@@ -1,7 +1,10 @@
-// Scenario kind rigid_body: YAML keys -> RigidBodySystem configuration and initial state,
+// Scenario kind rigid_body: YAML keys -> the assembly preset (formerly RigidBodySystem) and initial state,
 // its error lines, and its summary results. Expected values are written out by hand (the
 // passive single-axis rotation, the unit conversions), not taken from the code under test.
 #include <gtest/gtest.h>
+
+#include "kosmodyn/models/kinematics.hpp"
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -35,8 +38,19 @@ std::string error_of(const std::string& body) {
   return "(no error)";
 }
 
-const kosmodyn::sim::RigidBodySystem& rigid(const ks::LoadedScenario& s) {
-  return dynamic_cast<const kosmodyn::sim::RigidBodySystem&>(s.job->system());
+// The kind is a preset of the spacecraft assembly (tests/rigid/test_rigid_body_preset.cpp shows it
+// equals the former RigidBodySystem); these views read its state the way that system did.
+struct RigidView {
+  const kosmodyn::sim::spacecraft::SpacecraftSystem& sys;
+  const kosmodyn::sim::spacecraft::SpacecraftModel& model() const { return sys.model(); }
+  kosmodyn::math::Quat q_BI(const kosmodyn::sim::Vector& x) const {
+    return kosmodyn::models::quat_from_attitude_state(sys.model().base.attitude, sys.body_blocks().attitude.of(x));
+  }
+  Eigen::Vector3d w_B(const kosmodyn::sim::Vector& x) const { return sys.body_rate_B(x); }
+  bool has_invariants() const { return sys.has_invariants(); }
+};
+RigidView rigid(const ks::LoadedScenario& s) {
+  return {dynamic_cast<const kosmodyn::sim::spacecraft::SpacecraftSystem&>(s.job->system())};
 }
 
 }  // namespace
@@ -46,8 +60,8 @@ TEST(RigidBodyScenario, PrincipalMomentsRateAndQuaternion) {
       "body: {principal_moments: [100 kg m^2, 150, 200 kg m^2]}\n"
       "initial_attitude: {quaternion: [0, 1, 0, 0]}\n"
       "initial_rate: [1 deg/s, 2 rpm, -0.5]\n");
-  const auto& sys = rigid(s);
-  EXPECT_EQ(sys.config().J_B.matrix(), Eigen::Vector3d(100, 150, 200).asDiagonal().toDenseMatrix());
+  const auto sys = rigid(s);
+  EXPECT_EQ(sys.model().base.rigid.J_B, Eigen::Vector3d(100, 150, 200).asDiagonal().toDenseMatrix());
   const auto x0 = s.job->initial_state();
   ASSERT_EQ(x0.size(), 7);
   EXPECT_EQ(sys.q_BI(x0), kosmodyn::math::Quat(0, 1, 0, 0));
@@ -88,20 +102,24 @@ TEST(RigidBodyScenario, FullTensorRotorsTorqueAndDcm) {
       "  - {name: w1, axis: [0, 2, 0], axial_inertia: 0.05, speed: 3000 rpm, motor_torque: 1 mN m}\n"
       "rotor_drive: motor_torque\n"
       "renormalize_period: 10 s\n");
-  const auto& sys = rigid(s);
-  const auto& c = sys.config();
-  EXPECT_EQ(c.name, "sat");
-  EXPECT_EQ(c.J_B.matrix()(0, 1), -5.0);
-  EXPECT_EQ(c.J_B.matrix()(2, 2), 210.0);
-  EXPECT_EQ(c.attitude, kosmodyn::models::AttitudeRepresentation::Dcm);
-  EXPECT_EQ(c.torque_B_Nm, Eigen::Vector3d(0.1, 0, 0));
-  EXPECT_EQ(c.torque_I_Nm, Eigen::Vector3d(0, 0, 0.02));
-  ASSERT_EQ(c.rotors.size(), 1u);
-  EXPECT_EQ(c.rotors[0].axis_B, Eigen::Vector3d(0, 1, 0));
-  EXPECT_EQ(c.rotors[0].axial_inertia_kgm2, 0.05);
-  EXPECT_EQ(c.rotor_drive, kosmodyn::models::RotorDrive::MotorTorque);
-  EXPECT_EQ(c.motor_torque_Nm, std::vector<double>{1e-3});
-  EXPECT_EQ(c.renormalize_period_s, 10.0);
+  const auto sys = rigid(s);
+  const auto& c = sys.model();
+  EXPECT_EQ(c.body_name, "sat");
+  EXPECT_EQ(c.base.rigid.J_B(0, 1), -5.0);
+  EXPECT_EQ(c.base.rigid.J_B(2, 2), 210.0);
+  EXPECT_EQ(c.base.attitude, kosmodyn::models::AttitudeRepresentation::Dcm);
+  ASSERT_EQ(c.constant_torques.size(), 1u);
+  EXPECT_EQ(c.constant_torques[0].torque_B, Eigen::Vector3d(0.1, 0, 0));
+  EXPECT_EQ(c.constant_torques[0].torque_I, Eigen::Vector3d(0, 0, 0.02));
+  ASSERT_EQ(c.wheels.size(), 1u);
+  EXPECT_EQ(c.wheels[0].params.axis_B, Eigen::Vector3d(0, 1, 0));
+  EXPECT_EQ(c.wheels[0].params.inertia_kgm2, 0.05);
+  EXPECT_FALSE(c.wheels[0].held_speed);  // motor_torque drive
+  // the wheel's command is the torque on the body: the opposite of the 1 mN m motor torque on the rotor
+  ASSERT_TRUE(c.wheels[0].fixed_command.has_value());
+  EXPECT_EQ(*c.wheels[0].fixed_command, -1e-3);
+  EXPECT_TRUE(c.renormalize_at_tick);
+  EXPECT_EQ(c.base_period_s, 10.0);
   const auto x0 = s.job->initial_state();
   ASSERT_EQ(x0.size(), 9 + 3 + 1);
   EXPECT_NEAR(x0[12], 100.0 * kPi, 1e-12);

@@ -1,5 +1,7 @@
 #include "kosmodyn/scenario/rigid_body_scenario.hpp"
 
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
+
 #include <cmath>
 #include <set>
 
@@ -205,27 +207,67 @@ sim::RigidBodySystemConfig make_config(const RigidBodyScenarioSpec& s) {
   return c;
 }
 
+}  // namespace
+
+/// The kind `rigid_body` is a preset of the spacecraft assembly: a body without an orbit, its
+/// rotors as reaction wheels held at their speed by ideal loops (constant_speed) or driven by a
+/// constant motor torque (motor_torque), a constant torque in body and inertial axes, and the
+/// renormalisation as the clock. Same state layout and signals as the former RigidBodySystem
+/// (tests/rigid: equal to it).
+sim::spacecraft::SpacecraftModel rigid_body_preset_model(const sim::RigidBodySystemConfig& c, const std::vector<double>& speeds) {
+  namespace sc = sim::spacecraft;
+  sc::SpacecraftModel m;
+  m.orbit = false;
+  m.body_name = c.name;
+  m.signal_style = sc::SpacecraftModel::Signals::RigidBody;
+  m.energy_accounting = false;
+  m.base.rigid = models::make_rigid_body_model(c.J_B);
+  m.base.disturbance.I_B = c.J_B.matrix();
+  m.base.torques = models::disturbances::DisturbanceSwitches{false, false, false, false};
+  m.base.j2 = false;
+  m.base.attitude = c.attitude;
+  m.renormalize_at_tick = c.renormalize_period_s > 0.0;
+  m.base_period_s = c.renormalize_period_s > 0.0 ? c.renormalize_period_s : 1.0;
+  for (std::size_t k = 0; k < c.rotors.size(); ++k) {
+    sc::WheelComponent w;
+    w.params.name = c.rotors[k].name;
+    w.params.axis_B = c.rotors[k].axis_B;
+    w.params.inertia_kgm2 = c.rotors[k].axial_inertia_kgm2;
+    w.initial_speed_rad_s = k < speeds.size() ? speeds[k] : 0.0;
+    if (c.rotor_drive == models::RotorDrive::ConstantSpeed) {
+      w.held_speed = true;
+    } else {
+      // the wheel's command is the torque on the body: the opposite of the motor's on the rotor
+      w.fixed_command = -(k < c.motor_torque_Nm.size() ? c.motor_torque_Nm[k] : 0.0);
+    }
+    m.wheels.push_back(w);
+  }
+  if (!c.torque_B_Nm.isZero(0.0) || !c.torque_I_Nm.isZero(0.0)) m.constant_torques.push_back({"torque", c.torque_B_Nm, c.torque_I_Nm});
+  return m;
+}
+
+namespace {
+
 class RigidBodyJob final : public Job {
  public:
   RigidBodyJob(const RigidBodyScenarioSpec& spec, const CommonSpec& common)
-      : Job(common), spec_(spec), system_(make_config(spec)) {}
+      : Job(common), spec_(spec), system_(rigid_body_preset_model(make_config(spec), speeds(spec))) {
+    x0_ = system_.initial_state({}, spec_.initial_attitude.q_BI, spec_.initial_rate);
+  }
 
   sim::HybridSystem& system() override { return system_; }
 
-  sim::Vector initial_state() const override {
-    std::vector<double> omega;
-    for (const auto& r : spec_.rotors) omega.push_back(r.speed);
-    return system_.initial_state(spec_.initial_attitude.q_BI, spec_.initial_rate, omega);
-  }
+  sim::Vector initial_state() const override { return x0_; }
 
   void add_results(const sim::RunResult& r, nlohmann::json& results, std::vector<std::string>& warnings) const override {
     if (static_cast<std::size_t>(r.x_end.size()) != system_.state_size() || !r.x_end.allFinite()) return;
-    const sim::Vector x0 = initial_state();
-    const math::Quat q = system_.q_BI(r.x_end);
-    const Eigen::Vector3d w = system_.w_B(r.x_end);
+    const sim::Vector& x0 = x0_;
+    const auto att = system_.body_blocks().attitude.of(r.x_end);
+    const math::Quat q = models::quat_from_attitude_state(system_.model().base.attitude, att);
+    const Eigen::Vector3d w = system_.body_rate_B(r.x_end);
     results["final_q_BI"] = {q[0], q[1], q[2], q[3]};
     results["final_w_B_rad_s"] = {w[0], w[1], w[2]};
-    results["attitude_defect_final"] = system_.attitude_defect(r.x_end);
+    results["attitude_defect_final"] = models::attitude_defect(system_.model().base.attitude, att);
     if (!system_.has_invariants()) return;
     // Torque-free (or work-free) motion: energy and inertial angular momentum are integrals
     // of the exact motion, so their drift measures the integration error.
@@ -245,8 +287,14 @@ class RigidBodyJob final : public Job {
   }
 
  private:
+  static std::vector<double> speeds(const RigidBodyScenarioSpec& s) {
+    std::vector<double> out;
+    for (const auto& r : s.rotors) out.push_back(r.speed);
+    return out;
+  }
   RigidBodyScenarioSpec spec_;
-  sim::RigidBodySystem system_;
+  sim::spacecraft::SpacecraftSystem system_;
+  sim::Vector x0_;
 };
 
 }  // namespace

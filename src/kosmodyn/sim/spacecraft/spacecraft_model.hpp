@@ -17,6 +17,7 @@
 // How to add a component type: docs/acs.md ("Adding a component type").
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,12 @@ struct WheelComponent {
   models::actuators::ReactionWheelParams params;
   SignalRef command;           ///< torque [N m] (control torque on the body) or speed [rad/s]
   double initial_speed_rad_s = 0.0;
+  /// A constant command instead of a wired one (the rigid_body kind's motor torques).
+  std::optional<double> fixed_command;
+  /// An ideal speed loop holds the speed relative to the body for ever (a constant-speed momentum
+  /// wheel, book §2.7.2): the rotor is locked to the body at its speed, the loop's torque is
+  /// I_a a . w_dot (the rigid_body kind's constant_speed rotors).
+  bool held_speed = false;
 };
 
 // ---- force/torque components (no state) ------------------------------------------------------------
@@ -190,6 +197,15 @@ struct SpacecraftModel {
   double base_period_s = 0.1;  ///< the flight-software clock
   bool renormalize_at_tick = true;
   bool energy_accounting = true;  ///< per-wheel electrical, motor and friction energy states
+  /// false: a free body in inertial space (the rigid_body kind): no orbit states, no environment,
+  /// no disturbance torques, no ground event; sensors and modules are not allowed then.
+  bool orbit = true;
+  /// Prefix of the body's state blocks ("sc.q_BI"; the rigid_body kind names its body).
+  std::string body_name = "sc";
+  /// Which signals are recorded: the assembly's, or those of the rigid_body kind
+  /// ("<body>.q_BI[i]", "<body>.w_B[i]", "<body>.H_I[i]", "<body>.T", "<body>.attitude_defect",
+  /// "<rotor>.Omega", "<rotor>.motor_torque").
+  enum class Signals { Spacecraft, RigidBody } signal_style = Signals::Spacecraft;
 };
 
 /// Checks what the loader cannot see per field (wheel parameters, inertia with the wheels,

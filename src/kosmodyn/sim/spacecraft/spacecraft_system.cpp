@@ -31,6 +31,13 @@ void validate(SpacecraftModel& m) {
   if (m.base.held_C_BA && (!m.wheels.empty() || !m.constant_torques.empty() || !m.truth_sensors.empty() || !m.schedule.empty() ||
                            !m.relays.empty()))
     throw std::invalid_argument("spacecraft: a held attitude (ideal stabilisation) takes no actuators, sensors or flight software");
+  if (!m.orbit) {
+    if (!m.truth_sensors.empty() || !m.schedule.empty() || !m.relays.empty() || m.base.held_C_BA)
+      throw std::invalid_argument("spacecraft: a body without an orbit takes no sensors, flight software or held attitude");
+    const auto& on = m.base.torques;
+    if (on.gravity_gradient || on.aerodynamic || on.solar_pressure || on.magnetic || m.base.j2 || m.base.surface_forces_on_orbit)
+      throw std::invalid_argument("spacecraft: a body without an orbit has no environment torques or forces");
+  }
   sim::validate(m.base);
   if (!(std::isfinite(m.base_period_s) && m.base_period_s > 0.0)) throw std::invalid_argument("spacecraft: the base period must be finite and > 0 s");
   Mat3 J_free = m.base.rigid.J_B;
@@ -61,7 +68,9 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   std::size_t n_dist = 0;
   for (const DistributionModule& d : model_.distributions) n_dist = std::max(n_dist, d.wheel_count);
   dist_work_.setZero(static_cast<Eigen::Index>(n_dist));
-  has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || !model_.wheels.empty() || model_.renormalize_at_tick;
+  bool wired_wheel = false;
+  for (const WheelComponent& w : model_.wheels) wired_wheel = wired_wheel || w.command.wired();
+  has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
   recompute_reduced_inertia();
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
   const auto& on = model_.base.torques;
@@ -69,11 +78,14 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
 }
 
 void SpacecraftSystem::build_layout_and_signals() {
-  body_.r_I = layout_.add_fixed_block<3>("sc.r_I", 1e6);
-  body_.v_I = layout_.add_fixed_block<3>("sc.v_I", 1e3);
+  const std::string& b = model_.body_name;
+  if (model_.orbit) {
+    body_.r_I = layout_.add_fixed_block<3>(b + ".r_I", 1e6);
+    body_.v_I = layout_.add_fixed_block<3>(b + ".v_I", 1e3);
+  }
   if (!model_.base.held_C_BA) {
-    body_.attitude = layout_.add_block("sc." + models::attitude_block_suffix(model_.base.attitude), models::attitude_state_size(model_.base.attitude));
-    body_.w_B = layout_.add_fixed_block<3>("sc.w_B");
+    body_.attitude = layout_.add_block(b + "." + models::attitude_block_suffix(model_.base.attitude), models::attitude_state_size(model_.base.attitude));
+    body_.w_B = layout_.add_fixed_block<3>(b + ".w_B");
   }
   for (const WheelComponent& w : model_.wheels) {
     const auto& p = w.params;
@@ -86,7 +98,7 @@ void SpacecraftSystem::build_layout_and_signals() {
   }
 
   // events, by typed id
-  events_.push_back({EventKind::Ground, 0});
+  if (model_.orbit) events_.push_back({EventKind::Ground, 0});
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const auto& p = model_.wheels[k].params;
     const auto i = static_cast<std::uint32_t>(k);
@@ -98,6 +110,10 @@ void SpacecraftSystem::build_layout_and_signals() {
     for (EventKind kind : {EventKind::RelayOn, EventKind::RelayOff, EventKind::RelayMinOn, EventKind::RelayApply}) events_.push_back({kind, i});
   }
 
+  if (model_.signal_style == SpacecraftModel::Signals::RigidBody) {
+    build_rigid_body_signals();
+    return;
+  }
   // signals
   auto vec = [&](const std::string& n, const std::string& unit) {
     for (const char* c : {"x", "y", "z"}) signals_.push_back({n + "." + c, unit});
@@ -167,6 +183,33 @@ void SpacecraftSystem::build_layout_and_signals() {
   }
 }
 
+void SpacecraftSystem::build_rigid_body_signals() {
+  // The rigid_body kind's names and order (they were those of sim::RigidBodySystem).
+  const std::string& b = model_.body_name;
+  for (int i = 0; i < 4; ++i) signals_.push_back({b + ".q_BI[" + std::to_string(i) + "]", "-"});
+  for (int i = 0; i < 3; ++i) signals_.push_back({b + ".w_B[" + std::to_string(i) + "]", "rad/s"});
+  for (int i = 0; i < 3; ++i) signals_.push_back({b + ".H_I[" + std::to_string(i) + "]", "N m s"});
+  signals_.push_back({b + ".T", "J"});
+  signals_.push_back({b + ".attitude_defect", "-"});
+  for (const WheelComponent& w : model_.wheels) {
+    signals_.push_back({w.params.name + ".Omega", "rad/s"});
+    signals_.push_back({w.params.name + ".motor_torque", "N m"});
+  }
+}
+
+void SpacecraftSystem::rigid_body_outputs(const Vector& x, Vector& y) const {
+  y.segment<4>(0) = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
+  y.segment<3>(4) = body_.w_B.of(x);
+  y.segment<3>(7) = attitude_momentum_I(x);
+  y[10] = rotational_kinetic_energy(x);
+  y[11] = models::attitude_defect(model_.base.attitude, body_.attitude.of(x));
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(12 + 2 * k);
+    y[i] = wheel_eval_[k].Omega;
+    y[i + 1] = wheel_eval_[k].rotor_torque_Nm;  // the motor's torque on the rotor, as evaluated at x
+  }
+}
+
 void SpacecraftSystem::recompute_reduced_inertia() {
   Mat3 J = model_.base.rigid.J_B;
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
@@ -179,8 +222,10 @@ void SpacecraftSystem::recompute_reduced_inertia() {
 
 Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math::Quat& q_BI, const Vec3& w_B) {
   Vector x = Vector::Zero(static_cast<Eigen::Index>(layout_.size()));
-  body_.r_I.of(x) = s.r_I;
-  body_.v_I.of(x) = s.v_I;
+  if (model_.orbit) {
+    body_.r_I.of(x) = s.r_I;
+    body_.v_I.of(x) = s.v_I;
+  }
   if (!model_.base.held_C_BA) {
     auto att = body_.attitude.of(x);
     models::set_attitude(model_.base.attitude, q_BI, att);
@@ -190,6 +235,8 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
     x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)] = model_.wheels[k].initial_speed_rad_s;
     wheel_state_[k] = WheelDiscrete{};
     wheel_state_[k].direction = model_.wheels[k].initial_speed_rad_s < 0.0 ? -1 : 1;
+    if (model_.wheels[k].held_speed) wheel_state_[k].mode = WheelMode::HeldSpeed;
+    if (model_.wheels[k].fixed_command) wheel_state_[k].command = *model_.wheels[k].fixed_command;
   }
   std::fill(bus_.begin(), bus_.end(), 0.0);
   std::fill(bus_prev_.begin(), bus_prev_.end(), 0.0);
@@ -200,25 +247,9 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
 }
 
 
-void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
+// inline: the two halves of evaluate(), split for the orbit-less body, called only there
+inline void SpacecraftSystem::evaluate_environment(double t, SpacecraftEvaluation& e) const {
   const OrbitAttitudeModel& m = model_.base;
-  e.r_I = body_.r_I.of(x);
-  e.v_I = body_.v_I.of(x);
-  if (m.held_C_BA) {
-    // ideal stabilisation: the body turns with the book's orbital frame F_orb-A
-    e.C_BI = *m.held_C_BA * orb::book_a_from_inertial(e.r_I, e.v_I);
-    e.w_B = e.C_BI * orb::orbital_frame_rate_I(e.r_I, e.v_I);
-  } else if (m.attitude == models::AttitudeRepresentation::Quaternion) {
-    e.w_B = body_.w_B.of(x);
-    // models::dcm_from_attitude_state's quaternion branch, written here for the hot path
-    const math::Quat q = x.segment<4>(static_cast<Eigen::Index>(body_.attitude.offset));
-    const double n2 = q.squaredNorm();
-    if (!(n2 > 0.0) || !std::isfinite(n2)) throw std::domain_error("quaternion of zero or non-finite norm");
-    e.C_BI = math::dcm_from_quat(q) * (1.0 / n2);
-  } else {
-    e.w_B = body_.w_B.of(x);
-    e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
-  }
   env::EnvironmentNeeds needs = dist::needs_of(m.torques);
   if (m.surface_forces_on_orbit) {
     needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
@@ -239,7 +270,10 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
   if (m.j2) e.a_I += orb::j2_acceleration(e.r_I, b, m.environment.earth.pole_I);
   if (m.surface_forces_on_orbit)
     e.a_I += e.C_BI.transpose() * (e.disturbance.aerodynamic_force_B + e.disturbance.solar_pressure_force_B) / m.mass_kg;
+}
 
+inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
+  const OrbitAttitudeModel& m = model_.base;
   // wheels: drive and friction torques
   e.h_wheels_B.setZero();
   e.jitter_torque_B.setZero();
@@ -282,6 +316,9 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
       w.Omega_dot = 0.0;
       if (ws.mode == WheelMode::Stuck) {
         w.friction_Nm = w.electromagnetic_Nm - w.rotor_torque_Nm;  // what static friction holds
+      } else if (ws.mode == WheelMode::HeldSpeed) {
+        w.friction_Nm = 0.0;  // the ideal loop's torque is the whole of it
+        w.electromagnetic_Nm = w.rotor_torque_Nm;
       } else {
         // Held at the limit: the drive gives what holding needs against friction.
         w.friction_Nm = p.friction.has_dry() ? act::sliding_friction_Nm(p.friction, w.Omega, sign_of(w.Omega))
@@ -297,6 +334,33 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
   }
 }
 
+void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
+  const OrbitAttitudeModel& m = model_.base;
+  if (model_.orbit) {
+    e.r_I = body_.r_I.of(x);
+    e.v_I = body_.v_I.of(x);
+  }
+  if (m.held_C_BA) {
+    // ideal stabilisation: the body turns with the book's orbital frame F_orb-A
+    e.C_BI = *m.held_C_BA * orb::book_a_from_inertial(e.r_I, e.v_I);
+    e.w_B = e.C_BI * orb::orbital_frame_rate_I(e.r_I, e.v_I);
+  } else if (m.attitude == models::AttitudeRepresentation::Quaternion) {
+    e.w_B = body_.w_B.of(x);
+    // models::dcm_from_attitude_state's quaternion branch, written here for the hot path
+    const math::Quat q = x.segment<4>(static_cast<Eigen::Index>(body_.attitude.offset));
+    const double n2 = q.squaredNorm();
+    // A zero quaternion is no attitude; a non-finite one is left to propagate, so that the
+    // stepper names the state component that went NaN or infinite.
+    if (n2 == 0.0) throw std::domain_error("quaternion of zero norm");
+    e.C_BI = math::dcm_from_quat(q) * (1.0 / n2);
+  } else {
+    e.w_B = body_.w_B.of(x);
+    e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
+  }
+  if (model_.orbit) evaluate_environment(t, e);
+  evaluate_wheels_and_body(x, e, we);
+}
+
 RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot) const {
   try {
     evaluate(t, x, eval_, wheel_eval_);
@@ -304,8 +368,10 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
     throw IntegrationError(t, std::string("spacecraft: ") + err.what());
   }
   const SpacecraftEvaluation& e = eval_;
-  body_.r_I.of(xdot) = e.v_I;
-  body_.v_I.of(xdot) = e.a_I;
+  if (model_.orbit) {
+    body_.r_I.of(xdot) = e.v_I;
+    body_.v_I.of(xdot) = e.a_I;
+  }
   if (model_.base.held_C_BA) return RhsStatus::Ok;
   if (model_.base.attitude == models::AttitudeRepresentation::Quaternion) {
     const auto off = static_cast<Eigen::Index>(body_.attitude.offset);
@@ -704,7 +770,7 @@ void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
   bool any = false;
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const WheelDiscrete& ws = wheel_state_[k];
-    any = any || locked(ws.mode) ||
+    any = any || (locked(ws.mode) && ws.mode != WheelMode::HeldSpeed) ||
           (model_.wheels[k].params.friction.has_dry() && x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)] == 0.0);
   }
   if (!any) return;
@@ -830,23 +896,38 @@ bool SpacecraftSystem::has_invariants() const {
   if (!model_.constant_torques.empty()) return false;
   for (const WheelComponent& w : model_.wheels) {
     if (w.params.imbalance.any()) return false;
-    // without the energy states the motors' work is not known
-    if (!model_.energy_accounting) return false;
+    // without the energy states the motors' work is known only for ideal speed loops and for
+    // free-spinning rotors without friction
+    const bool work_free = w.fixed_command && *w.fixed_command == 0.0 && !w.command.wired() && !w.params.friction.has_dry() &&
+                           w.params.friction.viscous_Nm_s == 0.0;
+    if (!model_.energy_accounting && !w.held_speed && !work_free) return false;
   }
   return true;
 }
 
 double SpacecraftSystem::energy(double, const Vector& x) const {
-  const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
-  double E = model_.base.mass_kg * (0.5 * v.squaredNorm() - model_.base.environment.body.mu_m3_s2 / r.norm()) + rotational_kinetic_energy(x);
+  double E = rotational_kinetic_energy(x);
+  if (model_.orbit) {
+    const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
+    E += model_.base.mass_kg * (0.5 * v.squaredNorm() - model_.base.environment.body.mu_m3_s2 / r.norm());
+  }
+  const Vec3 w = body_rate_B(x);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
-    const auto en = wheel_energy(x, k);
-    E += -en[1] + en[2];  // less the motors' work, plus what friction dissipated
+    if (model_.energy_accounting) {
+      const auto en = wheel_energy(x, k);
+      E += -en[1] + en[2];  // less the motors' work, plus what friction dissipated
+    } else if (model_.wheels[k].held_speed) {
+      // without energy states: the gyrostat's energy integral T - h.w for ideal speed loops
+      // (their work u Omega = Omega I_a a.w_dot integrates to I_a Omega a.w, book §2.7.2)
+      const auto& p = model_.wheels[k].params;
+      E -= p.inertia_kgm2 * x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)] * p.axis_B.dot(w);
+    }
   }
   return E;
 }
 
 Eigen::Vector3d SpacecraftSystem::angular_momentum_I(double, const Vector& x) const {
+  if (!model_.orbit) return attitude_momentum_I(x);
   const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
   return model_.base.mass_kg * r.cross(v) + attitude_momentum_I(x);
 }
@@ -855,6 +936,10 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
   power_wanted_ = true;
   evaluate(t, x, eval_, wheel_eval_);
   power_wanted_ = false;
+  if (model_.signal_style == SpacecraftModel::Signals::RigidBody) {
+    rigid_body_outputs(x, y);
+    return;
+  }
   const SpacecraftEvaluation& e = eval_;
   Eigen::Index k = 0;
   auto put3 = [&](const Vec3& v) {

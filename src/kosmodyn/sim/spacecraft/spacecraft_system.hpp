@@ -31,7 +31,7 @@
 namespace kosmodyn::sim::spacecraft {
 
 /// How a wheel moves relative to the body.
-enum class WheelMode : std::uint8_t { Free, Stuck, SaturatedPositive, SaturatedNegative };
+enum class WheelMode : std::uint8_t { Free, Stuck, SaturatedPositive, SaturatedNegative, HeldSpeed };
 
 /// Events, dispatched by these ids (never by name).
 enum class EventKind : std::uint8_t {
@@ -164,6 +164,10 @@ class SpacecraftSystem final : public HybridSystem {
   };
 
   void build_layout_and_signals();
+  void build_rigid_body_signals();
+  void rigid_body_outputs(const Vector& x, Vector& y) const;
+  void evaluate_environment(double t, SpacecraftEvaluation& e) const;
+  void evaluate_wheels_and_body(const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const;
   void recompute_reduced_inertia();
   void latch_commands();
   void settle_wheel_modes(double t, const Vector& x);
