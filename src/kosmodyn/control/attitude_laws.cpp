@@ -17,9 +17,13 @@ Vec3 quaternion_pd_torque_B(const Vec3& kp, const Vec3& kd, const Vec3& e, const
 }
 
 void distribute_minimum_norm(const Eigen::MatrixXd& pinv, const Vec3& M_B, const Eigen::VectorXd& limit, Eigen::Ref<Eigen::VectorXd> m) {
-  m.noalias() = pinv * M_B;
+  // Written out: the rows are few (the wheels) and the columns three, where Eigen's general
+  // dynamic product costs more than the arithmetic.
   double worst = 1.0;
-  for (Eigen::Index i = 0; i < m.size(); ++i) worst = std::max(worst, std::abs(m[i]) / limit[i]);
+  for (Eigen::Index i = 0; i < m.size(); ++i) {
+    m[i] = pinv(i, 0) * M_B[0] + pinv(i, 1) * M_B[1] + pinv(i, 2) * M_B[2];
+    worst = std::max(worst, std::abs(m[i]) / limit[i]);
+  }
   if (worst > 1.0) m /= worst;
 }
 

@@ -75,6 +75,12 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
   const auto& on = model_.base.torques;
   gravity_gradient_only_ = on.gravity_gradient && !on.aerodynamic && !on.solar_pressure && !on.magnetic;
+  for (const WheelComponent& w : model_.wheels) {
+    const auto& p = w.params;
+    plain_wheel_.push_back(p.mode == act::WheelCommandMode::Torque && !p.has_lag() && p.cogging.amplitude == 0.0 &&
+                           p.drive.curve == act::TorqueSpeedCurve::None && !p.friction.has_dry() && p.friction.viscous_Nm_s == 0.0 &&
+                           !p.imbalance.any() && !w.held_speed);
+  }
 }
 
 void SpacecraftSystem::build_layout_and_signals() {
@@ -284,8 +290,18 @@ inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, Spacecra
     const WheelBlocks& blk = wheel_blocks_[k];
     WheelEvaluation& w = we[k];
     w.Omega = x[static_cast<Eigen::Index>(blk.Omega)];
-    w.gamma = blk.gamma >= 0 ? x[blk.gamma] : 0.0;
     e.h_wheels_B += (p.inertia_kgm2 * w.Omega) * p.axis_B;
+    const WheelDiscrete& ws0 = wheel_state_[k];
+    if (plain_wheel_[k] && ws0.mode == WheelMode::Free) {
+      // a torque-commanded wheel with no lag, cogging, torque-speed curve, friction or
+      // imbalance: its rotor torque is the input characteristic of the command
+      w.gamma = 0.0;
+      w.demand_Nm = w.lagged_Nm = w.electromagnetic_Nm = w.rotor_torque_Nm = act::input_characteristic_Nm(p.drive, -ws0.command);
+      w.friction_Nm = 0.0;
+      free_reaction_B += w.rotor_torque_Nm * p.axis_B;
+      continue;
+    }
+    w.gamma = blk.gamma >= 0 ? x[blk.gamma] : 0.0;
     w.demand_Nm = wheel_rotor_demand(k, w.Omega);
     w.lagged_Nm = blk.lag >= 0 ? x[blk.lag] : w.demand_Nm;
     w.electromagnetic_Nm = act::cogging_factor(p.cogging, w.gamma) * act::torque_speed_factor(p, w.Omega, w.lagged_Nm) * w.lagged_Nm;

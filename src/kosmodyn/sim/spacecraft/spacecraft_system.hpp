@@ -207,6 +207,7 @@ class SpacecraftSystem final : public HybridSystem {
   Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
   bool gravity_gradient_only_ = false;       ///< the disturbance sum is the gravity gradient alone
   bool any_imbalance_ = false;               ///< some wheel has an imbalance (jitter signals recorded)
+  std::vector<char> plain_wheel_;            ///< per wheel: torque command and nothing else (the fast path)
 
   // workspace (one system per thread)
   mutable SpacecraftEvaluation eval_;
