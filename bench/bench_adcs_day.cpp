@@ -117,3 +117,43 @@ void BM_AdcsDayAssemblyTick(benchmark::State& state) {
 BENCHMARK(BM_AdcsDayAssemblyTick);
 
 }  // namespace
+
+namespace {
+
+/// The hybrid loop's own cost per step with the ADCS day's shape: 17 states, a zero right-hand
+/// side, a tick at every 0.1 s RK4 step and five events that never fire. What is left above
+/// this in BM_AdcsDayAssembly is the physics and the flight software.
+class LoopShape final : public kosmodyn::sim::HybridSystem {
+ public:
+  std::size_t state_size() const override { return 17; }
+  kosmodyn::sim::RhsStatus derivatives(double, const kosmodyn::sim::Vector&, kosmodyn::sim::Vector& xdot) const override {
+    xdot.setZero();
+    return kosmodyn::sim::RhsStatus::Ok;
+  }
+  std::size_t event_count() const override { return 5; }
+  kosmodyn::sim::EventDecl event_decl(std::size_t) const override { return {"e", kosmodyn::sim::Crossing::Falling}; }
+  void event_functions(double, const kosmodyn::sim::Vector&, kosmodyn::sim::Vector& g) const override { g.setOnes(); }
+  std::size_t sample_clock_count() const override { return 1; }
+  kosmodyn::sim::SampleClockDecl sample_clock(std::size_t) const override { return {"fsw", 0.1}; }
+  void on_sample(std::size_t, std::int64_t, double, kosmodyn::sim::Vector&) override {}
+  std::vector<kosmodyn::sim::SignalDecl> signals() const override { return {{"x0", "1"}}; }
+  void outputs(double, const kosmodyn::sim::Vector& x, kosmodyn::sim::Vector& y) const override { y[0] = x[0]; }
+};
+
+void BM_HybridLoopOverheadAdcsShape(benchmark::State& state) {
+  LoopShape sys;
+  kosmodyn::sim::RunOptions o;
+  o.t_final_s = 8640.0;  // a tenth of the day: 86 400 steps
+  o.output_interval_s = 10.0;
+  o.integrator.method = "rk4";
+  o.integrator.fixed_step_s = 0.1;
+  const kosmodyn::sim::Vector x0 = kosmodyn::sim::Vector::Ones(17);
+  for (auto _ : state) {
+    const kosmodyn::sim::RunResult r = kosmodyn::sim::simulate(sys, x0, o, {});
+    benchmark::DoNotOptimize(r.x_end.data());
+  }
+  state.counters["ns_per_step"] = benchmark::Counter(86400.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_HybridLoopOverheadAdcsShape)->Unit(benchmark::kMillisecond);
+
+}  // namespace

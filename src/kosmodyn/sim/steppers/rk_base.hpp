@@ -35,14 +35,16 @@ class ExplicitRkBase : public Stepper {
       : opt_(options), adaptive_(adaptive), ctl_(controller), name_(name),
         k_(stage_buffers) {}
 
-  void reset(const HybridSystem& system, double t, const Vector& x) override { start(system, t, x, false); }
+  void reset(const HybridSystem& system, double t, const Vector& x) override { start(system, t, x, false, true); }
   void restart(const HybridSystem& system, double t, const Vector& x) override {
     // Keep the step size the error control had reached: a fresh estimate costs an RHS
     // evaluation and, for a 100 Hz controller, usually a second step per tick interval.
-    start(system, t, x, sys_ == &system && stats_.steps > 0 && h_ > 0.0);
+    // The hybrid loop restarts with a state it has just checked (after a tick or an event
+    // handler), so the check is not repeated.
+    start(system, t, x, sys_ == &system && stats_.steps > 0 && h_ > 0.0, false);
   }
 
-  void start(const HybridSystem& system, double t, const Vector& x, bool keep_step_size) {
+  void start(const HybridSystem& system, double t, const Vector& x, bool keep_step_size, bool check_state = true) {
     require_valid_start(name_, system, t, x);
     const auto n = static_cast<Eigen::Index>(system.state_size());
     // A restart of the same system (every sample tick) keeps the tolerances: recomputing them
@@ -54,7 +56,7 @@ class ExplicitRkBase : public Stepper {
     t_ = t_prev_ = t;
     x_ = x;
     x_prev_ = x;
-    require_finite(system, t, x_, "initial value");
+    if (check_state) require_finite(system, t, x_, "initial value");
     if (eval(t, x_, f_) == RhsStatus::Retry) {
       throw IntegrationError(t, "the right-hand side refuses the state at the (re)start "
                                 "(RhsStatus::Retry)");

@@ -22,8 +22,10 @@ std::string describe_component(const HybridSystem& system, std::size_t i) {
 }
 
 std::size_t first_non_finite(const Vector& v) {
-  // The common case, all finite, by Eigen's vectorised test; the index only when not.
-  if (v.allFinite()) return static_cast<std::size_t>(v.size());
+  // The common case, all finite, by one vectorised sum of magnitudes (NaN and inf propagate into
+  // it); only when it is not finite (a non-finite entry, or an overflow of the sum) is the index
+  // searched.
+  if (std::isfinite(v.cwiseAbs().sum())) return static_cast<std::size_t>(v.size());
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) return static_cast<std::size_t>(i);
   }
