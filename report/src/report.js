@@ -277,6 +277,20 @@
     return player;
   }
   // Dragging on a canvas turns the camera {az, el} (while `enabled()`).
+  // A cleared 2-D context at the canvas's CSS size, its backing store matched to the pixel ratio
+  // (every scene and the phase planes start their drawing so).
+  function clearCanvas(canvas) {
+    const dpr = window.devicePixelRatio || 1;
+    const W = canvas.clientWidth, H = canvas.clientHeight;
+    if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) {
+      canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
+    }
+    const ctx = canvas.getContext('2d');
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.clearRect(0, 0, W, H);
+    return { ctx, W, H, dpr };
+  }
+
   function dragToTurn(canvas, cam, enabled, redraw) {
     let drag = null;
     canvas.addEventListener('pointerdown', (e) => { if (enabled()) { drag = [e.clientX, e.clientY]; canvas.setPointerCapture(e.pointerId); } });
@@ -334,14 +348,7 @@
       }
     }
     function draw() {
-      const dpr = window.devicePixelRatio || 1;
-      const W = canvas.clientWidth, H = canvas.clientHeight;
-      if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) {
-        canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
-      }
-      const ctx = canvas.getContext('2d');
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ctx.clearRect(0, 0, W, H);
+      const { ctx, W, H } = clearCanvas(canvas);
       const s = 0.44 * Math.min(W, H) / maxR;
       const cx = W / 2, cy = H / 2;
       const toScreen = (x, y, z) => { const [u, v] = project(x, y, z); return [cx + s * u, cy - s * v]; };
@@ -505,14 +512,7 @@
     });
 
     function draw() {
-      const dpr = window.devicePixelRatio || 1;
-      const W = canvas.clientWidth, H = canvas.clientHeight;
-      if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) {
-        canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
-      }
-      const ctx = canvas.getContext('2d');
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ctx.clearRect(0, 0, W, H);
+      const { ctx, W, H } = clearCanvas(canvas);
       const s = 0.4 * Math.min(W, H), cx = W / 2, cy = H / 2 + 10;
       const toScreen = (v) => { const [u, w, d] = orthographic(cam, ...v); return [cx + s * u, cy - s * w, d]; };
       ctx.font = '12px system-ui, "DejaVu Sans", sans-serif';
@@ -609,14 +609,7 @@
     const entry = { relay: pp.relay, canvas, points: xs.filter((v) => v != null).length, lines: [], draw: null };
 
     function draw() {
-      const dpr = window.devicePixelRatio || 1;
-      const W = canvas.clientWidth, H = canvas.clientHeight;
-      if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) {
-        canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
-      }
-      const ctx = canvas.getContext('2d');
-      ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ctx.clearRect(0, 0, W, H);
+      const { ctx, W, H, dpr } = clearCanvas(canvas);
       const L = 70, R = 14, T = 12, B = 42, w = W - L - R, h = H - T - B;
       const px = (x) => L + (x - x0) / (x1 - x0) * w, py = (y) => T + (y1 - y) / (y1 - y0) * h;
       // grid, ticks, zero axes

@@ -13,6 +13,25 @@ import path from 'node:path';
 import { createRequire } from 'node:module';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
+// A canvas's inked pixels, and how many changed since the last call for the same canvas (the
+// pixels are kept in the page: megabytes are no message to pass).
+function inkCanvas(page, id) {
+  return page.evaluate((canvasId) => {
+    const c = document.getElementById(canvasId);
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let inked = 0, changed = 0;
+    window.__inkBefore = window.__inkBefore || {};
+    const prev = window.__inkBefore[canvasId];
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) inked++;
+      if (prev && (prev[i] !== d[i] || prev[i + 1] !== d[i + 1] || prev[i + 2] !== d[i + 2])) changed++;
+    }
+    window.__inkBefore[canvasId] = d;
+    return { inked, changed };
+  }, id);
+}
+
+
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '..', '..');
 const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => {
@@ -234,18 +253,7 @@ async function inspect(context, runDir, shot, expect) {
 
   // The scene: drawn, and different after moving the slider.
   // The scene's pixels are kept in the page and compared there (2.6 MB is no message to pass).
-  const inkScene = () => page.evaluate(() => {
-    const c = document.getElementById('scene');
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let inked = 0, changed = 0;
-    const prev = window.__sceneBefore;
-    for (let i = 0; i < d.length; i += 4) {
-      if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) inked++;
-      if (prev && (prev[i] !== d[i] || prev[i + 1] !== d[i + 1] || prev[i + 2] !== d[i + 2])) changed++;
-    }
-    window.__sceneBefore = d;
-    return { inked, changed };
-  });
+  const inkScene = () => inkCanvas(page, 'scene');
   const before = await inkScene();
   check(before.inked > 500, `playback scene is drawn (${before.inked} inked pixels)`);
   const slider = page.locator('#slider');
@@ -398,18 +406,7 @@ async function inspectSpacecraft(context, runDir, shot, expect) {
     check(info.legend.some((l) => l.startsWith(k)), `${tag}: playback legend names ${k}`);
 
   // The attitude scene: drawn, and different after moving its slider.
-  const inkScene = () => page.evaluate(() => {
-    const c = document.getElementById('att-scene');
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let inked = 0, changed = 0;
-    const prev = window.__attBefore;
-    for (let i = 0; i < d.length; i += 4) {
-      if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) inked++;
-      if (prev && (prev[i] !== d[i] || prev[i + 1] !== d[i + 1] || prev[i + 2] !== d[i + 2])) changed++;
-    }
-    window.__attBefore = d;
-    return { inked, changed };
-  });
+  const inkScene = () => inkCanvas(page, 'att-scene');
   const before = await inkScene();
   check(before.inked > 1500, `${tag}: attitude playback canvas is drawn (${before.inked} inked pixels)`);
   const slider = page.locator('#att-slider');

@@ -248,6 +248,15 @@ const FieldTable<SlewSpec>& slew_table() {
   return t;
 }
 
+/// A PD's gains come one way or the other: natural_frequency + damping, or the two gains
+/// (named a and b); anything else is refused on the module's node.
+void check_gain_form(const Node& node, bool has_nu, bool has_xi, bool has_a, bool has_b, const std::string& a, const std::string& b) {
+  const bool by_freq = has_nu || has_xi, by_gain = has_a || has_b;
+  if (by_freq == by_gain) node.fail("gains as natural_frequency + damping, or as " + a + " + " + b, by_freq ? "both" : "neither");
+  if (by_freq && !(has_nu && has_xi)) node.fail("both natural_frequency and damping");
+  if (by_gain && !(has_a && has_b)) node.fail("both " + a + " and " + b);
+}
+
 struct AttitudePdSpec {
   std::string name, reference = "orbital_book_a";
   std::optional<double> period, nu, xi;
@@ -282,11 +291,7 @@ const FieldTable<AttitudePdSpec>& attitude_pd_table() {
           input(&AttitudePdSpec::wheel_momentum, "wheel_momentum", "N m s, body axes", "Wheel momentum (gyroscopic compensation)"),
       },
       [](const Node& node, AttitudePdSpec& s) {
-        const bool by_freq = s.nu.has_value() || s.xi.has_value();
-        const bool by_gain = s.kp.has_value() || s.kd.has_value();
-        if (by_freq == by_gain) node.fail("gains as natural_frequency + damping, or as kp + kd", by_freq ? "both" : "neither");
-        if (by_freq && !(s.nu && s.xi)) node.fail("both natural_frequency and damping");
-        if (by_gain && !(s.kp && s.kd)) node.fail("both kp and kd");
+        check_gain_form(node, s.nu.has_value(), s.xi.has_value(), s.kp.has_value(), s.kd.has_value(), "kp", "kd");
       }};
   return t;
 }
@@ -319,11 +324,7 @@ const FieldTable<AxisPdSpec>& axis_pd_table() {
           input(&AxisPdSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
       },
       [](const Node& node, AxisPdSpec& s) {
-        const bool by_freq = s.nu.has_value() || s.xi.has_value();
-        const bool by_gain = s.k1.has_value() || s.k2.has_value();
-        if (by_freq == by_gain) node.fail("gains as natural_frequency + damping, or as k1 + k2", by_freq ? "both" : "neither");
-        if (by_freq && !(s.nu && s.xi)) node.fail("both natural_frequency and damping");
-        if (by_gain && !(s.k1 && s.k2)) node.fail("both k1 and k2");
+        check_gain_form(node, s.nu.has_value(), s.xi.has_value(), s.k1.has_value(), s.k2.has_value(), "k1", "k2");
       }};
   return t;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kosmodyn/models/disturbances/gravity_gradient.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/models/orbit/gravity.hpp"
 
@@ -40,21 +41,8 @@ OrbitAttitudeEvaluation evaluate_orbit_attitude(const OrbitAttitudeModel& m, con
     e.w_B = blocks.w_B.of(x);
     e.C_BI = models::dcm_from_attitude_state(m.attitude, blocks.attitude.of(x));
   }
-  // 2. environment (only what the switched-on components need)
-  env::EnvironmentNeeds needs = dist::needs_of(m.torques);
-  if (m.surface_forces_on_orbit) {
-    needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
-    needs.sun = needs.sun || m.torques.solar_pressure;
-  }
-  e.env = env::sample_environment(m.environment, needs, t, e.r_I, e.v_I);
-  // 3. disturbance torques (book §2.8)
-  e.torque = dist::disturbance_torques(m.disturbance, m.torques, m.environment, e.env, e.r_I, e.C_BI);
-  // 4. dynamics
-  const orb::CentralBody& b = m.environment.body;
-  e.a_I = orb::two_body_acceleration(e.r_I, b.mu_m3_s2);
-  if (m.j2) e.a_I += orb::j2_acceleration(e.r_I, b, m.environment.earth.pole_I);
-  if (m.surface_forces_on_orbit)
-    e.a_I += e.C_BI.transpose() * (e.torque.aerodynamic_force_B + e.torque.solar_pressure_force_B) / m.mass_kg;
+  // 2.-4. environment, disturbance torques (book §2.8), acceleration of the centre of mass
+  orbit_environment_and_forces(m, t, e.r_I, e.v_I, e.C_BI, e.env, e.torque, e.a_I);
   if (!m.held_C_BA) e.w_dot_B = models::angular_acceleration_B(m.rigid, e.w_B, e.torque.total_B);
   return e;
 }
@@ -147,7 +135,8 @@ void OrbitAttitudeSystem::outputs(double t, const Vector& x, Vector& y) const {
   };
   put3(e.r_I);
   put3(e.v_I);
-  y[k++] = e.env.altitude_m;
+  const orb::CentralBody& b = model_.environment.body;
+  y[k++] = env::altitude_above_ellipsoid(e.r_I, model_.environment.earth.pole_I, b.radius_m, b.flattening);
   y.segment<4>(k) = model_.held_C_BA ? math::quat_from_dcm(e.C_BI) : models::quat_from_attitude_state(model_.attitude, blocks_.attitude.of(x));
   k += 4;
   put3(e.w_B);

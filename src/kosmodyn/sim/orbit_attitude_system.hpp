@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "kosmodyn/models/disturbances/disturbance_torques.hpp"
+#include "kosmodyn/models/disturbances/gravity_gradient.hpp"
+#include "kosmodyn/models/orbit/gravity.hpp"
 #include "kosmodyn/models/environment/environment.hpp"
 #include "kosmodyn/models/kinematics.hpp"
 #include "kosmodyn/models/orbit/elements.hpp"
@@ -57,6 +59,36 @@ struct OrbitAttitudeBlocks {
   FixedBlock<3> r_I, v_I, w_B;  ///< w_B unused when the attitude is held
   Block attitude;               ///< size 0 when the attitude is held
 };
+
+/// Steps 2-4 of the pipeline for a body at (t, r_I, v_I) with attitude C_BI: the environment
+/// sample (only what the switched-on torques and forces need, and none at all when nothing needs
+/// one: env keeps its defaults, altitude 0), the disturbance torques and the acceleration of the
+/// centre of mass. Shared by this kind and the spacecraft assembly (sim/spacecraft/).
+// inline: it sits in the right-hand side of both systems
+inline void orbit_environment_and_forces(const OrbitAttitudeModel& m, double t, const math::Vec3& r_I, const math::Vec3& v_I, const math::Mat3& C_BI,
+                                  models::environment::EnvironmentSample& sample, models::disturbances::DisturbanceBreakdown& torque, math::Vec3& a_I) {
+  models::environment::EnvironmentNeeds needs = models::disturbances::needs_of(m.torques);
+  if (m.surface_forces_on_orbit) {
+    needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
+    needs.sun = needs.sun || m.torques.solar_pressure;
+  }
+  // With nothing to sample (gravity gradient alone) the sample, and its altitude, is skipped:
+  // the ground is watched by the "sc.ground" event.
+  if (needs.atmosphere || needs.sun || needs.field) sample = models::environment::sample_environment(m.environment, needs, t, r_I, v_I);
+  const models::disturbances::DisturbanceSwitches& on = m.torques;
+  if (on.gravity_gradient && !on.aerodynamic && !on.solar_pressure && !on.magnetic) {
+    // the gravity gradient alone, without the general sum (it sits in every right-hand side);
+    // the other fields of `torque` are left as they are (zero, for a caller that never set them)
+    torque.gravity_gradient_B = models::disturbances::gravity_gradient_torque_B(m.environment.body.mu_m3_s2, C_BI * r_I, m.disturbance.I_B);
+    torque.total_B = torque.gravity_gradient_B;
+  } else {
+    torque = models::disturbances::disturbance_torques(m.disturbance, m.torques, m.environment, sample, r_I, C_BI);
+  }
+  const models::orbit::CentralBody& b = m.environment.body;
+  a_I = models::orbit::two_body_acceleration(r_I, b.mu_m3_s2);
+  if (m.j2) a_I += models::orbit::j2_acceleration(r_I, b, m.environment.earth.pole_I);
+  if (m.surface_forces_on_orbit) a_I += C_BI.transpose() * (torque.aerodynamic_force_B + torque.solar_pressure_force_B) / m.mass_kg;
+}
 
 /// The pipeline as a pure function of (model, t, x). Throws std::domain_error below the surface.
 OrbitAttitudeEvaluation evaluate_orbit_attitude(const OrbitAttitudeModel& m, const OrbitAttitudeBlocks& blocks, double t,

@@ -6,7 +6,6 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "kosmodyn/models/disturbances/gravity_gradient.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/models/environment/geomagnetic.hpp"
 #include "kosmodyn/models/environment/sun.hpp"
@@ -73,8 +72,6 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
   recompute_reduced_inertia();
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
-  const auto& on = model_.base.torques;
-  gravity_gradient_only_ = on.gravity_gradient && !on.aerodynamic && !on.solar_pressure && !on.magnetic;
   for (const WheelComponent& w : model_.wheels) {
     const auto& p = w.params;
     plain_wheel_.push_back(p.mode == act::WheelCommandMode::Torque && !p.has_lag() && p.cogging.amplitude == 0.0 &&
@@ -253,31 +250,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
 }
 
 
-// inline: the two halves of evaluate(), split for the orbit-less body, called only there
-inline void SpacecraftSystem::evaluate_environment(double t, SpacecraftEvaluation& e) const {
-  const OrbitAttitudeModel& m = model_.base;
-  env::EnvironmentNeeds needs = dist::needs_of(m.torques);
-  if (m.surface_forces_on_orbit) {
-    needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
-    needs.sun = needs.sun || m.torques.solar_pressure;
-  }
-  // Only what the switched-on torques need; with none (gravity gradient alone) the sample, and its
-  // altitude, is skipped: the ground is watched by the "sc.ground" event.
-  if (needs.atmosphere || needs.sun || needs.field) e.env = env::sample_environment(m.environment, needs, t, e.r_I, e.v_I);
-  if (gravity_gradient_only_) {
-    // the other torques' fields stay zero (never written while they are switched off)
-    e.disturbance.gravity_gradient_B = dist::gravity_gradient_torque_B(m.environment.body.mu_m3_s2, e.C_BI * e.r_I, m.disturbance.I_B);
-    e.disturbance.total_B = e.disturbance.gravity_gradient_B;
-  } else {
-    e.disturbance = dist::disturbance_torques(m.disturbance, m.torques, m.environment, e.env, e.r_I, e.C_BI);
-  }
-  const orb::CentralBody& b = m.environment.body;
-  e.a_I = orb::two_body_acceleration(e.r_I, b.mu_m3_s2);
-  if (m.j2) e.a_I += orb::j2_acceleration(e.r_I, b, m.environment.earth.pole_I);
-  if (m.surface_forces_on_orbit)
-    e.a_I += e.C_BI.transpose() * (e.disturbance.aerodynamic_force_B + e.disturbance.solar_pressure_force_B) / m.mass_kg;
-}
-
+// inline: called only by evaluate()
 inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
   const OrbitAttitudeModel& m = model_.base;
   // wheels: drive and friction torques
@@ -373,7 +346,7 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
     e.w_B = body_.w_B.of(x);
     e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
   }
-  if (model_.orbit) evaluate_environment(t, e);
+  if (model_.orbit) orbit_environment_and_forces(m, t, e.r_I, e.v_I, e.C_BI, e.env, e.disturbance, e.a_I);
   evaluate_wheels_and_body(x, e, we);
 }
 
@@ -430,18 +403,38 @@ EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
   return {};
 }
 
-double SpacecraftSystem::relay_sigma(const RelayModule& r, const Vector& x) const {
-  const Mat3 C_BI = models::dcm_from_attitude_state(model_.base.attitude, body_.attitude.of(x));
-  Mat3 C_RI = Mat3::Identity();
-  Vec3 w_RI_I = Vec3::Zero();
-  if (r.reference == Reference::OrbitalBookA) {
-    const Vec3 rr = body_.r_I.of(x), vv = body_.v_I.of(x);
-    C_RI = orb::book_a_from_inertial(rr, vv);
-    w_RI_I = orb::orbital_frame_rate_I(rr, vv);
+namespace {
+/// The body's attitude and rate errors relative to a reference frame (C_RI, turning at w_RI_I):
+/// e = 2 q_vec of the error, de = w_B - C_BI w_RI_I. Every channel law reads its angle and rate so.
+struct ChannelError {
+  Vec3 angle, rate;
+};
+ChannelError channel_error(const Mat3& C_BI, const Vec3& w_B, const Mat3& C_RI, const Vec3& w_RI_I) {
+  return {control::attitude_error_B(C_BI, C_RI), w_B - C_BI * w_RI_I};
+}
+/// The reference frame from a position and velocity (identity and no rate when inertial).
+void reference_from_orbit(Reference ref, const Vec3& r, const Vec3& v, Mat3& C_RI, Vec3& w_RI_I) {
+  if (ref == Reference::Inertial) {
+    C_RI.setIdentity();
+    w_RI_I.setZero();
+    return;
   }
-  const Vec3 e = control::attitude_error_B(C_BI, C_RI);
-  const Vec3 de = Vec3(body_.w_B.of(x)) - C_BI * w_RI_I;
-  return r.k1 * e[r.axis] + r.k2 * de[r.axis];
+  C_RI = orb::book_a_from_inertial(r, v);
+  w_RI_I = orb::orbital_frame_rate_I(r, v);
+}
+}  // namespace
+
+/// The relay's channel from the true state (the relay is continuous: it reads no bus).
+static ChannelError relay_channel_of(const RelayModule& r, const Mat3& C_BI, const Vec3& w_B, const Vec3& r_I, const Vec3& v_I) {
+  Mat3 C_RI;
+  Vec3 w_RI_I;
+  reference_from_orbit(r.reference, r_I, v_I, C_RI, w_RI_I);
+  return channel_error(C_BI, w_B, C_RI, w_RI_I);
+}
+
+double SpacecraftSystem::relay_sigma(const RelayModule& r, const Vector& x) const {
+  const ChannelError c = relay_channel_of(r, attitude_dcm(x), body_.w_B.of(x), body_.r_I.of(x), body_.v_I.of(x));
+  return r.k1 * c.angle[r.axis] + r.k2 * c.rate[r.axis];
 }
 
 void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) const {
@@ -642,13 +635,10 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
 
 void SpacecraftSystem::reference_frame(Reference ref, const SignalRef& pos, const SignalRef& vel, Mat3& C_RI, Vec3& w_RI_I) const {
   if (ref == Reference::Inertial) {
-    C_RI.setIdentity();
-    w_RI_I.setZero();
+    reference_from_orbit(ref, Vec3::Zero(), Vec3::Zero(), C_RI, w_RI_I);
     return;
   }
-  const Vec3 r = read3(pos), v = read3(vel);
-  C_RI = orb::book_a_from_inertial(r, v);
-  w_RI_I = orb::orbital_frame_rate_I(r, v);
+  reference_from_orbit(ref, read3(pos), read3(vel), C_RI, w_RI_I);
 }
 
 void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Vector& x) {
@@ -725,13 +715,12 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
       Mat3 C_RI;
       Vec3 w_RI_I;
       reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
-      const Vec3 e = control::attitude_error_B(C_BI, C_RI);
-      const Vec3 de = read3(m.rate) - C_BI * w_RI_I;
+      const ChannelError c = channel_error(C_BI, read3(m.rate), C_RI, w_RI_I);
       const double phi_n = t >= m.step_time_s - 1e-12 ? m.commanded_angle_rad : 0.0;
-      const double M = -m.k1 * (e[m.axis] - phi_n) - m.k2 * de[m.axis];  // book §4.5.1
+      const double M = -m.k1 * (c.angle[m.axis] - phi_n) - m.k2 * c.rate[m.axis];  // book §4.5.1
       bus_[m.out_torque] = M;
       for (int i = 0; i < 3; ++i) bus_[m.out_torque_B + static_cast<std::size_t>(i)] = i == m.axis ? M : 0.0;
-      bus_[m.out_angle] = e[m.axis];
+      bus_[m.out_angle] = c.angle[m.axis];
       return;
     }
     case ModuleType::Tachometric: {
@@ -1020,18 +1009,11 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
     }
   }
   for (const RelayModule& r : model_.relays) {
-    const double sigma = relay_sigma(r, x);
-    y[k++] = sigma;
-    // angle and rate: sigma's parts
-    const Mat3 C_BI = attitude_dcm(x);
-    Mat3 C_RI = Mat3::Identity();
-    Vec3 w_RI_I = Vec3::Zero();
-    if (r.reference == Reference::OrbitalBookA) {
-      C_RI = C_AI;
-      w_RI_I = orb::orbital_frame_rate_I(e.r_I, e.v_I);
-    }
-    y[k++] = control::attitude_error_B(C_BI, C_RI)[r.axis];
-    y[k++] = (e.w_B - C_BI * w_RI_I)[r.axis];
+    // sigma and its parts, the angle and the rate
+    const ChannelError c = relay_channel_of(r, attitude_dcm(x), e.w_B, e.r_I, e.v_I);
+    y[k++] = r.k1 * c.angle[r.axis] + r.k2 * c.rate[r.axis];
+    y[k++] = c.angle[r.axis];
+    y[k++] = c.rate[r.axis];
   }
   for (const Slot& s : model_.slots)
     for (std::size_t i = 0; i < s.size; ++i) y[k++] = bus_[s.offset + i];

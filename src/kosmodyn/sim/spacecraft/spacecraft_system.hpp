@@ -166,7 +166,6 @@ class SpacecraftSystem final : public HybridSystem {
   void build_layout_and_signals();
   void build_rigid_body_signals();
   void rigid_body_outputs(const Vector& x, Vector& y) const;
-  void evaluate_environment(double t, SpacecraftEvaluation& e) const;
   void evaluate_wheels_and_body(const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const;
   void recompute_reduced_inertia();
   void latch_commands();
@@ -205,7 +204,6 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<double> tacho_integral_;
   Mat3 J_reduced_inv_B_ = Mat3::Identity();  ///< (J - sum_free I_a a a^T)^-1
   Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
-  bool gravity_gradient_only_ = false;       ///< the disturbance sum is the gravity gradient alone
   bool any_imbalance_ = false;               ///< some wheel has an imbalance (jitter signals recorded)
   std::vector<char> plain_wheel_;            ///< per wheel: torque command and nothing else (the fast path)
 
