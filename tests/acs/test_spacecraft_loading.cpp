@@ -123,7 +123,10 @@ TEST(SpacecraftLoading, TheRightHandSideAndATickDoNotAllocate) {
                 " friction: {coulomb: 1e-4, static: 2e-4, stribeck_speed: 1, viscous: 1e-6}, cogging: {amplitude: 0.01, pole_pairs: 8},"
                 " imbalance: {static: 1e-6, dynamic: 1e-7}}\n"
                 "  - {type: reaction_wheel, name: rw2, axis: [0, 1, 0], inertia: 0.01, command: \"d.wheel_torque[0]\"}\n"
-                "  - {type: reaction_wheel, name: rw3, axis: [0, 0, 1], inertia: 0.01, command: \"d.wheel_torque[1]\"}\n" +
+                "  - {type: reaction_wheel, name: rw3, axis: [0, 0, 1], inertia: 0.01, command: \"d.wheel_torque[1]\"}\n"
+                "  - {type: reaction_wheel, name: rw4, axis: [1, 1, 0], inertia: 0.01, mode: speed, speed_loop_gain: 0.01, command: prof.value,"
+                " torque_speed_curve: linear, knee_speed: 50 rad/s, max_speed: 100 rad/s, power: {motor_efficiency: 0.8, regenerative: true}}\n"
+                "  - {type: constant_torque, name: dist, torque_B: [1e-4, 0, 0], torque_I: [0, 1e-4, 0]}\n" +
                 kTruth +
                 "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: truth.q_BI, rate: truth.w_B}\n"
                 "  - {type: attitude_pd, name: ap, reference: orbital_book_a, natural_frequency: 0.1, damping: 0.7, gyroscopic_compensation: true,"
@@ -131,7 +134,8 @@ TEST(SpacecraftLoading, TheRightHandSideAndATickDoNotAllocate) {
                 " slew: {axis: [0, 0, 1], angle: 30 deg, max_rate: 1 deg/s, max_acceleration: 0.1 deg/s^2}}\n"
                 "  - {type: wheel_distribution, name: d, wheels: [rw2, rw3, rw], torque: ap.torque_B}\n"
                 "  - {type: tachometric, name: ta, axis: y, wheel: rw2, triple_root: 0.1, attitude: truth.q_BI, wheel_speed: \"truth.wheel_speed[1]\"}\n"
-                "  - {type: relay, name: re, axis: z, sigma_on: 0.01, sigma_off: 0.005, delay: 0.1 s, torque: 0.01}\n");
+                "  - {type: relay, name: re, axis: z, sigma_on: 0.01, sigma_off: 0.005, delay: 0.1 s, torque: 0.01}\n"
+                "  - {type: command_profile, name: prof, unit: rad/s, initial: 20, final: -20, step_time: 2 s}\n");
   sim::HybridSystem& sys = *r.system;
   sim::Vector x = r.loaded.job->initial_state();
   sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));

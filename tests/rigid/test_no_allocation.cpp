@@ -8,7 +8,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "kosmodyn/scenario/rigid_body_scenario.hpp"
 #include "kosmodyn/sim/rigid_body_system.hpp"
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 
 namespace km = kosmodyn::models;
@@ -35,6 +37,22 @@ TEST(RigidBodySystem, DerivativesDoNotAllocate) {
       g_armed = false;
       EXPECT_EQ(g_allocations.load(), 0) << km::to_string(rep);
       EXPECT_TRUE(xdot.allFinite());
+      // the rigid_body kind's preset of the assembly (held-speed or fixed-command wheels, no orbit)
+      c.renormalize_period_s = 0.5;
+      ks::spacecraft::SpacecraftSystem preset(kosmodyn::scenario::rigid_body_preset_model(c, {10.0, -5.0}));
+      ks::Vector xp = preset.initial_state({}, mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.4), km::Vec3(0.1, 0.2, 0.3));
+      ks::Vector xpdot(xp.size()), g(static_cast<Eigen::Index>(preset.event_count()) + 1);
+      preset.on_sample(0, 0, 0.0, xp);
+      g_allocations = 0;
+      g_armed = true;
+      for (int i = 1; i < 10; ++i) {
+        preset.derivatives(0.0, xp, xpdot);
+        preset.event_functions(0.0, xp, g);
+        preset.on_sample(0, i, 0.5 * i, xp);
+      }
+      g_armed = false;
+      EXPECT_EQ(g_allocations.load(), 0) << "preset " << km::to_string(rep);
+      EXPECT_TRUE(xpdot.allFinite());
     }
   }
   // The counter works: an allocation while armed is seen.

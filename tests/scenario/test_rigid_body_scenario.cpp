@@ -132,6 +132,9 @@ TEST(RigidBodyScenario, Errors) {
             "rb.yaml:5: body: expected exactly one of principal_moments and inertia, got both");
   EXPECT_EQ(error_of("body: {principal_moments: [1, 2, 3 kg m]}\n"),
             "rb.yaml:5: body.principal_moments[2]: expected a moment of inertia (kg m^2), got \"3 kg m\" (a quantity in m kg)");
+  // rotors heavier than the body that counts them: refused at the rotors, in this kind's words
+  const std::string heavy = error_of("body: {principal_moments: [1, 2, 3]}\nrotors: [{name: w, axis: [0, 0, 1], axial_inertia: 5}]\n");
+  EXPECT_NE(heavy.find("rb.yaml:6: rotors: expected rotors whose axial inertia the body's inertia includes"), std::string::npos) << heavy;
   const std::string tri = error_of("body:\n  principal_moments: [1, 1, 3]\n");
   EXPECT_EQ(tri.rfind("rb.yaml:6: body.principal_moments: expected a physically realisable, positive-definite inertia tensor, got ", 0), 0u) << tri;
   EXPECT_EQ(error_of("body: {principal_moments: [1, 2, 2.5]}\ninitial_attitude: {quaternion: [1, 0, 0]}\n"),

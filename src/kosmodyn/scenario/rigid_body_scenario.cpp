@@ -2,6 +2,7 @@
 
 #include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <set>
 
@@ -185,6 +186,16 @@ const FieldTable<RigidBodyScenarioSpec>& rigid_body_table() {
           if (s.rotor_drive == "constant_speed" && s.rotors[k].motor_torque != 0.0)
             rotor_nodes[k].child("motor_torque").fail("no motor_torque with rotor_drive: constant_speed", "a torque");
         }
+        // The body's inertia counts the rotors as locked: without their axial inertia it must stay
+        // positive definite (said here with the keys of this kind, before the assembly says it).
+        Eigen::Matrix3d J_free = s.body.J_B.matrix();
+        for (const auto& r : s.rotors) {
+          const Eigen::Vector3d a = r.axis.normalized();
+          J_free -= r.axial_inertia * a * a.transpose();
+        }
+        if (!s.rotors.empty() && Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J_free).eigenvalues().minCoeff() <= 0.0)
+          node.child("rotors").fail("rotors whose axial inertia the body's inertia includes (body.principal_moments or body.inertia count the rotors as locked)",
+                                    "axial inertia beyond the body's");
       }};
   return t;
 }
