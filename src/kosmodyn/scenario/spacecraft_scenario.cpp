@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 
+#include "kosmodyn/control/linear_loop.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 
@@ -786,10 +787,12 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       pd.every_ticks = as.every_ticks(s.period, e.node);
       pd.reference = reference_of(s.reference);
       pd.C_TR = math::dcm_from_angles(math::kSeq123, s.target);
-      const Vec3 Jd = J.diagonal();
       if (s.nu) {
-        pd.kp = Jd * (*s.nu * *s.nu);
-        pd.kd = Jd * (2.0 * *s.xi * *s.nu);
+        for (int i = 0; i < 3; ++i) {  // the book's single-axis design per body axis (digest A2, k_M = 1)
+          const control::PdGains g = control::pd_gains_from_spec(J(i, i), 1.0, *s.nu, *s.xi);
+          pd.kp[i] = g.k1_per_rad;
+          pd.kd[i] = g.k2_s_per_rad;
+        }
       } else {
         pd.kp = *s.kp;
         pd.kd = *s.kd;
@@ -818,8 +821,9 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       pd.axis = axis_of(s.axis);
       const double I = J(pd.axis, pd.axis);
       if (s.nu) {
-        pd.k1 = I * *s.nu * *s.nu;        // digest A2 step 3 with k_M = 1
-        pd.k2 = 2.0 * *s.xi * I * *s.nu;
+        const control::PdGains g = control::pd_gains_from_spec(I, 1.0, *s.nu, *s.xi);  // digest A2 step 3 with k_M = 1
+        pd.k1 = g.k1_per_rad;
+        pd.k2 = g.k2_s_per_rad;
       } else {
         pd.k1 = *s.k1;
         pd.k2 = *s.k2;
@@ -843,10 +847,11 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const auto wi = wheel_index.find(s.wheel);
       if (wi == wheel_index.end()) e.node.child("wheel").fail("the name of a reaction wheel in `actuators`", "'" + s.wheel + "'");
       if (s.v) {
-        const double I = J(tm.axis, tm.axis), I_M = m.wheels[wi->second].params.inertia_kgm2, v = *s.v;
-        tm.k = 3.0 * v * v * I;  // book §4.5.3 triple root (digest §2.7, corrected)
-        tm.T_s = 3.0 / v;
-        tm.R_s = I_M / (I * v);
+        // book §4.5.3 triple root (digest §2.7, corrected)
+        const control::TachoGains g = control::tacho_gains_triple_root(J(tm.axis, tm.axis), m.wheels[wi->second].params.inertia_kgm2, *s.v);
+        tm.k = g.k_Nm_per_rad;
+        tm.T_s = g.T_s;
+        tm.R_s = g.R_s;
       } else {
         tm.k = *s.k;
         tm.T_s = *s.T;
