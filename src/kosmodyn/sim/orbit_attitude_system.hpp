@@ -67,24 +67,31 @@ struct OrbitAttitudeBlocks {
 // inline: it sits in the right-hand side of both systems
 inline void orbit_environment_and_forces(const OrbitAttitudeModel& m, double t, const math::Vec3& r_I, const math::Vec3& v_I, const math::Mat3& C_BI,
                                   models::environment::EnvironmentSample& sample, models::disturbances::DisturbanceBreakdown& torque, math::Vec3& a_I) {
+  const models::disturbances::DisturbanceSwitches& on = m.torques;
+  const models::orbit::CentralBody& b = m.environment.body;
+  if (on.gravity_gradient && !on.aerodynamic && !on.solar_pressure && !on.magnetic && !m.surface_forces_on_orbit) {
+    // The gravity gradient alone, without the general sum and with no environment sample (it sits
+    // in every right-hand side): |r| once for the torque and the two-body pull (|C_BI r_I| = |r_I|
+    // for the orthonormal C_BI of a quaternion state). The other fields of `torque` and `sample`
+    // are left as they are (zero and the defaults for a caller that never set them); the ground
+    // is watched by the "sc.ground" event, not by the sample's altitude.
+    const double r2 = r_I.squaredNorm();
+    const double mu_over_r3 = b.mu_m3_s2 / (r2 * std::sqrt(r2));
+    const math::Vec3 r_B = C_BI * r_I;
+    torque.gravity_gradient_B = (3.0 * mu_over_r3 / r2) * r_B.cross(m.disturbance.I_B * r_B);  // book §2.8.1
+    torque.total_B = torque.gravity_gradient_B;
+    a_I = -mu_over_r3 * r_I;  // book §8.1 [8.1-c]
+    if (m.j2) a_I += models::orbit::j2_acceleration(r_I, b, m.environment.earth.pole_I);
+    return;
+  }
   models::environment::EnvironmentNeeds needs = models::disturbances::needs_of(m.torques);
   if (m.surface_forces_on_orbit) {
     needs.atmosphere = needs.atmosphere || m.torques.aerodynamic;
     needs.sun = needs.sun || m.torques.solar_pressure;
   }
-  // With nothing to sample (gravity gradient alone) the sample, and its altitude, is skipped:
-  // the ground is watched by the "sc.ground" event.
+  // With nothing to sample the sample, and its altitude, is skipped.
   if (needs.atmosphere || needs.sun || needs.field) sample = models::environment::sample_environment(m.environment, needs, t, r_I, v_I);
-  const models::disturbances::DisturbanceSwitches& on = m.torques;
-  if (on.gravity_gradient && !on.aerodynamic && !on.solar_pressure && !on.magnetic) {
-    // the gravity gradient alone, without the general sum (it sits in every right-hand side);
-    // the other fields of `torque` are left as they are (zero, for a caller that never set them)
-    torque.gravity_gradient_B = models::disturbances::gravity_gradient_torque_B(m.environment.body.mu_m3_s2, C_BI * r_I, m.disturbance.I_B);
-    torque.total_B = torque.gravity_gradient_B;
-  } else {
-    torque = models::disturbances::disturbance_torques(m.disturbance, m.torques, m.environment, sample, r_I, C_BI);
-  }
-  const models::orbit::CentralBody& b = m.environment.body;
+  torque = models::disturbances::disturbance_torques(m.disturbance, m.torques, m.environment, sample, r_I, C_BI);
   a_I = models::orbit::two_body_acceleration(r_I, b.mu_m3_s2);
   if (m.j2) a_I += models::orbit::j2_acceleration(r_I, b, m.environment.earth.pole_I);
   if (m.surface_forces_on_orbit) a_I += C_BI.transpose() * (torque.aerodynamic_force_B + torque.solar_pressure_force_B) / m.mass_kg;

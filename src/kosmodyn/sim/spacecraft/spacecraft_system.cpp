@@ -70,14 +70,20 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   bool wired_wheel = false;
   for (const WheelComponent& w : model_.wheels) wired_wheel = wired_wheel || w.command.wired();
   has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
-  recompute_reduced_inertia();
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
-  for (const WheelComponent& w : model_.wheels) {
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const WheelComponent& w = model_.wheels[k];
     const auto& p = w.params;
     plain_wheel_.push_back(p.mode == act::WheelCommandMode::Torque && !p.has_lag() && p.cogging.amplitude == 0.0 &&
                            p.drive.curve == act::TorqueSpeedCurve::None && !p.friction.has_dry() && p.friction.viscous_Nm_s == 0.0 &&
                            !p.imbalance.any() && !w.held_speed);
+    wheel_hot_.push_back({p.axis_B, p.inertia_kgm2 * p.axis_B, 1.0 / p.inertia_kgm2, static_cast<Eigen::Index>(wheel_blocks_[k].Omega)});
   }
+  // the caches' capacity once: refreshing them at a tick or an event does not allocate
+  plain_free_.reserve(model_.wheels.size());
+  general_.reserve(model_.wheels.size());
+  plain_torque_.assign(model_.wheels.size(), 0.0);
+  refresh_discrete_caches();
 }
 
 void SpacecraftSystem::build_layout_and_signals() {
@@ -213,12 +219,25 @@ void SpacecraftSystem::rigid_body_outputs(const Vector& x, Vector& y) const {
   }
 }
 
-void SpacecraftSystem::recompute_reduced_inertia() {
+void SpacecraftSystem::refresh_discrete_caches() {
   Mat3 J = model_.base.rigid.J_B;
+  plain_free_.clear();
+  general_.clear();
+  plain_reaction_B_.setZero();
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
-    if (locked(wheel_state_[k].mode)) continue;
     const auto& p = model_.wheels[k].params;
-    J -= p.inertia_kgm2 * p.axis_B * p.axis_B.transpose();
+    const auto ku = static_cast<std::uint32_t>(k);
+    const bool free = !locked(wheel_state_[k].mode);
+    if (free) J -= p.inertia_kgm2 * p.axis_B * p.axis_B.transpose();
+    if (free && plain_wheel_[k]) {
+      // a torque-commanded wheel with no lag, cogging, torque-speed curve, friction or
+      // imbalance: its rotor torque is the input characteristic of the command, held to the next tick
+      plain_torque_[k] = wheel_rotor_demand(k, 0.0);
+      plain_reaction_B_ += plain_torque_[k] * p.axis_B;
+      plain_free_.push_back(ku);
+    } else {
+      general_.push_back(ku);
+    }
   }
   J_reduced_inv_B_ = J.inverse();
 }
@@ -245,7 +264,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   std::fill(bus_prev_.begin(), bus_prev_.end(), 0.0);
   std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
-  recompute_reduced_inertia();
+  refresh_discrete_caches();
   return x;
 }
 
@@ -253,27 +272,28 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
 // inline: called only by evaluate()
 inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
   const OrbitAttitudeModel& m = model_.base;
-  // wheels: drive and friction torques
   e.h_wheels_B.setZero();
   e.jitter_torque_B.setZero();
   e.jitter_force_B.setZero();
-  Vec3 free_reaction_B = Vec3::Zero();  // sum over free wheels of a M_m
-  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+  // Plain free wheels first: their rotor torque is held between ticks (refresh_discrete_caches),
+  // so only their momentum depends on the state.
+  Vec3 free_reaction_B = plain_reaction_B_;  // sum over free wheels of a M_m
+  for (const std::uint32_t k : plain_free_) {
+    const WheelHot& hot = wheel_hot_[k];
+    WheelEvaluation& w = we[k];
+    w.Omega = x[hot.Omega];
+    e.h_wheels_B += w.Omega * hot.Ia_axis_B;
+    w.gamma = 0.0;
+    w.demand_Nm = w.lagged_Nm = w.electromagnetic_Nm = w.rotor_torque_Nm = plain_torque_[k];
+    w.friction_Nm = 0.0;
+  }
+  // The others: drive, lag, torque-speed curve, cogging, friction, imbalance, locked modes.
+  for (const std::uint32_t k : general_) {
     const auto& p = model_.wheels[k].params;
     const WheelBlocks& blk = wheel_blocks_[k];
     WheelEvaluation& w = we[k];
     w.Omega = x[static_cast<Eigen::Index>(blk.Omega)];
-    e.h_wheels_B += (p.inertia_kgm2 * w.Omega) * p.axis_B;
-    const WheelDiscrete& ws0 = wheel_state_[k];
-    if (plain_wheel_[k] && ws0.mode == WheelMode::Free) {
-      // a torque-commanded wheel with no lag, cogging, torque-speed curve, friction or
-      // imbalance: its rotor torque is the input characteristic of the command
-      w.gamma = 0.0;
-      w.demand_Nm = w.lagged_Nm = w.electromagnetic_Nm = w.rotor_torque_Nm = act::input_characteristic_Nm(p.drive, -ws0.command);
-      w.friction_Nm = 0.0;
-      free_reaction_B += w.rotor_torque_Nm * p.axis_B;
-      continue;
-    }
+    e.h_wheels_B += w.Omega * wheel_hot_[k].Ia_axis_B;
     w.gamma = blk.gamma >= 0 ? x[blk.gamma] : 0.0;
     w.demand_Nm = wheel_rotor_demand(k, w.Omega);
     w.lagged_Nm = blk.lag >= 0 ? x[blk.lag] : w.demand_Nm;
@@ -294,8 +314,15 @@ inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, Spacecra
   Vec3 M_B = e.disturbance.total_B + e.jitter_torque_B;
   for (const ConstantTorqueComponent& c : model_.constant_torques) M_B += c.torque_B + e.C_BI * c.torque_I;
   e.w_dot_B = m.held_C_BA ? Vec3::Zero() : Vec3(J_reduced_inv_B_ * (M_B - e.w_B.cross(m.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B));
-  e.wheel_torque_B.setZero();
-  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+  const bool power = model_.energy_accounting || power_wanted_;
+  e.wheel_torque_B = -plain_reaction_B_;
+  for (const std::uint32_t k : plain_free_) {
+    const WheelHot& hot = wheel_hot_[k];
+    WheelEvaluation& w = we[k];
+    w.Omega_dot = w.rotor_torque_Nm * hot.inv_I_a - hot.axis_B.dot(e.w_dot_B);
+    w.power_W = power ? act::electrical_power_W(model_.wheels[k].params.power, w.electromagnetic_Nm, w.Omega) : 0.0;
+  }
+  for (const std::uint32_t k : general_) {
     const auto& p = model_.wheels[k].params;
     WheelEvaluation& w = we[k];
     const WheelDiscrete& ws = wheel_state_[k];
@@ -318,7 +345,7 @@ inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, Spacecra
       w.Omega_dot = w.rotor_torque_Nm / p.inertia_kgm2 - p.axis_B.dot(e.w_dot_B);
     }
     // electrical power: for the energy states, or when outputs() asks (power_wanted_)
-    w.power_W = model_.energy_accounting || power_wanted_ ? act::electrical_power_W(p.power, w.electromagnetic_Nm, w.Omega) : 0.0;
+    w.power_W = power ? act::electrical_power_W(p.power, w.electromagnetic_Nm, w.Omega) : 0.0;
     e.wheel_torque_B -= w.rotor_torque_Nm * p.axis_B;
   }
 }
@@ -556,14 +583,14 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
       if (ws.mode == WheelMode::Free) {  // the wheel stops: it sticks unless the drive overcomes breakaway
         x[static_cast<Eigen::Index>(wheel_blocks_[id.index].Omega)] = 0.0;
         ws.mode = WheelMode::Stuck;
-        recompute_reduced_inertia();
+        refresh_discrete_caches();
         evaluate(t, x, eval_, wheel_eval_);
         const double held = wheel_eval_[id.index].friction_Nm;  // friction needed to hold it
         if (std::abs(held) > act::breakaway_torque_Nm(model_.wheels[id.index].params.friction)) {
           ws.mode = WheelMode::Free;
           ws.direction = sign_of(held) != 0 ? sign_of(held) : -ws.direction;
           ++ws.transitions.reversals;
-          recompute_reduced_inertia();
+          refresh_discrete_caches();
         } else {
           ++ws.transitions.stops;
         }
@@ -573,7 +600,7 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
         ws.mode = WheelMode::Free;
         ws.direction = sgn != 0 ? sgn : 1;
         ++ws.transitions.breakaways;
-        recompute_reduced_inertia();
+        refresh_discrete_caches();
       }
       return EventOutcome::Continue;
     }
@@ -591,7 +618,7 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
         ws.mode = WheelMode::Free;
         ++ws.transitions.limit_left;
       }
-      recompute_reduced_inertia();
+      refresh_discrete_caches();
       return EventOutcome::Continue;
     }
     case EventKind::RelayOn: {
@@ -767,6 +794,7 @@ void SpacecraftSystem::latch_commands() {
     }
     wheel_state_[k].command = c;
   }
+  refresh_discrete_caches();
 }
 
 void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
@@ -809,7 +837,7 @@ void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
         }
       }
     }
-    if (changed) recompute_reduced_inertia();
+    if (changed) refresh_discrete_caches();
     if (!changed) break;
   }
 }

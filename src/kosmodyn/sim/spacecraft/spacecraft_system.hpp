@@ -167,7 +167,9 @@ class SpacecraftSystem final : public HybridSystem {
   void build_rigid_body_signals();
   void rigid_body_outputs(const Vector& x, Vector& y) const;
   void evaluate_wheels_and_body(const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const;
-  void recompute_reduced_inertia();
+  /// After a command or a mode changes: the reduced inertia, the plain free wheels' held rotor
+  /// torques and which wheels take the general path.
+  void refresh_discrete_caches();
   void latch_commands();
   void settle_wheel_modes(double t, const Vector& x);
   void run_truth_sensor(const TruthSensor& s, double t, const Vector& x);
@@ -206,6 +208,17 @@ class SpacecraftSystem final : public HybridSystem {
   Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
   bool any_imbalance_ = false;               ///< some wheel has an imbalance (jitter signals recorded)
   std::vector<char> plain_wheel_;            ///< per wheel: torque command and nothing else (the fast path)
+  /// What the right-hand side reads of wheel k, contiguous (built once).
+  struct WheelHot {
+    Vec3 axis_B, Ia_axis_B;  ///< a and I_a a
+    double inv_I_a;
+    Eigen::Index Omega;      ///< offset of the speed state
+  };
+  std::vector<WheelHot> wheel_hot_;
+  // refreshed at every change of a command or a mode (refresh_discrete_caches)
+  std::vector<std::uint32_t> plain_free_, general_;  ///< wheels on the fast path, and the others
+  std::vector<double> plain_torque_;                ///< a plain free wheel's rotor torque M_m
+  Vec3 plain_reaction_B_ = Vec3::Zero();            ///< sum over plain free wheels of a M_m
 
   // workspace (one system per thread)
   mutable SpacecraftEvaluation eval_;
