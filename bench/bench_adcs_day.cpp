@@ -24,6 +24,10 @@ void run_adcs_day(benchmark::State& state, double duration_s) {
 void BM_AdcsDayBaseline(benchmark::State& state) { run_adcs_day(state, 86400.0); }
 BENCHMARK(BM_AdcsDayBaseline)->Unit(benchmark::kMillisecond);
 
+/// One hour of the baseline (36 000 steps), the yardstick of BM_AdcsHourAssembly.
+void BM_AdcsHourBaseline(benchmark::State& state) { run_adcs_day(state, 3600.0); }
+BENCHMARK(BM_AdcsHourBaseline)->Unit(benchmark::kMillisecond);
+
 // One orbit: the Keplerian period of the default orbit (modern Earth, 500 km), rounded to a
 // whole number of steps by the run itself.
 void BM_AdcsDayBaselineOrbit(benchmark::State& state) {
@@ -102,6 +106,11 @@ void run_assembly(benchmark::State& state, double duration_s) {
 /// The ADCS day through the assembly: the ratio to BM_AdcsDayBaseline is the cost of generality.
 void BM_AdcsDayAssembly(benchmark::State& state) { run_assembly(state, 86400.0); }
 BENCHMARK(BM_AdcsDayAssembly)->Unit(benchmark::kMillisecond);
+
+/// One hour of it (36 000 steps): short enough to run under callgrind, whose instruction counts
+/// do not drift with the host's load (docs/benchmarks.md).
+void BM_AdcsHourAssembly(benchmark::State& state) { run_assembly(state, 3600.0); }
+BENCHMARK(BM_AdcsHourAssembly)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -63,10 +63,17 @@ inline Mat3 dcm_from_quat(const Quat& q) {
   const double q0 = q[0], q1 = q[1], q2 = q[2], q3 = q[3];
   const double s00 = q0 * q0, s11 = q1 * q1, s22 = q2 * q2, s33 = q3 * q3;
   const double q01 = q0 * q1, q02 = q0 * q2, q03 = q0 * q3, q12 = q1 * q2, q13 = q1 * q3, q23 = q2 * q3;
+  // element by element: Eigen's comma initializer kept the function out of line
   Mat3 C;
-  C << s00 + s11 - s22 - s33, 2.0 * (q12 + q03), 2.0 * (q13 - q02),  //
-      2.0 * (q12 - q03), s00 - s11 + s22 - s33, 2.0 * (q23 + q01),  //
-      2.0 * (q13 + q02), 2.0 * (q23 - q01), s00 - s11 - s22 + s33;
+  C(0, 0) = s00 + s11 - s22 - s33;
+  C(0, 1) = 2.0 * (q12 + q03);
+  C(0, 2) = 2.0 * (q13 - q02);
+  C(1, 0) = 2.0 * (q12 - q03);
+  C(1, 1) = s00 - s11 + s22 - s33;
+  C(1, 2) = 2.0 * (q23 + q01);
+  C(2, 0) = 2.0 * (q13 + q02);
+  C(2, 1) = 2.0 * (q23 - q01);
+  C(2, 2) = s00 - s11 - s22 + s33;
   return C;
 }
 /// Shepperd's method: numerically stable for every attitude; result has q0 >= 0.

@@ -83,6 +83,8 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   plain_free_.reserve(model_.wheels.size());
   general_.reserve(model_.wheels.size());
   plain_torque_.assign(model_.wheels.size(), 0.0);
+  speed_states_only_ = std::all_of(wheel_blocks_.begin(), wheel_blocks_.end(),
+                                   [](const WheelBlocks& b) { return b.gamma < 0 && b.lag < 0 && b.energy < 0; });
   refresh_discrete_caches();
 }
 
@@ -223,23 +225,27 @@ void SpacecraftSystem::refresh_discrete_caches() {
   Mat3 J = model_.base.rigid.J_B;
   plain_free_.clear();
   general_.clear();
-  plain_reaction_B_.setZero();
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const auto& p = model_.wheels[k].params;
-    const auto ku = static_cast<std::uint32_t>(k);
     const bool free = !locked(wheel_state_[k].mode);
     if (free) J -= p.inertia_kgm2 * p.axis_B * p.axis_B.transpose();
-    if (free && plain_wheel_[k]) {
-      // a torque-commanded wheel with no lag, cogging, torque-speed curve, friction or
-      // imbalance: its rotor torque is the input characteristic of the command, held to the next tick
-      plain_torque_[k] = wheel_rotor_demand(k, 0.0);
-      plain_reaction_B_ += plain_torque_[k] * p.axis_B;
-      plain_free_.push_back(ku);
-    } else {
-      general_.push_back(ku);
-    }
+    // a torque-commanded wheel with no lag, cogging, torque-speed curve, friction or imbalance
+    // takes the fast path while it is free
+    (free && plain_wheel_[k] ? plain_free_ : general_).push_back(static_cast<std::uint32_t>(k));
   }
   J_reduced_inv_B_ = J.inverse();
+  plain_wheels_only_ = general_.empty() && speed_states_only_ && !model_.base.held_C_BA &&
+                       model_.base.attitude == models::AttitudeRepresentation::Quaternion;
+  refresh_plain_torques();
+}
+
+void SpacecraftSystem::refresh_plain_torques() {
+  // a plain wheel's rotor torque is the input characteristic of its command, held to the next tick
+  plain_reaction_B_.setZero();
+  for (const std::uint32_t k : plain_free_) {
+    plain_torque_[k] = wheel_rotor_demand(k, 0.0);
+    plain_reaction_B_ += plain_torque_[k] * model_.wheels[k].params.axis_B;
+  }
 }
 
 Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math::Quat& q_BI, const Vec3& w_B) {
@@ -310,10 +316,7 @@ inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, Spacecra
       e.jitter_force_B += l.force_B;
     }
   }
-  // body: (J - sum_free I_a a a^T) w_dot = M - w x (J w + h) - sum_free a M_m
-  Vec3 M_B = e.disturbance.total_B + e.jitter_torque_B;
-  for (const ConstantTorqueComponent& c : model_.constant_torques) M_B += c.torque_B + e.C_BI * c.torque_I;
-  e.w_dot_B = m.held_C_BA ? Vec3::Zero() : Vec3(J_reduced_inv_B_ * (M_B - e.w_B.cross(m.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B));
+  e.w_dot_B = m.held_C_BA ? Vec3::Zero() : body_acceleration_B(e, e.disturbance.total_B + e.jitter_torque_B, free_reaction_B);
   const bool power = model_.energy_accounting || power_wanted_;
   e.wheel_torque_B = -plain_reaction_B_;
   for (const std::uint32_t k : plain_free_) {
@@ -350,7 +353,19 @@ inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, Spacecra
   }
 }
 
+inline Vec3 SpacecraftSystem::body_acceleration_B(const SpacecraftEvaluation& e, const Vec3& M_B, const Vec3& free_reaction_B) const {
+  // (J - sum_free I_a a a^T) w_dot = M - w x (J w + h) - sum_free a M_m, M with the constant torques
+  Vec3 M = M_B;
+  for (const ConstantTorqueComponent& c : model_.constant_torques) M += c.torque_B + e.C_BI * c.torque_I;
+  return J_reduced_inv_B_ * (M - e.w_B.cross(model_.base.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B);
+}
+
 void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
+  evaluate_body_and_environment(t, x, e);
+  evaluate_wheels_and_body(x, e, we);
+}
+
+inline void SpacecraftSystem::evaluate_body_and_environment(double t, const Vector& x, SpacecraftEvaluation& e) const {
   const OrbitAttitudeModel& m = model_.base;
   if (model_.orbit) {
     e.r_I = body_.r_I.of(x);
@@ -374,12 +389,25 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
     e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
   }
   if (model_.orbit) orbit_environment_and_forces(m, t, e.r_I, e.v_I, e.C_BI, e.env, e.disturbance, e.a_I);
-  evaluate_wheels_and_body(x, e, we);
+}
+
+inline void SpacecraftSystem::plain_wheel_derivatives(const Vector& x, Vector& xdot) const {
+  // evaluate_wheels_and_body for wheels that are all plain and free, with nothing recorded per
+  // wheel: the same equations, written straight into xdot
+  SpacecraftEvaluation& e = eval_;
+  e.h_wheels_B.setZero();
+  for (const WheelHot& hot : wheel_hot_) e.h_wheels_B += x[hot.Omega] * hot.Ia_axis_B;
+  e.w_dot_B = body_acceleration_B(e, e.disturbance.total_B, plain_reaction_B_);
+  body_.w_B.of(xdot) = e.w_dot_B;
+  for (std::size_t k = 0; k < wheel_hot_.size(); ++k) {
+    const WheelHot& hot = wheel_hot_[k];
+    xdot[hot.Omega] = plain_torque_[k] * hot.inv_I_a - hot.axis_B.dot(e.w_dot_B);
+  }
 }
 
 RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot) const {
   try {
-    evaluate(t, x, eval_, wheel_eval_);
+    evaluate_body_and_environment(t, x, eval_);
   } catch (const std::domain_error& err) {
     throw IntegrationError(t, std::string("spacecraft: ") + err.what());
   }
@@ -388,6 +416,14 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
     body_.r_I.of(xdot) = e.v_I;
     body_.v_I.of(xdot) = e.a_I;
   }
+  if (plain_wheels_only_) {
+    // the common case (ideal torque wheels, a quaternion, a free body) without the per-wheel record
+    const auto off = static_cast<Eigen::Index>(body_.attitude.offset);
+    xdot.segment<4>(off) = math::quat_derivative(x.segment<4>(off), e.w_B);
+    plain_wheel_derivatives(x, xdot);
+    return RhsStatus::Ok;
+  }
+  evaluate_wheels_and_body(x, eval_, wheel_eval_);
   if (model_.base.held_C_BA) return RhsStatus::Ok;
   if (model_.base.attitude == models::AttitudeRepresentation::Quaternion) {
     const auto off = static_cast<Eigen::Index>(body_.attitude.offset);
@@ -397,6 +433,11 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
     models::attitude_derivative(model_.base.attitude, body_.attitude.of(x), e.w_B, att_dot);
   }
   body_.w_B.of(xdot) = e.w_dot_B;
+  if (speed_states_only_) {
+    // every wheel has its speed as its only state
+    for (std::size_t k = 0; k < wheel_hot_.size(); ++k) xdot[wheel_hot_[k].Omega] = wheel_eval_[k].Omega_dot;
+    return RhsStatus::Ok;
+  }
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const WheelBlocks& blk = wheel_blocks_[k];
     const WheelEvaluation& w = wheel_eval_[k];
@@ -794,7 +835,7 @@ void SpacecraftSystem::latch_commands() {
     }
     wheel_state_[k].command = c;
   }
-  refresh_discrete_caches();
+  refresh_plain_torques();
 }
 
 void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {

@@ -166,10 +166,18 @@ class SpacecraftSystem final : public HybridSystem {
   void build_layout_and_signals();
   void build_rigid_body_signals();
   void rigid_body_outputs(const Vector& x, Vector& y) const;
+  /// Kinematics, environment, disturbances, orbit: the head of the pipeline.
+  void evaluate_body_and_environment(double t, const Vector& x, SpacecraftEvaluation& e) const;
   void evaluate_wheels_and_body(const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const;
-  /// After a command or a mode changes: the reduced inertia, the plain free wheels' held rotor
-  /// torques and which wheels take the general path.
+  /// The body's angular acceleration from the torque M_B (the constant torques are added here)
+  /// and the free wheels' reaction sum a M_m.
+  Vec3 body_acceleration_B(const SpacecraftEvaluation& e, const Vec3& M_B, const Vec3& free_reaction_B) const;
+  /// derivatives() with every wheel plain and free (plain_wheels_only_).
+  void plain_wheel_derivatives(const Vector& x, Vector& xdot) const;
+  /// After a mode changes: the reduced inertia, which wheels take the fast path, their torques.
   void refresh_discrete_caches();
+  /// After the commands change (the latch): the fast-path wheels' held rotor torques.
+  void refresh_plain_torques();
   void latch_commands();
   void settle_wheel_modes(double t, const Vector& x);
   void run_truth_sensor(const TruthSensor& s, double t, const Vector& x);
@@ -219,6 +227,10 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<std::uint32_t> plain_free_, general_;  ///< wheels on the fast path, and the others
   std::vector<double> plain_torque_;                ///< a plain free wheel's rotor torque M_m
   Vec3 plain_reaction_B_ = Vec3::Zero();            ///< sum over plain free wheels of a M_m
+  bool speed_states_only_ = false;                  ///< no wheel has a rotor angle, lag or energy state
+  /// Every wheel plain and free, speed states only, a quaternion attitude, a free body:
+  /// derivatives() takes plain_wheel_derivatives (refreshed with the modes).
+  bool plain_wheels_only_ = false;
 
   // workspace (one system per thread)
   mutable SpacecraftEvaluation eval_;
