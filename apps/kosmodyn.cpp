@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   add_schema_command(app, action);
   add_disturbances_command(app, action);
   add_design_command(app, action);
+  add_size_command(app, action);
   add_report_command(app);
   add_montecarlo_command(app);
   // Subcommands either store an Action (run, check, schema) or (report) do their work in their CLI11

@@ -39,7 +39,12 @@ SlewSample slew_sample(const SlewProfile& p, double tau) {
   SlewSample s;
   const double phi = std::abs(p.angle_rad);
   const double sign = p.angle_rad < 0.0 ? -1.0 : 1.0;
-  if (tau <= 0.0 || phi == 0.0) return s;
+  // Each segment is [start, end): at a corner the sample is the segment that begins there, which
+  // is what a module sampled at that tick must hold until the next one (zero-order hold). Taking
+  // the segment that ends there held the start's zero acceleration and the coast's zero braking
+  // for one tick, and the PD answered with a torque spike k_d eps dt (4.5 % of the slew torque at
+  // nu = 0.5 rad/s, xi = 0.9, dt = 0.05 s; tests/sizing).
+  if (tau < 0.0 || phi == 0.0) return s;
   const double T = slew_duration_s(p);
   const double eps = p.accel_rad_s2;
   // Peak rate: w_n, or sqrt(eps phi) for the triangle.
@@ -53,7 +58,7 @@ SlewSample slew_sample(const SlewProfile& p, double tau) {
     s.accel = eps;
     s.rate = eps * tau;
     s.angle = 0.5 * eps * tau * tau;
-  } else if (tau <= T - t1) {
+  } else if (tau < T - t1) {
     s.rate = w_peak;
     s.angle = 0.5 * eps * t1 * t1 + w_peak * (tau - t1);
   } else {

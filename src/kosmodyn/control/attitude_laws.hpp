@@ -40,7 +40,9 @@ inline double tachometric_torque(double k, double T_s, double R_s, double phi, d
 /// Rest-to-rest slew profile about a fixed axis (book §4.7, §3.5): trapezoidal rate with
 /// acceleration eps up to the coast rate w_n, coast, and symmetric braking; it becomes the
 /// bang-bang (triangle) profile when the angle is too small to reach w_n. Angle, rate and
-/// acceleration at time tau since the start (0 before, the final angle after).
+/// acceleration at time tau since the start (0 before, the final angle after). Right-continuous:
+/// at a corner (the start, the end of spin-up, the start of braking) it gives the segment that
+/// begins there, the value a sampled module holds over the next period.
 struct SlewProfile {
   double angle_rad = 0.0, max_rate_rad_s = 0.0, accel_rad_s2 = 0.0;
 };

@@ -8,8 +8,10 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "kosmodyn/control/linear_loop.hpp"
+#include "kosmodyn/control/slew_design.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 
@@ -228,25 +230,52 @@ const FieldTable<TruthSpec>& truth_table() {
 
 struct SlewSpec {
   Eigen::Vector3d axis{0, 0, 1};
-  double angle = 0, start = 0, max_rate = 0, max_accel = 0;
+  double angle = 0, start = 0;
+  std::string profile = "limits";
+  std::optional<double> max_rate, max_accel, duration, accel_time;
 };
 const FieldTable<SlewSpec>& slew_table() {
   static const FieldTable<SlewSpec> t{
       "slew",
       "A rest-to-rest slew of the commanded frame about a fixed axis with the book's profile (§4.7): acceleration to "
-      "max_rate, coast, braking (a triangle when the angle is short).",
+      "the coast rate, coast, braking. Given by its limits (max_rate, max_acceleration; a triangle when the angle is "
+      "short), or planned from its duration t_n as one of the book's profiles (control/slew_design).",
       {
           vec3(&SlewSpec::axis, "axis", dim::none, required, "Slew axis in the target frame"),
           quantity(&SlewSpec::angle, "angle", dim::angle, required, Range{}, "Slew angle phi_n"),
           quantity(&SlewSpec::start, "start", dim::time, 0.0, Range::non_negative(), "Start time"),
-          quantity(&SlewSpec::max_rate, "max_rate", dim::angular_rate, required, Range::positive(), "Coast rate omega_n"),
-          quantity(&SlewSpec::max_accel, "max_acceleration", dim::angular_acceleration, required, Range::positive(), "Acceleration epsilon"),
+          choice(&SlewSpec::profile, "profile", {"limits", "trapezoid", "bang_bang", "minimum_peak_power"}, "limits",
+                 "limits: from max_rate and max_acceleration; trapezoid (spin-up time accel_time), bang_bang (t1 = t_n/2) or "
+                 "minimum_peak_power (t1 = t_n/3, book §4.7): planned from duration"),
+          optional_quantity(&SlewSpec::max_rate, "max_rate", dim::angular_rate, Range::positive(), "Coast rate omega_n (profile: limits)"),
+          optional_quantity(&SlewSpec::max_accel, "max_acceleration", dim::angular_acceleration, Range::positive(),
+                            "Acceleration epsilon (profile: limits)"),
+          optional_quantity(&SlewSpec::duration, "duration", dim::time, Range::positive(), "Slew time t_n (the planned profiles)"),
+          optional_quantity(&SlewSpec::accel_time, "accel_time", dim::time, Range::positive(),
+                            "Spin-up time t1 of the trapezoid, at most duration/2"),
       },
       [](const Node& node, SlewSpec& s) {
         if (!(s.axis.norm() > 0)) node.child("axis").fail("a non-zero vector");
         s.axis.normalize();
+        const bool limits = s.profile == "limits";
+        const std::tuple<const char*, bool, bool> keys[] = {{"max_rate", s.max_rate.has_value(), limits},
+                                                            {"max_acceleration", s.max_accel.has_value(), limits},
+                                                            {"duration", s.duration.has_value(), !limits},
+                                                            {"accel_time", s.accel_time.has_value(), s.profile == "trapezoid"}};
+        for (const auto& [key, given, wanted] : keys)  // a key of the other form first: the likelier slip
+          if (given && !wanted) node.child(key).fail(std::string("no ") + key + " with profile: " + s.profile);
+        for (const auto& [key, given, wanted] : keys)
+          if (!given && wanted) node.fail(std::string("a key ") + key + " (profile: " + s.profile + ")", "none");
+        if (!limits && s.angle == 0.0) node.child("angle").fail("a non-zero angle for a planned profile");
+        if (s.accel_time && !(*s.accel_time <= 0.5 * *s.duration)) node.child("accel_time").fail("at most duration/2");
       }};
   return t;
+}
+
+/// The profile a slew section describes: its limits, or the book's profile planned from t_n.
+control::SlewProfile slew_profile_of(const SlewSpec& s) {
+  if (s.profile == "limits") return {s.angle, *s.max_rate, *s.max_accel};
+  return control::plan_slew(*control::slew_kind_from_name(s.profile), s.angle, *s.duration, s.accel_time.value_or(0.0)).profile();
 }
 
 /// A PD's gains come one way or the other: natural_frequency + damping, or the two gains
@@ -802,7 +831,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
         pd.slew = true;
         pd.slew_axis_T = s.slew->axis;
         pd.slew_start_s = s.slew->start;
-        pd.slew_profile = {s.slew->angle, s.slew->max_rate, s.slew->max_accel};
+        pd.slew_profile = slew_profile_of(*s.slew);
       }
       pd.J_B = J;
       pd.out_torque_B = as.add_slot(s.name, "torque_B", "N m", "B", 3, my_order);
