@@ -3,6 +3,7 @@
 // range-checks the options, calls the library, prints its text report (or JSON). No physics here.
 // Exit 0, or 2 with one line on stderr for a bad option.
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <limits>
@@ -48,6 +49,12 @@ struct SizeArgs {
   bool json = false;
 };
 
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 [[noreturn]] void bad(const std::string& msg) { throw CLI::ValidationError("size wheels", msg); }
 
 control::WheelSizingRequest request_of(const SizeArgs& a) {
@@ -59,7 +66,7 @@ control::WheelSizingRequest request_of(const SizeArgs& a) {
   s.accel_time_s = a.accel_time;
   s.wheel_inertia_kgm2 = a.wheel_inertia;
   if (a.accel_time && !(*a.accel_time <= 0.5 * a.slew_time))
-    bad("--accel-time-s: expected at most --slew-time-s / 2 = " + std::to_string(0.5 * a.slew_time) + " s, got " + std::to_string(*a.accel_time));
+    bad("--accel-time-s: expected at most --slew-time-s / 2 = " + number_text(0.5 * a.slew_time) + " s, got " + number_text(*a.accel_time));
   const std::string profile = !a.profile.empty() ? a.profile : a.accel_time ? "trapezoid" : "minimum_peak_power";
   s.kind = *control::slew_kind_from_name(profile);
   if (s.kind == control::SlewKind::Trapezoid && !a.accel_time) bad("--profile trapezoid needs --accel-time-s");

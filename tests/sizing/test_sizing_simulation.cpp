@@ -45,6 +45,7 @@ std::string ideal_wheels(double inertia) {
 struct SlewCaseSpec {
   std::string profile_keys;  // the slew section's profile keys
   double t1;                 // the spin-up time the book gives that profile [s]
+  double feed_forward_excess;  // the peak torque's excess over the book's, in units of I_M/I (see below)
 };
 
 TEST(SizingSimulation, SlewWithEachProfileMatchesTheClosedForms) {
@@ -53,8 +54,8 @@ TEST(SizingSimulation, SlewWithEachProfileMatchesTheClosedForms) {
   // without the rotor's spin inertia: I = J_zz - I_M (book (4.11) with absolute rates; the
   // assembly's Omega is relative to the body, so Omega_abs = Omega + w_z).
   const double J_zz = 600.0, I_M = 0.05, I = J_zz - I_M, phi = 60.0 * kPi / 180.0, T = 300.0, start = 10.0, dt = 0.05;
-  const std::vector<SlewCaseSpec> cases = {{"profile: bang_bang", T / 2}, {"profile: minimum_peak_power", T / 3},
-                                           {"profile: trapezoid, accel_time: 30 s", 30.0}};
+  const std::vector<SlewCaseSpec> cases = {{"profile: bang_bang", T / 2, 2.0}, {"profile: minimum_peak_power", T / 3, 1.0},
+                                           {"profile: trapezoid, accel_time: 30 s", 30.0, 1.0}};
   for (const SlewCaseSpec& c : cases) {
     const std::string text = testing::spacecraft_head("{method: rk4, fixed_step: 0.05 s}", start + T + 20.0, dt, "[400, 500, 600]", "[0, 0, 0]",
                                                       "[0, 0, 0]", dt) +
@@ -91,14 +92,15 @@ TEST(SizingSimulation, SlewWithEachProfileMatchesTheClosedForms) {
     // the body needs I eps: the first spin-up tick commands I_M/I = 8.3e-5 more torque than the
     // book, and the loop (nu = 0.5 rad/s) settles at a correction of -I_M eps; where the
     // acceleration reverses at once (bang-bang) that correction adds to the braking torque for a
-    // moment, 2 I_M/I. The momentum, energy and power peaks come at the end of spin-up, long after
-    // that transient (e^{-xi nu t1} < 1e-5), and are read at the tick before the coast or the
-    // braking (the output grid is the 0.05 s clock, values are left limits); RK4 integrates the
-    // held torque exactly (the state is polynomial in t between ticks) and the corners fall on
-    // ticks. What remains is the loop's residual tracking error: 1e-6 on the momentum, 2e-6 on the
-    // squared quantities (measured <= 6e-9).
-    const double tol_M = 2.0 * I_M / I + 1e-6, tol_H = 1e-6, tol_2 = 2e-6;
-    EXPECT_NEAR(peak_M, M, tol_M * M) << c.profile_keys;
+    // tick, 2 I_M/I. The peak torque is asserted to be the book's times (1 + k I_M/I), k = 1 or 2,
+    // to 1e-6. The momentum, energy and power peaks come at the end of spin-up, long after that
+    // transient (e^{-xi nu t1} < 1e-5), and are read at the tick before the coast or the braking
+    // (the output grid is the 0.05 s clock, values are left limits); RK4 integrates the held torque
+    // exactly (the state is polynomial in t between ticks) and the corners fall on ticks. What
+    // remains is the loop's residual tracking error: 1e-6 on the momentum, 2e-6 on the squared
+    // quantities (measured <= 6e-9).
+    const double tol_H = 1e-6, tol_2 = 2e-6;
+    EXPECT_NEAR(peak_M, M * (1.0 + c.feed_forward_excess * I_M / I), 1e-6 * M) << c.profile_keys;
     EXPECT_NEAR(peak_H, H, tol_H * H) << c.profile_keys;
     EXPECT_NEAR(peak_Tm, Tm, tol_2 * Tm) << c.profile_keys;
     EXPECT_NEAR(peak_N, N, tol_2 * N) << c.profile_keys;
@@ -109,7 +111,7 @@ TEST(SizingSimulation, SlewWithEachProfileMatchesTheClosedForms) {
     const double angle = 2.0 * std::atan2(q3.back(), q0.back());
     EXPECT_NEAR(angle, phi, 1e-5) << c.profile_keys;
     EXPECT_NEAR(wz.back(), 0.0, 1e-8) << c.profile_keys;
-    std::printf("[measured] slew %-38s M %.3e N m (%+.1e), H %.4f N m s (%+.1e), T_m %.3f J (%+.1e), N %.4e W (%+.1e), P %+.1e, W %+.1e, "
+    std::printf("[measured] slew %-38s M %.3e N m (%+.4e), H %.4f N m s (%+.1e), T_m %.3f J (%+.1e), N %.4e W (%+.1e), P %+.1e, W %+.1e, "
                 "end angle %+.1e rad\n",
                 c.profile_keys.c_str(), peak_M, peak_M / M - 1, peak_H, peak_H / H - 1, peak_Tm, peak_Tm / Tm - 1, peak_N, peak_N / N - 1,
                 peak_P / P - 1, peak_W / W - 1, angle - phi);
@@ -120,8 +122,8 @@ TEST(SizingSimulation, ShippedSlewScenarioNeedsWhatTheSizingSays) {
   // scenarios/acs/slew_sizing.yaml: 60 deg in 300 s, minimum peak power, DM20-250 wheels, whose
   // rotor inertia is 20 N m s at 1100 rpm (book §4.2, V9). Its run's peaks against the sizing of
   // the same slew (control::size_for_slew, as `kosmodyn size wheels` prints it), with the
-  // tolerances of the test above (2 I_M/I on the torque, 1e-6 on the momentum). Here the torque
-  // does reach 2 I_M/I = 5.8e-4: the DM20-250's 0.002 N m threshold (book §4.2) drops the loop's
+  // tolerances of the test above (1e-6 on the momentum, the torque's excess k I_M/I). Here the
+  // torque's excess is 2 I_M/I = 5.8e-4 although the profile has a coast: the DM20-250's 0.002 N m threshold (book §4.2) drops the loop's
   // small correction during the coast, so the correction left from spin-up (-I_M eps) is still
   // there when braking begins and adds to it.
   std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/slew_sizing.yaml");
@@ -144,9 +146,10 @@ TEST(SizingSimulation, ShippedSlewScenarioNeedsWhatTheSizingSays) {
     peak_H = std::max(peak_H, std::abs(I_M * (Om[k] + wz[k])));
   }
   EXPECT_NEAR(peak_H, s.required_momentum_Nms, 1e-6 * s.required_momentum_Nms);
-  EXPECT_NEAR(peak_M, s.required_torque_Nm, (2.0 * I_M / I + 1e-6) * s.required_torque_Nm);
-  std::printf("[measured] slew_sizing.yaml: H %.6f N m s (sizing %.6f, %+.1e), M %.6f N m (sizing %.6f, %+.1e)\n", peak_H,
-              s.required_momentum_Nms, peak_H / s.required_momentum_Nms - 1, peak_M, s.required_torque_Nm, peak_M / s.required_torque_Nm - 1);
+  EXPECT_NEAR(peak_M, s.required_torque_Nm * (1.0 + 2.0 * I_M / I), 1e-6 * s.required_torque_Nm);
+  std::printf("[measured] slew_sizing.yaml: H %.6f N m s (sizing %.6f, %+.1e), M %.6f N m (sizing %.6f, %+.4e; 2 I_M/I = %.4e)\n", peak_H,
+              s.required_momentum_Nms, peak_H / s.required_momentum_Nms - 1, peak_M, s.required_torque_Nm, peak_M / s.required_torque_Nm - 1,
+              2.0 * I_M / I);
 }
 
 // ---- A7: orbital-frame momentum under the gravity gradient ------------------------------------------
