@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   add_check_command(app, action);
   add_schema_command(app, action);
   add_disturbances_command(app, action);
+  add_envelope_command(app, action);
   add_design_command(app, action);
   add_report_command(app);
   add_montecarlo_command(app);

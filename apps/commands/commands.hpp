@@ -23,5 +23,6 @@ void add_run_command(CLI::App& app, Action& action);
 void add_check_command(CLI::App& app, Action& action);
 void add_schema_command(CLI::App& app, Action& action);
 void add_disturbances_command(CLI::App& app, Action& action);
+void add_envelope_command(CLI::App& app, Action& action);  // apps/commands/envelope.cpp
 
 }  // namespace kosmodyn::cli
