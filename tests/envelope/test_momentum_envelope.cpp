@@ -136,7 +136,8 @@ TEST(PyramidEnvelope, FiguresAgreeWithTheDigestsCorrectedValues) {
   EXPECT_NEAR(e.chi_max, 0.58, 0.005);
   EXPECT_NEAR(nonsph, 0.41, 0.005);
   // Equal capacity on the three axes: H_x* = H_y* = H_z* = 4 sqrt3/3 H* = 2.309 H* (digest §2.9).
-  for (const Vec3 d : {Vec3(Vec3::UnitX()), Vec3(Vec3::UnitY()), Vec3(Vec3::UnitZ())}) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const Vec3 d = Vec3::Unit(axis);
     EXPECT_NEAR(capacity(e, d) / H, 4.0 * std::sqrt(3.0) / 3.0, kTight);
     EXPECT_NEAR(capacity(e, -d) / H, 2.309, 0.0005);
   }
@@ -149,9 +150,11 @@ TEST(PyramidEnvelope, FiguresAgreeWithTheDigestsCorrectedValues) {
   EXPECT_GT(std::abs(e.volume / cube.volume - 2.67), 0.4);
   // digest §2.9: "the 4-wheel inscribed size is 1.63 times that of the 3-wheel system".
   EXPECT_NEAR(e.inscribed_radius / cube.inscribed_radius, 1.63, 0.005);
-  std::printf("[measured] pyramid: V = %.15f H^3 (128 sqrt3/9 = %.15f), r = %.15f H, R = %.15f H, chi %.6f/%.6f\n",
-              e.volume / H3, 128.0 * std::sqrt(3.0) / 9.0, e.inscribed_radius / H, e.circumscribed_radius / H, e.chi_min,
-              e.chi_max);
+  std::printf("[measured] pyramid: V = %.15f H^3 (128 sqrt3/9 = %.15f, diff %.1e), r - 2 sqrt(2/3) = %.1e H, "
+              "R - 4 sqrt3/3 = %.1e H, chi %.6f/%.6f, V4/V3 = %.6f\n",
+              e.volume / H3, 128.0 * std::sqrt(3.0) / 9.0, e.volume / H3 - 128.0 * std::sqrt(3.0) / 9.0,
+              e.inscribed_radius / H - 2.0 * std::sqrt(2.0 / 3.0), e.circumscribed_radius / H - 4.0 * std::sqrt(3.0) / 3.0,
+              e.chi_min, e.chi_max, e.volume / cube.volume);
 }
 
 TEST(PyramidEnvelope, CoordinatePlaneSectionsAreSquaresOfSide4Sqrt23) {
@@ -260,8 +263,10 @@ TEST(ConeEnvelope, FiveWheelsGiveThe20FaceZonohedronWithTheCorrectedVolume) {
   EXPECT_NEAR(by_angle.rbegin()->first / 100.0, 101.9, 0.05);
   EXPECT_EQ(by_angle.begin()->second, 10);
   EXPECT_EQ(by_angle.rbegin()->second, 10);
-  std::printf("[measured] 5 wheels: V = %.12f (closed %.12f), r = %.12f, R = %.12f H*\n", e.volume, v_closed,
-              e.inscribed_radius, e.circumscribed_radius);
+  std::printf("[measured] 5 wheels: V = %.12f H^3 (closed form diff %.1e), r = %.12f H (diff %.1e), R = %.12f H (diff %.1e)\n",
+              e.volume, e.volume - v_closed, e.inscribed_radius,
+              e.inscribed_radius - 5 * s72 / (std::sqrt(3.0) * std::sqrt(s72 * s72 + 2 * s36 * s36)), e.circumscribed_radius,
+              e.circumscribed_radius - 5 * std::cos(a));
 }
 
 TEST(ConeEnvelope, SixWheelsGiveThe30FaceZonohedronWithInscribedRadius8Over3) {
@@ -297,8 +302,8 @@ TEST(ConeEnvelope, SixWheelsGiveThe30FaceZonohedronWithInscribedRadius8Over3) {
   ++it;
   EXPECT_EQ(it->first, 1095);
   EXPECT_EQ(it->second, 6);
-  std::printf("[measured] 6 wheels: V = %.12f H^3, r = %.15f H, R = %.15f H\n", e.volume / H3, e.inscribed_radius / H,
-              e.circumscribed_radius / H);
+  std::printf("[measured] 6 wheels: V - 96 = %.1e H^3, r - 8/3 = %.1e H, R - 6 cos(alpha*) = %.1e H\n", e.volume / H3 - 96.0,
+              e.inscribed_radius / H - 8.0 / 3.0, e.circumscribed_radius / H - 6 * std::cos(a));
 }
 
 TEST(ConeEnvelope, SixWheelsAfterOneTwoAndThreeFailuresGive20And12FacesAndAParallelepiped) {
