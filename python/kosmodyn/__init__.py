@@ -315,3 +315,7 @@ def monte_carlo_run(path: "str | os.PathLike[str]", index: int, seed: Optional[i
 
 
 __all__ += ["MonteCarlo", "monte_carlo", "monte_carlo_run"]
+
+from .envelope import axis_set, axis_set_names, envelope, envelope_svg, write_envelope_svg  # noqa: E402
+
+__all__ += ["axis_set", "axis_set_names", "envelope", "envelope_svg", "write_envelope_svg"]

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -14,6 +15,8 @@
 #include <memory>
 #include <sstream>
 
+#include "kosmodyn/control/momentum_envelope.hpp"
+#include "kosmodyn/report/envelope_figure.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 #include "kosmodyn/sim/memory_recorder.hpp"
 #include "kosmodyn/sim/recorder.hpp"
@@ -219,6 +222,19 @@ class ScenarioHandle {
   scenario::LoadedScenario loaded_;
 };
 
+// ---- wheel envelopes (control/momentum_envelope.hpp): plain lists in, a dict or SVG text out --
+
+control::Envelope envelope_from_lists(const std::vector<std::array<double, 3>>& axes_B, const std::vector<double>& limits,
+                                      const std::string& quantity) {
+  if (quantity != "momentum" && quantity != "torque") {
+    throw std::invalid_argument("envelope: quantity must be 'momentum' or 'torque', got '" + quantity + "'");
+  }
+  Eigen::Matrix3Xd a(3, static_cast<Eigen::Index>(axes_B.size()));
+  for (std::size_t k = 0; k < axes_B.size(); ++k) a.col(static_cast<Eigen::Index>(k)) << axes_B[k][0], axes_B[k][1], axes_B[k][2];
+  const Eigen::VectorXd h = Eigen::Map<const Eigen::VectorXd>(limits.data(), static_cast<Eigen::Index>(limits.size()));
+  return control::compute_envelope(a, h, quantity == "momentum" ? control::EnvelopeQuantity::Momentum : control::EnvelopeQuantity::Torque);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_kosmodyn, m) {
@@ -257,6 +273,24 @@ PYBIND11_MODULE(_kosmodyn, m) {
       .def_property_readonly("integrator", [](const ScenarioHandle& s) { return s.common().integrator.method; })
       .def_property_readonly("signals", &ScenarioHandle::signals)
       .def_property_readonly("registry", &ScenarioHandle::registry);
+
+  // Wheel envelopes; std::invalid_argument (bad axes or limits) arrives as ValueError.
+  m.def("_axis_set", [](const std::string& name) {
+    const Eigen::Matrix3Xd a = control::named_axis_set(name);
+    std::vector<std::array<double, 3>> out;
+    for (Eigen::Index k = 0; k < a.cols(); ++k) out.push_back({a(0, k), a(1, k), a(2, k)});
+    return out;
+  }, py::arg("name"));
+  m.def("_axis_set_names", &control::named_axis_set_names);
+  m.def("_envelope", [](const std::vector<std::array<double, 3>>& axes_B, const std::vector<double>& limits,
+                        const std::string& quantity, const std::vector<std::string>& names) {
+    // (json_to_py reads a plain json: dict keys then come sorted)
+    return json_to_py(nlohmann::json(report::envelope_json(envelope_from_lists(axes_B, limits, quantity), names)));
+  }, py::arg("axes_B"), py::arg("limits"), py::arg("quantity"), py::arg("names"));
+  m.def("_envelope_svg", [](const std::vector<std::array<double, 3>>& axes_B, const std::vector<double>& limits,
+                            const std::string& quantity, const std::string& title) {
+    return report::envelope_svg(envelope_from_lists(axes_B, limits, quantity), title);
+  }, py::arg("axes_B"), py::arg("limits"), py::arg("quantity"), py::arg("title"));
 
   python::bind_montecarlo(m, &json_to_py, &owned_array);
 }
