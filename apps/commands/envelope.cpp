@@ -77,6 +77,9 @@ WheelSet named_set(const EnvelopeArgs& a) {
     bad("--alpha, --beta1 and --cone-axis apply to pyramid4, cone5 and cone6, not to " + a.target);
   }
   if (cone) {
+    if (a.alpha_deg && !(*a.alpha_deg > 0.0 && *a.alpha_deg < 90.0)) {
+      bad("--alpha: expected a cone half-angle in (0, 90) deg, got " + num(*a.alpha_deg));
+    }
     const double d2r = math::kPi / 180.0;
     const double alpha = a.alpha_deg ? *a.alpha_deg * d2r : control::book_cone_half_angle_rad();
     const double beta1 = a.beta1_deg ? *a.beta1_deg * d2r : (a.target == "pyramid4" ? 0.25 * math::kPi : 0.0);

@@ -125,7 +125,7 @@ TEST_F(EnvelopeCli, BadInputIsExit2WithOneLineNamingTheProblem) {
   expect_bad("envelope orthogonal3 --h-max 1 --alpha 30", {"--alpha", "orthogonal3"});
   expect_bad("envelope pyramid4 --h-max 1 --cone-axis w", {"--cone-axis", "w"});
   expect_bad("envelope pyramid4 --h-max 1 --failed 9", {"--failed", "9"});
-  expect_bad("envelope pyramid4 --h-max 1 --alpha 90", {"alpha"});
+  expect_bad("envelope pyramid4 --h-max 1 --alpha 90", {"--alpha", "(0, 90) deg", "90"});
   expect_bad("envelope '" + source("scenarios/acs/pd_step.yaml") + "'", {"1 reaction wheel", "at least 3"});
   expect_bad("envelope '" + source("scenarios/examples/constant_torque.yaml") + "'", {"kind", "spacecraft"});
   expect_bad("envelope '" + source("scenarios/acs/adcs_day.yaml") + "' --h-max 1", {"--h-max", "named sets"});
