@@ -259,7 +259,7 @@ TEST(ConeEnvelope, FiveWheelsGiveThe20FaceZonohedronWithTheCorrectedVolume) {
     by_angle[std::lround(g * 100)]++;
   }
   ASSERT_EQ(by_angle.size(), 2u);
-  EXPECT_NEAR(by_angle.begin()->first / 100.0, 57.36, 0.005 + 0.005);
+  EXPECT_NEAR(by_angle.begin()->first / 100.0, 57.36, 0.01);  // printed digit 0.005 + the 0.01-deg bin 0.005
   EXPECT_NEAR(by_angle.rbegin()->first / 100.0, 101.9, 0.05);
   EXPECT_EQ(by_angle.begin()->second, 10);
   EXPECT_EQ(by_angle.rbegin()->second, 10);
