@@ -72,6 +72,8 @@ void validate(const OutputChainParams& p, const std::string& who) {
 OutputChainState make_chain_state(const NoiseStream& noise) {
   OutputChainState s;
   s.noise = noise;
+  s.stuck_value.fill(Vec4::Zero());  // Eigen leaves its members uninitialised
+  s.ring_value.fill(Vec4::Zero());
   return s;
 }
 
