@@ -135,7 +135,8 @@ ChainOutput sample_rate_gyro(const RateGyroParams& p, RateGyroState& s, double t
 /// gives bounds, read here as the 1-sigma figure), LSB 2e-3 deg/h, range 0.5 deg/s (nominal) or
 /// 2 deg/s (extended), input axes = the first two rows of `C_SB`, sample period `period_s`.
 /// The book's bandwidth "up to 5 Hz" (L911) is available as frame dynamics with nu = 2 pi 5 rad/s,
-/// xi = 0.707 (frame_dynamics = false here: the bandwidth is above a 10 Hz sampling's Nyquist band).
+/// xi = 0.707, switched off here (frame_dynamics = false): at the usual 10 Hz sampling a 5 Hz
+/// bandwidth is at the Nyquist frequency and the frame only delays the signal by about 2 xi / nu.
 RateGyroParams digital_rate_sensor_preset(const std::string& name, const Mat3& C_SB, double period_s, bool extended_range);
 /// Three two-axis units covering every body axis twice (book L911: "full duplication"): measuring
 /// (x, y), (y, z), (z, x).
