@@ -45,7 +45,6 @@ std::string ideal_wheels(double inertia) {
 struct SlewCaseSpec {
   std::string profile_keys;  // the slew section's profile keys
   double t1;                 // the spin-up time the book gives that profile [s]
-  double feed_forward_excess;  // the peak torque's excess over the book's, in units of I_M/I (see below)
 };
 
 TEST(SizingSimulation, SlewWithEachProfileMatchesTheClosedForms) {
@@ -54,8 +53,8 @@ TEST(SizingSimulation, SlewWithEachProfileMatchesTheClosedForms) {
   // without the rotor's spin inertia: I = J_zz - I_M (book (4.11) with absolute rates; the
   // assembly's Omega is relative to the body, so Omega_abs = Omega + w_z).
   const double J_zz = 600.0, I_M = 0.05, I = J_zz - I_M, phi = 60.0 * kPi / 180.0, T = 300.0, start = 10.0, dt = 0.05;
-  const std::vector<SlewCaseSpec> cases = {{"profile: bang_bang", T / 2, 2.0}, {"profile: minimum_peak_power", T / 3, 1.0},
-                                           {"profile: trapezoid, accel_time: 30 s", 30.0, 1.0}};
+  const std::vector<SlewCaseSpec> cases = {{"profile: bang_bang", T / 2}, {"profile: minimum_peak_power", T / 3},
+                                           {"profile: trapezoid, accel_time: 30 s", 30.0}};
   for (const SlewCaseSpec& c : cases) {
     const std::string text = testing::spacecraft_head("{method: rk4, fixed_step: 0.05 s}", start + T + 20.0, dt, "[400, 500, 600]", "[0, 0, 0]",
                                                       "[0, 0, 0]", dt) +
@@ -88,19 +87,15 @@ TEST(SizingSimulation, SlewWithEachProfileMatchesTheClosedForms) {
     const double w_n = phi / (T - c.t1);
     const double M = I * w_n / c.t1, H = I * w_n, Tm = I * I * w_n * w_n / (2 * I_M), N = I * I * w_n * w_n / (I_M * c.t1);
     const double W = Tm + 0.5 * I * w_n * w_n, P = N * (1 + I_M / I);
-    // Tolerances. The PD feeds forward J_zz eps (the locked-rotor inertia, J_zz = I + I_M) where
-    // the body needs I eps: the first spin-up tick commands I_M/I = 8.3e-5 more torque than the
-    // book, and the loop (nu = 0.5 rad/s) settles at a correction of -I_M eps; where the
-    // acceleration reverses at once (bang-bang) that correction adds to the braking torque for a
-    // tick, 2 I_M/I. The peak torque is asserted to be the book's times (1 + k I_M/I), k = 1 or 2,
-    // to 1e-6. The momentum, energy and power peaks come at the end of spin-up, long after that
-    // transient (e^{-xi nu t1} < 1e-5), and are read at the tick before the coast or the braking
-    // (the output grid is the 0.05 s clock, values are left limits); RK4 integrates the held torque
-    // exactly (the state is polynomial in t between ticks) and the corners fall on ticks. What
-    // remains is the loop's residual tracking error: 1e-6 on the momentum, 2e-6 on the squared
-    // quantities (measured <= 6e-9).
+    // Tolerances. The PD feeds forward the free-wheel inertia times the profile's acceleration
+    // (I eps about z), so the wheel's torque is the book's M from the first tick of each segment
+    // (measured 3e-12; asserted to 1e-9). The momentum, energy and power peaks come at the end of
+    // spin-up and are read at the tick before the coast or the braking (the output grid is the
+    // 0.05 s clock, values are left limits); RK4 integrates the held torque exactly (the state is
+    // polynomial in t between ticks) and the corners fall on ticks. What remains is the loop's
+    // residual tracking error: 1e-6 on the momentum, 2e-6 on the squared quantities.
     const double tol_H = 1e-6, tol_2 = 2e-6;
-    EXPECT_NEAR(peak_M, M * (1.0 + c.feed_forward_excess * I_M / I), 1e-6 * M) << c.profile_keys;
+    EXPECT_NEAR(peak_M, M, 1e-9 * M) << c.profile_keys;
     EXPECT_NEAR(peak_H, H, tol_H * H) << c.profile_keys;
     EXPECT_NEAR(peak_Tm, Tm, tol_2 * Tm) << c.profile_keys;
     EXPECT_NEAR(peak_N, N, tol_2 * N) << c.profile_keys;
@@ -146,10 +141,9 @@ TEST(SizingSimulation, ShippedSlewScenarioNeedsWhatTheSizingSays) {
     peak_H = std::max(peak_H, std::abs(I_M * (Om[k] + wz[k])));
   }
   EXPECT_NEAR(peak_H, s.required_momentum_Nms, 1e-6 * s.required_momentum_Nms);
-  EXPECT_NEAR(peak_M, s.required_torque_Nm * (1.0 + 2.0 * I_M / I), 1e-6 * s.required_torque_Nm);
-  std::printf("[measured] slew_sizing.yaml: H %.6f N m s (sizing %.6f, %+.1e), M %.6f N m (sizing %.6f, %+.4e; 2 I_M/I = %.4e)\n", peak_H,
-              s.required_momentum_Nms, peak_H / s.required_momentum_Nms - 1, peak_M, s.required_torque_Nm, peak_M / s.required_torque_Nm - 1,
-              2.0 * I_M / I);
+  EXPECT_NEAR(peak_M, s.required_torque_Nm, 1e-9 * s.required_torque_Nm);  // the feed-forward is the free-wheel inertia's
+  std::printf("[measured] slew_sizing.yaml: H %.6f N m s (sizing %.6f, %+.1e), M %.6f N m (sizing %.6f, %+.4e)\n", peak_H,
+              s.required_momentum_Nms, peak_H / s.required_momentum_Nms - 1, peak_M, s.required_torque_Nm, peak_M / s.required_torque_Nm - 1);
 }
 
 // ---- A7: orbital-frame momentum under the gravity gradient ------------------------------------------

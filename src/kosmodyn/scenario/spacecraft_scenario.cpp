@@ -833,7 +833,10 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
         pd.slew_start_s = s.slew->start;
         pd.slew_profile = slew_profile_of(*s.slew);
       }
+      // The feed-forward J eps of a slew acts on the body with its wheels free: the rotors' axial
+      // inertia turns with the wheels, not with the body (J counts them as locked).
       pd.J_B = J;
+      for (const sc::WheelComponent& w : m.wheels) pd.J_B -= w.params.inertia_kgm2 * w.params.axis_B * w.params.axis_B.transpose();
       pd.out_torque_B = as.add_slot(s.name, "torque_B", "N m", "B", 3, my_order);
       pd.out_error_B = as.add_slot(s.name, "error_B", "rad", "B", 3, my_order);
       pd.out_rate_error_B = as.add_slot(s.name, "rate_error_B", "rad/s", "B", 3, my_order);
