@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "kosmodyn/control/linear_loop.hpp"
+#include "kosmodyn/control/momentum_envelope.hpp"
 #include "kosmodyn/control/slew_design.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/scenario/orbit_scenario.hpp"
@@ -144,6 +145,23 @@ const FieldTable<PowerSpec>& power_table() {
   return t;
 }
 
+struct FailureSpec {
+  std::string mode = "none";
+  double time = 0;
+};
+const FieldTable<FailureSpec>& failure_table() {
+  static const FieldTable<FailureSpec> t{
+      "failure",
+      "A wheel failure at a time (issue 12): the distribution re-solves over the other wheels from then on.",
+      {
+          choice(&FailureSpec::mode, "mode", {"none", "no_torque", "stuck_command", "seized"}, "none",
+                 "none; no_torque (the drive gives nothing, the rotor coasts under friction); stuck_command (the drive "
+                 "keeps its last command); seized (the rotor locks to the body at once, the body takes its momentum)"),
+          quantity(&FailureSpec::time, "time", dim::time, 0.0, Range::non_negative(), "When the wheel fails (a located event)"),
+      }};
+  return t;
+}
+
 struct WheelSpec {
   std::string name, preset, curve = "none", mode = "torque";
   Eigen::Vector3d axis{1, 0, 0};
@@ -155,6 +173,7 @@ struct WheelSpec {
   CoggingSpec cogging;
   ImbalanceSpec imbalance;
   PowerSpec power;
+  FailureSpec failure;
 };
 std::string preset_choices() {
   std::string s;
@@ -192,6 +211,7 @@ const FieldTable<WheelSpec>& wheel_table() {
           section(&WheelSpec::cogging, "cogging", cogging_table(), "Cogging torque"),
           section(&WheelSpec::imbalance, "imbalance", imbalance_table(), "Imbalance (jitter)"),
           section(&WheelSpec::power, "power", power_table(), "Electrical power"),
+          section(&WheelSpec::failure, "failure", failure_table(), "Failure injection"),
       }};
   return t;
 }
@@ -393,22 +413,46 @@ const FieldTable<TachoSpec>& tacho_table() {
   return t;
 }
 
+struct NullMotionSpec {
+  double gain = 0;
+  std::vector<double> target_speeds;
+};
+const FieldTable<NullMotionSpec>& null_motion_table() {
+  static const FieldTable<NullMotionSpec> t{
+      "null_motion",
+      "Null motion: wheel torques in the null space of A (no torque on the body) that drive the speeds toward targets, "
+      "e.g. a bias away from zero speed where dry friction bites. Needs wheel_speeds.",
+      {
+          quantity(&NullMotionSpec::gain, "gain", dim::rate, 0.0, Range::non_negative(), "Speed-error gain k (0: off)"),
+          quantity_list(&NullMotionSpec::target_speeds, "target_speeds", dim::angular_rate, Range{}, "One target speed per listed wheel"),
+      }};
+  return t;
+}
+
 struct DistSpec {
   std::string name;
   std::optional<double> period;
   std::vector<std::string> wheels;
-  InputSpec torque;
+  InputSpec torque, wheel_speeds;
+  bool momentum_limits = false;
+  NullMotionSpec null_motion;
 };
 const FieldTable<DistSpec>& dist_table() {
   static const FieldTable<DistSpec> t{
       "wheel_distribution",
       "Minimum-norm distribution of a body torque over wheels, m = A^T (A A^T)^-1 M (book §4.6.1, the digest's corrected "
-      "(4.8)); scaled down as a whole when a wheel would exceed its max_torque. Output wheel_torque (one per listed wheel).",
+      "(4.8)); scaled down as a whole when a wheel would exceed its max_torque (or, with momentum_limits, its speed "
+      "limit); a failed wheel is left out and the rest re-solve. Output wheel_torque (one per listed wheel).",
       {
           text(&DistSpec::name, "name", required, "Component name"),
           optional_quantity(&DistSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
           name_list(&DistSpec::wheels, "wheels", "The wheels, in the order of the output"),
           input(&DistSpec::torque, "torque", "N m, body axes", "Commanded body torque"),
+          input(&DistSpec::wheel_speeds, "wheel_speeds", "rad/s, every wheel of the model",
+                "The wheel speeds (truth.wheel_speed): momentum limits, null motion and the output envelope_margin [N m s]"),
+          boolean(&DistSpec::momentum_limits, "momentum_limits", false,
+                  "Scale the torques down (direction kept) so that no wheel passes its speed limit within one period"),
+          section(&DistSpec::null_motion, "null_motion", null_motion_table(), "Null motion toward target speeds"),
       }};
   return t;
 }
@@ -767,6 +811,11 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     p.imbalance.position_B = s.imbalance.position;
     p.power = {s.power.motor, s.power.drive, s.power.idle, s.power.regen};
     w.initial_speed_rad_s = s.initial_speed;
+    w.failure.mode = s.failure.mode == "no_torque"       ? sc::WheelFailureMode::NoTorque
+                     : s.failure.mode == "stuck_command" ? sc::WheelFailureMode::StuckCommand
+                     : s.failure.mode == "seized"        ? sc::WheelFailureMode::Seized
+                                                         : sc::WheelFailureMode::None;
+    w.failure.time_s = s.failure.time;
     try {
       act::validate(p);
     } catch (const std::invalid_argument& err) {
@@ -916,9 +965,30 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const Mat3 AAt = A * A.transpose();
       if (std::abs(AAt.determinant()) < 1e-9)
         e.node.child("wheels").fail("wheels whose axes span all three body axes", "axes of rank < 3");
+      d.A = A;
       d.pinv = A.transpose() * AAt.inverse();
       d.wheel_count = s.wheels.size();
+      for (const std::string& wn : s.wheels) d.wheels.push_back(wheel_index.at(wn));
+      d.momentum_limits = s.momentum_limits;
+      d.null_gain_per_s = s.null_motion.gain;
+      d.target_speed_rad_s = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.wheels.size()));
+      if (d.null_gain_per_s > 0.0) {
+        if (s.null_motion.target_speeds.size() != s.wheels.size())
+          e.node.child("null_motion").child("target_speeds").fail("one target speed per listed wheel (" + std::to_string(s.wheels.size()) + ")",
+                                                                  std::to_string(s.null_motion.target_speeds.size()) + " values");
+        for (std::size_t i = 0; i < s.wheels.size(); ++i) d.target_speed_rad_s[static_cast<Eigen::Index>(i)] = s.null_motion.target_speeds[i];
+      }
+      if (!s.wheel_speeds.signal.empty()) {
+        for (std::size_t i = 0; i < s.wheels.size(); ++i) {
+          if (!std::isfinite(m.wheels[d.wheels[i]].params.max_speed_rad_s))
+            e.node.child("wheels").elements()[i].fail("a wheel with a max_speed or max_momentum (wheel_speeds: the envelope and the limits need it)",
+                                                      "'" + s.wheels[i] + "' without one");
+        }
+      }
+      if ((d.momentum_limits || d.null_gain_per_s > 0.0) && s.wheel_speeds.signal.empty())
+        e.node.fail("`wheel_speeds` wired (momentum_limits and null_motion read the wheel speeds)", "no wheel_speeds");
       d.out_wheel_torque = as.add_slot(s.name, "wheel_torque", "N m", "", s.wheels.size(), my_order);
+      if (!s.wheel_speeds.signal.empty()) d.out_envelope_margin = as.add_slot(s.name, "envelope_margin", "N m s", "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::Distribution, m.distributions.size()});
       m.distributions.push_back(d);
       dist_specs.push_back(s);
@@ -988,6 +1058,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       sc::DistributionModule& d = m.distributions[i_dist];
       const DistSpec& s = dist_specs[i_dist++];
       d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
+      d.wheel_speeds = as.resolve(s.wheel_speeds, e.node, "wheel_speeds", "rad/s", "", n_wheels, ord, false);
     }
   }
   for (std::size_t k = 0; k < n_wheels; ++k) {
@@ -1039,6 +1110,7 @@ class SpacecraftMonitor final : public sim::Observer {
       nlohmann::json w{{"name", p.name}, {"max_abs_speed_rad_s", max_speed_[k]},
                        {"transitions", {{"stops", tr.stops}, {"breakaways", tr.breakaways}, {"reversals_at_zero", tr.reversals},
                                         {"limit_reached", tr.limit_reached}, {"limit_left", tr.limit_left}}}};
+      if (sys_.wheel_failed(k)) w["failed_at_s"] = tr.failed_at_s;
       if (std::isfinite(p.max_speed_rad_s)) {
         w["speed_limit_rad_s"] = p.max_speed_rad_s;
         w["max_speed_fraction"] = max_speed_[k] / p.max_speed_rad_s;
@@ -1052,6 +1124,25 @@ class SpacecraftMonitor final : public sim::Observer {
       wheels.push_back(w);
     }
     results["wheels"] = wheels;
+    // each distribution's momentum envelope: of all its wheels, and of those still working at the end
+    nlohmann::json dists = nlohmann::json::array();
+    for (std::size_t d = 0; d < m.distributions.size(); ++d) {
+      const sc::DistributionModule& dm = m.distributions[d];
+      if (!dm.wheel_speeds.wired()) continue;
+      Eigen::VectorXd h_max(static_cast<Eigen::Index>(dm.wheel_count));
+      for (std::size_t i = 0; i < dm.wheel_count; ++i) {
+        const auto& p = m.wheels[dm.wheels[i]].params;
+        h_max[static_cast<Eigen::Index>(i)] = p.inertia_kgm2 * p.max_speed_rad_s;
+      }
+      const control::Envelope full = control::compute_envelope(dm.A, h_max);
+      const control::Envelope& now = sys_.distribution_envelope(d);
+      auto figures = [](const control::Envelope& e) {
+        return nlohmann::json{{"working_wheels", e.working_wheels}, {"faces", e.faces.size()}, {"volume_N3m3s3", e.volume},
+                              {"inscribed_radius_N_m_s", e.inscribed_radius}, {"circumscribed_radius_N_m_s", e.circumscribed_radius}};
+      };
+      dists.push_back({{"name", dm.name}, {"envelope_all_wheels", figures(full)}, {"envelope_working_wheels", figures(now)}});
+    }
+    if (!dists.empty()) results["distributions"] = dists;
     results["wheel_momentum"] = {{"max_norm_N_m_s", max_h_}, {"final_B_N_m_s", {final_h_.x(), final_h_.y(), final_h_.z()}}};
     nlohmann::json pds = nlohmann::json::array();
     for (std::size_t i = 0; i < m.attitude_pds.size(); ++i) {

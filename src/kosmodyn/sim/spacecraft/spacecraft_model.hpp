@@ -54,6 +54,15 @@ struct SignalRef {
 
 // ---- state components ----------------------------------------------------------------------------
 
+/// How a wheel fails. NoTorque: the drive gives nothing (the rotor coasts under friction);
+/// StuckCommand: the drive keeps its last command; Seized: the bearing locks the rotor to the body
+/// at once (the body takes its momentum), for good.
+enum class WheelFailureMode : std::uint8_t { None, NoTorque, StuckCommand, Seized };
+struct WheelFailure {
+  WheelFailureMode mode = WheelFailureMode::None;
+  double time_s = 0.0;
+};
+
 struct WheelComponent {
   models::actuators::ReactionWheelParams params;
   SignalRef command;           ///< torque [N m] (control torque on the body) or speed [rad/s]
@@ -64,6 +73,8 @@ struct WheelComponent {
   /// wheel, book §2.7.2): the rotor is locked to the body at its speed, the loop's torque is
   /// I_a a . w_dot (the rigid_body kind's constant_speed rotors).
   bool held_speed = false;
+  /// A failure injected at a time (issue 12): the distribution stops using the wheel.
+  WheelFailure failure;
 };
 
 // ---- force/torque components (no state) ------------------------------------------------------------
@@ -138,10 +149,19 @@ struct TachometricModule {
 struct DistributionModule {
   std::string name;
   int every_ticks = 1;
-  Eigen::MatrixXd pinv;      ///< n x 3, A^T (A A^T)^-1
+  Eigen::MatrixXd A;         ///< 3 x n, the wheels' unit axes (body axes)
+  Eigen::MatrixXd pinv;      ///< n x 3, A^T (A A^T)^-1 (all wheels working)
   Eigen::VectorXd limit_Nm;  ///< per wheel
+  std::vector<std::size_t> wheels;  ///< model wheel index of each column
   SignalRef torque;
+  /// The speeds of every wheel of the model (truth.wheel_speed), for the momentum limits, null
+  /// motion and the envelope margin; unwired: none of them.
+  SignalRef wheel_speeds;
+  bool momentum_limits = false;  ///< no wheel is asked past its speed limit within one period
+  double null_gain_per_s = 0.0;  ///< null motion toward target_speed_rad_s (0: off)
+  Eigen::VectorXd target_speed_rad_s;  ///< per wheel
   std::size_t out_wheel_torque = 0;
+  std::size_t out_envelope_margin = 0;  ///< with wheel_speeds: distance of h to the envelope's boundary [N m s]
   std::size_t wheel_count = 0;
 };
 

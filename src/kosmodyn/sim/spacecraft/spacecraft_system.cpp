@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/models/environment/geomagnetic.hpp"
@@ -67,6 +69,13 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   std::size_t n_dist = 0;
   for (const DistributionModule& d : model_.distributions) n_dist = std::max(n_dist, d.wheel_count);
   dist_work_.setZero(static_cast<Eigen::Index>(n_dist));
+  dist_null_.setZero(static_cast<Eigen::Index>(n_dist));
+  dist_limit_.setZero(static_cast<Eigen::Index>(n_dist));
+  for (const DistributionModule& d : model_.distributions) {
+    dist_pinv_.push_back(d.pinv);
+    dist_A_.push_back(d.A);
+  }
+  dist_envelope_.resize(model_.distributions.size());
   bool wired_wheel = false;
   for (const WheelComponent& w : model_.wheels) wired_wheel = wired_wheel || w.command.wired();
   has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
@@ -115,6 +124,9 @@ void SpacecraftSystem::build_layout_and_signals() {
     const auto i = static_cast<std::uint32_t>(k);
     if (p.friction.has_dry()) events_.push_back({EventKind::WheelStiction, i});
     if (std::isfinite(p.max_speed_rad_s)) events_.push_back({EventKind::WheelSpeedLimit, i});
+    // a failure at t = 0 is applied by initial_state (a function starting at zero fires no event)
+    if (model_.wheels[k].failure.mode != WheelFailureMode::None && model_.wheels[k].failure.time_s > 0.0)
+      events_.push_back({EventKind::WheelFailure, i});
   }
   for (std::size_t k = 0; k < model_.relays.size(); ++k) {
     const auto i = static_cast<std::uint32_t>(k);
@@ -271,6 +283,11 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
   refresh_discrete_caches();
+  for (std::size_t d = 0; d < model_.distributions.size(); ++d) solve_distribution(d);
+  for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
+    const WheelFailure& f = model_.wheels[k].failure;
+    if (f.mode != WheelFailureMode::None && f.time_s == 0.0) apply_failure(k, 0.0, x);
+  }
   return x;
 }
 
@@ -333,8 +350,8 @@ inline void SpacecraftSystem::evaluate_wheels_and_body(const Vector& x, Spacecra
       // The rotor turns with the body: the stator supplies I_a a.w_dot (Omega_dot = 0).
       w.rotor_torque_Nm = p.inertia_kgm2 * p.axis_B.dot(e.w_dot_B);
       w.Omega_dot = 0.0;
-      if (ws.mode == WheelMode::Stuck) {
-        w.friction_Nm = w.electromagnetic_Nm - w.rotor_torque_Nm;  // what static friction holds
+      if (ws.mode == WheelMode::Stuck || ws.mode == WheelMode::Seized) {
+        w.friction_Nm = w.electromagnetic_Nm - w.rotor_torque_Nm;  // what static friction (or the seized bearing) holds
       } else if (ws.mode == WheelMode::HeldSpeed) {
         w.friction_Nm = 0.0;  // the ideal loop's torque is the whole of it
         w.electromagnetic_Nm = w.rotor_torque_Nm;
@@ -457,8 +474,9 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
 
 EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
   const EventId id = events_[i];
-  const std::string wn = id.kind == EventKind::WheelStiction || id.kind == EventKind::WheelSpeedLimit ? model_.wheels[id.index].params.name : "";
-  const std::string rn = id.kind >= EventKind::RelayOn ? model_.relays[id.index].name : "";
+  const bool wheel_event = id.kind == EventKind::WheelStiction || id.kind == EventKind::WheelSpeedLimit || id.kind == EventKind::WheelFailure;
+  const std::string wn = wheel_event ? model_.wheels[id.index].params.name : "";
+  const std::string rn = !wheel_event && id.kind >= EventKind::RelayOn ? model_.relays[id.index].name : "";
   switch (id.kind) {
     case EventKind::Ground: return {"sc.ground", Crossing::Falling};
     case EventKind::WheelStiction: return {wn + ".stiction", Crossing::Falling};
@@ -467,6 +485,7 @@ EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
     case EventKind::RelayOff: return {rn + ".off", Crossing::Either};
     case EventKind::RelayMinOn: return {rn + ".min_on_elapsed", Crossing::Rising};
     case EventKind::RelayApply: return {rn + ".applied", Crossing::Rising};
+    case EventKind::WheelFailure: return {wn + ".failure", Crossing::Rising};
   }
   return {};
 }
@@ -576,6 +595,9 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
         g[ii] = rs.pending_count > 0 ? t - rs.pending_t[static_cast<std::size_t>(rs.pending_head)] : -1.0;
         break;
       }
+      case EventKind::WheelFailure:
+        g[ii] = wheel_state_[id.index].failed ? 1.0 : t - model_.wheels[id.index].failure.time_s;
+        break;
     }
   }
 }
@@ -662,6 +684,9 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
       refresh_discrete_caches();
       return EventOutcome::Continue;
     }
+    case EventKind::WheelFailure:
+      apply_failure(id.index, t, x);
+      return EventOutcome::Continue;
     case EventKind::RelayOn: {
       const double sigma = relay_sigma(model_.relays[id.index], x);
       relay_switch(id.index, sigma > 0.0 ? -1 : 1, t);  // torque opposite to sigma (A1 step 2)
@@ -811,13 +836,130 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
       bus_[m.out_value] = t >= m.step_time_s - 1e-12 ? m.final : m.initial;
       return;
     }
-    case ModuleType::Distribution: {
-      const DistributionModule& m = model_.distributions[entry.index];
-      auto out = dist_work_.head(static_cast<Eigen::Index>(m.wheel_count));
-      control::distribute_minimum_norm(m.pinv, read3(m.torque), m.limit_Nm, out);
-      for (std::size_t i = 0; i < m.wheel_count; ++i) bus_[m.out_wheel_torque + i] = out[static_cast<Eigen::Index>(i)];
+    case ModuleType::Distribution:
+      run_distribution(entry.index);
       return;
+  }
+}
+
+void SpacecraftSystem::run_distribution(std::size_t d) {
+  const DistributionModule& m = model_.distributions[d];
+  const auto n = static_cast<Eigen::Index>(m.wheel_count);
+  const Eigen::MatrixXd& P = dist_pinv_[d];
+  const Vec3 M = read3(m.torque);
+  auto out = dist_work_.head(n);
+  if (!m.wheel_speeds.wired()) {
+    control::distribute_minimum_norm(P, M, m.limit_Nm, out);
+  } else {
+    // Per-wheel torque caps for this period: the drive's limit and, with momentum_limits, what
+    // keeps the wheel inside its speed limit until the next run (the body torque m_i turns the
+    // rotor at -m_i / I_a). The whole vector is then scaled by the worst wheel: direction kept.
+    auto cap = dist_limit_.head(n);
+    const double period_s = model_.base_period_s * m.every_ticks;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const std::size_t k = m.wheels[static_cast<std::size_t>(i)];
+      cap[i] = m.limit_Nm[i];
+      if (!m.momentum_limits) continue;
+      const auto& p = model_.wheels[k].params;
+      const double Om = read(m.wheel_speeds, k);
+      const double m_i = P(i, 0) * M[0] + P(i, 1) * M[1] + P(i, 2) * M[2];
+      const double room_rad_s = m_i < 0.0 ? p.max_speed_rad_s - Om : p.max_speed_rad_s + Om;
+      cap[i] = std::min(cap[i], std::max(0.0, p.inertia_kgm2 * room_rad_s / period_s));
     }
+    control::distribute_minimum_norm(P, M, cap, out);
+    if (m.null_gain_per_s > 0.0) {
+      // Null motion (digest §2.9: the null space of A): n_i = -k I_a (Omega_target - Omega) on the
+      // body moves wheel i toward its target; its projection n - P A n puts no torque on the body.
+      // It takes what the caps leave: the largest s in [0, 1] with |m + s n_null| <= cap.
+      auto nul = dist_null_.head(n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::size_t k = m.wheels[static_cast<std::size_t>(i)];
+        nul[i] = wheel_state_[k].failed ? 0.0
+                                        : -m.null_gain_per_s * model_.wheels[k].params.inertia_kgm2 *
+                                              (m.target_speed_rad_s[i] - read(m.wheel_speeds, k));
+      }
+      const Eigen::MatrixXd& A = dist_A_[d];
+      Vec3 An = Vec3::Zero();
+      for (Eigen::Index i = 0; i < n; ++i) An += nul[i] * A.col(i);
+      double s = 1.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        nul[i] -= P(i, 0) * An[0] + P(i, 1) * An[1] + P(i, 2) * An[2];
+        if (nul[i] > 0.0) s = std::min(s, std::max(0.0, (cap[i] - out[i]) / nul[i]));
+        if (nul[i] < 0.0) s = std::min(s, std::max(0.0, (-cap[i] - out[i]) / nul[i]));
+      }
+      out += s * nul;
+    }
+    // how far the working wheels' momentum is from the envelope's boundary
+    const control::Envelope& env = dist_envelope_[d];
+    double margin = 0.0;
+    if (!env.faces.empty()) {
+      Vec3 h_B = Vec3::Zero();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::size_t k = m.wheels[static_cast<std::size_t>(i)];
+        if (!wheel_state_[k].failed) h_B += (model_.wheels[k].params.inertia_kgm2 * read(m.wheel_speeds, k)) * m.A.col(i);
+      }
+      margin = std::numeric_limits<double>::infinity();
+      for (const control::EnvelopeFace& f : env.faces) margin = std::min(margin, f.support - f.normal_B.dot(h_B));
+    }
+    bus_[m.out_envelope_margin] = margin;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) bus_[m.out_wheel_torque + static_cast<std::size_t>(i)] = out[i];
+}
+
+void SpacecraftSystem::solve_distribution(std::size_t d) {
+  // Runs at the start and at a failure only (it may allocate: the envelope's faces).
+  const DistributionModule& m = model_.distributions[d];
+  Eigen::MatrixXd& A = dist_A_[d];
+  A = m.A;
+  Eigen::VectorXd limits_Nms(static_cast<Eigen::Index>(m.wheel_count));
+  for (std::size_t i = 0; i < m.wheel_count; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    const std::size_t k = m.wheels[i];
+    const auto& p = model_.wheels[k].params;
+    const bool failed = wheel_state_[k].failed;
+    if (failed) A.col(ii).setZero();
+    limits_Nms[ii] = failed ? 0.0 : p.inertia_kgm2 * p.max_speed_rad_s;
+  }
+  // m = A'^T (A' A'^T)^+ M over the working wheels A' (a failed wheel's column is zero, so its
+  // torque is zero); with fewer than three independent axes left, the pseudo-inverse of A' A'^T
+  // gives the least-squares torque of smallest norm.
+  const Mat3 AAt = A * A.transpose();
+  const Eigen::JacobiSVD<Mat3> svd(AAt, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vec3 sv = svd.singularValues();
+  Vec3 inv = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) inv[i] = sv[i] > 1e-12 * sv[0] ? 1.0 / sv[i] : 0.0;
+  dist_pinv_[d] = A.transpose() * (svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose());
+  dist_envelope_[d] = control::Envelope{};
+  if (m.wheel_speeds.wired()) {
+    try {
+      dist_envelope_[d] = control::compute_envelope(m.A, limits_Nms, control::EnvelopeQuantity::Momentum);
+    } catch (const std::invalid_argument&) {
+      // the working wheels no longer span three axes: the envelope is flat, its margin 0
+    }
+  }
+}
+
+void SpacecraftSystem::apply_failure(std::size_t k, double t, Vector& x) {
+  WheelDiscrete& ws = wheel_state_[k];
+  if (ws.failed) return;
+  ws.failed = true;
+  ws.transitions.failed_at_s = t;
+  const WheelComponent& w = model_.wheels[k];
+  if (w.failure.mode == WheelFailureMode::Seized) {
+    // The rotor locks to the body at once: H = J w + h is kept (J counts the rotor as locked), so
+    // the body takes the rotor's relative momentum, J dw = I_a Omega a.
+    double& Om = x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)];
+    if (!model_.base.held_C_BA) {
+      auto w_B = body_.w_B.of(x);
+      w_B += model_.base.rigid.J_B.inverse() * ((w.params.inertia_kgm2 * Om) * w.params.axis_B);
+    }
+    Om = 0.0;
+    ws.mode = WheelMode::Seized;
+  }
+  refresh_discrete_caches();
+  for (std::size_t d = 0; d < model_.distributions.size(); ++d) {
+    const auto& wl = model_.distributions[d].wheels;
+    if (std::find(wl.begin(), wl.end(), k) != wl.end()) solve_distribution(d);
   }
 }
 
@@ -825,6 +967,7 @@ void SpacecraftSystem::latch_commands() {
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const WheelComponent& w = model_.wheels[k];
     if (!w.command.wired()) continue;
+    if (wheel_state_[k].failed) continue;  // a failed drive takes no new command (stuck_command keeps its last)
     double c = read(w.command);
     // limits at the latch: the drive cannot be asked for more than it has
     if (w.params.mode == act::WheelCommandMode::Speed) {
@@ -844,7 +987,7 @@ void SpacecraftSystem::settle_wheel_modes(double t, const Vector& x) {
   bool any = false;
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const WheelDiscrete& ws = wheel_state_[k];
-    any = any || (locked(ws.mode) && ws.mode != WheelMode::HeldSpeed) ||
+    any = any || (locked(ws.mode) && ws.mode != WheelMode::HeldSpeed && ws.mode != WheelMode::Seized) ||
           (model_.wheels[k].params.friction.has_dry() && x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)] == 0.0);
   }
   if (!any) return;

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "kosmodyn/control/momentum_envelope.hpp"
 #include "kosmodyn/sim/spacecraft/spacecraft_model.hpp"
 #include "kosmodyn/sim/state_layout.hpp"
 #include "kosmodyn/sim/system.hpp"
@@ -31,7 +32,7 @@
 namespace kosmodyn::sim::spacecraft {
 
 /// How a wheel moves relative to the body.
-enum class WheelMode : std::uint8_t { Free, Stuck, SaturatedPositive, SaturatedNegative, HeldSpeed };
+enum class WheelMode : std::uint8_t { Free, Stuck, SaturatedPositive, SaturatedNegative, HeldSpeed, Seized };
 
 /// Events, dispatched by these ids (never by name).
 enum class EventKind : std::uint8_t {
@@ -45,6 +46,7 @@ enum class EventKind : std::uint8_t {
   RelayOff,        ///< |sigma| falls to sigma_off (relay on)
   RelayMinOn,      ///< the minimum on-time has elapsed
   RelayApply,      ///< a switching reaches the actuator after the delay
+  WheelFailure,    ///< a wheel's failure time (WheelComponent::failure)
 };
 struct EventId {
   EventKind kind;
@@ -130,7 +132,11 @@ class SpacecraftSystem final : public HybridSystem {
   /// Wheel k's mode changes so far: stops (stuck at 0), breakaways, limit reached, limit left.
   struct WheelTransitions {
     long stops = 0, breakaways = 0, reversals = 0, limit_reached = 0, limit_left = 0;
+    double failed_at_s = -1.0;  ///< when the wheel failed (-1: it did not)
   };
+  bool wheel_failed(std::size_t k) const { return wheel_state_[k].failed; }
+  /// The momentum envelope of distribution module d's working wheels (recomputed at a failure).
+  const control::Envelope& distribution_envelope(std::size_t d) const { return dist_envelope_[d]; }
   const WheelTransitions& wheel_transitions(std::size_t k) const { return wheel_state_[k].transitions; }
   /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
   std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
@@ -147,6 +153,7 @@ class SpacecraftSystem final : public HybridSystem {
     WheelMode mode = WheelMode::Free;
     int direction = 1;       ///< sign of the motion for Coulomb friction while free
     double command = 0.0;    ///< latched command
+    bool failed = false;     ///< the failure happened (WheelComponent::failure)
     WheelTransitions transitions;
   };
   struct RelayDiscrete {
@@ -179,6 +186,11 @@ class SpacecraftSystem final : public HybridSystem {
   /// After the commands change (the latch): the fast-path wheels' held rotor torques.
   void refresh_plain_torques();
   void latch_commands();
+  /// Wheel k fails now (its WheelComponent::failure); the distributions re-solve without it.
+  void apply_failure(std::size_t k, double t, Vector& x);
+  /// Distribution d over its working wheels: the pseudo-inverse and the momentum envelope.
+  void solve_distribution(std::size_t d);
+  void run_distribution(std::size_t d);
   void settle_wheel_modes(double t, const Vector& x);
   void run_truth_sensor(const TruthSensor& s, double t, const Vector& x);
   void run_module(const ScheduleEntry& e, std::int64_t tick, double t);
@@ -194,6 +206,8 @@ class SpacecraftSystem final : public HybridSystem {
   double wheel_rotor_demand(std::size_t k, double Omega) const {
     const auto& p = model_.wheels[k].params;
     const double c = wheel_state_[k].command;
+    // a dead drive, or a seized bearing: no motor torque
+    if (wheel_state_[k].failed && model_.wheels[k].failure.mode != WheelFailureMode::StuckCommand) return 0.0;
     if (p.mode == models::actuators::WheelCommandMode::Speed)
       return models::actuators::input_characteristic_Nm(p.drive, p.drive.speed_loop_gain_Nm_s * (c - Omega));
     return models::actuators::input_characteristic_Nm(p.drive, -c);  // the command is the torque on the body: the rotor gets its opposite
@@ -235,7 +249,11 @@ class SpacecraftSystem final : public HybridSystem {
   // workspace (one system per thread)
   mutable SpacecraftEvaluation eval_;
   mutable std::vector<WheelEvaluation> wheel_eval_;
-  mutable Eigen::VectorXd dist_work_;
+  mutable Eigen::VectorXd dist_work_, dist_null_, dist_limit_;
+  // per distribution module: the pseudo-inverse over its working wheels (n x 3), the axes with the
+  // failed wheels' columns zeroed, and the working wheels' momentum envelope (faces for the margin)
+  std::vector<Eigen::MatrixXd> dist_pinv_, dist_A_;
+  std::vector<control::Envelope> dist_envelope_;
   mutable bool power_wanted_ = false;  ///< outputs() wants the wheels' power without energy states
 };
 
