@@ -134,6 +134,17 @@ TEST(ReportAttitude, PlotsCollectTheSignalsAnAttitudeEngineerReads) {
   EXPECT_EQ(names(ts, plot(*s, "power")->columns), (std::vector<std::string>{"power", "rw1.power", "rwB.power"}));
 }
 
+TEST(ReportAttitude, EnvelopeMarginsGetTheirOwnPlot) {
+  // a wheel_distribution with wheel_speeds records <name>.envelope_margin (issue 12)
+  const TimeSeries ts = series({"q_BI.q0 [1]", "h_wheels_B.x [N m s]", "rw1.Omega [rad/s]", "rw1.mode [1]",
+                                "dist.envelope_margin [N m s]", "spare.envelope_margin [N m s]"});
+  const auto s = extract_attitude(ts, nullptr, 100);
+  ASSERT_TRUE(s.has_value());
+  const auto* p = plot(*s, "envelope_margin");
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(names(ts, p->columns), (std::vector<std::string>{"dist.envelope_margin", "spare.envelope_margin"}));
+}
+
 TEST(ReportAttitude, WithoutAnErrorSignalTheBookAnglesAreShown) {
   const TimeSeries ts = series({"q_BI.q0 [1]", "h_wheels_B.x [N m s]", "book_a.roll [rad]", "book_a.yaw [rad]",
                                 "book_a.pitch [rad]", "truth.w_B.x [rad/s]"});

@@ -240,6 +240,14 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
     plots.push_back(std::move(p));
   }
   {
+    // wheel_distribution with wheel_speeds: how far the working wheels' momentum is from the
+    // boundary of their momentum envelope (it drops at a wheel failure: the envelope shrinks)
+    AttitudePlot p{"envelope_margin", "Wheel momentum: distance to the envelope boundary", {}, "", "", 1.0, {}};
+    for (std::size_t c = 0; c < ts.columns.size(); ++c)
+      if (ends_with(ts.columns[c].name, ".envelope_margin")) p.columns.push_back(c);
+    plots.push_back(std::move(p));
+  }
+  {
     AttitudePlot p{"power", "Power", {}, "", "", 1.0, {}};
     add_existing(ts, p.columns, {"power"});
     for (const auto& w : s.wheels) add_existing(ts, p.columns, {w + ".power"});
