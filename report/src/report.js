@@ -462,6 +462,62 @@
       const host = document.getElementById('phase-planes');
       for (const pp of att.phase_planes) state.attitude.phasePlanes.push(renderPhasePlane(pp, host));
     });
+    state.attitude.envelopes = [];
+    guarded('the momentum envelopes', () => {
+      const host = document.getElementById('envelope-views');
+      for (const ev of att.envelopes || []) state.attitude.envelopes.push(renderEnvelope(ev, host));
+    });
+  }
+
+  // A wheel set's momentum envelope (book §4.6.2): the zonotope's faces, shaded by their distance
+  // from the centre (the capacity normal to the face: dark = the least, r; light = the most),
+  // painted back to front; drag to turn.
+  function renderEnvelope(ev, host) {
+    const card = el('div', { class: 'card envelope', id: `envelope-${ev.distribution}-${ev.which.replace(/ /g, '-')}` });
+    card.append(el('h3', { text: `Momentum envelope: ${ev.distribution} (${ev.which})` }));
+    const box = el('div', { class: 'canvas-box phase-box' });
+    const canvas = el('canvas');
+    box.append(canvas);
+    card.append(box);
+    const sMin = Math.min(...ev.support), sMax = Math.max(...ev.support);
+    card.append(el('p', { class: 'muted', text: `${ev.working_wheels} wheels, ${ev.faces.length} faces; inscribed radius r = ${ev.inscribed.toPrecision(4)} N m s, ` +
+      `circumscribed R = ${ev.circumscribed.toPrecision(4)} N m s, body axes. Faces shaded by their distance from the centre ` +
+      `(${sMin.toPrecision(4)} dark … ${sMax.toPrecision(4)} N m s light); drag to turn.` }));
+    host.append(card);
+    const cam = { az: -2.3, el: -0.45 };
+    const shade = (sup) => {
+      const k = sMax > sMin ? (sup - sMin) / (sMax - sMin) : 0.5;
+      const mix = (a, b) => Math.round(a + (b - a) * k);
+      return `rgb(${mix(31, 174)},${mix(80, 199)},${mix(150, 232)})`;
+    };
+    let facesDrawn = 0;
+    function draw() {
+      const { ctx, W, H } = clearCanvas(canvas);
+      const scale = 0.42 * Math.min(W, H) / (ev.circumscribed || 1), cx = W / 2, cy = H / 2;
+      const screen = ev.vertices.map((v) => { const [u, w, d] = orthographic(cam, v[0], v[1], v[2]); return [cx + scale * u, cy - scale * w, d]; });
+      const order = ev.faces.map((f, i) => [f.reduce((a, k) => a + screen[k][2], 0) / f.length, i]).sort((a, b) => a[0] - b[0]);
+      facesDrawn = 0;
+      for (const [, i] of order) {
+        const f = ev.faces[i];
+        ctx.beginPath();
+        f.forEach((k, j) => (j ? ctx.lineTo(screen[k][0], screen[k][1]) : ctx.moveTo(screen[k][0], screen[k][1])));
+        ctx.closePath();
+        ctx.globalAlpha = 0.85;
+        ctx.fillStyle = shade(ev.support[i]); ctx.fill();
+        ctx.globalAlpha = 1;
+        ctx.strokeStyle = '#1d2330'; ctx.lineWidth = 1; ctx.stroke();
+        facesDrawn++;
+      }
+      ctx.font = '12px system-ui, "DejaVu Sans", sans-serif'; ctx.fillStyle = '#8a94a6';
+      for (const [name, v] of [['x_B', [1, 0, 0]], ['y_B', [0, 1, 0]], ['z_B', [0, 0, 1]]]) {
+        const [u, w] = orthographic(cam, ...v.map((c) => 1.1 * (ev.circumscribed || 1) * c));
+        ctx.fillText(name, cx + scale * u, cy - scale * w);
+      }
+    }
+    window.addEventListener('resize', draw);
+    dragToTurn(canvas, cam, () => true, draw);
+    draw();
+    return { distribution: ev.distribution, which: ev.which, canvas, draw, get facesDrawn() { return facesDrawn; } };
   }
 
   // Orthographic view of inertial vectors: camera turned by az about z, then tilted by el.

@@ -470,6 +470,42 @@ async function inspectSpacecraft(context, runDir, shot, expect) {
   await page.close();
 }
 
+// scenarios/acs/wheel_failure.yaml to 2400 s (rw2 seizes at 1800 s): the report shows the
+// envelope of all four wheels (12 faces) and of the three still working (6 faces).
+function writeFailureRun(dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  const yaml = fs.readFileSync(path.join(repo, 'scenarios', 'acs', 'wheel_failure.yaml'), 'utf8');
+  const short = yaml.replace(/^run:.*$/m, 'run: {t_final: 2400 s, output_interval: 10 s}');
+  if (short === yaml) throw new Error("scenarios/acs/wheel_failure.yaml: no 'run:' line to shorten");
+  const file = path.join(dir, 'wheel_failure-2400s.yaml');
+  fs.writeFileSync(file, short);
+  execFileSync(kosmodyn, ['run', file, '--out', path.join(dir, 'run')], { encoding: 'utf8' });
+  return path.join(dir, 'run');
+}
+
+async function inspectEnvelopes(context, runDir) {
+  const page = await context.newPage();
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(pathToFileURL(path.join(runDir, 'report.html')).href);
+  await page.waitForFunction(() => window.kosmodynReport && window.kosmodynReport.ready, null, { timeout: 20000 });
+  const views = await page.evaluate(() => (window.kosmodynReport.attitude.envelopes || []).map((v) => {
+    const d = v.canvas.getContext('2d').getImageData(0, 0, v.canvas.width, v.canvas.height).data;
+    let ink = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) ink++;
+    return { which: v.which, faces: v.facesDrawn, ink, share: ink / (d.length / 4) };
+  }));
+  check(errors.length === 0, `wheel_failure: no page errors (${errors.join('; ')})`);
+  check(views.length === 2, `wheel_failure: two envelope views (${JSON.stringify(views)})`);
+  const all = views.find((v) => v.which === 'all wheels'), working = views.find((v) => v.which === 'working wheels');
+  check(all && all.faces === 12, `wheel_failure: the four-wheel envelope drawn with its 12 faces (${all && all.faces})`);
+  check(working && working.faces === 6, `wheel_failure: the three working wheels' envelope drawn with 6 faces (${working && working.faces})`);
+  for (const v of views) check(v.share > 0.05, `wheel_failure: the ${v.which} envelope is inked (${(100 * v.share).toFixed(1)} % of the canvas)`);
+  await page.screenshot({ path: path.join(outDir, 'wheel_failure.png'), fullPage: true });
+  await page.close();
+}
+
 fs.rmSync(outDir, { recursive: true, force: true });
 fs.mkdirSync(outDir, { recursive: true });
 const planar = path.join(outDir, 'planar-run');
@@ -480,6 +516,7 @@ const campaign = path.join(outDir, 'campaign');
 const campaignFailed = writeCampaign(campaign);
 const relayRun = writeSpacecraftRun('relay_wheel', path.join(outDir, 'relay_wheel'));
 const adcsRun = writeSpacecraftRun('adcs_day', path.join(outDir, 'adcs_day'));
+const failureRun = writeFailureRun(path.join(outDir, 'wheel_failure'));
 
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'kosmodyn-chromium-'));
 const context = await chromium.launchPersistentContext(profile, {
@@ -505,6 +542,7 @@ try {
     { name: 'relay_wheel', wheels: ['rw'], error: ['relay.angle'], relays: ['relay'], extraFrames: 22 });
   await inspectSpacecraft(context, adcsRun, 'adcs_day.png',
     { name: 'adcs_day', wheels: ['rw1', 'rw2', 'rw3', 'rw4'], error: ['pd.error_B.x', 'pd.error_B.y', 'pd.error_B.z'], relays: [], extraFrames: 0 });
+  await inspectEnvelopes(context, failureRun);
 } finally {
   await context.close();
   fs.rmSync(profile, { recursive: true, force: true });

@@ -145,6 +145,34 @@ TEST(ReportAttitude, EnvelopeMarginsGetTheirOwnPlot) {
   EXPECT_EQ(names(ts, p->columns), (std::vector<std::string>{"dist.envelope_margin", "spare.envelope_margin"}));
 }
 
+TEST(ReportAttitude, EnvelopesComeFromTheSummaryAndTheWorkingOneOnlyAfterAFailure) {
+  const TimeSeries ts = series({"q_BI.q0 [1]", "h_wheels_B.x [N m s]"});
+  // a cube (3 orthogonal wheels, h = 1): 8 vertices, 6 faces at distance 1
+  const std::string cube = R"("vertices_B_N_m_s": [[-1,-1,-1],[1,-1,-1],[1,1,-1],[-1,1,-1],[-1,-1,1],[1,-1,1],[1,1,1],[-1,1,1]],
+      "face_vertices": [[0,1,2,3],[4,5,6,7],[0,1,5,4],[2,3,7,6],[1,2,6,5],[0,3,7,4]], "face_support_N_m_s": [1,1,1,1,1,1],
+      "inscribed_radius_N_m_s": 1, "circumscribed_radius_N_m_s": 1.7320508)";
+  const json failed = json::parse(R"({"results": {"distributions": [{"name": "dist",
+      "envelope_all_wheels": {"working_wheels": 4, )" + cube + R"(}, "envelope_working_wheels": {"working_wheels": 3, )" + cube + "}}]}}");
+  const auto s = extract_attitude(ts, &failed, 10);
+  ASSERT_TRUE(s.has_value());
+  ASSERT_EQ(s->envelopes.size(), 2u);
+  EXPECT_EQ(s->envelopes[0].which, "all wheels");
+  EXPECT_EQ(s->envelopes[1].which, "working wheels");
+  EXPECT_EQ(s->envelopes[1].faces.size(), 6u);
+  EXPECT_DOUBLE_EQ(s->envelopes[1].inscribed, 1.0);
+  const json healthy = json::parse(R"({"results": {"distributions": [{"name": "dist",
+      "envelope_all_wheels": {"working_wheels": 3, )" + cube + R"(}, "envelope_working_wheels": {"working_wheels": 3, )" + cube + "}}]}}");
+  EXPECT_EQ(extract_attitude(ts, &healthy, 10)->envelopes.size(), 1u);  // nothing failed: one view
+  const json broken = json::parse(R"({"results": {"distributions": [{"name": "dist", "envelope_all_wheels": {"working_wheels": 3,
+      "vertices_B_N_m_s": [[0,0,0]], "face_vertices": [[0,1,2]], "face_support_N_m_s": [1], "inscribed_radius_N_m_s": 1,
+      "circumscribed_radius_N_m_s": 1}}]}})");
+  const auto b = extract_attitude(ts, &broken, 10);
+  EXPECT_TRUE(b->envelopes.empty());
+  bool noted = false;
+  for (const auto& n : b->notes) noted = noted || n.find("do not match its vertices") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
 TEST(ReportAttitude, WithoutAnErrorSignalTheBookAnglesAreShown) {
   const TimeSeries ts = series({"q_BI.q0 [1]", "h_wheels_B.x [N m s]", "book_a.roll [rad]", "book_a.yaw [rad]",
                                 "book_a.pitch [rad]", "truth.w_B.x [rad/s]"});

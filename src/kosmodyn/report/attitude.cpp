@@ -183,6 +183,47 @@ std::vector<PhasePlane> phase_planes(const TimeSeries& ts, const nlohmann::order
   return out;
 }
 
+// The envelopes of results.distributions (written by the spacecraft kind when a distribution reads
+// the wheel speeds). A malformed entry is skipped with a note.
+std::vector<EnvelopeView> envelope_views(const nlohmann::ordered_json* summary, std::vector<std::string>& notes) {
+  std::vector<EnvelopeView> out;
+  const auto* dists = results_array(summary, "distributions");
+  if (!dists) return out;
+  for (const auto& d : *dists) {
+    if (!d.is_object() || !d.contains("name") || !d["name"].is_string()) continue;
+    const std::string name = d["name"].get<std::string>();
+    for (const auto& [key, which] : {std::pair{"envelope_all_wheels", "all wheels"}, std::pair{"envelope_working_wheels", "working wheels"}}) {
+      if (!d.contains(key)) continue;
+      const auto& e = d[key];
+      EnvelopeView v{name, which};
+      try {
+        v.working_wheels = e.at("working_wheels").get<std::size_t>();
+        for (const auto& p : e.at("vertices_B_N_m_s")) v.vertices_B.push_back({p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()});
+        for (const auto& f : e.at("face_vertices")) v.faces.push_back(f.get<std::vector<int>>());
+        v.support = e.at("face_support_N_m_s").get<std::vector<double>>();
+        v.inscribed = e.at("inscribed_radius_N_m_s").get<double>();
+        v.circumscribed = e.at("circumscribed_radius_N_m_s").get<double>();
+      } catch (const nlohmann::json::exception&) {
+        notes.push_back("distribution " + name + ": summary.json's " + key + " is incomplete: no envelope view");
+        continue;
+      }
+      bool ok = v.support.size() == v.faces.size() && !v.faces.empty();
+      for (const auto& f : v.faces)
+        for (int i : f) ok = ok && i >= 0 && static_cast<std::size_t>(i) < v.vertices_B.size();
+      if (!ok) {
+        notes.push_back("distribution " + name + ": summary.json's " + key + " has faces that do not match its vertices: no envelope view");
+        continue;
+      }
+      out.push_back(std::move(v));
+    }
+    // the working envelope is drawn only when it differs (a wheel failed)
+    if (out.size() >= 2 && out[out.size() - 1].distribution == name && out[out.size() - 2].distribution == name &&
+        out.back().working_wheels == out[out.size() - 2].working_wheels)
+      out.pop_back();
+  }
+  return out;
+}
+
 }  // namespace
 
 bool is_spacecraft_run(const TimeSeries& ts, const nlohmann::ordered_json* summary, std::string* why) {
@@ -259,6 +300,7 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
   s.playback = attitude_playback(ts, max_frames);
   if (!s.playback) s.notes.push_back("no q_BI.q0 ... q_BI.q3 recorded: no attitude playback");
   s.phase_planes = phase_planes(ts, summary, s.notes);
+  s.envelopes = envelope_views(summary, s.notes);
   return s;
 }
 

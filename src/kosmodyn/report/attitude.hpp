@@ -6,6 +6,7 @@
 // and from summary.json (results.wheels[], results.relays[]).
 #include <cstddef>
 #include <nlohmann/json_fwd.hpp>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,12 +57,25 @@ struct PhasePlane {
   std::size_t angle_column = 0, rate_column = 0;  ///< <relay>.angle [rad], <relay>.rate [rad/s]
 };
 
+/// A wheel distribution's momentum envelope from summary.json (results.distributions): all its
+/// wheels and, after a failure, the working ones (issue 12), for a rotatable 3-D view.
+struct EnvelopeView {
+  std::string distribution;  ///< the module's name
+  std::string which;         ///< "all wheels" or "working wheels"
+  std::size_t working_wheels = 0;
+  std::vector<std::array<double, 3>> vertices_B;  ///< [N m s]
+  std::vector<std::vector<int>> faces;            ///< vertex loops
+  std::vector<double> support;                    ///< per face: its distance from the centre [N m s]
+  double inscribed = 0.0, circumscribed = 0.0;    ///< r, R [N m s]
+};
+
 struct AttitudeSection {
   std::string detected_by;  ///< words for the caption: why the run counts as a spacecraft run
   std::vector<std::string> wheels;
   std::vector<AttitudePlot> plots;
   std::optional<AttitudePlayback> playback;
   std::vector<PhasePlane> phase_planes;
+  std::vector<EnvelopeView> envelopes;
   std::vector<std::string> notes;
 };
 

@@ -99,6 +99,11 @@ nlohmann::ordered_json attitude_json(const TimeSeries& ts, const AttitudeSection
                                  {"sigma_off", pp.sigma_off}, {"rows_total", ts.row_count()}, {"rows_shown", rows.size()},
                                  {"t", std::move(t)}, {"angle", std::move(a)}, {"rate", std::move(r)}});
   }
+  j["envelopes"] = nlohmann::ordered_json::array();
+  for (const auto& e : s.envelopes)
+    j["envelopes"].push_back({{"distribution", e.distribution}, {"which", e.which}, {"working_wheels", e.working_wheels},
+                              {"vertices", e.vertices_B}, {"faces", e.faces}, {"support", e.support},
+                              {"inscribed", e.inscribed}, {"circumscribed", e.circumscribed}});
   return j;
 }
 

@@ -1137,8 +1137,16 @@ class SpacecraftMonitor final : public sim::Observer {
       const control::Envelope full = control::compute_envelope(dm.A, h_max);
       const control::Envelope& now = sys_.distribution_envelope(d);
       auto figures = [](const control::Envelope& e) {
+        // the geometry too, for the report's 3-D view: vertices, and each face's vertex loop and support
+        nlohmann::json vertices = nlohmann::json::array(), loops = nlohmann::json::array(), supports = nlohmann::json::array();
+        for (const Vec3& v : e.vertices_B) vertices.push_back({v.x(), v.y(), v.z()});
+        for (const control::EnvelopeFace& f : e.faces) {
+          loops.push_back(f.vertices);
+          supports.push_back(f.support);
+        }
         return nlohmann::json{{"working_wheels", e.working_wheels}, {"faces", e.faces.size()}, {"volume_N3m3s3", e.volume},
-                              {"inscribed_radius_N_m_s", e.inscribed_radius}, {"circumscribed_radius_N_m_s", e.circumscribed_radius}};
+                              {"inscribed_radius_N_m_s", e.inscribed_radius}, {"circumscribed_radius_N_m_s", e.circumscribed_radius},
+                              {"vertices_B_N_m_s", vertices}, {"face_vertices", loops}, {"face_support_N_m_s", supports}};
       };
       dists.push_back({{"name", dm.name}, {"envelope_all_wheels", figures(full)}, {"envelope_working_wheels", figures(now)}});
     }
