@@ -115,6 +115,24 @@ struct Rhs {
   bool gravity_gradient = true;
 };
 
+/// The right-hand side's constants of the day (mu from the central body).
+template <typename Params>
+inline Rhs make_rhs(const Params& p, double mu) {
+  Rhs c;
+  c.mu = mu;
+  c.J = models::InertiaTensor::from_moments_and_products(p.I_x, p.I_y, p.I_z, p.I_xy, p.I_xz, p.I_yz).matrix();
+  c.I_a = p.wheel_axial_inertia_kg_m2;
+  c.gravity_gradient = p.gravity_gradient;
+  // The book's pyramid (§4.6.2): four axes at alpha = arctan sqrt2 from body x, 90 deg apart about x.
+  const double s3 = 1.0 / std::sqrt(3.0);
+  c.A.col(0) = Vec3(1, 1, 1) * s3;
+  c.A.col(1) = Vec3(1, -1, 1) * s3;
+  c.A.col(2) = Vec3(1, -1, -1) * s3;
+  c.A.col(3) = Vec3(1, 1, -1) * s3;
+  c.J_reduced_inv = (c.J - c.I_a * (c.A * c.A.transpose())).inverse();
+  return c;
+}
+
 /// dx = f(x) with the held motor torques u. Autonomous: no term depends on t.
 inline void derivatives(const Rhs& c, const double* x, const Vec4& u, double* dx) {
   const Eigen::Map<const Vec3> r_I(x + 0), v_I(x + 3), w_B(x + 10);
@@ -174,18 +192,7 @@ inline AdcsDayBaselineResult run_adcs_day_baseline(const AdcsDayParams& p, doubl
   }
 
   // ---- constants of the right-hand side ------------------------------------------------------
-  Rhs c;
-  c.mu = body.mu_m3_s2;
-  c.J = models::InertiaTensor::from_moments_and_products(p.I_x, p.I_y, p.I_z, p.I_xy, p.I_xz, p.I_yz).matrix();
-  c.I_a = p.wheel_axial_inertia_kg_m2;
-  c.gravity_gradient = p.gravity_gradient;
-  // The book's pyramid (§4.6.2): four axes at alpha = arctan sqrt2 from body x, 90 deg apart about x.
-  const double s3 = 1.0 / std::sqrt(3.0);
-  c.A.col(0) = Vec3(1, 1, 1) * s3;
-  c.A.col(1) = Vec3(1, -1, 1) * s3;
-  c.A.col(2) = Vec3(1, -1, -1) * s3;
-  c.A.col(3) = Vec3(1, 1, -1) * s3;
-  c.J_reduced_inv = (c.J - c.I_a * (c.A * c.A.transpose())).inverse();
+  const Rhs c = make_rhs(p, body.mu_m3_s2);
   // Minimum-norm distribution u = -A^T (A A^T)^-1 M_c: the 4x3 matrix once.
   const Mat43 P_dist = -c.A.transpose() * (c.A * c.A.transpose()).inverse();
   const Vec3 I_diag(p.I_x, p.I_y, p.I_z);

@@ -43,16 +43,7 @@ BENCHMARK(BM_AdcsDayBaselineOrbit)->Unit(benchmark::kMillisecond);
 void BM_AdcsDayBaselineRhs(benchmark::State& state) {
   using namespace bench::adcs_day_detail;
   const bench::AdcsDayParams params;
-  Rhs c;
-  c.mu = models::orbit::earth_modern().mu_m3_s2;
-  c.J = models::InertiaTensor::from_moments_and_products(params.I_x, params.I_y, params.I_z, params.I_xy, params.I_xz, params.I_yz).matrix();
-  c.I_a = params.wheel_axial_inertia_kg_m2;
-  const double s3 = 1.0 / std::sqrt(3.0);
-  c.A.col(0) = Vec3(1, 1, 1) * s3;
-  c.A.col(1) = Vec3(1, -1, 1) * s3;
-  c.A.col(2) = Vec3(1, -1, -1) * s3;
-  c.A.col(3) = Vec3(1, 1, -1) * s3;
-  c.J_reduced_inv = (c.J - c.I_a * (c.A * c.A.transpose())).inverse();
+  const Rhs c = make_rhs(params, models::orbit::earth_modern().mu_m3_s2);
   alignas(64) double x[bench::kAdcsDayStateSize] = {6878e3, 0, 0, 0, 7612.6, 0, 1, 0, 0, 0, 1e-3, -1e-3, 2e-3, 10, -20, 30, -40};
   alignas(64) double dx[bench::kAdcsDayStateSize];
   const Vec4 u(1e-3, -2e-3, 3e-3, -4e-3);

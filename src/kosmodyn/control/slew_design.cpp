@@ -5,21 +5,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kosmodyn/control/argument_checks.hpp"
+
 namespace kosmodyn::control {
 
-namespace {
-
-[[noreturn]] void fail(const char* function, const char* argument, const std::string& expected, double value) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "control::" << function << ": " << argument << " must be " << expected << ", got " << value;
-  throw std::invalid_argument(os.str());
-}
-void require_positive(const char* function, const char* argument, double value) {
-  if (!std::isfinite(value) || !(value > 0.0)) fail(function, argument, "finite and > 0", value);
-}
-
-}  // namespace
+using detail::fail;
+using detail::require_positive;
 
 const char* slew_kind_name(SlewKind kind) {
   switch (kind) {

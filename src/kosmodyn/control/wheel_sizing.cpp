@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kosmodyn/control/argument_checks.hpp"
 #include "kosmodyn/control/linear_loop.hpp"
 #include "kosmodyn/models/orbit/elements.hpp"
 
@@ -17,18 +18,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = 180.0 / kPi;
 
-[[noreturn]] void fail(const char* function, const char* argument, const char* expected, double value) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "control::" << function << ": " << argument << " must be " << expected << ", got " << value;
-  throw std::invalid_argument(os.str());
-}
-void require_positive(const char* function, const char* argument, double value) {
-  if (!std::isfinite(value) || !(value > 0.0)) fail(function, argument, "finite and > 0", value);
-}
-void require_finite(const char* function, const char* argument, double value) {
-  if (!std::isfinite(value)) fail(function, argument, "finite", value);
-}
+using detail::fail;
+using detail::require_finite;
+using detail::require_positive;
 
 /// printf into a std::string (the report's numbers, 4 significant digits unless told).
 template <typename... A>
