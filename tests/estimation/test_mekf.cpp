@@ -6,7 +6,7 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
-#include <functional>
+#include <cstdio>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 

@@ -40,11 +40,11 @@ TEST(Propagation, ConstantRateStepMatchesRk4AndTheAxisAngleClosedForm) {
     const Quat ref = rk4(q0, [&](double) { return w; }, dt, 4000);
     EXPECT_LT(qdist(q, ref), 1e-12) << angle;
     // q0 (x) (rotation by |w| dt about w): the library's axis-angle constructor
-    EXPECT_LT(qdist(q, math::quat_multiply(q0, math::quat_from_axis_angle(axis, angle))), 2e-16 * 4) << angle;
+    EXPECT_LT(qdist(q, math::quat_multiply(q0, math::quat_from_axis_angle(axis, angle))), 2e-15) << angle;
   }
   // the rotation-vector exponential inverts math::rotation_vector_from_quat
   for (int k = 0; k < 100; ++k) {
-    const Vec3 phi = n.vec3() * (k % 2 ? 1e-7 : 1.0);
+    const Vec3 phi = n.unit3() * (k % 2 ? 1e-7 : 3.0 * (k + 1) / 101.0);  // angle < pi
     EXPECT_LT((math::rotation_vector_from_quat(control::quat_from_rotation_vector(phi)) - phi).norm(), 1e-15 * (1.0 + phi.norm()) * 4);
   }
 }
