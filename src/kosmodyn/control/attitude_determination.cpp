@@ -2,6 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <stdexcept>
 
 namespace kosmodyn::control {
@@ -139,14 +141,17 @@ WahbaSolution quest(std::span<const double> weights, std::span<const Vec3> b_B, 
   auto p = [&](double l) { return ((l * l - (a + b)) * l - c) * l + e; };
   auto dp = [&](double l) { return (4.0 * l * l - 2.0 * (a + b)) * l - c; };
   WahbaSolution s;
-  double lambda = lambda0;
+  // Newton from lambda_0 >= lambda_max descends monotonically onto the largest root; it stops at
+  // the tolerance or when roundoff stops the steps from shrinking.
+  double lambda = lambda0, previous_step = std::numeric_limits<double>::infinity();
   for (int it = 0; it < max_iterations; ++it) {
     const double der = dp(lambda);
     if (der == 0.0) break;
     const double step = p(lambda) / der;
     lambda -= step;
     s.iterations = it + 1;
-    if (std::abs(step) <= tol * lambda0) break;
+    if (std::abs(step) <= tol * lambda0 || std::abs(step) >= previous_step) break;
+    previous_step = std::abs(step);
   }
   s.lambda_max = lambda;
   // The adjugate form; its norm is |p'(lambda) q0|: when q0 is small (rotation beyond 120 deg) the
