@@ -76,8 +76,9 @@ TEST(Mekf, CovarianceWithoutMeasurementsGrowsAsTheClosedForm) {
     EXPECT_NEAR(s.P(i, i), p11, 1e-12 * p11);
     EXPECT_NEAR(s.P(i, i + 3), p12, 1e-12 * std::abs(p12));
     EXPECT_NEAR(s.P(i + 3, i + 3), p22, 1e-12 * p22);
-    for (int j = 0; j < 3; ++j)
+    for (int j = 0; j < 3; ++j) {
       if (j != i) EXPECT_EQ(s.P(i, j), 0.0);
+    }
   }
   EXPECT_NEAR(s.t_s, t, 1e-9);
   // With a rate the discrete Q is exact too: 100 steps of 0.5 s equal one step of 50 s.
@@ -92,14 +93,14 @@ TEST(Mekf, CovarianceWithoutMeasurementsGrowsAsTheClosedForm) {
 // ---- Monte Carlo consistency ----------------------------------------------------------------------
 
 struct Scenario {
-  double gyro_period = 0.1, update_period = 1.0, duration = 1800.0;
+  double gyro_period = 0.1, update_period = 1.0, duration = 3000.0;
   double arw = 3e-6;            ///< sigma_v [rad/sqrt(s)]
   double rrw = 3e-9;            ///< sigma_u [rad/s/sqrt(s)]
   double bias_sigma = 1.0 * sn::kDegPerHour * 10.0;  ///< turn-on bias, 10 deg/h per axis
   double attitude_sigma = 1e-3; ///< initial attitude error per axis [rad]
   bool star_tracker = true;     ///< else two unit vectors
-  double vector_sigma = 1e-3;
-  int epoch_every_s = 30;
+  double vector_sigma = 1e-4;
+  int epoch_every_s = 100;  ///< beyond the estimation error's correlation time (see expect_consistent)
   double filter_noise_scale = 1.0;  ///< the filter's sigma_v, sigma_u and sensor sigmas over the true ones
 };
 
@@ -212,23 +213,26 @@ double share_within_bounds(const std::vector<double>& nees_sum, int runs, double
   return static_cast<double>(inside) / static_cast<double>(nees_sum.size());
 }
 
-// The two-sided 95% bounds hold at each epoch with probability 0.95 for a consistent filter; of 60
-// epochs (30 s apart, nearly independent for the attitude) at least 85% must be inside (a consistent
-// filter falls below that with probability ~ 0.002; a covariance off by a factor 1.5 puts nearly every
-// epoch outside). The attitude NEES averaged over all epochs and runs, chi-square with 3 N M dof for
-// independent epochs, must be within its 99% bounds.
+// The two-sided 95% bounds hold at each epoch with probability 0.95 for a consistent filter. Epochs
+// are 100 s apart, longer than the correlation time of the attitude error (sqrt(r/q) for a
+// measurement density r = sigma^2 T and the ARW density q = sigma_v^2: 8 s cross-boresight, 80 s
+// about the boresight, 33 s for the two 1e-4 rad vectors), so they are nearly independent: of 30
+// epochs at least 80% must be inside (a consistent filter has more than 6 outside with probability
+// ~ 0.003; a covariance off by a factor 1.5 puts nearly every epoch outside). The attitude NEES
+// averaged over all epochs and runs, chi-square with 3 N M dof for independent epochs, must be within
+// its 99% bounds.
 void expect_consistent(const CampaignResult& r, const char* what) {
   double lo, hi, mean;
   const double share_att = share_within_bounds(r.nees_att, r.runs, lo, hi, mean);
   const auto M = static_cast<double>(r.nees_att.size());
   const boost::math::chi_squared chi_all(3.0 * r.runs * M);
   const double lo_all = boost::math::quantile(chi_all, 0.005) / (r.runs * M), hi_all = boost::math::quantile(chi_all, 0.995) / (r.runs * M);
-  EXPECT_GE(share_att, 0.85) << what << ": attitude NEES bounds [" << lo << ", " << hi << "], mean " << mean;
+  EXPECT_GE(share_att, 0.8) << what << ": attitude NEES bounds [" << lo << ", " << hi << "], mean " << mean;
   EXPECT_GT(mean, lo_all) << what;
   EXPECT_LT(mean, hi_all) << what;
   double blo, bhi, bmean;
   const double share_bias = share_within_bounds(r.nees_bias, r.runs, blo, bhi, bmean);
-  EXPECT_GE(share_bias, 0.85) << what << ": bias NEES mean " << bmean;
+  EXPECT_GE(share_bias, 0.8) << what << ": bias NEES mean " << bmean;
   // the innovations: mean NIS = its dof
   const boost::math::chi_squared chi_nis(static_cast<double>(r.nis_dof) * static_cast<double>(r.nis_count));
   const double nis_mean = r.nis_sum / static_cast<double>(r.nis_count);
@@ -255,7 +259,6 @@ TEST(Mekf, StarTrackerAndGyroMonteCarloIsConsistentAndTheBiasConverges) {
 TEST(Mekf, UnitVectorMonteCarloIsConsistent) {
   Scenario sc;
   sc.star_tracker = false;
-  sc.duration = 1800.0;
   const CampaignResult r = run_campaign(sc, 50, 77);
   expect_consistent(r, "two unit vectors + gyro, 50 runs");
   EXPECT_LT(r.bias_sigma_ratio, 0.5);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "estimation_helpers.hpp"
 #include "kosmodyn/control/attitude_determination.hpp"
@@ -58,15 +59,16 @@ TEST(Propagation, ManyStepsOfAConstantRateAddUp) {
 }
 
 TEST(Propagation, LinearRateTwoSampleStepIsFourthOrderLocally) {
-  // A rate linear over the step with non-parallel end values: the mean-rate step misses the coning
-  // term (local error O(dt^3)); the two-sample step keeps it (next terms O(dt^4)). Halving dt divides
-  // the two-sample error by ~16 and the mean-rate error by ~8.
-  const Vec3 w0(0.3, -0.2, 0.5), w1(-0.4, 0.6, 0.1);
+  // A rate w(t) = w0 + a t with fixed a (not parallel to w0) over one step dt: the mean-rate step
+  // misses the coning term (w0 x a) dt^3 / 12 (local error O(dt^3)); the two-sample step keeps it
+  // (next terms O(dt^4)). Halving dt divides the mean-rate error by ~8 and the two-sample error by ~16.
+  const Vec3 w0(0.3, -0.2, 0.5), a(-0.4, 0.6, 0.1);
   const Quat q0 = math::quat_normalized(Quat(0.9, 0.1, -0.3, 0.2));
   double e_two[2], e_mean[2];
   for (int j = 0; j < 2; ++j) {
     const double dt = j == 0 ? 0.2 : 0.1;
-    auto rate = [&](double t) { return Vec3(w0 + (w1 - w0) * (t / dt)); };
+    const Vec3 w1 = w0 + a * dt;
+    auto rate = [&](double t) { return Vec3(w0 + a * t); };
     const Quat ref = rk4(q0, rate, dt, 2000);
     e_two[j] = qdist(control::propagate_quat_linear_rate(q0, w0, w1, dt), ref);
     e_mean[j] = qdist(control::propagate_quat_constant_rate(q0, 0.5 * (w0 + w1), dt), ref);
@@ -75,6 +77,8 @@ TEST(Propagation, LinearRateTwoSampleStepIsFourthOrderLocally) {
   EXPECT_NEAR(e_mean[0] / e_mean[1], 8.0, 1.0);
   EXPECT_GT(e_two[0] / e_two[1], 13.0);
   EXPECT_LT(e_two[0] / e_two[1], 19.0);
+  std::printf("[ two-sample ] error ratios for dt 0.2 -> 0.1: mean-rate %.3f, two-sample %.3f; two-sample error %.2e\n",
+              e_mean[0] / e_mean[1], e_two[0] / e_two[1], e_two[0]);
 }
 
 }  // namespace
