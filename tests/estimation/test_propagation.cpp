@@ -58,10 +58,13 @@ TEST(Propagation, ManyStepsOfAConstantRateAddUp) {
   EXPECT_LT(qdist(q, math::quat_from_axis_angle(w.normalized(), w.norm() * 100.0)), 1e-12);
 }
 
-TEST(Propagation, LinearRateTwoSampleStepIsFourthOrderLocally) {
+TEST(Propagation, LinearRateTwoSampleStepHasLocalErrorOfFifthOrder) {
   // A rate w(t) = w0 + a t with fixed a (not parallel to w0) over one step dt: the mean-rate step
   // misses the coning term (w0 x a) dt^3 / 12 (local error O(dt^3)); the two-sample step keeps it
-  // (next terms O(dt^4)). Halving dt divides the mean-rate error by ~8 and the two-sample error by ~16.
+  // and its O(dt^4) terms cancel: with phi = alpha + 1/2 int alpha x w + ..., alpha = int w, Bortz's
+  // (1/12) phi x (phi x w) term gives +(1/96) w0 x (w0 x a) dt^4 and the second-order part of
+  // 1/2 int phi x w gives -(1/96) w0 x (w0 x a) dt^4. So its local error is O(dt^5): halving dt
+  // divides the mean-rate error by ~8 and the two-sample error by ~32.
   const Vec3 w0(0.3, -0.2, 0.5), a(-0.4, 0.6, 0.1);
   const Quat q0 = math::quat_normalized(Quat(0.9, 0.1, -0.3, 0.2));
   double e_two[2], e_mean[2];
@@ -75,8 +78,8 @@ TEST(Propagation, LinearRateTwoSampleStepIsFourthOrderLocally) {
   }
   EXPECT_LT(e_two[0], e_mean[0] / 10.0);
   EXPECT_NEAR(e_mean[0] / e_mean[1], 8.0, 1.0);
-  EXPECT_GT(e_two[0] / e_two[1], 13.0);
-  EXPECT_LT(e_two[0] / e_two[1], 19.0);
+  EXPECT_GT(e_two[0] / e_two[1], 26.0);
+  EXPECT_LT(e_two[0] / e_two[1], 38.0);
   std::printf("[ two-sample ] error ratios for dt 0.2 -> 0.1: mean-rate %.3f, two-sample %.3f; two-sample error %.2e\n",
               e_mean[0] / e_mean[1], e_two[0] / e_two[1], e_two[0]);
 }
