@@ -3,7 +3,9 @@
 
 #include <array>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "estimation_helpers.hpp"
@@ -37,6 +39,7 @@ TEST(Triad, RecoversNoiselessAttitudeAndMatchesTheFirstPairExactly) {
   }
   EXPECT_LT(worst, 1e-12);
   EXPECT_LT(worst_first, 1e-14);
+  std::printf("[ triad ] worst |C - C_true| %.2e, first pair %.2e\n", worst, worst_first);
 }
 
 TEST(Triad, RejectsParallelDirections) {
@@ -87,6 +90,7 @@ TEST(Wahba, QMethodAndQuestRecoverNoiselessAttitudes) {
   }
   EXPECT_LT(worst_q, 1e-12);
   EXPECT_LT(worst_quest, 1e-12);
+  std::printf("[ noiseless ] worst angle q-method %.2e rad, QUEST %.2e rad\n", worst_q, worst_quest);
 }
 
 TEST(Wahba, QuestEqualsQMethodOnNoisyDataAndIsOptimal) {
@@ -128,6 +132,8 @@ TEST(Wahba, QuestEqualsQMethodOnNoisyDataAndIsOptimal) {
   EXPECT_LT(worst, 1e-10);
   EXPECT_LT(worst_loss_identity, 1e-12);
   EXPECT_LT(max_iterations, 10);
+  std::printf("[ noisy ] worst angle q-method vs QUEST %.2e rad, loss identity %.2e, Newton iterations <= %d\n", worst, worst_loss_identity,
+              max_iterations);
 }
 
 TEST(Wahba, RejectsBadInput) {
@@ -177,6 +183,9 @@ TEST(Wahba, QMethodCovarianceMatchesMonteCarlo) {
   const boost::math::chi_squared chi(3.0 * N);
   EXPECT_GT(nees_sum, boost::math::quantile(chi, 0.0005));
   EXPECT_LT(nees_sum, boost::math::quantile(chi, 0.9995));
+  std::printf("[ q-method covariance ] whitened covariance diag %.3f %.3f %.3f, max off-diag %.3f; mean NEES %.4f (99.9%% bounds %.4f..%.4f)\n",
+              cov_u(0, 0), cov_u(1, 1), cov_u(2, 2), std::max({std::abs(cov_u(0, 1)), std::abs(cov_u(0, 2)), std::abs(cov_u(1, 2))}), nees_sum / N,
+              boost::math::quantile(chi, 0.0005) / N, boost::math::quantile(chi, 0.9995) / N);
   // the covariance also scales: sigma_unit^2 with weights 1 gives the same as w = 1/sigma^2 for equal sigmas
   const std::array<double, 3> ones{1.0, 1.0, 1.0}, eq{1e6, 1e6, 1e6};
   EXPECT_LT((control::wahba_covariance_B(ones, b_true, 1e-3) - control::wahba_covariance_B(eq, b_true)).norm(), 1e-18);
