@@ -69,9 +69,10 @@ WahbaSolution davenport_q(std::span<const double> weights, std::span<const Vec3>
 
 /// QUEST: Newton's method on K's characteristic polynomial from lambda = sum w_i (until the step is
 /// below tol * lambda, at most max_iterations), then the optimal quaternion from the adjugate of
-/// (lambda I - K). When the attitude is within ~ 25 deg of a 180 deg rotation (the scalar part of
-/// the adjugate form gets small), the reference frame is first rotated by 180 deg about the inertial
-/// axis that makes it largest (Shuster's sequential rotations) and the result rotated back.
+/// (lambda I - K). That vector's norm is |p'(lambda) q0|; when it says |q0| < 0.5 (a rotation beyond
+/// 120 deg, where the form loses accuracy and vanishes at 180 deg), the reference frame is rotated by
+/// 180 deg about the inertial axis that makes it largest (Shuster's sequential rotations) and the
+/// result rotated back.
 WahbaSolution quest(std::span<const double> weights, std::span<const Vec3> b_B, std::span<const Vec3> r_I,
                     double tol = 1e-15, int max_iterations = 50);
 
