@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,79 @@ TEST(RedundantWheels, PyramidDistributionIsTheClosedForm410AndBalancesTheCommand
   }
   // the wheels' torques along each body axis add up to the command (nothing saturates)
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(sum[a], M[a], 1e-12 * M.norm());
+}
+
+TEST(RedundantWheels, PyramidNullMotionIsTheBooksTuningTermNx) {
+  // With null motion the pyramid's torques are the book's tuning form (digest §2.9):
+  // m = (4.10) + (sqrt3/4) N_x (1, -1, 1, -1) for one N_x; the body command is unchanged.
+  auto r = load(testing::spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 1.0, 1.0, "[120, 100, 80]", "[5 deg, -3 deg, 4 deg]") +
+                pyramid() +
+                pd_and_dist(", wheel_speeds: truth.wheel_speed, null_motion: {gain: 0.05 1/s, target_speeds: [30, -10, 20, 0]}"));
+  sim::Vector x = r.loaded.job->initial_state();
+  r.system->on_sample(0, 0, 0.0, x);
+  const auto& m = r.system->model();
+  const auto& bus = r.system->bus();
+  const std::size_t oM = slot(m, "pd.torque_B"), om = slot(m, "dist.wheel_torque");
+  const Vec3 M(bus[oM], bus[oM + 1], bus[oM + 2]);
+  const double c = std::sqrt(3.0) / 4.0;
+  const double closed[4] = {c * (M.x() + M.y() + M.z()), c * (M.x() - M.y() + M.z()), c * (M.x() - M.y() - M.z()), c * (M.x() + M.y() - M.z())};
+  const double sign[4] = {1, -1, 1, -1};
+  const double Nx = (bus[om] - closed[0]) / c;
+  EXPECT_GT(std::abs(Nx), 1e-3);  // the null motion is on
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(bus[om + static_cast<std::size_t>(i)], closed[i] + c * Nx * sign[i], 1e-15 + 1e-13 * M.norm()) << i;
+  // wheels at rest: n = -k I_a Omega_t = -0.001 (30, -10, 20, 0) N m; its part along
+  // v = (1, -1, 1, -1)/2 is (n . v) v = -0.015 (1, -1, 1, -1), so c N_x = -0.015
+  EXPECT_NEAR(Nx, -0.015 / c, 1e-12);
+}
+
+TEST(RedundantWheels, ConesAndTheStandbySchemeBalanceTheCommandWithTheLeastNorm) {
+  // 5- and 6-wheel cones about x at alpha* = arctan sqrt2, equal spacing, and 3 orthogonal + 1
+  // skew (digest §2.9): A m = M to 1e-12, and m is the least-norm solution (in the row space of
+  // A: m = A^T (A A^T)^-1 A m).
+  const double alpha = std::atan(std::sqrt(2.0));
+  auto cone = [&](int n) {
+    std::vector<Vec3> a;
+    for (int i = 0; i < n; ++i) {
+      const double b = 2.0 * 3.14159265358979323846 * i / n;
+      a.push_back(Vec3(std::cos(alpha), std::sin(alpha) * std::cos(b), std::sin(alpha) * std::sin(b)));
+    }
+    return a;
+  };
+  const std::vector<std::vector<Vec3>> sets = {cone(5), cone(6), {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ(), Vec3(1, 1, 1).normalized()}};
+  for (const auto& axes : sets) {
+    std::string act = "actuators:\n", names;
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "  - {type: reaction_wheel, name: w%zu, axis: [%.17g, %.17g, %.17g], inertia: 0.02, max_speed: 600 rad/s, max_torque: 0.2 N m,"
+                    " command: \"dist.wheel_torque[%zu]\"}\n",
+                    i, axes[i].x(), axes[i].y(), axes[i].z(), i);
+      act += buf;
+      names += (i ? ", w" : "w") + std::to_string(i);
+    }
+    auto r = load(testing::spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 1.0, 1.0, "[120, 100, 80]", "[5 deg, -3 deg, 4 deg]") + act +
+                  "sensors: [{type: truth, name: truth}]\nflight_software:\n"
+                  "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.8,"
+                  " attitude: truth.q_BI, rate: truth.w_B}\n"
+                  "  - {type: wheel_distribution, name: dist, wheels: [" + names + "], torque: pd.torque_B}\n");
+    sim::Vector x = r.loaded.job->initial_state();
+    r.system->on_sample(0, 0, 0.0, x);
+    const auto& m = r.system->model();
+    const auto& bus = r.system->bus();
+    const std::size_t oM = slot(m, "pd.torque_B"), om = slot(m, "dist.wheel_torque");
+    const Vec3 M(bus[oM], bus[oM + 1], bus[oM + 2]);
+    const auto n = static_cast<Eigen::Index>(axes.size());
+    Eigen::MatrixXd A(3, n);
+    Eigen::VectorXd mv(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      A.col(i) = axes[static_cast<std::size_t>(i)];
+      mv[i] = bus[om + static_cast<std::size_t>(i)];
+    }
+    const Vec3 sum = A * mv;
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(sum[a], M[a], 1e-12 * M.norm()) << axes.size() << " wheels";
+    const Eigen::VectorXd row_space = A.transpose() * (A * A.transpose()).inverse() * (A * mv);
+    EXPECT_LT((row_space - mv).norm(), 1e-13 * mv.norm()) << axes.size() << " wheels";
+  }
 }
 
 TEST(RedundantWheels, NullMotionMovesTheSpeedsAndLeavesTheBodyAlone) {
