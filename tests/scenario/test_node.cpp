@@ -294,3 +294,73 @@ TEST(Node, AssigningAViewDoesNotChangeTheDocument) {
   EXPECT_EQ(root.child("a").as_vec3(dim::length), Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(root.child("b").as_number(), 5.0);
 }
+
+// ---- text and documents (issue 19) ------------------------------------------------------
+
+TEST(NodeText, SecondDocumentIsRefused) {
+  EXPECT_EQ(error_of([] { parse("a: 1\n---\nb: 2\n"); }),
+            "t.yaml:2: (top level): expected one YAML document per scenario file, got a second document (after '---')");
+  EXPECT_NE(error_of([] { parse("a: 1\n---\n"); }).find("expected one YAML document"), std::string::npos);
+  EXPECT_EQ(error_of([] { parse("---\na: 1\n...\n"); }), "(no error)");
+}
+
+TEST(NodeText, TagsAreRefusedWithTheirKey) {
+  EXPECT_EQ(error_of([] { parse("body:\n  mass: !foo 2\n"); }),
+            "t.yaml:2: body.mass: expected a value without a YAML tag (kosmodyn reads no tags; write the value "
+            "plainly), got the tag '!foo'");
+  EXPECT_EQ(error_of([] { parse("body:\n  list: [1, !!str 2]\n"); }),
+            "t.yaml:2: body.list[1]: expected a value without a YAML tag (kosmodyn reads no tags; write the value "
+            "plainly), got the tag '!!str'");
+  EXPECT_NE(error_of([] { parse("body: !!map\n  a: 1\n"); }).find("t.yaml:1: body: expected a value without a YAML tag"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse("!!str key: 1\n"); }).find("t.yaml:1: key: expected a value without"), std::string::npos);
+  // Quoted and plain values, anchors and aliases are not tags.
+  EXPECT_EQ(error_of([] { parse("a: &x 'q'\nb: *x\nc: \"2\"\n"); }), "(no error)");
+}
+
+TEST(NodeText, NonUtf8IsRefusedWithLineAndKey) {
+  EXPECT_EQ(error_of([] { parse("name: ok\ndescription: caf\xe9 au lait\n"); }),
+            "t.yaml:2: description: expected text in UTF-8, got the byte \\xe9 that is not UTF-8 (\"caf\\xe9 au lait\")");
+  EXPECT_EQ(error_of([] { parse("body:\n  - {x: 1}\n  - {x: \"\xff\"}\n"); }),
+            "t.yaml:3: body[1].x: expected text in UTF-8, got the byte \\xff that is not UTF-8 (\"\\xff\")");
+  EXPECT_NE(error_of([] { parse("body:\n  n\xc3\x28: 1\n"); }).find("t.yaml:2: body.n\\xc3(: expected a key in UTF-8"),
+            std::string::npos);
+  // A comment has no key: the line is still named.
+  EXPECT_NE(error_of([] { parse("a: 1\n# \xed\xa0\x80 surrogate\n"); }).find("t.yaml:2: (top level): expected text in UTF-8"),
+            std::string::npos);
+  EXPECT_EQ(error_of([] { parse("description: \xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x80\n"); }), "(no error)");
+  EXPECT_TRUE(ks::is_utf8("\xf4\x8f\xbf\xbf"));
+  EXPECT_FALSE(ks::is_utf8("\xf4\x90\x80\x80"));  // above U+10FFFF
+  EXPECT_FALSE(ks::is_utf8("\xc0\xaf"));          // overlong
+  EXPECT_FALSE(ks::is_utf8("\xe2\x82"));          // truncated
+}
+
+TEST(NodeText, NonUtf8FileNameIsRefused) {
+  TempDir dir;
+  const std::string path = dir.write("bad\xff.yaml", "a: 1\n");
+  const std::string msg = error_of([&] { ks::Node::load_file(path); });
+  EXPECT_NE(msg.find("bad\\xff.yaml: expected a file name in UTF-8"), std::string::npos) << msg;
+  EXPECT_TRUE(ks::is_utf8(msg));
+}
+
+TEST(NodeText, SizeLimit) {
+  TempDir dir;
+  const std::string big(ks::kMaxScenarioBytes + 10, '#');
+  const std::string path = dir.write("big.yaml", big);
+  EXPECT_EQ(error_of([&] { ks::Node::load_file(path); }),
+            path + ":1: (top level): expected a scenario file of at most 4 MiB, got a larger file");
+  EXPECT_EQ(error_of([&] { ks::Node::load_string(big, "s.yaml"); }),
+            "s.yaml:1: (top level): expected a scenario text of at most 4 MiB, got " + std::to_string(big.size()) +
+                " bytes");
+}
+
+TEST(NodeText, AliasBombIsCheap) {
+  // The event walk sees each alias once; expanding this would visit 9^9 nodes.
+  std::string text = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 10; ++i) {
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 9; ++k) text += std::string(k ? ", " : "") + "*a" + std::to_string(i - 1);
+    text += "]\n";
+  }
+  EXPECT_EQ(error_of([&] { parse(text); }), "(no error)");
+}

@@ -10,6 +10,8 @@
 #include <map>
 #include <sstream>
 #include <system_error>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 namespace kosmodyn::scenario {
 
@@ -99,10 +101,232 @@ Node& Node::operator=(const Node& other) {
 
 Node& Node::operator=(Node&& other) { return *this = static_cast<const Node&>(other); }
 
+// ---- text checks ---------------------------------------------------------------------------
+
+namespace {
+
+// Length of the well-formed UTF-8 sequence at s[i], or 0 when the bytes there are not one.
+std::size_t utf8_sequence_length(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) {
+    n = 2;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    n = 3;
+    if (c == 0xE0) lo = 0xA0;  // overlong
+    if (c == 0xED) hi = 0x9F;  // surrogates
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 4;
+    if (c == 0xF0) lo = 0x90;  // overlong
+    if (c == 0xF4) hi = 0x8F;  // above U+10FFFF
+  } else {
+    return 0;
+  }
+  if (i + n > s.size()) return 0;
+  if (b(i + 1) < lo || b(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k)
+    if (b(i + k) < 0x80 || b(i + k) > 0xBF) return 0;
+  return n;
+}
+
+std::string hex_byte(unsigned char c) {
+  static constexpr char hex[] = "0123456789abcdef";
+  return std::string("\\x") + hex[c >> 4] + hex[c & 0xF];
+}
+
+std::string utf8_complaint(std::string_view s, std::size_t bad) {
+  return "the byte " + hex_byte(static_cast<unsigned char>(s[bad])) + " that is not UTF-8 (\"" +
+         escape_non_utf8(s.substr(0, std::min<std::size_t>(s.size(), 60))) + "\")";
+}
+
+std::string tag_text(const std::string& tag) {
+  const std::string core = "tag:yaml.org,2002:";
+  if (tag.rfind(core, 0) == 0) return "!!" + tag.substr(core.size());
+  return tag;
+}
+
+// Walks the YAML event stream once (linear in the text, so an alias bomb costs nothing) and
+// refuses what the tree would hide or misread: a second document, an explicit tag (`!foo 2` is
+// dropped by the tree and `!!str 2` would still be read as the number 2; kosmodyn reads no
+// tags), and keys or values that are not UTF-8. Keeps the key path for the message.
+class TextChecker : public YAML::EventHandler {
+ public:
+  explicit TextChecker(const std::string& file) : file_(file) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) {
+      throw ScenarioError(format_error(file_, mark.line + 1, "", "one YAML document per scenario file",
+                                       "a second document (after '---')"));
+    }
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { node_done(); }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { node_done(); }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& value) override {
+    const bool is_key = !stack_.empty() && stack_.back().is_map && stack_.back().want_key;
+    std::size_t bad = 0;
+    if (is_key) {
+      if (!is_utf8(value, &bad))
+        fail(mark, join(stack_.back().path, escape_non_utf8(value)), "a key in UTF-8", utf8_complaint(value, bad));
+      check_tag(mark, tag, join(stack_.back().path, value));
+      stack_.back().key = value;
+    } else {
+      const std::string path = here();
+      if (!is_utf8(value, &bad)) fail(mark, path, "text in UTF-8", utf8_complaint(value, bad));
+      check_tag(mark, tag, path);
+    }
+    node_done();
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, tag, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, tag, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Frame {
+    bool is_map = false;
+    std::string path;
+    std::size_t index = 0;
+    bool want_key = true;
+    std::string key;
+  };
+
+  static std::string join(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+  }
+  // The key path of the node that starts now.
+  std::string here() const {
+    if (stack_.empty()) return "";
+    const Frame& f = stack_.back();
+    if (!f.is_map) return f.path + "[" + std::to_string(f.index) + "]";
+    return f.want_key ? f.path : join(f.path, f.key);
+  }
+  void node_done() {
+    if (stack_.empty()) return;
+    Frame& f = stack_.back();
+    if (!f.is_map) {
+      ++f.index;
+    } else {
+      if (f.want_key) {
+        f.want_key = false;
+      } else {
+        f.want_key = true;
+        f.key.clear();
+      }
+    }
+  }
+  void open(const YAML::Mark& mark, const std::string& tag, bool is_map) {
+    const std::string path = here();
+    check_tag(mark, tag, path);
+    if (!stack_.empty() && stack_.back().is_map && stack_.back().want_key) stack_.back().key = "?";  // a complex key
+    stack_.push_back(Frame{is_map, path, 0, true, ""});
+  }
+  void close() {
+    stack_.pop_back();
+    node_done();
+  }
+  void check_tag(const YAML::Mark& mark, const std::string& tag, const std::string& path) const {
+    // "?" is a plain node, "!" a quoted scalar or an unmarked collection: no tag was written.
+    if (tag.empty() || tag == "?" || tag == "!") return;
+    fail(mark, path, "a value without a YAML tag (kosmodyn reads no tags; write the value plainly)",
+         "the tag '" + escape_non_utf8(tag_text(tag)) + "'");
+  }
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& path, const std::string& expected,
+                         const std::string& got) const {
+    throw ScenarioError(format_error(file_, mark.line >= 0 ? mark.line + 1 : 1, path, expected, got));
+  }
+
+  const std::string& file_;
+  int documents_ = 0;
+  std::vector<Frame> stack_;
+};
+
+int line_of_offset(std::string_view text, std::size_t offset) {
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+}  // namespace
+
+bool is_utf8(std::string_view s, std::size_t* bad_offset) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = utf8_sequence_length(s, i);
+    if (n == 0) {
+      if (bad_offset) *bad_offset = i;
+      return false;
+    }
+    i += n;
+  }
+  return true;
+}
+
+std::string escape_non_utf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = utf8_sequence_length(s, i);
+    if (n == 0) {
+      out += hex_byte(static_cast<unsigned char>(s[i]));
+      ++i;
+    } else {
+      out.append(s.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
+}
+
+std::string read_scenario_file(const std::string& file_path) {
+  if (!is_utf8(file_path)) {
+    throw ScenarioError(escape_non_utf8(file_path) +
+                        ": expected a file name in UTF-8 (it is copied into summary.json), got bytes that are not UTF-8");
+  }
+  std::ifstream in(file_path, std::ios::binary);
+  if (!in) {
+    throw ScenarioError(file_path + ": expected a readable scenario file, got an error opening it (" +
+                        std::strerror(errno) + ")");
+  }
+  // Read at most one byte past the limit, so that a huge file is refused without reading it.
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(format_error(file_path, 1, "", "a scenario file of at most " +
+                                                           std::to_string(kMaxScenarioBytes >> 20) + " MiB",
+                                     "a larger file"));
+  }
+  return text;
+}
+
 Node Node::load_string(const std::string& text, const std::string& file_name) {
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(format_error(file_name, 1, "", "a scenario text of at most " +
+                                                           std::to_string(kMaxScenarioBytes >> 20) + " MiB",
+                                     std::to_string(text.size()) + " bytes"));
+  }
   auto ctx = std::make_shared<const Context>(Context{file_name});
   YAML::Node root;
   try {
+    {
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      TextChecker checker(file_name);
+      while (parser.HandleNextDocument(checker)) {
+      }
+    }
+    // Bytes outside every key and value (a comment) must be UTF-8 too.
+    if (std::size_t bad = 0; !is_utf8(text, &bad)) {
+      const std::size_t bol = text.rfind('\n', bad) == std::string::npos ? 0 : text.rfind('\n', bad) + 1;
+      const std::size_t eol = std::min(text.find('\n', bad), text.size());
+      throw ScenarioError(format_error(file_name, line_of_offset(text, bad), "", "text in UTF-8",
+                                       utf8_complaint(std::string_view(text).substr(bol, eol - bol), bad - bol)));
+    }
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(format_error(file_name, e.mark.line + 1, "", "valid YAML", e.msg));
@@ -112,16 +336,7 @@ Node Node::load_string(const std::string& text, const std::string& file_name) {
   return Node(ctx, root, "", 1);
 }
 
-Node Node::load_file(const std::string& file_path) {
-  std::ifstream in(file_path, std::ios::binary);
-  if (!in) {
-    throw ScenarioError(file_path + ": expected a readable scenario file, got an error opening it (" +
-                        std::strerror(errno) + ")");
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_string(ss.str(), file_path);
-}
+Node Node::load_file(const std::string& file_path) { return load_string(read_scenario_file(file_path), file_path); }
 
 std::string Node::path_text() const { return path_.empty() ? "(top level)" : path_; }
 

@@ -158,6 +158,22 @@ class Node {
   std::shared_ptr<const std::vector<std::string>> extra_known_;
 };
 
+/// The largest scenario text the loader reads. Shipped scenarios are a few kB; a file this
+/// large is a mistake (a data file passed by name), and parsing it would take seconds.
+inline constexpr std::size_t kMaxScenarioBytes = 4u << 20;  // 4 MiB
+
+/// Reads a scenario file's bytes for the loader. Throws ScenarioError when the file name is not
+/// UTF-8 (it is copied into summary.json), the file cannot be opened, or it is larger than
+/// kMaxScenarioBytes.
+std::string read_scenario_file(const std::string& file_path);
+
+/// True when `s` is well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
+/// When it is not and `bad_offset` is given, the offset of the first bad byte is stored there.
+bool is_utf8(std::string_view s, std::size_t* bad_offset = nullptr);
+
+/// `s` with every byte that is not part of well-formed UTF-8 written as \xNN (for messages).
+std::string escape_non_utf8(std::string_view s);
+
 /// Message helper: "FILE:LINE: PATH: expected <expected>, got <got>".
 std::string format_error(const std::string& file, int line, const std::string& path, const std::string& expected,
                          const std::string& got);
