@@ -1,4 +1,6 @@
 // kosmodyn run SCENARIO.yaml [--out DIR]
+#include <atomic>
+#include <csignal>
 #include <iostream>
 #include <memory>
 
@@ -10,6 +12,16 @@
 namespace kosmodyn::cli {
 
 namespace {
+// A signal handler can only reach a flag with static storage; the run loop polls it after each
+// output row (RunSettings::stop). The first SIGINT/SIGTERM asks the run to stop and write an
+// interrupted summary; a second one kills (the default action is restored).
+std::atomic<bool> g_run_stop{false};
+extern "C" void on_run_signal(int sig) {
+  g_run_stop.store(true);
+  std::signal(sig, SIG_DFL);
+}
+constexpr int kExitInterrupted = 130;  // 128 + SIGINT, as shells report it
+
 struct RunArgs {
   std::string scenario;
   std::string out_dir;
@@ -29,6 +41,9 @@ void add_run_command(CLI::App& app, Action& action) {
       scenario::RunSettings settings;
       settings.out_dir = args->out_dir.empty() ? scenario::default_out_dir(s.common) : args->out_dir;
       settings.progress = sim::stderr_is_terminal();
+      settings.stop = &g_run_stop;
+      std::signal(SIGINT, on_run_signal);
+      std::signal(SIGTERM, on_run_signal);
       const scenario::RunOutcome out = scenario::run_scenario(s, settings);
       // The report is a view of the files just written; it is also useful for a failed run
       // (partial results), and a failure to write it never changes the run's verdict.
@@ -39,6 +54,11 @@ void add_run_command(CLI::App& app, Action& action) {
         } catch (const std::exception& e) {
           std::cerr << "kosmodyn: warning: report not written: " << e.what() << "\n";
         }
+      }
+      if (out.interrupted) {
+        std::cerr << args->scenario << ": " << out.failure << "; summary marked interrupted (partial results in "
+                  << settings.out_dir << ")\n";
+        return kExitInterrupted;
       }
       if (!out.ok) {
         std::cerr << args->scenario << ": " << out.failure << " (partial results in " << settings.out_dir << ")\n";

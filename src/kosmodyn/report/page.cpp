@@ -6,6 +6,7 @@
 
 #include "kosmodyn/report/assets.hpp"
 #include "kosmodyn/report/timeseries.hpp"
+#include "kosmodyn/sim/atomic_file.hpp"
 
 namespace kosmodyn::report::page {
 
@@ -89,15 +90,12 @@ std::string start_page(std::string_view template_html, const std::string& title)
 }
 
 void write_text_file(const std::filesystem::path& file, const std::string& text) {
-  auto tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw InputError(tmp.string() + ": cannot write the report (is the folder writable?)");
-    f << text;
-    if (!f.flush()) throw InputError(tmp.string() + ": writing the report failed");
+  // Through "<file>.tmp" and rename; the temporary file is removed when writing fails.
+  try {
+    sim::write_file_atomically(file, text);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string(e.what()) + " (is the folder writable?)");
   }
-  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace kosmodyn::report::page

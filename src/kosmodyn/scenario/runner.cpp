@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "kosmodyn/sim/progress.hpp"
 #include "kosmodyn/sim/recorder.hpp"
@@ -14,10 +15,35 @@ namespace fs = std::filesystem;
 
 std::string default_out_dir(const CommonSpec& common) { return (fs::path("results") / common.name).string(); }
 
+const std::vector<std::string>& result_file_names() {
+  static const std::vector<std::string> names{"summary.json", "timeseries.csv", "report.html"};
+  return names;
+}
+
 namespace {
 
 // The loop's own failures already read "t = ... s: what"; ours are made to read the same.
 std::string timed(double t, const std::string& what) { return "t = " + sim::format_double(t) + " s: " + what; }
+
+constexpr const char* kInterrupted = "interrupted (SIGINT or SIGTERM)";
+
+// Stops the run after the row just written (it comes after the recorder in the observer list):
+// it throws the loop's own failure once, and the loop then writes its Final row and returns.
+class StopCheck final : public sim::Observer {
+ public:
+  explicit StopCheck(const std::atomic<bool>& flag) : flag_(flag) {}
+  void observe(double t, const sim::Vector&, sim::OutputReason) override {
+    if (!fired_ && flag_.load(std::memory_order_relaxed)) {
+      fired_ = true;
+      throw sim::IntegrationError(t, kInterrupted);
+    }
+  }
+  bool fired() const { return fired_; }
+
+ private:
+  const std::atomic<bool>& flag_;
+  bool fired_ = false;
+};
 
 }  // namespace
 
@@ -80,6 +106,14 @@ RunOutcome run_scenario(LoadedScenario& scenario, const RunSettings& settings) {
   std::error_code ec;
   fs::create_directories(settings.out_dir, ec);
   if (ec) throw std::runtime_error("cannot create output directory " + settings.out_dir + ": " + ec.message());
+  // The folder must never show an earlier run's verdict beside this run's partial files.
+  for (const std::string& name : result_file_names()) {
+    const fs::path p = fs::path(settings.out_dir) / name;
+    for (const fs::path& q : {p, fs::path(p.string() + ".tmp")}) {
+      fs::remove(q, ec);
+      if (ec) throw std::runtime_error("cannot remove the earlier result " + q.string() + ": " + ec.message());
+    }
+  }
 
   RunOutcome out;
   out.csv_path = (fs::path(settings.out_dir) / "timeseries.csv").string();
@@ -89,6 +123,8 @@ RunOutcome run_scenario(LoadedScenario& scenario, const RunSettings& settings) {
   sim::ProgressBar progress(options.t0_s, options.t_final_s, settings.progress);
   std::vector<sim::Observer*> observers{&recorder};
   if (settings.progress) observers.push_back(&progress);
+  std::optional<StopCheck> stop;
+  if (settings.stop) observers.push_back(&stop.emplace(*settings.stop));
   JobRun run = run_job(
       scenario, observers,
       [&] {
@@ -97,6 +133,8 @@ RunOutcome run_scenario(LoadedScenario& scenario, const RunSettings& settings) {
       },
       [&] { return recorder.rows(); });
   out.summary = std::move(run.summary);
+  out.interrupted = stop && stop->fired();
+  if (out.interrupted) out.summary["run"]["interrupted"] = true;
   sim::write_summary(out.summary, out.summary_path);
   out.ok = run.result.ok;
   out.t_end_s = run.result.t_end_s;

@@ -1,6 +1,7 @@
 #include "kosmodyn/sim/montecarlo.hpp"
 
 #include "kosmodyn/math/statistics.hpp"
+#include "kosmodyn/sim/atomic_file.hpp"
 
 #include <cstdio>
 #include <Random123/philox.h>
@@ -195,14 +196,7 @@ std::vector<nlohmann::json> read_run_rows(const std::string& path, bool truncate
 namespace {
 
 void write_file(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) throw std::runtime_error("cannot write " + tmp.string());
-    o << text;
-    if (!o) throw std::runtime_error("write failed: " + tmp.string());
-  }
-  fs::rename(tmp, p);  // atomic replace: a reader never sees half a manifest
+  write_file_atomically(p, text);  // atomic replace: a reader never sees half a manifest
 }
 
 std::string csv_cell(const nlohmann::json& v) {

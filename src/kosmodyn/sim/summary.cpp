@@ -1,5 +1,7 @@
 #include "kosmodyn/sim/summary.hpp"
 
+#include "kosmodyn/sim/atomic_file.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -107,11 +109,8 @@ nlohmann::json make_summary(const SummaryInputs& in) {
 
 void write_summary(const nlohmann::json& summary, const std::string& path) {
   if (!all_numbers_finite(summary)) throw std::domain_error("summary.json would contain a non-finite number");
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << summary.dump(2) << '\n';
-  out.flush();
-  if (!out) throw std::runtime_error("write error on " + path);
+  // Through a temporary file: a full disk or an interruption never leaves half a summary.
+  write_file_atomically(path, summary.dump(2) + "\n");
 }
 
 }  // namespace kosmodyn::sim
