@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 
 namespace kosmodyn::cli {
@@ -18,7 +19,7 @@ void add_disturbances_command(CLI::App& app, Action& action) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("disturbances", "Print the disturbance-torque breakdown along one orbit (book §2.8.4)");
   cmd->add_option("scenario", args->scenario, "Scenario file of kind orbit_attitude (YAML)")->required();
-  cmd->add_option("--samples", args->samples, "Samples along the orbit")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--samples", args->samples, "Samples along the orbit")->check(integer_in(1, 1000000));
   cmd->callback([args, &action] {
     action = [args] {
       std::cout << scenario::survey_scenario_file(args->scenario, args->samples).text;

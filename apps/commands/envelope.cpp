@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "kosmodyn/control/momentum_envelope.hpp"
 #include "kosmodyn/report/envelope_figure.hpp"
 #include "kosmodyn/scenario/node.hpp"
@@ -244,11 +245,15 @@ void add_envelope_command(CLI::App& app, Action& action) {
   for (const auto& s : control::named_axis_set_names()) sets += (sets.empty() ? "" : ", ") + s;
   cmd->add_option("target", a->target, "A named axis set (" + sets + ") or a spacecraft scenario file (YAML)")->required();
   cmd->add_option("--h-max", a->h_max_Nms, "Named set: momentum limit per wheel [N m s], one value or one per wheel (comma-separated)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(finite_number());
   cmd->add_option("--m-max", a->m_max_Nm, "Named set: torque limit per wheel [N m] for the torque envelope, one or one per wheel")
-      ->delimiter(',');
-  cmd->add_option("--alpha", a->alpha_deg, "pyramid4/cone5/cone6: cone half-angle [deg] (default arctan sqrt 2 = 54.7356)");
-  cmd->add_option("--beta1", a->beta1_deg, "pyramid4/cone5/cone6: azimuth of the first wheel [deg] (default 45 for pyramid4, 0 for cones)");
+      ->delimiter(',')
+      ->check(finite_number());
+  cmd->add_option("--alpha", a->alpha_deg, "pyramid4/cone5/cone6: cone half-angle [deg] (default arctan sqrt 2 = 54.7356)")
+      ->check(finite_number());
+  cmd->add_option("--beta1", a->beta1_deg, "pyramid4/cone5/cone6: azimuth of the first wheel [deg] (default 45 for pyramid4, 0 for cones)")
+      ->check(finite_number());
   cmd->add_option("--cone-axis", a->cone_axis, "pyramid4/cone5/cone6: body axis of the cone, x (default), y or z");
   cmd->add_option("--failed", a->failed, "Wheels taken as failed (limit 0): names or 1-based numbers, comma-separated")->delimiter(',');
   cmd->add_option("--out", a->out_dir, "Output directory (default: results/envelope_<set> or results/<scenario file stem>)");

@@ -8,8 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 
+#include "kosmodyn/scenario/dispersion.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+#include "options.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
 
 namespace kosmodyn::cli {
@@ -40,6 +43,11 @@ int run_montecarlo(const MonteCarloArgs& a) {
     if (a.runs > 0) c.mc.runs = a.runs;
     if (a.seed >= 0) c.mc.seed = a.seed;
     const std::string out = a.out.empty() ? "results/" + c.common.name + "_montecarlo" : a.out;
+    if (a.rerun >= c.mc.runs) {
+      std::cerr << "kosmodyn montecarlo: --rerun: expected a run index in [0, " << c.mc.runs - 1 << "] (the campaign has "
+                << c.mc.runs << " runs), got " << a.rerun << "\n";
+      return 2;
+    }
     if (a.rerun >= 0) {
       // One run with its full time series, the same draws as in the campaign.
       const auto i = static_cast<std::size_t>(a.rerun);
@@ -94,12 +102,14 @@ void add_montecarlo_command(CLI::App& app) {
   auto args = std::make_shared<MonteCarloArgs>();
   CLI::App* cmd = app.add_subcommand("montecarlo", "Monte Carlo campaign of a tether_spatial scenario (docs/montecarlo.md)");
   cmd->add_option("scenario", args->scenario, "Scenario file (kind tether_spatial, with a montecarlo section)")->required();
-  cmd->add_option("--runs", args->runs, "Number of runs (default: the file's montecarlo.runs)")->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", args->threads, "Worker threads")->check(CLI::Range(1u, 256u));
-  cmd->add_option("--seed", args->seed, "Campaign seed (default: the file's montecarlo.seed)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--runs", args->runs, "Number of runs (default: the file's montecarlo.runs)")->check(integer_in(1, scenario::kMaxCampaignRuns));
+  cmd->add_option("--threads", args->threads, "Worker threads")->check(integer_in(1, 256));
+  cmd->add_option("--seed", args->seed, "Campaign seed (default: the file's montecarlo.seed)")
+      ->check(integer_in(0, std::numeric_limits<long long>::max()));
   cmd->add_option("--out", args->out, "Output directory (default: results/<name>_montecarlo)");
   cmd->add_flag("--resume", args->resume, "Continue an interrupted campaign in --out");
-  cmd->add_option("--rerun", args->rerun, "Reproduce run I with its full time series")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--rerun", args->rerun, "Reproduce run I with its full time series")
+      ->check(integer_in(0, scenario::kMaxCampaignRuns - 1));
   cmd->callback([args]() {
     const int rc = run_montecarlo(*args);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -1,5 +1,6 @@
 // `kosmodyn report RUN_DIR`: a thin face over kosmodyn::report::write_report.
 #include "report.hpp"
+#include "options.hpp"
 
 #include <iostream>
 #include <memory>
@@ -29,10 +30,10 @@ void add_report_command(CLI::App& app) {
   cmd->add_option("--max-points", args->options.max_plot_points,
                   "rows per plot above which long series are thinned (minima, maxima and events kept)")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{100}, std::size_t{10000000}));
+      ->check(kosmodyn::cli::integer_in(100, 10000000));
   cmd->add_option("--frames", args->options.max_frames, "at most this many playback frames")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{2}, std::size_t{1000000}));
+      ->check(kosmodyn::cli::integer_in(2, 1000000));
   cmd->callback([args] {
     try {
       const auto written = kosmodyn::report::write_folder_report(args->run_dir, args->options);

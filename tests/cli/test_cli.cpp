@@ -281,3 +281,103 @@ TEST_F(Cli, WheelStabilisesTheIntermediateAxis) {
   EXPECT_GT(lo, 0.19);
   EXPECT_LT(hi, 0.21);
 }
+
+// ---- results folders that never lie (issue 19) ------------------------------------------
+
+TEST_F(Cli, RunRemovesTheEarlierResultsFirst) {
+  const std::string file = write("small.yaml", kSmall);
+  fs::create_directories(dir_ / "o");
+  std::ofstream(dir_ / "o" / "summary.json") << "{\"run\": {\"ok\": true}, \"scenario\": \"another\"}\n";
+  std::ofstream(dir_ / "o" / "report.html") << "<html>an earlier run</html>\n";
+  std::ofstream(dir_ / "o" / "report.html.tmp") << "half";
+  std::ofstream(dir_ / "o" / "notes.txt") << "mine";
+  const Result r = run("run --no-report '" + file + "' --out o");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "report.html"));  // not this run's: gone
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "report.html.tmp"));
+  EXPECT_TRUE(fs::exists(dir_ / "o" / "notes.txt"));  // not a result file: kept
+  const auto s = nlohmann::json::parse(slurp(dir_ / "o" / "summary.json"));
+  EXPECT_EQ(s["scenario"]["name"], "small") << s.dump();
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "summary.json.tmp"));
+}
+
+TEST_F(Cli, FailedRerunLeavesNoEarlierReport) {
+  const std::string good = write("small.yaml", kSmall);
+  ASSERT_EQ(run("run --no-report '" + good + "' --out o").code, 0);
+  // The earlier successful run's report (written here, so that the test does not depend on
+  // a build with the plotting library).
+  std::ofstream(dir_ / "o" / "report.html") << "<html>the earlier, successful run</html>\n";
+  // A rerun into the same folder that diverges: the folder holds its own partial results
+  // and a failed summary, never the earlier successful report beside them.
+  const std::string bad = write("diverge.yaml",
+                                "name: small\nkind: rigid_body\n"
+                                "integrator: {method: rk4, fixed_step: 10 s}\n"
+                                "run: {t_final: 100000 s, output_interval: 10 s}\n"
+                                "body: {principal_moments: [100, 150, 200]}\n"
+                                "initial_rate: [1, 50, 1]\n");
+  EXPECT_EQ(run("run --no-report '" + bad + "' --out o").code, 3);
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "report.html"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "o" / "summary.json"))["run"]["ok"], false);
+}
+
+TEST_F(Cli, SigintWritesAnInterruptedSummaryAndExits130) {
+  // Long enough to be running when the signal comes (stopped after a fraction of a second).
+  const std::string file = write("long.yaml",
+                                 "name: long\nkind: rigid_body\n"
+                                 "integrator: {method: dopri5, rtol: 1e-12, atol: 1e-14}\n"
+                                 "run: {t_final: 1e7 s, output_interval: 0.2 s}\n"
+                                 "body: {principal_moments: [100 kg m^2, 150 kg m^2, 200 kg m^2]}\n"
+                                 "initial_rate: [0.01, 0.2, 0.01]\n");
+  for (const std::string sig : {"INT", "TERM"}) {
+    const fs::path out = dir_ / ("o_" + sig);
+    const std::string script = "cd '" + dir_.string() + "' && ('" + std::string(KOSMODYN_BINARY) + "' run '" + file +
+                               "' --out '" + out.string() + "' </dev/null >/dev/null 2>'" + dir_.string() +
+                               "/err.txt' & pid=$!; i=0; while [ ! -s '" + out.string() +
+                               "/timeseries.csv' ] && [ $i -lt 600 ]; do sleep 0.05; i=$((i+1)); done; sleep 0.2; kill -" +
+                               sig + " $pid; wait $pid; exit $?)";
+    write("interrupt.sh", script + "\n");
+    const int status = std::system(("sh '" + (dir_ / "interrupt.sh").string() + "'").c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130) << sig << ": " << slurp(dir_ / "err.txt");
+    const std::string err = slurp(dir_ / "err.txt");
+    EXPECT_NE(err.find("interrupted (SIGINT or SIGTERM); summary marked interrupted"), std::string::npos) << err;
+    const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(s["run"]["ok"], false);
+    EXPECT_EQ(s["run"]["interrupted"], true);
+    // The summary counts the rows that are in the file, and the last row is whole.
+    const std::string csv = slurp(out / "timeseries.csv");
+    ASSERT_FALSE(csv.empty());
+    EXPECT_EQ(csv.back(), '\n');
+    const auto lines = static_cast<long long>(std::count(csv.begin(), csv.end(), '\n'));
+    EXPECT_EQ(s["run"]["output_rows"].get<long long>() + 1, lines) << s["run"].dump();
+  }
+}
+
+TEST_F(Cli, NumericOptionsAreRangeCheckedWithoutOverflow) {
+  // CLI11's conversion saturates (2^63-1 passed as a huge positive count); the text is read.
+  const std::string mc = source("scenarios/examples/intermediate_axis_flip.yaml");
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases{
+      {"montecarlo x.yaml --runs 99999999999999999999", "--runs: expected an integer in [1, 1000000], got 99999999999999999999"},
+      {"montecarlo x.yaml --runs 2000000000", "--runs: expected an integer in [1, 1000000], got 2000000000"},
+      {"montecarlo x.yaml --runs 0", "--runs: expected an integer in [1, 1000000], got 0"},
+      {"montecarlo x.yaml --runs 1.5", "--runs: expected an integer in [1, 1000000], got '1.5'"},
+      {"montecarlo x.yaml --threads 0", "--threads: expected an integer in [1, 256], got 0"},
+      {"montecarlo x.yaml --seed -1", "--seed: expected an integer in [0, 9223372036854775807], got -1"},
+      {"montecarlo x.yaml --seed 99999999999999999999", "--seed: expected an integer in [0, 9223372036854775807], got 99999999999999999999"},
+      {"montecarlo x.yaml --rerun 18446744073709551616", "--rerun: expected an integer in [0, 999999], got 18446744073709551616"},
+      {"disturbances x.yaml --samples 4294967297", "--samples: expected an integer in [1, 1000000], got 4294967297"},
+      {"report . --frames 18446744073709551617", "--frames: expected an integer in [2, 1000000], got 18446744073709551617"},
+      {"envelope pyramid4 --h-max 1 --beta1 nan", "--beta1: expected a finite number, got 'nan'"},
+      {"envelope pyramid4 --h-max inf", "--h-max: expected a finite number, got 'inf'"},
+  };
+  for (const auto& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
+    EXPECT_TRUE(one_line(r.err)) << c.args << ": [" << r.err << "]";
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+  }
+  (void)mc;
+}

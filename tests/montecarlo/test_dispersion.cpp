@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "kosmodyn/scenario/dispersion.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 
 using namespace kosmodyn;
@@ -99,4 +100,17 @@ TEST(Dispersion, RunsTrackTheUndispersedProgram) {
   EXPECT_NE(spec.hub.inertia_kgm2.z(), c.spec.hub.inertia_kgm2.z());
   const auto from_dispersed = *scenario::compile_tether_spatial(spec).program;
   EXPECT_NE(from_dispersed.schedule().t_end_s, planned.schedule().t_end_s);
+}
+
+TEST(Dispersion, RunCountHasAnUpperBound) {
+  // 2e9 runs would allocate one row each until bad_alloc: refused at load with the key.
+  const auto node = scenario::Node::load_string("montecarlo:\n  runs: 2000000000\n", "m.yaml").child("montecarlo");
+  try {
+    scenario::read_montecarlo(node, {});
+    ADD_FAILURE() << "no error";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), "m.yaml:2: montecarlo.runs: expected an integer in [1, 1e+06], got \"2000000000\"");
+  }
+  const auto ok = scenario::Node::load_string("montecarlo:\n  runs: 1000000\n", "m.yaml").child("montecarlo");
+  EXPECT_EQ(scenario::read_montecarlo(ok, {}).runs, scenario::kMaxCampaignRuns);
 }

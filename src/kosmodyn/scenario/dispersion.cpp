@@ -23,7 +23,7 @@ MonteCarloSpec read_montecarlo(const Node& node, const std::vector<DispersiblePa
   node.require_map("keys of the montecarlo section");
   node.reject_unknown_keys({"runs", "seed", "dispersions"});
   MonteCarloSpec mc;
-  mc.runs = node.integer_or("runs", 100, Range::at_least(1));
+  mc.runs = node.integer_or("runs", 100, Range::closed(1, static_cast<double>(kMaxCampaignRuns)));
   mc.seed = node.integer_or("seed", 1, Range::non_negative());
   std::vector<std::string> names;
   for (const auto& p : parameters) names.push_back(p.name);

@@ -40,6 +40,11 @@ struct DispersionSpec {
   std::string where;  ///< "FILE:LINE: montecarlo.dispersions[i]" for messages
 };
 
+/// The most runs a campaign may have (montecarlo.runs and `kosmodyn montecarlo --runs`): the
+/// campaign keeps one row per run in memory, and a million runs of seconds each is already
+/// weeks of CPU time; more is a typing mistake, refused before anything is allocated.
+inline constexpr long long kMaxCampaignRuns = 1'000'000;
+
 struct MonteCarloSpec {
   long long runs = 100;
   long long seed = 1;
