@@ -30,6 +30,6 @@ TEST(Reference, DocumentsEveryTableOfAKind) {
   EXPECT_NE(md.find("## Kind `oscillator`"), std::string::npos);
   // A row: key, type, unit, range, default, description, all from the table.
   EXPECT_NE(md.find("| `omega` | angular rate | `rad/s` | > 0 | required | Natural frequency |"), std::string::npos);
-  EXPECT_NE(md.find("| `rtol` | number |  | > 0 | 1e-09 | Relative tolerance (adaptive methods) |"), std::string::npos);
+  EXPECT_NE(md.find("| `rtol` | number |  | in [1e-14, 0.1] | 1e-09 | Relative tolerance (adaptive methods) |"), std::string::npos);
   EXPECT_NE(md.find("| `rpm` | 0.10471975511965977 rad/s | an angular rate | revolution per minute |"), std::string::npos);
 }

@@ -82,7 +82,7 @@ TEST(Registry, CommonKeyErrors) {
   EXPECT_EQ(load_error(replace(kGood, "fixed_step: 1 ms", "fixed_step: 1 mm")),
             "s.yaml:4: integrator.fixed_step: expected a time (s, min, h, day), got \"1 mm\" (a length)");
   EXPECT_EQ(load_error(replace(kGood, "fixed_step: 1 ms", "fixed_step: 1 ms, rtol: -1")),
-            "s.yaml:4: integrator.rtol: expected a number > 0, got \"-1\"");
+            "s.yaml:4: integrator.rtol: expected a number in [1e-14, 0.1], got \"-1\"");
   EXPECT_EQ(load_error(replace(kGood, "  t_final: 2 s\n", "")), "s.yaml:5: run.t_final: expected a time (s, min, h, day), got nothing (key missing)");
   EXPECT_EQ(load_error(replace(kGood, "  t_final: 2 s", "  t_final: 0")), "s.yaml:6: run.t_final: expected a time > 0 s, got \"0\"");
   EXPECT_EQ(load_error(replace(kGood, "run:\n  t_final: 2 s\n  output_interval: 100 ms\n", "")),
@@ -129,6 +129,87 @@ TEST(Registry, AModelConstructorRefusalIsStillOneScenarioLine) {
     ks::load_scenario_text(text, "s.yaml", r);
     ADD_FAILURE() << "no exception";
   } catch (const ks::ScenarioError& e) {
+    // No name in the message is a key of the file: the top level is all that can be said.
     EXPECT_EQ(std::string(e.what()), "s.yaml:1: (top level): expected a consistent picky scenario, got PickyModel: omega must be rational");
   }
+}
+
+// ---- integrator ranges and the step budget (issue 19): check refuses what run would ----------
+
+TEST(Registry, EveryIntegratorSettingHasARange) {
+  const auto integ = [](const std::string& keys) {
+    return load_error(replace(kGood, "integrator: {method: rk4, fixed_step: 1 ms}", "integrator: {" + keys + "}"));
+  };
+  EXPECT_EQ(integ("method: dopri5, max_step: 1e-300"),
+            "s.yaml:4: integrator.max_step: expected a time >= 1e-09 s, got \"1e-300\"");
+  EXPECT_EQ(integ("method: dopri5, rtol: 1e308"), "s.yaml:4: integrator.rtol: expected a number in [1e-14, 0.1], got \"1e308\"");
+  EXPECT_EQ(integ("method: dopri5, atol: 1e308"), "s.yaml:4: integrator.atol: expected a number in [1e-20, 1], got \"1e308\"");
+  EXPECT_EQ(integ("method: dopri5, rtol: 1e-300"), "s.yaml:4: integrator.rtol: expected a number in [1e-14, 0.1], got \"1e-300\"");
+  EXPECT_EQ(integ("method: dopri5, atol: 1e-300"), "s.yaml:4: integrator.atol: expected a number in [1e-20, 1], got \"1e-300\"");
+  EXPECT_EQ(integ("method: rk4, fixed_step: 1e-300"), "s.yaml:4: integrator.fixed_step: expected a time >= 1e-09 s, got \"1e-300\"");
+  EXPECT_EQ(integ("method: rk4, max_steps: 0"), "s.yaml:4: integrator.max_steps: expected an integer in [1, 1e+10], got \"0\"");
+  EXPECT_EQ(integ("method: dopri5, rtol: 1e-12, atol: 1e-14, max_step: 1 s"), "(no error)");
+}
+
+TEST(Registry, StepBudgetIsCheckedAtLoad) {
+  const auto integ = [](const std::string& keys, const std::string& t_final = "2 s") {
+    std::string text = replace(kGood, "integrator: {method: rk4, fixed_step: 1 ms}", "integrator: {" + keys + "}");
+    if (t_final != "2 s") text = replace(text, "output_interval: 100 ms", "output_interval: 100 s");
+    return load_error(replace(text, "t_final: 2 s", "t_final: " + t_final));
+  };
+  EXPECT_EQ(integ("method: rk4, fixed_step: 1e-9, max_steps: 1000000"),
+            "s.yaml:4: integrator.fixed_step: expected a step of at least t_final / max_steps = 2e-06 s "
+            "(integrator.max_steps = 1000000), got 1e-09 s, 2000000000 steps for t_final 2 s");
+  EXPECT_EQ(integ("method: rk4", "1e9 s"),
+            "s.yaml:4: integrator: expected a step of at least t_final / max_steps = 10 s (integrator.max_steps = "
+            "100000000), got 0.01 s (the default), 100000000000 steps for t_final 1e+09 s");
+  EXPECT_EQ(integ("method: dopri5, max_step: 1 ms, max_steps: 1000"),
+            "s.yaml:4: integrator.max_step: expected a step of at least t_final / max_steps = 0.002 s "
+            "(integrator.max_steps = 1000), got 0.001 s, 2000 steps for t_final 2 s");
+  EXPECT_EQ(integ("method: rk4, fixed_step: 1 ms, max_steps: 2000"), "(no error)");
+  const auto s = ks::load_scenario_text(replace(kGood, "fixed_step: 1 ms", "fixed_step: 1 ms, max_steps: 5000"), "s.yaml",
+                                        kosmodyn::test::test_registry());
+  EXPECT_EQ(s.job->run_options().integrator.max_steps, 5000);
+}
+
+TEST(Registry, RowCountMessageDoesNotOverflow) {
+  const std::string msg = load_error(replace(replace(kGood, "t_final: 2 s", "t_final: 1e300 s"), "fixed_step: 1 ms", "fixed_step: 1e290 s"));
+  EXPECT_EQ(msg, "s.yaml:7: run.output_interval: expected at most 1e8 output rows (t_final / output_interval), got 1e+301 rows");
+}
+
+TEST(Registry, AModelConstructorRefusalNamesTheKeyItIsAbout) {
+  // Model messages name their parameter in their own words; the loader finds it in the file.
+  const ks::Node root = ks::Node::load_string(
+      "name: x\nkind: k\nhub:\n  mass: 1 kg\n  inertia: [1, 2, 3]\nmodel:\n  hub_radius: 2 m\n  satellite_mass: 0 kg\n"
+      "satellites:\n  count: 3\n  overrides:\n    - {index: 1}\n    - {index: 2, mass: 0}\n",
+      "m.yaml");
+  const auto msg = [&](const std::string& model_message) {
+    try {
+      ks::throw_model_error(root, "a consistent k scenario", model_message);
+    } catch (const ks::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(msg("hub.inertia: expected positive moments"),
+            "m.yaml:5: hub.inertia: expected a consistent k scenario, got hub.inertia: expected positive moments");
+  EXPECT_EQ(msg("tether_planar: satellite_mass (m) must be a finite positive number, got 0"),
+            "m.yaml:8: model.satellite_mass: expected a consistent k scenario, got tether_planar: satellite_mass (m) must be "
+            "a finite positive number, got 0");
+  EXPECT_EQ(msg("satellites.overrides[1].mass: expected > 0 kg"),
+            "m.yaml:13: satellites.overrides[1].mass: expected a consistent k scenario, got satellites.overrides[1].mass: "
+            "expected > 0 kg");
+  // The longest part that is in the file: satellites[0] is the model's numbering, not a key.
+  EXPECT_EQ(msg("satellites[0].stiffness: expected C = ES > 0 N"),
+            "m.yaml:9: satellites: expected a consistent k scenario, got satellites[0].stiffness: expected C = ES > 0 N");
+  // A component named in quotes: the list element with that name, at the key that follows.
+  const ks::Node wheels = ks::Node::load_string("name: x\nrotors:\n  - name: a\n    axis: [1, 0, 0]\n  - name: wheel_y\n    axis: [0, 1e308, 0]\n", "w.yaml");
+  try {
+    ks::throw_model_error(wheels, "a consistent k scenario", "reaction wheel 'wheel_y': axis must be a finite non-zero vector");
+  } catch (const ks::ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()), "w.yaml:6: rotors[1].axis: expected a consistent k scenario, got reaction wheel 'wheel_y': axis "
+                                     "must be a finite non-zero vector");
+  }
+  // A plain word inside the sentence is not taken for a key ("the run ends ..." is not run:).
+  EXPECT_EQ(msg("the name of the hub is wrong"), "m.yaml:1: (top level): expected a consistent k scenario, got the name of the hub is wrong");
 }

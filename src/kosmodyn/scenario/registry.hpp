@@ -60,6 +60,7 @@ struct IntegratorSpec {
   std::string method;
   double rtol = 0, atol = 0, fixed_step_s = 0;
   std::optional<double> max_step_s;
+  long long max_steps = 100'000'000;  ///< step budget (sim::IntegratorOptions::max_steps)
 };
 struct RunSpec {
   double t_final_s = 0;
@@ -140,6 +141,14 @@ struct LoadedScenario {
   CommonSpec common;
   std::unique_ptr<Job> job;
 };
+
+/// A model constructor refused a value the tables let through (std::invalid_argument or
+/// std::domain_error, `model_message`): throws the ScenarioError for it at the key it is about.
+/// Model messages name their parameter ("hub.inertia: ...", "satellite_mass (m) must be ...");
+/// the key is the first such name that is a key path of the file, directly or inside one of its
+/// top-level sections (the longest part of it that is in the file). Only when no name matches
+/// is it reported at the top level.
+[[noreturn]] void throw_model_error(const Node& root, const std::string& expected, const std::string& model_message);
 
 /// Reads, checks and builds a scenario. Throws ScenarioError (one line) for any bad input.
 LoadedScenario load_scenario_text(const std::string& text, const std::string& file_name, const Registry& registry);

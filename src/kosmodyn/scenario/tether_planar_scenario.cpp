@@ -329,6 +329,7 @@ std::string designed_scenario_yaml(const TetherPlanarJob& job, const sim::Design
   y << "integrator:\n  method: " << c.integrator.method << "\n  rtol: " << format_number(c.integrator.rtol)
     << "\n  atol: " << format_number(c.integrator.atol) << "\n  fixed_step: " << q(c.integrator.fixed_step_s, "s") << "\n";
   if (c.integrator.max_step_s) y << "  max_step: " << q(*c.integrator.max_step_s, "s") << "\n";
+  if (c.integrator.max_steps != IntegratorSpec{}.max_steps) y << "  max_steps: " << c.integrator.max_steps << "\n";
   y << "run:\n  t_final: " << q(c.run.t_final_s, "s") << "\n  output_interval: " << q(c.run.output_interval_s, "s") << "\n";
   y << "model:\n  satellites: " << k.model.satellite_count << "\n  hub_inertia: " << q(k.model.hub_inertia_kgm2, "kg m^2")
     << "\n  hub_radius: " << q(k.model.hub_radius_m, "m") << "\n  satellite_mass: " << q(k.model.satellite_mass_kg, "kg") << "\n";

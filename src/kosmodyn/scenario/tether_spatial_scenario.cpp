@@ -435,7 +435,13 @@ KindInfo tether_spatial_kind() {
             try {
               return std::make_unique<TetherSpatialJob>(compile_tether_spatial(spec), common);
             } catch (const std::invalid_argument& e) {
-              root.fail("a physical tether_spatial scenario", e.what());
+              // The bodies at separation depend on separation.l0, hub.radius and satellites.size;
+              // the separation section is where the initial gap is set.
+              const std::string m = e.what();
+              if (m.rfind("initial conditions:", 0) == 0)
+                for (const char* key : {"separation", "satellites"})
+                  if (const auto s = root.find(key)) s->fail("a physical tether_spatial scenario", m);
+              throw_model_error(root, "a physical tether_spatial scenario", m);
             }
           }};
 }
@@ -544,11 +550,8 @@ nlohmann::json apply_dispersions(const MonteCarloSpec& mc, std::uint64_t index, 
 TetherSpatialCampaign load_tether_spatial_campaign(const std::string& file_path) {
   TetherSpatialCampaign c;
   c.file = file_path;
-  std::ifstream in(file_path, std::ios::binary);
-  if (!in) throw ScenarioError(file_path + ":0: (top level): expected a readable scenario file, got nothing");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
+  // The same reading as every scenario: a UTF-8 file name, the size limit, a clear message.
+  const std::string text = read_scenario_file(file_path);
   c.sha256 = sha256_hex(text);
   const Node root = Node::load_string(text, file_path);
   const std::vector<std::string> common_keys = {"name", "description", "kind", "integrator", "run"};
@@ -562,7 +565,7 @@ TetherSpatialCampaign load_tether_spatial_campaign(const std::string& file_path)
     // The undispersed case must be valid; its program is the one every run tracks.
     c.nominal_program = compile_tether_spatial(c.spec).program;
   } catch (const std::invalid_argument& e) {
-    root.fail("a physical tether_spatial scenario", e.what());
+    throw_model_error(root, "a physical tether_spatial scenario", e.what());
   }
   return c;
 }

@@ -23,6 +23,10 @@ constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
 
 /// "initial conditions: <who> overlap at separation (gap -0.12 m)".
 std::string format_gap(const std::string& who, double gap_m) {
+  // A NaN gap comes from non-finite positions (sizes or lengths too large to add up).
+  if (std::isnan(gap_m))
+    return "initial conditions: the gap between the bodies of " + who +
+           " at separation is not computable (a size, radius or length is too large)";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.3g m", gap_m);
   return "initial conditions: the bodies of " + who + " overlap at separation (gap " + buf +
