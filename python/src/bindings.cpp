@@ -54,12 +54,26 @@ py::object json_to_py(const nlohmann::json& j) {
   }
 }
 
+// The UTF-8 text of a Python str; a lone surrogate (which has no UTF-8 form) is bad input,
+// refused with kosmodyn's message instead of pybind11's "Unable to cast".
+std::string utf8_of(const py::handle& s, const char* what) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(s.ptr(), &size);
+  if (data == nullptr) {
+    PyErr_Clear();
+    throw py::value_error(std::string("kosmodyn: ") + what +
+                          " must be text that UTF-8 can hold, got a string with a lone surrogate: " +
+                          py::repr(s).cast<std::string>());
+  }
+  return std::string(data, static_cast<std::size_t>(size));
+}
+
 // A Python value as a YAML node: str stays a string (so "100 s" carries its unit), numbers
 // are written so that they read back as the same double, lists and dicts nest.
 YAML::Node py_to_yaml(const py::handle& v) {
   if (v.is_none()) return YAML::Node(YAML::NodeType::Null);
   if (py::isinstance<py::bool_>(v)) return YAML::Node(v.cast<bool>() ? "true" : "false");
-  if (py::isinstance<py::str>(v)) return YAML::Node(v.cast<std::string>());
+  if (py::isinstance<py::str>(v)) return YAML::Node(utf8_of(v, "a scenario value"));
   if (py::isinstance<py::int_>(v)) return YAML::Node(py::str(v).cast<std::string>());
   if (py::isinstance<py::float_>(v)) {
     const double d = v.cast<double>();
@@ -68,7 +82,7 @@ YAML::Node py_to_yaml(const py::handle& v) {
   }
   if (py::isinstance<py::dict>(v)) {
     YAML::Node m(YAML::NodeType::Map);
-    for (auto item : v.cast<py::dict>()) m[py::str(item.first).cast<std::string>()] = py_to_yaml(item.second);
+    for (auto item : v.cast<py::dict>()) m[utf8_of(py::str(item.first), "a scenario key")] = py_to_yaml(item.second);
     return m;
   }
   if (py::hasattr(v, "tolist") && !py::isinstance<py::str>(v)) return py_to_yaml(v.attr("tolist")());  // numpy
@@ -254,13 +268,17 @@ PYBIND11_MODULE(_kosmodyn, m) {
   m.def("builtin_registry", &default_registry, "The registry of the built-in scenario kinds.");
 
   py::class_<ScenarioHandle>(m, "_Scenario")
-      .def(py::init<std::string, std::string, RegistryPtr>(), py::arg("text"), py::arg("file"), py::arg("registry") = nullptr)
+      .def(py::init([](const py::str& text, const py::str& file, RegistryPtr registry) {
+             return ScenarioHandle(utf8_of(text, "a scenario text"), utf8_of(file, "a file name"), std::move(registry));
+           }),
+           py::arg("text"), py::arg("file"), py::arg("registry") = nullptr)
       .def_static(
           "from_file",
           [](const std::string& path, RegistryPtr registry) { return ScenarioHandle(read_file(path), path, std::move(registry)); },
           py::arg("path"), py::arg("registry") = nullptr)
-      .def("set", &ScenarioHandle::set, py::arg("path"), py::arg("value"))
-      .def("get", &ScenarioHandle::get, py::arg("path"))
+      .def("set", [](ScenarioHandle& s, const py::str& path, const py::handle& value) { s.set(utf8_of(path, "a key path"), value); },
+           py::arg("path"), py::arg("value"))
+      .def("get", [](const ScenarioHandle& s, const py::str& path) { return s.get(utf8_of(path, "a key path")); }, py::arg("path"))
       .def("run", &ScenarioHandle::run)
       .def_property_readonly("yaml", &ScenarioHandle::text)
       .def_property_readonly("file", &ScenarioHandle::file)

@@ -10,9 +10,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <optional>
 #include <thread>
 
+#include "kosmodyn/scenario/dispersion.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 #include "kosmodyn/sim/memory_recorder.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
@@ -21,10 +23,30 @@ namespace kosmodyn::python {
 
 namespace {
 
+// An int argument in [lo, hi], read without pybind11's conversion (which raises an unhelpful
+// TypeError for an int that overflows a C++ integer, and accepts 2**40 runs).
+std::optional<long long> integer_arg(const py::object& v, const char* function, const char* name, long long lo,
+                                     long long hi, bool optional = true) {
+  if (v.is_none() && optional) return std::nullopt;
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (v.is_none() || !PyLong_Check(v.ptr()) || PyBool_Check(v.ptr()))
+    throw py::type_error(std::string(function) + ": " + name + " must be an int in " + range + ", got " +
+                         py::repr(v).cast<std::string>());
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+  if (overflow != 0 || x < lo || x > hi)
+    throw py::value_error(std::string(function) + ": " + name + " must be in " + range + ", got " +
+                          py::repr(v).cast<std::string>());
+  return x;
+}
+
 scenario::TetherSpatialCampaign load(const std::string& path, std::optional<long long> runs, std::optional<long long> seed) {
   scenario::TetherSpatialCampaign c = scenario::load_tether_spatial_campaign(path);
   if (runs) {
-    if (*runs < 1) throw py::value_error("kosmodyn.monte_carlo: runs must be >= 1, got " + std::to_string(*runs));
+    // The file's montecarlo.runs has the same bound: one row per run is kept in memory.
+    if (*runs < 1 || *runs > scenario::kMaxCampaignRuns)
+      throw py::value_error("kosmodyn.monte_carlo: runs must be in [1, " + std::to_string(scenario::kMaxCampaignRuns) +
+                            "], got " + std::to_string(*runs));
     c.mc.runs = *runs;
   }
   if (seed) {
@@ -40,7 +62,12 @@ scenario::TetherSpatialCampaign load(const std::string& path, std::optional<long
 void bind_montecarlo(py::module_& m, JsonToPy json_to_py, ArrayFromVector owned_array) {
   m.def(
       "_monte_carlo",
-      [json_to_py](const std::string& path, std::optional<long long> runs, unsigned threads, std::optional<long long> seed) {
+      [json_to_py](const std::string& path, const py::object& runs_arg, const py::object& threads_arg,
+                   const py::object& seed_arg) {
+        const char* fn = "kosmodyn.monte_carlo";
+        const auto runs = integer_arg(runs_arg, fn, "runs", 1, scenario::kMaxCampaignRuns);
+        const long long threads = *integer_arg(threads_arg, fn, "threads", 1, 256, false);  // as the CLI's --threads
+        const auto seed = integer_arg(seed_arg, fn, "seed", 0, std::numeric_limits<long long>::max());
         const scenario::TetherSpatialCampaign c = load(path, runs, seed);
         const auto n = static_cast<std::size_t>(c.mc.runs);
         std::vector<nlohmann::json> rows(n);
@@ -58,7 +85,7 @@ void bind_montecarlo(py::module_& m, JsonToPy json_to_py, ArrayFromVector owned_
               rows[i]["index"] = i;
             }
           };
-          const unsigned k = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(n)));
+          const unsigned k = std::max(1u, std::min<unsigned>(static_cast<unsigned>(threads), static_cast<unsigned>(n)));
           std::vector<std::thread> pool;
           for (unsigned j = 1; j < k; ++j) pool.emplace_back(worker);
           worker();
@@ -76,13 +103,19 @@ void bind_montecarlo(py::module_& m, JsonToPy json_to_py, ArrayFromVector owned_
         out["sha256"] = c.sha256;
         return out;
       },
-      py::arg("path"), py::arg("runs") = py::none(), py::arg("threads") = 1u, py::arg("seed") = py::none());
+      py::arg("path"), py::arg("runs") = py::none(), py::arg("threads") = 1, py::arg("seed") = py::none());
 
   m.def(
       "_monte_carlo_rerun",
-      [json_to_py, owned_array](const std::string& path, std::size_t index, std::optional<long long> seed) {
+      [json_to_py, owned_array](const std::string& path, const py::object& index_arg, const py::object& seed_arg) {
+        const char* fn = "kosmodyn.monte_carlo_rerun";
+        const auto seed = integer_arg(seed_arg, fn, "seed", 0, std::numeric_limits<long long>::max());
         const scenario::TetherSpatialCampaign c = load(path, std::nullopt, seed);
-        scenario::PreparedSpatialRun prepared = scenario::prepare_tether_spatial_run(c, index);
+        const long long index = *integer_arg(index_arg, fn, "index", 0, std::numeric_limits<long long>::max(), false);
+        if (index >= c.mc.runs)
+          throw py::value_error("kosmodyn.monte_carlo_rerun: index must be in [0, " + std::to_string(c.mc.runs - 1) +
+                                "] (the campaign has " + std::to_string(c.mc.runs) + " runs), got " + std::to_string(index));
+        scenario::PreparedSpatialRun prepared = scenario::prepare_tether_spatial_run(c, static_cast<std::size_t>(index));
         sim::MemoryRecorder recorder(prepared.job->system());
         recorder.reserve_for(prepared.job->run_options());
         nlohmann::json row;

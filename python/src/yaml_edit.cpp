@@ -25,6 +25,8 @@ std::vector<PathStep> parse_key_path(const std::string& path) {
       const std::string digits = path.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
         bad("expected a list index of digits in [], got '" + digits + "'");
+      // More digits than any list can have: refused here (std::stoull would throw out_of_range).
+      if (digits.size() > 9) bad("expected a list index below 1000000000, got '" + digits + "'");
       out.emplace_back(static_cast<std::size_t>(std::stoull(digits)));
       i = close + 1;
       if (i < path.size() && path[i] == '.') {

@@ -77,10 +77,22 @@ def test_rerun_gives_the_rows_time_series(campaign_path, one_thread):
 
 
 def test_campaign_errors(campaign_path, source_dir):
-    with pytest.raises(ValueError, match="runs must be >= 1"):
+    with pytest.raises(ValueError, match=r"runs must be in \[1, 1000000\], got 0"):
         kosmodyn.monte_carlo(campaign_path, runs=0)
-    with pytest.raises(ValueError, match="seed must be >= 0"):
+    with pytest.raises(ValueError, match=r"seed must be in \[0, 9223372036854775807\], got -1"):
         kosmodyn.monte_carlo(campaign_path, runs=1, seed=-1)
+    # Issue 19: no MemoryError for a huge count, no TypeError from the binding's conversion,
+    # and no silently accepted thread count of 0.
+    with pytest.raises(ValueError, match=r"runs must be in \[1, 1000000\], got 1099511627776"):
+        kosmodyn.monte_carlo(campaign_path, runs=2**40)
+    with pytest.raises(ValueError, match=r"runs must be in \[1, 1000000\], got 1180591620717411303424"):
+        kosmodyn.monte_carlo(campaign_path, runs=2**70)
+    with pytest.raises(ValueError, match=r"threads must be in \[1, 256\], got 0"):
+        kosmodyn.monte_carlo(campaign_path, runs=1, threads=0)
+    with pytest.raises(TypeError, match=r"threads must be an int"):
+        kosmodyn.monte_carlo(campaign_path, runs=1, threads=1.5)
+    with pytest.raises(ValueError, match=r"index must be in \[0, 99\]"):
+        kosmodyn.monte_carlo_run(campaign_path, 100)
     with pytest.raises(kosmodyn.ScenarioError):  # kind tether_planar: no campaign
         kosmodyn.monte_carlo(os.path.join(source_dir, "scenarios", "paper", "fig3_nominal.yaml"))
 

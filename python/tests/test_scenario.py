@@ -330,3 +330,22 @@ def test_memory_run_equals_the_cli_run(source_dir, tmp_path, rel):
         s["run"].pop("wall_time_s")
     assert s_cli == s_mem
     assert mem.events == s_mem["events"]
+
+
+def test_hardening_errors_are_kosmodyn_messages(torque_free_text):
+    """Issue 19: each bad call raises kosmodyn's one-line message at the call that is wrong."""
+    sc = kosmodyn.Scenario.from_string(torque_free_text, name="t.yaml")
+    with pytest.raises(ValueError, match=r"expected a list index below 1000000000, got '99999999999999999999'"):
+        sc.set("initial_rate[99999999999999999999]", 1.0)
+    with pytest.raises(ValueError, match=r"lone surrogate"):
+        sc.set("description", "bad \udc80")
+    with pytest.raises(ValueError, match=r"lone surrogate"):
+        sc.set("body\udc80", 1.0)
+    with pytest.raises(kosmodyn.ScenarioError, match=r"integrator.max_step: expected a time >= 1e-09 s"):
+        sc.set("integrator.max_step", 1e-300)
+    with pytest.raises(kosmodyn.ScenarioError, match=r"integrator.rtol: expected a number in \[1e-14, 0.1\]"):
+        sc.set("integrator.rtol", 1e308)
+    # The scenario is unchanged and still runs.
+    assert sc.run().ok
+    with pytest.raises(kosmodyn.ScenarioError, match=r"t.yaml:11: \(top level\): expected one YAML document per scenario file"):
+        kosmodyn.Scenario.from_string(torque_free_text + "---\nname: x\n", name="t.yaml")
