@@ -17,6 +17,16 @@ foreach(dir ${KOSMODYN_TEST_DIRS})
       target_compile_definitions(test_${name} PRIVATE
         KOSMODYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KOSMODYN_BINARY="$<TARGET_FILE:kosmodyn>")
       gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+      list(APPEND KOSMODYN_TEST_BINARIES $<TARGET_FILE:test_${name}>)
     endif()
   endif()
 endforeach()
+
+# Every test that docs/validation.md names exists in one of the executables above (issue 19).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME validation_doc_names
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_validation_names.py
+                   ${PROJECT_SOURCE_DIR}/docs/validation.md ${KOSMODYN_TEST_BINARIES})
+  set_tests_properties(validation_doc_names PROPERTIES LABELS "docs")
+endif()
