@@ -17,6 +17,33 @@ namespace km = kosmodyn::models;
 namespace ks = kosmodyn::sim;
 namespace mth = kosmodyn::math;
 
+// The counter sees every way of allocating (issue 19): an Eigen dynamic vector allocates with
+// malloc, not operator new, and the operator-new-only counter missed it.
+TEST(AllocationCounter, SeesMallocEigenAndNew) {
+  const auto count = [](auto&& f) {
+    g_allocations = 0;
+    g_armed = true;
+    f();
+    g_armed = false;
+    return g_allocations.load();
+  };
+  EXPECT_EQ(count([] {
+              Eigen::VectorXd v(16);
+              v.setZero();
+              EXPECT_EQ(v.sum(), 0.0);
+            }),
+            1);
+  EXPECT_EQ(count([] { std::free(std::malloc(24)); }), 1);
+  EXPECT_EQ(count([] { std::free(std::calloc(3, 8)); }), 1);
+  EXPECT_EQ(count([] { delete new int(3); }), 1);
+  EXPECT_EQ(count([] { delete[] new double[5]; }), 1);
+  EXPECT_EQ(count([] {
+              Eigen::Vector3d a(1, 2, 3);
+              EXPECT_EQ(a.sum(), 6.0);
+            }),
+            0);
+}
+
 TEST(RigidBodySystem, DerivativesDoNotAllocate) {
   for (auto rep : {km::AttitudeRepresentation::Quaternion, km::AttitudeRepresentation::Dcm}) {
     for (auto drive : {km::RotorDrive::ConstantSpeed, km::RotorDrive::MotorTorque}) {
