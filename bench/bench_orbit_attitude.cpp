@@ -1,4 +1,5 @@
-// Cost of one right-hand side of the orbit + attitude system with every disturbance on
+// Cost of one right-hand side of the orbit + attitude system (the orbit_attitude kind's preset of
+// the spacecraft assembly) with every disturbance on
 // (conical eclipse, low-precision Sun, tilted dipole, exponential air, 8 plates), and of the
 // environment sample alone; the World Magnetic Model field on its own.
 #include <benchmark/benchmark.h>
@@ -7,14 +8,17 @@
 #include "kosmodyn/models/disturbances/surfaces.hpp"
 #include "kosmodyn/models/mass_properties.hpp"
 #include "kosmodyn/models/orbit/elements.hpp"
-#include "kosmodyn/sim/orbit_attitude_system.hpp"
+#include "kosmodyn/models/orbit/frames.hpp"
+#include "kosmodyn/scenario/orbit_scenario.hpp"
+#include "kosmodyn/sim/orbit_attitude_model.hpp"
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 namespace {
 using namespace kosmodyn;
 namespace env = models::environment;
 namespace orb = models::orbit;
 
-sim::OrbitAttitudeSystem make_system(bool all, bool wmm = false) {
+sim::OrbitAttitudeModel make_model(bool all, bool wmm = false) {
   sim::OrbitAttitudeModel m;
   const env::Epoch epoch = env::epoch_from_utc(2026, 3, 20, 0, 0, 0.0);
   m.environment = env::make_environment(epoch, orb::earth_modern());
@@ -30,14 +34,16 @@ sim::OrbitAttitudeSystem make_system(bool all, bool wmm = false) {
   m.disturbance.residual_dipole_B = math::Vec3(0.5, 0, 0);
   m.torques.gravity_gradient = true;
   m.torques.aerodynamic = m.torques.solar_pressure = m.torques.magnetic = all;
-  return sim::OrbitAttitudeSystem(m);
+  return m;
 }
 
 void run_rhs(benchmark::State& state, bool all, bool wmm = false) {
-  const sim::OrbitAttitudeSystem sys = make_system(all, wmm);
+  sim::spacecraft::SpacecraftSystem sys(scenario::orbit_attitude_preset_model(make_model(all, wmm)));
   const orb::CartesianState s =
-      orb::state_from_elements(orb::circular_elements(6878e3, 0.9, 0.5, 0.3), sys.model().environment.body.mu_m3_s2);
-  const sim::Vector x = sys.initial_state_orbital(s, math::passive_rotation(3, 0.03), math::Vec3::Zero());
+      orb::state_from_elements(orb::circular_elements(6878e3, 0.9, 0.5, 0.3), sys.model().base.environment.body.mu_m3_s2);
+  // at 0.03 rad of pitch relative to F_orb-A, turning with it
+  const math::Mat3 C_BI = math::passive_rotation(3, 0.03) * orb::book_a_from_inertial(s.r_I, s.v_I);
+  const sim::Vector x = sys.initial_state(s, math::quat_from_dcm(C_BI), C_BI * orb::orbital_frame_rate_I(s.r_I, s.v_I));
   sim::Vector dx(x.size());
   double t = 0.0;
   for (auto _ : state) {

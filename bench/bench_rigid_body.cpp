@@ -1,9 +1,11 @@
-// Rigid-body benchmarks: one right-hand side evaluation (quaternion, DCM, gyrostat with three
+// Rigid-body benchmarks (the rigid_body kind's preset of the spacecraft assembly): one right-hand side evaluation (quaternion, DCM, gyrostat with three
 // wheels) and a simulated day (86400 s) of torque-free tumbling at rtol 1e-9 through the hybrid
 // loop. Figures: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
-#include "kosmodyn/sim/rigid_body_system.hpp"
+#include "kosmodyn/scenario/rigid_body_scenario.hpp"
+#include "kosmodyn/sim/rigid_body_config.hpp"
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 #include "kosmodyn/sim/simulate.hpp"
 
 namespace {
@@ -23,9 +25,9 @@ ks::RigidBodySystemConfig bench_config(km::AttitudeRepresentation rep, int wheel
 }
 
 void run_rhs(benchmark::State& state, km::AttitudeRepresentation rep, int wheels) {
-  const ks::RigidBodySystem sys(bench_config(rep, wheels));
   std::vector<double> Omega(static_cast<std::size_t>(wheels), 100.0);
-  const ks::Vector x = sys.initial_state(mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.7), km::Vec3(0.1, -0.2, 0.3), Omega);
+  ks::spacecraft::SpacecraftSystem sys(kosmodyn::scenario::rigid_body_preset_model(bench_config(rep, wheels), Omega));
+  const ks::Vector x = sys.initial_state({}, mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.7), km::Vec3(0.1, -0.2, 0.3));
   ks::Vector xdot(x.size());
   for (auto _ : state) {
     sys.derivatives(0.0, x, xdot);
@@ -41,8 +43,8 @@ void BM_GyrostatRhs_Quaternion_3Wheels(benchmark::State& s) { run_rhs(s, km::Att
 /// One day of torque-free motion of a tumbling full-tensor body (|w| ~ 0.37 rad/s, so ~5000
 /// rotations), rtol 1e-9, atol 1e-12, output every 60 s to a no-op observer.
 void run_day(benchmark::State& state, km::AttitudeRepresentation rep, const char* method) {
-  ks::RigidBodySystem sys(bench_config(rep, 0));
-  const ks::Vector x0 = sys.initial_state(mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.7), km::Vec3(0.1, -0.2, 0.3));
+  ks::spacecraft::SpacecraftSystem sys(kosmodyn::scenario::rigid_body_preset_model(bench_config(rep, 0), {}));
+  const ks::Vector x0 = sys.initial_state({}, mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.7), km::Vec3(0.1, -0.2, 0.3));
   ks::RunOptions run;
   run.t_final_s = 86400.0;
   run.output_interval_s = 60.0;

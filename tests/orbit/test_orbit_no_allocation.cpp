@@ -1,5 +1,5 @@
-// The orbit + attitude right-hand side must not allocate (design.md, convention 10), with every
-// disturbance and environment model on, both attitude representations and the held mode:
+// The orbit + attitude right-hand side (the orbit_attitude kind's preset of the spacecraft
+// assembly) must not allocate (design.md, convention 10), with every disturbance and environment model on, both attitude representations and the held mode:
 // counted with a replaced global operator new armed only around derivatives().
 #include <gtest/gtest.h>
 
@@ -13,14 +13,15 @@
 #include "kosmodyn/models/disturbances/surfaces.hpp"
 #include "kosmodyn/models/mass_properties.hpp"
 #include "kosmodyn/models/orbit/elements.hpp"
-#include "kosmodyn/sim/orbit_attitude_system.hpp"
+#include "kosmodyn/sim/orbit_attitude_model.hpp"
+#include "orbit_preset.hpp"
 
 
 using namespace kosmodyn;
 namespace env = kosmodyn::models::environment;
 namespace orb = kosmodyn::models::orbit;
 
-TEST(OrbitAttitudeSystem, DerivativesDoNotAllocate) {
+TEST(OrbitAttitudePreset, DerivativesDoNotAllocate) {
   for (int variant = 0; variant < 3; ++variant) {
     sim::OrbitAttitudeModel m;
     m.environment = env::make_environment(env::epoch_from_utc(2026, 3, 20, 0, 0, 0.0), orb::earth_modern());
@@ -34,7 +35,7 @@ TEST(OrbitAttitudeSystem, DerivativesDoNotAllocate) {
     m.surface_forces_on_orbit = true;
     if (variant == 1) m.attitude = models::AttitudeRepresentation::Dcm;
     if (variant == 2) m.held_C_BA = math::passive_rotation(3, 0.03);
-    const sim::OrbitAttitudeSystem sys(m);
+    test::OrbitPreset sys(m);  // the orbit_attitude kind's preset of the spacecraft assembly
     const orb::CartesianState s = orb::state_from_elements(orb::circular_elements(6878e3, 0.9, 0.5, 0.3), m.environment.body.mu_m3_s2);
     const sim::Vector x = sys.initial_state_orbital(s, math::passive_rotation(3, 0.03), math::Vec3::Zero());
     sim::Vector xdot(x.size());

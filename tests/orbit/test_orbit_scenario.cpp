@@ -176,69 +176,12 @@ TEST(OrbitScenario, SurveyOfAScenarioFilePrintsTheBreakdown) {
   EXPECT_THROW(scenario::survey_scenario_file(kBook + "no_such_file.yaml"), scenario::ScenarioError);
 }
 
-namespace kosmodyn {
-namespace {
+// That the kind orbit_attitude, a preset of the spacecraft assembly, gave the same trajectory as
+// the hand-written OrbitAttitudeSystem (every shipped scenario bit for bit, and a held-attitude
+// case) was shown at commit 898a482; the old system was then retired (docs/validation.md).
 
-// The kind orbit_attitude is a preset of the spacecraft assembly. Every shipped orbit_attitude
-// scenario (scenarios/book/*.yaml) and a held-attitude case must give the same trajectory as the
-// former hand-written OrbitAttitudeSystem (kept for this comparison until it is retired).
-sim::Vector final_state_old_system(const std::string& text, double t_final) {
-  const scenario::Node root = scenario::Node::load_string(text, "x.yaml").with_known_keys(
-      scenario::common_table(scenario::builtin_registry().names()).keys());
-  const scenario::OrbitAttitudeSetup setup = scenario::read_orbit_attitude_setup(root, t_final);
-  sim::OrbitAttitudeSystem sys(setup.model);
-  const std::optional<math::Mat3> C_BA = scenario::initial_attitude_book_a(setup);
-  const sim::Vector x0 = C_BA ? sys.initial_state_orbital(setup.orbit, *C_BA, setup.w_rel_B)
-                              : sys.initial_state(setup.orbit, math::quat_from_dcm(setup.C_BR), setup.w_rel_B);
-  const scenario::LoadedScenario ls = scenario::load_scenario_text(text, "x.yaml", scenario::builtin_registry());
-  sim::RunOptions opt = ls.job->run_options();
-  opt.t_final_s = t_final;
-  const sim::RunResult r = sim::simulate(sys, x0, opt, {});
-  EXPECT_TRUE(r.ok) << r.failure;
-  return r.x_end;
+TEST(OrbitAttitudePreset, TheKindRunsThroughTheAssembly) {
+  const scenario::LoadedScenario ls = scenario::load_scenario_file(kBook + "pitch_libration.yaml", scenario::builtin_registry());
+  EXPECT_NE(dynamic_cast<const sim::spacecraft::SpacecraftSystem*>(&ls.job->system()), nullptr);
+  EXPECT_EQ(ls.job->system().state_name(0), "sc.r_I[0]");
 }
-sim::Vector final_state_preset(const std::string& text, double t_final) {
-  scenario::LoadedScenario ls = scenario::load_scenario_text(text, "x.yaml", scenario::builtin_registry());
-  EXPECT_NE(dynamic_cast<sim::spacecraft::SpacecraftSystem*>(&ls.job->system()), nullptr);
-  sim::RunOptions opt = ls.job->run_options();
-  opt.t_final_s = t_final;
-  const sim::RunResult r = sim::simulate(ls.job->system(), ls.job->initial_state(), opt, {});
-  EXPECT_TRUE(r.ok) << r.failure;
-  return r.x_end;
-}
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-TEST(OrbitAttitudePreset, ShippedScenariosMatchTheFormerSystem) {
-  const std::string dir = std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/book/";
-  for (const char* f : {"pitch_libration.yaml", "disturbance_breakdown_300km.yaml", "disturbance_breakdown_500km.yaml",
-                        "disturbance_breakdown_850km.yaml", "disturbance_breakdown_geo.yaml"}) {
-    const std::string text = slurp(dir + f);
-    const sim::Vector a = final_state_old_system(text, 6000.0), b = final_state_preset(text, 6000.0);
-    ASSERT_EQ(a.size(), b.size()) << f;
-    double worst = 0.0;
-    for (Eigen::Index i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i]) / std::max(1.0, std::abs(a[i])));
-    EXPECT_LT(worst, 1e-12) << f;
-    std::printf("[measured] %s: preset vs former system, largest relative difference %.2e\n", f, worst);
-  }
-}
-
-TEST(OrbitAttitudePreset, HeldAttitudeMatchesTheFormerSystem) {
-  const std::string text =
-      "name: h\nkind: orbit_attitude\nintegrator: {method: dop853, rtol: 1e-11, atol: 1e-11}\nrun: {t_final: 3000 s, output_interval: 100 s}\n"
-      "orbit: {altitude: 400 km, inclination: 51.6 deg}\n"
-      "spacecraft: {mass: 1000 kg, moments_of_inertia: [1000, 2000, 2500], box: {edges: [2, 3, 4]}}\n"
-      "attitude: {mode: held, angles: [0, 0, 10 deg]}\n"
-      "disturbances: {gravity_gradient: true, aerodynamic: true, forces_on_orbit: true}\n";
-  const sim::Vector a = final_state_old_system(text, 3000.0), b = final_state_preset(text, 3000.0);
-  ASSERT_EQ(a.size(), 6);
-  ASSERT_EQ(b.size(), 6);
-  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12 * a.cwiseAbs().maxCoeff());
-}
-
-}  // namespace
-}  // namespace kosmodyn

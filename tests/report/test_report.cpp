@@ -201,7 +201,8 @@ TEST(ReportLayout, ComponentSignalsGroupByPrefixAndUnit) {
 }
 
 TEST(ReportLayout, RecorderComponentNamesGroupByVector) {
-  // The signals RigidBodySystem declares (src/kosmodyn/sim/rigid_body_system.cpp).
+  // The signals the rigid_body kind declares (SpacecraftSystem::build_rigid_body_signals,
+  // src/kosmodyn/sim/spacecraft/spacecraft_system.cpp).
   const TimeSeries ts = parse(
       "t [s],b.q_BI[0] [-],b.q_BI[1] [-],b.q_BI[2] [-],b.q_BI[3] [-],b.w_B[0] [rad/s],b.w_B[1] [rad/s],"
       "b.w_B[2] [rad/s],b.H_I[0] [N m s],b.H_I[1] [N m s],b.H_I[2] [N m s],b.T [J],b.attitude_defect [-]\n"

@@ -9,7 +9,7 @@
 #include <new>
 
 #include "kosmodyn/scenario/rigid_body_scenario.hpp"
-#include "kosmodyn/sim/rigid_body_system.hpp"
+#include "kosmodyn/sim/rigid_body_config.hpp"
 #include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 
@@ -17,7 +17,7 @@ namespace km = kosmodyn::models;
 namespace ks = kosmodyn::sim;
 namespace mth = kosmodyn::math;
 
-TEST(RigidBodySystem, DerivativesDoNotAllocate) {
+TEST(RigidBodyPreset, DerivativesDoNotAllocate) {
   for (auto rep : {km::AttitudeRepresentation::Quaternion, km::AttitudeRepresentation::Dcm}) {
     for (auto drive : {km::RotorDrive::ConstantSpeed, km::RotorDrive::MotorTorque}) {
       ks::RigidBodySystemConfig c;
@@ -27,16 +27,6 @@ TEST(RigidBodySystem, DerivativesDoNotAllocate) {
       c.rotor_drive = drive;
       if (drive == km::RotorDrive::MotorTorque) c.motor_torque_Nm = {0.01, -0.02};
       c.torque_I_Nm = km::Vec3(1e-3, 0, 0);
-      const ks::RigidBodySystem sys(c);
-      const ks::Vector x = sys.initial_state(mth::quat_from_axis_angle(km::Vec3(1, 2, 3), 0.4), km::Vec3(0.1, 0.2, 0.3),
-                                             {10.0, -5.0});
-      ks::Vector xdot(x.size());
-      g_allocations = 0;
-      g_armed = true;
-      for (int i = 0; i < 10; ++i) sys.derivatives(0.0, x, xdot);
-      g_armed = false;
-      EXPECT_EQ(g_allocations.load(), 0) << km::to_string(rep);
-      EXPECT_TRUE(xdot.allFinite());
       // the rigid_body kind's preset of the assembly (held-speed or fixed-command wheels, no orbit)
       c.renormalize_period_s = 0.5;
       ks::spacecraft::SpacecraftSystem preset(kosmodyn::scenario::rigid_body_preset_model(c, {10.0, -5.0}));

@@ -1,5 +1,6 @@
 // Torque-free rigid body and gyrostat: simulation against closed forms (validation cases of
-// docs/validation.md, "rigid body" section).
+// docs/validation.md, "rigid body" section), on the rigid_body kind's preset of the spacecraft
+// assembly (these first ran on the hand-written RigidBodySystem, retired after commit 898a482).
 #include <gtest/gtest.h>
 
 #include <boost/math/special_functions/ellint_1.hpp>
@@ -9,8 +10,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "kosmodyn/sim/rigid_body_system.hpp"
+#include "kosmodyn/sim/rigid_body_config.hpp"
 #include "propagate.hpp"
+#include "rigid_preset.hpp"
 
 namespace km = kosmodyn::models;
 namespace ks = kosmodyn::sim;
@@ -74,7 +76,7 @@ TEST(TorqueFree, AxisymmetricPrecessionFrequency) {
   const Vec3 w0(0.05, 0.02, 0.3);
   const double lambda = (I3 - I1) / I1 * w0.z();
   for (auto rep : {km::AttitudeRepresentation::Quaternion, km::AttitudeRepresentation::Dcm}) {
-    ks::RigidBodySystem sys(config_for(km::InertiaTensor::diagonal(I1, I1, I3), rep));
+    kt::RigidPreset sys(config_for(km::InertiaTensor::diagonal(I1, I1, I3), rep));
     const auto q0 = mth::quat_from_axis_angle(Vec3(1, -2, 0.5), 0.8);
     const auto traj = kt::propagate(sys, sys.initial_state(q0, w0), 350.0, 0.5);  // 10 precession periods
     std::vector<double> t;
@@ -159,7 +161,7 @@ TEST(TorqueFree, TriaxialMatchesJacobiEllipticSolution) {
   ASSERT_GT(std::abs(J_B.I_xy()), 1.0);
   const double t_final = 100.0 * ref.period;
   for (auto rep : {km::AttitudeRepresentation::Quaternion, km::AttitudeRepresentation::Dcm}) {
-    ks::RigidBodySystem sys(config_for(J_B, rep));
+    kt::RigidPreset sys(config_for(J_B, rep));
     const auto x0 = sys.initial_state(mth::quat_from_axis_angle(Vec3(0.2, 1, -0.3), 2.0), C_BP * w0_P);
     const auto traj = kt::propagate(sys, x0, t_final, ref.period / 20.0);
     double worst_w = 0;
@@ -198,7 +200,7 @@ TEST(TorqueFree, IntermediateAxisInstabilityGrowthRate) {
   const double sigma = Omega * std::sqrt((I[1] - I[0]) * (I[2] - I[1]) / (I[0] * I[2]));
   const double a = (I[1] - I[2]) / I[0] * Omega;
   const double eps = 1e-6 * Omega;
-  ks::RigidBodySystem sys(config_for(km::InertiaTensor::diagonal(I[0], I[1], I[2]), km::AttitudeRepresentation::Quaternion));
+  kt::RigidPreset sys(config_for(km::InertiaTensor::diagonal(I[0], I[1], I[2]), km::AttitudeRepresentation::Quaternion));
   const Vec3 w0(eps, Omega, eps * sigma / a);
   const double spin_period = mth::kTwoPi / Omega;
   const auto traj = kt::propagate(sys, sys.initial_state(mth::quat_identity(), w0), 6.0 * spin_period, 0.05);
@@ -234,7 +236,7 @@ TEST(TorqueFree, MajorAndMinorAxisSpinsStayBounded) {
   for (int axis : {0, 2}) {
     Vec3 w0 = Vec3::Constant(eps);
     w0[axis] = Omega;
-    ks::RigidBodySystem sys(config_for(km::InertiaTensor::diagonal(I[0], I[1], I[2]), km::AttitudeRepresentation::Quaternion));
+    kt::RigidPreset sys(config_for(km::InertiaTensor::diagonal(I[0], I[1], I[2]), km::AttitudeRepresentation::Quaternion));
     const auto traj = kt::propagate(sys, sys.initial_state(mth::quat_identity(), w0), 20.0 * mth::kTwoPi / Omega, 0.05);
     auto transverse = [&](const ks::Vector& x) {
       Vec3 w = x.segment<3>(4);
@@ -258,9 +260,9 @@ TEST(Gyrostat, ConstantSpeedRotorsConserveMomentumAndEnergyIntegral) {
   c.rotor_drive = km::RotorDrive::ConstantSpeed;
   for (auto rep : {km::AttitudeRepresentation::Quaternion, km::AttitudeRepresentation::Dcm}) {
     c.attitude = rep;
-    ks::RigidBodySystem sys(c);
+    kt::RigidPreset sys(c, {300.0, -150.0});
     ASSERT_TRUE(sys.has_invariants());
-    const auto x0 = sys.initial_state(mth::quat_from_axis_angle(Vec3(1, 0, 1), 0.4), Vec3(0.05, -0.2, 0.1), {300.0, -150.0});
+    const auto x0 = sys.initial_state(mth::quat_from_axis_angle(Vec3(1, 0, 1), 0.4), Vec3(0.05, -0.2, 0.1));
     const auto traj = kt::propagate(sys, x0, 600.0, 1.0);
     // energy() = 0.5 w^T J w + 0.5 sum I_a Omega^2 here; the rotor term is constant and large
     // (3150 J against 3.5 J), so the deviation is measured against the body part 0.5 w0^T J w0.
@@ -288,9 +290,9 @@ TEST(Gyrostat, FreeSpinningRotorConservesTotalEnergyAndMomentum) {
                                            km::AttitudeRepresentation::Quaternion);
   c.rotors = {{"wheel1", Vec3(0.2, 1, 0.1), 0.6}};
   c.rotor_drive = km::RotorDrive::MotorTorque;  // zero commanded torque: a free rotor
-  ks::RigidBodySystem sys(c);
+  kt::RigidPreset sys(c, {100.0});
   ASSERT_TRUE(sys.has_invariants());
-  const auto x0 = sys.initial_state(mth::quat_identity(), Vec3(0.05, -0.2, 0.1), {100.0});
+  const auto x0 = sys.initial_state(mth::quat_identity(), Vec3(0.05, -0.2, 0.1));
   const auto traj = kt::propagate(sys, x0, 600.0, 1.0);
   // The rotor's spin energy (3000 J) dwarfs the body's (~3 J): deviations are measured against
   // the body part 0.5 w0^T J w0 so that the check is not diluted.
@@ -320,9 +322,9 @@ TEST(Gyrostat, RotorStabilisesIntermediateAxisSpin) {
   const double Omega = 0.5, h = 2.0 * (I[2] - I[1]) * Omega, Ia = 0.5;
   ks::RigidBodySystemConfig c = config_for(km::InertiaTensor::diagonal(I[0], I[1], I[2]), km::AttitudeRepresentation::Quaternion);
   c.rotors = {{"wheel", Vec3::UnitY(), Ia}};
-  ks::RigidBodySystem sys(c);
+  kt::RigidPreset sys(c, {h / Ia});
   const double eps = 1e-3 * Omega;
-  const auto traj = kt::propagate(sys, sys.initial_state(mth::quat_identity(), Vec3(eps, Omega, eps), {h / Ia}),
+  const auto traj = kt::propagate(sys, sys.initial_state(mth::quat_identity(), Vec3(eps, Omega, eps)),
                                   20.0 * mth::kTwoPi / Omega, 0.05);
   double dmax = 0;
   for (const auto& s : traj) dmax = std::max(dmax, std::hypot(s.x[4], s.x[6]));

@@ -1,4 +1,4 @@
-// Scenario kind rigid_body: YAML keys -> the assembly preset (formerly RigidBodySystem) and initial state,
+// Scenario kind rigid_body: YAML keys -> the assembly preset and initial state,
 // its error lines, and its summary results. Expected values are written out by hand (the
 // passive single-axis rotation, the unit conversions), not taken from the code under test.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 
 #include "kosmodyn/scenario/registry.hpp"
 #include "kosmodyn/scenario/runner.hpp"
-#include "kosmodyn/sim/rigid_body_system.hpp"
+#include "kosmodyn/sim/rigid_body_config.hpp"
 
 namespace ks = kosmodyn::scenario;
 namespace fs = std::filesystem;
@@ -38,8 +38,8 @@ std::string error_of(const std::string& body) {
   return "(no error)";
 }
 
-// The kind is a preset of the spacecraft assembly (tests/rigid/test_rigid_body_preset.cpp shows it
-// equals the former RigidBodySystem); these views read its state the way that system did.
+// The kind is a preset of the spacecraft assembly (shown equal to the retired hand-written
+// RigidBodySystem at commit 898a482); these views read its attitude and body rate.
 struct RigidView {
   const kosmodyn::sim::spacecraft::SpacecraftSystem& sys;
   const kosmodyn::sim::spacecraft::SpacecraftModel& model() const { return sys.model(); }

@@ -238,7 +238,7 @@ double angle_scale(const SignalInfo& s, const std::string& where) {
 }
 
 // Position component names a recorder may use for body B: B.r_x (the report's documented
-// form), B.r_I_x, and the indexed forms of RigidBodySystem's signals, B.r[0], B.r_I[0].
+// form), B.r_I_x, and the indexed forms of the rigid_body kind's signals, B.r[0], B.r_I[0].
 struct PositionScheme {
   const char* x;
   const char* y;

@@ -360,8 +360,17 @@ class OrbitAttitudeMonitor final : public sim::Observer {
   explicit OrbitAttitudeMonitor(const sim::spacecraft::SpacecraftSystem& sys) : sys_(sys) {}
   void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
     if (reason == sim::OutputReason::EventBefore) return;
-    const sim::OrbitAttitudeEvaluation e = sim::evaluate_orbit_attitude(sys_.model().base, blocks(), t, x);
-    acc_.add(e.torque);
+    // The disturbance torques at this state: the attitude (the held one relative to F_orb-A, or
+    // the integrated one) and the shared environment-and-forces step of the assembly's pipeline.
+    const sim::OrbitAttitudeModel& m = sys_.model().base;
+    const Vec3 r_I = blocks().r_I.of(x), v_I = blocks().v_I.of(x);
+    const Mat3 C_BI = m.held_C_BA ? Mat3(*m.held_C_BA * orb::book_a_from_inertial(r_I, v_I))
+                                  : models::dcm_from_attitude_state(m.attitude, blocks().attitude.of(x));
+    models::environment::EnvironmentSample env;
+    dist::DisturbanceBreakdown torque;
+    Vec3 a_I;
+    sim::orbit_environment_and_forces(m, t, r_I, v_I, C_BI, env, torque, a_I);
+    acc_.add(torque);
     const math::KrylovAngles a = sys_.attitude_book_a(x);
     max_roll_ = std::max(max_roll_, std::abs(a.roll_phi));
     max_yaw_ = std::max(max_yaw_, std::abs(a.yaw_psi));
@@ -397,20 +406,10 @@ class OrbitAttitudeMonitor final : public sim::Observer {
   std::vector<double> crossings_;
 };
 
-/// The kind `orbit_attitude` is a preset of the spacecraft assembly: the body, its orbit and the
-/// disturbances with no components, no clock (no renormalisation), the same state layout and
-/// the same recorded signals first (tests/orbit: equal to the former OrbitAttitudeSystem).
-sim::spacecraft::SpacecraftModel preset_model(const sim::OrbitAttitudeModel& m) {
-  sim::spacecraft::SpacecraftModel sc;
-  sc.base = m;
-  sc.renormalize_at_tick = false;
-  return sc;
-}
-
 class OrbitAttitudeJob final : public Job {
  public:
   OrbitAttitudeJob(const OrbitAttitudeSetup& s, const CommonSpec& c)
-      : Job(c), setup_(s), system_(preset_model(s.model)), monitor_(system_) {
+      : Job(c), setup_(s), system_(orbit_attitude_preset_model(s.model)), monitor_(system_) {
     const std::optional<Mat3> C_BA = initial_attitude_book_a(setup_);
     if (!C_BA) {
       x0_ = system_.initial_state(setup_.orbit, math::quat_from_dcm(setup_.C_BR), setup_.w_rel_B);
@@ -450,6 +449,18 @@ class OrbitAttitudeJob final : public Job {
 };
 
 }  // namespace
+
+/// The kind `orbit_attitude` is a preset of the spacecraft assembly: the body, its orbit and the
+/// disturbances with no components, no clock (no renormalisation), the same state layout and
+/// the same recorded signals first (shown equal to the retired hand-written OrbitAttitudeSystem at
+/// commit 898a482; docs/validation.md).
+sim::spacecraft::SpacecraftModel orbit_attitude_preset_model(const sim::OrbitAttitudeModel& m) {
+  sim::spacecraft::SpacecraftModel sc;
+  sc.base = m;
+  sc.renormalize_at_tick = false;
+  return sc;
+}
+
 
 OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root, double run_end_s) {
   return build_setup(root, orbit_attitude_table().read(root), run_end_s);

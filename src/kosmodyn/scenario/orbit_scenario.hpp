@@ -1,12 +1,13 @@
 #pragma once
 // Scenario kind `orbit_attitude`: one rigid spacecraft on an orbit with its environment and the
-// switchable disturbance torques of book §2.8 (sim/orbit_attitude_system.hpp). Results in
+// switchable disturbance torques of book §2.8 (sim/orbit_attitude_model.hpp, built as a preset of sim/spacecraft/). Results in
 // summary.json: the disturbance breakdown along the run (max, mean and RMS of each torque and
 // the dominant one, book §2.8.4), attitude statistics relative to the book's orbital frame
 // F_orb-A (incl. the pitch oscillation frequency from zero crossings) and the final elements.
 #include "kosmodyn/models/disturbances/survey.hpp"
 #include "kosmodyn/scenario/registry.hpp"
-#include "kosmodyn/sim/orbit_attitude_system.hpp"
+#include "kosmodyn/sim/orbit_attitude_model.hpp"
+#include "kosmodyn/sim/spacecraft/spacecraft_model.hpp"
 
 namespace kosmodyn::scenario {
 
@@ -23,6 +24,10 @@ struct OrbitAttitudeSetup {
 /// Reads the kind's keys from a scenario root (already accepting the common keys). run_end_s:
 /// how long the run lasts (for checking that time-bounded models, the WMM, cover it).
 OrbitAttitudeSetup read_orbit_attitude_setup(const Node& root, double run_end_s = 0.0);
+
+/// The kind as a preset of the spacecraft assembly: the model for a body on its orbit (no
+/// components, no clock; the state layout and the recorded signals of the kind).
+sim::spacecraft::SpacecraftModel orbit_attitude_preset_model(const sim::OrbitAttitudeModel& m);
 
 /// The body attitude relative to the book's orbital frame F_orb-A that the setup starts with
 /// (std::nullopt for an inertial reference).

@@ -8,7 +8,7 @@
 
 #include "kosmodyn/math/rotation.hpp"
 #include "kosmodyn/models/mass_properties.hpp"
-#include "kosmodyn/sim/rigid_body_system.hpp"
+#include "kosmodyn/sim/rigid_body_config.hpp"
 
 namespace kosmodyn::scenario {
 
@@ -160,7 +160,7 @@ const FieldTable<TorqueSpec>& torque_table() {
 const FieldTable<RigidBodyScenarioSpec>& rigid_body_table() {
   static const FieldTable<RigidBodyScenarioSpec> t{
       "rigid_body",
-      "One rigid body, or a gyrostat with fixed-axis rotors (sim/rigid_body_system.hpp, docs/rigid_body.md): "
+      "One rigid body, or a gyrostat with fixed-axis rotors (a preset of the spacecraft assembly, docs/rigid_body.md): "
       "Euler's equations with the attitude integrated as a quaternion or a DCM.",
       {
           section(&RigidBodyScenarioSpec::body, "body", body_table(), "The body"),
@@ -223,8 +223,8 @@ sim::RigidBodySystemConfig make_config(const RigidBodyScenarioSpec& s) {
 /// The kind `rigid_body` is a preset of the spacecraft assembly: a body without an orbit, its
 /// rotors as reaction wheels held at their speed by ideal loops (constant_speed) or driven by a
 /// constant motor torque (motor_torque), a constant torque in body and inertial axes, and the
-/// renormalisation as the clock. Same state layout and signals as the former RigidBodySystem
-/// (tests/rigid: equal to it).
+/// renormalisation as the clock. Same state layout and signals as the retired hand-written RigidBodySystem
+/// (shown equal to it at commit 898a482; docs/validation.md).
 sim::spacecraft::SpacecraftModel rigid_body_preset_model(const sim::RigidBodySystemConfig& c, const std::vector<double>& speeds) {
   namespace sc = sim::spacecraft;
   sc::SpacecraftModel m;

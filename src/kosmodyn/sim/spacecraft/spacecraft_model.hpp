@@ -23,7 +23,7 @@
 
 #include "kosmodyn/control/attitude_laws.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
-#include "kosmodyn/sim/orbit_attitude_system.hpp"
+#include "kosmodyn/sim/orbit_attitude_model.hpp"
 
 namespace kosmodyn::sim::spacecraft {
 

@@ -207,7 +207,8 @@ void SpacecraftSystem::build_layout_and_signals() {
 }
 
 void SpacecraftSystem::build_rigid_body_signals() {
-  // The rigid_body kind's names and order (they were those of sim::RigidBodySystem).
+  // The rigid_body kind's names and order (those of the retired hand-written RigidBodySystem;
+  // this is now the only copy of the list).
   const std::string& b = model_.body_name;
   for (int i = 0; i < 4; ++i) signals_.push_back({b + ".q_BI[" + std::to_string(i) + "]", "-"});
   for (int i = 0; i < 3; ++i) signals_.push_back({b + ".w_B[" + std::to_string(i) + "]", "rad/s"});

@@ -1,15 +1,13 @@
 #pragma once
-// One rigid spacecraft on its orbit: the centre of mass (r_I, v_I, two-body + optional J2, and
-// optionally the aerodynamic and solar-pressure forces) and the attitude (q_BI, w_B, full
-// inertia tensor) integrated together as one state vector, with the switchable disturbance
-// torques of book §2.8 (gravity gradient, aerodynamic, solar pressure, magnetic) and a signal
-// for every torque component and for the environment.
+// One rigid spacecraft on its orbit, as the model the spacecraft assembly (sim/spacecraft/) and
+// the orbit_attitude preset (scenario/orbit_scenario.cpp) take: the centre of mass (r_I, v_I,
+// two-body + optional J2, and optionally the aerodynamic and solar-pressure forces) and the
+// attitude (q_BI, w_B, full inertia tensor), with the switchable disturbance torques of book
+// §2.8 (gravity gradient, aerodynamic, solar pressure, magnetic).
 //
 // State blocks (StateLayout): "sc.r_I" [m], "sc.v_I" [m/s], "sc.q_BI" (or "sc.C_BI"), "sc.w_B" [rad/s].
-// The right-hand side is a pipeline of pure model functions (design.md convention 5):
-//   kinematics (C_BI) -> environment sample -> disturbance torques -> translational and
-//   rotational dynamics -> attitude kinematics.
-// No allocation, no hidden state; an altitude below the surface is a fatal IntegrationError.
+// (The hand-written OrbitAttitudeSystem that first integrated this model was retired once the
+// assembly's preset was shown equal to it; docs/validation.md.)
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,16 +42,6 @@ struct OrbitAttitudeModel {
 /// Throws std::invalid_argument for an inconsistent model.
 void validate(const OrbitAttitudeModel& m);
 
-/// Everything one evaluation computes (what derivatives() uses and outputs() records).
-struct OrbitAttitudeEvaluation {
-  math::Vec3 r_I = math::Vec3::Zero(), v_I = math::Vec3::Zero(), w_B = math::Vec3::Zero();
-  math::Mat3 C_BI = math::Mat3::Identity();
-  models::environment::EnvironmentSample env;
-  models::disturbances::DisturbanceBreakdown torque;
-  math::Vec3 a_I = math::Vec3::Zero();      ///< acceleration of the centre of mass [m/s^2]
-  math::Vec3 w_dot_B = math::Vec3::Zero();  ///< angular acceleration [rad/s^2]
-};
-
 /// Where the blocks of one spacecraft are in the state vector (from its StateLayout).
 struct OrbitAttitudeBlocks {
   FixedBlock<3> r_I, v_I, w_B;  ///< w_B unused when the attitude is held
@@ -63,8 +51,9 @@ struct OrbitAttitudeBlocks {
 /// Steps 2-4 of the pipeline for a body at (t, r_I, v_I) with attitude C_BI: the environment
 /// sample (only what the switched-on torques and forces need, and none at all when nothing needs
 /// one: env keeps its defaults, altitude 0), the disturbance torques and the acceleration of the
-/// centre of mass. Shared by this kind and the spacecraft assembly (sim/spacecraft/).
-// inline: it sits in the right-hand side of both systems
+/// centre of mass. Used by the spacecraft assembly (sim/spacecraft/) and the orbit_attitude
+/// scenario's monitor.
+// inline: it sits in the right-hand side
 inline void orbit_environment_and_forces(const OrbitAttitudeModel& m, double t, const math::Vec3& r_I, const math::Vec3& v_I, const math::Mat3& C_BI,
                                   models::environment::EnvironmentSample& sample, models::disturbances::DisturbanceBreakdown& torque, math::Vec3& a_I) {
   const models::disturbances::DisturbanceSwitches& on = m.torques;
@@ -96,59 +85,5 @@ inline void orbit_environment_and_forces(const OrbitAttitudeModel& m, double t, 
   if (m.j2) a_I += models::orbit::j2_acceleration(r_I, b, m.environment.earth.pole_I);
   if (m.surface_forces_on_orbit) a_I += C_BI.transpose() * (torque.aerodynamic_force_B + torque.solar_pressure_force_B) / m.mass_kg;
 }
-
-/// The pipeline as a pure function of (model, t, x). Throws std::domain_error below the surface.
-OrbitAttitudeEvaluation evaluate_orbit_attitude(const OrbitAttitudeModel& m, const OrbitAttitudeBlocks& blocks, double t,
-                                                const Vector& x);
-
-class OrbitAttitudeSystem final : public HybridSystem {
- public:
-  explicit OrbitAttitudeSystem(OrbitAttitudeModel model);
-
-  const OrbitAttitudeModel& model() const { return model_; }
-  const StateLayout& layout() const { return layout_; }
-  const OrbitAttitudeBlocks& blocks() const { return blocks_; }
-
-  /// State from an orbit state, an attitude q_BI and a body rate w_B (both ignored when the
-  /// attitude is held).
-  Vector initial_state(const models::orbit::CartesianState& orbit, const math::Quat& q_BI, const math::Vec3& w_B) const;
-  /// State with the body at attitude C_BA relative to the book's orbital frame F_orb-A (y0
-  /// radial, z0 = -normal) and turning with that frame, plus an extra rate w_BA_B.
-  Vector initial_state_orbital(const models::orbit::CartesianState& orbit, const math::Mat3& C_BA, const math::Vec3& w_BA_B) const;
-
-  std::size_t state_size() const override { return layout_.size(); }
-  std::string state_name(std::size_t i) const override { return layout_.state_name(i); }
-  void absolute_tolerance_scale(Vector& scale) const override { layout_.absolute_tolerance_scale(scale); }
-  RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
-
-  /// One event, "sc.ground": the altitude above the ellipsoid falls through zero; the run stops
-  /// there (re-entry or a mistyped orbit), instead of integrating through the Earth.
-  std::size_t event_count() const override { return 1; }
-  EventDecl event_decl(std::size_t) const override { return {"sc.ground", Crossing::Falling}; }
-  void event_functions(double t, const Vector& x, Vector& g) const override;
-  EventOutcome handle_event(std::size_t, double, Vector&) override { return EventOutcome::Stop; }
-
-  std::vector<SignalDecl> signals() const override { return signals_; }
-  void outputs(double t, const Vector& x, Vector& y) const override;
-
-  /// Invariants hold when no torque acts, J2 is off, no surface force moves the orbit and the
-  /// attitude is free:
-  /// E = m (v^2/2 - mu/r) + w.J w / 2 and H_I = m r x v + C_IB J w.
-  bool has_invariants() const override;
-  double energy(double t, const Vector& x) const override;
-  Eigen::Vector3d angular_momentum_I(double t, const Vector& x) const override;
-
-  /// Body attitude relative to the book's orbital frame F_orb-A, as the book's Krylov angles
-  /// (roll phi about x, yaw psi about y1, pitch theta about z2; book §2.2).
-  math::KrylovAngles attitude_book_a(const Vector& x) const;
-  /// C_BI at state x (the held attitude when held).
-  math::Mat3 attitude_dcm(const Vector& x) const;
-
- private:
-  OrbitAttitudeModel model_;
-  StateLayout layout_;
-  OrbitAttitudeBlocks blocks_;
-  std::vector<SignalDecl> signals_;
-};
 
 }  // namespace kosmodyn::sim

@@ -1,4 +1,6 @@
-// The coupled orbit + attitude system, driven by an independent integrator (Boost.Odeint
+// The coupled orbit + attitude system (the orbit_attitude kind's preset of the spacecraft
+// assembly; these tests first ran on the hand-written OrbitAttitudeSystem, retired after commit
+// 898a482), driven by an independent integrator (Boost.Odeint
 // RKF78) so that the model is checked on its own: gravity-gradient pitch libration frequency
 // against the analytic small-angle value (book axes, digest book_ch2 §6.3), invariants of the
 // torque-free case, signals consistent with the models, and a clean failure below the surface.
@@ -12,8 +14,9 @@
 #include "kosmodyn/models/disturbances/gravity_gradient.hpp"
 #include "kosmodyn/models/mass_properties.hpp"
 #include "kosmodyn/models/orbit/elements.hpp"
-#include "kosmodyn/sim/orbit_attitude_system.hpp"
+#include "kosmodyn/sim/orbit_attitude_model.hpp"
 #include "odeint_reference.hpp"
+#include "orbit_preset.hpp"
 
 using namespace kosmodyn;
 using kosmodyn::math::kPi;
@@ -38,7 +41,7 @@ sim::OrbitAttitudeModel make_model(const Mat3& J, bool gg, bool j2) {
 
 /// Integrates the system with RKF78 and calls `observe(t, x)` every `dt_out` seconds.
 template <class Obs>
-void run(const sim::OrbitAttitudeSystem& sys, sim::Vector x0, double t_end, double dt_out, Obs observe) {
+void run(const test::OrbitPreset& sys, sim::Vector x0, double t_end, double dt_out, Obs observe) {
   auto f = [&](const std::vector<double>& xv, std::vector<double>& dxv, double t) {
     const sim::Vector x = Eigen::Map<const sim::Vector>(xv.data(), static_cast<Eigen::Index>(xv.size()));
     sim::Vector dx(x.size());
@@ -54,13 +57,13 @@ void run(const sim::OrbitAttitudeSystem& sys, sim::Vector x0, double t_end, doub
 }
 }  // namespace
 
-TEST(OrbitAttitudeSystem, PitchLibrationFrequencyUnderGravityGradient) {
+TEST(OrbitAttitudePreset, PitchLibrationFrequencyUnderGravityGradient) {
   // Book axes (F_orb-A: x along track, y radial, z = -orbit normal). Small-angle pitch
   // libration in a circular orbit: Omega = omega0 sqrt(3 (I_x - I_y) / I_z) (digest book_ch2
   // §6.3, from (2.16) + (2.19)); stable for I_x > I_y. Measured from zero crossings of the pitch
   // angle over ~4 libration periods.
   const double Ix = 1200, Iy = 800, Iz = 1000;
-  const sim::OrbitAttitudeSystem sys(make_model(models::InertiaTensor::diagonal(Ix, Iy, Iz).matrix(), true, false));
+  test::OrbitPreset sys(make_model(models::InertiaTensor::diagonal(Ix, Iy, Iz).matrix(), true, false));
   const orb::CentralBody& b = sys.model().environment.body;
   const double r = b.radius_m + 500e3;
   const double w0 = orb::circular_orbit_rate(r, b.mu_m3_s2);
@@ -90,9 +93,9 @@ TEST(OrbitAttitudeSystem, PitchLibrationFrequencyUnderGravityGradient) {
   EXPECT_LT(max_roll, 1e-9);            // pitch is decoupled from roll and yaw
 }
 
-TEST(OrbitAttitudeSystem, PitchUnstableWhenIyExceedsIx) {
+TEST(OrbitAttitudePreset, PitchUnstableWhenIyExceedsIx) {
   // Book Ex. 2.7 / digest book_ch2 §5.23: with I_y > I_x the nominal pitch attitude is unstable.
-  const sim::OrbitAttitudeSystem sys(make_model(models::InertiaTensor::diagonal(800, 1200, 1000).matrix(), true, false));
+  test::OrbitPreset sys(make_model(models::InertiaTensor::diagonal(800, 1200, 1000).matrix(), true, false));
   const orb::CentralBody& b = sys.model().environment.body;
   const orb::CartesianState s = orb::state_from_elements(orb::circular_elements(b.radius_m + 500e3, 1.0, 0, 0), b.mu_m3_s2);
   const sim::Vector x0 = sys.initial_state_orbital(s, math::passive_rotation(3, 0.1 * deg), Vec3::Zero());
@@ -101,10 +104,10 @@ TEST(OrbitAttitudeSystem, PitchUnstableWhenIyExceedsIx) {
   EXPECT_GT(max_th, 1.0 * deg);  // grows from 0.1 deg (e-folding time 1/(omega0 sqrt(1.2)) ~ 800 s)
 }
 
-TEST(OrbitAttitudeSystem, TorqueFreeInvariants) {
+TEST(OrbitAttitudePreset, TorqueFreeInvariants) {
   // No torques, no J2: E = m (v^2/2 - mu/r) + w.J w/2 and H = m r x v + C_IB J w are conserved.
   const Mat3 J = models::InertiaTensor::from_moments_and_products(300, 500, 700, 10, -20, 15).matrix();
-  const sim::OrbitAttitudeSystem sys(make_model(J, false, false));
+  test::OrbitPreset sys(make_model(J, false, false));
   ASSERT_TRUE(sys.has_invariants());
   const orb::CentralBody& b = sys.model().environment.body;
   const orb::CartesianState s = orb::state_from_elements(orb::elements_from_semi_major_axis(7.5e6, 0.1, 1.0, 0.2, 0.3, 0.0), b.mu_m3_s2);
@@ -121,12 +124,12 @@ TEST(OrbitAttitudeSystem, TorqueFreeInvariants) {
   EXPECT_LT(dH, 1e-10);
 }
 
-TEST(OrbitAttitudeSystem, SignalsMatchTheModels) {
+TEST(OrbitAttitudePreset, SignalsMatchTheModels) {
   const Mat3 J = models::InertiaTensor::diagonal(1000, 2000, 3000).matrix();
   sim::OrbitAttitudeModel m = make_model(J, true, true);
   m.torques.magnetic = true;
   m.disturbance.residual_dipole_B = Vec3(1, 0, 0);
-  const sim::OrbitAttitudeSystem sys(m);
+  test::OrbitPreset sys(m);
   const auto sig = sys.signals();
   const orb::CartesianState s = orb::state_from_elements(orb::circular_elements(7.0e6, 1.0, 0, 0.4), sys.model().environment.body.mu_m3_s2);
   const math::Quat q = math::quat_from_axis_angle(Vec3(0, 0, 1), 0.3);
@@ -152,37 +155,39 @@ TEST(OrbitAttitudeSystem, SignalsMatchTheModels) {
   EXPECT_EQ(sys.state_name(6), "sc.q_BI[0]");
 }
 
-TEST(OrbitAttitudeSystem, BelowTheSurfaceIsAFatalIntegrationError) {
+TEST(OrbitAttitudePreset, BelowTheSurfaceIsAFatalIntegrationError) {
   sim::OrbitAttitudeModel m = make_model(Mat3::Identity() * 10, false, false);
   m.torques.aerodynamic = true;
-  const sim::OrbitAttitudeSystem sys(m);
+  test::OrbitPreset sys(m);
   const sim::Vector x = sys.initial_state({Vec3(6.0e6, 0, 0), Vec3(0, 7e3, 0)}, math::quat_identity(), Vec3::Zero());  // 370 km deep
   sim::Vector dx(x.size());
   EXPECT_THROW(sys.derivatives(0.0, x, dx), sim::IntegrationError);
   sim::OrbitAttitudeModel bad = make_model(Mat3::Identity() * 10, false, false);
   bad.disturbance.I_B = Mat3::Identity() * 11;
-  EXPECT_THROW(sim::OrbitAttitudeSystem{bad}, std::invalid_argument);
+  EXPECT_THROW(test::OrbitPreset{bad}, std::invalid_argument);
 }
 
-TEST(OrbitAttitudeSystem, HeldAttitudeIntegratesOnlyTheOrbit) {
+TEST(OrbitAttitudePreset, HeldAttitudeIntegratesOnlyTheOrbit) {
   // Ideal stabilisation: the body stays at C_BA relative to F_orb-A; the state is r_I, v_I only
   // and the gravity-gradient torque is that of the held attitude (book Ex. 2.7 form).
   const Mat3 J = models::InertiaTensor::diagonal(6000, 2000, 6500).matrix();
   sim::OrbitAttitudeModel m = make_model(J, true, false);
   const double th = 2 * deg;
   m.held_C_BA = math::passive_rotation(3, th);
-  const sim::OrbitAttitudeSystem sys(m);
+  test::OrbitPreset sys(m);
   EXPECT_EQ(sys.state_size(), 6u);
   EXPECT_FALSE(sys.has_invariants());
   const orb::CentralBody& b = sys.model().environment.body;
   const double r = b.radius_m + 600e3;
   const orb::CartesianState s = orb::state_from_elements(orb::circular_elements(r, 1.0, 0.0, 0.0), b.mu_m3_s2);
   double worst = 0.0;
+  sim::spacecraft::SpacecraftEvaluation e;
+  std::vector<sim::spacecraft::WheelEvaluation> no_wheels;
   run(sys, sys.initial_state(s, math::quat_identity(), Vec3::Zero()), 3000.0, 100.0, [&](double t, const sim::Vector& x) {
     EXPECT_NEAR(sys.attitude_book_a(x).pitch_theta, th, 1e-12);
-    const sim::OrbitAttitudeEvaluation e = sim::evaluate_orbit_attitude(sys.model(), sys.blocks(), t, x);
+    sys.system().evaluate(t, x, e, no_wheels);
     const double w2 = b.mu_m3_s2 / std::pow(x.head<3>().norm(), 3);
-    worst = std::max(worst, std::abs(e.torque.gravity_gradient_B.z() - 1.5 * w2 * (2000.0 - 6000.0) * std::sin(2 * th)));
+    worst = std::max(worst, std::abs(e.disturbance.gravity_gradient_B.z() - 1.5 * w2 * (2000.0 - 6000.0) * std::sin(2 * th)));
   });
   EXPECT_LT(worst, 1e-12);
 }
