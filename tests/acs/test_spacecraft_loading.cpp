@@ -172,5 +172,35 @@ TEST(SpacecraftLoading, TheEventPathDoesNotAllocatePerEvent) {
   EXPECT_LT(a2 - a1, 30 + static_cast<long>(n2 - n1) / 10) << n1 << " events: " << a1 << " allocations; " << n2 << " events: " << a2;
 }
 
+TEST(SpacecraftLoading, ATickWithEverySensorTypeDoesNotAllocate) {
+  // every sensor type with its error terms and a fault, a PD on the gyro and the star tracker
+  auto r = load(spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[10, 20, 30]", "[0, 0, 0]", "[0.01 deg/s, 0, 0]") +
+                "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01, initial_speed: 10, command: pd.torque, lag: 0.1 s}\n"
+                "sensors:\n  - {type: truth, name: truth}\n"
+                "  - {type: rate_gyro, name: gyro, bias: 1e-6 rad/s, noise: 1e-6 rad/s, markov_sigma: 1e-7 rad/s, markov_tau: 10 s,"
+                " random_walk: 1e-8, lsb: 1e-9 rad/s, delay: 0.2 s, frame_dynamics: true, natural_frequency: 31 1/s,"
+                " faults: [{type: spike, start: 1 s, duration: 0 s, value: 1e-3 rad/s}, {type: stuck, start: 3 s, duration: 0.5 s}]}\n"
+                "  - {type: magnetometer, name: mag, noise: 10 nT, scale_factor: 0.01}\n"
+                "  - {type: sun_sensor_two_axis, name: sun2, noise: 1 arcmin}\n"
+                "  - {type: sun_sensor_slit, name: slit, noise: 0.1 deg, variant: geo}\n"
+                "  - {type: star_tracker, name: st, noise: [5 arcsec, 5 arcsec, 50 arcsec], period: 0.5 s, sun_exclusion: 0 deg,"
+                " faults: [{type: bias_drift, start: 2 s, value: 1e-4 rad}]}\n"
+                "  - {type: horizon_sensor, name: hor, chords: 8, noise: 0.01 deg}\n"
+                "  - {type: wheel_tachometer, name: tach, wheel: rw, noise: 1e-3 rad/s}\n"
+                "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: st.q_BI, rate: gyro.rate_B}\n");
+  sim::HybridSystem& sys = *r.system;
+  sim::Vector x = r.loaded.job->initial_state();
+  sim::Vector xdot(x.size());
+  sys.on_sample(0, 0, 0.0, x);  // warm up
+  g_allocations = 0;
+  g_armed = true;
+  for (int i = 1; i < 60; ++i) {
+    sys.derivatives(0.1 * i, x, xdot);
+    sys.on_sample(0, i, 0.1 * i, x);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
 }  // namespace
 }  // namespace kosmodyn

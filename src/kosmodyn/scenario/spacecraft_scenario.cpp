@@ -228,6 +228,264 @@ const FieldTable<TruthSpec>& truth_table() {
   return t;
 }
 
+// ---- sensors with error models (issue 13; models/sensors/, docs/sensors.md) -----------------------
+//
+// Every sensor type takes the keys of the common output chain (chain_fields) in its own unit, then
+// its own keys. The spec is checked here by key (ranges), then by the model's validate(), whose
+// message names a field: that field is mapped back to its key for the FILE:LINE:key message.
+
+/// A per-axis value: one value for every axis, or a list of 1 to 3 (the last repeated).
+template <class S>
+Field<S> axes_quantity(std::optional<Eigen::Vector3d> S::*member, std::string key, Dimension d, Range each, std::string description) {
+  FieldDoc doc{key, "value or list per axis (" + detail::type_of(d) + ")", detail::unit_of(d), each.text(), "optional", std::move(description)};
+  return {doc, [=](const Node& parent, S& out) {
+            const auto c = parent.find(key);
+            if (!c) return;
+            Eigen::Vector3d v;
+            if (c->is_list()) {
+              const std::vector<double> xs = c->as_quantity_list(d, each);
+              if (xs.empty() || xs.size() > 3) c->fail("one value, or a list of 1 to 3 (one per axis)");
+              for (int i = 0; i < 3; ++i) v[i] = xs[std::min<std::size_t>(static_cast<std::size_t>(i), xs.size() - 1)];
+            } else {
+              v.setConstant(c->as_quantity(d, each));
+            }
+            out.*member = v;
+          }};
+}
+
+struct FaultSpec {
+  std::string type;
+  double start = 0;
+  std::optional<double> duration;
+  Eigen::Vector3d value{0, 0, 0};
+};
+/// The fault list of a sensor whose unit has dimension d (spike: d, bias_drift: d per second).
+const FieldTable<FaultSpec>& fault_table(const Dimension& d) {
+  auto make = [](const Dimension& dd) {
+    const Field<FaultSpec> value{
+        FieldDoc{"value", "value or list per axis", detail::unit_of(dd), "", "0",
+                 "spike: the added value [" + detail::unit_of(dd) + "]; bias_drift: the drift rate [" + detail::unit_of(dd) + "/s]"},
+        [dd](const Node& parent, FaultSpec& out) {
+          const auto c = parent.find("value");
+          if (!c) return;
+          const Dimension vd = out.type == "bias_drift" ? dd / dim::time : dd;
+          if (c->is_list()) {
+            const std::vector<double> xs = c->as_quantity_list(vd);
+            if (xs.empty() || xs.size() > 3) c->fail("one value, or a list of 1 to 3 (one per axis)");
+            for (int i = 0; i < 3; ++i) out.value[i] = xs[std::min<std::size_t>(static_cast<std::size_t>(i), xs.size() - 1)];
+          } else {
+            out.value.setConstant(c->as_quantity(vd));
+          }
+        }};
+    return FieldTable<FaultSpec>{
+        "sensor_fault",
+        "A fault over the samples with t in [start, start + duration): stuck (repeats its first sample, still valid), off "
+        "(invalid, 0), spike (+value), bias_drift (+value (t - start)). docs/sensors.md, output chain.",
+        {
+            choice(&FaultSpec::type, "type", {"stuck", "off", "spike", "bias_drift"}, required, "Kind of fault"),
+            quantity(&FaultSpec::start, "start", dim::time, required, Range{}, "Start time"),
+            optional_quantity(&FaultSpec::duration, "duration", dim::time, Range::non_negative(),
+                              "Duration (default: for ever; 0: the single first sample at or after start)"),
+            value,
+        },
+        [](const Node& node, FaultSpec& f) {
+          if ((f.type == "stuck" || f.type == "off") && node.has("value")) node.child("value").fail("no value for a " + f.type + " fault");
+        }};
+  };
+  static const FieldTable<FaultSpec> rate = make(dim::angular_rate), angle = make(dim::angle), field = make(dim::magnetic_field);
+  if (d == dim::angular_rate) return rate;
+  if (d == dim::magnetic_field) return field;
+  return angle;
+}
+
+/// The keys of the common output chain (models/sensors/output_chain.hpp), every error term a key.
+struct ChainSpec {
+  std::string name;
+  std::optional<double> period, delay;
+  std::optional<Eigen::Matrix3d> mounting, misalignment;
+  std::optional<Eigen::Vector3d> bias, noise, noise_density, markov_sigma, markov_tau, random_walk, scale_factor, lsb, range,
+      saturation, loss_limit;
+  std::vector<FaultSpec> faults;
+};
+template <class S>
+std::vector<Field<S>> chain_fields(const Dimension& d, const std::string& mounting_default) {
+  const std::string u = detail::unit_of(d);
+  return {
+      text<S>(&S::name, "name", required, "Component name (its outputs are <name>.<port>)"),
+      optional_quantity<S>(&S::period, "period", dim::time, Range::positive(), "Sample period T, a multiple of clock.base_period (default: the base period)"),
+      optional_quantity<S>(&S::delay, "delay", dim::time, Range::non_negative(), "Output delay, a whole number (0 to 16) of sample periods"),
+      optional_mat3<S>(&S::mounting, "mounting", dim::none,
+                       "Mounting C_SB: rows = the sensor axes in body axes, a proper rotation (default: " + mounting_default + ")"),
+      axes_quantity<S>(&S::bias, "bias", d, Range{}, "Constant bias b per sensor axis"),
+      axes_quantity<S>(&S::noise, "noise", d, Range::non_negative(), "White noise, 1 sigma per sample"),
+      axes_quantity<S>(&S::noise_density, "noise_density", dim::none, Range::non_negative(),
+                       "White noise as a density N [" + u + " sqrt(s), SI number; a gyro's angle random walk in rad/sqrt(s)]: sigma = N / sqrt(T) (instead of noise)"),
+      axes_quantity<S>(&S::markov_sigma, "markov_sigma", d, Range::non_negative(), "First-order Gauss-Markov bias: stationary 1 sigma"),
+      axes_quantity<S>(&S::markov_tau, "markov_tau", dim::time, Range::positive(), "Gauss-Markov correlation time (default: infinite, a turn-on bias drawn once)"),
+      axes_quantity<S>(&S::random_walk, "random_walk", dim::none, Range::non_negative(),
+                       "Random-walk bias density K [" + u + "/sqrt(s), SI number; a gyro's rate random walk]: Var = K^2 t"),
+      axes_quantity<S>(&S::scale_factor, "scale_factor", dim::none, Range::above(-1.0), "Relative scale-factor error per axis"),
+      optional_mat3<S>(&S::misalignment, "misalignment", dim::none, "Cross-coupling matrix N (small angles, zero diagonal): y = (I + diag(s) + N) u"),
+      axes_quantity<S>(&S::lsb, "lsb", d, Range::non_negative(), "Quantisation step (0: none)"),
+      axes_quantity<S>(&S::range, "range", d, Range::positive(), "Output range: clipped to +-range"),
+      axes_quantity<S>(&S::saturation, "saturation", d, Range::positive(), "End of the linear zone: the input saturates there"),
+      axes_quantity<S>(&S::loss_limit, "loss_limit", d, Range::positive(), "Beyond this |input| the signal is lost (invalid)"),
+      section_list<S, FaultSpec>(&S::faults, "faults", fault_table(d), "Faults at times (at most 4)"),
+  };
+}
+template <class S>
+std::vector<Field<S>> with_chain(const Dimension& d, const std::string& mounting_default, std::vector<Field<S>> own) {
+  std::vector<Field<S>> f = chain_fields<S>(d, mounting_default);
+  for (auto& x : own) f.push_back(std::move(x));
+  return f;
+}
+
+struct RateGyroSpec : ChainSpec {
+  long long axes = 3;
+  bool frame_dynamics = false;
+  double nu = 2 * kPi * 5, xi = 0.707;
+};
+const FieldTable<RateGyroSpec>& rate_gyro_table() {
+  static const FieldTable<RateGyroSpec> t{
+      "rate_gyro",
+      "Rate gyro (book §1.8): the body rate about the input axes (rows of mounting) through the output chain, optionally "
+      "through the frame dynamics W(s) = nu^2/(s^2 + 2 xi nu s + nu^2). Outputs rate_S (rad/s, sensor axes), rate_B (3 "
+      "axes: C_SB^T rate_S, body axes, for `rate:` inputs), valid.",
+      with_chain<RateGyroSpec>(dim::angular_rate, "identity",
+                               {
+                                   integer<RateGyroSpec>(&RateGyroSpec::axes, "axes", 3LL, Range::closed(1, 3), "Measuring axes (the first rows of mounting)"),
+                                   boolean<RateGyroSpec>(&RateGyroSpec::frame_dynamics, "frame_dynamics", false, "Each axis through the DUS frame dynamics (1.4)"),
+                                   quantity<RateGyroSpec>(&RateGyroSpec::nu, "natural_frequency", dim::rate, 2 * kPi * 5, Range::positive(),
+                                                          "Frame natural frequency nu (book L911: 5 Hz)"),
+                                   quantity<RateGyroSpec>(&RateGyroSpec::xi, "damping", dim::none, 0.707, Range::positive(), "Frame damping ratio xi (book L903)"),
+                               })};
+  return t;
+}
+
+struct MagnetometerSpec : ChainSpec {
+  long long axes = 3;
+};
+const FieldTable<MagnetometerSpec>& magnetometer_table() {
+  static const FieldTable<MagnetometerSpec> t{
+      "magnetometer",
+      "Magnetometer (book §1.9): the environment's field (dipole or WMM) in sensor axes through the output chain (hard "
+      "iron = bias, soft iron = scale_factor + misalignment). Outputs B_S (T, sensor axes), B_B (3 axes, body axes), valid.",
+      with_chain<MagnetometerSpec>(dim::magnetic_field, "identity",
+                                   {integer<MagnetometerSpec>(&MagnetometerSpec::axes, "axes", 3LL, Range::closed(1, 3), "Measuring axes")})};
+  return t;
+}
+
+struct SunTwoAxisSpec : ChainSpec {
+  double half_x = 10 * kPi / 180, half_y = 10 * kPi / 180;
+};
+const FieldTable<SunTwoAxisSpec>& sun_two_axis_table() {
+  static const FieldTable<SunTwoAxisSpec> t{
+      "sun_sensor_two_axis",
+      "Two-axis proportional Sun sensor (book L688): alpha = atan(s_x/s_z), beta = atan(s_y/s_z) about the boresight +z of "
+      "the sensor, invalid outside the field or in the Earth's shadow. Outputs angles (rad, [alpha, beta]), sun_B (the "
+      "unit Sun direction they give, body axes), valid.",
+      with_chain<SunTwoAxisSpec>(dim::angle, "identity: boresight on body +z",
+                                 {
+                                     quantity<SunTwoAxisSpec>(&SunTwoAxisSpec::half_x, "half_fov_x", dim::angle, 10 * kPi / 180, Range::positive(),
+                                                              "Half field of view in alpha (book: 20 x 20 deg)"),
+                                     quantity<SunTwoAxisSpec>(&SunTwoAxisSpec::half_y, "half_fov_y", dim::angle, 10 * kPi / 180, Range::positive(),
+                                                              "Half field of view in beta"),
+                                 })};
+  return t;
+}
+
+struct SunSlitSpec : ChainSpec {
+  std::string variant = "small_spacecraft";
+};
+const FieldTable<SunSlitSpec>& sun_slit_table() {
+  static const FieldTable<SunSlitSpec> t{
+      "sun_sensor_slit",
+      "Binary slit presence Sun sensor (book L667-682): azimuth and elevation about the boresight +z, the zones' bits. "
+      "Outputs angles (rad, [azimuth, elevation]), zones (bit i: zone i lit), sun_present, all_zones_lit, valid.",
+      with_chain<SunSlitSpec>(dim::angle, "identity: boresight on body +z",
+                              {choice<SunSlitSpec>(&SunSlitSpec::variant, "variant", {"small_spacecraft", "geo"}, "small_spacecraft",
+                                                   "small_spacecraft: 116 x 42 deg with 4 zones (all lit in the central 2 x 2 deg); geo: 20 x 180 deg, one zone")})};
+  return t;
+}
+
+struct StarTrackerSpec : ChainSpec {
+  double max_rate = 0.5 * kPi / 180, sun_excl = 30 * kPi / 180, earth_excl = 20 * kPi / 180, moon_excl = 10 * kPi / 180;
+};
+const FieldTable<StarTrackerSpec>& star_tracker_table() {
+  static const FieldTable<StarTrackerSpec> t{
+      "star_tracker",
+      "Star tracker camera (book §1.7): the attitude with error angles about the camera's x, y, z (bias, noise, ... per "
+      "axis; the roll about the boresight z is usually 10x worse), invalid above max_rate or with the Sun or the Earth's "
+      "limb near the boresight. Outputs q_BI (measured attitude, scalar first), valid.",
+      with_chain<StarTrackerSpec>(dim::angle, "identity: boresight on body +z",
+                                  {
+                                      quantity<StarTrackerSpec>(&StarTrackerSpec::max_rate, "max_rate", dim::angular_rate, 0.5 * kPi / 180, Range::positive(),
+                                                                "Invalid above this |w_B| (book L729: 0.15-0.5 deg/s)"),
+                                      quantity<StarTrackerSpec>(&StarTrackerSpec::sun_excl, "sun_exclusion", dim::angle, 30 * kPi / 180,
+                                                                Range::non_negative(), "Sun exclusion angle from the boresight"),
+                                      quantity<StarTrackerSpec>(&StarTrackerSpec::earth_excl, "earth_exclusion", dim::angle, 20 * kPi / 180,
+                                                                Range::non_negative(), "Earth exclusion angle from the limb"),
+                                      quantity<StarTrackerSpec>(&StarTrackerSpec::moon_excl, "moon_exclusion", dim::angle, 10 * kPi / 180,
+                                                                Range::non_negative(), "Moon exclusion angle (not checked yet: no Moon in the environment)"),
+                                  })};
+  return t;
+}
+
+struct HorizonSpec : ChainSpec {
+  long long chords = 4, min_chords = 3;
+  std::optional<double> h_min, h_max;
+  double margin = 1 * kPi / 180, accuracy = 0.05 * kPi / 180;
+  std::string estimator = "auto";
+  bool exclude_saturated = false;
+};
+const FieldTable<HorizonSpec>& horizon_table() {
+  static const FieldTable<HorizonSpec> t{
+      "horizon_sensor",
+      "Chord (secant) IR horizon sensor (book §1.5): n chords from the Earth's disc at the current altitude, Sun-glint "
+      "masking, the least-squares or closed-form estimator; roll and pitch through the output chain. Outputs roll_pitch "
+      "(rad), nadir_B (unit nadir from them, body axes), earth_present, sun_present, chords_used, earth_radius (the "
+      "estimated angular radius, rad), valid.",
+      with_chain<HorizonSpec>(
+          dim::angle, "boresight on body -y (the book's nadir at zero attitude), sensor x on body x",
+          {
+              integer<HorizonSpec>(&HorizonSpec::chords, "chords", 4LL, Range::closed(3, 8), "Number of chords n (book: 4, 6, 8)"),
+              optional_quantity<HorizonSpec>(&HorizonSpec::h_min, "min_altitude", dim::length, Range::positive(),
+                                             "Lowest design altitude (sets the scan radius; default 0.8 x the initial altitude)"),
+              optional_quantity<HorizonSpec>(&HorizonSpec::h_max, "max_altitude", dim::length, Range::positive(),
+                                             "Highest design altitude (sets the window; default 1.2 x the initial altitude)"),
+              quantity<HorizonSpec>(&HorizonSpec::margin, "margin", dim::angle, 1 * kPi / 180, Range::positive(), "Linear-zone margin each way"),
+              quantity<HorizonSpec>(&HorizonSpec::accuracy, "accuracy", dim::angle, 0.05 * kPi / 180, Range::non_negative(),
+                                    "1-sigma roll/pitch accuracy from chord noise (book L568: 2.5-4 arcmin)"),
+              choice<HorizonSpec>(&HorizonSpec::estimator, "estimator", {"auto", "least_squares"}, "auto",
+                                  "auto: the closed form with every chord of a symmetric pattern, else least squares"),
+              boolean<HorizonSpec>(&HorizonSpec::exclude_saturated, "exclude_saturated", false, "Drop saturated chords"),
+              integer<HorizonSpec>(&HorizonSpec::min_chords, "min_chords", 3LL, Range::closed(3, 8), "Fewest chords for a valid estimate"),
+          }),
+      [](const Node& node, HorizonSpec& s) {
+        if (s.h_min && s.h_max && !(*s.h_min < *s.h_max)) node.child("max_altitude").fail("max_altitude > min_altitude");
+      }};
+  return t;
+}
+
+struct TachometerSpec : ChainSpec {
+  std::string wheel;
+  long long slots = 240;
+  bool quadrature = true;
+};
+const FieldTable<TachometerSpec>& tachometer_table() {
+  static const FieldTable<TachometerSpec> t{
+      "wheel_tachometer",
+      "Wheel tachometer (book §4.2): an optical encoder of `slots` holes (quadrature: 4 counts a slot), the speed from "
+      "the count difference over a period. Outputs speed (rad/s, relative to the body), valid (not at the first sample).",
+      with_chain<TachometerSpec>(dim::angular_rate, "identity (unused)",
+                                 {
+                                     text<TachometerSpec>(&TachometerSpec::wheel, "wheel", required, "The reaction wheel it reads"),
+                                     integer<TachometerSpec>(&TachometerSpec::slots, "slots", 240LL, Range::closed(1, 1000000), "Holes in the screen"),
+                                     boolean<TachometerSpec>(&TachometerSpec::quadrature, "quadrature", true, "Two optical pairs at 90 deg (signed, 4 counts a slot)"),
+                                 })};
+  return t;
+}
+
 struct SlewSpec {
   Eigen::Vector3d axis{0, 0, 1};
   double angle = 0, start = 0;
@@ -479,6 +737,7 @@ const FieldTable<ClockSpec>& clock_table() {
 struct ExtraSpec {
   ClockSpec clock;
   bool energy = true;
+  long long seed = 1;
 };
 const FieldTable<ExtraSpec>& extra_table() {
   static const FieldTable<ExtraSpec> t{
@@ -487,6 +746,9 @@ const FieldTable<ExtraSpec>& extra_table() {
       {
           section(&ExtraSpec::clock, "clock", clock_table(), "Flight-software clock"),
           boolean(&ExtraSpec::energy, "energy_accounting", true, "Integrate each wheel's electrical energy, motor and friction work"),
+          integer(&ExtraSpec::seed, "seed", 1LL, Range::non_negative(),
+                  "Seed of the sensors' random streams (Philox; stream = run index, sensor's position in `sensors`): the same seed gives "
+                  "bit-identical sensor outputs"),
       }};
   return t;
 }
@@ -518,7 +780,11 @@ const TypedListDoc& actuators_doc() {
   return d;
 }
 const TypedListDoc& sensors_doc() {
-  static const TypedListDoc d{"sensors", "Sampled sensors; each element picks its keys by `type:`.", {&truth_table()}};
+  static const TypedListDoc d{"sensors",
+                              "Sampled sensors; each element picks its keys by `type:`. Its position in the list is the index of its random "
+                              "stream (with the top-level `seed`).",
+                              {&truth_table(), &rate_gyro_table(), &magnetometer_table(), &sun_two_axis_table(), &sun_slit_table(),
+                               &star_tracker_table(), &horizon_table(), &tachometer_table()}};
   return d;
 }
 const TypedListDoc& fsw_doc() {
@@ -526,6 +792,12 @@ const TypedListDoc& fsw_doc() {
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
                               {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table()}};
   return d;
+}
+
+const std::vector<std::string>& sensor_types() {
+  static const std::vector<std::string> t{"truth",        "rate_gyro",      "magnetometer", "sun_sensor_two_axis",
+                                          "sun_sensor_slit", "star_tracker", "horizon_sensor", "wheel_tachometer"};
+  return t;
 }
 
 const std::vector<std::string>& list_keys() {
@@ -541,7 +813,10 @@ class SpacecraftKindDoc final : public TableDoc {
     std::vector<FieldDoc> out = orbit_attitude_kind().table->field_docs();
     for (const FieldDoc& f : extra_table().field_docs()) out.push_back(f);
     out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque)", &actuators_doc()});
-    out.push_back(FieldDoc{"sensors", "list", "", "", "empty", "Sensors (truth)", &sensors_doc()});
+    out.push_back(FieldDoc{"sensors", "list", "", "", "empty",
+                           "Sensors (truth, rate_gyro, magnetometer, sun_sensor_two_axis, sun_sensor_slit, star_tracker, horizon_sensor, "
+                           "wheel_tachometer)",
+                           &sensors_doc()});
     out.push_back(FieldDoc{"flight_software", "list", "", "", "empty", "Flight-software modules in tick order", &fsw_doc()});
     return out;
   }
@@ -663,6 +938,212 @@ class Assembler {
   std::map<std::string, int> names_;
 };
 
+// ---- sensors with error models: spec -> model -------------------------------------------------------
+
+/// The chain's field names (as the models' validate() writes them) and their scenario keys.
+std::string key_of_chain_field(const std::string& field) {
+  static const std::pair<const char*, const char*> map[] = {
+      {"white_sigma", "noise"},     {"gm_sigma", "markov_sigma"},   {"gm_tau", "markov_tau"},  {"rw_density", "random_walk"},
+      {"scale_factor", "scale_factor"}, {"loss_limit", "loss_limit"}, {"linear_limit", "saturation"}, {"lsb", "lsb"},
+      {"range", "range"},           {"bias", "bias"},               {"mounting", "mounting"},  {"misalignment", "misalignment"},
+      {"delay", "delay"},           {"period", "period"},           {"faults", "faults"},      {"axes", "axes"},
+      {"frame", "natural_frequency"}, {"zones", "variant"},         {"slots", "slots"},
+  };
+  for (const auto& [f, k] : map)
+    if (field.rfind(f, 0) == 0) return k;
+  return "";
+}
+
+/// Runs a model's validate(); its message "who: field must be ..." is reported on the key of that
+/// field (FILE:LINE: sensors[i].key: expected ...), or on the element when no key matches.
+template <class P>
+void validate_sensor(const P& params, const Node& element) {
+  try {
+    models::sensors::validate(params);
+  } catch (const std::invalid_argument& err) {
+    const std::string what = err.what();
+    const auto colon = what.find(": ");
+    const std::string rest = colon == std::string::npos ? what : what.substr(colon + 2);
+    const auto must = rest.find(" must be ");
+    const std::string field = must == std::string::npos ? "" : rest.substr(0, must);
+    const std::string key = key_of_chain_field(field);
+    const std::string expected = must == std::string::npos ? rest : field + " " + rest.substr(must + 9);
+    if (!key.empty() && element.has(key)) element.child(key).fail(expected, what);
+    element.fail("consistent sensor parameters", what);
+  }
+}
+
+/// The chain of a sensor from its keys: period (a multiple of the base period), delay (whole
+/// periods), mounting, and every error term. `c` holds the model's defaults (a preset's).
+void read_chain(const ChainSpec& s, const Node& e, Assembler& as, double base_period_s, int axes, models::sensors::OutputChainParams& c,
+                sc::SensorCommon& common) {
+  common.every_ticks = as.every_ticks(s.period, e);
+  c.axes = axes;
+  c.period_s = common.every_ticks * base_period_s;
+  if (s.delay) {
+    const double n = std::round(*s.delay / c.period_s);
+    if (std::abs(n * c.period_s - *s.delay) > 1e-9 * std::max(*s.delay, c.period_s) || n > models::sensors::kMaxDelaySamples)
+      e.child("delay").fail("a whole number (0 to " + std::to_string(models::sensors::kMaxDelaySamples) + ") of sample periods of " +
+                                format_number(c.period_s) + " s",
+                            format_number(*s.delay) + " s");
+    c.delay_samples = static_cast<int>(n);
+  }
+  if (s.mounting) c.C_SB = *s.mounting;
+  if (s.misalignment) c.misalignment = *s.misalignment;
+  if (s.bias) c.bias = *s.bias;
+  if (s.noise && s.noise_density) e.child("noise_density").fail("one of noise and noise_density", "both");
+  if (s.noise) c.white_sigma = *s.noise;
+  if (s.noise_density) c.white_sigma = *s.noise_density / std::sqrt(c.period_s);
+  if (s.markov_sigma) c.gm_sigma = *s.markov_sigma;
+  if (s.markov_tau) c.gm_tau_s = *s.markov_tau;
+  if (s.random_walk) c.rw_density = *s.random_walk;
+  if (s.scale_factor) c.scale_factor = *s.scale_factor;
+  if (s.lsb) c.lsb = *s.lsb;
+  if (s.range) c.range = *s.range;
+  if (s.saturation) c.linear_limit = *s.saturation;
+  if (s.loss_limit) c.loss_limit = *s.loss_limit;
+  if (s.faults.size() > static_cast<std::size_t>(models::sensors::kMaxFaults))
+    e.child("faults").fail("at most " + std::to_string(models::sensors::kMaxFaults) + " faults", std::to_string(s.faults.size()));
+  c.fault_count = static_cast<int>(s.faults.size());
+  for (std::size_t j = 0; j < s.faults.size(); ++j) {
+    const FaultSpec& f = s.faults[j];
+    models::sensors::FaultParams& p = c.faults[j];
+    p.kind = f.type == "stuck" ? models::sensors::FaultKind::Stuck
+             : f.type == "off" ? models::sensors::FaultKind::Off
+             : f.type == "spike" ? models::sensors::FaultKind::Spike
+                                 : models::sensors::FaultKind::BiasDrift;
+    p.start_s = f.start;
+    p.duration_s = f.duration.value_or(models::sensors::kInf);
+    p.value = f.value;
+  }
+}
+
+/// Reads one sensor element of a type with an error model into the model's arrays and declares
+/// its output slots. `index`: its position in `sensors:` (its random stream).
+void read_model_sensor(const Element& e, std::uint32_t index, sc::SpacecraftModel& m, Assembler& as,
+                       const std::map<std::string, std::size_t>& wheel_index, double initial_altitude_m) {
+  namespace sen = models::sensors;
+  const double T0 = m.base_period_s;
+  const double R_earth = m.base.environment.body.radius_m;
+  if (e.type == "rate_gyro") {
+    const RateGyroSpec s = rate_gyro_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::RateGyroSensor g;
+    g.c.stream_index = index;
+    g.params.name = s.name;
+    read_chain(s, e.node, as, T0, static_cast<int>(s.axes), g.params.chain, g.c);
+    g.params.frame_dynamics = s.frame_dynamics;
+    // J and G are placeholders: with k1 = 1 the calibrated readout depends on nu and xi only
+    g.params.frame = sen::frame_for_bandwidth(s.nu, s.xi, 1e-5, 1e-3);
+    validate_sensor(g.params, e.node);
+    g.out_rate_S = as.add_slot(s.name, "rate_S", "rad/s", "S", static_cast<std::size_t>(s.axes), -1);
+    if (s.axes == 3) g.out_rate_B = as.add_slot(s.name, "rate_B", "rad/s", "B", 3, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.rate_gyros.push_back(g);
+  } else if (e.type == "magnetometer") {
+    const MagnetometerSpec s = magnetometer_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::MagnetometerSensor g;
+    g.c.stream_index = index;
+    g.params.name = s.name;
+    read_chain(s, e.node, as, T0, static_cast<int>(s.axes), g.params.chain, g.c);
+    validate_sensor(g.params, e.node);
+    g.out_B_S = as.add_slot(s.name, "B_S", "T", "S", static_cast<std::size_t>(s.axes), -1);
+    if (s.axes == 3) g.out_B_B = as.add_slot(s.name, "B_B", "T", "B", 3, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.magnetometers.push_back(g);
+  } else if (e.type == "sun_sensor_two_axis") {
+    const SunTwoAxisSpec s = sun_two_axis_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::TwoAxisSunSensor g;
+    g.c.stream_index = index;
+    g.params.name = s.name;
+    g.params.half_fov_x_rad = s.half_x;
+    g.params.half_fov_y_rad = s.half_y;
+    g.params.earth_radius_m = R_earth;
+    read_chain(s, e.node, as, T0, 2, g.params.chain, g.c);
+    validate_sensor(g.params, e.node);
+    g.out_angles = as.add_slot(s.name, "angles", "rad", "", 2, -1);
+    g.out_sun_B = as.add_slot(s.name, "sun_B", "1", "B", 3, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.sun_two_axis.push_back(g);
+  } else if (e.type == "sun_sensor_slit") {
+    const SunSlitSpec s = sun_slit_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::SlitSunSensor g;
+    g.c.stream_index = index;
+    g.params = s.variant == "geo" ? sen::slit_sun_sensor_geo_preset(s.name, Mat3::Identity(), T0)
+                                  : sen::slit_sun_sensor_small_spacecraft_preset(s.name, Mat3::Identity(), T0);
+    g.params.earth_radius_m = R_earth;
+    read_chain(s, e.node, as, T0, 2, g.params.chain, g.c);
+    validate_sensor(g.params, e.node);
+    g.out_angles = as.add_slot(s.name, "angles", "rad", "", 2, -1);
+    g.out_zones = as.add_slot(s.name, "zones", "1", "", 1, -1);
+    g.out_present = as.add_slot(s.name, "sun_present", "1", "", 1, -1);
+    g.out_all_zones = as.add_slot(s.name, "all_zones_lit", "1", "", 1, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.sun_slit.push_back(g);
+  } else if (e.type == "star_tracker") {
+    const StarTrackerSpec s = star_tracker_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::StarTrackerSensor g;
+    g.c.stream_index = index;
+    g.params.name = s.name;
+    g.params.max_rate_rad_s = s.max_rate;
+    g.params.sun_exclusion_rad = s.sun_excl;
+    g.params.earth_exclusion_rad = s.earth_excl;
+    g.params.moon_exclusion_rad = s.moon_excl;
+    g.params.earth_radius_m = R_earth;
+    read_chain(s, e.node, as, T0, 3, g.params.chain, g.c);
+    validate_sensor(g.params, e.node);
+    g.out_q_BI = as.add_slot(s.name, "q_BI", "1", "BI", 4, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.star_trackers.push_back(g);
+  } else if (e.type == "horizon_sensor") {
+    const HorizonSpec s = horizon_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::HorizonSensor g;
+    g.c.stream_index = index;
+    const double h_min = s.h_min.value_or(0.8 * initial_altitude_m), h_max = s.h_max.value_or(1.2 * initial_altitude_m);
+    if (!(h_min < h_max)) e.node.fail("min_altitude < max_altitude", format_number(h_min) + " m, " + format_number(h_max) + " m");
+    try {
+      g.params = sen::chord_horizon_sensor_preset(s.name, static_cast<int>(s.chords), h_min, h_max, s.margin, s.accuracy, T0, R_earth);
+    } catch (const std::invalid_argument& err) {
+      e.node.fail("a chord sensor that can be designed for these altitudes", err.what());
+    }
+    g.params.chain.C_SB = sen::nadir_pointing_mounting();
+    g.params.estimator = s.estimator == "least_squares" ? sen::HorizonEstimator::LeastSquares : sen::HorizonEstimator::Auto;
+    g.params.exclude_saturated = s.exclude_saturated;
+    g.params.min_chords = static_cast<int>(s.min_chords);
+    read_chain(s, e.node, as, T0, 2, g.params.chain, g.c);
+    validate_sensor(g.params, e.node);
+    g.out_roll_pitch = as.add_slot(s.name, "roll_pitch", "rad", "", 2, -1);
+    g.out_nadir_B = as.add_slot(s.name, "nadir_B", "1", "B", 3, -1);
+    g.out_earth_present = as.add_slot(s.name, "earth_present", "1", "", 1, -1);
+    g.out_sun_present = as.add_slot(s.name, "sun_present", "1", "", 1, -1);
+    g.out_chords_used = as.add_slot(s.name, "chords_used", "1", "", 1, -1);
+    g.out_earth_radius = as.add_slot(s.name, "earth_radius", "rad", "", 1, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.horizon_sensors.push_back(g);
+  } else {  // wheel_tachometer
+    const TachometerSpec s = tachometer_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::WheelTachometerSensor g;
+    g.c.stream_index = index;
+    g.params.name = s.name;
+    const auto wi = wheel_index.find(s.wheel);
+    if (wi == wheel_index.end()) e.node.child("wheel").fail("the name of a reaction wheel in `actuators`", "'" + s.wheel + "'");
+    g.wheel = wi->second;
+    g.params.slots = static_cast<int>(s.slots);
+    g.params.quadrature = s.quadrature;
+    read_chain(s, e.node, as, T0, 1, g.params.chain, g.c);
+    validate_sensor(g.params, e.node);
+    g.out_speed = as.add_slot(s.name, "speed", "rad/s", "", 1, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.tachometers.push_back(g);
+  }
+}
+
 sc::Reference reference_of(const std::string& s) { return s == "inertial" ? sc::Reference::Inertial : sc::Reference::OrbitalBookA; }
 int axis_of(const std::string& s) { return s == "x" ? 0 : (s == "y" ? 1 : 2); }
 
@@ -722,7 +1203,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     as.declare_name(s.name, e.node);
     m.constant_torques.push_back({s.name, s.torque_B, s.torque_I});
   }
-  const std::vector<Element> sensors = typed_elements(root, "sensors", {"truth"});
+  const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
   const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile"});
 
   // actuators: parameters now, wiring after every slot exists
@@ -780,7 +1261,14 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
   const std::size_t n_wheels = m.wheels.size();
 
-  for (const Element& e : sensors) {
+  m.sensors.seed = static_cast<std::uint64_t>(extra.seed);
+  const double initial_altitude_m = out.orbit.r_I.norm() - m.base.environment.body.radius_m;
+  for (std::size_t i_sensor = 0; i_sensor < sensors.size(); ++i_sensor) {
+    const Element& e = sensors[i_sensor];
+    if (e.type != "truth") {
+      read_model_sensor(e, static_cast<std::uint32_t>(i_sensor), m, as, wheel_index, initial_altitude_m);
+      continue;
+    }
     const TruthSpec s = truth_table().read(e.node);
     as.declare_name(s.name, e.node);
     sc::TruthSensor t;

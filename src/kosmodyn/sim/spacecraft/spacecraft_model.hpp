@@ -23,6 +23,7 @@
 
 #include "kosmodyn/control/attitude_laws.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
+#include "kosmodyn/sim/spacecraft/sensor_components.hpp"
 #include "kosmodyn/sim/orbit_attitude_system.hpp"
 
 namespace kosmodyn::sim::spacecraft {
@@ -184,6 +185,8 @@ struct SpacecraftModel {
   std::vector<WheelComponent> wheels;
   std::vector<ConstantTorqueComponent> constant_torques;
   std::vector<TruthSensor> truth_sensors;
+  /// The sampled sensors with their error models (sensor_components.hpp).
+  SensorSet sensors;
   std::vector<AttitudePdModule> attitude_pds;
   std::vector<AxisPdModule> axis_pds;
   std::vector<TachometricModule> tachometrics;

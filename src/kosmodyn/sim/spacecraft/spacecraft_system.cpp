@@ -26,12 +26,29 @@ int sign_of(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
 bool locked(WheelMode m) { return m != WheelMode::Free; }
 }  // namespace
 
+namespace {
+/// The sensors' parameters by their models' validate() (std::invalid_argument naming the sensor).
+void validate_sensors(const SpacecraftModel& m) {
+  namespace sen = models::sensors;
+  for (const auto& s : m.sensors.rate_gyros) sen::validate(s.params);
+  for (const auto& s : m.sensors.magnetometers) sen::validate(s.params);
+  for (const auto& s : m.sensors.sun_two_axis) sen::validate(s.params);
+  for (const auto& s : m.sensors.sun_slit) sen::validate(s.params);
+  for (const auto& s : m.sensors.star_trackers) sen::validate(s.params);
+  for (const auto& s : m.sensors.horizon_sensors) sen::validate(s.params);
+  for (const auto& s : m.sensors.tachometers) {
+    sen::validate(s.params);
+    if (s.wheel >= m.wheels.size()) throw std::invalid_argument("wheel tachometer '" + s.params.name + "': no such wheel");
+  }
+}
+}  // namespace
+
 void validate(SpacecraftModel& m) {
-  if (m.base.held_C_BA && (!m.wheels.empty() || !m.constant_torques.empty() || !m.truth_sensors.empty() || !m.schedule.empty() ||
+  if (m.base.held_C_BA && (!m.wheels.empty() || !m.constant_torques.empty() || !m.truth_sensors.empty() || !m.sensors.empty() || !m.schedule.empty() ||
                            !m.relays.empty()))
     throw std::invalid_argument("spacecraft: a held attitude (ideal stabilisation) takes no actuators, sensors or flight software");
   if (!m.orbit) {
-    if (!m.truth_sensors.empty() || !m.schedule.empty() || !m.relays.empty() || m.base.held_C_BA)
+    if (!m.truth_sensors.empty() || !m.sensors.empty() || !m.schedule.empty() || !m.relays.empty() || m.base.held_C_BA)
       throw std::invalid_argument("spacecraft: a body without an orbit takes no sensors, flight software or held attitude");
     const auto& on = m.base.torques;
     if (on.gravity_gradient || on.aerodynamic || on.solar_pressure || on.magnetic || m.base.j2 || m.base.surface_forces_on_orbit)
@@ -51,6 +68,7 @@ void validate(SpacecraftModel& m) {
   Eigen::SelfAdjointEigenSolver<Mat3> es(J_free);
   if (es.eigenvalues().minCoeff() <= 0.0)
     throw std::invalid_argument("spacecraft: the wheels' axial inertia exceeds the spacecraft's inertia (moments_of_inertia include the wheels)");
+  validate_sensors(m);
   for (const Slot& s : m.slots)
     if (s.offset + s.size > m.bus_size) throw std::invalid_argument("spacecraft: bus slot '" + s.name + "' lies outside the bus");
 }
@@ -63,13 +81,14 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   wheel_state_.assign(model_.wheels.size(), WheelDiscrete{});
   relay_state_.assign(model_.relays.size(), RelayDiscrete{});
   tacho_integral_.assign(model_.tachometrics.size(), 0.0);
+  reset_sensor_states();
   wheel_eval_.assign(model_.wheels.size(), WheelEvaluation{});
   std::size_t n_dist = 0;
   for (const DistributionModule& d : model_.distributions) n_dist = std::max(n_dist, d.wheel_count);
   dist_work_.setZero(static_cast<Eigen::Index>(n_dist));
   bool wired_wheel = false;
   for (const WheelComponent& w : model_.wheels) wired_wheel = wired_wheel || w.command.wired();
-  has_clock_ = !model_.truth_sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
+  has_clock_ = !model_.truth_sensors.empty() || !model_.sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     const WheelComponent& w = model_.wheels[k];
@@ -270,6 +289,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   std::fill(bus_prev_.begin(), bus_prev_.end(), 0.0);
   std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
+  reset_sensor_states();
   refresh_discrete_caches();
   return x;
 }
@@ -894,6 +914,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
   // 3. sensors
   for (const TruthSensor& s : model_.truth_sensors)
     if (tick % s.every_ticks == 0) run_truth_sensor(s, t, x);
+  if (!model_.sensors.empty()) run_sensors(tick, t, x);
   // 4. flight software in the declared order
   for (const ScheduleEntry& e : model_.schedule) {
     int every = 1;

@@ -181,6 +181,11 @@ class SpacecraftSystem final : public HybridSystem {
   void latch_commands();
   void settle_wheel_modes(double t, const Vector& x);
   void run_truth_sensor(const TruthSensor& s, double t, const Vector& x);
+  /// Step 3 for the sensors with error models (spacecraft_sensors.cpp): each due sensor sampled
+  /// from the truth at x, its outputs written to the bus.
+  void run_sensors(std::int64_t tick, double t, const Vector& x);
+  /// Every sensor's State at the start of a run, with its stream (seed, run index, list index).
+  void reset_sensor_states();
   void run_module(const ScheduleEntry& e, std::int64_t tick, double t);
   double read(const SignalRef& r, std::size_t i = 0) const { return r.delayed ? bus_prev_[r.offset + i] : bus_[r.offset + i]; }
   Vec3 read3(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2)}; }
@@ -212,6 +217,13 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<WheelDiscrete> wheel_state_;
   std::vector<RelayDiscrete> relay_state_;
   std::vector<double> tacho_integral_;
+  // the sensors' States, one per sensor of each type (model_.sensors), changed only at ticks
+  std::vector<models::sensors::RateGyroState> gyro_state_;
+  std::vector<models::sensors::MagnetometerState> magnetometer_state_;
+  std::vector<models::sensors::SunSensorState> sun_two_axis_state_, sun_slit_state_;
+  std::vector<models::sensors::StarTrackerState> star_tracker_state_;
+  std::vector<models::sensors::HorizonSensorState> horizon_state_;
+  std::vector<models::sensors::WheelTachometerState> tachometer_state_;
   Mat3 J_reduced_inv_B_ = Mat3::Identity();  ///< (J - sum_free I_a a a^T)^-1
   Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
   bool any_imbalance_ = false;               ///< some wheel has an imbalance (jitter signals recorded)
