@@ -90,11 +90,11 @@ std::string every_sensor(const math::Mat3& sun_mounting, const std::string& seed
   return kHead + seed + kWheel +
          "sensors:\n"
          "  - {type: truth, name: truth}\n"
-         "  - {type: rate_gyro, name: gyro, bias: [1e-4, -2e-4, 3e-4] rad/s}\n"
-         "  - {type: magnetometer, name: mag, bias: [100, 200, -300] nT}\n"
-         "  - {type: sun_sensor_two_axis, name: sun2, bias: [1e-3, -2e-3] rad, mounting: " + m + "}\n"
+         "  - {type: rate_gyro, name: gyro, bias: [1e-4 rad/s, -2e-4 rad/s, 3e-4 rad/s]}\n"
+         "  - {type: magnetometer, name: mag, bias: [100 nT, 200 nT, -300 nT]}\n"
+         "  - {type: sun_sensor_two_axis, name: sun2, bias: [1e-3 rad, -2e-3 rad], mounting: " + m + "}\n"
          "  - {type: sun_sensor_slit, name: slit, mounting: " + m + "}\n"
-         "  - {type: star_tracker, name: st, bias: [1e-4, 2e-4, 1e-3] rad, sun_exclusion: 0 deg, earth_exclusion: 0 deg}\n"
+         "  - {type: star_tracker, name: st, bias: [1e-4 rad, 2e-4 rad, 1e-3 rad], sun_exclusion: 0 deg, earth_exclusion: 0 deg}\n"
          "  - {type: horizon_sensor, name: hor, chords: 6}\n"
          "  - {type: wheel_tachometer, name: tach, wheel: rw}\n"
          "  - {type: rate_gyro, name: noisy, noise: 1e-5 rad/s, markov_sigma: 1e-6 rad/s, markov_tau: 100 s, random_walk: 1e-7,"
@@ -198,7 +198,7 @@ TEST(SensorWiring, GyroNoiseHasTheConfiguredStandardDeviation) {
 TEST(SensorWiring, AMountedGyroMeasuresInItsOwnAxesAndBodyAxes) {
   // rows of the mounting = input axes: rate_S = C_SB w_B + b, rate_B = C_SB^T rate_S
   const math::Mat3 C = math::dcm_from_angles(math::kSeq123, math::Vec3(0.3, -0.2, 0.5));
-  auto r = load(kHead + "sensors:\n  - {type: truth, name: truth}\n  - {type: rate_gyro, name: gyro, bias: [1e-5, 2e-5, 3e-5] rad/s, mounting: " +
+  auto r = load(kHead + "sensors:\n  - {type: truth, name: truth}\n  - {type: rate_gyro, name: gyro, bias: [1e-5 rad/s, 2e-5 rad/s, 3e-5 rad/s], mounting: " +
                 matrix_yaml(C) + "}\n  - {type: rate_gyro, name: g2, axes: 2, mounting: " + matrix_yaml(C) + "}\n");
   RowKeeper rows(*r.system);
   run(r, {&rows});
@@ -303,7 +303,7 @@ TEST(SensorWiring, TheAdcsDayHoldsItsAttitudeOnARateGyro) {
   replace_once(base, "t_final: 86400 s", "t_final: 21600 s");
   std::string gyro = base;
   replace_once(gyro, "  - {type: truth, name: truth}\n",
-               "  - {type: truth, name: truth}\n  - {type: rate_gyro, name: gyro, bias: [0.3, -0.2, 0.25] deg/h, noise: 0.1 deg/h,"
+               "  - {type: truth, name: truth}\n  - {type: rate_gyro, name: gyro, bias: [0.3 deg/h, -0.2 deg/h, 0.25 deg/h], noise: 0.1 deg/h,"
                " lsb: 2e-3 deg/h, range: 2 deg/s}\n");
   replace_once(gyro, "rate: truth.w_B", "rate: gyro.rate_B");
   auto truth_run = load(base), gyro_run = load(gyro);

@@ -184,7 +184,7 @@ TEST(SpacecraftLoading, ATickWithEverySensorTypeDoesNotAllocate) {
                 "  - {type: sun_sensor_two_axis, name: sun2, noise: 1 arcmin}\n"
                 "  - {type: sun_sensor_slit, name: slit, noise: 0.1 deg, variant: geo}\n"
                 "  - {type: star_tracker, name: st, noise: [5 arcsec, 5 arcsec, 50 arcsec], period: 0.5 s, sun_exclusion: 0 deg,"
-                " faults: [{type: bias_drift, start: 2 s, value: 1e-4 rad}]}\n"
+                " faults: [{type: bias_drift, start: 2 s, value: 1e-4 rad/s}]}\n"
                 "  - {type: horizon_sensor, name: hor, chords: 8, noise: 0.01 deg}\n"
                 "  - {type: wheel_tachometer, name: tach, wheel: rw, noise: 1e-3 rad/s}\n"
                 "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: st.q_BI, rate: gyro.rate_B}\n");

@@ -416,7 +416,7 @@ const FieldTable<StarTrackerSpec>& star_tracker_table() {
       "star_tracker",
       "Star tracker camera (book §1.7): the attitude with error angles about the camera's x, y, z (bias, noise, ... per "
       "axis; the roll about the boresight z is usually 10x worse), invalid above max_rate or with the Sun or the Earth's "
-      "limb near the boresight. Outputs q_BI (measured attitude, scalar first), valid.",
+      "limb near the boresight. Outputs q_BI (measured attitude, scalar first; the last valid one while invalid), valid.",
       with_chain<StarTrackerSpec>(dim::angle, "identity: boresight on body +z",
                                   {
                                       quantity<StarTrackerSpec>(&StarTrackerSpec::max_rate, "max_rate", dim::angular_rate, 0.5 * kPi / 180, Range::positive(),

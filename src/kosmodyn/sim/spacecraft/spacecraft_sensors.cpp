@@ -118,7 +118,9 @@ void SpacecraftSystem::run_sensors(std::int64_t tick, double t, const Vector& x)
     const StarTrackerSensor& s = S.star_trackers[k];
     if (!due(s.c, tick)) continue;
     const sen::ChainOutput o = sen::sample_star_tracker(s.params, star_tracker_state_[k], t, q, w_B, sun_B, earth_B, no_moon);
-    put(s.out_q_BI, o.value, 4);
+    // an invalid sample keeps the last valid attitude on the bus (a zero quaternion is no
+    // attitude for a reader that does not look at `valid`); before the first valid one it is 0
+    if (o.valid) put(s.out_q_BI, o.value, 4);
     flag(s.c.out_valid, o.valid);
   }
   for (std::size_t k = 0; k < S.horizon_sensors.size(); ++k) {
