@@ -5,8 +5,10 @@
 # the nadir (body -y), a two-axis and a slit Sun sensor, a magnetometer and the tachometer of rw1.
 # The numbers are the book's where it gives them (digital rate sensor §1.8 L935, Sun sensor 1',
 # horizon sensor 3' L568); the star tracker's 5"/50" (cross-boresight/roll, book L718: roll 10x
-# worse) is a typical figure. The PD holds the attitude to about (2 xi / nu) |b| = 8e-5 rad from
-# the gyro bias plus the star tracker's noise filtered by the loop.
+# worse) is a typical figure. The gyro bias alone would offset the attitude by (2 xi / nu) |b| =
+# 8e-5 rad; the star tracker's noise, passed by the PD's proportional path, dominates: the error
+# stays below 9e-4 rad over the second orbit (measured 8.7e-4 rad; the horizon sensor's roll
+# against the truth: 2.6e-3 rad max, 3 sigma of its 3' accuracy).
 name: sensors_demo
 description: ADCS day physics for two orbits with the PD on a star tracker and a rate gyro; horizon, Sun sensors, magnetometer, tachometer recorded
 kind: spacecraft
@@ -40,11 +42,12 @@ sensors:
   - {type: truth, name: truth}
   # the book's digital rate sensor (§1.8 L935), three axes
   - {type: rate_gyro, name: gyro, bias: 0.3 deg/h, noise: 0.1 deg/h, lsb: 2e-3 deg/h, range: 2 deg/s}
-  # boresight on body +y (the zenith at the nadir attitude): rows = sensor axes in body axes
+  # boresight on body +z tilted 20 deg towards the zenith (+y): 110 deg from the nadir, and at least
+  # 70 deg from a Sun near the orbital plane; rows = the sensor axes in body axes
   - type: star_tracker
     name: st
     period: 0.5 s
-    mounting: [[1, 0, 0], [0, 0, -1], [0, 1, 0]]
+    mounting: [[1, 0, 0], [0, 0.9396926207859084, -0.3420201433256687], [0, 0.3420201433256687, 0.9396926207859084]]
     noise: [5 arcsec, 5 arcsec, 50 arcsec]
     max_rate: 0.5 deg/s
   - {type: horizon_sensor, name: hor, chords: 6, accuracy: 3 arcmin, min_altitude: 450 km, max_altitude: 1000 km}

@@ -166,7 +166,9 @@ TEST(SensorWiring, EverySensorTypeMeasuresTheTruthWithinItsConfiguredError) {
   EXPECT_GE(rows.t()[k_spike], 5.0 - 1e-9);
   EXPECT_LT(rows.t()[k_spike], 5.1 - 1e-9);
   for (std::size_t k = 1; k < n; ++k)
-    if (k != k_spike) EXPECT_LT(std::abs(nz[k] - wx[k]), 1e-4) << rows.t()[k];  // 10 sigma of the noise terms
+    if (k != k_spike) {
+      EXPECT_LT(std::abs(nz[k] - wx[k]), 1e-4) << rows.t()[k];  // 10 sigma of the noise terms
+    }
   for (const char* s : {"hor.roll_pitch[0]", "hor.earth_radius", "hor.valid"})
     for (double v : rows.series(s)) EXPECT_TRUE(std::isfinite(v)) << s;
 }
