@@ -5,7 +5,9 @@
 // and the truth (the closed forms named in each test), never from a previous run's output.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -118,7 +120,7 @@ TEST(SensorWiring, EverySensorTypeMeasuresTheTruthWithinItsConfiguredError) {
   // magnetometer, bias only: B_S - B_B(truth) = bias [T]
   const double bm[] = {100e-9, 200e-9, -300e-9};
   for (int i = 0; i < 3; ++i) {
-    const auto b = rows.series("mag.B_S[" + std::to_string(i) + "]"), B = rows.series(std::string("truth.B_B.") + c[i]);
+    const auto b = rows.series(std::string("mag.B_S.") + c[i]), B = rows.series(std::string("truth.B_B.") + c[i]);
     for (std::size_t k = 1; k < n; ++k) EXPECT_NEAR(b[k] - B[k], bm[i], 1e-20) << k;
   }
   // two-axis Sun sensor: alpha = atan2(s_x, s_z) + b, beta = atan2(s_y, s_z) + b in the mounting's axes
@@ -158,13 +160,13 @@ TEST(SensorWiring, EverySensorTypeMeasuresTheTruthWithinItsConfiguredError) {
     EXPECT_LE(std::abs(sp[k] - Om[k]), 2 * kPi / (960 * 0.1) + 1e-12) << k;
   }
   // the noisy gyro carries its spike at t = 5 s (one sample): 1e-3 rad/s above everything else
-  const auto nz = rows.series("noisy.rate_S[0]"), wx = rows.series("truth.w_B.x");
+  const auto nz = rows.series("noisy.rate_S.x"), wx = rows.series("truth.w_B.x");
   std::size_t k_spike = 0;
   for (std::size_t k = 1; k < n; ++k)
     if (std::abs(nz[k] - wx[k]) > std::abs(nz[k_spike] - wx[k_spike])) k_spike = k;
   EXPECT_NEAR(nz[k_spike] - wx[k_spike], 1e-3, 1e-4) << "the spike";
   EXPECT_GE(rows.t()[k_spike], 5.0 - 1e-9);
-  EXPECT_LT(rows.t()[k_spike], 5.1 - 1e-9);
+  EXPECT_LE(rows.t()[k_spike], 5.1 + 1e-9);  // the first tick at or after 5 s (4.999... s is before)
   for (std::size_t k = 1; k < n; ++k)
     if (k != k_spike) {
       EXPECT_LT(std::abs(nz[k] - wx[k]), 1e-4) << rows.t()[k];  // 10 sigma of the noise terms
@@ -194,6 +196,7 @@ TEST(SensorWiring, GyroNoiseHasTheConfiguredStandardDeviation) {
     for (double v : d) var += (v - mean) * (v - mean) / (N - 1);
     EXPECT_LT(std::abs(mean), 5 * sigma / std::sqrt(N)) << key;
     EXPECT_NEAR(std::sqrt(var), sigma, 5 * sigma / std::sqrt(2 * N)) << key;
+    std::printf("[measured] gyro %s: std %.6g (sigma %.6g, N %.0f), mean %.3g\n", key.c_str(), std::sqrt(var), sigma, N, mean);
   }
 }
 
@@ -209,7 +212,7 @@ TEST(SensorWiring, AMountedGyroMeasuresInItsOwnAxesAndBodyAxes) {
   const math::Vec3 b(1e-5, 2e-5, 3e-5);
   const math::Vec3 expect_S = C * w + b, expect_B = C.transpose() * expect_S;
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(rows.series("gyro.rate_S[" + std::to_string(i) + "]")[k], expect_S[i], 1e-17);
+    EXPECT_NEAR(rows.series(std::string("gyro.rate_S.") + "xyz"[i])[k], expect_S[i], 1e-17);
     EXPECT_NEAR(rows.series(std::string("gyro.rate_B.") + "xyz"[i])[k], expect_B[i], 1e-17);
   }
   EXPECT_NEAR(rows.series("g2.rate_S[1]")[k], (C * w)[1], 1e-17);
@@ -236,6 +239,7 @@ TEST(SensorWiring, TheHorizonSensorMeasuresRollAndPitchOnANadirPointingBody) {
   const auto roll = rows.series("hor.roll_pitch[0]"), pitch = rows.series("hor.roll_pitch[1]"), valid = rows.series("hor.valid");
   const auto beta = rows.series("hor.earth_radius");
   const std::size_t n = rows.t().size();
+  double worst_rp = 0, worst_beta = 0;
   for (std::size_t k = 1; k < n; ++k) {
     math::Quat q;
     for (int i = 0; i < 4; ++i) q[i] = rows.series("truth.q_BI.q" + std::to_string(i))[k];
@@ -244,9 +248,12 @@ TEST(SensorWiring, TheHorizonSensorMeasuresRollAndPitchOnANadirPointingBody) {
     EXPECT_EQ(valid[k], 1.0);
     EXPECT_NEAR(roll[k], rp.roll_rad + 0.01 * kPi / 180, 1e-6) << k;
     EXPECT_NEAR(pitch[k], rp.pitch_rad - 0.02 * kPi / 180, 1e-6) << k;
-    EXPECT_NEAR(beta[k], std::asin(R / r_I.norm()), 1e-4) << k;
+    EXPECT_NEAR(beta[k], std::asin(R / r_I.norm()), 3e-5) << k;  // second order: rho0^2 / (4 beta) = 1.6e-5 at 0.5 deg
+    worst_rp = std::max({worst_rp, std::abs(roll[k] - rp.roll_rad - 0.01 * kPi / 180), std::abs(pitch[k] - rp.pitch_rad + 0.02 * kPi / 180)});
+    worst_beta = std::max(worst_beta, std::abs(beta[k] - std::asin(R / r_I.norm())));
     if (k > 10) break;
   }
+  std::printf("[measured] horizon sensor: roll/pitch - (truth + bias) max %.3g rad, earth_radius - beta max %.3g rad\n", worst_rp, worst_beta);
 }
 
 TEST(SensorWiring, BadKeysAreRefusedWithFileLineAndKey) {
@@ -330,13 +337,16 @@ TEST(SensorWiring, TheAdcsDayHoldsItsAttitudeOnARateGyro) {
     for (std::size_t k = n / 2; k < n; ++k, ++m) mean += eg[k] - et[k];
     mean /= static_cast<double>(m);
     const double expected = -(2 * xi / nu) * b[i] + bxh_mean[i] / (J[i] * nu * nu);
-    EXPECT_NEAR(mean, expected, 0.05 * std::abs(expected) + 2e-7) << "axis " << i;
+    EXPECT_NEAR(mean, expected, 0.02 * std::abs(expected)) << "axis " << i;
+    std::printf("[measured] adcs_day on a gyro, axis %d: mean offset %.6g rad, closed form %.6g rad (b x h part %.3g)\n", i, mean,
+                expected, bxh_mean[i] / (J[i] * nu * nu));
     for (std::size_t k = n / 2; k < n; ++k) max_err = std::max(max_err, std::abs(eg[k]));
   }
   // still holding: every axis within the bias offset plus the truth run's own error
   double max_truth = 0;
   for (int i = 0; i < 3; ++i)
     for (double v : rt.series(std::string("pd.error_B.") + "xyz"[i])) max_truth = std::max(max_truth, std::abs(v));
+  std::printf("[measured] adcs_day on a gyro: max |e_i| second half %.4g rad (truth run max %.4g rad)\n", max_err, max_truth);
   EXPECT_LT(max_err, 1e-3);
   EXPECT_LT(max_err, (2 * xi / nu) * 0.3 * kDegPerHour * 1.1 + 0.1 * max_truth + 1e-4);
 }
@@ -347,7 +357,7 @@ TEST(SensorWiring, ASeedReproducesTheOutputsBitForBitAndAnotherSeedDoesNot) {
     auto r = load(every_sensor(M, seed));
     RowKeeper rows(*r.system);
     run(r, {&rows});
-    return rows.series("noisy.rate_S[1]");
+    return rows.series("noisy.rate_S.y");
   };
   const auto a = outputs("seed: 7\n"), b = outputs("seed: 7\n"), c = outputs("seed: 8\n");
   ASSERT_EQ(a.size(), b.size());
