@@ -225,7 +225,8 @@ TEST(SensorWiring, TheHorizonSensorMeasuresRollAndPitchOnANadirPointingBody) {
   // spinning at the orbital rate about its principal z (it stays there). The chord sensor with no
   // chord noise gives the truth's roll and pitch (book G2, from the nadir -C_BI r_I) plus its bias,
   // to the linear model's neglected terms (third order for the symmetric 6-chord pattern: < 1e-6 rad
-  // at these angles); its earth_radius is beta = asin(R / |r|) (book (1.1)) to the same order.
+  // at these angles); its earth_radius is beta = asin(R / |r|) (book (1.1)) to the linear model's
+  // second-order term, whose mean rho0^2 / (4 beta) = 1.6e-5 rad at rho0 = 0.5 deg stays in r.
   auto r = load("name: t\nkind: spacecraft\nintegrator: {method: rk4, fixed_step: 0.1}\nrun: {t_final: 60, output_interval: 1}\n"
                 "constants: modern\norbit: {altitude: 700 km, inclination: 98 deg, j2: false}\n"
                 "spacecraft: {mass: 100 kg, moments_of_inertia: [10, 20, 30]}\n"
