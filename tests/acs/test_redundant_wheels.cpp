@@ -270,12 +270,17 @@ TEST(RedundantWheels, AfterAFailureTheDistributionResolvesOverTheOtherThree) {
     EXPECT_EQ(e.working_wheels, 3u) << mode;
     EXPECT_EQ(e.faces.size(), 6u) << mode;
     EXPECT_NEAR(e.volume, 8.0 * h * h * h * std::abs(A3.determinant()), 1e-12 * e.volume) << mode;
-    if (mode == "no_torque") EXPECT_EQ(rows.series("rw2.motor_torque").back(), 0.0);
+    if (mode == "no_torque") {
+      EXPECT_EQ(rows.series("rw2.motor_torque").back(), 0.0);
+    }
     if (mode == "stuck_command") {
       // the drive keeps the command it had at the failure: its torque is constant afterwards
       const auto tq = rows.series("rw2.command");
-      for (std::size_t j = 0; j < rows.t().size(); ++j)
-        if (rows.t()[j] > 2.5) EXPECT_EQ(tq[j], tq.back()) << "t = " << rows.t()[j];
+      for (std::size_t j = 0; j < rows.t().size(); ++j) {
+        if (rows.t()[j] > 2.5) {
+          EXPECT_EQ(tq[j], tq.back()) << "t = " << rows.t()[j];
+        }
+      }
       EXPECT_NE(tq.back(), 0.0);
     }
   }
