@@ -1,16 +1,23 @@
 #!/usr/bin/env bash
 # Installs what kosmodyn needs from Debian's archive (Debian 12 "bookworm"), and nothing else.
 # Skips apt entirely when every package is already present, so repeated runs are fast.
+# Usage: scripts/install-deps.sh [--main]
+#   --main: only what the main job needs (the library, the CLI, the Python module for the plots);
+#           not the test frameworks, the benchmark library or the browser of the browser test.
 set -euo pipefail
+main_only=0
+if [ "${1:-}" = "--main" ]; then main_only=1; fi
 PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev
-  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev librandom123-dev liberfa-dev
+  nlohmann-json3-dev librandom123-dev liberfa-dev
   libssl-dev
   python3
-  chromium chromium-driver
-  python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
+  python3-dev pybind11-dev python3-numpy python3-matplotlib
 )
+if [ "$main_only" -eq 0 ]; then
+  PACKAGES+=(libgtest-dev libgmock-dev libbenchmark-dev chromium chromium-driver python3-pytest)
+fi
 # The report's front end (report/) is an npm project; Node.js 20 and npm come with the machine
 # image. Debian's nodejs/npm are taken only where no node/npm exists at all.
 command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)

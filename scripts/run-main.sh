@@ -9,8 +9,9 @@
 # With arguments, runs SCENARIO [OUT_DIR] instead.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$here/scripts/install-deps.sh"
-"$here/scripts/build.sh"
+# Only what the main job needs: no test frameworks, no browser, no test or benchmark build.
+"$here/scripts/install-deps.sh" --main
+"$here/scripts/build.sh" --main
 if [ $# -gt 0 ]; then
   "$here/build/kosmodyn" run "$1" ${2:+--out "$2"}
   exit 0

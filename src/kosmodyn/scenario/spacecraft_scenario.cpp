@@ -5,6 +5,7 @@
 #include "kosmodyn/scenario/spacecraft_scenario.hpp"
 
 #include <climits>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <map>
 #include <set>
@@ -228,6 +229,81 @@ const FieldTable<ConstantTorqueSpec>& constant_torque_table() {
           text(&ConstantTorqueSpec::name, "name", required, "Component name"),
           vec3(&ConstantTorqueSpec::torque_B, "torque_B", dim::torque, Eigen::Vector3d::Zero(), "Torque in body axes"),
           vec3(&ConstantTorqueSpec::torque_I, "torque_I", dim::torque, Eigen::Vector3d::Zero(), "Torque in inertial axes"),
+      }};
+  return t;
+}
+
+struct ThrusterFailureSpec {
+  std::string mode = "none";
+  double time = 0;
+};
+const FieldTable<ThrusterFailureSpec>& thruster_failure_table() {
+  static const FieldTable<ThrusterFailureSpec> t{
+      "thruster_failure",
+      "A thruster failure at a time (issue 14).",
+      {
+          choice(&ThrusterFailureSpec::mode, "mode", {"none", "off", "stuck_on"}, "none",
+                 "none; off (the valve stays closed for good); stuck_on (it stays open until the tank is empty)"),
+          quantity(&ThrusterFailureSpec::time, "time", dim::time, 0.0, Range::non_negative(), "When the thruster fails (a located event)"),
+      }};
+  return t;
+}
+
+struct ThrusterSpec {
+  std::string name, tank, command_kind = "level", fire_when = "positive";
+  Eigen::Vector3d position{0, 0, 0}, direction{1, 0, 0}, misalignment{0, 0, 0};
+  double thrust = 0, isp_g = act::kStandardGravity_m_s2, opening_delay = 0, closing_delay = 0, min_on = 0, max_on = 0, thrust_error = 0;
+  std::optional<double> isp, exhaust_velocity;
+  InputSpec command;
+  ThrusterFailureSpec failure;
+};
+const FieldTable<ThrusterSpec>& thruster_table() {
+  static const FieldTable<ThrusterSpec> t{
+      "thruster",
+      "A reaction-jet thruster (book §1.10, ch. 3): thrust along `direction` at `position` (from the centre of mass) while its "
+      "valve is open, propellant drawn from its tank at P / (g isp). The valve follows the command after opening_delay "
+      "(tau0) and closing_delay (tau1), each a located event. Signals <name>.valve, <name>.command.",
+      {
+          text(&ThrusterSpec::name, "name", required, "Component name"),
+          vec3(&ThrusterSpec::position, "position", dim::length, required, "Nozzle position from the centre of mass, body axes"),
+          vec3(&ThrusterSpec::direction, "direction", dim::none, required, "Direction of the force on the body (normalised; the jet leaves the other way)"),
+          quantity(&ThrusterSpec::thrust, "thrust", dim::force, required, Range::positive(), "Thrust P while open"),
+          optional_quantity(&ThrusterSpec::isp, "isp", dim::time, Range::positive(), "Specific impulse q = w/g (book [E10.2]); or exhaust_velocity"),
+          optional_quantity(&ThrusterSpec::exhaust_velocity, "exhaust_velocity", dim::velocity, Range::positive(),
+                            "Specific impulse as P dt / dm = w (book [E10.3]); or isp"),
+          quantity(&ThrusterSpec::isp_g, "isp_gravity", dim::acceleration, act::kStandardGravity_m_s2, Range::positive(),
+                   "The g that isp is defined with (the book's examples use 9.8 m/s^2)"),
+          text(&ThrusterSpec::tank, "tank", required, "Name of the propellant_tank it draws from"),
+          input(&ThrusterSpec::command, "command", "level: a signal in 1 (a relay's state); on_time: a signal in s", "The valve command"),
+          choice(&ThrusterSpec::command_kind, "command_kind", {"level", "on_time"}, "level",
+                 "level: open while the command (times fire_when) exceeds 0.5, re-read at every tick and relay switching; "
+                 "on_time: at each tick a value v > 0 fires one pulse of max(v, min_on) s (pulse-width modulation)"),
+          choice(&ThrusterSpec::fire_when, "fire_when", {"positive", "negative"}, "positive", "Level commands: fire on a positive or a negative value"),
+          quantity(&ThrusterSpec::opening_delay, "opening_delay", dim::time, 0.0, Range::non_negative(), "tau0: from command on to thrust"),
+          quantity(&ThrusterSpec::closing_delay, "closing_delay", dim::time, 0.0, Range::non_negative(), "tau1: from command off to no thrust"),
+          quantity(&ThrusterSpec::min_on, "min_on", dim::time, 0.0, Range::non_negative(), "Minimum command length (impulse bit thrust min_on)"),
+          quantity(&ThrusterSpec::max_on, "max_on", dim::time, 0.0, Range::non_negative(), "Longest continuous firing (0: no limit)"),
+          quantity(&ThrusterSpec::thrust_error, "thrust_error", dim::none, 0.0, Range::closed(-0.99, 10.0),
+                   "Relative thrust error: the thruster gives thrust (1 + thrust_error) (dispersible)"),
+          vec3(&ThrusterSpec::misalignment, "misalignment", dim::angle, Eigen::Vector3d::Zero(),
+               "Direction error as a small rotation vector in body axes (dispersible)"),
+          section(&ThrusterSpec::failure, "failure", thruster_failure_table(), "Failure injection"),
+      }};
+  return t;
+}
+
+struct TankSpec {
+  std::string name;
+  double propellant = 0;
+};
+const FieldTable<TankSpec>& tank_table() {
+  static const FieldTable<TankSpec> t{
+      "propellant_tank",
+      "A propellant tank: its propellant is a state (signal <name>.propellant); the spacecraft's mass is the dry mass plus "
+      "every tank's propellant (spacecraft.mass is the initial total). An empty tank stops its thrusters (a located event).",
+      {
+          text(&TankSpec::name, "name", required, "Component name"),
+          quantity(&TankSpec::propellant, "propellant", dim::mass, required, Range::non_negative(), "Propellant at t = 0"),
       }};
   return t;
 }
@@ -719,6 +795,7 @@ struct ProfileSpec {
   std::string name, unit = "N m";
   std::optional<double> period, final;
   double initial = 0, step_time = 0;
+  std::vector<double> step_times, step_values;
 };
 const FieldTable<ProfileSpec>& profile_table() {
   static const FieldTable<ProfileSpec> t{
@@ -727,10 +804,14 @@ const FieldTable<ProfileSpec>& profile_table() {
       {
           text(&ProfileSpec::name, "name", required, "Component name"),
           optional_quantity(&ProfileSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
-          choice(&ProfileSpec::unit, "unit", {"N m", "rad/s"}, "N m", "Unit of the signal: a torque or a wheel speed (values in SI)"),
+          choice(&ProfileSpec::unit, "unit", {"N m", "rad/s", "1", "s"}, "N m",
+                 "Unit of the signal: a torque, a wheel speed, a number (a thruster's level command) or seconds (an on-time); values in SI"),
           quantity(&ProfileSpec::initial, "initial", dim::none, 0.0, Range{}, "Value before step_time (SI)"),
           optional_quantity(&ProfileSpec::final, "final", dim::none, Range{}, "Value from step_time (SI; default: initial)"),
           quantity(&ProfileSpec::step_time, "step_time", dim::time, 0.0, Range::non_negative(), "Time of the step"),
+          quantity_list(&ProfileSpec::step_times, "step_times", dim::time, Range::non_negative(),
+                        "Further steps after step_time, in increasing time (e.g. a bang-coast-bang firing schedule)"),
+          quantity_list(&ProfileSpec::step_values, "step_values", dim::none, Range{}, "The value from each of step_times on (SI)"),
       }};
   return t;
 }
@@ -820,7 +901,7 @@ class TypedListDoc final : public TableDoc {
 
 const TypedListDoc& actuators_doc() {
   static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.",
-                                {&wheel_table(), &constant_torque_table()}};
+                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &tank_table()}};
   return d;
 }
 const TypedListDoc& sensors_doc() {
@@ -856,7 +937,7 @@ class SpacecraftKindDoc final : public TableDoc {
   std::vector<FieldDoc> field_docs() const override {
     std::vector<FieldDoc> out = orbit_attitude_kind().table->field_docs();
     for (const FieldDoc& f : extra_table().field_docs()) out.push_back(f);
-    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque)", &actuators_doc()});
+    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque, thruster, propellant_tank)", &actuators_doc()});
     out.push_back(FieldDoc{"sensors", "list", "", "", "empty",
                            "Sensors (truth, rate_gyro, magnetometer, sun_sensor_two_axis, sun_sensor_slit, star_tracker, horizon_sensor, "
                            "wheel_tachometer)",
@@ -1236,11 +1317,24 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   Assembler as(m);
-  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque"});
+  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "propellant_tank"});
   std::vector<Element> actuators;  // the wheels, in order
+  std::vector<Element> thruster_elements;
+  std::map<std::string, std::size_t> tank_index;
   for (const Element& e : all_actuators) {
     if (e.type == "reaction_wheel") {
       actuators.push_back(e);
+      continue;
+    }
+    if (e.type == "thruster") {
+      thruster_elements.push_back(e);
+      continue;
+    }
+    if (e.type == "propellant_tank") {
+      const TankSpec s = tank_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      tank_index[s.name] = m.tanks.size();
+      m.tanks.push_back({s.name, s.propellant});
       continue;
     }
     const ConstantTorqueSpec s = constant_torque_table().read(e.node);
@@ -1309,6 +1403,54 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     wheel_specs.push_back(s);
   }
   const std::size_t n_wheels = m.wheels.size();
+
+  std::vector<ThrusterSpec> thruster_specs;
+  for (const Element& e : thruster_elements) {
+    const ThrusterSpec s = thruster_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::ThrusterComponent th;
+    auto& p = th.params;
+    p.name = s.name;
+    p.position_B = s.position;
+    if (!(s.direction.norm() > 0)) e.node.child("direction").fail("a non-zero vector");
+    th.nominal_direction_B = s.direction.normalized();
+    th.nominal_thrust_N = s.thrust;
+    // the thruster as built: its direction turned by the misalignment, its thrust scaled
+    const double angle = s.misalignment.norm();
+    p.direction_B = angle > 0 ? Vec3(Eigen::AngleAxisd(angle, s.misalignment / angle) * th.nominal_direction_B).normalized() : th.nominal_direction_B;
+    p.thrust_N = s.thrust * (1.0 + s.thrust_error);
+    if (s.isp && s.exhaust_velocity) e.node.child("exhaust_velocity").fail("one of isp and exhaust_velocity", "both");
+    if (!s.isp && !s.exhaust_velocity) e.node.fail("an `isp` [s] or an `exhaust_velocity` [m/s]", "neither");
+    p.isp_gravity_m_s2 = s.isp_g;
+    p.isp_s = s.isp ? *s.isp : act::isp_seconds_from_exhaust_velocity(*s.exhaust_velocity, s.isp_g);
+    p.opening_delay_s = s.opening_delay;
+    p.closing_delay_s = s.closing_delay;
+    p.min_on_s = s.min_on;
+    p.max_on_s = s.max_on;
+    if (s.max_on > 0 && s.max_on < s.min_on) e.node.child("max_on").fail("max_on >= min_on (or 0: no limit)", format_number(s.max_on) + " s");
+    const auto ti = tank_index.find(s.tank);
+    if (ti == tank_index.end()) {
+      std::vector<std::string> names;
+      for (const auto& [n, i] : tank_index) names.push_back(n);
+      const auto hint = closest_match(s.tank, names);
+      e.node.child("tank").fail("the name of a propellant_tank in `actuators`" + (hint ? " (did you mean '" + *hint + "'?)" : std::string()),
+                                "'" + s.tank + "'");
+    }
+    th.tank = ti->second;
+    th.command_kind = s.command_kind == "on_time" ? sc::ThrusterCommandKind::OnTime : sc::ThrusterCommandKind::Level;
+    th.fire_when = s.fire_when == "negative" ? -1 : 1;
+    th.failure.mode = s.failure.mode == "off" ? sc::ThrusterFailureMode::Off
+                      : s.failure.mode == "stuck_on" ? sc::ThrusterFailureMode::StuckOn
+                                                     : sc::ThrusterFailureMode::None;
+    th.failure.time_s = s.failure.time;
+    try {
+      act::validate(p);
+    } catch (const std::invalid_argument& err) {
+      e.node.fail("consistent thruster parameters", err.what());
+    }
+    m.thrusters.push_back(th);
+    thruster_specs.push_back(s);
+  }
 
   m.sensors.seed = static_cast<std::uint64_t>(extra.seed);
   const double initial_altitude_m = out.orbit.r_I.norm() - m.base.environment.body.radius_m;
@@ -1489,6 +1631,16 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       cp.initial = s.initial;
       cp.final = s.final.value_or(s.initial);
       cp.step_time_s = s.step_time;
+      if (s.step_times.size() != s.step_values.size())
+        e.node.child(s.step_times.empty() ? "step_values" : "step_times")
+            .fail("as many step_values as step_times", std::to_string(s.step_times.size()) + " times, " + std::to_string(s.step_values.size()) + " values");
+      for (std::size_t i = 0; i < s.step_times.size(); ++i) {
+        const double before = i == 0 ? s.step_time : s.step_times[i - 1];
+        if (!(s.step_times[i] > before))
+          e.node.child("step_times").elements()[i].fail("a time after " + format_number(before) + " s (after step_time and the previous step)",
+                                                        format_number(s.step_times[i]) + " s");
+        cp.steps.emplace_back(s.step_times[i], s.step_values[i]);
+      }
       cp.out_value = as.add_slot(s.name, "value", s.unit, "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::CommandProfile, m.command_profiles.size()});
       m.command_profiles.push_back(cp);
@@ -1552,6 +1704,10 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   for (std::size_t k = 0; k < n_wheels; ++k) {
     const bool speed = m.wheels[k].params.mode == act::WheelCommandMode::Speed;
     m.wheels[k].command = as.resolve(wheel_specs[k].command, actuators[k].node, "command", speed ? "rad/s" : "N m", "", 1, INT_MAX, false);
+  }
+  for (std::size_t k = 0; k < m.thrusters.size(); ++k) {
+    const bool on_time = m.thrusters[k].command_kind == sc::ThrusterCommandKind::OnTime;
+    m.thrusters[k].command = as.resolve(thruster_specs[k].command, thruster_elements[k].node, "command", on_time ? "s" : "1", "", 1, INT_MAX, false);
   }
   try {
     sc::validate(m);
@@ -1660,6 +1816,32 @@ class SpacecraftMonitor final : public sim::Observer {
       relays.push_back(j);
     }
     results["relays"] = relays;
+    // Thrusters and tanks (issue 14): pulses, time open, impulse and propellant per thruster (from
+    // the located valve events), propellant used per tank (from its state).
+    if (!m.thrusters.empty() || !m.tanks.empty()) {
+      nlohmann::json thr = nlohmann::json::array();
+      for (std::size_t k = 0; k < m.thrusters.size(); ++k) {
+        const auto& p = m.thrusters[k].params;
+        const auto rec = sys_.thruster_record(k, r.t_end_s);
+        nlohmann::json j{{"name", p.name}, {"thrust_N", p.thrust_N}, {"isp_s", p.isp_s}, {"pulses", rec.pulses},
+                         {"on_time_s", rec.on_time_s}, {"impulse_N_s", p.thrust_N * rec.on_time_s},
+                         {"propellant_kg", rec.on_time_s * act::mass_flow_kg_s(p)}, {"tank", m.tanks[m.thrusters[k].tank].name}};
+        if (rec.failed_at_s >= 0.0) j["failed_at_s"] = rec.failed_at_s;
+        thr.push_back(j);
+      }
+      results["thrusters"] = thr;
+      nlohmann::json tanks = nlohmann::json::array();
+      const bool have_x = r.x_end.size() == static_cast<Eigen::Index>(sys_.layout().size());
+      for (std::size_t k = 0; k < m.tanks.size(); ++k) {
+        const double left = have_x ? sys_.tank_propellant_kg(r.x_end, k) : m.tanks[k].propellant_kg;
+        nlohmann::json j{{"name", m.tanks[k].name}, {"initial_kg", m.tanks[k].propellant_kg}, {"final_kg", left},
+                         {"used_kg", m.tanks[k].propellant_kg - left},
+                         {"mean_rate_kg_s", r.t_end_s > 0 ? (m.tanks[k].propellant_kg - left) / r.t_end_s : 0.0}};
+        if (sys_.tank_empty_at_s(k) >= 0.0) j["empty_at_s"] = sys_.tank_empty_at_s(k);
+        tanks.push_back(j);
+      }
+      results["tanks"] = tanks;
+    }
     std::map<std::string, int> counts;
     for (const sim::EventRecord& ev : r.events) counts[ev.name]++;
     results["event_counts"] = counts;

@@ -19,10 +19,12 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kosmodyn/control/attitude_laws.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
+#include "kosmodyn/models/actuators/thruster.hpp"
 #include "kosmodyn/sim/orbit_attitude_model.hpp"
 #include "kosmodyn/sim/spacecraft/sensor_components.hpp"
 
@@ -86,6 +88,44 @@ struct ConstantTorqueComponent {
   std::string name;
   Vec3 torque_B = Vec3::Zero();
   Vec3 torque_I = Vec3::Zero();
+};
+
+/// How a thruster fails (issue 14): Off, the valve stays closed for good; StuckOn, it stays open
+/// for good (it stops only when its tank is empty).
+enum class ThrusterFailureMode : std::uint8_t { None, Off, StuckOn };
+struct ThrusterFailure {
+  ThrusterFailureMode mode = ThrusterFailureMode::None;
+  double time_s = 0.0;
+};
+
+/// How a thruster reads its command. Level: the valve is commanded open while fire_when * value
+/// > 0.5 (a relay's state -1/0/+1, or a 0/1 signal), re-read at every latch (ticks and relay
+/// applications). OnTime: at each tick a value v > 0 commands one pulse of max(v, min_on) seconds
+/// from the tick (pulse-width modulation).
+enum class ThrusterCommandKind : std::uint8_t { Level, OnTime };
+
+/// A reaction-jet thruster with its valve (models/actuators/thruster.hpp): force and torque while
+/// open, propellant drawn from its tank. The delays, the minimum and maximum on-time and the
+/// failure are located events; the valve never opens or closes inside a step.
+struct ThrusterComponent {
+  /// The thruster as built: thrust and direction with the scenario's errors applied.
+  models::actuators::ThrusterParams params;
+  /// The nominal thrust and direction (what an allocation would assume).
+  double nominal_thrust_N = 0.0;
+  Vec3 nominal_direction_B = Vec3::UnitX();
+  SignalRef command;
+  ThrusterCommandKind command_kind = ThrusterCommandKind::Level;
+  int fire_when = 1;       ///< Level: +1 fires on a positive value, -1 on a negative one
+  std::size_t tank = 0;    ///< index into SpacecraftModel::tanks
+  ThrusterFailure failure;
+};
+
+/// A propellant tank: its propellant is a state; the spacecraft's mass is the dry mass plus every
+/// tank's propellant (the scenario's `mass` is the initial total). A tank that empties stops its
+/// thrusters (a located event); no propellant is drawn while every valve on it is closed.
+struct TankComponent {
+  std::string name;
+  double propellant_kg = 0.0;  ///< initial
 };
 
 // ---- sensors -------------------------------------------------------------------------------------
@@ -171,6 +211,9 @@ struct CommandProfileModule {
   std::string name;
   int every_ticks = 1;
   double initial = 0.0, final = 0.0, step_time_s = 0.0;
+  /// More steps after the first: (time, value) pairs in increasing time; the value of the last
+  /// step at or before t holds (a bang-coast-bang firing schedule, a staircase of speeds).
+  std::vector<std::pair<double, double>> steps;
   std::size_t out_value = 0;
 };
 
@@ -204,6 +247,8 @@ struct SpacecraftModel {
   OrbitAttitudeModel base;
   std::vector<WheelComponent> wheels;
   std::vector<ConstantTorqueComponent> constant_torques;
+  std::vector<ThrusterComponent> thrusters;
+  std::vector<TankComponent> tanks;
   std::vector<TruthSensor> truth_sensors;
   /// The sampled sensors with their error models (sensor_components.hpp).
   SensorSet sensors;

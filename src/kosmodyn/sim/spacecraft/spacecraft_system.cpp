@@ -47,7 +47,7 @@ void validate_sensors(const SpacecraftModel& m) {
 
 void validate(SpacecraftModel& m) {
   if (m.base.held_C_BA && (!m.wheels.empty() || !m.constant_torques.empty() || !m.truth_sensors.empty() || !m.sensors.empty() || !m.schedule.empty() ||
-                           !m.relays.empty()))
+                           !m.relays.empty() || !m.thrusters.empty()))
     throw std::invalid_argument("spacecraft: a held attitude (ideal stabilisation) takes no actuators, sensors or flight software");
   if (!m.orbit) {
     if (!m.truth_sensors.empty() || !m.sensors.empty() || !m.schedule.empty() || !m.relays.empty() || m.base.held_C_BA)
@@ -71,6 +71,18 @@ void validate(SpacecraftModel& m) {
   if (es.eigenvalues().minCoeff() <= 0.0)
     throw std::invalid_argument("spacecraft: the wheels' axial inertia exceeds the spacecraft's inertia (moments_of_inertia include the wheels)");
   validate_sensors(m);
+  double propellant = 0.0;
+  for (const TankComponent& tk : m.tanks) {
+    if (!(std::isfinite(tk.propellant_kg) && tk.propellant_kg >= 0.0)) throw std::invalid_argument("tank '" + tk.name + "': the propellant must be finite and >= 0 kg");
+    propellant += tk.propellant_kg;
+  }
+  if (!m.tanks.empty() && !(m.base.mass_kg - propellant > 0.0))
+    throw std::invalid_argument("spacecraft: the tanks' propellant must be less than the spacecraft's mass (mass is the initial total)");
+  for (const ThrusterComponent& th : m.thrusters) {
+    act::validate(th.params);
+    if (th.tank >= m.tanks.size()) throw std::invalid_argument("thruster '" + th.params.name + "': no such tank");
+    if (th.fire_when != 1 && th.fire_when != -1) throw std::invalid_argument("thruster '" + th.params.name + "': fire_when must be +1 or -1");
+  }
   for (const Slot& s : m.slots)
     if (s.offset + s.size > m.bus_size) throw std::invalid_argument("spacecraft: bus slot '" + s.name + "' lies outside the bus");
 }
@@ -82,6 +94,11 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   bus_prev_.assign(model_.bus_size, 0.0);
   wheel_state_.assign(model_.wheels.size(), WheelDiscrete{});
   relay_state_.assign(model_.relays.size(), RelayDiscrete{});
+  thruster_state_.assign(model_.thrusters.size(), ThrusterDiscrete{});
+  tank_empty_at_.assign(model_.tanks.size(), -1.0);
+  tank_flow_kg_s_.assign(model_.tanks.size(), 0.0);
+  dry_mass_kg_ = model_.base.mass_kg;
+  for (const TankComponent& tk : model_.tanks) dry_mass_kg_ -= tk.propellant_kg;
   tacho_integral_.assign(model_.tachometrics.size(), 0.0);
   reset_sensor_states();
   wheel_eval_.assign(model_.wheels.size(), WheelEvaluation{});
@@ -97,6 +114,7 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   dist_envelope_.resize(model_.distributions.size());
   bool wired_wheel = false;
   for (const WheelComponent& w : model_.wheels) wired_wheel = wired_wheel || w.command.wired();
+  for (const ThrusterComponent& th : model_.thrusters) wired_wheel = wired_wheel || th.command.wired();
   has_clock_ = !model_.truth_sensors.empty() || !model_.sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
@@ -151,6 +169,7 @@ void SpacecraftSystem::build_layout_and_signals() {
     const auto i = static_cast<std::uint32_t>(k);
     for (EventKind kind : {EventKind::RelayOn, EventKind::RelayOff, EventKind::RelayMinOn, EventKind::RelayApply}) events_.push_back({kind, i});
   }
+  add_thruster_blocks_and_events();
 
   if (model_.signal_style == SpacecraftModel::Signals::RigidBody) {
     build_rigid_body_signals();
@@ -212,6 +231,7 @@ void SpacecraftSystem::build_layout_and_signals() {
     signals_.push_back({r.name + ".angle", "rad"});
     signals_.push_back({r.name + ".rate", "rad/s"});
   }
+  add_thruster_signals();
   for (const Slot& s : model_.slots) {
     if (s.size == 1) {
       signals_.push_back({s.name, s.unit});
@@ -302,6 +322,20 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   std::fill(bus_prev_.begin(), bus_prev_.end(), 0.0);
   std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
+  for (ThrusterDiscrete& ts : thruster_state_) ts = ThrusterDiscrete{};
+  std::fill(tank_empty_at_.begin(), tank_empty_at_.end(), -1.0);
+  for (std::size_t k = 0; k < model_.tanks.size(); ++k) x[static_cast<Eigen::Index>(tank_blocks_[k])] = model_.tanks[k].propellant_kg;
+  for (std::size_t k = 0; k < model_.thrusters.size(); ++k) {
+    const ThrusterFailure& f = model_.thrusters[k].failure;
+    if (f.mode != ThrusterFailureMode::None && f.time_s == 0.0) {
+      thruster_state_[k].failed = true;
+      thruster_state_[k].failed_at_s = 0.0;
+      thruster_state_[k].open = f.mode == ThrusterFailureMode::StuckOn;
+    }
+  }
+  for (std::size_t k = 0; k < model_.tanks.size(); ++k)
+    if (model_.tanks[k].propellant_kg == 0.0) tank_empty_at_[k] = 0.0;
+  refresh_jets();
   reset_sensor_states();
   refresh_discrete_caches();
   for (std::size_t d = 0; d < model_.distributions.size(); ++d) solve_distribution(d);
@@ -395,6 +429,7 @@ inline Vec3 SpacecraftSystem::body_acceleration_B(const SpacecraftEvaluation& e,
   // (J - sum_free I_a a a^T) w_dot = M - w x (J w + h) - sum_free a M_m, M with the constant torques
   Vec3 M = M_B;
   for (const ConstantTorqueComponent& c : model_.constant_torques) M += c.torque_B + e.C_BI * c.torque_I;
+  M += jet_torque_B_;  // the open valves' moment (zero without thrusters)
   return J_reduced_inv_B_ * (M - e.w_B.cross(model_.base.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B);
 }
 
@@ -459,9 +494,11 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
     const auto off = static_cast<Eigen::Index>(body_.attitude.offset);
     xdot.segment<4>(off) = math::quat_derivative(x.segment<4>(off), e.w_B);
     plain_wheel_derivatives(x, xdot);
+    if (!tank_blocks_.empty() || jets_L_ >= 0) thruster_derivatives(e, x, xdot);
     return RhsStatus::Ok;
   }
   evaluate_wheels_and_body(x, eval_, wheel_eval_);
+  if (!tank_blocks_.empty() || jets_L_ >= 0) thruster_derivatives(e, x, xdot);
   if (model_.base.held_C_BA) return RhsStatus::Ok;
   if (model_.base.attitude == models::AttitudeRepresentation::Quaternion) {
     const auto off = static_cast<Eigen::Index>(body_.attitude.offset);
@@ -497,7 +534,11 @@ EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
   const EventId id = events_[i];
   const bool wheel_event = id.kind == EventKind::WheelStiction || id.kind == EventKind::WheelSpeedLimit || id.kind == EventKind::WheelFailure;
   const std::string wn = wheel_event ? model_.wheels[id.index].params.name : "";
-  const std::string rn = !wheel_event && id.kind >= EventKind::RelayOn ? model_.relays[id.index].name : "";
+  const bool relay_event = id.kind == EventKind::RelayOn || id.kind == EventKind::RelayOff || id.kind == EventKind::RelayMinOn ||
+                           id.kind == EventKind::RelayApply;
+  const std::string rn = relay_event ? model_.relays[id.index].name : "";
+  const bool thruster_event = id.kind == EventKind::ThrusterValve || id.kind == EventKind::ThrusterMaxOn || id.kind == EventKind::ThrusterFailure;
+  const std::string tn = thruster_event ? model_.thrusters[id.index].params.name : "";
   switch (id.kind) {
     case EventKind::Ground: return {"sc.ground", Crossing::Falling};
     case EventKind::WheelStiction: return {wn + ".stiction", Crossing::Falling};
@@ -507,6 +548,10 @@ EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
     case EventKind::RelayMinOn: return {rn + ".min_on_elapsed", Crossing::Rising};
     case EventKind::RelayApply: return {rn + ".applied", Crossing::Rising};
     case EventKind::WheelFailure: return {wn + ".failure", Crossing::Rising};
+    case EventKind::ThrusterValve: return {tn + ".valve", Crossing::Rising};
+    case EventKind::ThrusterMaxOn: return {tn + ".max_on", Crossing::Rising};
+    case EventKind::ThrusterFailure: return {tn + ".failure", Crossing::Rising};
+    case EventKind::TankEmpty: return {model_.tanks[id.index].name + ".empty", Crossing::Falling};
   }
   return {};
 }
@@ -608,7 +653,8 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
       case EventKind::RelayMinOn: {
         const RelayModule& r = model_.relays[id.index];
         const RelayDiscrete& rs = relay_state_[id.index];
-        g[ii] = (rs.logical != 0 && r.min_on_s > 0.0 && t <= rs.t_on + r.min_on_s + 1e-9) ? t - (rs.t_on + r.min_on_s) : -1.0;
+        // rises through zero once per pulse (a guard on t would hide the crossing inside a step)
+        g[ii] = (rs.logical != 0 && r.min_on_s > 0.0 && !rs.min_on_done) ? t - (rs.t_on + r.min_on_s) : -1.0;
         break;
       }
       case EventKind::RelayApply: {
@@ -619,8 +665,30 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
       case EventKind::WheelFailure:
         g[ii] = wheel_state_[id.index].failed ? 1.0 : t - model_.wheels[id.index].failure.time_s;
         break;
+      case EventKind::ThrusterValve:
+      case EventKind::ThrusterMaxOn:
+      case EventKind::ThrusterFailure:
+      case EventKind::TankEmpty:
+        thruster_event_function(id, t, x, g[ii]);
+        break;
     }
   }
+}
+
+void SpacecraftSystem::relay_retrigger(std::size_t k, double t, const Vector& x) {
+  // Just switched off on the on threshold (sigma_off = sigma_on): the RelayOn function starts at
+  // zero, so a crossing cannot show whether sigma now moves out again. It does when the coasting
+  // motion carries sigma outward (sigma sigma_dot > 0, sigma_dot = k1 phi' + k2 phi'' with the relay
+  // off): the relay switches on again at once, the sliding mode of book §3.2 (Fig. 3.9). Each pulse
+  // lasts min_on, so this cannot repeat without time passing.
+  const RelayModule& r = model_.relays[k];
+  if (r.min_on_s <= 0.0 || relay_state_[k].logical != 0) return;
+  const double sigma = relay_sigma(r, x);
+  if (std::abs(sigma) < r.sigma_on * (1.0 - 1e-12)) return;
+  evaluate(t, x, eval_, wheel_eval_);
+  const ChannelError c = relay_channel_of(r, eval_.C_BI, eval_.w_B, eval_.r_I, eval_.v_I);
+  const double sigma_dot = r.k1 * c.rate[r.axis] + r.k2 * eval_.w_dot_B[r.axis];
+  if (sigma * sigma_dot > 0.0) relay_switch(k, sigma > 0.0 ? -1 : 1, t);
 }
 
 void SpacecraftSystem::relay_switch(std::size_t k, int logical, double t) {
@@ -628,7 +696,10 @@ void SpacecraftSystem::relay_switch(std::size_t k, int logical, double t) {
   RelayDiscrete& rs = relay_state_[k];
   rs.logical = logical;
   rs.off_wanted = false;
-  if (logical != 0) rs.t_on = t;
+  if (logical != 0) {
+    rs.t_on = t;
+    rs.min_on_done = false;
+  }
   if (r.delay_s <= 0.0) {
     relay_apply(k, logical, t);
     return;
@@ -651,6 +722,7 @@ void SpacecraftSystem::relay_apply(std::size_t k, int value, double t) {
   bus_[r.out_torque] = r.torque_Nm * value;
   bus_[r.out_state] = value;
   latch_commands();
+  latch_thrusters(t, false);
 }
 
 double SpacecraftSystem::relay_on_time_s(std::size_t k, double t) const {
@@ -720,13 +792,23 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
         rs.off_wanted = false;
       } else if (t >= rs.t_on + r.min_on_s - 1e-9) {
         relay_switch(id.index, 0, t);
+        relay_retrigger(id.index, t, x);
       } else {
         rs.off_wanted = true;
       }
       return EventOutcome::Continue;
     }
     case EventKind::RelayMinOn: {
-      if (relay_state_[id.index].off_wanted) relay_switch(id.index, 0, t);
+      // Off if sigma asked for it during the pulse, or if it is inside the off threshold now: with
+      // sigma_off = sigma_on (the book's two-sided cycle, §3.3) the off condition holds from the
+      // switch-on instant, where the RelayOff function starts at zero and shows no crossing.
+      const RelayModule& r = model_.relays[id.index];
+      RelayDiscrete& rs = relay_state_[id.index];
+      rs.min_on_done = true;
+      if (rs.logical != 0 && (rs.off_wanted || r.sigma_off + rs.logical * relay_sigma(r, x) >= 0.0)) {
+        relay_switch(id.index, 0, t);
+        relay_retrigger(id.index, t, x);
+      }
       return EventOutcome::Continue;
     }
     case EventKind::RelayApply: {
@@ -740,6 +822,12 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
       relay_apply(id.index, value, t);
       return EventOutcome::Continue;
     }
+    case EventKind::ThrusterValve:
+    case EventKind::ThrusterMaxOn:
+    case EventKind::ThrusterFailure:
+    case EventKind::TankEmpty:
+      handle_thruster_event(id, t, x);
+      return EventOutcome::Continue;
   }
   return EventOutcome::Continue;
 }
@@ -854,7 +942,10 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     }
     case ModuleType::CommandProfile: {
       const CommandProfileModule& m = model_.command_profiles[entry.index];
-      bus_[m.out_value] = t >= m.step_time_s - 1e-12 ? m.final : m.initial;
+      double v = t >= m.step_time_s - 1e-12 ? m.final : m.initial;
+      for (const auto& [t_step, value] : m.steps)
+        if (t >= t_step - 1e-12) v = value;
+      bus_[m.out_value] = v;
       return;
     }
     case ModuleType::Distribution:
@@ -1071,8 +1162,9 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
     }
     if (tick % every == 0) run_module(e, tick, t);
   }
-  // 5. commands latched, wheel modes settled
+  // 5. commands latched (wheels, then thrusters), wheel modes settled
   latch_commands();
+  latch_thrusters(t, true);
   settle_wheel_modes(t, x);
   // 6. a relay already past its threshold (at the start) switches now: a crossing cannot show it
   for (std::size_t k = 0; k < model_.relays.size(); ++k) {
@@ -1148,8 +1240,9 @@ double SpacecraftSystem::energy(double, const Vector& x) const {
   double E = rotational_kinetic_energy(x);
   if (model_.orbit) {
     const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
-    E += model_.base.mass_kg * (0.5 * v.squaredNorm() - model_.base.environment.body.mu_m3_s2 / r.norm());
+    E += mass_kg(x) * (0.5 * v.squaredNorm() - model_.base.environment.body.mu_m3_s2 / r.norm());
   }
+  E -= jets_work_J(x);  // what the jets did (zero without thrusters)
   const Vec3 w = body_rate_B(x);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     if (model_.energy_accounting) {
@@ -1166,9 +1259,10 @@ double SpacecraftSystem::energy(double, const Vector& x) const {
 }
 
 Eigen::Vector3d SpacecraftSystem::angular_momentum_I(double, const Vector& x) const {
-  if (!model_.orbit) return attitude_momentum_I(x);
+  // less what the jets have given (zero without thrusters): the invariant of body + expelled propellant
+  if (!model_.orbit) return attitude_momentum_I(x) - jets_angular_impulse_I(x);
   const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
-  return model_.base.mass_kg * r.cross(v) + attitude_momentum_I(x);
+  return mass_kg(x) * r.cross(v) + attitude_momentum_I(x) - jets_angular_impulse_I(x);
 }
 
 void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
@@ -1249,6 +1343,7 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
     y[k++] = c.angle[r.axis];
     y[k++] = c.rate[r.axis];
   }
+  thruster_outputs(x, y, k);
   for (const Slot& s : model_.slots)
     for (std::size_t i = 0; i < s.size; ++i) y[k++] = bus_[s.offset + i];
 }

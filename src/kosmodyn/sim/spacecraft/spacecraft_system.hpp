@@ -47,10 +47,14 @@ enum class EventKind : std::uint8_t {
   RelayMinOn,      ///< the minimum on-time has elapsed
   RelayApply,      ///< a switching reaches the actuator after the delay
   WheelFailure,    ///< a wheel's failure time (WheelComponent::failure)
+  ThrusterValve,   ///< a thruster's valve reaches its next scheduled opening or closing (the delays)
+  ThrusterMaxOn,   ///< a thruster has fired for its maximum on-time: the valve closes
+  ThrusterFailure, ///< a thruster's failure time (ThrusterComponent::failure)
+  TankEmpty,       ///< a tank's propellant reaches zero: its thrusters stop
 };
 struct EventId {
   EventKind kind;
-  std::uint32_t index;  ///< wheel or relay index
+  std::uint32_t index;  ///< wheel, relay, thruster or tank index
 };
 
 /// What one evaluation computes (derivatives, outputs and events use the same function).
@@ -138,6 +142,32 @@ class SpacecraftSystem final : public HybridSystem {
   /// The momentum envelope of distribution module d's working wheels (recomputed at a failure).
   const control::Envelope& distribution_envelope(std::size_t d) const { return dist_envelope_[d]; }
   const WheelTransitions& wheel_transitions(std::size_t k) const { return wheel_state_[k].transitions; }
+  /// Thruster k's firing record up to t: pulses (valve openings), time open [s], impulse [N s].
+  struct ThrusterRecord {
+    long pulses = 0;
+    double on_time_s = 0.0;
+    double failed_at_s = -1.0;  ///< -1: it did not fail
+  };
+  ThrusterRecord thruster_record(std::size_t k, double t) const;
+  bool thruster_open(std::size_t k) const { return thruster_state_[k].open; }
+  /// Propellant left in tank k at state x [kg], and when it ran dry (-1: it did not).
+  double tank_propellant_kg(const Vector& x, std::size_t k) const { return x[static_cast<Eigen::Index>(tank_blocks_[k])]; }
+  double tank_empty_at_s(std::size_t k) const { return tank_empty_at_[k]; }
+  /// The spacecraft's mass at x: dry mass plus every tank's propellant [kg].
+  double mass_kg(const Vector& x) const;
+  /// What the jets have taken out of the system up to x: the angular momentum about the Earth's
+  /// centre (the moment of the thrust and of the expelled propellant's momentum) [N m s], and
+  /// the energy (work of the thrust, and the expelled propellant's orbital energy) [J]. With
+  /// them, H_I and E stay invariants of a spacecraft that fires its jets.
+  Vec3 jets_angular_impulse_I(const Vector& x) const;
+  double jets_work_J(const Vector& x) const;
+  /// Their shares in the body's rotation: the moment of the thrust about the centre of mass in
+  /// inertial axes, integrated [N m s], and its work on the rotation [J]. The body's momentum
+  /// C_IB (J w + h) less the first, and its kinetic energy less the motors' and this work, are
+  /// invariants without other torques.
+  Vec3 jets_body_angular_impulse_I(const Vector& x) const;
+  double jets_body_work_J(const Vector& x) const;
+
   /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
   std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
 
@@ -161,6 +191,7 @@ class SpacecraftSystem final : public HybridSystem {
     int applied = 0;          ///< what the actuator sees (after the delay)
     double t_on = -1e300;     ///< when the current pulse started
     bool off_wanted = false;  ///< sigma asked for off before the minimum on-time
+    bool min_on_done = true;  ///< the current pulse's minimum on-time has elapsed
     // pending applications (switchings in the delay line), FIFO
     std::array<double, 8> pending_t{};
     std::array<int, 8> pending_value{};
@@ -170,7 +201,39 @@ class SpacecraftSystem final : public HybridSystem {
     long pulses = 0;             ///< applications of +-1
   };
 
+  struct ThrusterDiscrete {
+    bool commanded = false;     ///< what the command asks for (Level), or a pulse in progress (OnTime)
+    double t_commanded = -1e300;  ///< when the current command began (for the minimum on-time)
+    bool open = false;          ///< the valve
+    double t_opened = 0.0;
+    bool tripped = false;       ///< closed by the maximum on-time; reopens after the command drops
+    bool failed = false;
+    // scheduled valve transitions (the delays), FIFO in increasing time
+    std::array<double, 8> pending_t{};
+    std::array<char, 8> pending_open{};
+    int pending_head = 0, pending_count = 0;
+    long pulses = 0;
+    double on_time_s = 0.0;     ///< time open up to t_opened's last closing
+    double failed_at_s = -1.0;
+  };
+
   void build_layout_and_signals();
+  // thrusters (spacecraft_thrusters.cpp)
+  void add_thruster_blocks_and_events();
+  void add_thruster_signals();
+  /// After a valve changes: the jets' force, torque and each tank's mass flow.
+  void refresh_jets();
+  /// Reads every thruster's command (at a latch) and schedules its valve.
+  /// tick: a tick's latch (OnTime commands start their pulses only then).
+  void latch_thrusters(double t, bool tick);
+  /// Schedules thruster k's valve to `open` at time at (now: at once); a later-scheduled
+  /// transition is superseded.
+  void schedule_valve(std::size_t k, double at, bool open, double now);
+  void set_valve(std::size_t k, bool open, double t);
+  void thruster_event_function(const EventId& id, double t, const Vector& x, double& g) const;
+  void handle_thruster_event(const EventId& id, double t, Vector& x);
+  void thruster_derivatives(const SpacecraftEvaluation& e, const Vector& x, Vector& xdot) const;
+  void thruster_outputs(const Vector& x, Vector& y, Eigen::Index& k) const;
   void build_rigid_body_signals();
   void rigid_body_outputs(const Vector& x, Vector& y) const;
   /// Kinematics, environment, disturbances, orbit: the head of the pipeline.
@@ -207,6 +270,8 @@ class SpacecraftSystem final : public HybridSystem {
   /// Relay signal sigma and the angle, rate from the true state.
   double relay_sigma(const RelayModule& r, const Vector& x) const;
   void relay_switch(std::size_t k, int logical, double t);
+  /// After a switch-off on the threshold: on again at once if sigma moves outward.
+  void relay_retrigger(std::size_t k, double t, const Vector& x);
   void relay_apply(std::size_t k, int value, double t);
   double wheel_rotor_demand(std::size_t k, double Omega) const {
     const auto& p = model_.wheels[k].params;
@@ -231,6 +296,15 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<WheelDiscrete> wheel_state_;
   std::vector<RelayDiscrete> relay_state_;
   std::vector<double> tacho_integral_;
+  std::vector<ThrusterDiscrete> thruster_state_;
+  std::vector<std::size_t> tank_blocks_;  ///< offset of each tank's propellant state
+  std::vector<double> tank_empty_at_;     ///< -1 while the tank has propellant
+  int jets_L_ = -1, jets_W_ = -1;         ///< the jets' audit states (angular impulse, work)
+  double dry_mass_kg_ = 0.0;
+  // refreshed at every valve change (refresh_jets): what the open valves give
+  Vec3 jet_force_B_ = Vec3::Zero(), jet_torque_B_ = Vec3::Zero();
+  std::vector<double> tank_flow_kg_s_;    ///< per tank, while its valves are as they are
+  double jet_flow_kg_s_ = 0.0;            ///< total
   // the sensors' States, one per sensor of each type (model_.sensors), changed only at ticks
   std::vector<models::sensors::RateGyroState> gyro_state_;
   std::vector<models::sensors::MagnetometerState> magnetometer_state_;

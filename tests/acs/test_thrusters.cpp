@@ -1,0 +1,345 @@
+// Thrusters and tanks in the spacecraft assembly (issue 14) against closed forms: the book's
+// Example 3.2 slew fuel (digest book_ch3_4 V2), the momentum of body + expelled propellant (D2,
+// book_ch1 [E9.3]), the valve's delays and on-time limits located as events, an emptying tank,
+// failures, and the two definitions of the specific impulse (book_ch1 T6).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "kosmodyn/models/actuators/thruster.hpp"
+#include "spacecraft_fixture.hpp"
+
+namespace kosmodyn {
+namespace {
+
+using testing::load;
+using testing::RowKeeper;
+namespace act = models::actuators;
+constexpr double kPi = 3.14159265358979323846;
+
+/// A free body (no disturbance) in a high orbit, attitude and rate relative to the inertial frame.
+std::string head(double t_final, double output, const std::string& moments, double mass_kg, const std::string& rate = "[0, 0, 0]",
+                 double base_period = 0.1, const std::string& integrator = "{method: dop853, rtol: 1e-12, atol: 1e-14}") {
+  return "name: t\nkind: spacecraft\nintegrator: " + integrator + "\nrun: {t_final: " + std::to_string(t_final) +
+         ", output_interval: " + std::to_string(output) +
+         "}\nconstants: modern\norbit: {altitude: 20000 km, inclination: 30 deg, j2: false}\n"
+         "spacecraft: {mass: " + std::to_string(mass_kg) + " kg, moments_of_inertia: " + moments +
+         "}\nattitude: {reference: inertial, angles: [0, 0, 0], rate: " + rate +
+         "}\ndisturbances: {gravity_gradient: false}\nclock: {base_period: " + std::to_string(base_period) + "}\n";
+}
+
+sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
+  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
+  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
+  EXPECT_TRUE(res.ok) << res.failure;
+  return res;
+}
+
+std::vector<double> event_times(const sim::RunResult& r, const std::string& name) {
+  std::vector<double> out;
+  for (const auto& e : r.events)
+    if (e.name == name) out.push_back(e.t_s);
+  return out;
+}
+
+// ---- the book's slew (Example 3.2) ----------------------------------------------------------------
+
+TEST(Thrusters, RestToRestSlewUsesTheFuelOfExample32) {
+  // Example 3.2 (digest V2): J = 1e5 kg m^2, omega_n = 1 deg/s, L = 1 m, I = 100 s with the book's
+  // g = 9.8: m = 2 U_m omega_n = 2 J omega_n / (g I L) = 3.5619 kg per slew (spin-up + braking).
+  // The book's setup (seed line 2909): one thruster of thrust P at arm L per torque sign. Here
+  // P = 100 N, so t1 = J omega_n / (P L) = 17.4533 s; each pulse is an on_time command of t1
+  // (the valve's opening and closing are located events), braking 100 s after the start.
+  const double J = 1e5, P = 100.0, L = 1.0, q = 100.0, g = 9.8, w_n = kPi / 180.0;
+  const double t1 = J * w_n / (P * L), t_brake = 100.0;
+  char t1s[32];
+  std::snprintf(t1s, sizeof t1s, "%.17g", t1);
+  auto r = load(head(130, 1, "[1e5, 1e5, 1e5]", 5000) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 50 kg}\n"
+                "  - {type: thruster, name: up, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 100 N, isp: 100 s, isp_gravity: 9.8,"
+                " tank: tank, command: spin.value, command_kind: on_time}\n"
+                "  - {type: thruster, name: down, position: [0, 1 m, 0], direction: [0, 0, -1], thrust: 100 N, isp: 100 s, isp_gravity: 9.8,"
+                " tank: tank, command: brake.value, command_kind: on_time}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: spin, unit: s, initial: " + std::string(t1s) + ", final: 0, step_time: 0.1 s}\n"
+                "  - {type: command_profile, name: brake, unit: s, initial: 0, final: " + std::string(t1s) +
+                ", step_time: 100 s, step_times: [100.1 s], step_values: [0]}\n");
+  RowKeeper rows(*r.system);
+  const sim::RunResult res = run(r, {&rows});
+  // the valve events: each opens at its tick (no delay: at once, no event) and closes t1 later,
+  // located to the event tolerance
+  const std::vector<double> up = event_times(res, "up.valve"), down = event_times(res, "down.valve");
+  ASSERT_EQ(up.size(), 1u);
+  ASSERT_EQ(down.size(), 1u);
+  EXPECT_NEAR(up[0], t1, 1e-9);
+  EXPECT_NEAR(down[0], t_brake + t1, 1e-9);
+  EXPECT_EQ(r.system->thruster_record(0, res.t_end_s).pulses, 1);
+  EXPECT_EQ(r.system->thruster_record(1, res.t_end_s).pulses, 1);
+  // the fuel: 2 U_m omega_n with U_m = J / (g I L)
+  const double U_m = J / (g * q * L);
+  const double used = 50.0 - r.system->tank_propellant_kg(res.x_end, 0);
+  EXPECT_NEAR(used, 2.0 * U_m * w_n, 1e-12 * used);
+  EXPECT_NEAR(2.0 * U_m * w_n, 3.5619, 1e-4);  // the book: 3.56 kg
+  // the rate: omega_n during the coast, zero after braking; the angle omega_n t_brake
+  const std::vector<double> wx = rows.series("w_B.x");
+  const std::vector<double>& t = rows.t();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] > t1 + 1e-6 && t[i] < t_brake - 1e-6) {
+      EXPECT_NEAR(wx[i], w_n, 1e-12) << t[i];
+    }
+    if (t[i] > t_brake + t1 + 1e-6) {
+      EXPECT_NEAR(wx[i], 0.0, 1e-12) << t[i];
+    }
+  }
+  const Eigen::Vector4d q_end = res.x_end.segment<4>(static_cast<Eigen::Index>(r.system->layout().block("sc.q_BI").offset));
+  EXPECT_NEAR(2.0 * std::atan2(q_end.segment<3>(1).norm(), std::abs(q_end[0])), w_n * t_brake, 1e-9);
+}
+
+TEST(Thrusters, APureCoupleLeavesTheOrbitAloneAndBurnsTwiceTheBooksSingleThrusterFuel) {
+  // A pair at y = +-L/2 firing along -+z: a couple P L about x and no net force. The same rate
+  // change J dw = P L T as one thruster at arm L, but two thrusters burn: 2 P T / (g q) = 2 U_m dw.
+  // (The book's U_m = J / (g I L) counts one thruster at arm L; for a pair it is twice that.)
+  const double J = 200.0, P = 2.0, L = 1.5, q = 220.0, T = 3.0;
+  auto r = load(head(10, 0.5, "[200, 300, 250]", 400) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 5 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 0.75 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value}\n"
+                "  - {type: thruster, name: b, position: [0, -0.75 m, 0], direction: [0, 0, -1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: fire, unit: \"1\", initial: 1, final: 0, step_time: 3 s}\n");
+  const sim::Vector x0 = r.loaded.job->initial_state();
+  const sim::RunResult res = run(r);
+  const Eigen::Vector3d w_end = r.system->body_rate_B(res.x_end);
+  EXPECT_NEAR(w_end.x(), P * L * T / J, 1e-13);
+  EXPECT_NEAR(w_end.y(), 0.0, 1e-15);
+  EXPECT_NEAR(w_end.z(), 0.0, 1e-15);
+  const double used = 5.0 - r.system->tank_propellant_kg(res.x_end, 0);
+  EXPECT_NEAR(used, 2.0 * P * T / (act::kStandardGravity_m_s2 * q), 1e-13);
+  EXPECT_NEAR(used, 2.0 * (J / (act::kStandardGravity_m_s2 * q * L)) * w_end.x(), 1e-12);
+  // the orbit: the couple gives no force, so the centre of mass moves as it would without jets
+  auto free = load(head(10, 0.5, "[200, 300, 250]", 400));
+  const sim::RunResult res_free = run(free);
+  const auto& lay = r.system->layout();
+  const auto v = static_cast<Eigen::Index>(lay.block("sc.v_I").offset);
+  EXPECT_LT((res.x_end.segment<3>(v) - res_free.x_end.segment<3>(v)).norm(), 1e-9);  // m/s, against ~3.9 km/s
+  (void)x0;
+}
+
+// ---- momentum of body + expelled propellant ----------------------------------------------------------
+
+TEST(Thrusters, BodyMomentumChangeEqualsTheJetsAngularImpulse) {
+  // At rest, a couple about the principal x axis keeps its direction in inertial space, so the
+  // body's momentum after a firing of T is P L T along the inertial x axis (book_ch1 [E9.3],
+  // I w' = l m w with m w = P T): to 1e-10 relative, as the issue asks.
+  auto r = load(head(6, 0.5, "[200, 300, 250]", 400) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 5 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 0.75 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value}\n"
+                "  - {type: thruster, name: b, position: [0, -0.75 m, 0], direction: [0, 0, -1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: fire, unit: \"1\", initial: 1, final: 0, step_time: 3 s}\n");
+  const sim::RunResult res = run(r);
+  const Eigen::Vector3d H = r.system->attitude_momentum_I(res.x_end);
+  const double PLT = 2.0 * 1.5 * 3.0;
+  EXPECT_LT((H - Eigen::Vector3d(PLT, 0, 0)).norm() / PLT, 1e-10);
+  EXPECT_LT((r.system->jets_body_angular_impulse_I(res.x_end) - Eigen::Vector3d(PLT, 0, 0)).norm() / PLT, 1e-10);
+}
+
+TEST(Thrusters, TotalMomentumAndEnergyWithTheExpelledPropellantAreInvariantsOfATumblingFiringBody) {
+  // Off-axis thrusters (net force and torque) pulse on a tumbling asymmetric body on its orbit.
+  // The orbit's m r x v and the body's C_IB J w change; their sum less the jets' angular impulse
+  // (the moment of the thrust and of the propellant leaving at the spacecraft's velocity) stays
+  // put, and so does the energy less the jets' work: the bookkeeping of a variable-mass body.
+  auto r = load(head(40, 0.5, "[120, 180, 150]", 300, "[0.05, -0.03, 0.04]", 0.1, "{method: dop853, rtol: 1e-13, atol: 1e-15}") +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 20 kg}\n"
+                "  - {type: thruster, name: a, position: [0.4 m, 0.9 m, -0.3 m], direction: [0.2, 0.1, 1], thrust: 10 N, isp: 200 s, tank: tank,"
+                " command: pa.value, command_kind: on_time, min_on: 0.3 s}\n"
+                "  - {type: thruster, name: b, position: [-0.6 m, 0.2 m, 0.8 m], direction: [1, -0.3, 0.1], thrust: 5 N, isp: 150 s, tank: tank,"
+                " command: pb.value}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: pa, unit: s, initial: 0, final: 0.37, step_time: 2 s, step_times: [2.1 s, 9 s, 9.1 s],"
+                " step_values: [0, 1.3, 0]}\n"
+                "  - {type: command_profile, name: pb, unit: \"1\", initial: 0, final: 1, step_time: 5 s, step_times: [17.3 s], step_values: [0]}\n");
+  RowKeeper rows(*r.system);
+  const sim::Vector x0 = r.loaded.job->initial_state();
+  run(r, {&rows});
+  // The whole system (orbit + body; |H| ~ 3e13 N m s, so this checks the orbit's bookkeeping:
+  // dropping the propellant's m_dot r x v would show at 2e-4, the thrust's r x F at 1e-4) ...
+  const Eigen::Vector3d H0 = r.system->angular_momentum_I(0, x0);
+  const double E0 = r.system->energy(0, x0);
+  // ... and the body alone: C_IB J w less the thrust's moment about the centre of mass, and the
+  // rotational energy less the torque's work (|H_body| ~ 10 N m s)
+  const Eigen::Vector3d Hb0 = r.system->attitude_momentum_I(x0);
+  const double Tb0 = r.system->rotational_kinetic_energy(x0);
+  double worst_H = 0, worst_E = 0, worst_Hb = 0, worst_Tb = 0, moved = 0;
+  for (const sim::Vector& x : rows.x()) {
+    worst_H = std::max(worst_H, (r.system->angular_momentum_I(0, x) - H0).norm() / H0.norm());
+    worst_E = std::max(worst_E, std::abs(r.system->energy(0, x) - E0) / std::abs(E0));
+    const Eigen::Vector3d Hb = r.system->attitude_momentum_I(x);
+    worst_Hb = std::max(worst_Hb, (Hb - r.system->jets_body_angular_impulse_I(x) - Hb0).norm() / Hb0.norm());
+    worst_Tb = std::max(worst_Tb, std::abs(r.system->rotational_kinetic_energy(x) - r.system->jets_body_work_J(x) - Tb0) / Tb0);
+    moved = std::max(moved, (Hb - Hb0).norm());
+  }
+  EXPECT_GT(moved, 2.0 * Hb0.norm());  // the jets did change the body's momentum
+  EXPECT_LT(worst_H, 1e-12);
+  EXPECT_LT(worst_E, 1e-12);
+  EXPECT_LT(worst_Hb, 1e-10);
+  EXPECT_LT(worst_Tb, 1e-10);
+  std::printf("[measured] invariants with firing jets: H %.2e, E %.2e; body H %.2e, T %.2e relative\n", worst_H, worst_E, worst_Hb, worst_Tb);
+}
+
+// ---- the valve ------------------------------------------------------------------------------------------
+
+TEST(Thrusters, DelaysAndMinimumAndMaximumOnTimeAreLocated) {
+  // tau0 = 0.05 s, tau1 = 0.03 s, min_on = 0.5 s, max_on = 2 s. A 0.2 s command at t = 1 s opens
+  // the valve at 1.05 s and closes it at max(1.2, 1 + 0.5) + 0.03 = 1.53 s. A command held from
+  // 3 s opens at 3.05 s and is cut at 5.05 s by max_on; the valve stays shut until the command
+  // drops (6 s) and comes back (7 s): open again at 7.05 s.
+  auto r = load(head(9, 0.5, "[200, 300, 250]", 400) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 5 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 0.75 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value, opening_delay: 0.05 s, closing_delay: 0.03 s, min_on: 0.5 s, max_on: 2 s}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: fire, unit: \"1\", initial: 0, final: 1, step_time: 1 s,"
+                " step_times: [1.2 s, 3 s, 6 s, 7 s], step_values: [0, 1, 0, 1]}\n");
+  const sim::RunResult res = run(r);
+  const std::vector<double> valve = event_times(res, "a.valve"), cut = event_times(res, "a.max_on");
+  ASSERT_EQ(valve.size(), 4u);
+  EXPECT_NEAR(valve[0], 1.05, 1e-9);
+  EXPECT_NEAR(valve[1], 1.53, 1e-9);
+  EXPECT_NEAR(valve[2], 3.05, 1e-9);
+  EXPECT_NEAR(valve[3], 7.05, 1e-9);
+  ASSERT_EQ(cut.size(), 1u);
+  EXPECT_NEAR(cut[0], 5.05, 1e-9);
+  const auto rec = r.system->thruster_record(0, res.t_end_s);
+  EXPECT_EQ(rec.pulses, 3);
+  EXPECT_NEAR(rec.on_time_s, 0.48 + 2.0 + (9.0 - 7.05), 1e-9);
+  EXPECT_TRUE(r.system->thruster_open(0));
+}
+
+TEST(Thrusters, AnEmptyTankStopsItsThrustersAtTheLocatedTime) {
+  // 0.02 kg at P / (g q) = 10 / (9.80665 * 50) kg/s lasts 0.98067 s; the thruster then stops for
+  // good (its command stays on), the propellant is exactly zero and the rate stays where it was.
+  auto r = load(head(4, 0.25, "[200, 300, 250]", 400) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 0.02 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 0.75 m, 0], direction: [0, 0, 1], thrust: 10 N, isp: 50 s, tank: tank,"
+                " command: fire.value}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: fire, unit: \"1\", initial: 1}\n");
+  RowKeeper rows(*r.system);
+  const sim::RunResult res = run(r, {&rows});
+  const double t_empty = 0.02 / (10.0 / (act::kStandardGravity_m_s2 * 50.0));
+  const std::vector<double> empty = event_times(res, "tank.empty");
+  ASSERT_EQ(empty.size(), 1u);
+  EXPECT_NEAR(empty[0], t_empty, 1e-8);
+  EXPECT_NEAR(r.system->tank_empty_at_s(0), t_empty, 1e-8);
+  EXPECT_EQ(r.system->tank_propellant_kg(res.x_end, 0), 0.0);
+  EXPECT_FALSE(r.system->thruster_open(0));
+  EXPECT_NEAR(r.system->body_rate_B(res.x_end).x(), 10.0 * 0.75 * t_empty / 200.0, 1e-10);
+  const std::vector<double> prop = rows.series("tank.propellant");
+  for (double p : prop) EXPECT_GE(p, -1e-12);
+}
+
+TEST(Thrusters, FailuresOffAndStuckOnOverrideTheCommand) {
+  // a fires from 0 and fails off at 2 s; b is never commanded and sticks on at 3 s.
+  auto r = load(head(5, 0.5, "[200, 300, 250]", 400) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 5 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 0.75 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value, failure: {mode: off, time: 2 s}}\n"
+                "  - {type: thruster, name: b, position: [0, -0.75 m, 0], direction: [0, 0, -1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " failure: {mode: stuck_on, time: 3 s}}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: fire, unit: \"1\", initial: 1}\n");
+  const sim::RunResult res = run(r);
+  EXPECT_NEAR(event_times(res, "a.failure").at(0), 2.0, 1e-9);
+  EXPECT_NEAR(event_times(res, "b.failure").at(0), 3.0, 1e-9);
+  EXPECT_FALSE(r.system->thruster_open(0));
+  EXPECT_TRUE(r.system->thruster_open(1));
+  EXPECT_NEAR(r.system->thruster_record(0, 5.0).on_time_s, 2.0, 1e-9);
+  EXPECT_NEAR(r.system->thruster_record(1, 5.0).on_time_s, 2.0, 1e-9);
+  // a and b are the two halves of a couple about +x (0.75 m arms, 1.5 N m each), 2 s each
+  EXPECT_NEAR(r.system->body_rate_B(res.x_end).x(), 1.5 * (2.0 + 2.0) / 200.0, 1e-12);
+}
+
+TEST(Thrusters, BothSpecificImpulseDefinitionsGiveTheSameMassFlow) {
+  // book_ch1 T6: q = w/g in s, or q = w in m/s. 100 s at the book's g = 9.8 is w = 980 m/s.
+  act::ThrusterParams p;
+  p.name = "t";
+  p.thrust_N = 9.8;
+  p.isp_s = 100.0;
+  p.isp_gravity_m_s2 = act::kBookGravity_m_s2;
+  EXPECT_DOUBLE_EQ(act::exhaust_velocity_m_s(p), 980.0);
+  EXPECT_DOUBLE_EQ(act::mass_flow_kg_s(p), 0.01);
+  EXPECT_DOUBLE_EQ(act::isp_seconds_from_exhaust_velocity(980.0, 9.8), 100.0);
+  const std::string body = "  - {type: propellant_tank, name: tank, propellant: 1 kg}\n"
+                           "flight_software:\n  - {type: command_profile, name: fire, unit: \"1\", initial: 1, final: 0, step_time: 2 s}\n";
+  auto a = load(head(3, 0.5, "[200, 300, 250]", 400) + "actuators:\n" +
+                "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 9.8 N, isp: 100 s, isp_gravity: 9.8, tank: tank,"
+                " command: fire.value}\n" + body);
+  auto b = load(head(3, 0.5, "[200, 300, 250]", 400) + "actuators:\n" +
+                "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 9.8 N, exhaust_velocity: 980 m/s, tank: tank,"
+                " command: fire.value}\n" + body);
+  const sim::RunResult ra = run(a), rb = run(b);
+  EXPECT_NEAR(1.0 - a.system->tank_propellant_kg(ra.x_end, 0), 0.02, 1e-13);
+  EXPECT_NEAR(1.0 - b.system->tank_propellant_kg(rb.x_end, 0), 0.02, 1e-13);
+}
+
+TEST(Thrusters, ThrustAndDirectionErrorsAreTheHardwareNotTheNominal) {
+  // thrust_error 0.1 and a 2 deg misalignment about x: the built thruster pushes 1.1 P along the
+  // direction turned by 2 deg; the nominal values stay for an allocation.
+  auto r = load(head(1, 0.5, "[200, 300, 250]", 400) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 1 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, tank: tank,"
+                " thrust_error: 0.1, misalignment: [2 deg, 0, 0]}\n");
+  const auto& th = r.system->model().thrusters.at(0);
+  EXPECT_DOUBLE_EQ(th.params.thrust_N, 2.2);
+  EXPECT_DOUBLE_EQ(th.nominal_thrust_N, 2.0);
+  const double a = 2.0 * kPi / 180.0;
+  EXPECT_NEAR((th.params.direction_B - Eigen::Vector3d(0, -std::sin(a), std::cos(a))).norm(), 0.0, 1e-15);
+}
+
+// ---- bad input ---------------------------------------------------------------------------------------------
+
+TEST(ThrusterLoading, BadThrusterKeysAreNamed) {
+  const std::string h = head(1, 0.5, "[200, 300, 250]", 400);
+  auto fails_with = [&](const std::string& body, const std::string& what) {
+    try {
+      load(h + body);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  const std::string tank = "actuators:\n  - {type: propellant_tank, name: tank, propellant: 1 kg}\n";
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, exhaust_velocity: 2000 m/s, tank: tank}\n",
+             "one of isp and exhaust_velocity");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, tank: tank}\n", "exhaust_velocity");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, tank: tnak}\n",
+             "did you mean 'tank'");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 0], thrust: 2 N, isp: 200 s, tank: tank}\n",
+             "direction");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: -2 N, isp: 200 s, tank: tank}\n",
+             "thrust");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, tank: tank, min_on: 1 s, max_on: 0.5 s}\n",
+             "max_on");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, tank: tank, command: p.value, command_kind: on_time}\n"
+                    "flight_software:\n  - {type: command_profile, name: p, unit: \"1\", initial: 1}\n",
+             "a signal in s");
+  fails_with("actuators:\n  - {type: propellant_tank, name: tank, propellant: 500 kg}\n", "less than the spacecraft's mass");
+  fails_with("actuators: []\nflight_software:\n  - {type: command_profile, name: p, unit: s, initial: 1, step_time: 2 s, step_times: [1 s], step_values: [0]}\n",
+             "step_times");
+}
+
+}  // namespace
+}  // namespace kosmodyn
