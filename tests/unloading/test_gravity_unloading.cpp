@@ -91,27 +91,32 @@ void run_plan(double hold_time_or_zero) {
   };
   V3 x(0.0, 0.0, 5.0);
   const double dt = 0.5;
-  double t = 0.0, H_hold_start = 0.0, H_hold_end = 0.0;
-  const double settle = 100.0;  // the hold is measured from 100 s after the turn (10 loop time constants)
+  double t = 0.0, H_hold_start = 0.0, H_hold_end = 0.0, t_hold_start = -1.0, t_hold_end = -1.0;
+  // the hold is measured from 200 s after the turn (the loop's critically damped tail
+  // nu t e^(-nu t) is then 4e-8 of the turn rate) to 10 s before the turn back (whose first
+  // sample already moves the wheel)
+  const double settle = 200.0;
   const double T_end = plan.total_time_s + 200.0;
   while (t < T_end - 1e-9) {
-    if (std::abs(t - (tt + settle)) < 0.25) H_hold_start = x[2];
-    if (std::abs(t - (tt + tp)) < 0.25) H_hold_end = x[2];
+    if (t_hold_start < 0.0 && t >= tt + settle) { H_hold_start = x[2]; t_hold_start = t; }
+    if (t_hold_end < 0.0 && t >= tt + tp - 10.0) { H_hold_end = x[2]; t_hold_end = t; }
     const V3 k1 = f(t, x), k2 = f(t + dt / 2, x + dt / 2 * k1), k3 = f(t + dt / 2, x + dt / 2 * k2), k4 = f(t + dt, x + dt * k3);
     x += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
     t += dt;
   }
-  // the hold dumps M_rz per second: (tp - settle) |M_rz| of the 5 N m s, to 0.1 % (the PD's static
-  // offset M/Kp ~ 1e-4 rad changes sin 2 theta by 2e-4 relative at worst)
-  EXPECT_NEAR(H_hold_start - H_hold_end, (tp - settle) * plan.dump_rate_Nm, 1e-3 * 5.0);
+  // the hold dumps |M_rz| per second, to 1e-3 relative (the PD's static offset M/Kp ~ 1e-4 rad
+  // changes sin 2 theta by 3e-4 relative at 22 deg, by 1e-8 at 45 deg)
+  const double predicted = (t_hold_end - t_hold_start) * plan.dump_rate_Nm;
+  EXPECT_NEAR(H_hold_start - H_hold_end, predicted, 1e-3 * predicted);
   // the whole manoeuvre: the hold's |H| plus what the turns dump, which the book neglects; a linear
   // turn to theta1 over tt dumps (1.5 w0^2 dI) tt (1 - cos 2 theta1)/(2 theta1) each way
   const double turns = 2.0 * 1.5 * c.w0 * c.w0 * 1000.0 * tt * (1.0 - std::cos(2.0 * th1)) / (2.0 * std::abs(th1));
   const double L_end = x[2] + Iz * x[1];  // the body's z momentum relative to the orbital frame's own
   EXPECT_NEAR(5.0 - L_end, 5.0 + turns, 5e-3 * 5.0) << "turns " << turns;
   EXPECT_NEAR(x[0], 0.0, 1e-3);  // back to the nominal attitude
-  std::printf("plan: theta %.3f deg, hold %.1f s, turns %.1f s each; wheel %.4f N m s at the end (turns dumped %.4f)\n",
-              th1 * 180.0 / kPi, tp, tt, x[2], turns);
+  std::printf("plan: theta %.3f deg, hold %.1f s, turns %.1f s each; hold dumped %.5f N m s (predicted %.5f); wheel %.4f N m s at the end"
+              " (turns dumped %.4f)\n",
+              th1 * 180.0 / kPi, tp, tt, H_hold_start - H_hold_end, (t_hold_end - t_hold_start) * plan.dump_rate_Nm, x[2], turns);
 }
 
 TEST(GravityUnloading, ManoeuvreAt45DegreesDumpsThePredictedMomentumInThePredictedTime) { run_plan(0.0); }

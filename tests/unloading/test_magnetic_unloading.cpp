@@ -323,8 +323,11 @@ struct Tumbler {
 // With the measured field rate (two magnetometer samples): the energy falls orbit by orbit while
 // the body tumbles, and the body ends up turning with the field, whose direction turns twice per
 // orbit in inertial space on a polar orbit (from 1.5 to 3 omega0 along the orbit, 2 omega0 on
-// average), about the orbit normal. Tolerances: the mean rate over the last orbit within 20 % of
-// 2 omega0 (the body cannot follow the field's own 1.5-3 omega0 swing), the axis within 15 deg.
+// average), about the orbit normal. Once settled the body's angle about the normal keeps a
+// bounded lag behind the field's direction, so over a whole orbit it advances by the field's 4 pi
+// and the mean rate is 2 omega0; the tolerance, 2.5 %, is the lag's change over one orbit (the
+// field's own rate swings between 1.5 and 3 omega0 and the body follows it only in part), the
+// axis within 15 deg of the normal.
 TEST(Bdot, MagnetometerDifferenceDetumblesToTwiceTheOrbitalRate) {
   Tumbler b;
   const double T = 2.0 * kPi / b.w0;
@@ -357,9 +360,9 @@ TEST(Bdot, MagnetometerDifferenceDetumblesToTwiceTheOrbitalRate) {
     }
   }
   EXPECT_LT(orbit_energy.back(), 0.02 * orbit_energy.front());
-  EXPECT_NEAR(mean_rate / b.w0, 2.0, 0.4);
+  EXPECT_NEAR(mean_rate / b.w0, 2.0, 0.05);
   EXPECT_GT(mean_axis, std::cos(deg(15.0)));
-  std::printf("B-dot (magnetometer): energy %.4g -> %.4g J, mean rate over the last orbit %.3f omega0, axis cosine %.4f\n",
+  std::printf("B-dot (magnetometer): energy %.4g -> %.4g J, mean rate over the last orbit %.5f omega0, axis cosine %.6f\n",
               orbit_energy.front(), orbit_energy.back(), mean_rate / b.w0, mean_axis);
 }
 
