@@ -207,6 +207,24 @@ TEST(MeteorRelay, CorrectedSignUnloadsAndThePrintedSignDoesNot) {
   }
 }
 
+TEST(MeteorRelay, BadInputsAreRefused) {
+  MeteorRelayState s;
+  MeteorRelayParams p;
+  p.momentum = {2.0, 0.5};
+  EXPECT_NO_THROW(meteor_relay_step(p, s, 1e-5, 0.0, 0.0));
+  p.momentum = {0.5, 2.0};  // H_0 > H_p
+  EXPECT_THROW(meteor_relay_step(p, s, 1e-5, 0.0, 0.0), std::invalid_argument);
+  p.momentum = {2.0, 0.5};
+  p.dipole_Am2 = 0.0;
+  EXPECT_THROW(meteor_relay_step(p, s, 1e-5, 0.0, 0.0), std::invalid_argument);
+  p.dipole_Am2 = 400.0;
+  p.field_gate_T = -1e-6;
+  EXPECT_THROW(meteor_relay_step(p, s, 1e-5, 0.0, 0.0), std::invalid_argument);
+  p.field_gate_T = 0.0;
+  EXPECT_THROW(meteor_relay_step(p, s, std::nan(""), 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(meteor_relay_step(p, s, 1e-5, INFINITY, 0.0), std::invalid_argument);
+}
+
 // ---- three magnets -------------------------------------------------------------------------------
 
 TEST(ThreeMagnetSystem, DetumblesThenEnablesTheWheelsAndUnloadsWithHysteresis) {
@@ -278,8 +296,9 @@ TEST(Bdot, GainAndFieldRates) {
 
 // An independent integration: a rigid body (J w' + w x J w = M, q' = q (0, w)/2, RK4 with a 1 s
 // step) on a circular polar orbit at 850 km in the aligned, non-rotating dipole (inertial field
-// along the orbit), tumbling at about 5 deg/s, coils of 10 A m^2 per axis sampled every 1 s (dipole
-// held over the sample).
+// along the orbit), tumbling at about 5 deg/s, coils of 2 A m^2 per axis (so that the tumbling
+// phase, with the coils saturated, lasts several orbits) sampled every 1 s (dipole held over the
+// sample).
 struct Tumbler {
   Mat3 J = Vec3(10.0, 12.0, 15.0).asDiagonal();
   double r = 7220.0e3;
@@ -332,10 +351,10 @@ TEST(Bdot, MagnetometerDifferenceDetumblesToTwiceTheOrbitalRate) {
   Tumbler b;
   const double T = 2.0 * kPi / b.w0;
   const int per_orbit = static_cast<int>(std::round(T));
-  BdotParams p{bdot_gain_Nms(b.w0, b.incl, 10.0), Vec3::Constant(10.0)};
+  BdotParams p{bdot_gain_Nms(b.w0, b.incl, 10.0), Vec3::Constant(2.0)};
   Vec3 B_prev = b.B_B(0.0, b.q_IB);
   std::vector<double> orbit_energy{b.energy()};
-  const int orbits = 12;
+  const int orbits = 16;
   double mean_rate = 0.0, mean_axis = 0.0;
   int saturated = 0;
   for (int n = 1; n <= orbits * per_orbit; ++n) {
@@ -354,16 +373,20 @@ TEST(Bdot, MagnetometerDifferenceDetumblesToTwiceTheOrbitalRate) {
   }
   EXPECT_GT(saturated, 1000);  // the limits were reached: the test covers the scaled dipole
   const double final_energy = 0.5 * 15.0 * std::pow(2.0 * b.w0, 2);  // spin 2 omega0 about the major axis
+  int checked = 0;
   for (std::size_t k = 1; k < orbit_energy.size(); ++k) {
     if (orbit_energy[k - 1] > 10.0 * final_energy) {
       EXPECT_LT(orbit_energy[k], orbit_energy[k - 1]) << "orbit " << k;
+      ++checked;
     }
   }
+  EXPECT_GE(checked, 3);  // the tumbling phase spans several orbits (saturated coils)
   EXPECT_LT(orbit_energy.back(), 0.02 * orbit_energy.front());
   EXPECT_NEAR(mean_rate / b.w0, 2.0, 0.05);
   EXPECT_GT(mean_axis, std::cos(deg(15.0)));
-  std::printf("B-dot (magnetometer): energy %.4g -> %.4g J, mean rate over the last orbit %.5f omega0, axis cosine %.6f\n",
-              orbit_energy.front(), orbit_energy.back(), mean_rate / b.w0, mean_axis);
+  std::printf("B-dot (magnetometer): energy %.4g -> %.4g J (falling over %d orbits), mean rate over the last orbit %.5f omega0,"
+              " axis cosine %.6f\n",
+              orbit_energy.front(), orbit_energy.back(), checked, mean_rate / b.w0, mean_axis);
 }
 
 // With the rate estimate -w x B: w . M = -k |w_perp|^2 <= 0 at every instant, so the energy falls
@@ -372,10 +395,10 @@ TEST(Bdot, MagnetometerDifferenceDetumblesToTwiceTheOrbitalRate) {
 TEST(Bdot, RateEstimateLosesEnergyEverySampleAndGoesBelowTheOrbitalRate) {
   Tumbler b;
   const double T = 2.0 * kPi / b.w0;
-  BdotParams p{bdot_gain_Nms(b.w0, b.incl, 10.0), Vec3::Constant(10.0)};
+  BdotParams p{bdot_gain_Nms(b.w0, b.incl, 10.0), Vec3::Constant(2.0)};
   double E = b.energy();
   const double E0 = E;
-  const int steps = static_cast<int>(12 * T);
+  const int steps = static_cast<int>(16 * T);
   for (int n = 0; n < steps; ++n) {
     const Vec3 B = b.B_B(n, b.q_IB);
     const DipoleCommand c = bdot_law(p, field_rate_from_body_rate(b.w_B, B), B);
