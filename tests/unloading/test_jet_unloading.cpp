@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "kosmodyn/control/jet_unloading.hpp"
@@ -45,25 +46,25 @@ TEST(JetUnloading, SwitchesOnAboveHpWithTheLatchedSignAndOffAtH0) {
 
 // Digest §3.1 (illustrative): H_p = 10, H_0 = 2, M_p = 0.1, M_b = 0 gives t_p = 80 s [6.1-d];
 // with M_b = 0.02 N m along H, [6.1-c] gives (10 - 2)/(0.1 - 0.02) = 100 s. Stepped at 0.01 s
-// from just above H_p: the jets-on time is t_p within one step.
+// from H = 10.001 (just above H_p): the jets-on time is (10.001 - 2)/(M_p - M_b) within a step.
 TEST(JetUnloading, OpenLoopJetsOnTimeIsTheBooksTp) {
   EXPECT_NEAR(jet_unloading_time_s(10.0, 2.0, 0.1), 80.0, 1e-12);
   EXPECT_NEAR(jet_unloading_time_s(10.0, 2.0, 0.1, 0.02), 100.0, 1e-12);
   for (double Mb : {0.0, 0.02}) {
     const JetUnloadingParams p = params(JetUnloadingScheme::OpenLoop);
     JetUnloadingState s;
-    double H = 10.0, t = 0.0, on = 0.0;
+    double H = 10.001, on = 0.0;  // just past H_p: the jets switch on at the first sample
     const double dt = 0.01;
-    // the disturbance drives H up to H_p, the jets take it down to H_0
-    while (t < 1000.0) {
+    for (int n = 0; n < 100000; ++n) {
       const JetUnloadingCommand c = jet_unloading_step(p, s, Vec3(H, 0.0, 0.0));
-      if (c.active) on += dt;
-      H += (c.jet_torque_B_Nm.x() + (Mb > 0 ? Mb : 0.001)) * dt;
-      t += dt;
-      if (on > 0.0 && !c.active) break;
+      if (!c.active) break;
+      on += dt;
+      H += (c.jet_torque_B_Nm.x() + Mb) * dt;  // dH/dt = M_ext + M_b (book (4.2), [6.1-c])
     }
-    EXPECT_NEAR(on, jet_unloading_time_s(10.0, 2.0, 0.1, Mb > 0 ? Mb : 0.001), 2.0 * dt) << "M_b = " << Mb;
-    EXPECT_NEAR(H, 2.0, 0.1 * dt + 1e-9);
+    EXPECT_NEAR(on, jet_unloading_time_s(10.001, 2.0, 0.1, Mb), 1.5 * dt) << "M_b = " << Mb;
+    EXPECT_LE(H, 2.0);
+    EXPECT_GT(H, 2.0 - 0.1 * dt - 1e-9);  // at most one step of M_p dt below H_0
+    std::printf("open loop, M_b = %g: jets on %.2f s (from H = 10.001), H at switch-off %.5f N m s\n", Mb, on, H);
   }
   EXPECT_TRUE(jet_torque_is_feasible(0.1, 0.02, 0.2));
   EXPECT_FALSE(jet_torque_is_feasible(0.1, 0.2, 0.5));   // the disturbance wins

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -194,6 +195,8 @@ TEST(MeteorRelay, CorrectedSignUnloadsAndThePrintedSignDoesNot) {
       H += o.dipole_B_Am2.cross(B) * dt;
       maxHz = std::max(maxHz, std::abs(H.z()));
     }
+    std::printf("Meteor, %s sign: H after three orbits (%.4f, %.4f, %.4f) N m s, max |H_z| %.4f\n",
+                sign == MeteorSign::Corrected ? "corrected" : "printed", H.x(), H.y(), H.z(), maxHz);
     if (sign == MeteorSign::Corrected) {
       // |dH| per sample <= P0 * 2 B0 * dt = 0.017 N m s
       EXPECT_LT(std::abs(H.x()), 0.5 + 0.02);
