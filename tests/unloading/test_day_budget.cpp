@@ -101,7 +101,7 @@ TEST(DayBudget, MagneticUnloadingKeepsTheMomentumInsideAllDay) {
     const ThreeMagnetOutput o = three_magnet_step(p, s, d.B_B(t), I, Vec3(0.0, 0.0, -d.w0), H);
     const act::DipoleAllocation a = act::allocate_dipole(coils, o.command.dipole_B_Am2);
     energy_J += act::coil_power_W(coils, a.moments_Am2) * 1.0;
-    on_s += o.unloading;
+    on_s += o.coils_active;
     const Vec3 P = a.dipole_B_Am2;
     return std::function<Vec3(double)>([&d, P](double tt) { return act::magnetic_torque_B(P, d.B_B(tt)); });
   });

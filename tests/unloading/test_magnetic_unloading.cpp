@@ -249,17 +249,17 @@ TEST(ThreeMagnetSystem, DetumblesThenEnablesTheWheelsAndUnloadsWithHysteresis) {
   o = three_magnet_step(p, s, B, I, w, Vec3(0.5, 0.0, 0.0));
   EXPECT_EQ(o.mode, ThreeMagnetMode::Unloading);
   EXPECT_TRUE(o.wheels_enabled);
-  EXPECT_FALSE(o.unloading);
+  EXPECT_FALSE(o.coils_active);
   EXPECT_EQ(o.command.dipole_B_Am2, Vec3::Zero());
   // |k| = 1.1 > 1: on; the law acts on k_c = I w + H
   o = three_magnet_step(p, s, B, I, w, Vec3(0.7, 0.0, 0.0));
-  EXPECT_TRUE(o.unloading);
+  EXPECT_TRUE(o.coils_active);
   EXPECT_LE((o.command.dipole_B_Am2 - 0.01 * Vec3(1.1, 0.0, 0.0).cross(B) / B.squaredNorm()).norm(), 1e-9);
   // 0.3: held on; 0.1: off; detumbling does not come back
   o = three_magnet_step(p, s, B, I, Vec3::Zero(), Vec3(0.3, 0.0, 0.0));
-  EXPECT_TRUE(o.unloading);
+  EXPECT_TRUE(o.coils_active);
   o = three_magnet_step(p, s, B, I, Vec3::Zero(), Vec3(0.1, 0.0, 0.0));
-  EXPECT_FALSE(o.unloading);
+  EXPECT_FALSE(o.coils_active);
   o = three_magnet_step(p, s, B, I, Vec3(1.0, 0.0, 0.0), Vec3::Zero());
   EXPECT_EQ(o.mode, ThreeMagnetMode::Unloading);
   // H alone (no slews): a body rate does not count
@@ -267,7 +267,7 @@ TEST(ThreeMagnetSystem, DetumblesThenEnablesTheWheelsAndUnloadsWithHysteresis) {
   ThreeMagnetState s3;
   s3.mode = ThreeMagnetMode::Unloading;
   o = three_magnet_step(p, s3, B, I, Vec3(1.0, 0.0, 0.0), Vec3(0.5, 0.0, 0.0));
-  EXPECT_FALSE(o.unloading);
+  EXPECT_FALSE(o.coils_active);
   EXPECT_THROW(three_magnet_step(p, s3, Vec3::Zero(), I, w, Vec3::Zero()), std::invalid_argument);
   p.detumbled_momentum_Nms = 0.0;
   EXPECT_THROW(three_magnet_step(p, s3, B, I, w, Vec3::Zero()), std::invalid_argument);

@@ -156,14 +156,14 @@ ThreeMagnetOutput three_magnet_step(const ThreeMagnetParams& p, ThreeMagnetState
   if (s.mode == ThreeMagnetMode::Detumbling) {
     // initial rate damping (§6.2.4): all momentum in the body, epsilon = I w from the rate sensors
     o.command = cross_product_law(p.law, Iw, B);
-    o.unloading = true;
+    o.coils_active = true;
     return o;
   }
   o.wheels_enabled = true;
   const Vec3 k = p.use_total_momentum ? Vec3(Iw + H_B) : H_B;
   s.unloading = std::abs(hysteresis_relay(p.unloading, k.norm(), s.unloading));
-  o.unloading = s.unloading != 0;
-  if (o.unloading) {
+  o.coils_active = s.unloading != 0;
+  if (o.coils_active) {
     o.command = cross_product_law(p.law, k, B);
   } else {
     o.command.torque_B_Nm = Vec3::Zero();

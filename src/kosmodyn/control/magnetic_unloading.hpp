@@ -155,7 +155,7 @@ struct ThreeMagnetOutput {
   DipoleCommand command;
   ThreeMagnetMode mode = ThreeMagnetMode::Detumbling;
   bool wheels_enabled = false;
-  bool unloading = false;
+  bool coils_active = false;  ///< detumbling, or unloading switched on
 };
 ThreeMagnetOutput three_magnet_step(const ThreeMagnetParams& p, ThreeMagnetState& state, const Vec3& B_B_T, const Mat3& I_B,
                                     const Vec3& w_B, const Vec3& H_wheels_B);
