@@ -3,7 +3,8 @@
 // §1.2-§1.4, §2.1-§2.4, §5 item 13; features F16-F19).
 //
 // A small state machine per body axis, stepped by the caller at its sample times: momentum in
-// (the wheels' H or the total k_c = I w + H of [6.1-h], per axis), and out the jets' on/off per
+// (the wheels' H or the total k_c = I w + H of [6.1-h], per body axis: for three wheels on the
+// body axes the per-wheel momenta, for another set H_B = sum h_k a_k), and out the jets' on/off per
 // axis, the unloading torque command and, by the scheme, the wheels' part:
 //  * OpenLoop (§2.1, Fig. 6.2): when |H_i| > H_p the jets of axis i are switched on with the sign
 //    s_i = sign(H_i) latched at switch-on and give the external torque -M_p s_i; the wheel loop
