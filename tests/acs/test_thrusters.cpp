@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "kosmodyn/models/actuators/thruster.hpp"
@@ -339,6 +341,70 @@ TEST(ThrusterLoading, BadThrusterKeysAreNamed) {
   fails_with("actuators:\n  - {type: propellant_tank, name: tank, propellant: 500 kg}\n", "less than the spacecraft's mass");
   fails_with("actuators: []\nflight_software:\n  - {type: command_profile, name: p, unit: s, initial: 1, step_time: 2 s, step_times: [1 s], step_values: [0]}\n",
              "step_times");
+}
+
+}  // namespace
+}  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+
+std::string scenario_text(const std::string& name) {
+  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<double> openings(const sim::RunResult& r, const std::string& relay, double after) {
+  std::vector<double> out;
+  for (const auto& e : r.events)
+    if (e.name == relay + ".on" && e.t_s > after) out.push_back(e.t_s);
+  return out;
+}
+
+TEST(JetRelay, OneSidedCycleUnderAConstantDisturbanceHasTheBooksPeriodAndFuelV3) {
+  // scenarios/acs/jet_one_sided_cycle.yaml: M_B = 0.01 N m, four times the onset threshold
+  // J dphi'^2 / (4 phi0) = 2.5e-3 N m (digest §1.5). Only the thruster against the disturbance
+  // fires; the jets' mean torque balances M_B, so the pulses (M dt = 0.1 N m s each) come every
+  // M dt / M_B = 10 s, the period of two elementary cycles is T = 2 dphi' / eps_B = 20 s, and the
+  // mean fuel rate is U_m eps_B = M_B / (g I L) = 1.0204e-5 kg/s: exact in the settled cycle, since
+  // the impulse balance holds whatever phi0, the tilt of the switching lines and the start.
+  auto r = load(scenario_text("jet_one_sided_cycle.yaml"));
+  const sim::RunResult res = run(r);
+  const double M_B = 0.01, M = 1.0, dt = 0.1, J = 1000.0, g = 9.8, q = 100.0, L = 1.0;
+  EXPECT_EQ(r.system->thruster_record(0, res.t_end_s).pulses, 0);  // jet_p: never
+  const std::vector<double> on = openings(res, "relay", 1000.0);
+  ASSERT_GT(on.size(), 50u);
+  // the period of the settled cycle: every second pulse, 2 dphi'/eps_B = 2 (M dt / J) / (M_B / J)
+  const double T_book = 2.0 * (M * dt / J) / (M_B / J);
+  EXPECT_NEAR(T_book, 20.0, 1e-12);
+  for (std::size_t i = 2; i < on.size(); ++i) EXPECT_NEAR(on[i] - on[i - 2], T_book, 1e-6) << on[i];
+  // mean fuel over whole periods (from the located pulses: M dt of impulse per pulse, P dt / (g q) of fuel)
+  const double fuel_per_pulse = (M / L) * dt / (g * q);
+  const std::size_t n = (on.size() - 1) / 2 * 2;
+  const double rate = n * fuel_per_pulse / (on[n] - on[0]);
+  EXPECT_NEAR(rate, (J / (g * q * L)) * (M_B / J), 1e-9 * rate);
+  EXPECT_NEAR(rate, 1.0204081632653e-5, 1e-15);
+}
+
+TEST(JetRelay, BelowTheOnsetThresholdTheCycleStaysTwoSided) {
+  // The same channel with M_B = 5e-4 N m, a fifth of the threshold: both thrusters keep firing.
+  std::string text = scenario_text("jet_one_sided_cycle.yaml");
+  const std::string from = "torque_B: [0.01 N m, 0, 0]";
+  text.replace(text.find(from), from.size(), "torque_B: [5e-4 N m, 0, 0]");
+  auto r = load(text);
+  RowKeeper rows(*r.system);  // rows at the grid and after every event (a pulse's start among them)
+  run(r, {&rows});
+  const std::vector<double> vp = rows.series("jet_p.valve"), vn = rows.series("jet_n.valve");
+  int late_p = 0, late_n = 0;
+  for (std::size_t i = 0; i < rows.t().size(); ++i) {
+    if (rows.t()[i] < 1500.0) continue;
+    late_p += vp[i] > 0.5;
+    late_n += vn[i] > 0.5;
+  }
+  EXPECT_GT(late_p, 5);
+  EXPECT_GT(late_n, 5);
 }
 
 }  // namespace
