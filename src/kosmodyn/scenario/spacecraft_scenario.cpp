@@ -844,6 +844,35 @@ const FieldTable<RelaySpec>& relay_table() {
   return t;
 }
 
+struct MekfSpec {
+  std::string name, gyro, star_tracker;
+  std::optional<double> period, rate_random_walk;
+  double sigma_attitude = 0.01, sigma_bias = 1e-4;
+  InputSpec rate, measurement, measurement_valid;
+};
+const FieldTable<MekfSpec>& mekf_table() {
+  static const FieldTable<MekfSpec> t{
+      "mekf",
+      "The multiplicative extended Kalman filter with gyro-bias estimation (issue 13; docs/estimation.md): propagated with "
+      "the gyro's rate, updated with each new valid star-tracker attitude; its noise model is taken from the named sensors. "
+      "Outputs q_BI, w_B (bias removed), bias_B, sigma_attitude_B, sigma_bias_B (1 sigma), nis, valid. Wire a controller's "
+      "attitude and rate to mekf.q_BI and mekf.w_B to close the loop on the estimate.",
+      {
+          text(&MekfSpec::name, "name", required, "Component name"),
+          optional_quantity(&MekfSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          text(&MekfSpec::gyro, "gyro", required, "The rate_gyro it reads (3 axes): its white noise sets the angle random walk"),
+          text(&MekfSpec::star_tracker, "star_tracker", required, "The star_tracker it reads: its mounting and per-axis noise set R"),
+          optional_quantity(&MekfSpec::rate_random_walk, "rate_random_walk", dim::none, Range::positive(),
+                            "sigma_u [rad/s/sqrt(s)] of the bias model (default: the gyro's random_walk, else 1e-10)"),
+          quantity(&MekfSpec::sigma_attitude, "initial_sigma_attitude", dim::angle, 0.01, Range::positive(), "Initial attitude sigma per axis"),
+          quantity(&MekfSpec::sigma_bias, "initial_sigma_bias", dim::angular_rate, 1e-4, Range::positive(), "Initial bias sigma per axis"),
+          input(&MekfSpec::rate, "rate", "rad/s in B", "The gyro rate (default: <gyro>.rate_B)"),
+          input(&MekfSpec::measurement, "measurement", "an attitude q_BI", "The attitude measurement (default: <star_tracker>.q_BI)"),
+          input(&MekfSpec::measurement_valid, "measurement_valid", "a signal in 1", "Its validity (default: <star_tracker>.valid)"),
+      }};
+  return t;
+}
+
 struct ClockSpec {
   double base_period = 0.1;
   bool renormalize = true;
@@ -915,7 +944,7 @@ const TypedListDoc& sensors_doc() {
 const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
-                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table()}};
+                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table()}};
   return d;
 }
 
@@ -1342,7 +1371,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     m.constant_torques.push_back({s.name, s.torque_B, s.torque_I});
   }
   const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
-  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile"});
+  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf"});
 
   // actuators: parameters now, wiring after every slot exists
   std::vector<WheelSpec> wheel_specs;
@@ -1481,6 +1510,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<AxisPdSpec> axis_specs;
   std::vector<TachoSpec> tacho_specs;
   std::vector<DistSpec> dist_specs;
+  std::vector<MekfSpec> mekf_specs;
   const Mat3& J = m.base.rigid.J_B;
   int order = 0;
   std::vector<int> orders;
@@ -1644,6 +1674,46 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       cp.out_value = as.add_slot(s.name, "value", s.unit, "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::CommandProfile, m.command_profiles.size()});
       m.command_profiles.push_back(cp);
+    } else if (e.type == "mekf") {
+      MekfSpec s = mekf_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::MekfModule mk;
+      mk.name = s.name;
+      mk.every_ticks = as.every_ticks(s.period, e.node);
+      mk.dt_s = mk.every_ticks * m.base_period_s;
+      const models::sensors::RateGyroParams* gyro = nullptr;
+      for (const auto& g : m.sensors.rate_gyros)
+        if (g.params.name == s.gyro) gyro = &g.params;
+      if (gyro == nullptr) e.node.child("gyro").fail("the name of a rate_gyro in `sensors` (listed before this module)", "'" + s.gyro + "'");
+      if (gyro->chain.axes != 3) e.node.child("gyro").fail("a rate gyro with 3 axes", "'" + s.gyro + "' with " + std::to_string(gyro->chain.axes));
+      const models::sensors::StarTrackerParams* st = nullptr;
+      for (const auto& c : m.sensors.star_trackers)
+        if (c.params.name == s.star_tracker) st = &c.params;
+      if (st == nullptr) e.node.child("star_tracker").fail("the name of a star_tracker in `sensors`", "'" + s.star_tracker + "'");
+      // white noise sigma per sample at the gyro's period T is an angle random walk sigma sqrt(T)
+      mk.noise.arw_rad_sqrt_s = gyro->chain.white_sigma.maxCoeff() * std::sqrt(gyro->chain.period_s);
+      mk.noise.rrw_rad_s_sqrt_s = s.rate_random_walk ? *s.rate_random_walk
+                                  : gyro->chain.rw_density.maxCoeff() > 0 ? gyro->chain.rw_density.maxCoeff()
+                                                                           : 1e-10;
+      mk.C_SB = st->chain.C_SB;
+      mk.sigma_S_rad = st->chain.white_sigma;
+      if (!(mk.sigma_S_rad.minCoeff() > 0))
+        e.node.child("star_tracker").fail("a star tracker with noise on every axis (the filter's R)", "'" + s.star_tracker + "' with a zero sigma");
+      mk.sigma_attitude0_rad = s.sigma_attitude;
+      mk.sigma_bias0_rad_s = s.sigma_bias;
+      if (s.rate.signal.empty()) s.rate = {s.gyro + ".rate_B", false, e.node};
+      if (s.measurement.signal.empty()) s.measurement = {s.star_tracker + ".q_BI", false, e.node};
+      if (s.measurement_valid.signal.empty()) s.measurement_valid = {s.star_tracker + ".valid", false, e.node};
+      mk.out_q_BI = as.add_slot(s.name, "q_BI", "1", "BI", 4, my_order);
+      mk.out_w_B = as.add_slot(s.name, "w_B", "rad/s", "B", 3, my_order);
+      mk.out_bias_B = as.add_slot(s.name, "bias_B", "rad/s", "B", 3, my_order);
+      mk.out_sigma_attitude_B = as.add_slot(s.name, "sigma_attitude_B", "rad", "B", 3, my_order);
+      mk.out_sigma_bias_B = as.add_slot(s.name, "sigma_bias_B", "rad/s", "B", 3, my_order);
+      mk.out_nis = as.add_slot(s.name, "nis", "1", "", 1, my_order);
+      mk.out_valid = as.add_slot(s.name, "valid", "1", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::Mekf, m.mekfs.size()});
+      m.mekfs.push_back(mk);
+      mekf_specs.push_back(s);
     } else {
       const RelaySpec s = relay_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -1665,7 +1735,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   // wiring
-  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0;
+  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0;
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
     const int ord = orders[k];
@@ -1699,6 +1769,12 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const DistSpec& s = dist_specs[i_dist++];
       d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
       d.wheel_speeds = as.resolve(s.wheel_speeds, e.node, "wheel_speeds", "rad/s", "", n_wheels, ord, false);
+    } else if (e.type == "mekf") {
+      sc::MekfModule& mk = m.mekfs[i_mekf];
+      const MekfSpec& s = mekf_specs[i_mekf++];
+      mk.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, true);
+      mk.measurement = as.resolve(s.measurement, e.node, "measurement", "1", "BI", 4, ord, true);
+      mk.measurement_valid = as.resolve(s.measurement_valid, e.node, "measurement_valid", "1", "", 1, ord, true);
     }
   }
   for (std::size_t k = 0; k < n_wheels; ++k) {

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "kosmodyn/control/attitude_determination.hpp"
 #include "kosmodyn/control/attitude_laws.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
@@ -217,7 +218,25 @@ struct CommandProfileModule {
   std::size_t out_value = 0;
 };
 
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile };
+/// The multiplicative extended Kalman filter with gyro-bias estimation (issue 13;
+/// control/attitude_determination.hpp): propagated at its period with the gyro's rate held over
+/// the interval, updated with each new valid star-tracker attitude. It starts at the first valid
+/// measurement (q from it, bias zero, P from the initial sigmas); until then it outputs valid = 0.
+/// Its noise model comes from the sensors it reads (the gyro's white noise and bias walk, the star
+/// tracker's mounting and per-axis sigmas), so a wiring change puts the loop on the estimate.
+struct MekfModule {
+  std::string name;
+  int every_ticks = 1;
+  double dt_s = 0.1;                   ///< its period
+  control::GyroNoiseModel noise;       ///< sigma_v [rad/sqrt(s)], sigma_u [rad/s/sqrt(s)]
+  Mat3 C_SB = Mat3::Identity();        ///< the star tracker's camera mounting
+  Vec3 sigma_S_rad = Vec3::Zero();     ///< its error per camera axis (1 sigma)
+  double sigma_attitude0_rad = 0.01, sigma_bias0_rad_s = 1e-4;
+  SignalRef rate, measurement, measurement_valid;
+  std::size_t out_q_BI = 0, out_w_B = 0, out_bias_B = 0, out_sigma_attitude_B = 0, out_sigma_bias_B = 0, out_nis = 0, out_valid = 0;
+};
+
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -257,6 +276,7 @@ struct SpacecraftModel {
   std::vector<TachometricModule> tachometrics;
   std::vector<DistributionModule> distributions;
   std::vector<CommandProfileModule> command_profiles;
+  std::vector<MekfModule> mekfs;
   std::vector<RelayModule> relays;
   std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick
   std::vector<Slot> slots;

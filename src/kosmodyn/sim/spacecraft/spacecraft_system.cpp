@@ -95,6 +95,7 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   wheel_state_.assign(model_.wheels.size(), WheelDiscrete{});
   relay_state_.assign(model_.relays.size(), RelayDiscrete{});
   thruster_state_.assign(model_.thrusters.size(), ThrusterDiscrete{});
+  mekf_state_.assign(model_.mekfs.size(), MekfRuntime{});
   tank_empty_at_.assign(model_.tanks.size(), -1.0);
   tank_flow_kg_s_.assign(model_.tanks.size(), 0.0);
   dry_mass_kg_ = model_.base.mass_kg;
@@ -232,6 +233,8 @@ void SpacecraftSystem::build_layout_and_signals() {
     signals_.push_back({r.name + ".rate", "rad/s"});
   }
   add_thruster_signals();
+  // an estimator's error against the truth (for plots beside its 3-sigma outputs; never on the bus)
+  for (const MekfModule& mk : model_.mekfs) vec(mk.name + ".attitude_error_B", "rad");
   for (const Slot& s : model_.slots) {
     if (s.size == 1) {
       signals_.push_back({s.name, s.unit});
@@ -323,6 +326,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
   for (ThrusterDiscrete& ts : thruster_state_) ts = ThrusterDiscrete{};
+  for (MekfRuntime& mr : mekf_state_) mr = MekfRuntime{};
   std::fill(tank_empty_at_.begin(), tank_empty_at_.end(), -1.0);
   for (std::size_t k = 0; k < model_.tanks.size(); ++k) x[static_cast<Eigen::Index>(tank_blocks_[k])] = model_.tanks[k].propellant_kg;
   for (std::size_t k = 0; k < model_.thrusters.size(); ++k) {
@@ -951,7 +955,45 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::Distribution:
       run_distribution(entry.index);
       return;
+    case ModuleType::Mekf:
+      run_mekf(entry.index, t);
+      return;
   }
+}
+
+void SpacecraftSystem::run_mekf(std::size_t k, double t) {
+  const MekfModule& m = model_.mekfs[k];
+  MekfRuntime& r = mekf_state_[k];
+  const math::Quat q_meas = read_quat(m.measurement);
+  const bool valid = read(m.measurement_valid) > 0.5 && q_meas.squaredNorm() > 0.0;
+  const bool fresh = valid && q_meas != r.last_measurement;
+  double nis = 0.0;
+  if (!r.started) {
+    if (fresh) {  // starts at the first valid measurement
+      r.s = control::mekf_initialize(q_meas.normalized(), Vec3::Zero(), m.sigma_attitude0_rad, m.sigma_bias0_rad_s, t);
+      r.started = true;
+      r.last_measurement = q_meas;
+    }
+  } else {
+    // the gyro's previous sample held over the interval, then the new measurement
+    control::mekf_propagate(m.noise, r.s, r.held_rate_B, m.dt_s);
+    if (fresh) {
+      nis = control::mekf_update_star_tracker(r.s, q_meas.normalized(), m.C_SB, m.sigma_S_rad).nis;
+      r.last_measurement = q_meas;
+    }
+  }
+  r.held_rate_B = read3(m.rate);
+  const Vec3 w_hat = control::mekf_rate_estimate_B(r.s, r.held_rate_B);
+  for (int i = 0; i < 4; ++i) bus_[m.out_q_BI + static_cast<std::size_t>(i)] = r.started ? r.s.q_BI[i] : (i == 0 ? 1.0 : 0.0);
+  for (int i = 0; i < 3; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    bus_[m.out_w_B + ii] = r.started ? w_hat[i] : r.held_rate_B[i];
+    bus_[m.out_bias_B + ii] = r.s.bias_B[i];
+    bus_[m.out_sigma_attitude_B + ii] = r.started ? std::sqrt(r.s.P(i, i)) : 0.0;
+    bus_[m.out_sigma_bias_B + ii] = r.started ? std::sqrt(r.s.P(i + 3, i + 3)) : 0.0;
+  }
+  bus_[m.out_nis] = nis;
+  bus_[m.out_valid] = r.started ? 1.0 : 0.0;
 }
 
 void SpacecraftSystem::run_distribution(std::size_t d) {
@@ -1159,6 +1201,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::Tachometric: every = model_.tachometrics[e.index].every_ticks; break;
       case ModuleType::Distribution: every = model_.distributions[e.index].every_ticks; break;
       case ModuleType::CommandProfile: every = model_.command_profiles[e.index].every_ticks; break;
+      case ModuleType::Mekf: every = model_.mekfs[e.index].every_ticks; break;
     }
     if (tick % every == 0) run_module(e, tick, t);
   }
@@ -1344,6 +1387,16 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
     y[k++] = c.rate[r.axis];
   }
   thruster_outputs(x, y, k);
+  if (!model_.mekfs.empty()) {
+    const math::Quat q_true = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x)).normalized();
+    for (std::size_t i = 0; i < model_.mekfs.size(); ++i) {
+      // the rotation vector of q_hat^* (x) q_true in body axes (the filter's error convention)
+      const Vec3 err = mekf_state_[i].started
+                           ? math::rotation_vector_from_quat(math::quat_multiply(math::quat_conjugate(mekf_state_[i].s.q_BI), q_true))
+                           : Vec3::Zero();
+      put3(err);
+    }
+  }
   for (const Slot& s : model_.slots)
     for (std::size_t i = 0; i < s.size; ++i) y[k++] = bus_[s.offset + i];
 }

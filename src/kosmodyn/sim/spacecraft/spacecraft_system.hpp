@@ -168,6 +168,10 @@ class SpacecraftSystem final : public HybridSystem {
   Vec3 jets_body_angular_impulse_I(const Vector& x) const;
   double jets_body_work_J(const Vector& x) const;
 
+  /// MEKF module k's filter state (for tests and the NEES check).
+  const control::MekfState& mekf_state(std::size_t k) const { return mekf_state_[k].s; }
+  bool mekf_started(std::size_t k) const { return mekf_state_[k].started; }
+
   /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
   std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
 
@@ -262,6 +266,7 @@ class SpacecraftSystem final : public HybridSystem {
   /// Every sensor's State at the start of a run, with its stream (seed, run index, list index).
   void reset_sensor_states();
   void run_module(const ScheduleEntry& e, std::int64_t tick, double t);
+  void run_mekf(std::size_t k, double t);
   double read(const SignalRef& r, std::size_t i = 0) const { return r.delayed ? bus_prev_[r.offset + i] : bus_[r.offset + i]; }
   Vec3 read3(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2)}; }
   math::Quat read_quat(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2), read(r, 3)}; }
@@ -297,6 +302,15 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<RelayDiscrete> relay_state_;
   std::vector<double> tacho_integral_;
   std::vector<ThrusterDiscrete> thruster_state_;
+  /// Per MEKF module: the filter's state, whether it has started, the gyro rate held over the
+  /// next interval and the last measurement used (a new sample differs from it).
+  struct MekfRuntime {
+    control::MekfState s;
+    bool started = false;
+    Vec3 held_rate_B = Vec3::Zero();
+    math::Quat last_measurement = math::Quat::Zero();
+  };
+  std::vector<MekfRuntime> mekf_state_;
   std::vector<std::size_t> tank_blocks_;  ///< offset of each tank's propellant state
   std::vector<double> tank_empty_at_;     ///< -1 while the tank has propellant
   int jets_L_ = -1, jets_W_ = -1;         ///< the jets' audit states (angular impulse, work)
