@@ -256,20 +256,23 @@ StartStopState step_start_stop(Hysteresis h, const StartStopState& st, const Sun
   return n;
 }
 
-StartStopState step_commanded_start_stop(double alpha_max, const StartStopState& st, double alpha) {
-  require_positive("step_commanded_start_stop", "alpha_max_rad", alpha_max);
+StartStopState step_commanded_start_stop(const CommandedStartStop& p, const StartStopState& st, double alpha) {
+  require_positive("step_commanded_start_stop", "alpha_max_rad", p.alpha_max_rad);
+  require_finite("step_commanded_start_stop", "back_threshold_rad", p.back_threshold_rad);
+  if (!(p.back_threshold_rad > p.alpha_max_rad))
+    fail("step_commanded_start_stop", "back_threshold_rad", "> alpha_max_rad", p.back_threshold_rad);
   require_finite("step_commanded_start_stop", "misalignment_rad", alpha);
   StartStopState n = st;
   switch (st.command) {
     case DriveCommand::Stop:
-      if (alpha >= alpha_max) n.command = DriveCommand::Forward;
-      else if (alpha <= -alpha_max) n.command = DriveCommand::Back;
+      if (alpha >= p.alpha_max_rad) n.command = DriveCommand::Forward;
+      else if (alpha <= -p.back_threshold_rad) n.command = DriveCommand::Back;
       break;
     case DriveCommand::Forward:  // overtake the Sun to -alpha_max (Fig. 7.12)
-      if (alpha <= -alpha_max) n.command = DriveCommand::Stop;
+      if (alpha <= -p.alpha_max_rad) n.command = DriveCommand::Stop;
       break;
     case DriveCommand::Back:
-      if (alpha >= alpha_max) n.command = DriveCommand::Stop;
+      if (alpha >= -p.alpha_max_rad) n.command = DriveCommand::Stop;
       break;
   }
   return n;
@@ -297,8 +300,9 @@ double mir_sector_middle(const MirSectorLogic& l, int sector) {
   return (sector - 0.5) * 2.0 * kPi / l.sectors;
 }
 
-MirSectorOutput step_mir_sector(const MirSectorLogic& l, const MirSectorState& st, int measured, double theta) {
+MirSectorOutput step_mir_sector(const MirSectorLogic& l, const MirSectorState& st, int measured, double theta, double dt) {
   validate(l);
+  require_positive("step_mir_sector", "sample_period_s", dt);
   if (measured < 1 || measured > l.sectors) fail("step_mir_sector", "measured_sector", "in 1..sectors", measured);
   require_finite("step_mir_sector", "drive_angle_rad", theta);
   MirSectorOutput out;
@@ -310,7 +314,7 @@ MirSectorOutput step_mir_sector(const MirSectorLogic& l, const MirSectorState& s
   out.target_angle_rad = mir_sector_middle(l, out.state.tracked_sector);
   const double err = math::wrap_pi(out.target_angle_rad - theta);
   if (out.state.moving && std::abs(err) <= l.arrival_tolerance_rad) out.state.moving = false;  // arrived: stop
-  out.rate_command_rad_s = out.state.moving ? std::copysign(l.slew_rate_rad_s, err) : 0.0;
+  out.rate_command_rad_s = out.state.moving ? std::copysign(std::min(l.slew_rate_rad_s, std::abs(err) / dt), err) : 0.0;
   return out;
 }
 
@@ -360,12 +364,13 @@ SpeedProfilePlan plan_speed_profile(const SpeedProfileParams& p, double cmd) {
   plan.t_creep_s = p.backlash_rad / c;  // §7.5 Fig. 7.14: creep until the backlash is taken up
   const double w = p.working_rate_rad_s;
   const double ramp = (w * w - c * c) / (2.0 * a) + w * w / (2.0 * d);
-  double v = w;
-  if (ramp > theta) v = std::sqrt((theta + c * c / (2.0 * a)) / (1.0 / (2.0 * a) + 1.0 / (2.0 * d)));  // no cruise
+  const bool cruise = ramp <= theta;
+  // a short turn: the peak v solves (v^2 - c^2)/(2a) + v^2/(2d) = theta, and there is no cruise
+  const double v = cruise ? w : std::sqrt((theta + c * c / (2.0 * a)) / (1.0 / (2.0 * a) + 1.0 / (2.0 * d)));
   plan.peak_rate_rad_s = v;
   plan.t_accel_s = (v - c) / a;
   const double th_acc = (v * v - c * c) / (2.0 * a), th_coast = v * v / (2.0 * d);
-  plan.t_cruise_s = std::max(0.0, theta - th_acc - th_coast) / v;
+  plan.t_cruise_s = cruise ? (theta - th_acc - th_coast) / v : 0.0;
   plan.t_coast_s = v / d;
   return plan;
 }

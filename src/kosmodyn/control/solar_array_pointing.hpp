@@ -17,6 +17,7 @@
 // speed profile) keep their state in a small struct the caller holds and passes to a step
 // function at its sample times (design.md: discrete state changes only at sample times).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <functional>
 
 namespace kosmodyn::control {
@@ -173,16 +174,22 @@ struct StartStopState {
 StartStopState step_start_stop(Hysteresis h, const StartStopState& state, const SunSensorFields& fields);
 
 /// The central-computer variant (§7.5 [3], Fig. 7.12): commands from the misalignment itself.
-/// Stop -> Forward when alpha >= alpha_max, Forward -> Stop when alpha <= -alpha_max; Back
-/// symmetrically (alpha <= -alpha_max from Stop; stop again at alpha >= +alpha_max).
-StartStopState step_commanded_start_stop(double alpha_max_rad, const StartStopState& state, double misalignment_rad);
+/// Stop -> Forward when alpha >= alpha_max; Forward -> Stop when alpha <= -alpha_max (the arrays
+/// overtake the Sun). Back is for a Sun left far behind (after a cable-drum reversal, a manoeuvre):
+/// Stop -> Back when alpha <= -back_threshold (> alpha_max, so that the overtaking stop does not
+/// start it), Back -> Stop when alpha >= -alpha_max, where the normal cycle resumes.
+struct CommandedStartStop {
+  double alpha_max_rad = 0.0;       ///< > 0
+  double back_threshold_rad = 0.0;  ///< > alpha_max (and beyond the stop's overshoot)
+};
+StartStopState step_commanded_start_stop(const CommandedStartStop& p, const StartStopState& state, double misalignment_rad);
 
 // ---- Mir 16-sector logic (§7.5, digest §2.10) ---------------------------------------------------
 
 struct MirSectorLogic {
   int sectors = 16;                              ///< book: 16 sectors over 360 deg (22.5 deg each)
   double slew_rate_rad_s = 0.8 * 3.14159265358979323846 / 180.0;  ///< book: 0.8 deg/s
-  double arrival_tolerance_rad = 1e-6;           ///< stop when |target - theta| <= this
+  double arrival_tolerance_rad = 1e-9;           ///< stop when |target - theta| <= this
 };
 void validate(const MirSectorLogic& l);
 /// Sector number 1..sectors of the Sun azimuth (body-fixed sensor ring; sector k covers
@@ -199,8 +206,11 @@ struct MirSectorOutput {
   double target_angle_rad = 0.0;  ///< middle of the tracked sector
   double rate_command_rad_s = 0.0;  ///< +-slew rate toward the target (shortest way), 0 when stopped
 };
-/// One sample: a new sector starts the drive toward its middle; the drive stops on arrival.
-MirSectorOutput step_mir_sector(const MirSectorLogic& l, const MirSectorState& state, int measured_sector, double drive_angle_rad);
+/// One sample of period dt: a new sector starts the drive toward its middle at the slew rate (the
+/// last sample's rate is cut to |error|/dt so that a zero-order hold lands on the middle); the drive
+/// stops on arrival.
+MirSectorOutput step_mir_sector(const MirSectorLogic& l, const MirSectorState& state, int measured_sector,
+                                double drive_angle_rad, double sample_period_s);
 
 // ---- Elektro two-position logic (§7.5, digest §2.11) --------------------------------------------
 
