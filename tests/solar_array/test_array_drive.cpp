@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -138,6 +139,9 @@ TEST(SolarArrayDrive, ShaftFlywheelCancelsTheArrayMomentumAndLeavesTheBusAtRest)
   // the bus stays within the windup share J_a |w|/J_tot, with |w| <= b/2 + peak gear torque / k
   EXPECT_LT(r.max_bus_angle, kJarray / Jt * (p.gear.backlash_rad / 2.0 + 1e-3));
   EXPECT_LT(r.max_bus_angle, 5e-3 * kJarray / Jt * r.final[2]);  // vs. the uncompensated J_a theta / J_tot
+  std::printf("[ measured ] shaft flywheel: |dH|/H_scale %.2e, closed form %.2e, max bus angle %.3e rad (uncompensated %.3e), theta %.4f rad\n",
+              r.max_H_error / r.H_scale, r.max_closed_form_error / (kJarray * r.final[2]), r.max_bus_angle, kJarray / Jt * r.final[2],
+              r.final[2]);
 }
 
 TEST(SolarArrayDrive, WithoutFlywheelTheBusCounterRotatesByMinusJarrayOverJtotal) {
@@ -154,6 +158,8 @@ TEST(SolarArrayDrive, WithoutFlywheelTheBusCounterRotatesByMinusJarrayOverJtotal
   // rotor counted with phi = N theta (the windup w left in the gear adds J_m N w / J_tot, < 2e-4 of it)
   EXPECT_NEAR(r.final[0], book * (1.0 - rotor_share), 2e-4 * std::abs(book));
   EXPECT_GT(std::abs(r.final[0]), 0.9 * std::abs(book));
+  std::printf("[ measured ] no flywheel: |dH|/H_scale %.2e, closed form %.2e, psi %.6e rad, book -J_a/J_tot theta %.6e, x(1 - share) %.6e\n",
+              r.max_H_error / r.H_scale, r.max_closed_form_error / (kJarray * r.final[2]), r.final[0], book, book * (1.0 - rotor_share));
   // the rate form of [7.4-b] at the end of the slew, with a direct-drive (no rotor) closed form
   EXPECT_NEAR(free_bus_rate(kJbus, kJarray, 1e-3), -kJarray * 1e-3 / (kJbus + kJarray), 1e-18);
 }
@@ -169,6 +175,7 @@ TEST(SolarArrayDrive, OnePercentMistunedFlywheelLeavesOnePercentOfTheReaction) {
   const double w_end = gear_windup_rad(p.gear, drive_state(r.final));
   EXPECT_NEAR(r.final[0], (0.01 * kJarray * r.final[2] + kJarray * 1.01 * w_end) / Jt, 1e-12 * kJarray * r.final[2] / Jt);
   EXPECT_NEAR(r.final[0] / (-kJarray / Jt * r.final[2]), -0.01, 0.002);  // 1 % of the uncompensated, opposite sign
+  std::printf("[ measured ] 1%% mistuned: psi / uncompensated %.5f\n", r.final[0] / (-kJarray / Jt * r.final[2]));
 }
 
 TEST(SolarArrayDrive, SeparateFlywheelUnderSpeedControlConservesMomentumAndHoldsTheBus) {
@@ -184,6 +191,8 @@ TEST(SolarArrayDrive, SeparateFlywheelUnderSpeedControlConservesMomentumAndHolds
   EXPECT_LT(on.max_H_error, 1e-12 * on.H_scale);
   EXPECT_LT(off.max_H_error, 1e-12 * off.H_scale);
   EXPECT_LT(on.max_bus_angle, 0.03 * off.max_bus_angle);
+  std::printf("[ measured ] separate flywheel: |dH|/H_scale %.2e, max bus angle %.3e vs %.3e rad without\n", on.max_H_error / on.H_scale,
+              on.max_bus_angle, off.max_bus_angle);
 }
 
 TEST(SolarArrayDrive, ReactionIsMinusTheSumOfTheInternalTorquesAndGyroscopicTermMatchesEuler) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -98,6 +99,7 @@ TEST(SolarArrayStartStop, SmallHysteresisStartsAtSigma2StopsAtSigma1AndAveragesT
     EXPECT_GE(a, s.sigma1_rad - (wa - ws) * dt - 1e-12);
   }
   EXPECT_NEAR(c.mean_alpha, mean_error_small_hysteresis(s.sigma1_rad, s.sigma2_rad), (wa - ws) * dt);
+  std::printf("[ measured ] small hysteresis: mean alpha %.5f deg (expected 3), %zu starts\n", c.mean_alpha * 180.0 / kPi, c.start_alpha.size());
 }
 
 TEST(SolarArrayStartStop, LargeHysteresisOvertakesTheSunToMinusSigma1AndAveragesHalfTheDifference) {
@@ -115,6 +117,7 @@ TEST(SolarArrayStartStop, LargeHysteresisOvertakesTheSunToMinusSigma1AndAverages
     EXPECT_GE(a, -s.sigma1_rad - (wa - ws) * dt - 1e-12);
   }
   EXPECT_NEAR(c.mean_alpha, mean_error_large_hysteresis(s.sigma1_rad, s.sigma2_rad), (wa - ws) * dt);
+  std::printf("[ measured ] large hysteresis: mean alpha %.5f deg (expected 1), %zu starts\n", c.mean_alpha * 180.0 / kPi, c.start_alpha.size());
   // starts per unit time: period (sigma1 + sigma2)/ws vs (sigma2 - sigma1)/ws for Δ1: 3x fewer here
   const CycleStats small = run_cycles(
       [&](const StartStopState& st, double a) { return step_start_stop(Hysteresis::Small, st, three_field_sun_sensor(s, a)); }, ws,
@@ -151,6 +154,8 @@ TEST(SolarArrayStartStop, CommandedCycleOfFigure712GivesTheClosedFormEfficiencyA
   for (double x : c.stop_alpha) EXPECT_NEAR(x, -a, (wa - ws) * dt + 1e-12);
   EXPECT_NEAR(c.mean_cos, start_stop_efficiency(a), 1e-5);  // one sample's overshoot eps ~ 1e-4 rad shifts E by ~ a eps / 3
   EXPECT_NEAR(c.moving_over_stopped, ws / (wa - ws), 5e-5);  // one sample per move in ~20 s
+  std::printf("[ measured ] commanded 6 deg: E %.7f (closed form %.7f), t_d/t_n %.6f (0.0070494)\n", c.mean_cos, start_stop_efficiency(a),
+              c.moving_over_stopped);
   const double period = c.start_t.back() - c.start_t.front();
   // plus the stop's overshoot eps <= (wa - ws) dt, which the Sun takes eps / ws (<= 1.43 s) to make up
   EXPECT_NEAR(period / (c.start_t.size() - 1), start_stop_duty(a, ws, wa).period_s, (wa - ws) * dt / ws + 2.0 * dt);
@@ -222,6 +227,7 @@ TEST(SolarArrayMirSectors, DriveStartsOnEachNewSectorSlewsAboutThirtySecondsAndS
     EXPECT_NEAR(slew, 22.5 / 0.8, 2.0 * dt);
     EXPECT_NEAR(slew, 30.0, 2.5);  // the book's "about 30 s"
   }
+  std::printf("[ measured ] Mir: first slew %.3f s, interval %.3f s\n", stops[0] - starts[0], starts[1] - starts[0]);
   EXPECT_NEAR((starts[1] - starts[0]) / 60.0, 6.0, 0.5);  // the book's "6 min"
   EXPECT_NEAR(starts[1] - starts[0], T / 16.0, dt);
 }
@@ -250,6 +256,7 @@ TEST(SolarArrayElektro, TwoPositionsSwitchAtFortyFiveDegreesPlusHysteresis) {
   // mean power factor of the two-sided array with h = 5 deg: 2/pi int_{-40}^{50} |cos| / ... [derived]
   // (1/(pi/2)) [sin 50 + sin 40] deg = 0.8970
   EXPECT_NEAR(sum / n, (std::sin(deg(50.0)) + std::sin(deg(40.0))) / (kPi / 2.0), 1e-4);
+  std::printf("[ measured ] Elektro h = 5 deg: mean |cos| %.6f (closed form %.6f)\n", sum / n, (std::sin(deg(50.0)) + std::sin(deg(40.0))) / (kPi / 2.0));
   // with no hysteresis the mean is the start-stop formula at 45 deg: 0.9003
   EXPECT_NEAR(elektro_efficiency(), std::sin(kPi / 4.0) / (kPi / 4.0), 1e-15);
   EXPECT_NEAR(elektro_efficiency(), 0.9003, 5e-5);
