@@ -343,12 +343,13 @@ TEST(SolarArrayGear, BookDriveNumbers) {
   EXPECT_NEAR(gear_output_rate_rad_s(1200.0, 14400.0), deg(0.5), 1e-15);
   EXPECT_NEAR(gear_output_rate_rad_s(2400.0, 14400.0), deg(1.0), 1e-15);
   EXPECT_NEAR(gear_output_rate_rad_s(1920.0, 14400.0), deg(0.8), 1e-15);
-  // row 7-23: total 61409 with a wave stage of 104: the cylindrical part is 590.47 (not an integer)
-  EXPECT_NEAR(61409.0 / 104.0, 590.47, 0.005);
+  // row 7-23: total 61409 with a wave stage of 104 (digest: the cylindrical part 590.47 is not an
+  // integer): a motor at 1920 rpm through 61409 turns the output 0.8 x 14400/61409 = 0.1876 deg/s
+  EXPECT_NEAR(gear_output_rate_rad_s(1920.0, 61409.0), deg(0.8 * 14400.0 / 61409.0), 1e-15);
   // [7.4-g]: the minimum flywheel J_a / i
   EXPECT_NEAR(compensating_flywheel_inertia(kJarray, 14400.0), kJarray / 14400.0, 1e-18);
   // row 7-6 from the drive side: 0.06 deg/s at the output is 144 rpm at the motor through 14400
-  EXPECT_NEAR(deg(0.06) * 14400.0 * 60.0 / (2.0 * kPi), 144.0, 1e-9);
+  EXPECT_NEAR(gear_output_rate_rad_s(144.0, 14400.0), deg(0.06), 1e-15);
 }
 
 TEST(SolarArrayDrive, BadInputsAreRefused) {

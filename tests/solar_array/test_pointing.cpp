@@ -58,6 +58,23 @@ TEST(SolarArrayPointing, SunDirectionIsTheBookConeModelInForbB) {
   EXPECT_LT((s0.cross(s1)).y(), 0.0);
 }
 
+TEST(SolarArrayPointing, SunFromAnEphemerisDirectionIsExpressedInForbB) {
+  // F_orb-B by hand (digest §0.2): z0 = r/|r| (radial up), y0 = (r x v)/|r x v| (binormal),
+  // x0 = y0 x z0 (along the flight for a circular orbit)
+  const V r(7000e3, 1200e3, -300e3), v(-1000.0, 7300.0, 1500.0);
+  const V z0 = r.normalized(), y0 = r.cross(v).normalized(), x0 = y0.cross(z0);
+  const V s_I = V(0.3, -0.8, 0.52) * 3.0;
+  const V s = sun_direction_orbital_b(s_I, r, v);
+  const V su = s_I.normalized();
+  EXPECT_NEAR(s.x(), su.dot(x0), 1e-15);
+  EXPECT_NEAR(s.y(), su.dot(y0), 1e-15);
+  EXPECT_NEAR(s.z(), su.dot(z0), 1e-15);
+  EXPECT_GT(x0.dot(v), 0.0);  // x0 along the flight
+  // the cone angle i is the angle to the binormal: s_y = cos i
+  EXPECT_THROW(sun_direction_orbital_b(V::Zero(), r, v), std::invalid_argument);
+  EXPECT_THROW(sun_direction_orbital_b(s_I, r, r), std::invalid_argument);  // r parallel to v
+}
+
 TEST(SolarArrayPointing, IncidenceOfEq226IsTheAngleBetweenTheRollMountNormalAndTheSun) {
   // (2.26): n = (0, cos beta, sin beta) is the Meteor-M roll mount at drive angle beta, and
   // gamma = arccos(cos beta cos i + sin beta sin i sin u); the OCR's "n x s" is a dot product (§5.21)
@@ -235,7 +252,7 @@ TEST(SolarArrayPower, StartStopTimeSharesFromTheGeoData) {
   // t_d/t_n = w_s/(w_a - w_s) = 0.0042/0.5958 = 0.0070494, independent of alpha_max. The book's 0.011
   // (6 deg) and 0.0088 (12 deg) do not follow from its data (digest §5 item 19); they need an
   // unstated 11.3 s and 10.0 s per move.
-  EXPECT_NEAR(360.0 / 86164.0905, 0.0042, 5e-5);
+  EXPECT_NEAR(kosmodyn::models::orbit::earth_modern().rotation_rate_rad_s * 180.0 / kPi, 0.0042, 5e-5);  // 0.004178 deg/s
   const double ws = deg(0.0042), wa = deg(0.6);
   for (double a : {deg(6.0), deg(12.0)}) {
     const StartStopDuty d = start_stop_duty(a, ws, wa);

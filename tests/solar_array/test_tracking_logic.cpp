@@ -260,8 +260,8 @@ TEST(SolarArrayElektro, TwoPositionsSwitchAtFortyFiveDegreesPlusHysteresis) {
   // with no hysteresis the mean is the start-stop formula at 45 deg: 0.9003
   EXPECT_NEAR(elektro_efficiency(), std::sin(kPi / 4.0) / (kPi / 4.0), 1e-15);
   EXPECT_NEAR(elektro_efficiency(), 0.9003, 5e-5);
-  // the book's "at most one hour of motion a day" with 4 turns of 90 deg needs >= 0.1 deg/s [derived]
-  EXPECT_NEAR(4.0 * 90.0 / 0.1, 3600.0, 1e-9);
+  // the book's "at most one hour of motion a day": these turns of 90 deg at 0.1 deg/s take <= 1 h
+  EXPECT_LE(switches * 90.0 / 0.1, 3600.0);
 }
 
 // ---- speed profile -------------------------------------------------------------------------------

@@ -8,6 +8,7 @@
 #include "kosmodyn/control/argument_checks.hpp"
 #include "kosmodyn/math/rotation.hpp"
 #include "kosmodyn/models/environment/sun.hpp"
+#include "kosmodyn/models/orbit/frames.hpp"
 
 namespace kosmodyn::control {
 
@@ -40,6 +41,13 @@ SolarVec3 sun_direction_orbital_b(double i, double omega0, double t) {
   require_finite("sun_direction_orbital_b", "time_since_sunrise_s", t);
   // book §7.2, eq. (2.26): u = omega0 t from sunrise (digest §1.10)
   return models::environment::sun_direction_cone_book_b(i, omega0 * t);
+}
+
+SolarVec3 sun_direction_orbital_b(const SolarVec3& s_I, const SolarVec3& r_I, const SolarVec3& v_I) {
+  require_nonzero("sun_direction_orbital_b", "s_I", s_I);
+  require_finite_vec("sun_direction_orbital_b", "r_I", r_I);
+  require_finite_vec("sun_direction_orbital_b", "v_I", v_I);
+  return models::orbit::book_b_from_inertial(r_I, v_I) * s_I.normalized();  // F_orb-B, digest §0.2
 }
 
 double incidence_angle_book_226(double beta, double i, double u) {

@@ -30,6 +30,10 @@ using SolarVec3 = Eigen::Vector3d;
 /// plane Ox0y0 (digest §1.10, §5 item 32). Calls models::environment::sun_direction_cone_book_b.
 SolarVec3 sun_direction_orbital_b(double i_sun_binormal_rad, double orbital_rate_rad_s, double time_since_sunrise_s);
 
+/// The Sun direction in F_orb-B from an inertial Sun direction (ephemeris) and the orbit state:
+/// models::orbit::book_b_from_inertial(r_I, v_I) s_I / |s_I|. Throws for a zero s_I.
+SolarVec3 sun_direction_orbital_b(const SolarVec3& s_I, const SolarVec3& r_I, const SolarVec3& v_I);
+
 /// gamma = arccos(cos beta cos i + sin beta sin i sin u): the Sun's incidence on an array whose
 /// normal is n = (0, cos beta, sin beta) (book eq. (2.26); the OCR's "n x s" is a dot product,
 /// digest §5 item 21).
