@@ -303,6 +303,26 @@ TEST(SolarArraySpeedProfile, CreepAccelerateCruiseCoastTurnsTheCommandedAngle) {
   EXPECT_NEAR(sample_speed_profile(plan, 3.0).rate_rad_s, -deg(0.01), 1e-18);
 }
 
+TEST(SolarArraySpeedProfile, SteppedProfileVisitsThePhasesAtThePlannedTimes) {
+  SpeedProfileParams p{deg(0.01), deg(0.05), deg(0.02), deg(0.6), deg(0.02)};
+  const SpeedProfilePlan plan = plan_speed_profile(p, deg(30.0));
+  SpeedProfileState st;
+  const double dt = 0.01;
+  std::vector<double> switch_t;
+  while (st.phase != ProfilePhase::Done) {
+    const SpeedProfileStep s = step_speed_profile(plan, st, dt);
+    if (s.state.phase != st.phase) switch_t.push_back(s.state.t_s);
+    st = s.state;
+    ASSERT_LT(st.t_s, 1e4);
+  }
+  ASSERT_EQ(switch_t.size(), 4u);  // creep -> accelerate -> cruise -> coast -> done
+  const double ends[4] = {plan.t_creep_s, plan.t_creep_s + plan.t_accel_s, plan.t_creep_s + plan.t_accel_s + plan.t_cruise_s,
+                          plan.total_s()};
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(switch_t[k], ends[k], dt + 1e-9) << k;
+  EXPECT_NEAR(plan.t_creep_s, 5.0, 1e-12);  // 0.05 deg of play at 0.01 deg/s
+  EXPECT_THROW(step_speed_profile(plan, st, 0.0), std::invalid_argument);
+}
+
 TEST(SolarArraySpeedProfile, ShortTurnHasNoCruiseAndAReducedPeak) {
   SpeedProfileParams p{deg(0.01), 0.0, deg(0.01), deg(0.6), deg(0.02)};
   const SpeedProfilePlan plan = plan_speed_profile(p, deg(12.0));

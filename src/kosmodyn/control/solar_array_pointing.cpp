@@ -425,4 +425,15 @@ SpeedProfileSample sample_speed_profile(const SpeedProfilePlan& plan, double t) 
   return s;
 }
 
+SpeedProfileStep step_speed_profile(const SpeedProfilePlan& plan, const SpeedProfileState& st, double dt) {
+  require_positive("step_speed_profile", "dt_s", dt);
+  require_finite("step_speed_profile", "state.t_s", st.t_s);
+  if (st.t_s < 0.0) fail("step_speed_profile", "state.t_s", ">= 0", st.t_s);
+  SpeedProfileStep out;
+  out.state.t_s = st.t_s + dt;
+  out.sample = sample_speed_profile(plan, out.state.t_s);
+  out.state.phase = out.sample.phase;
+  return out;
+}
+
 }  // namespace kosmodyn::control

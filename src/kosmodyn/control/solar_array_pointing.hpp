@@ -267,5 +267,17 @@ struct SpeedProfileSample {
 /// The profile at time t since the start (t < 0: before the start, phase Creep at rate 0 is not
 /// meaningful: throws). The caller steps t.
 SpeedProfileSample sample_speed_profile(const SpeedProfilePlan& plan, double t_s);
+/// The same as a state machine stepped by the caller: the state is the time since the start and
+/// the phase; each step advances it by dt and returns the sample at the new time (a new turn is a
+/// new plan and a fresh state).
+struct SpeedProfileState {
+  double t_s = 0.0;
+  ProfilePhase phase = ProfilePhase::Creep;
+};
+struct SpeedProfileStep {
+  SpeedProfileState state;
+  SpeedProfileSample sample;
+};
+SpeedProfileStep step_speed_profile(const SpeedProfilePlan& plan, const SpeedProfileState& state, double dt_s);
 
 }  // namespace kosmodyn::control
