@@ -8,10 +8,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 
 #include "kosmodyn/control/solar_array_pointing.hpp"
+#include "kosmodyn/models/environment/eclipse.hpp"
 #include "kosmodyn/models/orbit/central_body.hpp"
 
 namespace {
@@ -281,6 +283,48 @@ TEST(SolarArrayPower, MeanErrorsOfTheTwoHysteresisCharacteristics) {
   // book §7.5: small hysteresis (sigma1 + sigma2)/2, large (sigma2 - sigma1)/2
   EXPECT_DOUBLE_EQ(mean_error_small_hysteresis(deg(2.0), deg(4.0)), deg(3.0));
   EXPECT_DOUBLE_EQ(mean_error_large_hysteresis(deg(2.0), deg(4.0)), deg(1.0));
+}
+
+TEST(SolarArrayPower, SunlitArcMatchesTheBookShadowTimeAndAnInertialOrbit) {
+  // the cone model's sunlit arc against (a) the book's shadow time (eclipse_duration_book, Ex. 2.9)
+  // and (b) an orbit built in inertial axes with the cylindrical shadow of eclipse.hpp, sampled in
+  // time: the sunlit share and the mean power factor of ideal single-axis tracking (7.2)
+  namespace env = kosmodyn::models::environment;
+  const auto e = kosmodyn::models::orbit::earth_book();
+  const double R = e.radius_m, r = R + 800e3, T = 2.0 * kPi * std::sqrt(r * r * r / e.mu_m3_s2);
+  for (double i : {deg(30.0), deg(60.0), deg(85.0), deg(120.0)}) {
+    const SunlitArc arc = sunlit_arc_cone(i, R, r);
+    ASSERT_TRUE(arc.has_shadow) << i;
+    EXPECT_NEAR(arc.shadow_fraction, env::eclipse_duration_book(T, R, r, i) / T, 1e-13) << i;
+    // the orbit: in the x-y plane, the Sun at angle i from the orbit normal +z
+    const V s_I(std::sin(i), 0.0, std::cos(i));
+    const int n = 200000;
+    double lit = 0.0, yaw = 0.0, roll = 0.0, pitch = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double nu = 2.0 * kPi * (k + 0.5) / n;
+      const V r_I = r * V(std::cos(nu), std::sin(nu), 0.0), v_I = V(-std::sin(nu), std::cos(nu), 0.0);
+      if (env::illumination_cylindrical(r_I, 1.5e11 * s_I, R) < 0.5) continue;
+      const V s = sun_direction_orbital_b(s_I, r_I, v_I);
+      lit += 1.0;
+      yaw += single_axis_pointing(mount_yaw_meteor(), s).cos_incidence;
+      roll += single_axis_pointing(mount_roll_meteor_m(), s).cos_incidence;
+      pitch += single_axis_pointing(mount_pitch_mir(), s).cos_incidence;
+    }
+    EXPECT_NEAR(1.0 - lit / n, arc.shadow_fraction, 2.0 / n) << i;
+    std::printf("[ measured ] i = %.0f deg: shadow %.6f (book %.6f), yaw %.6f, roll %.6f, pitch %.6f\n", i * 180.0 / kPi, 1.0 - lit / n,
+                arc.shadow_fraction, yaw / lit, roll / lit, pitch / lit);
+    EXPECT_NEAR(yaw / lit, sunlit_power_factor(mount_yaw_meteor(), i, R, r, 2000), 1e-5) << i;
+    EXPECT_NEAR(roll / lit, sunlit_power_factor(mount_roll_meteor_m(), i, R, r, 2000), 1e-5) << i;
+    EXPECT_NEAR(pitch / lit, std::abs(std::sin(i)), 1e-10) << i;  // sum of 2e5 terms
+    EXPECT_NEAR(sunlit_power_factor(mount_pitch_mir(), i, R, r, 2), std::sin(i), 1e-15) << i;
+  }
+  // no shadow for i < arccos(R/r) (book Ex. 2.9)
+  const SunlitArc none = sunlit_arc_cone(0.99 * std::acos(R / r), R, r);
+  EXPECT_FALSE(none.has_shadow);
+  EXPECT_DOUBLE_EQ(none.shadow_fraction, 0.0);
+  EXPECT_TRUE(sunlit_arc_cone(1.01 * std::acos(R / r), R, r).has_shadow);
+  EXPECT_THROW(sunlit_arc_cone(0.5, R, 0.9 * R), std::invalid_argument);
+  EXPECT_THROW(sunlit_arc_cone(-0.1, R, r), std::invalid_argument);
 }
 
 // ---- bad inputs -----------------------------------------------------------------------------

@@ -190,6 +190,41 @@ double pointing_efficiency(const std::function<double(double)>& alpha_of_t, doub
   return sum * h / 3.0 / T;
 }
 
+SunlitArc sunlit_arc_cone(double i, double R, double r) {
+  require_finite("sunlit_arc_cone", "i_sun_binormal_rad", i);
+  if (i < 0.0 || i > kPi) fail("sunlit_arc_cone", "i_sun_binormal_rad", "in [0, pi]", i);
+  require_positive("sunlit_arc_cone", "earth_radius_m", R);
+  require_positive("sunlit_arc_cone", "orbit_radius_m", r);
+  if (!(r > R)) fail("sunlit_arc_cone", "orbit_radius_m", "> earth_radius_m", r);
+  const double c = std::sqrt(1.0 - (R / r) * (R / r));  // cosine of the horizon dip below the local horizontal
+  const double si = std::sin(i);
+  SunlitArc a;
+  a.has_shadow = si > c;
+  if (!a.has_shadow) {  // book Ex. 2.9: no shadow when i < arccos(R/r) (or pi - i, by symmetry)
+    a.sunlit_end_u_rad = 2.0 * kPi;
+    return a;
+  }
+  const double phi = std::asin(c / si);
+  a.sunlit_start_u_rad = -phi;
+  a.sunlit_end_u_rad = kPi + phi;
+  a.shadow_fraction = (kPi - 2.0 * phi) / (2.0 * kPi);
+  return a;
+}
+
+double sunlit_power_factor(const SingleAxisMount& m, double i, double R, double r, int panels) {
+  validate(m);
+  if (panels < 2 || panels % 2 != 0) fail("sunlit_power_factor", "panels", "an even number >= 2", panels);
+  const SunlitArc arc = sunlit_arc_cone(i, R, r);
+  const double L = arc.sunlit_end_u_rad - arc.sunlit_start_u_rad, h = L / panels;
+  double sum = 0.0;
+  for (int k = 0; k <= panels; ++k) {
+    const double u = arc.sunlit_start_u_rad + k * h;
+    const double w = (k == 0 || k == panels) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+    sum += w * single_axis_pointing(m, models::environment::sun_direction_cone_book_b(i, u)).cos_incidence;
+  }
+  return sum * h / 3.0 / L;
+}
+
 double start_stop_efficiency(double alpha_max) {
   require_positive("start_stop_efficiency", "alpha_max_rad", alpha_max);
   if (alpha_max > kPi) fail("start_stop_efficiency", "alpha_max_rad", "<= pi", alpha_max);

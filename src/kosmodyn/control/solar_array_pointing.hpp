@@ -118,6 +118,21 @@ double array_power_W(double specific_power_W_m2, double area_m2, double illumina
 
 /// E = (1/T) int_0^T cos alpha(t) dt (7.2) by composite Simpson with an even number of panels.
 double pointing_efficiency(const std::function<double(double)>& misalignment_rad_of_t, double duration_s, int panels);
+/// The sunlit arc of a circular orbit in the cone model (2.26) with the book's cylindrical shadow
+/// (models/environment/eclipse.hpp, §2.8.3): in shadow when s_z < -sqrt(1 - R^2/r^2), i.e. for
+/// u in (pi + phi, 2 pi - phi), sin phi = sqrt(1 - R^2/r^2)/sin i; no shadow when that exceeds 1.
+struct SunlitArc {
+  bool has_shadow = false;
+  double shadow_fraction = 0.0;        ///< of the orbit; = eclipse_duration_book / T
+  double sunlit_start_u_rad = 0.0;     ///< -phi (the sunlit arc is [-phi, pi + phi]); 0 without shadow
+  double sunlit_end_u_rad = 0.0;       ///< pi + phi; 2 pi without shadow
+};
+SunlitArc sunlit_arc_cone(double i_sun_binormal_rad, double earth_radius_m, double orbit_radius_m);
+/// (7.2) for ideal single-axis tracking over the sunlit arc: the mean of cos delta_min(u) over
+/// the arc (composite Simpson with an even number of panels). Pitch mount: sin i.
+double sunlit_power_factor(const SingleAxisMount& m, double i_sun_binormal_rad, double earth_radius_m, double orbit_radius_m,
+                           int panels);
+
 /// Start-stop efficiency E = sin(alpha_max)/alpha_max (book §7.5 [3]; (7.2) with alpha swept
 /// linearly over [-alpha_max, alpha_max]); alpha_max in (0, pi].
 double start_stop_efficiency(double alpha_max_rad);
