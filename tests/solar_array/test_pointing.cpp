@@ -19,7 +19,7 @@
 namespace {
 
 using namespace kosmodyn::control;
-using V = SolarVec3;
+using V = Vec3;
 
 constexpr double kPi = 3.14159265358979323846;
 double deg(double d) { return d * kPi / 180.0; }

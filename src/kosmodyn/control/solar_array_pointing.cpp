@@ -19,14 +19,14 @@ using detail::fail;
 using detail::require_finite;
 using detail::require_positive;
 
-void require_finite_vec(const char* f, const char* arg, const SolarVec3& v) {
+void require_finite_vec(const char* f, const char* arg, const Vec3& v) {
   for (int k = 0; k < 3; ++k) require_finite(f, arg, v[k]);
 }
-void require_unit(const char* f, const char* arg, const SolarVec3& v) {
+void require_unit(const char* f, const char* arg, const Vec3& v) {
   require_finite_vec(f, arg, v);
   if (std::abs(v.norm() - 1.0) > 1e-9) fail(f, arg, "a unit vector (|v| = 1 within 1e-9); |v|", v.norm());
 }
-void require_nonzero(const char* f, const char* arg, const SolarVec3& v) {
+void require_nonzero(const char* f, const char* arg, const Vec3& v) {
   require_finite_vec(f, arg, v);
   if (!(v.norm() > 0.0)) fail(f, arg, "a non-zero vector; |v|", v.norm());
 }
@@ -35,7 +35,7 @@ void require_nonzero(const char* f, const char* arg, const SolarVec3& v) {
 
 // ---- Sun direction ---------------------------------------------------------------------------
 
-SolarVec3 sun_direction_orbital_b(double i, double omega0, double t) {
+Vec3 sun_direction_orbital_b(double i, double omega0, double t) {
   require_finite("sun_direction_orbital_b", "i_sun_binormal_rad", i);
   require_finite("sun_direction_orbital_b", "orbital_rate_rad_s", omega0);
   require_finite("sun_direction_orbital_b", "time_since_sunrise_s", t);
@@ -43,7 +43,7 @@ SolarVec3 sun_direction_orbital_b(double i, double omega0, double t) {
   return models::environment::sun_direction_cone_book_b(i, omega0 * t);
 }
 
-SolarVec3 sun_direction_orbital_b(const SolarVec3& s_I, const SolarVec3& r_I, const SolarVec3& v_I) {
+Vec3 sun_direction_orbital_b(const Vec3& s_I, const Vec3& r_I, const Vec3& v_I) {
   require_nonzero("sun_direction_orbital_b", "s_I", s_I);
   require_finite_vec("sun_direction_orbital_b", "r_I", r_I);
   require_finite_vec("sun_direction_orbital_b", "v_I", v_I);
@@ -59,11 +59,11 @@ double incidence_angle_book_226(double beta, double i, double u) {
   return std::acos(std::clamp(c, -1.0, 1.0));
 }
 
-double incidence_angle(const SolarVec3& n, const SolarVec3& s) {
+double incidence_angle(const Vec3& n, const Vec3& s) {
   require_nonzero("incidence_angle", "n", n);
   require_nonzero("incidence_angle", "s", s);
   // atan2 of |n x s| and n . s keeps full accuracy near 0 and pi (acos does not)
-  const SolarVec3 nu = n.normalized(), su = s.normalized();
+  const Vec3 nu = n.normalized(), su = s.normalized();
   return std::atan2(nu.cross(su).norm(), nu.dot(su));
 }
 
@@ -76,21 +76,21 @@ void validate(const SingleAxisMount& m) {
     fail("SingleAxisMount", "zero_normal", "perpendicular to axis (|a . n0| <= 1e-9); a . n0", m.axis.dot(m.zero_normal));
 }
 
-SingleAxisMount mount_yaw_meteor() { return {SolarVec3::UnitZ(), SolarVec3::UnitX()}; }     // §7.3 Fig. 7.5
-SingleAxisMount mount_roll_meteor_m() { return {SolarVec3::UnitX(), SolarVec3::UnitY()}; }  // §7.3 Fig. 7.6, (2.26)
-SingleAxisMount mount_pitch_mir() { return {-SolarVec3::UnitY(), SolarVec3::UnitX()}; }    // §7.3 Fig. 7.8
+SingleAxisMount mount_yaw_meteor() { return {Vec3::UnitZ(), Vec3::UnitX()}; }     // §7.3 Fig. 7.5
+SingleAxisMount mount_roll_meteor_m() { return {Vec3::UnitX(), Vec3::UnitY()}; }  // §7.3 Fig. 7.6, (2.26)
+SingleAxisMount mount_pitch_mir() { return {-Vec3::UnitY(), Vec3::UnitX()}; }    // §7.3 Fig. 7.8
 
-SolarVec3 array_normal(const SingleAxisMount& m, double theta) {
+Vec3 array_normal(const SingleAxisMount& m, double theta) {
   validate(m);
   require_finite("array_normal", "drive_angle_rad", theta);
   return std::cos(theta) * m.zero_normal + std::sin(theta) * m.axis.cross(m.zero_normal);
 }
 
-SingleAxisPointing single_axis_pointing(const SingleAxisMount& m, const SolarVec3& s) {
+SingleAxisPointing single_axis_pointing(const SingleAxisMount& m, const Vec3& s) {
   validate(m);
   require_nonzero("single_axis_pointing", "s", s);
-  const SolarVec3 su = s.normalized();
-  const SolarVec3 e2 = m.axis.cross(m.zero_normal);
+  const Vec3 su = s.normalized();
+  const Vec3 e2 = m.axis.cross(m.zero_normal);
   const double p1 = su.dot(m.zero_normal), p2 = su.dot(e2), pa = su.dot(m.axis);
   SingleAxisPointing r;
   const double in_plane = std::hypot(p1, p2);  // = sqrt(1 - (s.a)^2), better conditioned
@@ -102,18 +102,18 @@ SingleAxisPointing single_axis_pointing(const SingleAxisMount& m, const SolarVec
   return r;
 }
 
-double tracking_misalignment(const SingleAxisMount& m, double theta, const SolarVec3& s) {
+double tracking_misalignment(const SingleAxisMount& m, double theta, const Vec3& s) {
   require_finite("tracking_misalignment", "drive_angle_rad", theta);
   const SingleAxisPointing p = single_axis_pointing(m, s);
   if (p.sun_along_axis) fail("tracking_misalignment", "s", "not along the array axis (|s x a| >= 1e-12); |s x a|", 0.0);
   return math::wrap_pi(p.drive_angle_rad - theta);
 }
 
-double ideal_drive_rate(const SingleAxisMount& m, const SolarVec3& s, const SolarVec3& s_dot) {
+double ideal_drive_rate(const SingleAxisMount& m, const Vec3& s, const Vec3& s_dot) {
   validate(m);
   require_nonzero("ideal_drive_rate", "s", s);
   require_finite_vec("ideal_drive_rate", "s_dot", s_dot);
-  const SolarVec3 e2 = m.axis.cross(m.zero_normal);
+  const Vec3 e2 = m.axis.cross(m.zero_normal);
   const double p1 = s.dot(m.zero_normal), p2 = s.dot(e2);
   const double q1 = s_dot.dot(m.zero_normal), q2 = s_dot.dot(e2);
   const double rho2 = p1 * p1 + p2 * p2;
@@ -138,9 +138,9 @@ double uniform_tracking_angle(double theta0, double rate, double t) {
 
 // ---- two axes ----------------------------------------------------------------------------------
 
-TwoAxisPointing two_axis_pointing(const SingleAxisMount& root, const SolarVec3& s) {
+TwoAxisPointing two_axis_pointing(const SingleAxisMount& root, const Vec3& s) {
   const SingleAxisPointing p = single_axis_pointing(root, s);
-  const SolarVec3 su = s.normalized();
+  const Vec3 su = s.normalized();
   TwoAxisPointing r;
   r.root_angle_rad = p.drive_angle_rad;
   // s = cos theta2 n1 + sin theta2 a with n1 = n(theta1): theta2 = atan2(s.a, s.n1), s.n1 >= 0
@@ -148,9 +148,9 @@ TwoAxisPointing two_axis_pointing(const SingleAxisMount& root, const SolarVec3& 
   return r;
 }
 
-SolarVec3 two_axis_normal(const SingleAxisMount& root, const TwoAxisPointing& a) {
+Vec3 two_axis_normal(const SingleAxisMount& root, const TwoAxisPointing& a) {
   require_finite("two_axis_normal", "side_angle_rad", a.side_angle_rad);
-  const SolarVec3 n1 = array_normal(root, a.root_angle_rad);
+  const Vec3 n1 = array_normal(root, a.root_angle_rad);
   return std::cos(a.side_angle_rad) * n1 + std::sin(a.side_angle_rad) * root.axis;
 }
 

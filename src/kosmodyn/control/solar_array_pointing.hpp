@@ -20,19 +20,21 @@
 #include <Eigen/Geometry>
 #include <functional>
 
+#include "kosmodyn/math/rotation.hpp"
+
 namespace kosmodyn::control {
 
-using SolarVec3 = Eigen::Vector3d;
+using math::Vec3;
 
 // ---- Sun direction (§7.2, eq. (2.26), F_orb-B) -------------------------------------------------
 
 /// s = (sin i cos u, cos i, sin i sin u) with u = omega0 t, t from sunrise over the local horizon
 /// plane Ox0y0 (digest §1.10, §5 item 32). Calls models::environment::sun_direction_cone_book_b.
-SolarVec3 sun_direction_orbital_b(double i_sun_binormal_rad, double orbital_rate_rad_s, double time_since_sunrise_s);
+Vec3 sun_direction_orbital_b(double i_sun_binormal_rad, double orbital_rate_rad_s, double time_since_sunrise_s);
 
 /// The Sun direction in F_orb-B from an inertial Sun direction (ephemeris) and the orbit state:
 /// models::orbit::book_b_from_inertial(r_I, v_I) s_I / |s_I|. Throws for a zero s_I.
-SolarVec3 sun_direction_orbital_b(const SolarVec3& s_I, const SolarVec3& r_I, const SolarVec3& v_I);
+Vec3 sun_direction_orbital_b(const Vec3& s_I, const Vec3& r_I, const Vec3& v_I);
 
 /// gamma = arccos(cos beta cos i + sin beta sin i sin u): the Sun's incidence on an array whose
 /// normal is n = (0, cos beta, sin beta) (book eq. (2.26); the OCR's "n x s" is a dot product,
@@ -40,13 +42,13 @@ SolarVec3 sun_direction_orbital_b(const SolarVec3& s_I, const SolarVec3& r_I, co
 double incidence_angle_book_226(double beta_rad, double i_sun_binormal_rad, double u_rad);
 
 /// Angle between two directions (unit or not): arccos of the normalised dot product.
-double incidence_angle(const SolarVec3& n, const SolarVec3& s);
+double incidence_angle(const Vec3& n, const Vec3& s);
 
 // ---- single-axis pointing (§7.2-§7.3, (7.1), digest §1.11) ---------------------------------------
 
 struct SingleAxisMount {
-  SolarVec3 axis = SolarVec3::UnitZ();         ///< a: array rotation axis (unit), F_orb-B / body
-  SolarVec3 zero_normal = SolarVec3::UnitX();  ///< n0: the array normal at theta = 0, perpendicular to a
+  Vec3 axis = Vec3::UnitZ();         ///< a: array rotation axis (unit), F_orb-B / body
+  Vec3 zero_normal = Vec3::UnitX();  ///< n0: the array normal at theta = 0, perpendicular to a
 };
 /// Throws std::invalid_argument unless a and n0 are finite unit vectors (1e-9) and a . n0 = 0 (1e-9).
 void validate(const SingleAxisMount& m);
@@ -61,7 +63,7 @@ SingleAxisMount mount_roll_meteor_m();
 SingleAxisMount mount_pitch_mir();
 
 /// n(theta) = cos theta n0 + sin theta (a x n0).
-SolarVec3 array_normal(const SingleAxisMount& m, double drive_angle_rad);
+Vec3 array_normal(const SingleAxisMount& m, double drive_angle_rad);
 
 struct SingleAxisPointing {
   double drive_angle_rad = 0.0;   ///< theta* in (-pi, pi]: n(theta*) on the projection of s onto the plane perpendicular to a
@@ -71,16 +73,16 @@ struct SingleAxisPointing {
 };
 /// The drive angle that minimises the angle between n and s (digest §1.11, DERIVED formula).
 /// s need not be unit; throws for a zero or non-finite s.
-SingleAxisPointing single_axis_pointing(const SingleAxisMount& m, const SolarVec3& s);
+SingleAxisPointing single_axis_pointing(const SingleAxisMount& m, const Vec3& s);
 
 /// alpha: the tracking misalignment of digest §1.11 / §5 item 31, wrap(theta* - theta) in (-pi, pi]:
 /// positive when the Sun's projection is ahead of the normal in the +theta sense. The power factor
 /// is cos alpha cos delta_min.
-double tracking_misalignment(const SingleAxisMount& m, double drive_angle_rad, const SolarVec3& s);
+double tracking_misalignment(const SingleAxisMount& m, double drive_angle_rad, const Vec3& s);
 
 /// d theta*/dt for a moving Sun (s_dot = ds/dt in the same frame): the feed-forward rate of the
 /// ideal single-axis law, (p1 pd2 - p2 pd1)/(p1^2 + p2^2) with p_k the components of s in (n0, a x n0).
-double ideal_drive_rate(const SingleAxisMount& m, const SolarVec3& s, const SolarVec3& s_dot);
+double ideal_drive_rate(const SingleAxisMount& m, const Vec3& s, const Vec3& s_dot);
 
 /// Tracking law (closed loop): rate command = clamp(gain alpha + feed_forward, -max_rate, max_rate).
 struct ProportionalTrackingLaw {
@@ -103,8 +105,8 @@ struct TwoAxisPointing {
 };
 /// Exact n = s (book (7.1)). Root yaw (a = z0, n0 = x0): root = atan2(s_y, s_x), side = asin(s_z)
 /// (digest §1.11 DERIVED).
-TwoAxisPointing two_axis_pointing(const SingleAxisMount& root, const SolarVec3& s);
-SolarVec3 two_axis_normal(const SingleAxisMount& root, const TwoAxisPointing& angles);
+TwoAxisPointing two_axis_pointing(const SingleAxisMount& root, const Vec3& s);
+Vec3 two_axis_normal(const SingleAxisMount& root, const TwoAxisPointing& angles);
 
 // ---- power and efficiency (§7.5, (7.2), (7.3), digest §1.13-§1.14) -----------------------------
 
