@@ -975,8 +975,11 @@ void SpacecraftSystem::run_mekf(std::size_t k, double t) {
       r.last_measurement = q_meas;
     }
   } else {
-    // the gyro's previous sample held over the interval, then the new measurement
-    control::mekf_propagate(m.noise, r.s, r.held_rate_B, m.dt_s);
+    // over the interval since the last tick: the mean of the previous and the new gyro sample (the
+    // new one is on the bus: sensors sample before the modules). Holding the previous sample
+    // alone would lag the rate by half a period; in closed loop that lag correlates with the
+    // estimate and biases the gyro-bias estimate (seen as a bias NEES of 8 instead of 3).
+    control::mekf_propagate(m.noise, r.s, 0.5 * (r.held_rate_B + read3(m.rate)), m.dt_s);
     if (fresh) {
       nis = control::mekf_update_star_tracker(r.s, q_meas.normalized(), m.C_SB, m.sigma_S_rad).nis;
       r.last_measurement = q_meas;
@@ -1390,10 +1393,16 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
   if (!model_.mekfs.empty()) {
     const math::Quat q_true = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x)).normalized();
     for (std::size_t i = 0; i < model_.mekfs.size(); ++i) {
-      // the rotation vector of q_hat^* (x) q_true in body axes (the filter's error convention)
-      const Vec3 err = mekf_state_[i].started
-                           ? math::rotation_vector_from_quat(math::quat_multiply(math::quat_conjugate(mekf_state_[i].s.q_BI), q_true))
-                           : Vec3::Zero();
+      // the rotation vector of q_hat^* (x) q_true in body axes (the filter's error convention), the
+      // estimate carried from its tick to t with its rate estimate (a row at a tick's time is
+      // recorded before that tick runs: compared raw, the error would include w dt)
+      const MekfRuntime& mr = mekf_state_[i];
+      Vec3 err = Vec3::Zero();
+      if (mr.started) {
+        const math::Quat q_hat =
+            control::propagate_quat_constant_rate(mr.s.q_BI, control::mekf_rate_estimate_B(mr.s, mr.held_rate_B), t - mr.s.t_s);
+        err = math::rotation_vector_from_quat(math::quat_multiply(math::quat_conjugate(q_hat), q_true));
+      }
       put3(err);
     }
   }
