@@ -294,6 +294,45 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
     for (const auto& w : s.wheels) add_existing(ts, p.columns, {w + ".power"});
     plots.push_back(std::move(p));
   }
+  {
+    // jets (issue 14): their torque on the body, and the propellant left in each tank
+    AttitudePlot p{"jet_torque", "Jet torque on the body", {}, "", "", 1.0, {}};
+    add_existing(ts, p.columns, components("torque.jets_B"));
+    plots.push_back(std::move(p));
+    AttitudePlot f{"propellant", "Propellant", {}, "", "", 1.0, {}};
+    for (std::size_t c = 0; c < ts.columns.size(); ++c)
+      if (ends_with(ts.columns[c].name, ".propellant")) f.columns.push_back(c);
+    plots.push_back(std::move(f));
+  }
+  // estimators (issue 13): the error against the truth beside +-3 sigma, per MEKF
+  for (std::size_t c = 0; c < ts.columns.size(); ++c) {
+    const std::string& n = ts.columns[c].name;
+    if (!ends_with(n, ".attitude_error_B.x")) continue;
+    const std::string est = n.substr(0, n.size() - std::string(".attitude_error_B.x").size());
+    AttitudePlot p{"estimation_" + est, "Estimation error of " + est + " against the truth, with +-3 sigma", {}, "rad", "arcsec",
+                   180.0 / 3.14159265358979323846 * 3600.0, {}};
+    add_existing(ts, p.columns, components(est + ".attitude_error_B"), "rad");
+    add_existing(ts, p.columns, components(est + ".three_sigma_B"), "rad");
+    add_existing(ts, p.columns, components(est + ".minus_three_sigma_B"), "rad");
+    plots.push_back(std::move(p));
+  }
+  // sensors (issue 13): each rate gyro's output against the true rate, and every validity flag
+  for (std::size_t c = 0; c < ts.columns.size(); ++c) {
+    const std::string& n = ts.columns[c].name;
+    if (!ends_with(n, ".rate_B.x") || n == "w_B.x") continue;
+    const std::string g = n.substr(0, n.size() - std::string(".rate_B.x").size());
+    if (ts.find(g + ".valid") == npos) continue;  // a sensor's (it has a validity flag), not a module's
+    AttitudePlot p{"sensor_" + g, "Rate sensor " + g + " against the true rate", {}, "rad/s", "deg/s", kRadToDeg, {}};
+    add_existing(ts, p.columns, components(n.substr(0, n.size() - 2)), "rad/s");
+    add_existing(ts, p.columns, components("w_B"), "rad/s");
+    plots.push_back(std::move(p));
+  }
+  {
+    AttitudePlot p{"validity", "Sensor and estimator validity (1 valid)", {}, "", "", 1.0, {}};
+    for (std::size_t c = 0; c < ts.columns.size(); ++c)
+      if (ends_with(ts.columns[c].name, ".valid")) p.columns.push_back(c);
+    plots.push_back(std::move(p));
+  }
   for (auto& p : plots)
     if (!p.columns.empty()) s.plots.push_back(std::move(p));
 

@@ -234,7 +234,11 @@ void SpacecraftSystem::build_layout_and_signals() {
   }
   add_thruster_signals();
   // an estimator's error against the truth (for plots beside its 3-sigma outputs; never on the bus)
-  for (const MekfModule& mk : model_.mekfs) vec(mk.name + ".attitude_error_B", "rad");
+  for (const MekfModule& mk : model_.mekfs) {
+    vec(mk.name + ".attitude_error_B", "rad");
+    vec(mk.name + ".three_sigma_B", "rad");        // +-3 sqrt(diag P11): the bounds to plot the error in
+    vec(mk.name + ".minus_three_sigma_B", "rad");
+  }
   for (const Slot& s : model_.slots) {
     if (s.size == 1) {
       signals_.push_back({s.name, s.unit});
@@ -1404,6 +1408,9 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
         err = math::rotation_vector_from_quat(math::quat_multiply(math::quat_conjugate(q_hat), q_true));
       }
       put3(err);
+      const Vec3 three_sigma = mr.started ? Vec3(3.0 * mr.s.P.diagonal().head<3>().cwiseSqrt()) : Vec3::Zero();
+      put3(three_sigma);
+      put3(-three_sigma);
     }
   }
   for (const Slot& s : model_.slots)
