@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   add_envelope_command(app, action);
   add_design_command(app, action);
   add_size_command(app, action);
+  add_phase_plane_command(app, action);
   add_report_command(app);
   add_montecarlo_command(app);
   // Subcommands either store an Action (run, check, schema) or (report) do their work in their CLI11

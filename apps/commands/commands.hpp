@@ -25,5 +25,6 @@ void add_schema_command(CLI::App& app, Action& action);
 void add_disturbances_command(CLI::App& app, Action& action);
 void add_size_command(CLI::App& app, Action& action);  // apps/commands/size.cpp
 void add_envelope_command(CLI::App& app, Action& action);  // apps/commands/envelope.cpp
+void add_phase_plane_command(CLI::App& app, Action& action);  // apps/commands/phase_plane.cpp
 
 }  // namespace kosmodyn::cli

@@ -1,0 +1,170 @@
+// The finite-pulse two-sided cycle (docs/phase_plane.md, derived there) and the one-sided cycle
+// against an independent exact integration of J phi'' = M(t) + M_B with the A1 relay
+// (relay_integrator.hpp: located switchings, no time step). The integration's only error is
+// rounding (each located root is exact to ~1e-16 relative), so periods agree to 1e-9 relative,
+// a margin of 10^4-10^5 over the accumulated rounding of ~100 located events.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "kosmodyn/control/phase_plane.hpp"
+#include "relay_integrator.hpp"
+
+namespace {
+
+using namespace kosmodyn::control;
+using kosmodyn::testing::RelayEvent;
+using kosmodyn::testing::RelayPlant;
+using kosmodyn::testing::RelaySim;
+
+// J = 1000 kg m^2, M = 10 N m (eps = 0.01 rad/s^2), Delta t = 0.02 s (Delta phi' = 2e-4 rad/s),
+// phi2 = 1e-3 rad, tau = 2 s: the tilt and the pulse shift the period by -4 tau + 2 Delta t = -7.96 s
+// out of 40 s, so the impulsive formula is 20 % off here.
+constexpr double kEps = 0.01, kDt = 0.02, kPhi2 = 1e-3, kTau = 2.0, kUm = 1.0;
+
+FinitePulseRelay relay(double tau, double h, double sigma_off_ratio = 1.0) {
+  return {{1.0, tau, kPhi2, kPhi2 * sigma_off_ratio}, kEps, kDt, h};
+}
+RelayPlant plant(const FinitePulseRelay& r, double eps_dist = 0.0) {
+  return {r.accel_rad_s2, eps_dist, r.gains.k1, r.gains.k2, r.gains.sigma_on, r.gains.sigma_off, r.min_on_s, r.delay_s};
+}
+/// The relay's switch-on commands of sign r (+1: left line) after time t0.
+std::vector<RelayEvent> ons(const RelaySim& s, int r, double t0) {
+  std::vector<RelayEvent> v;
+  for (const auto& e : s.events)
+    if (e.r == r && e.t > t0) v.push_back(e);
+  return v;
+}
+
+struct Case {
+  double tau, h, sigma_off_ratio, a_fraction;  // a = a_fraction * Delta phi'
+};
+
+TEST(FinitePulseCycle, PeriodAndSwingMatchAnExactIntegration) {
+  for (const Case c : {Case{2.0, 0.0, 1.0, 0.5}, Case{2.0, 0.005, 1.0, 0.5}, Case{2.0, 0.0, 0.8, 0.5}, Case{2.0, 0.0, 1.0, 0.3},
+                       Case{1.0, 0.01, 0.95, 0.7}, Case{5.0, 0.0, 1.0, 0.5}}) {
+    SCOPED_TRACE(testing::Message() << "tau " << c.tau << " h " << c.h << " sigma1/sigma2 " << c.sigma_off_ratio << " a/dw "
+                                    << c.a_fraction);
+    const FinitePulseRelay r = relay(c.tau, c.h, c.sigma_off_ratio);
+    const double dw = kEps * kDt, a = c.a_fraction * dw;
+    const FinitePulseCycle f = two_sided_cycle_finite_pulse(r, a, kUm);
+    ASSERT_TRUE(f.exists) << f.why_not;
+    // start on the cycle: at phi = 0 coasting left at -a
+    RelaySim sim(plant(r), 0.0, -a);
+    sim.run(3.0 * f.period_s);
+    const auto left = ons(sim, +1, 0.0);
+    ASSERT_GE(left.size(), 3u);
+    sim.reset_stats();
+    const double t_start = sim.t();
+    sim.run(t_start + 10.0 * f.period_s);
+    const auto all = ons(sim, +1, 0.0);
+    const double T_sim = (all.back().t - all[1].t) / static_cast<double>(all.size() - 2);
+    EXPECT_NEAR(T_sim, f.period_s, 1e-9 * f.period_s);
+    // the switch-on points and the coast rate are those of the derivation
+    EXPECT_NEAR(all.back().phi, f.phi_on_left_rad, 1e-12 * kPhi2);
+    EXPECT_NEAR(all.back().w, -a, 1e-12 * dw);
+    const auto right = ons(sim, -1, 0.0);
+    EXPECT_NEAR(right.back().phi, f.phi_on_right_rad, 1e-12 * kPhi2);
+    EXPECT_NEAR(right.back().w, dw - a, 1e-12 * dw);
+    // the swing: the vertices of the pulse parabolas
+    EXPECT_NEAR(sim.phi_max, f.phi_max_rad, 1e-12 * kPhi2);
+    EXPECT_NEAR(sim.phi_min, f.phi_min_rad, 1e-12 * kPhi2);
+    // fuel: the on-time is two minimum pulses per period (U_m dphi' each, book §3.3)
+    // (the window is 10 periods, so it holds exactly 20 pulses whatever its phase: rounding only)
+    EXPECT_NEAR(sim.on_time * kEps * kUm / (sim.t() - t_start), f.mean_fuel_rate_kg_s, 1e-9 * f.mean_fuel_rate_kg_s);
+  }
+}
+
+TEST(FinitePulseCycle, SymmetricClosedFormAndTheImpulsiveError) {
+  const FinitePulseCycle f = symmetric_two_sided_cycle_finite_pulse(relay(kTau, 0.004), kUm);
+  ASSERT_TRUE(f.exists) << f.why_not;
+  // T = 8 phi2/dphi' - 4 tau + 4 h + 2 dt, by hand: 40 - 8 + 0.016 + 0.04 = 32.056 s
+  EXPECT_NEAR(f.period_s, 32.056, 1e-12);
+  EXPECT_NEAR(f.impulsive_period_s, 40.0, 1e-12);
+  EXPECT_NEAR(f.fuel_per_cycle_kg, 2.0 * kUm * kEps * kDt, 1e-18);
+  // phi_max = phi2 - tau dw/2 + h dw/2 + dw dt/8 = 1e-3 - 2e-4 + 4e-7 + 5e-7
+  EXPECT_NEAR(f.phi_max_rad, 1e-3 - 2e-4 + 4e-7 + 5e-7, 1e-18);
+  EXPECT_NEAR(f.phi_min_rad, -f.phi_max_rad, 1e-18);
+}
+
+TEST(FinitePulseCycle, ConvergedCycleFromALargeRatePredictedAtItsMeasuredCoastRate) {
+  // from a large rate the relay damps (k2 > 0), slides, and ends in some two-sided single-pulse
+  // cycle whose coast rate depends on the transient (book §3.3): the library, given the coast rate
+  // the integration settles at, predicts its period
+  const FinitePulseRelay r = relay(kTau, 0.0);
+  RelaySim sim(plant(r), 0.0, 3e-3);
+  sim.run(2000.0);
+  const auto left = ons(sim, +1, 1000.0);
+  ASSERT_GE(left.size(), 4u);
+  const double a = -left.back().w;
+  ASSERT_GT(a, 0.0);
+  ASSERT_LT(a, kEps * kDt);
+  const FinitePulseCycle f = two_sided_cycle_finite_pulse(r, a, kUm);
+  ASSERT_TRUE(f.exists) << f.why_not;
+  const double T_sim = left.back().t - left[left.size() - 2].t;
+  EXPECT_NEAR(T_sim, f.period_s, 1e-9 * f.period_s);
+  EXPECT_NEAR(left.back().w, left[left.size() - 2].w, 1e-12 * kEps * kDt);  // a neutral cycle: the rate repeats
+}
+
+TEST(FinitePulseCycle, RefusedWhereThePulseIsNotOneMinimumPulse) {
+  // tau = 0: the pulse returns sigma to the line it fired on, so the relay holds on (no single pulse)
+  const FinitePulseCycle f0 = symmetric_two_sided_cycle_finite_pulse(relay(0.0, 0.0), kUm);
+  EXPECT_FALSE(f0.exists);
+  EXPECT_NE(f0.why_not.find("off command"), std::string::npos) << f0.why_not;
+  // hysteresis wider than the pulse's sigma gain eps tau dt = 4e-4 rad: sigma1 = 0.5 sigma2
+  EXPECT_FALSE(symmetric_two_sided_cycle_finite_pulse(relay(kTau, 0.0, 0.5), kUm).exists);
+  // a delay longer than the pulse
+  EXPECT_FALSE(symmetric_two_sided_cycle_finite_pulse(relay(kTau, 0.03), kUm).exists);
+  // the independent integration agrees that tau = 0 has no single-pulse cycle: from a coast rate
+  // a < dphi'/2 the left pulse is a minimum one, the right one (incoming b > dphi'/2) lasts longer
+  RelaySim sim(plant(relay(0.0, 0.0)), 0.0, -0.6e-4);
+  sim.run(60.0);
+  double longest = 0.0;
+  for (std::size_t i = 0; i + 1 < sim.events.size(); ++i)
+    if (sim.events[i].r != 0 && sim.events[i + 1].r == 0) longest = std::max(longest, sim.events[i + 1].t - sim.events[i].t);
+  EXPECT_GT(longest, kDt * (1.0 + 1e-6));
+  const FinitePulseCycle fa = two_sided_cycle_finite_pulse(relay(0.0, 0.0), 0.6e-4, kUm);
+  EXPECT_FALSE(fa.exists);
+  EXPECT_EQ(fa.why_not.rfind("at the right line", 0), 0u) << fa.why_not;
+}
+
+TEST(OneSidedCycle, MeanFuelAndPeriodMatchAnExactIntegration) {
+  // M_B = 0.5 N m against the onset threshold 1/4 J dw^2/phi0 = 0.01 N m (J = 1000)
+  const double J = 1000.0, M = kEps * J, MB = 0.5, dw = kEps * kDt;
+  const OneSidedCycle c = one_sided_cycle(J, M, MB, dw, kPhi2, 0.5 * dw, kUm);
+  ASSERT_TRUE(c.exists) << c.why_not;
+  EXPECT_EQ(c.line_side, +1);
+  const FinitePulseRelay r = relay(kTau, 0.0);
+  RelaySim sim(plant(r, MB / J), 0.0, 0.0);
+  sim.run(200.0);
+  auto right = ons(sim, -1, 100.0);
+  ASSERT_GE(right.size(), 3u);
+  EXPECT_TRUE(ons(sim, +1, 100.0).empty()) << "the left jets fire: not a one-sided cycle";
+  const double t0 = right.back().t;
+  sim.run(t0 + 2000.0 * c.period_s);
+  right = ons(sim, -1, t0 - 1e-9);
+  // window between two right switch-ons: the momentum balance eps t_on = eps_B T + (w_end - w_start)
+  // with |w_end - w_start| < dw makes the measured mean fuel U_m eps t_on/T equal U_m eps_B within
+  // dw/(eps_B T) = 1/(number of pulses) ~ 2.5e-4: tolerance 1e-3
+  const double T_w = right.back().t - right.front().t;
+  ASSERT_GT(right.size(), 1000u);
+  // the on-time in the window from the commands (the delay shifts both edges alike)
+  double on = 0.0, t_on = -1.0;
+  for (const auto& e : sim.events) {
+    if (e.t < right.front().t - 1e-9 || e.t >= right.back().t) continue;
+    if (e.r != 0) t_on = e.t;
+    else if (t_on >= 0.0) on += e.t - t_on, t_on = -1.0;
+  }
+  EXPECT_NEAR(kUm * kEps * on / T_w, c.mean_fuel_rate_kg_s, 1e-3 * c.mean_fuel_rate_kg_s);
+  EXPECT_NEAR(c.mean_fuel_rate_kg_s, kUm * MB / J, 1e-15);
+  // period: two pulses; the finite pulse under the disturbance changes the rate by (eps - eps_B) dt,
+  // which the impulsive T = 2 dw/eps_B neglects: a relative error of order eps_B/eps = 5 %
+  const double T2 = (right.back().t - right.front().t) / (0.5 * static_cast<double>(right.size() - 1));
+  EXPECT_NEAR(T2, c.period_s, 0.06 * c.period_s);
+  // duty M_B/M: exact by the balance, as the fuel
+  EXPECT_NEAR(on / T_w, c.duty, 1e-3 * c.duty);
+}
+
+}  // namespace
