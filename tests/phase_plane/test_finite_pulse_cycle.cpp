@@ -145,9 +145,10 @@ TEST(OneSidedCycle, MeanFuelAndPeriodMatchAnExactIntegration) {
   const double t0 = right.back().t;
   sim.run(t0 + 2000.0 * c.period_s);
   right = ons(sim, -1, t0 - 1e-9);
-  // window between two right switch-ons: the momentum balance eps t_on = eps_B T + (w_end - w_start)
-  // with |w_end - w_start| < dw makes the measured mean fuel U_m eps t_on/T equal U_m eps_B within
-  // dw/(eps_B T) = 1/(number of pulses) ~ 2.5e-4: tolerance 1e-3
+  // window between two right switch-ons at the same rate (the cycle has settled: checked): the
+  // rate balance over it, eps t_on = eps_B T_w, is exact, whatever the pulse shape, so the measured
+  // mean fuel U_m eps t_on/T_w, the duty t_on/T_w and the period per two pulses must equal the
+  // impulsive closed forms U_m eps_B, M_B/M and 2 dphi'/eps_B to rounding: tolerance 1e-9
   const double T_w = right.back().t - right.front().t;
   ASSERT_GT(right.size(), 1000u);
   // the on-time in the window from the commands (the delay shifts both edges alike)
@@ -157,14 +158,12 @@ TEST(OneSidedCycle, MeanFuelAndPeriodMatchAnExactIntegration) {
     if (e.r != 0) t_on = e.t;
     else if (t_on >= 0.0) on += e.t - t_on, t_on = -1.0;
   }
-  EXPECT_NEAR(kUm * kEps * on / T_w, c.mean_fuel_rate_kg_s, 1e-3 * c.mean_fuel_rate_kg_s);
+  EXPECT_NEAR(right.back().w, right.front().w, 1e-12 * dw);
+  EXPECT_NEAR(kUm * kEps * on / T_w, c.mean_fuel_rate_kg_s, 1e-9 * c.mean_fuel_rate_kg_s);
   EXPECT_NEAR(c.mean_fuel_rate_kg_s, kUm * MB / J, 1e-15);
-  // period: two pulses; the finite pulse under the disturbance changes the rate by (eps - eps_B) dt,
-  // which the impulsive T = 2 dw/eps_B neglects: a relative error of order eps_B/eps = 5 %
-  const double T2 = (right.back().t - right.front().t) / (0.5 * static_cast<double>(right.size() - 1));
-  EXPECT_NEAR(T2, c.period_s, 0.06 * c.period_s);
-  // duty M_B/M: exact by the balance, as the fuel
-  EXPECT_NEAR(on / T_w, c.duty, 1e-3 * c.duty);
+  const double T2 = T_w / (0.5 * static_cast<double>(right.size() - 1));
+  EXPECT_NEAR(T2, c.period_s, 1e-9 * c.period_s);
+  EXPECT_NEAR(on / T_w, c.duty, 1e-9 * c.duty);
 }
 
 }  // namespace
