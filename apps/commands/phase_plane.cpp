@@ -80,6 +80,22 @@ ordered_json json_of(const control::OneSidedCycle& c) {
   j["duty"] = c.duty;
   return j;
 }
+ordered_json json_of(const control::FinitePulseOneSidedCycle& c) {
+  if (!c.exists) return {{"exists", false}, {"why_not", c.why_not}};
+  return {{"exists", true},
+          {"line_side", c.line_side},
+          {"rate_change_rad_s", c.rate_change_rad_s},
+          {"switch_on_rate_rad_s", c.switch_on_rate_rad_s},
+          {"phi_on_rad", c.phi_on_rad},
+          {"phi_outer_rad", c.phi_outer_rad},
+          {"phi_inner_rad", c.phi_inner_rad},
+          {"elementary_period_s", c.elementary_period_s},
+          {"period_s", c.period_s},
+          {"multiplier", c.multiplier},
+          {"attracting", c.attracting},
+          {"mean_fuel_rate_kg_s", c.mean_fuel_rate_kg_s},
+          {"duty", c.duty}};
+}
 ordered_json json_of(const control::JetSlewPlan& s) {
   return {{"angle_rad", s.angle_rad},
           {"torque_sign", s.torque_sign},
@@ -132,6 +148,7 @@ ordered_json json_of(const control::JetLoopPrediction& p) {
     j["two_sided_given"] = {{"impulsive", json_of(*p.two_sided_given)}, {"finite_pulse", json_of(*p.two_sided_finite_given)}};
   j["one_sided_onset_torque_Nm"] = p.onset_torque_Nm;
   j["one_sided"] = p.one_sided ? json_of(*p.one_sided) : ordered_json(nullptr);
+  j["one_sided_finite_pulse"] = p.one_sided_finite ? json_of(*p.one_sided_finite) : ordered_json(nullptr);
   if (p.slew_time_optimal) {
     j["slew"] = {{"time_optimal", json_of(*p.slew_time_optimal)},
                  {"requested", p.slew_requested ? json_of(*p.slew_requested) : ordered_json(nullptr)}};

@@ -167,3 +167,101 @@ TEST(OneSidedCycle, MeanFuelAndPeriodMatchAnExactIntegration) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(OneSidedFinitePulse, SettledCycleMatchesAnExactIntegration) {
+  // eps = 0.01, dt = 0.02 (dphi' = 2e-4), phi2 = 1e-3; eps_B = +-5e-4 (M_B = 0.5 N m for J = 1000)
+  struct Case {
+    double tau, h, eB;
+  };
+  for (const Case k : {Case{2.0, 0.0, 5e-4}, Case{2.0, 0.004, 5e-4}, Case{1.0, 0.01, -5e-4}, Case{0.2, 0.0, 2e-4}}) {
+    SCOPED_TRACE(testing::Message() << "tau " << k.tau << " h " << k.h << " eps_B " << k.eB);
+    const FinitePulseRelay r = relay(k.tau, k.h);
+    const FinitePulseOneSidedCycle c = one_sided_cycle_finite_pulse(r, k.eB, kUm);
+    ASSERT_TRUE(c.exists) << c.why_not;
+    ASSERT_TRUE(c.attracting) << c.multiplier;
+    // by hand: r = (eps - |eps_B|) dt/2 - |eps_B| h
+    EXPECT_NEAR(c.switch_on_rate_rad_s, 0.5 * (kEps - std::abs(k.eB)) * kDt - std::abs(k.eB) * k.h, 1e-18);
+    RelaySim sim(plant(r, k.eB), 0.0, 0.0);
+    sim.run(400.0);
+    const int r_on = k.eB > 0 ? -1 : +1;
+    const double t0 = ons(sim, r_on, 0.0).back().t;
+    sim.reset_stats();
+    sim.run(t0 + 50.0 * c.elementary_period_s + 1e-6);
+    const auto on = ons(sim, r_on, t0 - 1e-9);
+    ASSERT_GE(on.size(), 50u);
+    EXPECT_TRUE(ons(sim, -r_on, 200.0).empty()) << "the other line fires";
+    // settled: each switch-on at the predicted point and rate (|mu|^n of the start has died out)
+    EXPECT_NEAR(on.back().phi, c.phi_on_rad, 1e-12 * kPhi2);
+    EXPECT_NEAR(std::abs(on.back().w), c.switch_on_rate_rad_s, 1e-12 * kEps * kDt);
+    const double Te = (on.back().t - on.front().t) / static_cast<double>(on.size() - 1);
+    EXPECT_NEAR(Te, c.elementary_period_s, 1e-9 * c.elementary_period_s);
+    const double outer = k.eB > 0 ? sim.phi_max : sim.phi_min, inner = k.eB > 0 ? sim.phi_min : sim.phi_max;
+    EXPECT_NEAR(outer, c.phi_outer_rad, 1e-12 * kPhi2);
+    EXPECT_NEAR(inner, c.phi_inner_rad, 1e-12 * kPhi2);
+  }
+}
+
+TEST(OneSidedFinitePulse, MultiplierAgainstTheIntegrationAndTheExactOnset) {
+  // the return map's multiplier: perturb the switch-on rate by d and compare the next one's
+  // deviation (mu d, to O(d^2)). For tau < dt/2 (h = 0) |mu| > 1: near the book's neutral
+  // involution (tau = 0, mu = -1 in the impulsive limit) the finite pulse tips it to repelling
+  const FinitePulseRelay r = relay(kTau, 0.0);
+  const double eB = 5e-4;
+  const FinitePulseOneSidedCycle c = one_sided_cycle_finite_pulse(r, eB, kUm);
+  ASSERT_TRUE(c.exists) << c.why_not;
+  const double d = 1e-8;
+  // start just before the right line at rate r + d, on the coast parabola under +eB
+  const double w0 = c.switch_on_rate_rad_s + d, dt_back = 1.0;
+  const double w_start = w0 - eB * dt_back;
+  const double phi_on = kPhi2 - kTau * w0;  // the line point at rate w0
+  const double phi_start = phi_on - (w_start * dt_back + 0.5 * eB * dt_back * dt_back);
+  RelaySim sim(plant(r, eB), phi_start, w_start);
+  sim.run(dt_back + 1.5 * c.elementary_period_s);
+  const auto on = ons(sim, -1, 0.0);
+  ASSERT_GE(on.size(), 2u);
+  EXPECT_NEAR(on[0].w - c.switch_on_rate_rad_s, d, 1e-3 * d);
+  EXPECT_NEAR((on[1].w - c.switch_on_rate_rad_s) / d, c.multiplier, 1e-3);  // O(d/r) = 1e-4
+  EXPECT_NEAR(c.multiplier, (eB * (kTau - kDt) - 0.5 * (kEps - eB) * kDt) / (c.switch_on_rate_rad_s + eB * kTau), 1e-15);
+  const FinitePulseOneSidedCycle c0 = one_sided_cycle_finite_pulse({{1.0, 0.005, kPhi2, kPhi2}, kEps, kDt, 0.0}, eB, kUm);
+  ASSERT_TRUE(c0.exists) << c0.why_not;
+  EXPECT_FALSE(c0.attracting);
+  EXPECT_LT(c0.multiplier, -1.0);
+  // the symmetric cycle needs only its own coast, (dphi'/2)^2/(2 eps_B) roughly, inside the dead
+  // zone: it exists at eps_B = 5e-6, below the book's onset 1/4 dphi'^2/phi0 = 1e-5 rad/s^2 (which is
+  // for leaving a two-sided cycle whose rate may reach dphi'); at 1e-6 the coast reaches the other line
+  EXPECT_TRUE(one_sided_cycle_finite_pulse(r, 5e-6, kUm).exists);
+  const FinitePulseOneSidedCycle weak = one_sided_cycle_finite_pulse(r, 1e-6, kUm);
+  EXPECT_FALSE(weak.exists);
+  EXPECT_NE(weak.why_not.find("opposite on-line"), std::string::npos) << weak.why_not;
+  EXPECT_THROW(one_sided_cycle_finite_pulse(r, 0.0, kUm), std::invalid_argument);
+  EXPECT_THROW(one_sided_cycle_finite_pulse(r, 0.02, kUm), std::invalid_argument);  // |eps_B| > eps
+}
+
+}  // namespace
+
+namespace {
+
+TEST(OneSidedFinitePulse, BelowTheBooksOnsetItCoexistsWithTwoSidedMotion) {
+  // Example 3.1's axis (eps = 1e-4, dt = 1 s, phi0 = 1e-3, tau = 5 s) under M_B = 0.1 N m
+  // (eps_B = 1e-6), below the book's onset 0.25 N m: the one-pulse one-sided cycle exists and
+  // attracts, and a run from rest settles on it; a run started on the symmetric two-sided cycle
+  // keeps firing both lines. The book's criterion is about the latter.
+  const FinitePulseRelay r{{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0};
+  const double eB = 1e-6;
+  const FinitePulseOneSidedCycle c = one_sided_cycle_finite_pulse(r, eB, 1.0);
+  ASSERT_TRUE(c.exists) << c.why_not;
+  EXPECT_TRUE(c.attracting);
+  EXPECT_FALSE(one_sided_cycle(1e5, 10.0, 0.1, 1e-4, 1e-3, 5e-5, 1.0).exists);
+  auto count = [&](double w0, int side) {
+    RelaySim s(plant(r, eB), 0.0, w0);
+    s.run(20000.0);
+    return ons(s, side, 10000.0).size();
+  };
+  EXPECT_EQ(count(0.0, +1), 0u);             // from rest: the left jets never fire after 10^4 s
+  EXPECT_NEAR(count(0.0, -1), 100.0, 1.0);   // the right ones once per dphi'/eps_B = 100 s
+  EXPECT_GT(count(-5e-5, +1), 50u);          // from the two-sided cycle: both lines
+}
+
+}  // namespace

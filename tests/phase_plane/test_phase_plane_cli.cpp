@@ -69,6 +69,13 @@ TEST_F(PhasePlaneCli, JsonAgreesWithTheClosedForms) {
   near(one["duty"], 0.05);
   near(j["one_sided_onset_torque_Nm"], 0.25);
   EXPECT_EQ(one["line_side"], 1);
+  const FinitePulseOneSidedCycle of = one_sided_cycle_finite_pulse({{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0}, 5e-6, Um);
+  ASSERT_TRUE(of.exists) << of.why_not;
+  const auto& onef = j["one_sided_finite_pulse"];
+  near(onef["switch_on_rate_rad_s"], 0.5 * (1e-4 - 5e-6));  // (eps - eps_B) dt / 2
+  near(onef["elementary_period_s"], 20.0);                  // dphi'/eps_B
+  near(onef["phi_inner_rad"], of.phi_inner_rad);
+  near(onef["multiplier"], of.multiplier);
   // slews: t_min = 2 sqrt(J phi/M) = 2 sqrt(5000) s; the requested 300 s one from the library
   near(j["slew"]["time_optimal"]["duration_s"], 2.0 * std::sqrt(5000.0));
   near(j["slew"]["time_optimal"]["fuel_kg"], 4.0 * Um * 0.5 / (2.0 * std::sqrt(5000.0)));

@@ -230,6 +230,8 @@ JetLoopPrediction predict_jet_loop(const JetLoopRequest& r) {
   if (r.disturbance_torque_Nm)
     p.one_sided = one_sided_cycle(r.inertia_kgm2, p.torque_Nm, *r.disturbance_torque_Nm, p.rate_step_rad_s, p.phi_on_rad,
                                   r.one_sided_rate_A_rad_s.value_or(0.5 * p.rate_step_rad_s), p.fuel_coefficient_kgs);
+  if (r.disturbance_torque_Nm && std::abs(*r.disturbance_torque_Nm) < p.torque_Nm)
+    p.one_sided_finite = one_sided_cycle_finite_pulse(relay, *r.disturbance_torque_Nm / r.inertia_kgm2, p.fuel_coefficient_kgs);
   if (r.slew_angle_rad) {
     const JetAxis axis{r.inertia_kgm2, p.torque_Nm, p.fuel_coefficient_kgs};
     p.slew_time_optimal = jet_slew_time_optimal(axis, *r.slew_angle_rad);
@@ -307,6 +309,20 @@ std::string jet_loop_report(const JetLoopPrediction& p) {
               c.excursion_rad);
     os << fmt("  mean fuel U_m eps_B = %.6g kg/s (%.6g kg/day), duty M_B/M = %.6g\n", c.mean_fuel_rate_kg_s,
               c.mean_fuel_rate_kg_s * 86400.0, c.duty);
+  }
+  if (p.one_sided_finite) {
+    const auto& f = *p.one_sided_finite;
+    if (f.exists) {
+      os << fmt("  finite pulse: one pulse per %.6g s (T = %.6g s), switch-on at phi = %.6g rad, rate %.6g rad/s\n", f.elementary_period_s,
+                f.period_s, f.phi_on_rad, f.switch_on_rate_rad_s);
+      os << fmt("    swing phi from %.6g to %.6g rad; return-map multiplier %.6g (%s)\n", f.phi_inner_rad, f.phi_outer_rad, f.multiplier,
+                f.attracting ? "attracting: the relay settles here" : "repelling: the relay settles elsewhere");
+      if (p.one_sided && !p.one_sided->exists)
+        os << "    below the book's onset this cycle can coexist with motion that fires both lines: which one a run\n"
+              "    shows depends on its start\n";
+    } else {
+      os << "  finite pulse: no one-pulse one-sided cycle: " << f.why_not << "\n";
+    }
   }
   if (p.slew_time_optimal) {
     os << fmt("Rest-to-rest slew by %.6g rad (%.6g deg) (book §3.5)\n", *r.slew_angle_rad, *r.slew_angle_rad * 57.29577951308232);

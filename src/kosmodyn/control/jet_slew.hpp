@@ -129,7 +129,8 @@ struct JetLoopPrediction {
   std::optional<TwoSidedCycle> two_sided_given;         ///< impulsive at cycle_rate_rad_s
   std::optional<FinitePulseCycle> two_sided_finite_given;
   double onset_torque_Nm = 0.0;
-  std::optional<OneSidedCycle> one_sided;               ///< with a disturbance
+  std::optional<OneSidedCycle> one_sided;               ///< with a disturbance (impulsive, book §3.4)
+  std::optional<FinitePulseOneSidedCycle> one_sided_finite;  ///< with a disturbance, finite pulse
   std::optional<JetSlewPlan> slew_time_optimal;         ///< with a slew angle
   std::optional<JetSlewPlan> slew_requested;            ///< with a slew time or coast rate
 };

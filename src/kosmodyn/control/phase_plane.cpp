@@ -368,4 +368,75 @@ OneSidedCycle one_sided_cycle(double inertia_kgm2, double control_torque_Nm, dou
   return c;
 }
 
+FinitePulseOneSidedCycle one_sided_cycle_finite_pulse(const FinitePulseRelay& r, double disturbance_accel_rad_s2,
+                                                      double fuel_coefficient_kgs) {
+  const char* fn = "one_sided_cycle_finite_pulse";
+  require_gains(fn, r.gains);
+  require_positive(fn, "accel_rad_s2", r.accel_rad_s2);
+  require_positive(fn, "min_on_s", r.min_on_s);
+  require_non_negative(fn, "delay_s", r.delay_s);
+  require_nonzero(fn, "disturbance_accel_rad_s2", disturbance_accel_rad_s2);
+  require_positive(fn, "fuel_coefficient_kgs", fuel_coefficient_kgs);
+  const double eps = r.accel_rad_s2, dt = r.min_on_s, h = r.delay_s, eB = std::abs(disturbance_accel_rad_s2);
+  if (!(eB < eps)) fail(fn, "disturbance_accel_rad_s2", "smaller in magnitude than accel_rad_s2 (the jets must overcome it)", disturbance_accel_rad_s2);
+  const double tau = r.gains.k2 / r.gains.k1, phi1 = r.gains.sigma_off / r.gains.k1, phi2 = r.gains.sigma_on / r.gains.k1;
+  FinitePulseOneSidedCycle c;
+  c.line_side = disturbance_accel_rad_s2 > 0.0 ? +1 : -1;
+  // Worked on the right line (the left one is its mirror image). Arrive at phi + tau phi' = phi2
+  // with rate rr > 0, coast h under +eB, pulse dt under -(eps - eB), coast under +eB back to the line.
+  const double dB = (eps - eB) * dt;
+  const double rr = 0.5 * dB - eB * h;
+  c.rate_change_rad_s = dB;
+  c.switch_on_rate_rad_s = rr;
+  c.elementary_period_s = eps * dt / eB;  // the rate balance over one pulse
+  c.period_s = 2.0 * c.elementary_period_s;
+  c.mean_fuel_rate_kg_s = fuel_coefficient_kgs * eB;
+  c.duty = eB / eps;
+  if (!(rr > 0.0)) {
+    c.why_not = fmt("the delay h = %.6g s exceeds Delta_B/(2 eps_B) = %.6g s: the pulse cannot start on the approach", h, 0.5 * dB / eB);
+    return c;
+  }
+  const double phi_on = phi2 - tau * rr;
+  const double phi_s = phi_on + rr * h + 0.5 * eB * h * h;  // torque starts
+  const double v = rr + eB * h;                              // = Delta_B/2
+  auto sigma_at = [&](double t) {  // sigma/k1 at t after the on command, t in [0, h + dt]
+    if (t <= h) return phi_on + rr * t + 0.5 * eB * t * t + tau * (rr + eB * t);
+    const double s = t - h, a = eps - eB;
+    return phi_s + v * s - 0.5 * a * s * s + tau * (v - a * s);
+  };
+  const double s_off = sigma_at(dt);
+  if (!(s_off < phi1)) {
+    c.why_not = fmt("at the off command sigma/k1 = %.6g rad has not crossed phi1 = %.6g rad (no single minimum pulse)", s_off, phi1);
+    return c;
+  }
+  // from the off command to the end of the torque: sigma strictly inside (-phi2, phi2)
+  std::vector<double> ts{dt, h + dt};
+  if (dt < h) ts.push_back(h);
+  const double sv = (v - (eps - eB) * tau) / (eps - eB);  // d sigma/ds = 0 under torque
+  if (sv > std::max(0.0, dt - h) && sv < dt) ts.push_back(h + sv);
+  for (double t : ts) {
+    if (t < dt) continue;
+    const double s = sigma_at(t);
+    if (!(s < phi2 && s > -phi2)) {
+      c.why_not = fmt("after the off command sigma/k1 = %.6g rad leaves (-phi2, phi2), phi2 = %.6g rad", s, phi2);
+      return c;
+    }
+  }
+  // the coast from the pulse end (phi_s, -Delta_B/2) under +eB: sigma/k1 is least where phi' = -tau eB
+  const double u = 0.5 * dB;
+  const double tm = std::max(0.0, (u - tau * eB) / eB);
+  const double sig_min = phi_s - u * tm + 0.5 * eB * tm * tm + tau * (-u + eB * tm);
+  if (!(sig_min > -phi2)) {
+    c.why_not = fmt("the coast reaches the opposite on-line (sigma/k1 = %.6g rad <= -phi2 = %.6g rad): a two-sided cycle", sig_min, -phi2);
+    return c;
+  }
+  c.exists = true;
+  c.phi_on_rad = c.line_side * phi_on;
+  c.phi_outer_rad = c.line_side * (phi_s + v * v / (2.0 * (eps - eB)));
+  c.phi_inner_rad = c.line_side * (phi_s - u * u / (2.0 * eB));
+  c.multiplier = (eB * (tau - h - dt) - 0.5 * dB) / (rr + eB * tau);
+  c.attracting = std::abs(c.multiplier) < 1.0;
+  return c;
+}
+
 }  // namespace kosmodyn::control

@@ -202,4 +202,36 @@ struct OneSidedCycle {
 OneSidedCycle one_sided_cycle(double inertia_kgm2, double control_torque_Nm, double disturbance_torque_Nm,
                               double rate_step_rad_s, double phi0_rad, double rate_A_rad_s, double fuel_coefficient_kgs);
 
+/// The one-sided cycle with finite pulses (docs/phase_plane.md "The finite-pulse one-sided cycle",
+/// derived there): the relay of FinitePulseRelay under a constant disturbance acceleration eps_B
+/// (signed: > 0 fires the right line). With a pulse of Delta t the rate changes by
+/// Delta_B = (eps - |eps_B|) Delta t, and the cycle with one pulse per elementary cycle is
+///   switch-on rate r = Delta_B/2 - |eps_B| h (toward the line),  pulse end rate -Delta_B/2,
+///   elementary period Delta phi'/|eps_B| (the book's T = 2 Delta phi'/eps_B holds two of them),
+/// whatever tau; the tilt only places it, at phi_on = side (phi2 - tau r). Its return map has the
+/// multiplier mu = (|eps_B| (tau - h - Delta t) - Delta_B/2) / (r + |eps_B| tau): with |mu| < 1
+/// (tau large enough) a relay settles on it, with |mu| > 1 (tau = 0: the book's neutral
+/// involution, slightly broken; tau < Delta t/2 for h = 0) it does not. exists = false (why_not)
+/// where a pulse is not one minimum pulse or the coast reaches the opposite on-line. That is this
+/// cycle's existence, which reaches below the book's onset threshold: the threshold is for leaving
+/// a two-sided cycle whose rate may be up to Delta phi', this cycle's coast rate is about Delta phi'/2.
+struct FinitePulseOneSidedCycle {
+  bool exists = false;
+  std::string why_not;
+  int line_side = 0;                 ///< +1 right line (eps_B > 0), -1 left
+  double rate_change_rad_s = 0.0;    ///< Delta_B = (eps - |eps_B|) Delta t
+  double switch_on_rate_rad_s = 0.0; ///< r = Delta_B/2 - |eps_B| h, toward the line
+  double phi_on_rad = 0.0;           ///< side (phi2 - tau r)
+  double phi_outer_rad = 0.0;        ///< the pulse's vertex, beyond the line
+  double phi_inner_rad = 0.0;        ///< the coast's vertex, toward the centre: side (phi_s - Delta_B^2/(8 eps_B))
+  double elementary_period_s = 0.0;  ///< Delta phi'/|eps_B| (one pulse)
+  double period_s = 0.0;             ///< 2 Delta phi'/|eps_B|, the book's T (two elementary cycles)
+  double multiplier = 0.0;           ///< mu of the return map at the cycle
+  bool attracting = false;           ///< |mu| < 1
+  double mean_fuel_rate_kg_s = 0.0;  ///< U_m |eps_B| (the rate balance eps t_on = eps_B T)
+  double duty = 0.0;                 ///< |eps_B|/eps
+};
+FinitePulseOneSidedCycle one_sided_cycle_finite_pulse(const FinitePulseRelay& relay, double disturbance_accel_rad_s2,
+                                                      double fuel_coefficient_kgs);
+
 }  // namespace kosmodyn::control
