@@ -157,6 +157,10 @@ def phase_plane(phi, rate, k1: float, k2: float, sigma_on: float, sigma_off: Opt
         ax.set_title(title)
     ax.legend(loc="upper right", fontsize=7)
     ax.grid(True, lw=0.3)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(fig)
+    fig.tight_layout()
     if save:
         save_figure(fig, save, formats)
     return fig
