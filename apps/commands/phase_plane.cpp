@@ -1,5 +1,5 @@
 // kosmodyn phase-plane --inertia J --thrust P --arm L (--isp Q | --exhaust-velocity W) --min-on DT
-//                      (--phi0 PHI | --k1 K1 --sigma S) [--k2 K2] [--sigma-off S1] [--delay H]
+//                      (--phi0 PHI | --k1 K1 --sigma S) [--k2 K2] [--sigma-off S1] [--delay H0] [--closing-delay H1]
 //                      [--cycle-rate A] [--disturbance-torque MB [--rate-a A]]
 //                      [--slew-angle PHI_N [--slew-time TN | --coast-rate WN]] [--json FILE]
 // The predicted relay-jet limit cycles and jet slews of book ch. 3 (control/phase_plane.hpp,
@@ -127,12 +127,14 @@ ordered_json json_of(const control::JetLoopPrediction& p) {
                  {"k2", r.gains.k2},
                  {"sigma_on", r.gains.sigma_on},
                  {"sigma_off", r.gains.sigma_off},
-                 {"delay_s", r.delay_s}};
+                 {"delay_s", r.delay_s},
+                 {"closing_delay_s", r.closing_delay_s.value_or(r.delay_s)}};
   j["jets"] = {{"torque_Nm", p.torque_Nm},
                {"accel_rad_s2", p.accel_rad_s2},
                {"isp_s", p.isp_s},
                {"mass_flow_kg_s", p.mass_flow_kg_s},
                {"fuel_coefficient_kgs", p.fuel_coefficient_kgs},
+               {"pulse_torque_time_s", p.pulse_torque_time_s},
                {"rate_step_rad_s", p.rate_step_rad_s},
                {"fuel_per_pulse_kg", p.fuel_per_pulse_kg},
                {"impulse_bit_Ns", p.impulse_bit_Ns},
@@ -164,6 +166,7 @@ struct PhasePlaneArgs {
   std::string gravity = "standard";
   std::optional<double> phi0, k1, sigma, sigma_off;
   double k2 = 0.0, delay = 0.0;
+  std::optional<double> closing_delay;
   std::optional<double> cycle_rate, disturbance, rate_a, slew_angle, slew_time, coast_rate;
   std::string json_file;
 };
@@ -193,6 +196,7 @@ control::JetLoopRequest request_of(const PhasePlaneArgs& a) {
   q.gains.sigma_off = a.sigma_off.value_or(q.gains.sigma_on);
   if (!(q.gains.sigma_off <= q.gains.sigma_on)) bad("--sigma-off: expected at most the switch-on threshold");
   q.delay_s = a.delay;
+  q.closing_delay_s = a.closing_delay;
   q.cycle_rate_rad_s = a.cycle_rate;
   q.disturbance_torque_Nm = a.disturbance;
   if (a.rate_a && !a.disturbance) bad("--rate-a needs --disturbance-torque");
@@ -261,7 +265,12 @@ void add_phase_plane_command(CLI::App& app, Action& action) {
   cmd->add_option("--k2", a->k2, "Relay rate gain k2 >= 0 [s times k1's unit] (tau = k2/k1)")
       ->check(finite_number())
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--delay", a->delay, "Switching delay h >= 0 on both edges [s]")->check(finite_number())->check(CLI::NonNegativeNumber);
+  cmd->add_option("--delay", a->delay, "Switching delay h0 >= 0: command on -> torque (and off -> none unless --closing-delay) [s]")
+      ->check(finite_number())
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--closing-delay", a->closing_delay, "Closing delay h1 >= 0: command off -> no torque (default: = --delay) [s]")
+      ->check(finite_number())
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--cycle-rate", a->cycle_rate, "Also the two-sided cycle with coast rate |phi'_1| in (0, Delta phi') [rad/s]")
       ->check(finite_number())
       ->check(pos);

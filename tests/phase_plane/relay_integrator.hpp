@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -18,7 +19,8 @@ struct RelayPlant {
   double eps = 0.0;        ///< M/J of the jets
   double eps_dist = 0.0;   ///< M_B/J (signed)
   double k1 = 1.0, k2 = 0.0, sigma_on = 0.0, sigma_off = 0.0;
-  double min_on = 0.0, delay = 0.0;
+  double min_on = 0.0, delay = 0.0;  ///< Delta t; h0 (and h1 unless closing_delay >= 0)
+  double closing_delay = -1.0;       ///< h1 (< 0: = delay)
 };
 
 struct RelayEvent {
@@ -93,11 +95,15 @@ class RelaySim {
       t_on_ = t_;
       min_on_done_ = false;
     }
-    pending_.emplace_back(t_ + p_.delay, r);
-    if (p_.delay == 0.0) {
+    const double h = (r == 0 && p_.closing_delay >= 0.0) ? p_.closing_delay : p_.delay;
+    if (h == 0.0) {
       applied_ = r;
-      pending_.pop_back();
+      return;
     }
+    // keep the queue in time order (a closing delay shorter than the opening one may overtake)
+    auto it = pending_.end();
+    while (it != pending_.begin() && std::prev(it)->first > t_ + h) --it;
+    pending_.insert(it, {t_ + h, r});
   }
 
   void advance(double a, double dt) {

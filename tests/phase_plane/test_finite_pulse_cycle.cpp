@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "kosmodyn/control/phase_plane.hpp"
@@ -24,11 +25,14 @@ using kosmodyn::testing::RelaySim;
 // out of 40 s, so the impulsive formula is 20 % off here.
 constexpr double kEps = 0.01, kDt = 0.02, kPhi2 = 1e-3, kTau = 2.0, kUm = 1.0;
 
-FinitePulseRelay relay(double tau, double h, double sigma_off_ratio = 1.0) {
-  return {{1.0, tau, kPhi2, kPhi2 * sigma_off_ratio}, kEps, kDt, h};
+FinitePulseRelay relay(double tau, double h, double sigma_off_ratio = 1.0, double h1 = -1.0) {
+  FinitePulseRelay r{{1.0, tau, kPhi2, kPhi2 * sigma_off_ratio}, kEps, kDt, h, std::nullopt};
+  if (h1 >= 0.0) r.closing_delay_s = h1;
+  return r;
 }
 RelayPlant plant(const FinitePulseRelay& r, double eps_dist = 0.0) {
-  return {r.accel_rad_s2, eps_dist, r.gains.k1, r.gains.k2, r.gains.sigma_on, r.gains.sigma_off, r.min_on_s, r.delay_s};
+  return {r.accel_rad_s2,      eps_dist,   r.gains.k1, r.gains.k2, r.gains.sigma_on, r.gains.sigma_off,
+          r.min_on_s,          r.delay_s,  r.closing_delay_s.value_or(-1.0)};
 }
 /// The relay's switch-on commands of sign r (+1: left line) after time t0.
 std::vector<RelayEvent> ons(const RelaySim& s, int r, double t0) {
@@ -40,15 +44,17 @@ std::vector<RelayEvent> ons(const RelaySim& s, int r, double t0) {
 
 struct Case {
   double tau, h, sigma_off_ratio, a_fraction;  // a = a_fraction * Delta phi'
+  double h1 = -1.0;                            // closing delay (< 0: = h)
 };
 
 TEST(FinitePulseCycle, PeriodAndSwingMatchAnExactIntegration) {
   for (const Case c : {Case{2.0, 0.0, 1.0, 0.5}, Case{2.0, 0.005, 1.0, 0.5}, Case{2.0, 0.0, 0.8, 0.5}, Case{2.0, 0.0, 1.0, 0.3},
-                       Case{1.0, 0.01, 0.95, 0.7}, Case{5.0, 0.0, 1.0, 0.5}}) {
+                       Case{1.0, 0.01, 0.95, 0.7}, Case{5.0, 0.0, 1.0, 0.5}, Case{2.0, 0.008, 1.0, 0.4, 0.003},
+                       Case{2.0, 0.002, 0.9, 0.6, 0.015}}) {
     SCOPED_TRACE(testing::Message() << "tau " << c.tau << " h " << c.h << " sigma1/sigma2 " << c.sigma_off_ratio << " a/dw "
-                                    << c.a_fraction);
-    const FinitePulseRelay r = relay(c.tau, c.h, c.sigma_off_ratio);
-    const double dw = kEps * kDt, a = c.a_fraction * dw;
+                                    << c.a_fraction << " h1 " << c.h1);
+    const FinitePulseRelay r = relay(c.tau, c.h, c.sigma_off_ratio, c.h1);
+    const double dw = kEps * finite_pulse_torque_time_s(r), a = c.a_fraction * dw;
     const FinitePulseCycle f = two_sided_cycle_finite_pulse(r, a, kUm);
     ASSERT_TRUE(f.exists) << f.why_not;
     // start on the cycle: at phi = 0 coasting left at -a
@@ -71,7 +77,7 @@ TEST(FinitePulseCycle, PeriodAndSwingMatchAnExactIntegration) {
     // the swing: the vertices of the pulse parabolas
     EXPECT_NEAR(sim.phi_max, f.phi_max_rad, 1e-12 * kPhi2);
     EXPECT_NEAR(sim.phi_min, f.phi_min_rad, 1e-12 * kPhi2);
-    // fuel: the on-time is two minimum pulses per period (U_m dphi' each, book §3.3)
+    // fuel: the torque's on-time is two pulses of p per period (U_m dphi' each, book §3.3)
     // (the window is 10 periods, so it holds exactly 20 pulses whatever its phase: rounding only)
     EXPECT_NEAR(sim.on_time * kEps * kUm / (sim.t() - t_start), f.mean_fuel_rate_kg_s, 1e-9 * f.mean_fuel_rate_kg_s);
   }
@@ -173,16 +179,18 @@ namespace {
 TEST(OneSidedFinitePulse, SettledCycleMatchesAnExactIntegration) {
   // eps = 0.01, dt = 0.02 (dphi' = 2e-4), phi2 = 1e-3; eps_B = +-5e-4 (M_B = 0.5 N m for J = 1000)
   struct Case {
-    double tau, h, eB;
+    double tau, h, eB, h1 = -1.0;
   };
-  for (const Case k : {Case{2.0, 0.0, 5e-4}, Case{2.0, 0.004, 5e-4}, Case{1.0, 0.01, -5e-4}, Case{0.2, 0.0, 2e-4}}) {
-    SCOPED_TRACE(testing::Message() << "tau " << k.tau << " h " << k.h << " eps_B " << k.eB);
-    const FinitePulseRelay r = relay(k.tau, k.h);
+  for (const Case k : {Case{2.0, 0.0, 5e-4}, Case{2.0, 0.004, 5e-4}, Case{1.0, 0.01, -5e-4}, Case{0.2, 0.0, 2e-4},
+                       Case{2.0, 0.006, 5e-4, 0.002}}) {
+    SCOPED_TRACE(testing::Message() << "tau " << k.tau << " h " << k.h << " eps_B " << k.eB << " h1 " << k.h1);
+    const FinitePulseRelay r = relay(k.tau, k.h, 1.0, k.h1);
     const FinitePulseOneSidedCycle c = one_sided_cycle_finite_pulse(r, k.eB, kUm);
     ASSERT_TRUE(c.exists) << c.why_not;
     ASSERT_TRUE(c.attracting) << c.multiplier;
-    // by hand: r = (eps - |eps_B|) dt/2 - |eps_B| h
-    EXPECT_NEAR(c.switch_on_rate_rad_s, 0.5 * (kEps - std::abs(k.eB)) * kDt - std::abs(k.eB) * k.h, 1e-18);
+    // by hand: r = (eps - |eps_B|) p/2 - |eps_B| h0, p = dt + h1 - h0
+    const double p = kDt + (k.h1 >= 0.0 ? k.h1 : k.h) - k.h;
+    EXPECT_NEAR(c.switch_on_rate_rad_s, 0.5 * (kEps - std::abs(k.eB)) * p - std::abs(k.eB) * k.h, 1e-18);
     RelaySim sim(plant(r, k.eB), 0.0, 0.0);
     sim.run(400.0);
     const int r_on = k.eB > 0 ? -1 : +1;
@@ -224,7 +232,7 @@ TEST(OneSidedFinitePulse, MultiplierAgainstTheIntegrationAndTheExactOnset) {
   EXPECT_NEAR(on[0].w - c.switch_on_rate_rad_s, d, 1e-3 * d);
   EXPECT_NEAR((on[1].w - c.switch_on_rate_rad_s) / d, c.multiplier, 1e-3);  // O(d/r) = 1e-4
   EXPECT_NEAR(c.multiplier, (eB * (kTau - kDt) - 0.5 * (kEps - eB) * kDt) / (c.switch_on_rate_rad_s + eB * kTau), 1e-15);
-  const FinitePulseOneSidedCycle c0 = one_sided_cycle_finite_pulse({{1.0, 0.005, kPhi2, kPhi2}, kEps, kDt, 0.0}, eB, kUm);
+  const FinitePulseOneSidedCycle c0 = one_sided_cycle_finite_pulse({{1.0, 0.005, kPhi2, kPhi2}, kEps, kDt, 0.0, std::nullopt}, eB, kUm);
   ASSERT_TRUE(c0.exists) << c0.why_not;
   EXPECT_FALSE(c0.attracting);
   EXPECT_LT(c0.multiplier, -1.0);
@@ -248,7 +256,7 @@ TEST(OneSidedFinitePulse, BelowTheBooksOnsetItCoexistsWithTwoSidedMotion) {
   // (eps_B = 1e-6), below the book's onset 0.25 N m: the one-pulse one-sided cycle exists and
   // attracts, and a run from rest settles on it; a run started on the symmetric two-sided cycle
   // keeps firing both lines. The book's criterion is about the latter.
-  const FinitePulseRelay r{{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0};
+  const FinitePulseRelay r{{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0, std::nullopt};
   const double eB = 1e-6;
   const FinitePulseOneSidedCycle c = one_sided_cycle_finite_pulse(r, eB, 1.0);
   ASSERT_TRUE(c.exists) << c.why_not;

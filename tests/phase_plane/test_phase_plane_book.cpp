@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "kosmodyn/control/phase_plane.hpp"
@@ -222,7 +223,7 @@ TEST(PhasePlaneArguments, OutOfRangeRefused) {
   EXPECT_THROW(one_sided_cycle(kJ, 10.0, 0.0, kDw, kPhi0, 5e-5, 100.0), std::invalid_argument);   // M_B = 0
   EXPECT_THROW(one_sided_cycle(kJ, 10.0, 20.0, kDw, kPhi0, 5e-5, 100.0), std::invalid_argument);  // M_B > M
   EXPECT_THROW(one_sided_cycle(kJ, 10.0, 1.0, kDw, kPhi0, 2e-4, 100.0), std::invalid_argument);   // phi'_A > dphi'
-  const FinitePulseRelay r{{1.0, 2.0, 1e-3, 1e-3}, 0.01, 0.02, 0.0};
+  const FinitePulseRelay r{{1.0, 2.0, 1e-3, 1e-3}, 0.01, 0.02, 0.0, std::nullopt};
   EXPECT_THROW(two_sided_cycle_finite_pulse(r, 2e-4, 1.0), std::invalid_argument);  // a = dphi'
   FinitePulseRelay bad = r;
   bad.delay_s = -1.0;
@@ -236,6 +237,24 @@ TEST(PhasePlaneArguments, OutOfRangeRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("arm_m"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(PhasePlaneArguments, PulseTorqueTimeWithTwoDelays) {
+  using namespace kosmodyn::control;
+  // p = dt + h1 - h0 (book_ch1 [E10.5] tau0, tau1): 0.02 + 0.003 - 0.008 = 0.015 s
+  FinitePulseRelay r{{1.0, 2.0, 1e-3, 1e-3}, 0.01, 0.02, 0.008, 0.003};
+  EXPECT_NEAR(finite_pulse_torque_time_s(r), 0.015, 1e-17);
+  r.closing_delay_s.reset();
+  EXPECT_DOUBLE_EQ(finite_pulse_torque_time_s(r), 0.02);  // one delay on both edges
+  r.closing_delay_s = 0.0;
+  r.delay_s = 0.03;  // the torque would end before it starts
+  EXPECT_THROW(finite_pulse_torque_time_s(r), std::invalid_argument);
+  r.closing_delay_s = -0.001;
+  EXPECT_THROW(finite_pulse_torque_time_s(r), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -56,7 +57,7 @@ TEST_F(PhasePlaneCli, JsonAgreesWithTheClosedForms) {
   const auto& fin = j["two_sided"]["finite_pulse"];
   ASSERT_TRUE(fin["exists"].get<bool>()) << fin;
   near(fin["period_s"], 62.0);
-  const FinitePulseCycle f = symmetric_two_sided_cycle_finite_pulse({{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0}, Um);
+  const FinitePulseCycle f = symmetric_two_sided_cycle_finite_pulse({{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0, std::nullopt}, Um);
   near(fin["phi_max_rad"], f.phi_max_rad);
   near(fin["mean_fuel_rate_kg_s"], 2.0 * Um * dw / 62.0);
   // one-sided: eps_B = 5e-6, T = 2 dphi'/eps_B = 40 s, phi'_B = dphi' - phi'_A = 7e-5, fuel U_m eps_B, duty M_B/M
@@ -69,7 +70,7 @@ TEST_F(PhasePlaneCli, JsonAgreesWithTheClosedForms) {
   near(one["duty"], 0.05);
   near(j["one_sided_onset_torque_Nm"], 0.25);
   EXPECT_EQ(one["line_side"], 1);
-  const FinitePulseOneSidedCycle of = one_sided_cycle_finite_pulse({{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0}, 5e-6, Um);
+  const FinitePulseOneSidedCycle of = one_sided_cycle_finite_pulse({{1.0, 5.0, 1e-3, 1e-3}, 1e-4, 1.0, 0.0, std::nullopt}, 5e-6, Um);
   ASSERT_TRUE(of.exists) << of.why_not;
   const auto& onef = j["one_sided_finite_pulse"];
   near(onef["switch_on_rate_rad_s"], 0.5 * (1e-4 - 5e-6));  // (eps - eps_B) dt / 2
@@ -101,6 +102,19 @@ TEST_F(PhasePlaneCli, BelowTheOnsetThresholdAndKOneSigma) {
   near(j["relay"]["tau_s"], 5.0);
   near(j["two_sided"]["finite_pulse"]["period_s"], 62.0);
   EXPECT_TRUE(j["slew"].is_null());
+}
+
+TEST_F(PhasePlaneCli, OpeningAndClosingDelays) {
+  // h0 = 0.3 s, h1 = 0.1 s, dt = 1 s: torque p = 0.8 s, dphi' = 8e-5 rad/s;
+  // T = 8 phi2/dphi' - 4 tau + 4 h0 + 2 p = 100 - 20 + 1.2 + 1.6 = 82.8 s
+  const Result r = run(kBase + " --delay 0.3 --closing-delay 0.1 --json pp.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = read_json("pp.json");
+  near(j["jets"]["pulse_torque_time_s"], 0.8);
+  near(j["jets"]["rate_step_rad_s"], 8e-5);
+  ASSERT_TRUE(j["two_sided"]["finite_pulse"]["exists"].get<bool>()) << j["two_sided"]["finite_pulse"];
+  EXPECT_NEAR(j["two_sided"]["finite_pulse"]["period_s"].get<double>(), 82.8, 1e-12);
+  near(j["two_sided"]["impulsive"]["period_s"], 100.0);
 }
 
 TEST_F(PhasePlaneCli, NoSinglePulseCycleIsSaid) {
@@ -135,7 +149,9 @@ TEST_F(PhasePlaneCli, BadInputIsExit2WithOneLineNamingTheOption) {
                        Bad{jets + " --phi0 1e-3 --slew-time 100", "--slew-angle"},
                        Bad{jets + " --phi0 1e-3 --slew-angle 0.5 --slew-time 100", "duration_s"},
                        Bad{jets + " --phi0 1e-3 --slew-angle 0.5 --slew-time 300 --coast-rate 0.001", "not both"},
-                       Bad{jets + " --phi0 nan", "--phi0"}}) {
+                       Bad{jets + " --phi0 nan", "--phi0"},
+                       Bad{jets + " --phi0 1e-3 --delay 2 --closing-delay 0.5", "closing_delay_s"},
+                       Bad{jets + " --phi0 1e-3 --closing-delay -1", "--closing-delay"}}) {
     const Result r = run(b.args);
     EXPECT_EQ(r.code, 2) << b.args << "\n" << r.out << r.err;
     EXPECT_TRUE(one_line(r.err)) << b.args << "\n" << r.err;

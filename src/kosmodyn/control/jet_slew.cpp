@@ -210,16 +210,17 @@ JetLoopPrediction predict_jet_loop(const JetLoopRequest& r) {
   p.isp_s = isp_from_exhaust_velocity(r.exhaust_velocity_m_s, r.gravity_m_s2);
   p.mass_flow_kg_s = mass_flow_kg_s(r.thrust_N, r.exhaust_velocity_m_s);
   p.fuel_coefficient_kgs = fuel_coefficient_kgs(r.inertia_kgm2, r.exhaust_velocity_m_s, r.arm_m);
-  p.rate_step_rad_s = pulse_rate_step_rad_s(r.thrust_N, r.arm_m, r.min_on_s, r.inertia_kgm2);
+  const FinitePulseRelay relay{r.gains, p.accel_rad_s2, r.min_on_s, r.delay_s, r.closing_delay_s};
+  p.pulse_torque_time_s = finite_pulse_torque_time_s(relay);
+  p.rate_step_rad_s = pulse_rate_step_rad_s(r.thrust_N, r.arm_m, p.pulse_torque_time_s, r.inertia_kgm2);
   p.fuel_per_pulse_kg = fuel_for_rate_change_kg(p.fuel_coefficient_kgs, p.rate_step_rad_s);
-  p.impulse_bit_Ns = impulse_bit_Ns(r.thrust_N, r.min_on_s);
-  p.angular_impulse_bit_Nms = angular_impulse_bit_Nms(r.thrust_N, r.arm_m, r.min_on_s);
+  p.impulse_bit_Ns = impulse_bit_Ns(r.thrust_N, p.pulse_torque_time_s);
+  p.angular_impulse_bit_Nms = angular_impulse_bit_Nms(r.thrust_N, r.arm_m, p.pulse_torque_time_s);
   p.tau_s = relay_tau_s(r.gains);
   p.phi_on_rad = r.gains.sigma_on / r.gains.k1;
   p.phi_off_rad = r.gains.sigma_off / r.gains.k1;
   p.sliding_rate_rad_s = p.accel_rad_s2 * p.tau_s;
   p.lines = switching_lines(r.gains);
-  const FinitePulseRelay relay{r.gains, p.accel_rad_s2, r.min_on_s, r.delay_s};
   p.two_sided = symmetric_two_sided_cycle(p.phi_on_rad, p.rate_step_rad_s, p.fuel_coefficient_kgs);
   p.two_sided_finite = symmetric_two_sided_cycle_finite_pulse(relay, p.fuel_coefficient_kgs);
   if (r.cycle_rate_rad_s) {
@@ -249,7 +250,7 @@ void report_two_sided(std::ostringstream& os, const TwoSidedCycle& c, const Fini
   os << fmt("    fuel per cycle 2 U_m dphi' = %.6g kg, mean %.6g kg/s (%.6g kg/h, %.6g kg/day)\n", c.fuel_per_cycle_kg,
             c.mean_fuel_rate_kg_s, c.mean_fuel_rate_kg_s * 3600.0, c.mean_fuel_rate_kg_s * 86400.0);
   if (f.exists) {
-    os << fmt("  finite pulse (parabolic arcs, tilted lines): phi_eff = phi2 - dphi'/2 (tau - h - dt/2) = %.6g rad\n",
+    os << fmt("  finite pulse (parabolic arcs, tilted lines): phi_eff = phi2 - dphi'/2 (tau - h0 - p/2) = %.6g rad\n",
               f.effective_half_width_rad);
     os << fmt("    T = 2 phi_eff dphi'/(a b) = %.6g s, coasts %.6g s and %.6g s\n", f.period_s, f.coast_right_s, f.coast_left_s);
     os << fmt("    switch-on at phi = %.6g rad and %.6g rad, swing phi in [%.6g, %.6g] rad\n", f.phi_on_left_rad, f.phi_on_right_rad,
@@ -278,11 +279,13 @@ std::string jet_loop_report(const JetLoopPrediction& p) {
             r.arm_m, p.torque_Nm, p.accel_rad_s2);
   os << fmt("  w = %.6g m/s (Isp %.6g s with g = %.6g m/s^2), m_c = P/w = %.6g kg/s, U_m = J/(w L) = %.6g kg s\n",
             r.exhaust_velocity_m_s, p.isp_s, r.gravity_m_s2, p.mass_flow_kg_s, p.fuel_coefficient_kgs);
-  os << fmt("  minimum pulse dt = %.6g s: dphi' = M dt/J = %.6g rad/s, fuel %.6g kg, impulse bit %.6g N s (%.6g N m s)\n", r.min_on_s,
-            p.rate_step_rad_s, p.fuel_per_pulse_kg, p.impulse_bit_Ns, p.angular_impulse_bit_Nms);
+  os << fmt("  minimum pulse: command dt = %.6g s, torque p = dt + h1 - h0 = %.6g s\n", r.min_on_s, p.pulse_torque_time_s);
+  os << fmt("    dphi' = M p/J = %.6g rad/s, fuel %.6g kg, impulse bit %.6g N s (%.6g N m s)\n", p.rate_step_rad_s, p.fuel_per_pulse_kg,
+            p.impulse_bit_Ns, p.angular_impulse_bit_Nms);
   os << "Relay (3.4)\n";
-  os << fmt("  tau = k2/k1 = %.6g s, phi2 = sigma2/k1 = %.6g rad (on), phi1 = sigma1/k1 = %.6g rad (off), delay h = %.6g s\n", p.tau_s,
-            p.phi_on_rad, p.phi_off_rad, r.delay_s);
+  os << fmt("  tau = k2/k1 = %.6g s, phi2 = sigma2/k1 = %.6g rad (on), phi1 = sigma1/k1 = %.6g rad (off)\n", p.tau_s, p.phi_on_rad,
+            p.phi_off_rad);
+  os << fmt("  delays: opening h0 = %.6g s, closing h1 = %.6g s\n", r.delay_s, r.closing_delay_s.value_or(r.delay_s));
   if (p.tau_s > 0.0)
     os << fmt("  switching lines phi' = (-phi +- phi_i)/tau, slope %.6g 1/s; sliding while |phi'| < eps tau = %.6g rad/s\n",
               -1.0 / p.tau_s, p.sliding_rate_rad_s);

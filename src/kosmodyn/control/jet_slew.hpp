@@ -104,9 +104,10 @@ struct JetLoopRequest {
   double arm_m = 0.0;                ///< L: M = P L (for a pair, the distance between its thrusters)
   double exhaust_velocity_m_s = 0.0; ///< w = g q
   double gravity_m_s2 = kStandardGravity_m_s2;  ///< g of the Isp in seconds (for the report only)
-  double min_on_s = 0.0;             ///< Delta t
+  double min_on_s = 0.0;             ///< Delta t, the minimum command length
   RelayGains gains;
-  double delay_s = 0.0;              ///< h
+  double delay_s = 0.0;              ///< h0: command on -> torque (and off -> no torque unless closing_delay_s)
+  std::optional<double> closing_delay_s;  ///< h1: command off -> no torque
   std::optional<double> cycle_rate_rad_s;       ///< |phi'_1| of a non-symmetric two-sided cycle
   std::optional<double> disturbance_torque_Nm;  ///< M_B (signed)
   std::optional<double> one_sided_rate_A_rad_s; ///< phi'_A (default Delta phi'/2)
@@ -119,7 +120,8 @@ struct JetLoopPrediction {
   double torque_Nm = 0.0, accel_rad_s2 = 0.0;           ///< M = P L, eps = M/J
   double isp_s = 0.0;                                   ///< w/g
   double mass_flow_kg_s = 0.0, fuel_coefficient_kgs = 0.0;  ///< m_c, U_m
-  double rate_step_rad_s = 0.0;                         ///< Delta phi' = M Delta t / J
+  double pulse_torque_time_s = 0.0;                     ///< p = Delta t + h1 - h0
+  double rate_step_rad_s = 0.0;                         ///< Delta phi' = M p / J
   double fuel_per_pulse_kg = 0.0, impulse_bit_Ns = 0.0, angular_impulse_bit_Nms = 0.0;
   double tau_s = 0.0, phi_on_rad = 0.0, phi_off_rad = 0.0;  ///< tau, phi2, phi1
   double sliding_rate_rad_s = 0.0;                      ///< eps tau: sliding below this |phi'|

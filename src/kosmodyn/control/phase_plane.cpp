@@ -225,12 +225,12 @@ namespace {
 
 /// One pulse event seen from the left line (the right one is its mirror image, phi -> -phi,
 /// phi' -> -phi', with the incoming rate b in place of a): the state meets sigma = -sigma2 with
-/// rate -a, coasts h, is accelerated at +eps for Delta t. Returns "" when it is one minimum pulse,
-/// else the reason. phi_on = -phi2 + tau a.
-std::string check_single_pulse(double a, double eps, double dt, double h, double tau, double phi1, double phi2) {
+/// rate -a, coasts h (the opening delay), is accelerated at +eps for p; the off command comes dt
+/// after the on command. Returns "" when it is one minimum pulse, else the reason. phi_on = -phi2 + tau a.
+std::string check_single_pulse(double a, double eps, double dt, double h, double p, double tau, double phi1, double phi2) {
   const double phi_on = -phi2 + tau * a;
   const double phi_s = phi_on - a * h;  // torque starts
-  // state at time t after the on command (t in [h, h + dt]: under torque)
+  // state at time t after the on command (t in [h, h + p]: under torque)
   auto sigma_at = [&](double t) {  // sigma/k1 = phi + tau phi'
     if (t <= h) return phi_on - a * t + tau * (-a);
     const double s = t - h;
@@ -242,12 +242,12 @@ std::string check_single_pulse(double a, double eps, double dt, double h, double
     return fmt("at the off command (Delta t after switch-on) sigma/k1 = %.6g rad has not crossed -phi1 = %.6g rad, "
                "so the relay holds the pulse longer than Delta t (no single minimum pulse)",
                s_off, -phi1);
-  // from the off command to the end of the torque (t = h + dt) and on along the coast (sigma rises
+  // from the off command to the end of the torque (t = h + p) and on along the coast (sigma rises
   // at k1 b > 0), sigma must stay strictly inside (-phi2, phi2): check the quadratic's extremes
-  std::vector<double> ts{t_off, h + dt};
+  std::vector<double> ts{t_off, h + p};
   if (t_off < h) ts.push_back(h);
   const double s_v = (a - eps * tau) / eps;  // d sigma/ds = -a + eps s + eps tau = 0
-  if (s_v > std::max(0.0, t_off - h) && s_v < dt) ts.push_back(h + s_v);
+  if (s_v > std::max(0.0, t_off - h) && s_v < p) ts.push_back(h + s_v);
   for (double t : ts) {
     if (t < t_off) continue;
     const double s = sigma_at(t);
@@ -259,17 +259,26 @@ std::string check_single_pulse(double a, double eps, double dt, double h, double
 
 }  // namespace
 
+double finite_pulse_torque_time_s(const FinitePulseRelay& r) {
+  const char* fn = "finite_pulse_torque_time_s";
+  require_positive(fn, "min_on_s", r.min_on_s);
+  require_non_negative(fn, "delay_s", r.delay_s);
+  if (r.closing_delay_s) require_non_negative(fn, "closing_delay_s", *r.closing_delay_s);
+  const double p = r.min_on_s + r.closing_delay_s.value_or(r.delay_s) - r.delay_s;
+  if (!(p > 0.0)) fail(fn, "closing_delay_s", "> delay_s - min_on_s (the torque must last a while)", r.closing_delay_s.value_or(r.delay_s));
+  return p;
+}
+
 FinitePulseCycle two_sided_cycle_finite_pulse(const FinitePulseRelay& r, double rate_left_rad_s, double fuel_coefficient_kgs) {
   const char* fn = "two_sided_cycle_finite_pulse";
   require_gains(fn, r.gains);
   require_positive(fn, "accel_rad_s2", r.accel_rad_s2);
-  require_positive(fn, "min_on_s", r.min_on_s);
-  require_non_negative(fn, "delay_s", r.delay_s);
   require_positive(fn, "fuel_coefficient_kgs", fuel_coefficient_kgs);
+  const double p = finite_pulse_torque_time_s(r);
   const double eps = r.accel_rad_s2, dt = r.min_on_s, h = r.delay_s;
-  const double dw = eps * dt;  // Delta phi' of a pulse of Delta t (3.5)
+  const double dw = eps * p;  // Delta phi' of one minimum pulse (3.5)
   if (!std::isfinite(rate_left_rad_s) || !(rate_left_rad_s > 0.0 && rate_left_rad_s < dw))
-    fail(fn, "rate_left_rad_s", "in (0, eps * min_on_s) (the coast rates add up to Delta phi')", rate_left_rad_s);
+    fail(fn, "rate_left_rad_s", "in (0, eps * p) (the coast rates add up to Delta phi')", rate_left_rad_s);
   const double tau = r.gains.k2 / r.gains.k1;
   const double phi1 = r.gains.sigma_off / r.gains.k1, phi2 = r.gains.sigma_on / r.gains.k1;
   const double a = rate_left_rad_s, b = dw - a;
@@ -280,9 +289,9 @@ FinitePulseCycle two_sided_cycle_finite_pulse(const FinitePulseRelay& r, double 
   c.rate_right_rad_s = b;
   c.fuel_per_cycle_kg = 2.0 * fuel_coefficient_kgs * dw;
   c.impulsive_period_s = 2.0 * phi2 * dw / (a * b);
-  std::string why = check_single_pulse(a, eps, dt, h, tau, phi1, phi2);
+  std::string why = check_single_pulse(a, eps, dt, h, p, tau, phi1, phi2);
   if (why.empty()) {
-    const std::string w = check_single_pulse(b, eps, dt, h, tau, phi1, phi2);  // the right line, mirrored
+    const std::string w = check_single_pulse(b, eps, dt, h, p, tau, phi1, phi2);  // the right line, mirrored
     if (!w.empty()) why = "at the right line: " + w;
   } else {
     why = "at the left line: " + why;
@@ -291,19 +300,19 @@ FinitePulseCycle two_sided_cycle_finite_pulse(const FinitePulseRelay& r, double 
     c.why_not = why;
     return c;
   }
-  // Left event: on at phi_on_L (rate -a), coast h, parabola for Delta t to rate +b at phi_end_L.
+  // Left event: on at phi_on_L (rate -a), coast h0, parabola for p to rate +b at phi_end_L.
   const double phi_on_L = -phi2 + tau * a;
-  const double phi_end_L = phi_on_L - a * h - a * dt + 0.5 * eps * dt * dt;
+  const double phi_end_L = phi_on_L - a * h - a * p + 0.5 * eps * p * p;
   // Right event (mirror): on at phi_on_R (rate +b), to rate -a at phi_end_R.
   const double phi_on_R = phi2 - tau * b;
-  const double phi_end_R = phi_on_R + b * h + b * dt - 0.5 * eps * dt * dt;
+  const double phi_end_R = phi_on_R + b * h + b * p - 0.5 * eps * p * p;
   c.exists = true;
   c.phi_on_left_rad = phi_on_L;
   c.phi_on_right_rad = phi_on_R;
   c.coast_right_s = (phi_on_R - phi_end_L) / b;
   c.coast_left_s = (phi_end_R - phi_on_L) / a;
   // closed form (docs/phase_plane.md): T = 2 phi_eff Delta phi'/(a b); the sum of the pieces is the same
-  c.effective_half_width_rad = phi2 - 0.5 * dw * (tau - h - 0.5 * dt);
+  c.effective_half_width_rad = phi2 - 0.5 * dw * (tau - h - 0.5 * p);
   c.period_s = 2.0 * c.effective_half_width_rad * dw / (a * b);
   c.phi_max_rad = phi_on_R + b * h + b * b / (2.0 * eps);
   c.phi_min_rad = phi_on_L - a * h - a * a / (2.0 * eps);
@@ -313,8 +322,7 @@ FinitePulseCycle two_sided_cycle_finite_pulse(const FinitePulseRelay& r, double 
 
 FinitePulseCycle symmetric_two_sided_cycle_finite_pulse(const FinitePulseRelay& r, double fuel_coefficient_kgs) {
   require_positive("symmetric_two_sided_cycle_finite_pulse", "accel_rad_s2", r.accel_rad_s2);
-  require_positive("symmetric_two_sided_cycle_finite_pulse", "min_on_s", r.min_on_s);
-  return two_sided_cycle_finite_pulse(r, 0.5 * r.accel_rad_s2 * r.min_on_s, fuel_coefficient_kgs);
+  return two_sided_cycle_finite_pulse(r, 0.5 * r.accel_rad_s2 * finite_pulse_torque_time_s(r), fuel_coefficient_kgs);
 }
 
 // ---- one-sided cycle ----------------------------------------------------------------------------
@@ -373,8 +381,7 @@ FinitePulseOneSidedCycle one_sided_cycle_finite_pulse(const FinitePulseRelay& r,
   const char* fn = "one_sided_cycle_finite_pulse";
   require_gains(fn, r.gains);
   require_positive(fn, "accel_rad_s2", r.accel_rad_s2);
-  require_positive(fn, "min_on_s", r.min_on_s);
-  require_non_negative(fn, "delay_s", r.delay_s);
+  const double p = finite_pulse_torque_time_s(r);
   require_nonzero(fn, "disturbance_accel_rad_s2", disturbance_accel_rad_s2);
   require_positive(fn, "fuel_coefficient_kgs", fuel_coefficient_kgs);
   const double eps = r.accel_rad_s2, dt = r.min_on_s, h = r.delay_s, eB = std::abs(disturbance_accel_rad_s2);
@@ -383,12 +390,13 @@ FinitePulseOneSidedCycle one_sided_cycle_finite_pulse(const FinitePulseRelay& r,
   FinitePulseOneSidedCycle c;
   c.line_side = disturbance_accel_rad_s2 > 0.0 ? +1 : -1;
   // Worked on the right line (the left one is its mirror image). Arrive at phi + tau phi' = phi2
-  // with rate rr > 0, coast h under +eB, pulse dt under -(eps - eB), coast under +eB back to the line.
-  const double dB = (eps - eB) * dt;
+  // with rate rr > 0, coast h0 under +eB, pulse p under -(eps - eB), coast under +eB back to the line;
+  // the off command comes dt after the on command.
+  const double dB = (eps - eB) * p;
   const double rr = 0.5 * dB - eB * h;
   c.rate_change_rad_s = dB;
   c.switch_on_rate_rad_s = rr;
-  c.elementary_period_s = eps * dt / eB;  // the rate balance over one pulse
+  c.elementary_period_s = eps * p / eB;  // the rate balance over one pulse
   c.period_s = 2.0 * c.elementary_period_s;
   c.mean_fuel_rate_kg_s = fuel_coefficient_kgs * eB;
   c.duty = eB / eps;
@@ -399,7 +407,7 @@ FinitePulseOneSidedCycle one_sided_cycle_finite_pulse(const FinitePulseRelay& r,
   const double phi_on = phi2 - tau * rr;
   const double phi_s = phi_on + rr * h + 0.5 * eB * h * h;  // torque starts
   const double v = rr + eB * h;                              // = Delta_B/2
-  auto sigma_at = [&](double t) {  // sigma/k1 at t after the on command, t in [0, h + dt]
+  auto sigma_at = [&](double t) {  // sigma/k1 at t after the on command, t in [0, h + p]
     if (t <= h) return phi_on + rr * t + 0.5 * eB * t * t + tau * (rr + eB * t);
     const double s = t - h, a = eps - eB;
     return phi_s + v * s - 0.5 * a * s * s + tau * (v - a * s);
@@ -410,10 +418,10 @@ FinitePulseOneSidedCycle one_sided_cycle_finite_pulse(const FinitePulseRelay& r,
     return c;
   }
   // from the off command to the end of the torque: sigma strictly inside (-phi2, phi2)
-  std::vector<double> ts{dt, h + dt};
+  std::vector<double> ts{dt, h + p};
   if (dt < h) ts.push_back(h);
   const double sv = (v - (eps - eB) * tau) / (eps - eB);  // d sigma/ds = 0 under torque
-  if (sv > std::max(0.0, dt - h) && sv < dt) ts.push_back(h + sv);
+  if (sv > std::max(0.0, dt - h) && sv < p) ts.push_back(h + sv);
   for (double t : ts) {
     if (t < dt) continue;
     const double s = sigma_at(t);
@@ -434,7 +442,7 @@ FinitePulseOneSidedCycle one_sided_cycle_finite_pulse(const FinitePulseRelay& r,
   c.phi_on_rad = c.line_side * phi_on;
   c.phi_outer_rad = c.line_side * (phi_s + v * v / (2.0 * (eps - eB)));
   c.phi_inner_rad = c.line_side * (phi_s - u * u / (2.0 * eB));
-  c.multiplier = (eB * (tau - h - dt) - 0.5 * dB) / (rr + eB * tau);
+  c.multiplier = (eB * (tau - h - p) - 0.5 * dB) / (rr + eB * tau);
   c.attracting = std::abs(c.multiplier) < 1.0;
   return c;
 }

@@ -21,6 +21,7 @@
 //
 // SI units; every function checks its arguments and throws std::invalid_argument naming the
 // argument and the expected range (argument_checks.hpp).
+#include <optional>
 #include <string>
 
 namespace kosmodyn::control {
@@ -137,25 +138,30 @@ double max_mean_fuel_rate_kg_s(double phi0_rad, double rate_step_rad_s, double f
 
 /// The same cycle with finite pulses (docs/phase_plane.md "The finite-pulse cycle", derived there):
 /// the relay of A1 (thresholds sigma2 = on, sigma1 = off, tilted lines tau = k2/k1), a minimum
-/// on-time Delta t at a constant acceleration eps = M/J (so Delta phi' = eps Delta t), a pure delay h
-/// on both edges, and no disturbance. Along the pulse the point follows the parabola, not a jump.
-/// With coast rates a (leftward) and b = Delta phi' - a (rightward) the cycle closes exactly with
-///   T = 2 phi_eff Delta phi' / (a b),   phi_eff = phi2 - 1/2 Delta phi' (tau - h - Delta t/2),
+/// command length Delta t at a constant acceleration eps = M/J, an opening delay h0 and a closing
+/// delay h1 (a pure delay h on both edges when h1 is not given; book_ch1 [E10.5] tau0, tau1), and no
+/// disturbance. The torque acts for p = Delta t + h1 - h0, so Delta phi' = eps p. Along the pulse the
+/// point follows the parabola, not a jump. With coast rates a (leftward) and b = Delta phi' - a
+/// (rightward) the cycle closes exactly with
+///   T = 2 phi_eff Delta phi' / (a b),   phi_eff = phi2 - 1/2 Delta phi' (tau - h0 - p/2),
 /// which is the book's T with phi0 replaced by phi_eff; symmetric (a = b = Delta phi'/2):
-///   T = 8 phi2/Delta phi' - 4 tau + 4 h + 2 Delta t.
+///   T = 8 phi2/Delta phi' - 4 tau + 4 h0 + 2 p       (= ... + 4 h + 2 Delta t for h0 = h1 = h).
 /// Exists only when each pulse is one minimum pulse: at the off command (Delta t after the on
 /// command) sigma is already inside -sigma1 (resp. sigma1), and from then until the next on-line
 /// sigma stays strictly between -sigma2 and sigma2. Otherwise exists = false and why_not says why.
 struct FinitePulseRelay {
   RelayGains gains;
   double accel_rad_s2 = 0.0;  ///< eps = M/J of one pulse (> 0)
-  double min_on_s = 0.0;      ///< Delta t (> 0)
-  double delay_s = 0.0;       ///< h (>= 0), on both edges
+  double min_on_s = 0.0;      ///< Delta t (> 0): the relay's (or valve's) minimum command length
+  double delay_s = 0.0;       ///< h0 (>= 0): command -> torque on; also the closing delay unless closing_delay_s
+  std::optional<double> closing_delay_s;  ///< h1 (>= 0): command off -> torque off; Delta t + h1 - h0 > 0
 };
+/// p = Delta t + h1 - h0, the torque's duration in one minimum pulse; throws unless > 0.
+double finite_pulse_torque_time_s(const FinitePulseRelay& relay);
 struct FinitePulseCycle {
   bool exists = false;
   std::string why_not;              ///< empty when exists
-  double rate_step_rad_s = 0.0;     ///< Delta phi' = eps Delta t
+  double rate_step_rad_s = 0.0;     ///< Delta phi' = eps p
   double rate_left_rad_s = 0.0;     ///< a: |phi'| while coasting leftward (toward the left line)
   double rate_right_rad_s = 0.0;    ///< b = Delta phi' - a
   double effective_half_width_rad = 0.0;  ///< phi_eff
@@ -164,9 +170,9 @@ struct FinitePulseCycle {
   double coast_left_s = 0.0;        ///< pulse end at the right to the left on-line
   double phi_on_right_rad = 0.0;    ///< where the right on-line is met: phi2 - tau b
   double phi_on_left_rad = 0.0;     ///< -phi2 + tau a
-  double phi_max_rad = 0.0;         ///< the right pulse's vertex: phi_on_right + b h + b^2/(2 eps)
-  double phi_min_rad = 0.0;         ///< -(phi2 - tau a) - a h - a^2/(2 eps)
-  double fuel_per_cycle_kg = 0.0;   ///< 2 U_m Delta phi' (exact: two pulses of Delta t)
+  double phi_max_rad = 0.0;         ///< the right pulse's vertex: phi_on_right + b h0 + b^2/(2 eps)
+  double phi_min_rad = 0.0;         ///< -(phi2 - tau a) - a h0 - a^2/(2 eps)
+  double fuel_per_cycle_kg = 0.0;   ///< 2 U_m Delta phi' (exact: two pulses of p)
   double mean_fuel_rate_kg_s = 0.0; ///< fuel_per_cycle / T
   double impulsive_period_s = 0.0;  ///< the book's 2 phi2 Delta phi'/(a b), for comparison
 };
@@ -204,14 +210,14 @@ OneSidedCycle one_sided_cycle(double inertia_kgm2, double control_torque_Nm, dou
 
 /// The one-sided cycle with finite pulses (docs/phase_plane.md "The finite-pulse one-sided cycle",
 /// derived there): the relay of FinitePulseRelay under a constant disturbance acceleration eps_B
-/// (signed: > 0 fires the right line). With a pulse of Delta t the rate changes by
-/// Delta_B = (eps - |eps_B|) Delta t, and the cycle with one pulse per elementary cycle is
-///   switch-on rate r = Delta_B/2 - |eps_B| h (toward the line),  pulse end rate -Delta_B/2,
-///   elementary period Delta phi'/|eps_B| (the book's T = 2 Delta phi'/eps_B holds two of them),
+/// (signed: > 0 fires the right line). With a torque of p = Delta t + h1 - h0 the rate changes by
+/// Delta_B = (eps - |eps_B|) p, and the cycle with one pulse per elementary cycle is
+///   switch-on rate r = Delta_B/2 - |eps_B| h0 (toward the line),  pulse end rate -Delta_B/2,
+///   elementary period eps p/|eps_B| (the book's T = 2 Delta phi'/eps_B holds two of them),
 /// whatever tau; the tilt only places it, at phi_on = side (phi2 - tau r). Its return map has the
-/// multiplier mu = (|eps_B| (tau - h - Delta t) - Delta_B/2) / (r + |eps_B| tau): with |mu| < 1
+/// multiplier mu = (|eps_B| (tau - h0 - p) - Delta_B/2) / (r + |eps_B| tau): with |mu| < 1
 /// (tau large enough) a relay settles on it, with |mu| > 1 (tau = 0: the book's neutral
-/// involution, slightly broken; tau < Delta t/2 for h = 0) it does not. exists = false (why_not)
+/// involution, slightly broken; tau < p/2 for h0 = 0) it does not. exists = false (why_not)
 /// where a pulse is not one minimum pulse or the coast reaches the opposite on-line. That is this
 /// cycle's existence, which reaches below the book's onset threshold: the threshold is for leaving
 /// a two-sided cycle whose rate may be up to Delta phi', this cycle's coast rate is about Delta phi'/2.
@@ -219,13 +225,13 @@ struct FinitePulseOneSidedCycle {
   bool exists = false;
   std::string why_not;
   int line_side = 0;                 ///< +1 right line (eps_B > 0), -1 left
-  double rate_change_rad_s = 0.0;    ///< Delta_B = (eps - |eps_B|) Delta t
-  double switch_on_rate_rad_s = 0.0; ///< r = Delta_B/2 - |eps_B| h, toward the line
+  double rate_change_rad_s = 0.0;    ///< Delta_B = (eps - |eps_B|) p
+  double switch_on_rate_rad_s = 0.0; ///< r = Delta_B/2 - |eps_B| h0, toward the line
   double phi_on_rad = 0.0;           ///< side (phi2 - tau r)
   double phi_outer_rad = 0.0;        ///< the pulse's vertex, beyond the line
   double phi_inner_rad = 0.0;        ///< the coast's vertex, toward the centre: side (phi_s - Delta_B^2/(8 eps_B))
-  double elementary_period_s = 0.0;  ///< Delta phi'/|eps_B| (one pulse)
-  double period_s = 0.0;             ///< 2 Delta phi'/|eps_B|, the book's T (two elementary cycles)
+  double elementary_period_s = 0.0;  ///< eps p/|eps_B| (one pulse)
+  double period_s = 0.0;             ///< twice that: the book's T = 2 Delta phi'/eps_B (two elementary cycles)
   double multiplier = 0.0;           ///< mu of the return map at the cycle
   bool attracting = false;           ///< |mu| < 1
   double mean_fuel_rate_kg_s = 0.0;  ///< U_m |eps_B| (the rate balance eps t_on = eps_B T)
