@@ -51,14 +51,21 @@ def switching_lines(k1: float, k2: float, sigma_on: float, sigma_off: Optional[f
     return [(LINE_NAMES[0], p2, tau), (LINE_NAMES[1], -p2, tau), (LINE_NAMES[2], p1, tau), (LINE_NAMES[3], -p1, tau)]
 
 
-def finite_pulse_cycle(k1: float, k2: float, sigma_on: float, accel: float, min_on: float, delay: float = 0.0, n: int = 40):
+def finite_pulse_cycle(k1: float, k2: float, sigma_on: float, accel: float, min_on: float, delay: float = 0.0,
+                       closing_delay: Optional[float] = None, n: int = 40):
     """The symmetric two-sided cycle with finite pulses (docs/phase_plane.md): returns (phi, phi')
-    arrays of one closed period and its period T = 8 phi2/dphi' - 4 tau + 4 h + 2 dt. No check that
-    the pulse is a single minimum one (the C++ library's two_sided_cycle_finite_pulse does that)."""
+    arrays of one closed period and its period T = 8 phi2/dphi' - 4 tau + 4 h0 + 2 p, with the
+    torque time p = min_on + h1 - h0 (h0 = delay, h1 = closing_delay, default = delay) and
+    dphi' = accel p. No check that the pulse is a single minimum one (the C++ library's
+    two_sided_cycle_finite_pulse does that)."""
     tau, p2 = k2 / k1, sigma_on / k1
-    dw = accel * min_on
+    h1 = delay if closing_delay is None else closing_delay
+    pt = min_on + h1 - delay
+    if not pt > 0:
+        raise ValueError(f"phase_plane: the pulse's torque time min_on + closing_delay - delay must be > 0, got {pt}")
+    dw = accel * pt
     v = 0.5 * dw
-    s = np.linspace(0.0, min_on, n)
+    s = np.linspace(0.0, pt, n)
     # right event: on at phi2 - tau v (rate +v), coast h, then -eps for dt: back to the same phi
     on_r = p2 - tau * v + v * delay
     right_phi = on_r + v * s - 0.5 * accel * s * s
@@ -68,7 +75,7 @@ def finite_pulse_cycle(k1: float, k2: float, sigma_on: float, accel: float, min_
     left_w = -v + accel * s
     phi = np.concatenate([[on_l], [p2 - tau * v], right_phi, [-p2 + tau * v], left_phi])
     w = np.concatenate([[v], [v], right_w, [-v], left_w])
-    period = 8.0 * p2 / dw - 4.0 * tau + 4.0 * delay + 2.0 * min_on
+    period = 8.0 * p2 / dw - 4.0 * tau + 4.0 * delay + 2.0 * pt
     return phi, w, period
 
 
@@ -87,13 +94,14 @@ def save_figure(fig: Figure, stem: str, formats: Sequence[str] = ("png", "svg"),
 
 def phase_plane(phi, rate, k1: float, k2: float, sigma_on: float, sigma_off: Optional[float] = None,
                 accel: Optional[float] = None, min_on: Optional[float] = None, delay: float = 0.0,
-                angle_unit: str = "rad", title: Optional[str] = None, save: Optional[str] = None,
+                closing_delay: Optional[float] = None, angle_unit: str = "rad", title: Optional[str] = None, save: Optional[str] = None,
                 formats: Sequence[str] = ("png", "svg")) -> Figure:
     """The phase plane (phi horizontal, phi' vertical) of a trajectory with the relay's switching
     lines and, given accel (and min_on), the parabolic arcs and the predicted limit cycle.
 
     phi, rate: arrays [rad, rad/s]; k1, k2, sigma_on, sigma_off: the relay (3.4); accel: eps = M/J
-    [rad/s^2]; min_on: the minimum on-time [s]; delay: the switching delay h [s]. angle_unit
+    [rad/s^2]; min_on: the minimum on-time [s]; delay: the switching (opening) delay h0 [s];
+    closing_delay: h1 [s] (default: = delay). angle_unit
     "rad" or "deg" scales the axes only (the inputs stay SI). Returns the Figure; save="STEM" also
     writes STEM.png and STEM.svg.
     """
@@ -132,9 +140,9 @@ def phase_plane(phi, rate, k1: float, k2: float, sigma_on: float, sigma_off: Opt
         if min_on is not None:
             if not (min_on > 0):
                 raise ValueError(f"phase_plane: min_on must be > 0, got {min_on}")
-            cphi, cw, period = finite_pulse_cycle(k1, k2, sigma_on, accel, min_on, delay)
+            cphi, cw, period = finite_pulse_cycle(k1, k2, sigma_on, accel, min_on, delay, closing_delay)
+            v = 0.5 * (cw.max() - cw.min())
             ax.plot(cphi * k, cw * k, color="k", lw=1.6, label=f"predicted cycle (T = {period:.4g} s)", gid="predicted cycle")
-            v = 0.5 * accel * min_on
             ax.plot(np.array([-p2, p2, p2, -p2, -p2]) * k, np.array([v, v, -v, -v, v]) * k, ":", color="0.4", lw=1.0,
                     label=f"impulsive cycle (T = {8 * p2 / (2 * v):.4g} s)", gid="impulsive cycle")
         else:

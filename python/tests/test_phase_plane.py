@@ -99,6 +99,12 @@ def test_predicted_cycle_is_the_finite_pulse_one_with_parabolic_arcs():
     np.testing.assert_allclose(np.abs(np.asarray(imp.get_xdata()) / k), p2, rtol=1e-12)
     _, _, period = pp.finite_pulse_cycle(K1, K2, S_ON, EPS, DT, delay=0.004)
     assert period == pytest.approx(40 - 8 + 0.016 + 0.04, rel=1e-12)  # as the C++ SymmetricClosedForm test
+    # opening 8 ms, closing 3 ms: torque p = 0.015 s, dphi' = 1.5e-4; T = 8e-3/1.5e-4 - 8 + 0.032 + 0.03
+    x2, y2, period2 = pp.finite_pulse_cycle(K1, K2, S_ON, EPS, DT, delay=0.008, closing_delay=0.003)
+    assert period2 == pytest.approx(8e-3 / 1.5e-4 - 8 + 0.032 + 0.03, rel=1e-12)
+    assert np.max(y2) == pytest.approx(0.75e-4, rel=1e-12)
+    with pytest.raises(ValueError, match="torque time"):
+        pp.finite_pulse_cycle(K1, K2, S_ON, EPS, DT, delay=0.03, closing_delay=0.0)
 
 
 def test_bad_input_refused():
