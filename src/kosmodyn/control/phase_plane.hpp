@@ -24,14 +24,17 @@
 #include <optional>
 #include <string>
 
+#include "kosmodyn/models/actuators/thruster.hpp"
+
 namespace kosmodyn::control {
 
 // ---- fuel ---------------------------------------------------------------------------------------
 
-/// The book's g (Examples 3.1, 3.2: "g = 9.8 m/s^2").
-inline constexpr double kBookGravity_m_s2 = 9.8;
-/// Standard gravity g0 (CGPM 1901), the one a catalogue Isp in seconds is defined with.
-inline constexpr double kStandardGravity_m_s2 = 9.80665;
+/// The book's g (Examples 3.1, 3.2: "g = 9.8 m/s^2") and the standard g0 = 9.80665 (CGPM 1901), the
+/// one a catalogue Isp in seconds is defined with: the thruster model's constants
+/// (models/actuators/thruster.hpp), so the prediction and the simulation share them.
+using models::actuators::kBookGravity_m_s2;
+using models::actuators::kStandardGravity_m_s2;
 
 /// w = g q: exhaust velocity [m/s] from a specific impulse q [s] (book_ch1 [E10.2] q = w/g).
 double exhaust_velocity_from_isp(double isp_s, double gravity_m_s2);
