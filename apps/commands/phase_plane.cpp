@@ -12,6 +12,7 @@
 // print_phase_plane_prediction() below is the whole output from a control::JetLoopRequest, so a
 // scenario-reading variant (`kosmodyn phase-plane SCENARIO`) fills the request and calls it.
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -21,6 +22,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "kosmodyn/scenario/jet_loop_check.hpp"
 #include "options.hpp"
 #include "kosmodyn/control/jet_slew.hpp"
 
@@ -169,12 +171,16 @@ struct PhasePlaneArgs {
   std::optional<double> closing_delay;
   std::optional<double> cycle_rate, disturbance, rate_a, slew_angle, slew_time, coast_rate;
   std::string json_file;
+  std::string scenario, relay;
+  bool no_run = false;
 };
 
 [[noreturn]] void bad(const std::string& msg) { throw CLI::ValidationError("phase-plane", msg); }
 
 control::JetLoopRequest request_of(const PhasePlaneArgs& a) {
   control::JetLoopRequest q;
+  if (!(a.inertia > 0) || !(a.thrust > 0) || !(a.arm > 0) || !(a.min_on > 0))
+    bad("without a SCENARIO, --inertia, --thrust, --arm and --min-on are required");
   q.inertia_kgm2 = a.inertia;
   q.thrust_N = a.thrust;
   q.arm_m = a.arm;
@@ -236,15 +242,79 @@ int print_phase_plane_prediction(const control::JetLoopRequest& q, const std::st
   return static_cast<int>(kExitOk);
 }
 
+namespace {
+/// `kosmodyn phase-plane SCENARIO`: the request read off the scenario, the run's settled cycle
+/// (scenario::check_jet_loop), the prediction printed with the cycle's measured coast rate, and
+/// the measurement beside it.
+int check_scenario(const PhasePlaneArgs& a) {
+  scenario::LoadedScenario s = scenario::load_scenario_file(a.scenario, scenario::builtin_registry());
+  scenario::JetLoopCheck c;
+  try {
+    c = scenario::check_jet_loop(s, a.relay, !a.no_run);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << a.scenario << ": " << e.what() << "\n";
+    return static_cast<int>(kExitBadInput);
+  } catch (const std::runtime_error& e) {
+    std::cerr << a.scenario << ": " << e.what() << "\n";
+    return static_cast<int>(kExitRunFailed);
+  }
+  std::cout << "relay " << c.relay << " of " << a.scenario << "\n";
+  for (const auto& n : c.notes) std::cout << "  note: " << n << "\n";
+  const int code = print_phase_plane_prediction(c.request, a.json_file);
+  if (code != 0 || !c.measured) return code;
+  const scenario::MeasuredJetCycle& m = *c.measured;
+  const control::JetLoopPrediction p = control::predict_jet_loop(c.request);
+  char line[256];
+  std::cout << "\nsimulated, t in [" << m.t_from_s << ", " << m.t_to_s << "] s (the second half of the run):\n";
+  std::snprintf(line, sizeof line, "  pulses +M %d, -M %d\n  period (every second switch-on) %.9g s, spread %.3g s\n", m.pulses_positive,
+                m.pulses_negative, m.period_s, m.period_spread_s);
+  std::cout << line;
+  std::snprintf(line, sizeof line, "  coast rates at the switch-ons: %.6g rad/s (to the left line), %.6g rad/s (to the right)\n",
+                m.rate_left_rad_s, m.rate_right_rad_s);
+  std::cout << line;
+  std::snprintf(line, sizeof line, "  mean fuel rate %.9g kg/s\n", m.mean_fuel_rate_kg_s);
+  std::cout << line;
+  if (p.one_sided_finite && p.one_sided_finite->exists) {
+    std::snprintf(line, sizeof line, "  predicted (finite pulse, one-sided): period %.9g s, fuel %.9g kg/s: period off by %.2e relative\n",
+                  p.one_sided_finite->period_s, p.one_sided_finite->mean_fuel_rate_kg_s,
+                  (m.period_s - p.one_sided_finite->period_s) / p.one_sided_finite->period_s);
+    std::cout << line;
+  } else if (p.two_sided_finite_given && p.two_sided_finite_given->exists) {
+    std::snprintf(line, sizeof line,
+                  "  predicted (finite pulse, two-sided at the measured coast rate): period %.9g s, fuel %.9g kg/s: period off by %.2e "
+                  "relative (the book's impulsive formula: %.9g s)\n",
+                  p.two_sided_finite_given->period_s, p.two_sided_finite_given->mean_fuel_rate_kg_s,
+                  (m.period_s - p.two_sided_finite_given->period_s) / p.two_sided_finite_given->period_s,
+                  p.two_sided_finite_given->impulsive_period_s);
+    std::cout << line;
+  }
+  if (!a.json_file.empty()) {
+    // the measured cycle joins the prediction's JSON
+    nlohmann::json j;
+    {
+      std::ifstream in(a.json_file);
+      in >> j;
+    }
+    j["simulated"] = {{"t_from_s", m.t_from_s}, {"t_to_s", m.t_to_s}, {"pulses_positive", m.pulses_positive},
+                      {"pulses_negative", m.pulses_negative}, {"period_s", m.period_s}, {"period_spread_s", m.period_spread_s},
+                      {"rate_left_rad_s", m.rate_left_rad_s}, {"rate_right_rad_s", m.rate_right_rad_s},
+                      {"mean_fuel_rate_kg_s", m.mean_fuel_rate_kg_s}};
+    std::ofstream out(a.json_file);
+    out.precision(17);
+    out << j.dump(2) << "\n";
+  }
+  return 0;
+}
+}  // namespace
+
 void add_phase_plane_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<PhasePlaneArgs>();
   CLI::App* cmd = app.add_subcommand(
       "phase-plane", "Predicted relay-jet limit cycles and jet slews on the phase plane (book ch. 3; SI units)");
   const auto pos = CLI::PositiveNumber;
-  cmd->add_option("--inertia", a->inertia, "Moment of inertia J about the axis [kg m^2]")->required()->check(finite_number())->check(pos);
-  cmd->add_option("--thrust", a->thrust, "Thrust P of one thruster [N]")->required()->check(finite_number())->check(pos);
+  cmd->add_option("--inertia", a->inertia, "Moment of inertia J about the axis [kg m^2]")->check(finite_number())->check(pos);
+  cmd->add_option("--thrust", a->thrust, "Thrust P of one thruster [N]")->check(finite_number())->check(pos);
   cmd->add_option("--arm", a->arm, "Arm L, M = P L (a pure-couple pair: the distance between its thrusters) [m]")
-      ->required()
       ->check(finite_number())
       ->check(pos);
   cmd->add_option("--isp", a->isp, "Specific impulse q [s] (w = g q, g from --gravity)")->check(finite_number())->check(pos);
@@ -253,7 +323,7 @@ void add_phase_plane_command(CLI::App& app, Action& action) {
       ->check(pos);
   cmd->add_option("--gravity", a->gravity, "g of --isp: standard (9.80665 m/s^2, default) or book (9.8 m/s^2)")
       ->check(CLI::IsMember({"standard", "book"}));
-  cmd->add_option("--min-on", a->min_on, "Minimum on-time Delta t of a pulse [s]")->required()->check(finite_number())->check(pos);
+  cmd->add_option("--min-on", a->min_on, "Minimum on-time Delta t of a pulse [s]")->check(finite_number())->check(pos);
   cmd->add_option("--phi0", a->phi0, "Dead-zone half width phi0 = sigma/k1 [rad] (k1 = 1; --k2 is then tau)")
       ->check(finite_number())
       ->check(pos);
@@ -283,7 +353,16 @@ void add_phase_plane_command(CLI::App& app, Action& action) {
   cmd->add_option("--slew-time", a->slew_time, "Slew duration t_n >= t_min [s]")->check(finite_number())->check(pos);
   cmd->add_option("--coast-rate", a->coast_rate, "Slew coast rate omega_n [rad/s]")->check(finite_number())->check(pos);
   cmd->add_option("--json", a->json_file, "Also write the numbers as JSON to FILE");
+  cmd->add_option("scenario", a->scenario,
+                  "A spacecraft scenario: the relay and the thrusters its state fires give the request; the run's settled cycle is "
+                  "printed beside the prediction (the options above are then not used)");
+  cmd->add_option("--relay", a->relay, "With SCENARIO: the relay to check (default: the only one)");
+  cmd->add_flag("--no-run", a->no_run, "With SCENARIO: the prediction only, without running it");
   cmd->callback([a, &action] {
+    if (!a->scenario.empty()) {
+      action = [a] { return check_scenario(*a); };
+      return;
+    }
     const control::JetLoopRequest q = request_of(*a);  // cross-option checks: CLI::ValidationError, exit 2
     action = [a, q] { return print_phase_plane_prediction(q, a->json_file); };
   });

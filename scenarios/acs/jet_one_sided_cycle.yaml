@@ -3,6 +3,7 @@
 # J dphi'^2 / (4 phi0) = 2.5e-3 N m. The thrusters fire on one switching line only (jet_n, against
 # the disturbance); period T = 2 dphi' / eps_B = 20 s with eps_B = M_B / J = 1e-5 rad/s^2, mean fuel
 # U_m eps_B = M_B / (g I L) = 1.0204e-5 kg/s whatever phi0 and the start, duty M_B / M = 1 %.
+#   kosmodyn phase-plane scenarios/acs/jet_one_sided_cycle.yaml   (the prediction beside the run)
 name: jet_one_sided_cycle
 description: Jet relay channel about x under a constant disturbance, the one-sided limit cycle (book §3.4)
 kind: spacecraft

@@ -3,10 +3,13 @@
 # tau = 1 s, minimum pulse dt = 0.1 s, driving one thruster per torque sign at the arm L = 1 m
 # (the book's setup, seed line 2909): P = 1 N, M = P L = 1 N m, J = 1000 kg m^2, so one pulse
 # changes the rate by dphi' = M dt / J = 1e-4 rad/s. From a 0.5 deg offset the motion damps,
-# slides, and settles into the two-sided single-pulse limit cycle between +-phi0: the symmetric
-# cycle's period is 8 phi0 / dphi' = 80 s and its mean fuel rate m_max = U_m dphi'^2 / (4 phi0)
-# with U_m = J / (g I L) = 1.0204 kg s (I = 100 s, the book's g = 9.8): 2.55e-6 kg/s
-# (kosmodyn phase-plane scenarios/acs/jet_two_sided_cycle.yaml prints the prediction beside the run).
+# slides, and settles into a two-sided single-pulse limit cycle between the switching lines. The
+# book's impulsive formulas give 8 phi0 / dphi' = 80 s for the symmetric cycle and U_m dphi'^2 /
+# (4 phi0) = 2.55e-6 kg/s (U_m = J / (g I L) = 1.0204 kg s, I = 100 s, g = 9.8); with the finite
+# pulse and the tilted lines (docs/phase_plane.md) the symmetric cycle lasts 76.2 s, and the run
+# settles on an asymmetric one (coast rates 5.72e-5 and 4.28e-5 rad/s) of 77.815 s and
+# 2.6226e-6 kg/s, which the finite-pulse formula at that coast rate predicts to 4e-8:
+#   kosmodyn phase-plane scenarios/acs/jet_two_sided_cycle.yaml
 name: jet_two_sided_cycle
 description: Jet relay channel about x settling into the two-sided single-pulse limit cycle (book §3.3)
 kind: spacecraft

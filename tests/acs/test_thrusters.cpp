@@ -409,3 +409,54 @@ TEST(JetRelay, BelowTheOnsetThresholdTheCycleStaysTwoSided) {
 
 }  // namespace
 }  // namespace kosmodyn
+
+#include "kosmodyn/scenario/jet_loop_check.hpp"
+
+namespace kosmodyn {
+namespace {
+
+TEST(JetRelay, TwoSidedCycleMatchesTheFinitePulsePhasePlanePrediction) {
+  // scenarios/acs/jet_two_sided_cycle.yaml settles on an asymmetric two-sided cycle. The finite-
+  // pulse closed form (control/phase_plane.hpp; derived in docs/phase_plane.md and checked there
+  // against an exact piecewise integration) gives, for the measured coast rate a, the other coast
+  // rate b = dphi' - a, the period and the fuel rate; the book's impulsive period is 5 % off.
+  // Tolerance 1e-6: the relay reads the angle as 2 q_x (not phi), which the closed form does not
+  // (about 1e-7 of the period here), and the switchings are located to 1e-10 s.
+  scenario::LoadedScenario s = scenario::load_scenario_text(scenario_text("jet_two_sided_cycle.yaml"), "jet_two_sided_cycle.yaml",
+                                                            scenario::builtin_registry());
+  const scenario::JetLoopCheck c = scenario::check_jet_loop(s, "", true);
+  ASSERT_TRUE(c.measured.has_value());
+  const scenario::MeasuredJetCycle& m = *c.measured;
+  const control::JetLoopPrediction p = control::predict_jet_loop(c.request);
+  ASSERT_TRUE(p.two_sided_finite_given.has_value());
+  const control::FinitePulseCycle& f = *p.two_sided_finite_given;
+  ASSERT_TRUE(f.exists) << f.why_not;
+  EXPECT_NEAR(m.rate_left_rad_s + m.rate_right_rad_s, p.rate_step_rad_s, 1e-6 * p.rate_step_rad_s);
+  EXPECT_NEAR(m.rate_right_rad_s, f.rate_right_rad_s, 1e-6 * p.rate_step_rad_s);
+  EXPECT_NEAR(m.period_s, f.period_s, 1e-6 * f.period_s);
+  EXPECT_NEAR(m.mean_fuel_rate_kg_s, f.mean_fuel_rate_kg_s, 1e-6 * f.mean_fuel_rate_kg_s);
+  EXPECT_GT(std::abs(f.impulsive_period_s - m.period_s), 0.04 * m.period_s);  // the book's impulsive estimate
+  EXPECT_EQ(m.pulses_positive + m.pulses_negative, 51);
+  std::printf("[measured] two-sided cycle %.9f s (predicted %.9f s, impulsive %.4f s), fuel %.6e kg/s\n", m.period_s, f.period_s,
+              f.impulsive_period_s, m.mean_fuel_rate_kg_s);
+}
+
+TEST(JetRelay, ThePhasePlaneCheckNamesWhatAScenarioLacks) {
+  auto refused = [](const std::string& text, const std::string& what) {
+    scenario::LoadedScenario s = scenario::load_scenario_text(text, "t.yaml", scenario::builtin_registry());
+    try {
+      scenario::check_jet_loop(s, "", false);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  std::string text = scenario_text("jet_two_sided_cycle.yaml");
+  refused(scenario_text("jet_slew.yaml"), "no relay");
+  std::string one_side = text;
+  one_side.replace(one_side.find("fire_when: negative"), 19, "fire_when: positive");
+  refused(one_side, "fires no thruster for -1");
+}
+
+}  // namespace
+}  // namespace kosmodyn
