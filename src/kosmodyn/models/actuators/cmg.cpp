@@ -1,0 +1,161 @@
+#include "kosmodyn/models/actuators/cmg.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace kosmodyn::models::actuators {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void fail(const char* function, const std::string& what) {
+  throw std::invalid_argument(std::string("models::actuators::") + function + ": " + what);
+}
+void require_positive(const char* function, const char* name, double v) {
+  if (!std::isfinite(v) || !(v > 0.0)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << name << " must be finite and > 0, got " << v;
+    fail(function, os.str());
+  }
+}
+void require_unit(const char* function, const char* name, const Vec3& v) {
+  if (!v.allFinite() || std::abs(v.norm() - 1.0) > 1e-9) {
+    std::ostringstream os;
+    os.precision(17);
+    os << name << " must be a finite unit vector, got norm " << v.norm();
+    fail(function, os.str());
+  }
+}
+void require_perpendicular(const char* function, const char* a, const char* b, const Vec3& u, const Vec3& v) {
+  if (std::abs(u.dot(v)) > 1e-9) {
+    std::ostringstream os;
+    os.precision(17);
+    os << a << " must be perpendicular to " << b << ", got dot product " << u.dot(v);
+    fail(function, os.str());
+  }
+}
+// Rodrigues rotation of v about the unit axis a by angle t.
+Vec3 rotate(const Vec3& a, double t, const Vec3& v) {
+  const double c = std::cos(t), s = std::sin(t);
+  return c * v + s * a.cross(v) + (1.0 - c) * a.dot(v) * a;
+}
+
+}  // namespace
+
+void validate(const CmgParams& p) {
+  require_positive("validate(CmgParams)", "momentum_Nms", p.momentum_Nms);
+  require_positive("validate(CmgParams)", "gimbal_rate_limit_rad_s", p.gimbal_rate_limit_rad_s);
+  require_unit("validate(CmgParams)", "gimbal_axis_B", p.gimbal_axis_B);
+  require_unit("validate(CmgParams)", "spin_ref_B", p.spin_ref_B);
+  require_perpendicular("validate(CmgParams)", "spin_ref_B", "gimbal_axis_B", p.spin_ref_B, p.gimbal_axis_B);
+  if (!std::isfinite(p.gimbal_inertia_kgm2) || p.gimbal_inertia_kgm2 < 0.0)
+    fail("validate(CmgParams)", "gimbal_inertia_kgm2 must be finite and >= 0");
+  if (!std::isfinite(p.rotor_speed_rad_s) || p.rotor_speed_rad_s < 0.0)
+    fail("validate(CmgParams)", "rotor_speed_rad_s must be finite and >= 0");
+}
+
+Vec3 cmg_spin_direction_B(const CmgParams& p, double beta) {
+  return std::cos(beta) * p.spin_ref_B + std::sin(beta) * p.gimbal_axis_B.cross(p.spin_ref_B);
+}
+Vec3 cmg_momentum_B(const CmgParams& p, double beta) { return p.momentum_Nms * cmg_spin_direction_B(p, beta); }
+Vec3 cmg_spin_direction_derivative_B(const CmgParams& p, double beta) {
+  return p.gimbal_axis_B.cross(cmg_spin_direction_B(p, beta));
+}
+Vec3 cmg_torque_direction_B(const CmgParams& p, double beta) { return -cmg_spin_direction_derivative_B(p, beta); }
+
+double cmg_limit_gimbal_rate(const CmgParams& p, double rate) {
+  if (std::isnan(rate)) fail("cmg_limit_gimbal_rate", "rate_cmd_rad_s must not be NaN");
+  return std::clamp(rate, -p.gimbal_rate_limit_rad_s, p.gimbal_rate_limit_rad_s);
+}
+
+Vec3 cmg_body_torque_B(const CmgParams& p, double beta, double rate, const Vec3& w_B) {
+  const Vec3 G = cmg_momentum_B(p, beta);
+  // M = -lambda x G - omega x G, lambda = rate h (book §5.2).
+  return -(rate * p.gimbal_axis_B).cross(G) - w_B.cross(G);
+}
+
+double cmg_gimbal_load_torque_Nm(const CmgParams& p, double beta, const Vec3& w_B) {
+  return p.gimbal_axis_B.dot(-w_B.cross(cmg_momentum_B(p, beta)));
+}
+
+double cmg_max_torque_Nm(const CmgParams& p) { return p.momentum_Nms * p.gimbal_rate_limit_rad_s; }
+
+double cmg_rotor_inertia_kgm2(const CmgParams& p) {
+  if (!(p.rotor_speed_rad_s > 0.0)) fail("cmg_rotor_inertia_kgm2", "rotor_speed_rad_s must be > 0 (not given)");
+  return p.momentum_Nms / p.rotor_speed_rad_s;
+}
+
+CmgParams gyrodyne_preset() {
+  CmgParams p;
+  p.momentum_Nms = 1000.0;                       // book §1.12: G = 1000 N m s
+  p.gimbal_rate_limit_rad_s = 12.0 * kPi / 180;  // book §1.12: 12 deg/s
+  p.rotor_speed_rad_s = 10000.0 * 2.0 * kPi / 60.0;  // book §1.12: 10 000 rpm
+  p.rated_torque_Nm = 200.0;                     // book §1.12: "200 N m" (G lambda* = 209.4)
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void validate(const DgcmgParams& p) {
+  require_positive("validate(DgcmgParams)", "momentum_Nms", p.momentum_Nms);
+  require_positive("validate(DgcmgParams)", "gimbal_rate_limit_rad_s", p.gimbal_rate_limit_rad_s);
+  require_unit("validate(DgcmgParams)", "outer_axis_B", p.outer_axis_B);
+  require_unit("validate(DgcmgParams)", "inner_axis0_B", p.inner_axis0_B);
+  require_unit("validate(DgcmgParams)", "spin_ref_B", p.spin_ref_B);
+  require_perpendicular("validate(DgcmgParams)", "inner_axis0_B", "outer_axis_B", p.inner_axis0_B, p.outer_axis_B);
+  require_perpendicular("validate(DgcmgParams)", "spin_ref_B", "outer_axis_B", p.spin_ref_B, p.outer_axis_B);
+  require_perpendicular("validate(DgcmgParams)", "spin_ref_B", "inner_axis0_B", p.spin_ref_B, p.inner_axis0_B);
+}
+
+Vec3 dgcmg_inner_axis_B(const DgcmgParams& p, double outer) { return rotate(p.outer_axis_B, outer, p.inner_axis0_B); }
+
+Vec3 dgcmg_spin_direction_B(const DgcmgParams& p, double outer, double inner) {
+  return rotate(p.outer_axis_B, outer, rotate(p.inner_axis0_B, inner, p.spin_ref_B));
+}
+
+Vec3 dgcmg_body_torque_B(const DgcmgParams& p, double outer, double inner, double outer_rate, double inner_rate,
+                         const Vec3& w_B) {
+  const Vec3 g = dgcmg_spin_direction_B(p, outer, inner);
+  const Vec3 ai = dgcmg_inner_axis_B(p, outer);
+  const Vec3 gdot = outer_rate * p.outer_axis_B.cross(g) + inner_rate * ai.cross(g);
+  return -p.momentum_Nms * gdot - w_B.cross(p.momentum_Nms * g);
+}
+
+double dgcmg_lock_measure(const DgcmgParams& p, double outer, double inner) {
+  const Vec3 g = dgcmg_spin_direction_B(p, outer, inner);
+  return p.outer_axis_B.cross(g).cross(dgcmg_inner_axis_B(p, outer).cross(g)).norm();
+}
+
+Eigen::Vector2d dgcmg_steering_rates(const DgcmgParams& p, double outer, double inner, const Vec3& u_B,
+                                     const Vec3& w_B) {
+  if (!u_B.allFinite() || !w_B.allFinite()) fail("dgcmg_steering_rates", "u_B and w_B must be finite");
+  const Vec3 g = dgcmg_spin_direction_B(p, outer, inner);
+  Eigen::Matrix<double, 3, 2> C;
+  C.col(0) = p.outer_axis_B.cross(g);
+  C.col(1) = dgcmg_inner_axis_B(p, outer).cross(g);
+  // Required dg/dt from -G dg/dt - omega x G g = u.
+  const Vec3 gdot = -(u_B + w_B.cross(p.momentum_Nms * g)) / p.momentum_Nms;
+  const Eigen::Matrix2d N = C.transpose() * C;
+  if (std::abs(N.determinant()) < 1e-14) fail("dgcmg_steering_rates", "the gimbals are locked (a_o parallel to g)");
+  return N.ldlt().solve(C.transpose() * gdot);
+}
+
+DgcmgParams skylab_dgcmg_preset() {
+  DgcmgParams p;
+  p.momentum_Nms = 2500.0;  // book §1.12: Skylab, three 3-DOF CMGs of 2500 N m s
+  return p;
+}
+
+RotorSuspensionFrequencies rotor_suspension_frequencies(double n) {
+  if (!std::isfinite(n) || !(n >= 0.0)) fail("rotor_suspension_frequencies", "n must be finite and >= 0");
+  const double r = std::sqrt(n * n + 4.0);  // n (1 + 4/n^2)^(1/2), finite at n = 0
+  return {0.5 * (r - n), 0.5 * (r + n)};
+}
+
+}  // namespace kosmodyn::models::actuators
