@@ -159,6 +159,27 @@ TEST(ThreeParallelSteering, RegulatesToTheSymmetricConfigurationAtConstantMoment
   EXPECT_NEAR(std::remainder(beta[2] - beta[1], 2 * kPi), std::remainder(beta[1] - beta[0], 2 * kPi), 1e-8);
 }
 
+TEST(ThreeParallelSteering, BooksClockwiseNumberingNeedsTheFlippedSignA5) {
+  // digest A5 warning [derived]: with the book's ordering beta1 > beta2 > beta3 the printed sign drives
+  // away from symmetry; GroupNumbering::Clockwise (tau (l_{k-1} + l_{k+1}) = -f_k) regulates it.
+  auto run = [](GroupNumbering num, double T) {
+    CmgVector beta = vec({0.6, 0.1, -0.9});
+    auto law = [&](double, const CmgVector& b) {
+      return three_parallel_symmetric_steering({b[0], b[1], b[2]}, 0.0, 0.0, 1.0, num).steering.rates_rad_s;
+    };
+    double t = 0;
+    while (t < T - 1e-12) rk4(beta, t, 1e-2, law);
+    return three_parallel_symmetric_steering({beta[0], beta[1], beta[2]}, 0, 0, 1.0, num);
+  };
+  const auto r0 = run(GroupNumbering::Clockwise, 0.0);
+  ASSERT_EQ(r0.middle, 1);
+  const auto good = run(GroupNumbering::Clockwise, 30.0);
+  EXPECT_EQ(good.middle, 1);
+  EXPECT_LT(std::abs(good.f[1]), 1e-8);
+  const auto bad = run(GroupNumbering::CounterClockwise, 0.5);
+  EXPECT_GT(std::abs(bad.f[1]), std::abs(r0.f[1]));  // the printed sign first drives away
+}
+
 TEST(ThreeParallelSteering, OutAndBackAlongMinusG1RotatesByPiOver3V5) {
   // digest A5 / V5 [book]: moving H along -g1 to the boundary and back leaves the configuration rotated
   // by pi/3, with no singular state on the way (the pseudo-inverse goes singular at |g| = 1).
