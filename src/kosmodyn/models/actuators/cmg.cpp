@@ -158,4 +158,85 @@ RotorSuspensionFrequencies rotor_suspension_frequencies(double n) {
   return {0.5 * (r - n), 0.5 * (r + n)};
 }
 
+// ---------------------------------------------------------------------------------------------
+
+Eigen::Vector4d rotor_suspension_derivative(const Eigen::Vector4d& x, double rho1, double nu) {
+  require_positive("rotor_suspension_derivative", "rho1_rad_s", rho1);
+  if (!std::isfinite(nu) || nu < 0) fail("rotor_suspension_derivative", "nu_rad_s must be finite and >= 0");
+  Eigen::Vector4d d;
+  d << x[1], -rho1 * rho1 * x[0] - nu * x[3], x[3], -rho1 * rho1 * x[2] + nu * x[1];
+  return d;
+}
+
+EmBearingRates em_bearing_rates(const EmBearingParams& p, const Eigen::Vector4d& x, double beta_rate, double lambda) {
+  require_positive("em_bearing_rates", "g_rad_s", p.g_rad_s);
+  if (!std::isfinite(p.T_s) || p.T_s < 0) fail("em_bearing_rates", "T_s must be finite and >= 0");
+  if (!std::isfinite(p.T0_s) || p.T0_s < 0) fail("em_bearing_rates", "T0_s must be finite and >= 0");
+  const double g = p.g_rad_s, T = p.T_s;
+  const double i1 = p.T0_s > 0 ? x[2] / p.T0_s : 0.0, i2 = p.T0_s > 0 ? x[3] / p.T0_s : 0.0;
+  // a1' - g (a2 + i2 + T a2') = u,  a2' + g (a1 + i1 + T a1') = 0,  u = lambda - beta'.
+  const double u = lambda - beta_rate;
+  const double r1 = u + g * (x[1] + i2), r2 = -g * (x[0] + i1);
+  // [1, -gT; gT, 1] [a1'; a2'] = [r1; r2]
+  const double det = 1.0 + g * g * T * T;
+  const double a1d = (r1 + g * T * r2) / det, a2d = (r2 - g * T * r1) / det;
+  EmBearingRates out;
+  out.derivative << a1d, a2d, x[0], x[1];
+  out.W_alpha1 = x[0] + i1 + T * a1d;
+  out.W_alpha2 = x[1] + i2 + T * a2d;
+  return out;
+}
+
+double drive_linear_zone(const GimbalDriveParams& p) {
+  require_positive("drive_linear_zone", "k", p.k);
+  require_positive("drive_linear_zone", "z_max", p.z_max);
+  return std::sqrt(p.z_max / p.k);
+}
+
+double drive_acceleration_law(const GimbalDriveParams& p, double x2) {
+  const double xs = drive_linear_zone(p);
+  if (std::abs(x2) <= xs) return p.k * std::abs(x2) * x2;
+  return x2 > 0 ? p.z_max : -p.z_max;
+}
+
+double drive_backlash_torque(const GimbalDriveParams& p, double d) {
+  if (std::abs(d) <= p.backlash_rad) return 0.0;
+  return p.rho_rad_s * p.rho_rad_s * (d - (d > 0 ? p.backlash_rad : -p.backlash_rad));
+}
+
+namespace {
+// Coulomb friction with sticking: acceleration = drive - d sign(v); at v = 0 it holds while |drive| <= d.
+double with_dry_friction(double v, double drive, double d) {
+  if (v > 0) return drive - d;
+  if (v < 0) return drive + d;
+  if (std::abs(drive) <= d) return 0.0;
+  return drive - (drive > 0 ? d : -d);
+}
+}  // namespace
+
+Eigen::Matrix<double, 5, 1> gimbal_drive_derivative(const GimbalDriveParams& p, const Eigen::Matrix<double, 5, 1>& x,
+                                                    double lambda, double reaction) {
+  require_positive("gimbal_drive_derivative", "T2_s", p.T2_s);
+  if (!x.allFinite() || !std::isfinite(lambda) || !std::isfinite(reaction))
+    fail("gimbal_drive_derivative", "state, rate command and reaction must be finite");
+  const double w = x[0], gamma = x[1], gammad = x[2], beta = x[3], betad = x[4];
+  const double x1 = lambda - gammad;
+  const double x2 = w + (p.T3_s / p.T2_s) * x1;
+  const double z = drive_acceleration_law(p, x2);
+  const double eps = drive_backlash_torque(p, gamma - beta);
+  Eigen::Matrix<double, 5, 1> d;
+  d << (x1 - x2) / p.T2_s, gammad, with_dry_friction(gammad, z - p.h * eps, p.d1), betad,
+      with_dry_friction(betad, eps + reaction, p.d2);
+  return d;
+}
+
+double cmg_freewheel_gimbal_acceleration(const CmgParams& p, double beta, double beta_rate, const Vec3& w_B,
+                                         const Vec3& w_dot_B, double brake_coeff, double brake_activation) {
+  if (!(p.gimbal_inertia_kgm2 > 0.0)) fail("cmg_freewheel_gimbal_acceleration", "gimbal_inertia_kgm2 must be > 0");
+  if (!std::isfinite(brake_coeff) || brake_coeff < 0) fail("cmg_freewheel_gimbal_acceleration", "brake_coeff must be >= 0");
+  double brake = 0.0;
+  if (std::abs(beta_rate) > brake_activation) brake = brake_coeff * beta_rate * std::abs(beta_rate);
+  return (cmg_gimbal_load_torque_Nm(p, beta, w_B) - brake) / p.gimbal_inertia_kgm2 - p.gimbal_axis_B.dot(w_dot_B);
+}
+
 }  // namespace kosmodyn::models::actuators

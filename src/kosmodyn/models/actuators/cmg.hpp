@@ -112,4 +112,67 @@ struct RotorSuspensionFrequencies {
 };
 RotorSuspensionFrequencies rotor_suspension_frequencies(double n);
 
+// ---------------------------------------------------------------------------------------------
+// Higher-fidelity gyrodyne pieces (optional; book §5.4, digest §1.5–§1.7, G17–G19, G27). Each is a
+// right-hand side for states the assembly owns; nothing here integrates.
+
+/// Rotor in an elastic suspension, structural form (book §5.4.2, Fig. 5.18):
+///   alpha1'' = -rho1^2 alpha1 - nu alpha2',   alpha2'' = -rho1^2 alpha2 + nu alpha1',
+/// rho1 = (C1/I3)^(1/2), nu = G/I3. State (alpha1, alpha1', alpha2, alpha2'); returns its derivative.
+Eigen::Vector4d rotor_suspension_derivative(const Eigen::Vector4d& state, double rho1_rad_s, double nu_rad_s);
+
+/// Rotor on electromagnetic bearings, precession-only model (5.2) corrected (digest §6 item 6), with
+/// a PD (W = 1 + T s) or PID (W = 1 + 1/(T0 s) + T s) bearing regulator and the G lambda feedforward:
+///   alpha1' - g W alpha2 = -beta' + lambda,   alpha2' + g W alpha1 = 0,   g = C/G,
+/// delivered torque about the sensitivity axis M2 = C W alpha2 + G lambda (= G (beta' + alpha1')).
+/// State (alpha1, alpha2, i1, i2), i_k = integral of alpha_k (used only when T0 > 0).
+struct EmBearingParams {
+  double g_rad_s = 10.0;  ///< C/G, precession oscillation frequency (book §5.5.2: 10 1/s)
+  double T_s = 0.0;       ///< derivative time constant of W
+  double T0_s = 0.0;      ///< integral time constant (0: PD)
+};
+struct EmBearingRates {
+  Eigen::Vector4d derivative;  ///< (alpha1', alpha2', i1', i2')
+  double W_alpha1 = 0, W_alpha2 = 0;  ///< W(s) applied to alpha1, alpha2 (for M1 = C W alpha1, M2)
+};
+EmBearingRates em_bearing_rates(const EmBearingParams& p, const Eigen::Vector4d& state, double gimbal_rate_rad_s,
+                                double rate_cmd_rad_s);
+
+/// Gimbal (precession) drive (book §5.4.4, Figs. 5.23–5.24; digest §1.7, G19), all angles at the
+/// gearbox output:
+///   x1 = lambda - gamma',  T2 x2' + x2 = T3 x1' + x1 (lead/lag; state w = x2 - (T3/T2) x1, w' = (x1 - x2)/T2),
+///   z = k |x2| x2 for |x2| <= x*, z* sign x2 beyond (z* = k x*^2; "[kx2] x2" in the OCR, §6 item 7),
+///   gamma'' = z - d1 sign gamma' - h eps,   eps = 0 for |delta| <= chi, rho^2 (delta - chi sign delta) beyond,
+///   delta = gamma - beta,   beta'' = eps + reaction - d2 sign beta'   (reaction = rho1^2 W alpha1).
+/// Dry friction sticks: at zero speed it cancels the driving term up to d1 (d2).
+struct GimbalDriveParams {
+  double T2_s = 0.5;           ///< corrector denominator (book §5.5.2: 0.5 s)
+  double T3_s = 0.5;           ///< corrector numerator (not given in the book; T3 = T2 makes it unity)
+  double k = 1e6;              ///< quadratic-law gain (book: 10^6)
+  double z_max = 5.0;          ///< z* [1/s^2] (book: 5)
+  double d1 = 0.07;            ///< motor dry friction [1/s^2] (book: 0.07)
+  double h = 0.045;            ///< dynamic-load coefficient (book: 0.045)
+  double d2 = 0.4;             ///< gimbal-axis dry friction [1/s^2] (book: 0.4)
+  double rho_rad_s = 100.0;    ///< gear frequency (book: 100 1/s)
+  double backlash_rad = 0.0012;  ///< chi, half-width (book: 0.0012 rad)
+};
+/// The linear zone of the amplifier x* = (z*/k)^(1/2) (digest §1.7: 2.236e-3 for the book's values).
+double drive_linear_zone(const GimbalDriveParams& p);
+/// The quadratic acceleration law z(x2).
+double drive_acceleration_law(const GimbalDriveParams& p, double x2);
+/// The backlash spring eps(delta).
+double drive_backlash_torque(const GimbalDriveParams& p, double delta_rad);
+/// State (w, gamma, gamma', beta, beta'); returns its derivative for the rate command lambda and the
+/// rotor reaction term rho1^2 W alpha1 (0 for a rigid rotor).
+Eigen::Matrix<double, 5, 1> gimbal_drive_derivative(const GimbalDriveParams& p, const Eigen::Matrix<double, 5, 1>& state,
+                                                    double rate_cmd_rad_s, double reaction = 0.0);
+
+/// Power-off free-wheeling gimbal (book §5.2, digest G27): with no drive torque the gimbal obeys
+///   I_g (beta'' + h . omega') = h . (-omega x G g) - brake,
+/// brake = c beta' |beta'| above the activation rate (the centrifugal brake on the gearbox input shaft).
+/// Returns beta''. Throws when gimbal_inertia_kgm2 is 0.
+double cmg_freewheel_gimbal_acceleration(const CmgParams& p, double beta_rad, double beta_rate_rad_s, const Vec3& w_B,
+                                         const Vec3& w_dot_B = Vec3::Zero(), double brake_coeff = 0.0,
+                                         double brake_activation_rad_s = 0.0);
+
 }  // namespace kosmodyn::models::actuators
