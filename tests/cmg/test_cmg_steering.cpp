@@ -10,6 +10,7 @@
 #include <random>
 
 #include "kosmodyn/control/cmg_cluster.hpp"
+#include "kosmodyn/control/cmg_envelope.hpp"
 #include "kosmodyn/control/cmg_steering.hpp"
 
 namespace {
@@ -527,6 +528,43 @@ TEST(GeneralSteering, SrInverseStaysBoundedThroughASingularityWhereThePseudoInve
   EXPECT_GT(rs1.determinant, 0.5);
   EXPECT_LT((A1 * rs1.rates_rad_s - m).norm(), 0.01 * std::exp(-10 * rs1.determinant) * 10 * m.norm() + 1e-15);
   EXPECT_THROW(sr_inverse_steering(A1, m, SrInverseParams{0.01, 10, 0.6}, 0.0), std::invalid_argument);
+}
+
+TEST(GeneralSteering, PyramidSlewAlongXThePseudoInverseStopsAtAnInternalSingularityTheSrInversePasses) {
+  // The 54.74 deg pyramid from beta = 0 (H = 0), commanded dg/dt = 0.1 x (1/s) for 25 s: the momentum
+  // along x can reach h_S(x) = 4 sqrt(2/3) = 3.266. The pseudo-inverse runs into an internal singular
+  // state inside the envelope (det(A A^T) -> 0, classified Internal); the SR inverse with dither (default
+  // parameters) passes it, follows the command within 1 % of one CMG's momentum, and keeps every gimbal
+  // rate below the gyrodyne's 12 deg/s.
+  const CmgCluster c = pyramid_cluster(1.0, 10.0);
+  const Vec3 m = -0.1 * Vec3::UnitX();
+  {
+    CmgVector beta = CmgVector::Zero(4);
+    double t = 0, det = 1;
+    auto law = [&](double, const CmgVector& b) { return pseudo_inverse_steering(torque_jacobian(c, b), m).rates_rad_s; };
+    while (t < 25.0 && det > 1e-8) {
+      rk4(beta, t, 1e-3, law);
+      det = singularity_measures(torque_jacobian(c, beta)).gram_determinant;
+    }
+    EXPECT_LT(det, 1e-8);
+    const double gx = normalised_momentum(c, beta).x();
+    EXPECT_LT(gx, 0.9 * 4 * std::sqrt(2.0 / 3));  // well inside the envelope
+    EXPECT_EQ(classify_singularity(c, beta, 1e-3).kind, CmgSingularity::Internal);
+  }
+  {
+    CmgVector beta = CmgVector::Zero(4);
+    double t = 0, max_rate = 0, max_err = 0;
+    const SrInverseParams sr;
+    auto law = [&](double tt, const CmgVector& b) { return sr_inverse_steering(torque_jacobian(c, b), m, sr, tt).rates_rad_s; };
+    while (t < 25.0 - 1e-12) {
+      max_rate = std::max(max_rate, law(t, beta).cwiseAbs().maxCoeff());
+      rk4(beta, t, 1e-3, law);
+      max_err = std::max(max_err, (normalised_momentum(c, beta) - 0.1 * t * Vec3::UnitX()).norm());
+    }
+    EXPECT_GT(normalised_momentum(c, beta).x(), 2.4);
+    EXPECT_LT(max_err, 0.01);
+    EXPECT_LT(max_rate, 12.0 * kPi / 180);
+  }
 }
 
 TEST(GeneralSteering, PyramidSlewWithPseudoInverseFollowsTheCommandedMomentum) {
