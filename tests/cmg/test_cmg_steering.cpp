@@ -585,6 +585,51 @@ TEST(GeneralSteering, PyramidSlewWithPseudoInverseFollowsTheCommandedMomentum) {
   EXPECT_GT(singularity_measures(torque_jacobian(c, beta)).gram_determinant, 0.1);
 }
 
+TEST(GeneralSteering, VscmgSteeringRealisesTheTorqueAndUsesTheWheelsNearASingularity) {
+  // Variable-speed CMGs (Basilisk's weighted velocity steering): Q eta = u + omega x H exactly; away from
+  // gimbal singularities W_s = W_s0 exp(-mu delta) is small and the answer tends to the gimbal-only
+  // pseudo-inverse; at an internal gimbal singularity the wheel mode supplies the missing direction.
+  const CmgCluster c = pyramid_cluster(1.0, 0.2);
+  VscmgSteeringParams p;
+  p.spin_inertia_kgm2 = 0.1;
+  p.h_bar_Nms = 1000.0;
+  const CmgVector Om = CmgVector::Constant(4, 1e4);  // J_s Omega = 1000 N m s
+  const Vec3 u(30, -50, 20), w(1e-3, -2e-3, 5e-4);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  for (int k = 0; k < 50; ++k) {
+    const CmgVector beta = vec({U(rng), U(rng), U(rng), U(rng)});
+    const auto r = vscmg_velocity_steering(c, beta, Om, u, w, p);
+    ASSERT_FALSE(r.singular);
+    const Vec3 M = vscmg_body_torque_B(c, beta, Om, p.spin_inertia_kgm2, r.gimbal_rates_rad_s, r.wheel_accel_rad_s2, w);
+    EXPECT_LT((M - u).norm(), 1e-12 * u.norm() * (1 + r.gimbal_rates_rad_s.norm() + r.wheel_accel_rad_s2.norm()));
+  }
+  // beta = 0: delta = det(A A^T) (D = h A), W_s tiny: the gimbal rates are the pseudo-inverse ones.
+  const CmgVector b0 = CmgVector::Zero(4);
+  const auto r0 = vscmg_velocity_steering(c, b0, Om, u, Vec3::Zero(), p);
+  const auto A0 = torque_jacobian(c, b0);
+  EXPECT_NEAR(r0.delta, (A0 * A0.transpose()).determinant(), 1e-12);
+  const auto pi = pseudo_inverse_steering(A0, u / 1000.0);
+  EXPECT_LT(r0.wheel_weight, 1e-3);
+  EXPECT_LT((r0.gimbal_rates_rad_s - pi.rates_rad_s).norm(), 10 * r0.wheel_weight / p.gimbal_weight * pi.rates_rad_s.norm());
+  // An internal gimbal singularity (signs +, -, +, + about u = x): the torque along x is realised.
+  const int eps[4] = {1, -1, 1, 1};
+  CmgVector bs(4);
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 h = c.gimbal_axes_B.col(i), r = c.spin_refs_B.col(i);
+    const Vec3 g = eps[i] * (Vec3::UnitX() - h.x() * h).normalized();
+    bs[i] = std::atan2(g.dot(h.cross(r)), g.dot(r));
+  }
+  const Vec3 ux(40, 0, 0);
+  const auto rs = vscmg_velocity_steering(c, bs, Om, ux, Vec3::Zero(), p);
+  EXPECT_LT(rs.delta, 1e-20);
+  EXPECT_NEAR(rs.wheel_weight, p.wheel_weight0, 1e-12);
+  const Vec3 Ms = vscmg_body_torque_B(c, bs, Om, p.spin_inertia_kgm2, rs.gimbal_rates_rad_s, rs.wheel_accel_rad_s2, Vec3::Zero());
+  EXPECT_LT((Ms - ux).norm(), 1e-9 * ux.norm());
+  EXPECT_GT(rs.wheel_accel_rad_s2.norm(), 0.0);
+  EXPECT_TRUE(pseudo_inverse_steering(torque_jacobian(c, bs), ux / 1000.0).singular);
+}
+
 TEST(SingularityMeasures, ParallelGroupRadiiAndAreasV5) {
   // digest V5: singular radii n = 3: {1}; 4: {0, 2}; 5: {1, 3}; 6: {0, 2, 4}.
   EXPECT_EQ(parallel_group_singular_radii(3), (std::vector<double>{1}));

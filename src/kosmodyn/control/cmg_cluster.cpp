@@ -98,6 +98,22 @@ double scale_to_rate_limit(const CmgCluster& c, CmgVector& rates) {
   return k;
 }
 
+Vec3 vscmg_body_torque_B(const CmgCluster& c, const CmgVector& beta, const CmgVector& Om, double Js, const CmgVector& rates,
+                         const CmgVector& acc, const Vec3& w_B) {
+  const char* f = "vscmg_body_torque_B";
+  detail::require_positive(f, "spin_inertia_kgm2", Js);
+  if (Om.size() != c.size() || rates.size() != c.size() || acc.size() != c.size())
+    detail::fail(f, "wheel_speed/gimbal_rates/wheel_accel size", "the cluster size", static_cast<double>(Om.size()));
+  const CmgMatrix g = spin_directions(c, beta);
+  const CmgMatrix A = torque_jacobian(c, beta);
+  Vec3 M = Vec3::Zero(), H = Vec3::Zero();
+  for (int i = 0; i < c.size(); ++i) {
+    M += -Js * acc[i] * Vec3(g.col(i)) + Js * Om[i] * rates[i] * Vec3(A.col(i));
+    H += Js * Om[i] * Vec3(g.col(i));
+  }
+  return M - w_B.cross(H);
+}
+
 CmgCluster pair_cluster(double G, double lm) { return parallel_cluster(2, G, lm); }
 
 CmgCluster parallel_cluster(int n, double G, double lm) {

@@ -63,6 +63,14 @@ Vec3 required_fixed_base_torque(const CmgCluster& c, const CmgVector& beta_rad, 
 /// digest A5 item 6); returns the factor applied (1 when within the limit).
 double scale_to_rate_limit(const CmgCluster& c, CmgVector& rates_rad_s);
 
+/// Variable-speed CMGs (VSCMG, as Basilisk models them; not in the book): the rotor momentum of CMG i
+/// is J_s Omega_i g_i, so the body torque gains the wheel-mode term:
+///   M = -sum J_s Omega_i' g_i + sum J_s Omega_i beta_i' m_i - omega x H   [N m].
+/// (c.momentum_Nms is not used: the momenta come from J_s Omega_i.)
+Vec3 vscmg_body_torque_B(const CmgCluster& c, const CmgVector& beta_rad, const CmgVector& wheel_speed_rad_s,
+                         double spin_inertia_kgm2, const CmgVector& gimbal_rates_rad_s, const CmgVector& wheel_accel_rad_s2,
+                         const Vec3& w_B);
+
 // ---- presets (angles: the book's; G and lambda* are arguments) --------------------------------
 /// The pair (book §5.5.1, §5.8; book_ch1 §2.8): gimbals along +z, g_ref = +x, so
 /// g_i = (cos beta_i, sin beta_i, 0). The scissored pair of book_ch1 T3 starts at beta = (pi/2, -pi/2).

@@ -492,6 +492,46 @@ SteeringResult weighted_pseudo_inverse_steering(const CmgMatrix& A, const Vec3& 
   return r;
 }
 
+VscmgSteeringResult vscmg_velocity_steering(const CmgCluster& c, const CmgVector& beta, const CmgVector& Om, const Vec3& u_B,
+                                            const Vec3& w_B, const VscmgSteeringParams& p) {
+  const char* fn = "vscmg_velocity_steering";
+  require_finite3(fn, "u_B", u_B);
+  require_finite3(fn, "w_B", w_B);
+  detail::require_positive(fn, "spin_inertia_kgm2", p.spin_inertia_kgm2);
+  detail::require_positive(fn, "h_bar_Nms", p.h_bar_Nms);
+  if (!(p.wheel_weight0 >= 0) || !(p.gimbal_weight >= 0) || !(p.mu >= 0)) detail::fail(fn, "weights, mu", ">= 0", p.mu);
+  if (Om.size() != c.size() || !Om.allFinite()) detail::fail(fn, "wheel_speed_rad_s.size()", "the cluster size", static_cast<double>(Om.size()));
+  const int n = c.size();
+  const CmgMatrix g = spin_directions(c, beta), A = torque_jacobian(c, beta);
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 2 * kMaxCmgs> Q(3, 2 * n);
+  Vec3 H = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    Q.col(i) = -p.spin_inertia_kgm2 * Vec3(g.col(i));
+    Q.col(n + i) = p.spin_inertia_kgm2 * Om[i] * Vec3(A.col(i));
+    H += p.spin_inertia_kgm2 * Om[i] * Vec3(g.col(i));
+  }
+  const auto D = Q.rightCols(n);
+  VscmgSteeringResult r;
+  r.delta = (D * D.transpose()).determinant() / std::pow(p.h_bar_Nms, 6);
+  r.wheel_weight = p.wheel_weight0 * std::exp(-p.mu * r.delta);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kMaxCmgs, 1> w(2 * n);
+  w.head(n).setConstant(r.wheel_weight);
+  w.tail(n).setConstant(p.gimbal_weight);
+  const auto QW = Q * w.asDiagonal();
+  const Mat3 QWQt = QW * Q.transpose();
+  r.gimbal_rates_rad_s = CmgVector::Zero(n);
+  r.wheel_accel_rad_s2 = CmgVector::Zero(n);
+  if (!(std::abs(QWQt.determinant()) > 1e-300)) {
+    r.singular = true;
+    return r;
+  }
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kMaxCmgs, 1> eta =
+      QW.transpose() * QWQt.ldlt().solve(u_B + w_B.cross(H));
+  r.wheel_accel_rad_s2 = eta.head(n);
+  r.gimbal_rates_rad_s = eta.tail(n);
+  return r;
+}
+
 SingularityMeasures singularity_measures(const CmgMatrix& A) {
   SingularityMeasures s;
   const Mat3 AAt = A * A.transpose();

@@ -161,6 +161,30 @@ SteeringResult sr_inverse_steering(const CmgMatrix& A, const Vec3& m, const SrIn
 SteeringResult weighted_pseudo_inverse_steering(const CmgMatrix& A, const Vec3& m, const CmgVector& weights,
                                                 double det_min = 1e-14);
 
+/// VSCMG velocity steering (Schaub's weighted scheme, as Basilisk's vscmgVelocitySteering uses it):
+/// realise the body torque u with gimbal rates and wheel accelerations,
+///   Q eta = u + omega x H,   Q = [-J_s g_i (wheel modes) | J_s Omega_i m_i (gimbal modes)],
+///   eta = W Q^T (Q W Q^T)^-1 (u + omega x H),   W = diag(W_s (wheels), W_g (gimbals)),
+///   W_s = W_s0 exp(-mu delta),   delta = det(D D^T)/h_bar^6   (D = the gimbal-mode columns; the
+/// h_bar^6 makes delta dimensionless, a choice of this library).
+/// Away from gimbal singularities (delta large) the wheels are barely used; near one they take over.
+struct VscmgSteeringParams {
+  double spin_inertia_kgm2 = 0.1;  ///< J_s
+  double wheel_weight0 = 2.0;      ///< W_s0
+  double gimbal_weight = 1.0;      ///< W_g
+  double mu = 10.0;                ///< exponent scale of the dimensionless delta
+  double h_bar_Nms = 1.0;          ///< nominal rotor momentum for the normalisation
+};
+struct VscmgSteeringResult {
+  CmgVector gimbal_rates_rad_s;
+  CmgVector wheel_accel_rad_s2;
+  double delta = 0.0;       ///< det(D D^T)/h_bar^6
+  double wheel_weight = 0.0;  ///< W_s used
+  bool singular = false;    ///< Q W Q^T not invertible (rates zero)
+};
+VscmgSteeringResult vscmg_velocity_steering(const CmgCluster& c, const CmgVector& beta_rad, const CmgVector& wheel_speed_rad_s,
+                                            const Vec3& u_B, const Vec3& w_B, const VscmgSteeringParams& p);
+
 // ---- singularity and controllability measures (G12) ---------------------------------------------
 struct SingularityMeasures {
   double gram_determinant = 0.0;    ///< det(A A^T) (the book's F, §5.7.4)
