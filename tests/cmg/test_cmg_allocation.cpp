@@ -50,6 +50,7 @@ TEST(CmgAllocation, NoAllocationPerStep) {
     const auto p = control::pair_steering_cramer(beta[0], beta[1], 10.0, 5.0, 1e-3, 1000.0);
     const auto q = control::three_parallel_symmetric_steering({beta[0], beta[1], beta[2]}, 0.01, 0.02, 1.0);
     const auto g = control::parallel_group_steering(beta, 0.01, 0.02);
+    sink += control::parallel_group_equal_angle_steering(beta, 0.01, 0.02, 1.0).rates_rad_s.sum();
     sink += t.rates_rad_s[0] + p.rates_rad_s.sum() + q.steering.rates_rad_s.sum() + g.rates_rad_s.sum();
     sink += models::actuators::cmg_body_torque_B(cmg, beta[0], 0.1, wB).norm();
     Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Constant(1e-3);

@@ -181,6 +181,40 @@ TEST(ThreeParallelSteering, BooksClockwiseNumberingNeedsTheFlippedSignA5) {
   EXPECT_GT(std::abs(bad.f[1]), std::abs(r0.f[1]));  // the printed sign first drives away
 }
 
+TEST(ParallelGroupSteering, EqualAngleRegulationForNCmgsG8) {
+  // G8 (the book's words, this library's form): the momentum rows are exact and, at constant momentum,
+  // the fan settles to equal adjacent angles; for n = 3 that is the book's symmetric state of (5.12).
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  for (int n = 3; n <= 6; ++n) {
+    for (int k = 0; k < 20; ++k) {
+      CmgVector beta(n);
+      for (int i = 0; i < n; ++i) beta[i] = U(rng);
+      const double u1 = 0.1 * U(rng), u2 = 0.1 * U(rng);
+      const auto r = parallel_group_equal_angle_steering(beta, u1, u2, 1.0);
+      if (r.singular || std::abs(r.determinant) < 1e-3) continue;
+      double row1 = 0, row2 = 0;
+      for (int j = 0; j < n; ++j) {
+        row1 += std::sin(beta[j]) * r.rates_rad_s[j];
+        row2 += std::cos(beta[j]) * r.rates_rad_s[j];
+      }
+      EXPECT_NEAR(row1, u1, 1e-12 * (1 + r.rates_rad_s.norm()));
+      EXPECT_NEAR(row2, -u2, 1e-12 * (1 + r.rates_rad_s.norm()));
+    }
+    // A fan spread over less than pi: settle at constant g.
+    const CmgCluster c = parallel_cluster(n, 1.0, 0.2);
+    CmgVector beta(n);
+    for (int i = 0; i < n; ++i) beta[i] = -1.0 + 2.0 * std::pow(static_cast<double>(i) / (n - 1), 1.7);
+    const Vec3 g0 = normalised_momentum(c, beta);
+    double t = 0;
+    auto law = [&](double, const CmgVector& b) { return parallel_group_equal_angle_steering(b, 0.0, 0.0, 1.0).rates_rad_s; };
+    while (t < 40.0) rk4(beta, t, 1e-2, law);
+    EXPECT_LT((normalised_momentum(c, beta) - g0).norm(), 1e-8) << n;
+    for (int i = 1; i + 1 < n; ++i)
+      EXPECT_NEAR(beta[i + 1] - beta[i], beta[i] - beta[i - 1], 1e-6) << n << " " << i;
+  }
+}
+
 TEST(ThreeParallelSteering, OutAndBackAlongMinusG1RotatesByPiOver3V5) {
   // digest A5 / V5 [book]: moving H along -g1 to the boundary and back leaves the configuration rotated
   // by pi/3, with no singular state on the way (the pseudo-inverse goes singular at |g| = 1).

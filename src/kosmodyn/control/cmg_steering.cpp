@@ -128,6 +128,64 @@ SymmetricSteeringResult three_parallel_symmetric_steering(const std::array<doubl
   return out;
 }
 
+SteeringResult parallel_group_equal_angle_steering(const CmgVector& beta, double u1, double u2, double tau, double det_min) {
+  const char* fn = "parallel_group_equal_angle_steering";
+  const int n = static_cast<int>(beta.size());
+  if (n < 3 || n > kMaxCmgs) detail::fail(fn, "beta_rad.size()", "in [3, 12]", n);
+  if (!beta.allFinite()) detail::fail(fn, "beta_rad", "finite", beta.sum());
+  detail::require_finite(fn, "u1", u1);
+  detail::require_finite(fn, "u2", u2);
+  detail::require_positive(fn, "tau_s", tau);
+  constexpr double two_pi = 2.0 * 3.14159265358979323846;
+  // Counterclockwise order of the angles in [0, 2 pi).
+  std::array<int, kMaxCmgs> order{};
+  std::array<double, kMaxCmgs> ang{};
+  for (int i = 0; i < n; ++i) {
+    order[i] = i;
+    ang[i] = std::fmod(std::fmod(beta[i], two_pi) + two_pi, two_pi);
+  }
+  std::sort(order.begin(), order.begin() + n, [&](int a, int b) { return ang[a] < ang[b]; });
+  // The largest cyclic gap is between order[j] and order[j+1]: the fan starts at order[j+1].
+  int start = 0;
+  double gap = -1;
+  for (int j = 0; j < n; ++j) {
+    const double a = ang[order[j]], b = j + 1 < n ? ang[order[j + 1]] : ang[order[0]] + two_pi;
+    if (b - a > gap) {
+      gap = b - a;
+      start = (j + 1) % n;
+    }
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCmgs, kMaxCmgs> M(n, n);
+  CmgVector rhs(n);
+  M.setZero();
+  for (int j = 0; j < n; ++j) {
+    M(0, j) = std::sin(beta[j]);
+    M(1, j) = std::cos(beta[j]);
+  }
+  rhs[0] = u1;
+  rhs[1] = -u2;
+  for (int j = 1; j + 1 < n; ++j) {
+    const int p = order[(start + j - 1) % n], k = order[(start + j) % n], q = order[(start + j + 1) % n];
+    const double s1 = std::sin(beta[k] - beta[p]), s2 = std::sin(beta[q] - beta[k]);
+    const double f = std::cos(beta[q] - beta[k]) - std::cos(beta[k] - beta[p]);
+    // f' = s1 (l_k - l_p) - s2 (l_q - l_k) = -f/tau
+    M(j + 1, k) += s1 + s2;
+    M(j + 1, p) += -s1;
+    M(j + 1, q) += -s2;
+    rhs[j + 1] = -f / tau;
+  }
+  SteeringResult r;
+  r.rates_rad_s = CmgVector::Zero(n);
+  const Eigen::PartialPivLU<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxCmgs, kMaxCmgs>> lu(M);
+  r.determinant = lu.determinant();
+  if (std::abs(r.determinant) < det_min) {
+    r.singular = true;
+    return r;
+  }
+  r.rates_rad_s = lu.solve(rhs);
+  return r;
+}
+
 // ---------------------------------------------------------------------------------------------
 TwoPairState two_pair_state(const std::array<double, 4>& beta) {
   for (double b : beta) detail::require_finite("two_pair_state", "beta_rad", b);

@@ -61,6 +61,17 @@ SymmetricSteeringResult three_parallel_symmetric_steering(const std::array<doubl
                                                          GroupNumbering numbering = GroupNumbering::CounterClockwise,
                                                          double det_min = 1e-12);
 
+/// n parallel CMGs with equal adjacent angles (the book's extension of (5.12), §5.7.2, described only in
+/// words; digest G8): two momentum rows plus n - 2 regulation rows, each involving three adjacent rates.
+/// The book gives no formula; this library's form: order the vectors counterclockwise into a fan (its
+/// ends are the two vectors next to the largest gap) and, for every interior vector k with neighbours
+/// p (before) and q (after), f_k = cos(beta_q - beta_k) - cos(beta_k - beta_p) (0 at equal angles) is
+/// driven by f_k' = -f_k/tau:
+///   sin(beta_k - beta_p)(lambda_k - lambda_p) - sin(beta_q - beta_k)(lambda_q - lambda_k) = -f_k/tau.
+/// determinant = det of the n x n system.
+SteeringResult parallel_group_equal_angle_steering(const CmgVector& beta_rad, double u1, double u2, double tau_s,
+                                                   double det_min = 1e-12);
+
 // ---- two-pair system (Fig. 5.48): tuning law (5.15) and the Delta* selectors (digest A6–A9) ----
 /// The normalised state of the two-pair cluster (two_pair_cluster): x = sum x_i, y = y1 + y2,
 /// z = z3 + z4, x12 = x1 + x2, x34 = x3 + x4, delta = x12 - x34, and the rhombus areas
