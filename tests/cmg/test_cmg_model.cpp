@@ -192,6 +192,54 @@ TEST(CmgCluster, BodyPlusCmgMomentumConservedWithoutExternalTorque) {
   EXPECT_LT(worst, 1e-12);
 }
 
+TEST(CmgModel, GimbalInertiaKeepsTheTotalMomentumConserved) {
+  // One gyrodyne with gimbal inertia on a rigid body, the gimbal driven with a varying rate: the
+  // inertial momentum I w + G g + I_g beta' h keeps its magnitude (1e-12 relative).
+  CmgParams p = gyrodyne_preset();
+  p.gimbal_inertia_kgm2 = 50.0;
+  p.gimbal_axis_B = Vec3(0, 1, 1).normalized();
+  p.spin_ref_B = Vec3::UnitX();
+  validate(p);
+  const Eigen::Matrix3d I = Eigen::Vector3d(3e3, 2.5e3, 2e3).asDiagonal(), Ii = I.inverse();
+  auto rate = [](double t) { return 0.2 * std::sin(0.5 * t); };
+  auto accel = [](double t) { return 0.1 * std::cos(0.5 * t); };
+  auto beta_of = [](double t) { return 0.4 * (1 - std::cos(0.5 * t)); };
+  auto rhs = [&](double t, const Vec3& w) {
+    const Vec3 M = cmg_body_torque_with_gimbal_inertia_B(p, beta_of(t), rate(t), accel(t), w);
+    return Vec3(Ii * (M - w.cross(I * w)));
+  };
+  auto L = [&](double t, const Vec3& w) {
+    return (I * w + cmg_momentum_B(p, beta_of(t)) + p.gimbal_inertia_kgm2 * rate(t) * p.gimbal_axis_B).norm();
+  };
+  Vec3 w(0.01, 0.0, -0.02);
+  double t = 0, worst = 0;
+  const double L0 = L(0, w), dt = 1e-3;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 k1 = rhs(t, w), k2 = rhs(t + dt / 2, w + dt / 2 * k1), k3 = rhs(t + dt / 2, w + dt / 2 * k2), k4 = rhs(t + dt, w + dt * k3);
+    w += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    t += dt;
+    worst = std::max(worst, std::abs(L(t, w) - L0) / L0);
+  }
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(CmgModel, RotorSpinUpAtTheTorqueLimitTakesJOmegaOverM) {
+  // G28: from rest at the torque limit the gyrodyne rotor (J = 0.9549 kg m^2, 10 000 rpm) needs
+  // J Omega / M_max; with M_max = 0.5 N m that is 1000/0.5 = 2000 s (G = J Omega = 1000 N m s).
+  const CmgParams p = gyrodyne_preset();
+  const double J = cmg_rotor_inertia_kgm2(p), ref = p.rotor_speed_rad_s, M = 0.5;
+  double W = 0, t = 0;
+  const double dt = 0.01;
+  while (W < ref * (1 - 1e-9) && t < 5000) {
+    W += dt * rotor_speed_loop_acceleration(J, W, ref, 1.0, M);
+    t += dt;
+  }
+  // Saturated until the error is M/(J k) (2000 s - 1/k), then the linear tail e0 exp(-k t) down to 1e-9 ref
+  // (k = 1/s); Euler with dt = 0.01 s shortens the tail by ~dt/2 per unit of k t.
+  EXPECT_NEAR(t, 2000.0 - 1.0 + std::log(M / J / (1e-9 * ref)), 0.2);
+  EXPECT_NEAR(J * W, 1000.0, 1e-5);
+}
+
 TEST(DoubleGimbalCmg, TorqueLockAndSteering) {
   const DgcmgParams p = skylab_dgcmg_preset();
   validate(p);

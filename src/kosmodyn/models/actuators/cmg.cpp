@@ -80,6 +80,21 @@ Vec3 cmg_body_torque_B(const CmgParams& p, double beta, double rate, const Vec3&
   return -(rate * p.gimbal_axis_B).cross(G) - w_B.cross(G);
 }
 
+Vec3 cmg_body_torque_with_gimbal_inertia_B(const CmgParams& p, double beta, double rate, double accel, const Vec3& w_B) {
+  if (!std::isfinite(accel)) fail("cmg_body_torque_with_gimbal_inertia_B", "gimbal_accel_rad_s2 must be finite");
+  const Vec3 hg = p.gimbal_inertia_kgm2 * rate * p.gimbal_axis_B;
+  return cmg_body_torque_B(p, beta, rate, w_B) - p.gimbal_inertia_kgm2 * accel * p.gimbal_axis_B - w_B.cross(hg);
+}
+
+double rotor_speed_loop_acceleration(double J, double speed, double ref, double k, double Mmax) {
+  const char* f = "rotor_speed_loop_acceleration";
+  require_positive(f, "J_rotor_kgm2", J);
+  require_positive(f, "gain_1_s", k);
+  require_positive(f, "max_motor_torque_Nm", Mmax);
+  if (!std::isfinite(speed) || !std::isfinite(ref)) fail(f, "speeds must be finite");
+  return std::clamp(k * (ref - speed), -Mmax / J, Mmax / J);
+}
+
 double cmg_gimbal_load_torque_Nm(const CmgParams& p, double beta, const Vec3& w_B) {
   return p.gimbal_axis_B.dot(-w_B.cross(cmg_momentum_B(p, beta)));
 }

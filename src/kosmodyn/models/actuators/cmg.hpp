@@ -53,6 +53,16 @@ double cmg_limit_gimbal_rate(const CmgParams& p, double rate_cmd_rad_s);
 /// Torque on the body: -lambda h x G g - omega x G g (book §5.2) [N m]. The rate is used as given
 /// (limit it first with cmg_limit_gimbal_rate where the drive limits it).
 Vec3 cmg_body_torque_B(const CmgParams& p, double beta_rad, double gimbal_rate_rad_s, const Vec3& w_B);
+/// The same with the gimbal frame's own momentum I_g beta' h (issue 15: "gimbal inertia where the
+/// scenario gives it"; the rotor's transverse inertia is lumped into I_g):
+///   M = -lambda x G - omega x G - I_g beta'' h - omega x (I_g beta' h)   [N m].
+Vec3 cmg_body_torque_with_gimbal_inertia_B(const CmgParams& p, double beta_rad, double gimbal_rate_rad_s,
+                                           double gimbal_accel_rad_s2, const Vec3& w_B);
+/// The rotor speed loop (book §1.12 Fig. 1.58, §5.1; digest G28): Omega' = clamp(k (Omega_ref - Omega),
+/// -M_max/J, M_max/J) with J = G_nominal/Omega_nominal; the spin-up from rest at the torque limit takes
+/// J Omega_ref / M_max (the "long, energy-hungry" spin-up of §5.1).
+double rotor_speed_loop_acceleration(double J_rotor_kgm2, double speed_rad_s, double speed_ref_rad_s, double gain_1_s,
+                                     double max_motor_torque_Nm);
 /// The gyroscopic load on the gimbal drive, h . (-omega x G g) [N m] (book §5.2, §5.8).
 double cmg_gimbal_load_torque_Nm(const CmgParams& p, double beta_rad, const Vec3& w_B);
 /// The ideal fixed-base torque magnitude at the rate limit, G lambda* [N m] (book §5.2: M_max).
