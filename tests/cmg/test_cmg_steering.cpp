@@ -495,6 +495,59 @@ TEST(TwoPairSteering, TunedSlewFollowsTheCommandedMomentumA6) {
   }
 }
 
+TEST(TwoPairSteering, AlongXThePseudoInverseGoesSingularAndTheRhombusSwitchPassesNearOne) {
+  // One slew, two laws (issue 15: compare the book's laws with the baselines): the two-pair system from
+  // g = 0, Delta = 2 sqrt2, commanded dg/dt = 0.05 r for 70 s.
+  //  * Pseudo-inverse along r = x: det(A A^T) -> 0 before x = 2 (of the 4 available, V1).
+  //  * Tuning law (5.15), rhombus-area selector, tau = 2 s, along r = x: it follows the command to x = 3.5,
+  //    but (found here) the selector's jump at x_n = 1.6^(1/2) = 1.265 (from (8 - x^2)^(1/2) > x down to
+  //    0 < x, y = z = 0) makes the smoothed Delta pass Delta = x, i.e. x34 = 0 with z = 0: g3 = -g4, a
+  //    singular state (f2 = 0, F = 0). min(f1, f2) dips close to 0 just after x_n.
+  //  * The same law along r = unit(1, 0, 0.3): at the crossing x34 = 0 the group keeps g34 = |z|, so
+  //    f2 >= (1/2)|z|(4 - z^2)^(1/2) ~ 0.39 (z ~ 0.4 there): no near-singular dip.
+  const CmgCluster c = two_pair_cluster(1.0, 0.2);
+  const auto b0 = two_pair_angles(0, 0, 0, 2 * std::sqrt(2.0));
+  {
+    const Vec3 m = -0.05 * Vec3::UnitX();
+    CmgVector beta = vec({b0[0], b0[1], b0[2], b0[3]});
+    double t = 0, det = 1;
+    auto law = [&](double, const CmgVector& b) { return pseudo_inverse_steering(torque_jacobian(c, b), m).rates_rad_s; };
+    while (t < 70.0 && det > 1e-8) {
+      rk4(beta, t, 1e-3, law);
+      det = singularity_measures(torque_jacobian(c, beta)).gram_determinant;
+    }
+    EXPECT_LT(det, 1e-8);
+    EXPECT_LT(normalised_momentum(c, beta).x(), 2.0);
+  }
+  for (const Vec3& dir : {Vec3(Vec3::UnitX()), Vec3(Vec3(1, 0, 0.3).normalized())}) {
+    const Vec3 m = -0.05 * dir;
+    CmgVector beta = vec({b0[0], b0[1], b0[2], b0[3]});
+    double t = 0, min_f = 1e9, x_at_min = 0;
+    auto law = [&](double, const CmgVector& b) {
+      const std::array<double, 4> a{b[0], b[1], b[2], b[3]};
+      const TwoPairState s = two_pair_state(a);
+      const auto r = two_pair_tuning_steering(a, m, delta_rhombus_area(s.x, s.y, s.z), 2.0);
+      return vec({r.rates_rad_s[0], r.rates_rad_s[1], r.rates_rad_s[2], r.rates_rad_s[3]});
+    };
+    for (int k = 0; k < 3500; ++k) {
+      rk4(beta, t, 0.02, law);
+      const TwoPairState s = two_pair_state({beta[0], beta[1], beta[2], beta[3]});
+      if (std::min(s.f1, s.f2) < min_f) {
+        min_f = std::min(s.f1, s.f2);
+        x_at_min = s.x;
+      }
+    }
+    EXPECT_LT((normalised_momentum(c, beta) - 0.05 * t * dir).norm(), 1e-4);
+    if (dir.z() == 0.0) {
+      EXPECT_LT(min_f, 0.01);
+      EXPECT_GT(x_at_min, std::sqrt(1.6));
+      EXPECT_LT(x_at_min, 2.0);
+    } else {
+      EXPECT_GT(min_f, 0.3);
+    }
+  }
+}
+
 TEST(GeneralSteering, PseudoInverseAndWeightedReproduceTheTorque) {
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> U(-3.0, 3.0);
