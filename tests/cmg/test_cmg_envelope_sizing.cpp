@@ -107,8 +107,11 @@ TEST(CmgEnvelope, SingularSurfacesAndClassification) {
   for (std::size_t k = 0; k < pts.size(); k += 37) {
     const auto& p = pts[k];
     const double s = cmg_support_function(c, p.direction_B);
-    if (p.external) EXPECT_NEAR(p.direction_B.dot(p.H_normalised), s, 1e-12);
-    else EXPECT_LT(p.direction_B.dot(p.H_normalised), s - 1e-9);
+    if (p.external) {
+      EXPECT_NEAR(p.direction_B.dot(p.H_normalised), s, 1e-12);
+    } else {
+      EXPECT_LT(p.direction_B.dot(p.H_normalised), s - 1e-9);
+    }
     // rebuild the configuration and check that it is singular with u as the singular direction
     CmgVector beta(4);
     for (int i = 0; i < 4; ++i) {
@@ -181,7 +184,9 @@ TEST(CmgSizing, FourCmgMomentCharacteristicV10) {
     const double d = (four_cmg_momentum_x(G, a, l, t + h) - four_cmg_momentum_x(G, a, l, t - h)) / (2 * h);
     EXPECT_NEAR(four_cmg_momentum_rate_x(G, a, l, t), d, 1e-8);
     const double x = four_cmg_momentum_x(G, a, l, t), m = four_cmg_momentum_rate_x(G, a, l, t) / l;
-    if (l * t < kPi - a) EXPECT_NEAR(m, four_cmg_moment_characteristic(x, a), 1e-10);
+    if (l * t < kPi - a) {
+      EXPECT_NEAR(m, four_cmg_moment_characteristic(x, a), 1e-10);
+    }
   }
   EXPECT_DOUBLE_EQ(four_cmg_momentum_x(1000.0, a, l, 100.0), 4000.0);  // 4G (the book prints "4g")
 }

@@ -371,8 +371,6 @@ TEST(TwoPairDelta, RhombusAreaRuleIsNeverBeatenByBruteForce) {
     ASSERT_GE(d, iv[0] - 1e-9);
     ASSERT_LE(d, iv[1] + 1e-9);
     const auto f = two_pair_rhombus_areas(s.x, s.y, s.z, d);
-    const double best = 0;
-    (void)best;
     double brute = 0;
     for (int i = 0; i <= 20000; ++i) {
       const double dd = iv[0] + (iv[1] - iv[0]) * i / 20000.0;
@@ -432,7 +430,9 @@ TEST(TwoPairDelta, WVolumeSelectorAxialV8) {
     EXPECT_NEAR(two_pair_w_volume_axial(xs[i], d), v2[i], 5e-4) << xs[i];
     // (5.43) and the zonotope volume at the configuration agree; the root is the argmax (digest: verified).
     EXPECT_NEAR(two_pair_w_volume(xs[i], 0, 0, d), two_pair_w_volume_axial(xs[i], d), 1e-10);
-    if (xs[i] < 1.5) EXPECT_NEAR(delta_numeric(3, xs[i], 0, 0), d, 2e-5);
+    if (xs[i] < 1.5) {
+      EXPECT_NEAR(delta_numeric(3, xs[i], 0, 0), d, 2e-5);
+    }
     EXPECT_NEAR(delta_numeric(3, xs[i], 0, 0), delta_w_volume(xs[i], 0, 0), 2e-5);
   }
   EXPECT_NEAR(w_volume_delta2_axial(0), 4 * std::sqrt(2.0 / 3), 1e-12);
@@ -589,7 +589,8 @@ TEST(GeneralSteering, SrInverseStaysBoundedThroughASingularityWhereThePseudoInve
   }
   const auto As = torque_jacobian(c, bs);
   EXPECT_LT(singularity_measures(As).min_singular_value, 1e-12);
-  EXPECT_LT((As.transpose() * u).norm(), 1e-12);  // u is the singular direction
+  const Eigen::Vector4d Atu = Eigen::Matrix<double, 3, 4>(As).transpose() * u;
+  EXPECT_LT(Atu.norm(), 1e-12);  // u is the singular direction
   const CmgVector v = vec({1.0, 0.5, -0.7, 0.3});
   const Vec3 m = 0.1 * u;  // command along the singular direction
   SrInverseParams sr;
@@ -606,7 +607,7 @@ TEST(GeneralSteering, SrInverseStaysBoundedThroughASingularityWhereThePseudoInve
     sr_max = std::max(sr_max, rs.rates_rad_s.norm());
   }
   EXPECT_TRUE(pi_flagged);                                   // at s = 0 the pseudo-inverse has no answer
-  EXPECT_GT(pi_max, 10.0);                                   // and next to it the rates explode (~1/s^2 here)
+  EXPECT_GT(pi_max, 10.0);                                   // and next to it the rates grow without bound
   EXPECT_LT(sr_max, 0.1 / (2 * std::sqrt(sr.k0 * 0.98)) * 1.1);  // |lambda| <= |m|/(2 sqrt(k lambda_min(E)))
   // Away from singularities k = k0 exp(-mu det) is negligible: the SR inverse reproduces m closely.
   const CmgVector b1 = vec({0.0, 0.0, 0.0, 0.0});
