@@ -261,7 +261,8 @@ TEST(CmgSizing, PairSlewV9) {
   const double dt = 1e-3;
   while (t < p.tn_s - 1e-12) {
     const double h = std::min(dt, p.tn_s - t);
-    // RK4 on (beta, phi); the rate is piecewise constant: split steps at the switch times
+    // RK4 on (beta, phi) (beta is exact for the piecewise-constant rate, so RK4 reduces to Simpson for
+    // phi); steps are split at the switch times
     const double tsw[2] = {p.t1_s, p.tn_s - p.t1_s};
     double hh = h;
     for (double s : tsw)
@@ -272,7 +273,9 @@ TEST(CmgSizing, PairSlewV9) {
     phi += hh / 6 * (k1 + 4 * k2 + k4);
     beta += r * hh;
     t += hh;
-    if (std::abs(t - 20.0) < 5e-4) EXPECT_NEAR(phi, pair_slew_angle(p, G, I, l, t), 1e-9);
+    if (std::abs(t - 20.0) < 5e-4) {
+      EXPECT_NEAR(phi, pair_slew_angle(p, G, I, l, t), 1e-9);
+    }
   }
   EXPECT_NEAR(phi, 1.0, 1e-6);  // the digest's simulation: 1.000001
   EXPECT_NEAR(beta, kPi / 2, 1e-10);
