@@ -348,6 +348,12 @@ BoundedSolveResult min_cost_exact(const InfluenceMatrix& A, const CommandVector&
   const double r_tab = (As * y - bs).norm();
   const double r_pol = (As * y_polished - bs).norm();
   if (zb.allFinite() && r_pol <= r_tab) y = y_polished;
+  // A degenerate basic variable ends a rounding error away from its bound: put it on the bound
+  // (a change of 1e-14 of one thruster's torque at most), so "off" is exactly 0.
+  for (int j = 0; j < n; ++j) {
+    if (y(j) < 64.0 * kEps) y(j) = 0.0;
+    if (y(j) > 1.0 - 64.0 * kEps) y(j) = 1.0;
+  }
   out.x = y.cwiseProduct(upper);
   out.converged = phase2_done;
   return out;

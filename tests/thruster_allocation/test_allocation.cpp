@@ -1,0 +1,406 @@
+// Force/torque allocation (control/thruster_allocation) against independent brute force:
+//  * the least-squares stage against the enumeration of every active set (each thruster at 0, at P
+//    or free; the free ones by an SVD least squares): the optimum of a convex problem is one of
+//    these candidates, so the best feasible candidate is the true minimum error;
+//  * the minimum-fuel stage against the enumeration of every vertex of {B f = a, 0 <= f <= P}
+//    (m basic thrusters solved by LU, the others at 0 or P): a linear programme's optimum is at a
+//    vertex;
+//  * the Fig. 3.1 layout against its closed form (per axis the pair of the right sign at |M|/L).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "kosmodyn/control/thruster_allocation.hpp"
+
+namespace kosmodyn::control {
+namespace {
+
+using models::actuators::ThrusterGeometry;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+template <class E, class F>
+void expect_throw_with(F&& f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception; expected one mentioning '" << part << "'";
+  } catch (const E& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+// ---- brute force (independent of the library's solvers) -------------------------------------------
+
+struct BruteLs {
+  double error = std::numeric_limits<double>::infinity();
+  VectorXd achieved;  // B f at the optimum (unique: the projection onto the attainable set)
+};
+// min |B f - c| over 0 <= f <= P by enumerating 3^n active sets.
+BruteLs brute_least_squares(const MatrixXd& B, const VectorXd& c, const VectorXd& P) {
+  const int n = static_cast<int>(B.cols());
+  int total = 1;
+  for (int i = 0; i < n; ++i) total *= 3;
+  BruteLs best;
+  std::vector<int> code(n);
+  for (int k = 0; k < total; ++k) {
+    int r = k;
+    std::vector<int> free_idx;
+    VectorXd f = VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) {
+      code[i] = r % 3;
+      r /= 3;
+      if (code[i] == 1) f(i) = P(i);
+      if (code[i] == 2) free_idx.push_back(i);
+    }
+    VectorXd rhs = c - B * f;
+    if (!free_idx.empty()) {
+      MatrixXd BF(B.rows(), free_idx.size());
+      for (std::size_t q = 0; q < free_idx.size(); ++q) BF.col(q) = B.col(free_idx[q]);
+      const VectorXd z = BF.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(rhs);
+      bool ok = true;
+      for (std::size_t q = 0; q < free_idx.size(); ++q) {
+        const int i = free_idx[q];
+        if (z(q) < -1e-12 * P(i) || z(q) > P(i) * (1 + 1e-12)) ok = false;
+        f(i) = std::clamp(z(q), 0.0, P(i));
+      }
+      if (!ok) continue;
+    }
+    const double e = (B * f - c).norm();
+    if (e < best.error) {
+      best.error = e;
+      best.achieved = B * f;
+    }
+  }
+  return best;
+}
+
+// min w.f over B f = a, 0 <= f <= P, by enumerating the vertices (B full row rank assumed).
+double brute_min_fuel(const MatrixXd& B, const VectorXd& a, const VectorXd& P, const VectorXd& w, double feas_tol) {
+  const int m = static_cast<int>(B.rows()), n = static_cast<int>(B.cols());
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> sel(n, 0);
+  std::fill(sel.begin(), sel.begin() + m, 1);
+  std::sort(sel.begin(), sel.end());
+  do {  // every m-subset of basic columns
+    std::vector<int> basic, nonbasic;
+    for (int i = 0; i < n; ++i) (sel[i] ? basic : nonbasic).push_back(i);
+    MatrixXd BS(m, m);
+    for (int q = 0; q < m; ++q) BS.col(q) = B.col(basic[q]);
+    Eigen::FullPivLU<MatrixXd> lu(BS);
+    if (lu.rank() < m) continue;
+    const int nn = static_cast<int>(nonbasic.size());
+    for (int mask = 0; mask < (1 << nn); ++mask) {
+      VectorXd f = VectorXd::Zero(n);
+      for (int q = 0; q < nn; ++q) {
+        if (mask & (1 << q)) f(nonbasic[q]) = P(nonbasic[q]);
+      }
+      const VectorXd xs = lu.solve(a - B * f);
+      bool ok = true;
+      for (int q = 0; q < m; ++q) {
+        const int i = basic[q];
+        if (xs(q) < -feas_tol * P(i) || xs(q) > P(i) * (1 + feas_tol)) ok = false;
+        f(i) = xs(q);
+      }
+      if (ok) best = std::min(best, w.dot(f));
+    }
+  } while (std::next_permutation(sel.begin(), sel.end()));
+  return best;
+}
+
+MatrixXd dense(const InfluenceMatrix& B) { return MatrixXd(B); }
+VectorXd dense(const ThrustVector& v) { return VectorXd(v); }
+
+void expect_within_bounds(const AllocationResult& r, const AllocationProblem& p) {
+  for (Eigen::Index i = 0; i < r.thrust_N.size(); ++i) {
+    EXPECT_GE(r.thrust_N(i), 0.0);
+    EXPECT_LE(r.thrust_N(i), p.max_thrust_N(i));
+  }
+}
+
+std::vector<ThrusterGeometry> random_layout(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), thrust(0.5, 2.0);
+  std::normal_distribution<double> g;
+  std::vector<ThrusterGeometry> set;
+  for (int i = 0; i < n; ++i) {
+    Vec3 d(g(rng), g(rng), g(rng));
+    d.normalize();
+    set.push_back({"T" + std::to_string(i), Vec3(u(rng), u(rng), u(rng)), d, thrust(rng)});
+  }
+  return set;
+}
+
+// ---- Fig. 3.1 ---------------------------------------------------------------------------------------------
+
+constexpr double kP = 10.0, kL1 = 2.0, kL2 = 1.5, kL3 = 1.0;
+
+TEST(PureCoupleAllocation, Fig31FastPathIsThePairOfTheRightSignAtMOverL) {
+  const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
+  const auto table = make_pure_couple_table(L.thrusters, L.pairs);
+  // M = (5, -3, 2) N m: A1 at 5/2 = 2.5 N, B2 at 3/1.5 = 2 N, C1 at 2/1 = 2 N (closed form).
+  const auto r = allocate_pure_couples(table, Vec3(5, -3, 2));
+  VectorXd expected = VectorXd::Zero(12);
+  expected(0) = expected(1) = 2.5;  // A1a A1b
+  expected(6) = expected(7) = 2.0;  // B2a B2b
+  expected(8) = expected(9) = 2.0;  // C1a C1b
+  EXPECT_NEAR((dense(r.thrust_N) - expected).norm(), 0.0, 1e-15);
+  EXPECT_TRUE(r.exact);
+  EXPECT_NEAR((r.achieved - Vec3(5, -3, 2)).norm(), 0.0, 1e-15);
+  // Outside the box |M_i| <= P L_i: clipped per axis, the closest attainable torque.
+  const auto s = allocate_pure_couples(table, Vec3(30, 0, -4));
+  EXPECT_FALSE(s.exact);
+  EXPECT_EQ(s.thrust_N(0), kP);
+  EXPECT_EQ(s.thrust_N(10), 4.0);
+  EXPECT_NEAR((s.achieved - Vec3(kP * kL1, 0, -4)).norm(), 0.0, 1e-14);
+}
+
+TEST(PureCoupleAllocation, Fig31GeneralAllocationWithZeroForceCostsWhatTheFastPathCostsForAnyCentreOfMass) {
+  // With the force rows held at zero the torque is sum f_i (r_i - centre) x d_i whatever the
+  // centre of mass (the forces cancel), and each thruster gives L_i/2 per newton about its pair's
+  // axis only, so the fuel is at least 2 sum |M_i| / L_i, which the fast path's pairs reach (closed
+  // form). The optimum is not unique (A1a with B2b is also a couple, about (L1/2, -L2/2, 0)), so
+  // the fuel, the torque and the zero force are compared, not the thrusts.
+  const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
+  const auto table = make_pure_couple_table(L.thrusters, L.pairs);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec3 com = 0.3 * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 M(kP * kL1 * u(rng), kP * kL2 * u(rng), kP * kL3 * u(rng));
+    const auto p = make_allocation_problem(L.thrusters, com, AllocationAxes::TorqueAndForce);
+    const auto r = allocate_thrusts(p, M, Vec3::Zero());
+    const auto f = allocate_pure_couples(table, M);
+    ASSERT_TRUE(r.exact);
+    ASSERT_TRUE(r.fuel_minimised);
+    expect_within_bounds(r, p);
+    const double bound = 2.0 * (std::abs(M.x()) / kL1 + std::abs(M.y()) / kL2 + std::abs(M.z()) / kL3);
+    EXPECT_NEAR(f.thrust_N.sum(), bound, 1e-14 * bound);
+    EXPECT_NEAR(r.thrust_N.sum(), bound, 1e-12 * bound) << trial;
+    EXPECT_LE((r.achieved.head<3>() - M).norm(), 1e-12 * M.norm());
+    EXPECT_LE(r.achieved.tail<3>().norm(), 1e-12 * kP);
+  }
+}
+
+TEST(ThrusterAllocation, Fig31TorqueOnlyReachesTheFuelLowerBound) {
+  // Centre of mass at the layout's centre: every thruster gives L_i/2 per newton about its pair's
+  // axis and nothing else, so the fuel of a torque M is at least 2 sum |M_i| / L_i (closed form),
+  // which the pairs reach.
+  const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
+  const auto p = make_allocation_problem(L.thrusters, Vec3::Zero(), AllocationAxes::Torque);
+  std::mt19937_64 rng(32);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec3 M(kP * kL1 * u(rng), kP * kL2 * u(rng), kP * kL3 * u(rng));
+    const auto r = allocate_thrusts(p, M);
+    ASSERT_TRUE(r.exact);
+    expect_within_bounds(r, p);
+    EXPECT_LE((r.achieved - M).norm(), 1e-12 * M.norm());
+    const double bound = 2.0 * (std::abs(M.x()) / kL1 + std::abs(M.y()) / kL2 + std::abs(M.z()) / kL3);
+    EXPECT_NEAR(r.thrust_N.sum(), bound, 1e-12 * bound);
+  }
+}
+
+// ---- general layouts against brute force -----------------------------------------------------------------
+
+// A fixed 6-thruster case.
+TEST(ThrusterAllocation, SixThrusterCaseMatchesBruteForceInsideAndOutside) {
+  std::mt19937_64 rng(6);
+  const auto set = random_layout(rng, 6);
+  const auto p = make_allocation_problem(set, Vec3(0.1, 0.0, -0.1), AllocationAxes::Torque);
+  const MatrixXd B = dense(p.B);
+  const VectorXd P = dense(p.max_thrust_N);
+  // inside: c = B f0
+  VectorXd f0(6);
+  f0 << 0.3, 0.9, 0.0, 0.7, 0.2, 1.0;
+  f0 = f0.cwiseProduct(P);  // within the bounds
+  const Vec3 c = B * f0;
+  const auto r = allocate_thrusts(p, c);
+  EXPECT_TRUE(r.exact);
+  EXPECT_LE((r.achieved - c).norm(), 1e-12 * c.norm());
+  const double fuel = brute_min_fuel(B, c, P, VectorXd::Ones(6), 1e-12);
+  EXPECT_NEAR(r.thrust_N.sum(), fuel, 1e-12 * fuel);
+  EXPECT_LE(r.thrust_N.sum(), f0.sum() + 1e-12);
+  // outside: 50 times the largest single-thruster torque
+  const Vec3 far = 50.0 * Vec3(0.3, -0.8, 0.5);
+  const auto s = allocate_thrusts(p, far);
+  const auto bl = brute_least_squares(B, far, P);
+  EXPECT_FALSE(s.exact);
+  EXPECT_NEAR(s.error_norm, bl.error, 1e-12 * far.norm());
+  EXPECT_LE((s.achieved - bl.achieved).norm(), 1e-9 * far.norm());
+  const double fuel_far = brute_min_fuel(B, bl.achieved, P, VectorXd::Ones(6), 1e-9);
+  EXPECT_NEAR(s.thrust_N.sum(), fuel_far, 1e-8 * fuel_far);
+  expect_within_bounds(r, p);
+  expect_within_bounds(s, p);
+}
+
+struct PropertyStats {
+  int cases = 0, exact = 0, projected = 0;
+  double worst_exact_rel = 0, worst_fuel_rel = 0, worst_err_rel = 0, worst_point_rel = 0;
+  int max_ls_it = 0, max_lp_it = 0;
+};
+
+void property_case(std::mt19937_64& rng, int n, AllocationAxes axes, bool outside, PropertyStats& st) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  const auto set = random_layout(rng, n);
+  auto p = make_allocation_problem(set, 0.2 * Vec3(u(rng), u(rng), u(rng)), axes);
+  // unequal fuel weights (as 1/Isp would be) on half the cases
+  if (u01(rng) < 0.5) {
+    for (int i = 0; i < n; ++i) p.fuel_weight(i) = 0.5 + u01(rng);
+  }
+  const MatrixXd B = dense(p.B);
+  const VectorXd P = dense(p.max_thrust_N), w = dense(p.fuel_weight);
+  const int m = static_cast<int>(B.rows());
+  VectorXd c(m);
+  if (outside) {
+    for (int i = 0; i < m; ++i) c(i) = 20.0 * u(rng);
+  } else {
+    VectorXd f0(n);
+    for (int i = 0; i < n; ++i) f0(i) = u01(rng) < 0.3 ? (u01(rng) < 0.5 ? 0.0 : P(i)) : P(i) * u01(rng);
+    c = B * f0;
+  }
+  const Vec3 torque = c.head<3>();
+  const Vec3 force = m == 6 ? Vec3(c.tail<3>()) : Vec3::Zero();
+  const auto r = allocate_thrusts(p, torque, force);
+  ++st.cases;
+  st.max_ls_it = std::max(st.max_ls_it, r.ls_iterations);
+  st.max_lp_it = std::max(st.max_lp_it, r.lp_iterations);
+  expect_within_bounds(r, p);
+  ASSERT_TRUE(r.fuel_minimised);
+  VectorXd target;
+  if (outside) {
+    const auto bl = brute_least_squares(B, c, P);
+    const double scale = c.norm();
+    st.worst_err_rel = std::max(st.worst_err_rel, std::abs(r.error_norm - bl.error) / scale);
+    st.worst_point_rel = std::max(st.worst_point_rel, (VectorXd(r.achieved) - bl.achieved).norm() / scale);
+    EXPECT_NEAR(r.error_norm, bl.error, 1e-12 * scale);
+    EXPECT_LE((VectorXd(r.achieved) - bl.achieved).norm(), 1e-9 * scale);
+    target = bl.achieved;
+    if (bl.error > 1e-9 * scale) {
+      EXPECT_FALSE(r.exact);
+      ++st.projected;
+    }
+  } else {
+    EXPECT_TRUE(r.exact);
+    const double rel = (VectorXd(r.achieved) - c).norm() / c.norm();
+    st.worst_exact_rel = std::max(st.worst_exact_rel, rel);
+    EXPECT_LE(rel, 1e-12);
+    target = c;
+    ++st.exact;
+  }
+  const double fuel = brute_min_fuel(B, target, P, w, outside ? 1e-9 : 1e-12);
+  ASSERT_TRUE(std::isfinite(fuel));
+  const double fuel_rel = std::abs(w.dot(dense(r.thrust_N)) - fuel) / w.dot(P);  // of the full-on fuel
+  st.worst_fuel_rel = std::max(st.worst_fuel_rel, fuel_rel);
+  EXPECT_LE(fuel_rel, outside ? 1e-8 : 1e-11) << "n " << n << " rows " << m;
+}
+
+TEST(ThrusterAllocation, RandomLayoutsMatchBruteForceTorqueOnly) {
+  std::mt19937_64 rng(20261224);
+  PropertyStats st;
+  for (int k = 0; k < 150; ++k) property_case(rng, 4 + k % 4, AllocationAxes::Torque, k % 3 == 0, st);
+  std::printf("torque-only: %d cases (%d exact, %d projected); worst exact %.2e, error %.2e, point %.2e, fuel %.2e; "
+              "max iterations LS %d, LP %d\n",
+              st.cases, st.exact, st.projected, st.worst_exact_rel, st.worst_err_rel, st.worst_point_rel,
+              st.worst_fuel_rel, st.max_ls_it, st.max_lp_it);
+  EXPECT_GT(st.projected, 30);
+}
+
+TEST(ThrusterAllocation, RandomLayoutsMatchBruteForceTorqueAndForce) {
+  std::mt19937_64 rng(141414);
+  PropertyStats st;
+  for (int k = 0; k < 40; ++k) property_case(rng, 7 + k % 2, AllocationAxes::TorqueAndForce, k % 2 == 0, st);
+  std::printf("torque+force: %d cases (%d exact, %d projected); worst exact %.2e, error %.2e, point %.2e, fuel %.2e; "
+              "max iterations LS %d, LP %d\n",
+              st.cases, st.exact, st.projected, st.worst_exact_rel, st.worst_err_rel, st.worst_point_rel,
+              st.worst_fuel_rel, st.max_ls_it, st.max_lp_it);
+  EXPECT_GT(st.projected, 15);
+}
+
+TEST(ThrusterAllocation, ProjectionSatisfiesTheOptimalityConditions) {
+  // KKT of min 0.5 |B f - c|^2 over the box (sufficient: convex): g = B^T (B f - c) is >= 0 where
+  // f = 0, <= 0 where f = P and 0 in between.
+  std::mt19937_64 rng(77);
+  for (int k = 0; k < 30; ++k) {
+    const auto set = random_layout(rng, 8);
+    const auto p = make_allocation_problem(set, Vec3::Zero(), AllocationAxes::Torque);
+    const Vec3 c = 30.0 * Vec3(std::sin(k), std::cos(2.0 * k), 0.5);
+    const auto r = allocate_thrusts(p, c);
+    const VectorXd g = dense(p.B).transpose() * (VectorXd(r.achieved) - VectorXd(c));
+    const double tol = 1e-10 * c.norm();
+    for (int i = 0; i < 8; ++i) {
+      if (r.thrust_N(i) <= 1e-12 * p.max_thrust_N(i)) {
+        EXPECT_GE(g(i), -tol);
+      } else if (r.thrust_N(i) >= (1 - 1e-12) * p.max_thrust_N(i)) {
+        EXPECT_LE(g(i), tol);
+      } else {
+        EXPECT_NEAR(g(i), 0.0, tol);
+      }
+    }
+  }
+}
+
+TEST(ThrusterAllocation, ZeroCommandFiresNothing) {
+  const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
+  const auto p = make_allocation_problem(L.thrusters, Vec3(0.1, 0.2, 0.3), AllocationAxes::TorqueAndForce);
+  const auto r = allocate_thrusts(p, Vec3::Zero(), Vec3::Zero());
+  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.thrust_N.sum(), 0.0);
+}
+
+TEST(ThrusterAllocation, IterationCapIsAClearError) {
+  std::mt19937_64 rng(5);
+  const auto set = random_layout(rng, 8);
+  const auto p = make_allocation_problem(set, Vec3::Zero(), AllocationAxes::Torque);
+  AllocationOptions opt;
+  opt.max_iterations = 1;
+  expect_throw_with<std::runtime_error>([&] { allocate_thrusts(p, Vec3(40, -30, 20), Vec3::Zero(), opt); },
+                                        "reached its iteration cap of 1 (8 thrusters, 3 rows)");
+  opt.on_iteration_limit = IterationLimitPolicy::ReturnBest;
+  const auto r = allocate_thrusts(p, Vec3(40, -30, 20), Vec3::Zero(), opt);
+  EXPECT_TRUE(r.iteration_limit_hit);
+  expect_within_bounds(r, p);
+}
+
+TEST(ThrusterAllocation, BadInputsAreRefusedWithAClearMessage) {
+  const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
+  const auto p = make_allocation_problem(L.thrusters, Vec3::Zero(), AllocationAxes::Torque);
+  expect_throw_with<std::invalid_argument>([&] { allocate_thrusts(p, Vec3(NAN, 0, 0)); },
+                                           "control::allocate_thrusts: torque_B_Nm must be finite, got nan");
+  expect_throw_with<std::invalid_argument>([&] { allocate_thrusts(p, Vec3(0, 0, INFINITY)); }, "torque_B_Nm must be finite");
+  expect_throw_with<std::invalid_argument>([&] { allocate_thrusts(p, Vec3::Zero(), Vec3(1, 0, 0)); },
+                                           "force_B_N must be zero for a torque-only problem");
+  auto bad = p;
+  bad.max_thrust_N(3) = -1.0;
+  expect_throw_with<std::invalid_argument>([&] { allocate_thrusts(bad, Vec3::UnitX()); }, "max_thrust_N must be finite and > 0, got -1");
+  bad = p;
+  bad.fuel_weight(0) = NAN;
+  expect_throw_with<std::invalid_argument>([&] { allocate_thrusts(bad, Vec3::UnitX()); }, "fuel_weight must be finite and >= 0");
+  auto set = L.thrusters;
+  set[4].direction_B = Vec3::Zero();
+  expect_throw_with<std::invalid_argument>([&] { make_allocation_problem(set, Vec3::Zero(), AllocationAxes::Torque); },
+                                           "thruster 'B1a': direction_B must be a unit vector");
+  set = L.thrusters;
+  set[2].thrust_N = -5.0;
+  expect_throw_with<std::invalid_argument>([&] { make_allocation_problem(set, Vec3::Zero(), AllocationAxes::Torque); },
+                                           "thruster 'A2a': thrust_N must be finite and > 0");
+  std::vector<ThrusterGeometry> many(33, L.thrusters[0]);
+  expect_throw_with<std::invalid_argument>([&] { make_allocation_problem(many, Vec3::Zero(), AllocationAxes::Torque); },
+                                           "at most 32 thrusters");
+  // pure-couple table: a pair that is not a couple, a pair with the wrong sign
+  auto pairs = L.pairs;
+  pairs[0].second = 2;  // A1a with A2a: +z and +y, not antiparallel
+  expect_throw_with<std::invalid_argument>([&] { make_pure_couple_table(L.thrusters, pairs); }, "not a pure couple");
+  pairs = L.pairs;
+  pairs[0].sign = -1;
+  expect_throw_with<std::invalid_argument>([&] { make_pure_couple_table(L.thrusters, pairs); }, "is not sign * P * arm");
+  const auto table = make_pure_couple_table(L.thrusters, L.pairs);
+  expect_throw_with<std::invalid_argument>([&] { allocate_pure_couples(table, Vec3(0, NAN, 0)); }, "torque_B_Nm must be finite");
+}
+
+}  // namespace
+}  // namespace kosmodyn::control
