@@ -344,6 +344,52 @@ TEST(ThrusterAllocation, ProjectionSatisfiesTheOptimalityConditions) {
   }
 }
 
+// Degenerate columns: the Fig. 3.1 set has 12 columns in 3 rows with parallel pairs, and with the
+// centre of mass off the layout's centre no two columns are the same; brute-force vertex
+// enumeration (220 bases x 512 bound patterns) gives the fuel.
+TEST(ThrusterAllocation, Fig31OffCentreTorqueOnlyMatchesBruteForce) {
+  const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
+  std::mt19937_64 rng(312);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Vec3 com = 0.2 * Vec3(u(rng), u(rng), u(rng));
+    const auto p = make_allocation_problem(L.thrusters, com, AllocationAxes::Torque);
+    const Vec3 M(kP * kL1 * u(rng), kP * kL2 * u(rng), kP * kL3 * u(rng));
+    const auto r = allocate_thrusts(p, M);
+    ASSERT_TRUE(r.exact);
+    expect_within_bounds(r, p);
+    EXPECT_LE((r.achieved - M).norm(), 1e-12 * M.norm());
+    const VectorXd P = dense(p.max_thrust_N);
+    const double fuel = brute_min_fuel(dense(p.B), M, P, VectorXd::Ones(12), 1e-12);
+    EXPECT_NEAR(r.thrust_N.sum(), fuel, 1e-12 * P.sum()) << trial;
+  }
+}
+
+// Rank-deficient rows: four nozzles on the z axis pushing in the x-y plane, so every torque lies in
+// the x-y plane (rank 2 in 3 rows). A command with a z part is projected:
+// c = B f0 + (0, 0, h) is closest to B f0 (attainable, and the offset is orthogonal to the plane),
+// the error is h exactly (closed form).
+TEST(ThrusterAllocation, CoplanarTorquesProjectTheOutOfPlanePart) {
+  std::vector<ThrusterGeometry> set = {
+      {"a", Vec3(0, 0, 1.0), Vec3(1, 0, 0), 1.0},   // torque (0, 1, 0)
+      {"b", Vec3(0, 0, 1.0), Vec3(0, 1, 0), 1.0},   // (-1, 0, 0)
+      {"c", Vec3(0, 0, -1.0), Vec3(1, 0, 0), 1.0},  // (0, -1, 0)
+      {"d", Vec3(0, 0, -1.0), Vec3(0, 1, 0), 1.0},  // (1, 0, 0)
+  };
+  const auto p = make_allocation_problem(set, Vec3::Zero(), AllocationAxes::Torque);
+  const Vec3 in_plane(0.4, -0.7, 0.0);
+  const auto r = allocate_thrusts(p, in_plane);
+  EXPECT_TRUE(r.exact);
+  EXPECT_LE((r.achieved - in_plane).norm(), 1e-15);
+  EXPECT_NEAR(r.thrust_N.sum(), 1.1, 1e-15);  // d at 0.4, c at 0.7: |M_x| + |M_y| per N m/N
+  const auto s = allocate_thrusts(p, in_plane + Vec3(0, 0, 0.25));
+  EXPECT_FALSE(s.exact);
+  EXPECT_NEAR(s.error_norm, 0.25, 1e-15);
+  EXPECT_LE((s.achieved - in_plane).norm(), 1e-15);
+  EXPECT_NEAR(s.thrust_N.sum(), 1.1, 1e-15);
+  EXPECT_TRUE(s.fuel_minimised);
+}
+
 TEST(ThrusterAllocation, ZeroCommandFiresNothing) {
   const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
   const auto p = make_allocation_problem(L.thrusters, Vec3(0.1, 0.2, 0.3), AllocationAxes::TorqueAndForce);
