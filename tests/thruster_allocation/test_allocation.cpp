@@ -128,9 +128,14 @@ std::vector<ThrusterGeometry> random_layout(std::mt19937_64& rng, int n) {
   std::normal_distribution<double> g;
   std::vector<ThrusterGeometry> set;
   for (int i = 0; i < n; ++i) {
-    Vec3 d(g(rng), g(rng), g(rng));
+    // one draw per statement: the order of function arguments is unspecified in C++
+    Vec3 d, r;
+    for (int k = 0; k < 3; ++k) d(k) = g(rng);
+    for (int k = 0; k < 3; ++k) r(k) = u(rng);
     d.normalize();
-    set.push_back({"T" + std::to_string(i), Vec3(u(rng), u(rng), u(rng)), d, thrust(rng)});
+    std::string name = "T";
+    name += std::to_string(i);
+    set.push_back({name, r, d, thrust(rng)});
   }
   return set;
 }
@@ -202,6 +207,18 @@ TEST(ThrusterAllocation, Fig31TorqueOnlyReachesTheFuelLowerBound) {
     EXPECT_LE((r.achieved - M).norm(), 1e-12 * M.norm());
     const double bound = 2.0 * (std::abs(M.x()) / kL1 + std::abs(M.y()) / kL2 + std::abs(M.z()) / kL3);
     EXPECT_NEAR(r.thrust_N.sum(), bound, 1e-12 * bound);
+  }
+  // Outside: the attainable set is the box |M_i| <= P L_i (two thrusters of P L_i / 2 each per
+  // sign and axis), so the closest attainable torque is the command clipped per axis.
+  for (int trial = 0; trial < 40; ++trial) {
+    const Vec3 M(2 * kP * kL1 * u(rng), 2 * kP * kL2 * u(rng), 2 * kP * kL3 * u(rng));
+    const Vec3 box(kP * kL1, kP * kL2, kP * kL3);
+    const Vec3 clipped = M.cwiseMax(-box).cwiseMin(box);
+    const auto r = allocate_thrusts(p, M);
+    expect_within_bounds(r, p);
+    EXPECT_EQ(r.exact, (clipped - M).norm() == 0.0);
+    EXPECT_LE((r.achieved - clipped).norm(), 1e-12 * box.norm()) << trial;
+    EXPECT_NEAR(r.error_norm, (clipped - M).norm(), 1e-12 * box.norm());
   }
 }
 
@@ -388,6 +405,57 @@ TEST(ThrusterAllocation, CoplanarTorquesProjectTheOutOfPlanePart) {
   EXPECT_LE((s.achieved - in_plane).norm(), 1e-15);
   EXPECT_NEAR(s.thrust_N.sum(), 1.1, 1e-15);
   EXPECT_TRUE(s.fuel_minimised);
+}
+
+// Larger layouts (12-32 thrusters, no brute force possible): inside commands met exactly, outside
+// ones satisfy the KKT conditions, bounds hold, and the iteration counts stay far below the cap.
+TEST(ThrusterAllocation, LargeLayoutsConvergeWellWithinTheCap) {
+  std::mt19937_64 rng(3232);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  int max_ls = 0, max_lp = 0;
+  double worst_exact = 0.0, worst_kkt = 0.0;
+  for (int k = 0; k < 120; ++k) {
+    const int n = 12 + k % 21;
+    const auto axes = k % 2 ? AllocationAxes::TorqueAndForce : AllocationAxes::Torque;
+    const auto set = random_layout(rng, n);
+    const auto p = make_allocation_problem(set, Vec3::Zero(), axes);
+    const MatrixXd B = dense(p.B);
+    const int m = static_cast<int>(B.rows());
+    VectorXd c(m);
+    const bool outside = k % 3 == 0;
+    if (outside) {
+      for (int i = 0; i < m; ++i) c(i) = 40.0 * u(rng);
+    } else {
+      VectorXd f0(n);
+      for (int i = 0; i < n; ++i) f0(i) = p.max_thrust_N(i) * (u01(rng) < 0.4 ? 0.0 : u01(rng));
+      c = B * f0;
+    }
+    const auto r = allocate_thrusts(p, c.head<3>(), m == 6 ? Vec3(c.tail<3>()) : Vec3::Zero());
+    expect_within_bounds(r, p);
+    ASSERT_TRUE(r.fuel_minimised);
+    max_ls = std::max(max_ls, r.ls_iterations);
+    max_lp = std::max(max_lp, r.lp_iterations);
+    const int cap = 10 * (n + m) + 50;  // the default cap of this case
+    EXPECT_LT(r.ls_iterations, cap / 4);
+    EXPECT_LT(r.lp_iterations, cap / 2);
+    if (!outside) {
+      ASSERT_TRUE(r.exact);
+      worst_exact = std::max(worst_exact, (VectorXd(r.achieved) - c).norm() / c.norm());
+      EXPECT_LE((VectorXd(r.achieved) - c).norm(), 1e-12 * c.norm());
+    } else {
+      const VectorXd g = B.transpose() * (VectorXd(r.achieved) - c);
+      for (int i = 0; i < n; ++i) {
+        double v = 0.0;  // the KKT violation
+        if (r.thrust_N(i) <= 1e-12 * p.max_thrust_N(i)) v = std::max(0.0, -g(i));
+        else if (r.thrust_N(i) >= (1 - 1e-12) * p.max_thrust_N(i)) v = std::max(0.0, g(i));
+        else v = std::abs(g(i));
+        worst_kkt = std::max(worst_kkt, v / c.norm());
+      }
+    }
+  }
+  std::printf("12-32 thrusters: worst exact %.2e, worst KKT violation %.2e; max iterations LS %d, LP %d\n", worst_exact,
+              worst_kkt, max_ls, max_lp);
+  EXPECT_LE(worst_kkt, 1e-10);
 }
 
 TEST(ThrusterAllocation, ZeroCommandFiresNothing) {
