@@ -164,6 +164,25 @@ TEST(PureCoupleAllocation, Fig31FastPathIsThePairOfTheRightSignAtMOverL) {
   EXPECT_NEAR((s.achieved - Vec3(kP * kL1, 0, -4)).norm(), 0.0, 1e-14);
 }
 
+TEST(PureCoupleAllocation, RelayStatesFireThePairsOfTheirSign) {
+  // Relay (+1, 0, -1): A1 and C2 fully on: M = (+P L1, 0, -P L3) = (20, 0, -10) N m, no force.
+  const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
+  const auto table = make_pure_couple_table(L.thrusters, L.pairs);
+  const ThrustVector f = relay_pair_thrusts(table, Eigen::Vector3i(1, 0, -1));
+  VectorXd expected = VectorXd::Zero(12);
+  expected(0) = expected(1) = expected(10) = expected(11) = kP;
+  EXPECT_EQ((dense(f) - expected).norm(), 0.0);
+  const VectorXd fd = dense(f);
+  EXPECT_NEAR((models::actuators::torque_B(L.thrusters, Vec3(0.3, 0.1, -0.2), fd) - Vec3(20, 0, -10)).norm(), 0.0, 1e-13);
+  EXPECT_EQ(models::actuators::force_B(L.thrusters, fd).norm(), 0.0);
+  try {
+    relay_pair_thrusts(table, Eigen::Vector3i(2, 0, 0));
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("relay_state must be -1, 0 or +1 per axis, got 2"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PureCoupleAllocation, Fig31GeneralAllocationWithZeroForceCostsWhatTheFastPathCostsForAnyCentreOfMass) {
   // With the force rows held at zero the torque is sum f_i (r_i - centre) x d_i whatever the
   // centre of mass (the forces cancel), and each thruster gives L_i/2 per newton about its pair's
@@ -456,6 +475,30 @@ TEST(ThrusterAllocation, LargeLayoutsConvergeWellWithinTheCap) {
   std::printf("12-32 thrusters: worst exact %.2e, worst KKT violation %.2e; max iterations LS %d, LP %d\n", worst_exact,
               worst_kkt, max_ls, max_lp);
   EXPECT_LE(worst_kkt, 1e-10);
+}
+
+// Fuel weights: two thrusters with the same line of action and weights 1 and 3 (as 1/q for
+// q = 300 s and 100 s, say): the cheap one is used up to its P = 1 N before the dear one (closed
+// form: M = 1.5 N m at 1 m per newton gives f = (1, 0.5) N, fuel 1 + 1.5 = 2.5).
+TEST(ThrusterAllocation, FuelWeightsPreferTheCheaperThruster) {
+  std::vector<ThrusterGeometry> set = {
+      {"cheap", Vec3(0, 1, 0), Vec3(0, 0, 1), 1.0},   // torque (1, 0, 0) per newton
+      {"dear", Vec3(0, 1, 0), Vec3(0, 0, 1), 2.0},
+      {"back", Vec3(0, 1, 0), Vec3(0, 0, -1), 2.0},  // (-1, 0, 0)
+  };
+  auto p = make_allocation_problem(set, Vec3::Zero(), AllocationAxes::Torque);
+  p.fuel_weight(1) = 3.0;
+  const auto r = allocate_thrusts(p, Vec3(1.5, 0, 0));
+  EXPECT_TRUE(r.exact);
+  EXPECT_NEAR(r.thrust_N(0), 1.0, 1e-15);
+  EXPECT_NEAR(r.thrust_N(1), 0.5, 1e-15);
+  EXPECT_EQ(r.thrust_N(2), 0.0);
+  EXPECT_NEAR((r.achieved - Vec3(1.5, 0, 0)).norm(), 0.0, 1e-15);
+  // equal weights: any split of 1.5 N between the two costs 1.5; the total is what is checked
+  p.fuel_weight(1) = 1.0;
+  const auto s = allocate_thrusts(p, Vec3(-1.2, 0, 0));
+  EXPECT_NEAR(s.thrust_N(2), 1.2, 1e-15);
+  EXPECT_NEAR(s.thrust_N.sum(), 1.2, 1e-15);
 }
 
 TEST(ThrusterAllocation, ZeroCommandFiresNothing) {

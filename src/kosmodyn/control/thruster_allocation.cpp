@@ -539,6 +539,26 @@ AllocationResult allocate_pure_couples(const PureCoupleTable& table, const Vec3&
   return res;
 }
 
+ThrustVector relay_pair_thrusts(const PureCoupleTable& table, const Eigen::Vector3i& relay_state) {
+  for (int i = 0; i < 3; ++i) {
+    if (relay_state(i) < -1 || relay_state(i) > 1) {
+      detail::fail("relay_pair_thrusts", "relay_state", "-1, 0 or +1 per axis", relay_state(i));
+    }
+  }
+  if (table.n_thrusters < 1 || table.n_thrusters > kMaxThrusters || table.pairs.size() != table.max_level_N.size()) {
+    fail_msg("relay_pair_thrusts", "table must come from make_pure_couple_table");
+  }
+  ThrustVector f = ThrustVector::Zero(table.n_thrusters);
+  for (std::size_t k = 0; k < table.pairs.size(); ++k) {
+    const CouplePair& pr = table.pairs[k];
+    if (relay_state(pr.axis) != 0 && relay_state(pr.axis) == pr.sign) {
+      f(pr.first) = table.max_level_N[k];
+      f(pr.second) = table.max_level_N[k];
+    }
+  }
+  return f;
+}
+
 // ---- PWM --------------------------------------------------------------------------------------------------
 
 PwmCarry pwm_initial_carry(int n_thrusters) {

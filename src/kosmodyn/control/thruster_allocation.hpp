@@ -138,6 +138,11 @@ PureCoupleTable make_pure_couple_table(const std::vector<models::actuators::Thru
 /// on all three axes; achieved is the torque (force rows 0). No allocation.
 AllocationResult allocate_pure_couples(const PureCoupleTable& table, const Vec3& torque_B_Nm);
 
+/// The three-axis relay with the pairs (book §3.2-3.4, A1: per axis a three-position relay, -1, 0
+/// or +1): every pair of the relay's sign on its axis fully on (both thrusters at the pair's max
+/// level), the others off. relay_state entries must be -1, 0 or +1. No allocation.
+ThrustVector relay_pair_thrusts(const PureCoupleTable& table, const Eigen::Vector3i& relay_state);
+
 // ---- pulse-width modulation (F26) -------------------------------------------------------------------
 
 enum class MinimumImpulseRule {
