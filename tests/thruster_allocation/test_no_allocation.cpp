@@ -1,5 +1,5 @@
 // The per-call functions do not allocate (design.md convention 10): allocate_thrusts (both stages),
-// allocate_pure_couples and pwm_on_times, on the Fig. 3.1 layout and a projected command. The
+// allocate_pure_couples, relay_pair_thrusts and pwm_on_times, on the Fig. 3.1 layout and a projected command. The
 // counter replaces malloc and operator new, so it is included in this one file only.
 #include <gtest/gtest.h>
 
@@ -26,6 +26,8 @@ TEST(ThrusterAllocationNoAlloc, PerCallFunctionsDoNotAllocate) {
     const auto a = allocate_thrusts(p6, M, Vec3::Zero());
     const auto b = allocate_thrusts(p3, M);
     const auto c = allocate_pure_couples(table, M);
+    const ThrustVector relay = relay_pair_thrusts(table, Eigen::Vector3i(k % 3 - 1, 1, -1));
+    sink += relay.sum();
     const auto pw = pwm_on_times(prm, a.thrust_N, p6.max_thrust_N, carry);
     carry = pw.carry;
     sink += a.thrust_N.sum() + b.thrust_N.sum() + c.thrust_N.sum() + pw.on_time_s.sum();
