@@ -183,12 +183,13 @@ TEST(PureCoupleAllocation, RelayStatesFireThePairsOfTheirSign) {
   }
 }
 
-TEST(PureCoupleAllocation, Fig31GeneralAllocationWithZeroForceCostsWhatTheFastPathCostsForAnyCentreOfMass) {
+TEST(PureCoupleAllocation, Fig31GeneralAllocationWithZeroForceEqualsTheFastPathForAnyCentreOfMass) {
   // With the force rows held at zero the torque is sum f_i (r_i - centre) x d_i whatever the
-  // centre of mass (the forces cancel), and each thruster gives L_i/2 per newton about its pair's
-  // axis only, so the fuel is at least 2 sum |M_i| / L_i, which the fast path's pairs reach (closed
-  // form). The optimum is not unique (A1a with B2b is also a couple, about (L1/2, -L2/2, 0)), so
-  // the fuel, the torque and the zero force are compared, not the thrusts.
+  // centre of mass (the forces cancel). Only the A thrusters push along z, the B along x, the C
+  // along y, so a zero force balances each family by itself: f_A1a + f_A2b = f_A1b + f_A2a, and
+  // M_x = (L1/2)(f_A1a + f_A1b - f_A2a - f_A2b). For M_x > 0 the fuel is least with A2 off and then
+  // f_A1a = f_A1b = M_x / L1: the unique optimum is the fast path's, fuel 2 sum |M_i| / L_i
+  // (closed form, derived here).
   const auto L = models::actuators::fig31_layout(kP, kL1, kL2, kL3);
   const auto table = make_pure_couple_table(L.thrusters, L.pairs);
   std::mt19937_64 rng(31);
@@ -205,6 +206,7 @@ TEST(PureCoupleAllocation, Fig31GeneralAllocationWithZeroForceCostsWhatTheFastPa
     const double bound = 2.0 * (std::abs(M.x()) / kL1 + std::abs(M.y()) / kL2 + std::abs(M.z()) / kL3);
     EXPECT_NEAR(f.thrust_N.sum(), bound, 1e-14 * bound);
     EXPECT_NEAR(r.thrust_N.sum(), bound, 1e-12 * bound) << trial;
+    EXPECT_NEAR((dense(r.thrust_N) - dense(f.thrust_N)).norm(), 0.0, 1e-12 * kP) << trial;
     EXPECT_LE((r.achieved.head<3>() - M).norm(), 1e-12 * M.norm());
     EXPECT_LE(r.achieved.tail<3>().norm(), 1e-12 * kP);
   }
@@ -550,7 +552,7 @@ TEST(ThrusterAllocation, BadInputsAreRefusedWithAClearMessage) {
                                            "at most 32 thrusters");
   // pure-couple table: a pair that is not a couple, a pair with the wrong sign
   auto pairs = L.pairs;
-  pairs[0].second = 2;  // A1a with A2a: +z and +y, not antiparallel
+  pairs[0].second = 4;  // A1a with B1a: +z and +x, not antiparallel
   expect_throw_with<std::invalid_argument>([&] { make_pure_couple_table(L.thrusters, pairs); }, "not a pure couple");
   pairs = L.pairs;
   pairs[0].sign = -1;

@@ -156,18 +156,18 @@ Fig31Layout fig31_layout(double thrust_N, double L1_m, double L2_m, double L3_m,
   // Each pair: two antiparallel nozzle axes in the plane through the centre perpendicular to its
   // axis, their lines of action L_i apart (digest book_ch3_4 §1.1). (r x d) per thruster is
   // +-(L_i/2) along the axis, so the pair gives +-P L_i; the directions cancel, so no net force.
-  add("A1a", h1 * ey, ez);   // (0, L1/2, 0) x (0, 0, 1) = (+L1/2, 0, 0)
-  add("A1b", -h1 * ey, -ez); // (0,-L1/2, 0) x (0, 0,-1) = (+L1/2, 0, 0)
-  add("A2a", h1 * ez, ey);   // (0, 0, L1/2) x (0, 1, 0) = (-L1/2, 0, 0)
-  add("A2b", -h1 * ez, -ey);
-  add("B1a", h2 * ez, ex);   // (0, 0, L2/2) x (1, 0, 0) = (0, +L2/2, 0)
-  add("B1b", -h2 * ez, -ex);
-  add("B2a", h2 * ex, ez);   // (L2/2, 0, 0) x (0, 0, 1) = (0, -L2/2, 0)
-  add("B2b", -h2 * ex, -ez);
-  add("C1a", h3 * ex, ey);   // (L3/2, 0, 0) x (0, 1, 0) = (0, 0, +L3/2)
-  add("C1b", -h3 * ex, -ey);
-  add("C2a", h3 * ey, ex);   // (0, L3/2, 0) x (1, 0, 0) = (0, 0, -L3/2)
-  add("C2b", -h3 * ey, -ex);
+  add("A1a", h1 * ey, ez);    // (0, +L1/2, 0) x (0, 0, +1) = (+L1/2, 0, 0)
+  add("A1b", -h1 * ey, -ez);  // (0, -L1/2, 0) x (0, 0, -1) = (+L1/2, 0, 0)
+  add("A2a", h1 * ey, -ez);   // (0, +L1/2, 0) x (0, 0, -1) = (-L1/2, 0, 0)
+  add("A2b", -h1 * ey, ez);   // (0, -L1/2, 0) x (0, 0, +1) = (-L1/2, 0, 0)
+  add("B1a", h2 * ez, ex);    // (0, 0, +L2/2) x (+1, 0, 0) = (0, +L2/2, 0)
+  add("B1b", -h2 * ez, -ex);  // (0, 0, -L2/2) x (-1, 0, 0) = (0, +L2/2, 0)
+  add("B2a", h2 * ez, -ex);   // (0, 0, +L2/2) x (-1, 0, 0) = (0, -L2/2, 0)
+  add("B2b", -h2 * ez, ex);   // (0, 0, -L2/2) x (+1, 0, 0) = (0, -L2/2, 0)
+  add("C1a", h3 * ex, ey);    // (+L3/2, 0, 0) x (0, +1, 0) = (0, 0, +L3/2)
+  add("C1b", -h3 * ex, -ey);  // (-L3/2, 0, 0) x (0, -1, 0) = (0, 0, +L3/2)
+  add("C2a", h3 * ex, -ey);   // (+L3/2, 0, 0) x (0, -1, 0) = (0, 0, -L3/2)
+  add("C2b", -h3 * ex, ey);   // (-L3/2, 0, 0) x (0, +1, 0) = (0, 0, -L3/2)
   L.pairs = {CouplePair{0, 1, 0, +1, L1_m}, CouplePair{2, 3, 0, -1, L1_m}, CouplePair{4, 5, 1, +1, L2_m},
              CouplePair{6, 7, 1, -1, L2_m}, CouplePair{8, 9, 2, +1, L3_m}, CouplePair{10, 11, 2, -1, L3_m}};
   return L;

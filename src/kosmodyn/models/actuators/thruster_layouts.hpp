@@ -91,13 +91,15 @@ struct Fig31Layout {
 /// B2 B2: M_y = -P L2, C1 C1: M_z = +P L3, C2 C2: M_z = -P L3. The book fixes the couples, not the
 /// coordinates; this geometry (docs/thrusters.md, with a drawing) satisfies its description: each
 /// pair's nozzle axes lie in the plane through the centre of mass perpendicular to its principal
-/// axis, antiparallel, separated by L_i, and symmetric about centre_B (the design centre of mass):
+/// axis, antiparallel, separated by L_i, and symmetric about centre_B (the design centre of mass);
+/// the positive and the negative pair of an axis share their two nozzle sites (six clusters of two
+/// opposite nozzles, the geometry of scenarios/acs/jet_three_axis_hold.yaml):
 ///   A1a  centre + (0, +L1/2, 0)  dir +z     A1b  centre + (0, -L1/2, 0)  dir -z
-///   A2a  centre + (0, 0, +L1/2)  dir +y     A2b  centre + (0, 0, -L1/2)  dir -y
+///   A2a  centre + (0, +L1/2, 0)  dir -z     A2b  centre + (0, -L1/2, 0)  dir +z
 ///   B1a  centre + (0, 0, +L2/2)  dir +x     B1b  centre + (0, 0, -L2/2)  dir -x
-///   B2a  centre + (+L2/2, 0, 0)  dir +z     B2b  centre + (-L2/2, 0, 0)  dir -z
+///   B2a  centre + (0, 0, +L2/2)  dir -x     B2b  centre + (0, 0, -L2/2)  dir +x
 ///   C1a  centre + (+L3/2, 0, 0)  dir +y     C1b  centre + (-L3/2, 0, 0)  dir -y
-///   C2a  centre + (0, +L3/2, 0)  dir +x     C2b  centre + (0, -L3/2, 0)  dir -x
+///   C2a  centre + (+L3/2, 0, 0)  dir -y     C2b  centre + (-L3/2, 0, 0)  dir +y
 /// Order of `thrusters`: A1a A1b A2a A2b B1a B1b B2a B2b C1a C1b C2a C2b.
 Fig31Layout fig31_layout(double thrust_N, double L1_m, double L2_m, double L3_m,
                          const Vec3& centre_B = Vec3::Zero());
