@@ -141,7 +141,20 @@ TEST(PropellantPresets, TheBooksSpecificImpulses) {
 TEST(SpecificImpulse, ExhaustVelocityMassFlowAndPropellantUsed) {
   EXPECT_NEAR(exhaust_velocity_m_s(150.0), 1470.9975, 1e-10);                 // 9.80665 * 150
   EXPECT_NEAR(exhaust_velocity_m_s(150.0, kBookGravity_m_s2), 1470.0, 1e-10);  // book g = 9.8
-  EXPECT_NEAR(isp_s_from_exhaust_velocity(1470.0, kBookGravity_m_s2), 150.0, 1e-12);
+  EXPECT_NEAR(isp_seconds_from_exhaust_velocity(1470.0, kBookGravity_m_s2), 150.0, 1e-12);  // thruster.hpp
+  // the assembly's thruster parameters give the same geometry and the same w and m_c
+  ThrusterParams tp;
+  tp.name = "J";
+  tp.position_B = Vec3(0.1, 0.2, 0.3);
+  tp.direction_B = Vec3(0, 0, 1);
+  tp.thrust_N = 10.0;
+  tp.isp_s = 200.0;
+  tp.isp_gravity_m_s2 = 9.8;
+  const auto tg = thruster_geometry(tp);
+  EXPECT_EQ(tg.name, "J");
+  EXPECT_EQ((torque_B(tg, Vec3::Zero()) - torque_B(tp)).norm(), 0.0);
+  EXPECT_EQ(exhaust_velocity_m_s(tp.isp_s, tp.isp_gravity_m_s2), exhaust_velocity_m_s(tp));
+  EXPECT_EQ(mass_flow_kg_s(tp.thrust_N, tp.isp_s, tp.isp_gravity_m_s2), mass_flow_kg_s(tp));
   EXPECT_NEAR(mass_flow_kg_s(10.0, 200.0, 9.8), 10.0 / 1960.0, 1e-18);
   EXPECT_NEAR(propellant_used_kg(10.0, 10.0, 200.0, 9.8), 100.0 / 1960.0, 1e-17);
   expect_invalid([] { exhaust_velocity_m_s(-1.0); }, "isp_s");

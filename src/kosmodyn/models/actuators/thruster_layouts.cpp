@@ -45,6 +45,10 @@ void require_levels(const char* function, const std::vector<ThrusterGeometry>& s
 
 }  // namespace
 
+ThrusterGeometry thruster_geometry(const ThrusterParams& p) {
+  return ThrusterGeometry{p.name, p.position_B, p.direction_B, p.thrust_N};
+}
+
 void validate_thruster(const ThrusterGeometry& t) {
   if (!t.position_B.allFinite()) fail("validate_thruster", label(t) + ": position_B must be finite, got " + describe(t.position_B));
   if (!t.direction_B.allFinite() || std::abs(t.direction_B.norm() - 1.0) > 1e-9) {
@@ -177,12 +181,6 @@ double exhaust_velocity_m_s(double isp_s, double g_m_s2) {
   if (!std::isfinite(isp_s) || !(isp_s > 0.0)) fail("exhaust_velocity_m_s", "isp_s must be finite and > 0, got " + std::to_string(isp_s));
   if (!std::isfinite(g_m_s2) || !(g_m_s2 > 0.0)) fail("exhaust_velocity_m_s", "g_m_s2 must be finite and > 0, got " + std::to_string(g_m_s2));
   return g_m_s2 * isp_s;  // book [E10.2]: q = w / g
-}
-
-double isp_s_from_exhaust_velocity(double w_m_s, double g_m_s2) {
-  if (!std::isfinite(w_m_s) || !(w_m_s > 0.0)) fail("isp_s_from_exhaust_velocity", "w_m_s must be finite and > 0, got " + std::to_string(w_m_s));
-  if (!std::isfinite(g_m_s2) || !(g_m_s2 > 0.0)) fail("isp_s_from_exhaust_velocity", "g_m_s2 must be finite and > 0, got " + std::to_string(g_m_s2));
-  return w_m_s / g_m_s2;
 }
 
 double mass_flow_kg_s(double thrust_N, double isp_s, double g_m_s2) {

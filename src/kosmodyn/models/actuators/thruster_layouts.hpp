@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "kosmodyn/math/rotation.hpp"
+#include "kosmodyn/models/actuators/thruster.hpp"  // ThrusterParams, kStandardGravity_m_s2, kBookGravity_m_s2
 
 namespace kosmodyn::models::actuators {
 
@@ -29,6 +30,10 @@ struct ThrusterGeometry {
   Vec3 direction_B = Vec3::UnitX();    ///< unit direction of the thrust force on the body [-]
   double thrust_N = 0.0;               ///< P: the thrust when open [N], > 0
 };
+
+/// The geometry of one of the assembly's thrusters (models/actuators/thruster.hpp; its position is
+/// given from the centre of mass, so pass com_B = 0 to the functions below, or its own reference).
+ThrusterGeometry thruster_geometry(const ThrusterParams& p);
 
 /// Checks one thruster: finite position, a direction of unit length (within 1e-9; a zero or
 /// non-unit direction is refused, never normalised silently) and a finite thrust > 0. Throws
@@ -106,16 +111,13 @@ Fig31Layout fig31_layout(double thrust_N, double L1_m, double L2_m, double L3_m,
 
 // ---- propellants and specific impulse (book §1.10) ------------------------------------------------
 
-/// Standard gravity g0 (the conventional value that defines specific impulse in seconds).
-inline constexpr double kStandardGravity_m_s2 = 9.80665;
-/// The book's g (digest book_ch3_4 §0: "g = 9.8 m/s^2", used in Examples 3.1 and 3.2).
-inline constexpr double kBookGravity_m_s2 = 9.8;
+// g: kStandardGravity_m_s2 (9.80665, the value that defines q in seconds) and kBookGravity_m_s2
+// (9.8, the book's Examples 3.1 and 3.2) come from thruster.hpp, as does the inverse
+// isp_seconds_from_exhaust_velocity(w, g).
 
 /// Exhaust velocity from the weight-based specific impulse q [s]: w = g q (book [E10.2],
 /// q = P/G_c = w/g). The alternative definition [E10.3] q' = P dt / dm is in m/s and IS w.
 double exhaust_velocity_m_s(double isp_s, double g_m_s2 = kStandardGravity_m_s2);
-/// q = w / g [s] (book [E10.2]).
-double isp_s_from_exhaust_velocity(double w_m_s, double g_m_s2 = kStandardGravity_m_s2);
 /// Mass flow m_c = P / w = P / (g q) [kg/s] (book [E10.1], [E10.2]).
 double mass_flow_kg_s(double thrust_N, double isp_s, double g_m_s2 = kStandardGravity_m_s2);
 /// Propellant of one firing dm = P dt / (g q) [kg] (digest book_ch1 §2.6, derived from [E10.2]).
