@@ -518,7 +518,7 @@ AllocationResult allocate_pure_couples(const PureCoupleTable& table, const Vec3&
   res.thrust_N = ThrustVector::Zero(table.n_thrusters);
   res.achieved = CommandVector::Zero(3);
   res.exact = true;
-  res.fuel_minimised = true;
+  res.fuel_minimised = false;  // no stage 2 ran (see the header)
   for (int axis = 0; axis < 3; ++axis) {
     const double M = torque_B_Nm(axis);
     if (M == 0.0) continue;

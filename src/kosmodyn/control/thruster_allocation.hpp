@@ -19,8 +19,9 @@
 // for a 6 x 32 problem is not worth it; both have iteration caps and say so when they hit them.
 //
 // A pure-couple layout (Fig. 3.1) has a closed form, the fast path allocate_pure_couples: per axis
-// the pairs of the command's sign, at level |M|/L (clipped to P), which is stage 1 and stage 2 at
-// once (each pair's couple is independent of the centre of mass, so is the fast path).
+// the pairs of the command's sign, at level |M|/L (clipped to P). On Fig. 3.1 it is the answer of
+// both stages for the torque with zero force, whatever the centre of mass (each pair's couple does
+// not depend on it; docs/thrusters.md derives the fuel bound 2 sum |M_i| / L_i it reaches).
 //
 // The PWM law (F26; digest book_ch1 §2.6 [E10.6], "a mean thrust below P0 is obtained in pulse
 // mode"): over a control period T thruster i is on for t_i = f_i / P_i T, with the minimum impulse
@@ -135,7 +136,9 @@ PureCoupleTable make_pure_couple_table(const std::vector<models::actuators::Thru
                                        const std::vector<models::actuators::CouplePair>& pairs);
 /// Per axis the pairs of the command's sign, each filled in table order up to its max level
 /// (|M| / L per pair); thrusters of other pairs stay off. exact says whether |M_axis| was reached
-/// on all three axes; achieved is the torque (force rows 0). No allocation.
+/// on all three axes; achieved is the torque (3 rows; the pairs' net force is 0). fuel_minimised is
+/// false: no stage 2 ran (on Fig. 3.1 the result is nevertheless the minimum-fuel zero-force one).
+/// No allocation.
 AllocationResult allocate_pure_couples(const PureCoupleTable& table, const Vec3& torque_B_Nm);
 
 /// The three-axis relay with the pairs (book §3.2-3.4, A1: per axis a three-position relay, -1, 0
