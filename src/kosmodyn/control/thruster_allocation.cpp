@@ -76,6 +76,11 @@ BoundedSolveResult bounded_least_squares(const InfluenceMatrix& A, const Command
   As /= s;
   const CommandVector bs = b / s;
   const double As_norm = As.norm();
+  // Column norms: the entering test and the sub-problems work on unit columns, so a thruster a
+  // million times weaker than the strongest is still seen (its gradient w_j is a million times
+  // smaller than the residual it could remove).
+  std::array<double, kMaxThrusters> cn{};
+  for (Eigen::Index j = 0; j < n; ++j) cn[j] = As.col(j).norm();
 
   enum class Bound : unsigned char { Lower, Upper, Free };
   std::array<Bound, kMaxThrusters> state;
@@ -93,14 +98,16 @@ BoundedSolveResult bounded_least_squares(const InfluenceMatrix& A, const Command
   for (;;) {
     const CommandVector r = bs - As * y;
     const ThrustVector w = As.transpose() * r;  // minus the gradient of 0.5 |A y - b|^2
-    // The rounding level of w: the residual is known to about eps (|b| + |A| |y|).
-    const double tol_w = 1e3 * kEps * (bs.norm() + As_norm * (y.norm() + 1e-3)) * std::sqrt(static_cast<double>(m));
+    // The rounding level of the residual, eps (|b| + |A| |y|), against which the residual's
+    // component along each unit column, w_j / |a_j|, is tested.
+    const double tol_r = 1e3 * kEps * (bs.norm() + As_norm * (y.norm() + 1e-3)) * std::sqrt(static_cast<double>(m));
     int t = -1;
-    double best = tol_w;
+    double best = tol_r;
     for (Eigen::Index j = 0; j < n; ++j) {
-      if (skip[j]) continue;
-      if (state[j] == Bound::Lower && w(j) > best) { best = w(j); t = static_cast<int>(j); }
-      if (state[j] == Bound::Upper && -w(j) > best) { best = -w(j); t = static_cast<int>(j); }
+      if (skip[j] || !(cn[j] > 0.0)) continue;  // a thruster with no effect on these rows stays off
+      const double along = w(j) / cn[j];
+      if (state[j] == Bound::Lower && along > best) { best = along; t = static_cast<int>(j); }
+      if (state[j] == Bound::Upper && -along > best) { best = -along; t = static_cast<int>(j); }
     }
     if (t < 0) {
       out.converged = true;
@@ -127,9 +134,10 @@ BoundedSolveResult bounded_least_squares(const InfluenceMatrix& A, const Command
         }
       }
       AF.resize(m, k);
-      for (int q = 0; q < k; ++q) AF.col(q) = As.col(free_idx[q]);
+      for (int q = 0; q < k; ++q) AF.col(q) = As.col(free_idx[q]) / cn[free_idx[q]];
       qr.compute(AF);
       z = qr.solve(rhs);
+      for (int q = 0; q < k; ++q) z(q) /= cn[free_idx[q]];
       if (first) {
         first = false;
         int qt = 0;
@@ -261,6 +269,11 @@ BoundedSolveResult min_cost_exact(const InfluenceMatrix& A, const CommandVector&
       if (it >= max_iterations) return false;
       ++it;
       const double delta = status[e] == St::Lower ? 1.0 : -1.0;
+      // Pivot tolerance relative to the entering column (a weak thruster's column is small
+      // throughout, and still a valid pivot).
+      double colmax = 0.0;
+      for (int i = 0; i < m; ++i) colmax = std::max(colmax, std::abs(T(i, e)));
+      const double piv_tol = kPivotTol * colmax;
       double theta = ub[e];  // the bound flip
       int leave = -1;
       bool leave_up = false;
@@ -269,10 +282,10 @@ BoundedSolveResult min_cost_exact(const InfluenceMatrix& A, const CommandVector&
         const int k = basis[i];
         double th;
         bool up;
-        if (rate < -kPivotTol) {
+        if (rate < -piv_tol) {
           th = std::max(0.0, val[k]) / -rate;
           up = false;
-        } else if (rate > kPivotTol && std::isfinite(ub[k])) {
+        } else if (rate > piv_tol && std::isfinite(ub[k])) {
           th = std::max(0.0, ub[k] - val[k]) / rate;
           up = true;
         } else {
@@ -349,10 +362,13 @@ BoundedSolveResult min_cost_exact(const InfluenceMatrix& A, const CommandVector&
   const double r_pol = (As * y_polished - bs).norm();
   if (zb.allFinite() && r_pol <= r_tab) y = y_polished;
   // A degenerate basic variable ends a rounding error away from its bound: put it on the bound
-  // (a change of 1e-14 of one thruster's torque at most), so "off" is exactly 0.
+  // when that moves A y by less than 16 eps |b| (a weak thruster's y is known only to the rounding
+  // of the strong ones divided by its column norm), so "off" is exactly 0 and "full" exactly P.
+  const double snap = 16.0 * kEps * bs.norm();
   for (int j = 0; j < n; ++j) {
-    if (y(j) < 64.0 * kEps) y(j) = 0.0;
-    if (y(j) > 1.0 - 64.0 * kEps) y(j) = 1.0;
+    const double cj = As.col(j).norm();
+    if (y(j) < 64.0 * kEps || y(j) * cj <= snap) y(j) = 0.0;
+    if (y(j) > 1.0 - 64.0 * kEps || (1.0 - y(j)) * cj <= snap) y(j) = 1.0;
   }
   out.x = y.cwiseProduct(upper);
   out.converged = phase2_done;
