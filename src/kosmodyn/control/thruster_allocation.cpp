@@ -254,17 +254,14 @@ BoundedSolveResult min_cost_exact(const InfluenceMatrix& A, const CommandVector&
   auto run = [&]() -> bool {
     for (;;) {
       int e = -1;
-      double de = 0.0;
       for (int j = 0; j < n && e < 0; ++j) {  // artificials never (re-)enter
         if (status[j] == St::Basic) continue;
         double d = c[j];
         for (int i = 0; i < m; ++i) d -= c[basis[i]] * T(i, j);
         if ((status[j] == St::Lower && d < -kCostTol) || (status[j] == St::Upper && d > kCostTol)) {
           e = j;
-          de = d;
         }
       }
-      (void)de;
       if (e < 0) return true;
       if (it >= max_iterations) return false;
       ++it;

@@ -32,8 +32,8 @@
 // No allocation in the per-call path: every vector and matrix here has a fixed maximum size
 // (kMaxThrusters columns, 6 rows), so Eigen keeps them on the stack; a problem is built once per
 // layout and centre of mass (make_allocation_problem and make_pure_couple_table are set-up calls
-// and may allocate; allocate_thrusts, allocate_pure_couples and pwm_on_times do not). Arguments are checked; bad ones throw std::invalid_argument
-// naming the argument.
+// and may allocate; allocate_thrusts, allocate_pure_couples, relay_pair_thrusts and pwm_on_times
+// do not, tested). Arguments are checked; bad ones throw std::invalid_argument naming the argument.
 #include <Eigen/Core>
 #include <vector>
 
