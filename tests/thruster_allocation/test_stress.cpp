@@ -38,7 +38,11 @@ TEST(ThrusterAllocationStress, BadlyScaledDegenerateLayoutsStayExactOptimalAndBo
       std::string name = "T";
       name += std::to_string(i);
       set.push_back({name, r, d, P});
-      if (u01(rng) < 0.3) set.push_back({name + "r", r, d, P});  // a repeated thruster
+      if (u01(rng) < 0.3) {  // a repeated thruster
+        std::string rep = name;
+        rep += 'r';
+        set.push_back({rep, r, d, P});
+      }
     }
     const int n = static_cast<int>(set.size());
     const auto axes = k % 3 == 2 ? AllocationAxes::TorqueAndForce : AllocationAxes::Torque;
