@@ -460,3 +460,68 @@ TEST(JetRelay, ThePhasePlaneCheckNamesWhatAScenarioLacks) {
 
 }  // namespace
 }  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+
+TEST(ThrusterAllocationModule, OnePeriodDeliversTheCommandedTorqueWithPureCouples) {
+  // jet_three_axis_pwm.yaml with a stiffer PD (nu = 0.06 1/s) so that every on-time of the first
+  // period is above the 20 ms minimum and below the period, run for less than one period: the thrusters fire the
+  // allocation of the PD's torque at t = 0. The impulse of the period, sum r_i x F_i t_i / T, is the
+  // commanded torque, and sum F_i t_i = 0 (pure couples): both to 1e-12, since the torque lies
+  // inside the attainable set. The valves are open exactly the on-times (located closings).
+  std::string text = scenario_text("jet_three_axis_pwm.yaml");
+  text.replace(text.find("natural_frequency: 0.02"), 23, "natural_frequency: 0.06");
+  text.replace(text.find("run: {t_final: 3000 s, output_interval: 1 s}"), 44, "run: {t_final: 0.45 s, output_interval: 0.05 s}");
+  auto r = load(text);
+  const sim::RunResult res = run(r);
+  const auto& m = r.system->model();
+  const auto& al = m.thruster_allocations.at(0);
+  const auto& bus = r.system->bus();
+  const Eigen::Vector3d M_cmd(bus[m.attitude_pds[0].out_torque_B], bus[m.attitude_pds[0].out_torque_B + 1], bus[m.attitude_pds[0].out_torque_B + 2]);
+  ASSERT_GT(M_cmd.norm(), 0.1);
+  Eigen::Vector3d impulse_torque = Eigen::Vector3d::Zero(), impulse_force = Eigen::Vector3d::Zero();
+  int firing = 0;
+  for (std::size_t i = 0; i < al.thrusters.size(); ++i) {
+    const auto& p = m.thrusters[al.thrusters[i]].params;
+    const double t_on = bus[al.out_on_time + i];
+    firing += t_on > 0.0;
+    if (t_on > 0.0) EXPECT_GE(t_on, 0.02 - 1e-15);
+    EXPECT_NEAR(r.system->thruster_record(al.thrusters[i], res.t_end_s).on_time_s, t_on, 1e-9) << p.name;
+    impulse_torque += models::actuators::torque_B(p) * t_on;
+    impulse_force += models::actuators::force_B(p) * t_on;
+  }
+  EXPECT_GE(firing, 6);  // a couple about each axis
+  EXPECT_LT((impulse_torque / 0.5 - M_cmd).norm(), 1e-12 * M_cmd.norm());
+  EXPECT_LT(impulse_force.norm(), 1e-12);
+  EXPECT_LT(bus[al.out_error], 1e-12);
+}
+
+TEST(ThrusterAllocationModule, ThePwmHoldNeverPushesTheOrbitAndSavesFuelAgainstTheRelays) {
+  // The shipped PWM hold: paired on-times are equal, so the jets' net force is zero; the hold settles inside 0.15 deg over the second half, on less propellant
+  // than the relay hold of the same spacecraft (jet_three_axis_hold.yaml).
+  auto r = load(scenario_text("jet_three_axis_pwm.yaml"));
+  RowKeeper rows(*r.system);
+  const sim::RunResult res = run(r, {&rows});
+  // (at the grid rows: the two closings of a pair are events at the same instant, handled one
+  // after the other, and a row between them shows the partner still open for no time at all)
+  for (const char* c : {"force.jets_B.x", "force.jets_B.y", "force.jets_B.z"}) {
+    const std::vector<double> f = rows.series(c);
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (std::abs(rows.t()[i] - std::round(rows.t()[i])) < 1e-12) EXPECT_LT(std::abs(f[i]), 1e-12) << c << " at " << rows.t()[i];
+  }
+  const std::vector<double> ex = rows.series("pd.error_B.x"), ey = rows.series("pd.error_B.y"), ez = rows.series("pd.error_B.z");
+  double worst = 0;
+  for (std::size_t i = 0; i < rows.t().size(); ++i)
+    if (rows.t()[i] > 1500.0) worst = std::max(worst, std::sqrt(ex[i] * ex[i] + ey[i] * ey[i] + ez[i] * ez[i]));
+  EXPECT_LT(worst, 0.15 * kPi / 180.0);
+  auto relay = load(scenario_text("jet_three_axis_hold.yaml"));
+  const sim::RunResult res_relay = run(relay);
+  const double used_pwm = 20.0 - r.system->tank_propellant_kg(res.x_end, 0);
+  const double used_relay = 20.0 - relay.system->tank_propellant_kg(res_relay.x_end, 0);
+  EXPECT_LT(used_pwm, used_relay);
+  std::printf("[measured] PWM hold: pointing %.2e rad over the second half, propellant %.4f kg (relays: %.4f kg)\n", worst, used_pwm, used_relay);
+}
+
+}  // namespace
+}  // namespace kosmodyn

@@ -873,6 +873,35 @@ const FieldTable<MekfSpec>& mekf_table() {
   return t;
 }
 
+struct AllocSpec {
+  std::string name, rule = "drop";
+  std::optional<double> period, max_on_time;
+  std::vector<std::string> thrusters;
+  bool force_free = true, carry = true;
+  InputSpec torque;
+};
+const FieldTable<AllocSpec>& alloc_table() {
+  static const FieldTable<AllocSpec> t{
+      "thruster_allocation",
+      "A body torque allocated over thrusters (issue 14; control/thruster_allocation.hpp): non-negative bounded thrusts "
+      "at minimum fuel on the thrusters' nominal geometry (force_free: with zero net force, pure couples), then "
+      "pulse-width modulation over the period with the thrusters' minimum on-time. Outputs on_time (s, one per listed "
+      "thruster: wire each thruster's command to <name>.on_time[i] with command_kind: on_time), thrust, "
+      "achieved_torque_B, error.",
+      {
+          text(&AllocSpec::name, "name", required, "Component name"),
+          optional_quantity(&AllocSpec::period, "period", dim::time, Range::positive(), "Period T of the modulation (a multiple of clock.base_period)"),
+          name_list(&AllocSpec::thrusters, "thrusters", "The thrusters, in the order of the outputs"),
+          input(&AllocSpec::torque, "torque", "N m in B", "The commanded torque (e.g. pd.torque_B)"),
+          boolean(&AllocSpec::force_free, "force_free", true, "Also ask for zero net force (pure couples: the orbit is left alone)"),
+          choice(&AllocSpec::rule, "min_impulse_rule", {"drop", "round_up"}, "drop",
+                 "An on-time below the minimum: dropped, or rounded up to it"),
+          boolean(&AllocSpec::carry, "carry", true, "Carry what the minimum-impulse rule removed or added to the next period"),
+          optional_quantity(&AllocSpec::max_on_time, "max_on_time", dim::time, Range::positive(), "Longest on-time in a period (default: the period)"),
+      }};
+  return t;
+}
+
 struct ClockSpec {
   double base_period = 0.1;
   bool renormalize = true;
@@ -944,7 +973,7 @@ const TypedListDoc& sensors_doc() {
 const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
-                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table()}};
+                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table(), &alloc_table()}};
   return d;
 }
 
@@ -1371,7 +1400,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     m.constant_torques.push_back({s.name, s.torque_B, s.torque_I});
   }
   const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
-  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf"});
+  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf", "thruster_allocation"});
 
   // actuators: parameters now, wiring after every slot exists
   std::vector<WheelSpec> wheel_specs;
@@ -1511,6 +1540,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<TachoSpec> tacho_specs;
   std::vector<DistSpec> dist_specs;
   std::vector<MekfSpec> mekf_specs;
+  std::vector<AllocSpec> alloc_specs;
   const Mat3& J = m.base.rigid.J_B;
   int order = 0;
   std::vector<int> orders;
@@ -1674,6 +1704,56 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       cp.out_value = as.add_slot(s.name, "value", s.unit, "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::CommandProfile, m.command_profiles.size()});
       m.command_profiles.push_back(cp);
+    } else if (e.type == "thruster_allocation") {
+      const AllocSpec s = alloc_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::ThrusterAllocationModule al;
+      al.name = s.name;
+      al.every_ticks = as.every_ticks(s.period, e.node);
+      std::vector<act::ThrusterGeometry> set;
+      std::set<std::string> seen;
+      double min_on = 0.0;
+      for (std::size_t i = 0; i < s.thrusters.size(); ++i) {
+        const Node tn = e.node.child("thrusters").elements()[i];
+        std::size_t idx = m.thrusters.size();
+        for (std::size_t j = 0; j < m.thrusters.size(); ++j)
+          if (m.thrusters[j].params.name == s.thrusters[i]) idx = j;
+        if (idx == m.thrusters.size()) tn.fail("the name of a thruster in `actuators`", "'" + s.thrusters[i] + "'");
+        if (!seen.insert(s.thrusters[i]).second) tn.fail("each thruster once", "'" + s.thrusters[i] + "' twice");
+        const sc::ThrusterComponent& th = m.thrusters[idx];
+        if (th.command_kind != sc::ThrusterCommandKind::OnTime)
+          tn.fail("a thruster with command_kind: on_time (it reads its on-time from this module)", "'" + s.thrusters[i] + "'");
+        set.push_back({th.params.name, th.params.position_B, th.nominal_direction_B, th.nominal_thrust_N});
+        min_on = std::max(min_on, th.params.min_on_s);
+        al.thrusters.push_back(idx);
+      }
+      if (set.size() > static_cast<std::size_t>(control::kMaxThrusters))
+        e.node.child("thrusters").fail("at most " + std::to_string(control::kMaxThrusters) + " thrusters", std::to_string(set.size()));
+      try {
+        al.problem = control::make_allocation_problem(set, Vec3::Zero(), s.force_free ? control::AllocationAxes::TorqueAndForce
+                                                                                        : control::AllocationAxes::Torque);
+        control::validate_allocation_problem(al.problem);
+      } catch (const std::invalid_argument& err) {
+        e.node.child("thrusters").fail("thrusters that make an allocation problem", err.what());
+      }
+      al.pwm.period_s = al.every_ticks * m.base_period_s;
+      al.pwm.min_on_time_s = min_on;
+      al.pwm.max_on_time_s = s.max_on_time.value_or(al.pwm.period_s);
+      if (al.pwm.max_on_time_s > al.pwm.period_s * (1 + 1e-12) || al.pwm.max_on_time_s < min_on)
+        e.node.child("max_on_time").fail("a time between the thrusters' min_on (" + format_number(min_on) + " s) and the period (" +
+                                             format_number(al.pwm.period_s) + " s)",
+                                         format_number(al.pwm.max_on_time_s) + " s");
+      if (min_on > al.pwm.period_s)
+        e.node.child("thrusters").fail("thrusters whose min_on fits in the period (" + format_number(al.pwm.period_s) + " s)", format_number(min_on) + " s");
+      al.pwm.rule = s.rule == "round_up" ? control::MinimumImpulseRule::RoundUp : control::MinimumImpulseRule::Drop;
+      al.pwm.carry_remainder = s.carry;
+      al.out_on_time = as.add_slot(s.name, "on_time", "s", "", set.size(), my_order);
+      al.out_thrust = as.add_slot(s.name, "thrust", "N", "", set.size(), my_order);
+      al.out_achieved_torque_B = as.add_slot(s.name, "achieved_torque_B", "N m", "B", 3, my_order);
+      al.out_error = as.add_slot(s.name, "error", "N m", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::ThrusterAllocation, m.thruster_allocations.size()});
+      m.thruster_allocations.push_back(al);
+      alloc_specs.push_back(s);
     } else if (e.type == "mekf") {
       MekfSpec s = mekf_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -1735,7 +1815,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   // wiring
-  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0;
+  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0, i_alloc = 0;
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
     const int ord = orders[k];
@@ -1769,6 +1849,10 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const DistSpec& s = dist_specs[i_dist++];
       d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
       d.wheel_speeds = as.resolve(s.wheel_speeds, e.node, "wheel_speeds", "rad/s", "", n_wheels, ord, false);
+    } else if (e.type == "thruster_allocation") {
+      sc::ThrusterAllocationModule& al = m.thruster_allocations[i_alloc];
+      const AllocSpec& s = alloc_specs[i_alloc++];
+      al.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
     } else if (e.type == "mekf") {
       sc::MekfModule& mk = m.mekfs[i_mekf];
       const MekfSpec& s = mekf_specs[i_mekf++];

@@ -24,6 +24,7 @@
 
 #include "kosmodyn/control/attitude_determination.hpp"
 #include "kosmodyn/control/attitude_laws.hpp"
+#include "kosmodyn/control/thruster_allocation.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
 #include "kosmodyn/sim/orbit_attitude_model.hpp"
@@ -236,7 +237,22 @@ struct MekfModule {
   std::size_t out_q_BI = 0, out_w_B = 0, out_bias_B = 0, out_sigma_attitude_B = 0, out_sigma_bias_B = 0, out_nis = 0, out_valid = 0;
 };
 
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf };
+/// A body torque (and, force_free, a zero net force) allocated over a set of thrusters with
+/// non-negative bounded thrusts at minimum fuel (control/thruster_allocation.hpp, on their nominal
+/// geometry), then turned into on-times for one period by pulse-width modulation with the minimum
+/// impulse bit (issue 14, the book's pulse mode [E10.6], F26). Each thruster reads its on-time
+/// (`command_kind: on_time`).
+struct ThrusterAllocationModule {
+  std::string name;
+  int every_ticks = 1;
+  std::vector<std::size_t> thrusters;  ///< model indices, one per column
+  control::AllocationProblem problem;
+  control::PwmParams pwm;
+  SignalRef torque;
+  std::size_t out_on_time = 0, out_thrust = 0, out_achieved_torque_B = 0, out_error = 0;
+};
+
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -277,6 +293,7 @@ struct SpacecraftModel {
   std::vector<DistributionModule> distributions;
   std::vector<CommandProfileModule> command_profiles;
   std::vector<MekfModule> mekfs;
+  std::vector<ThrusterAllocationModule> thruster_allocations;
   std::vector<RelayModule> relays;
   std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick
   std::vector<Slot> slots;

@@ -96,6 +96,8 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   relay_state_.assign(model_.relays.size(), RelayDiscrete{});
   thruster_state_.assign(model_.thrusters.size(), ThrusterDiscrete{});
   mekf_state_.assign(model_.mekfs.size(), MekfRuntime{});
+  for (const ThrusterAllocationModule& a : model_.thruster_allocations)
+    pwm_carry_.push_back(control::pwm_initial_carry(static_cast<int>(a.thrusters.size())));
   tank_empty_at_.assign(model_.tanks.size(), -1.0);
   tank_flow_kg_s_.assign(model_.tanks.size(), 0.0);
   dry_mass_kg_ = model_.base.mass_kg;
@@ -331,6 +333,8 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
   for (ThrusterDiscrete& ts : thruster_state_) ts = ThrusterDiscrete{};
   for (MekfRuntime& mr : mekf_state_) mr = MekfRuntime{};
+  for (std::size_t k = 0; k < pwm_carry_.size(); ++k)
+    pwm_carry_[k] = control::pwm_initial_carry(static_cast<int>(model_.thruster_allocations[k].thrusters.size()));
   std::fill(tank_empty_at_.begin(), tank_empty_at_.end(), -1.0);
   for (std::size_t k = 0; k < model_.tanks.size(); ++k) x[static_cast<Eigen::Index>(tank_blocks_[k])] = model_.tanks[k].propellant_kg;
   for (std::size_t k = 0; k < model_.thrusters.size(); ++k) {
@@ -962,6 +966,9 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::Mekf:
       run_mekf(entry.index, t);
       return;
+    case ModuleType::ThrusterAllocation:
+      run_thruster_allocation(entry.index);
+      return;
   }
 }
 
@@ -1001,6 +1008,22 @@ void SpacecraftSystem::run_mekf(std::size_t k, double t) {
   }
   bus_[m.out_nis] = nis;
   bus_[m.out_valid] = r.started ? 1.0 : 0.0;
+}
+
+void SpacecraftSystem::run_thruster_allocation(std::size_t k) {
+  const ThrusterAllocationModule& m = model_.thruster_allocations[k];
+  control::AllocationOptions opt;
+  opt.on_iteration_limit = control::IterationLimitPolicy::ReturnBest;  // never throw inside the loop
+  const control::AllocationResult a = control::allocate_thrusts(m.problem, read3(m.torque), Vec3::Zero(), opt);
+  const control::PwmOutput pw = control::pwm_on_times(m.pwm, a.thrust_N, m.problem.max_thrust_N, pwm_carry_[k]);
+  pwm_carry_[k] = pw.carry;
+  for (std::size_t i = 0; i < m.thrusters.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    bus_[m.out_on_time + i] = pw.on_time_s[ii];
+    bus_[m.out_thrust + i] = a.thrust_N[ii];
+  }
+  for (int i = 0; i < 3; ++i) bus_[m.out_achieved_torque_B + static_cast<std::size_t>(i)] = a.achieved[i];
+  bus_[m.out_error] = a.error_norm;
 }
 
 void SpacecraftSystem::run_distribution(std::size_t d) {
@@ -1209,6 +1232,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::Distribution: every = model_.distributions[e.index].every_ticks; break;
       case ModuleType::CommandProfile: every = model_.command_profiles[e.index].every_ticks; break;
       case ModuleType::Mekf: every = model_.mekfs[e.index].every_ticks; break;
+      case ModuleType::ThrusterAllocation: every = model_.thruster_allocations[e.index].every_ticks; break;
     }
     if (tick % every == 0) run_module(e, tick, t);
   }

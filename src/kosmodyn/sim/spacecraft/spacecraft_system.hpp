@@ -267,6 +267,7 @@ class SpacecraftSystem final : public HybridSystem {
   void reset_sensor_states();
   void run_module(const ScheduleEntry& e, std::int64_t tick, double t);
   void run_mekf(std::size_t k, double t);
+  void run_thruster_allocation(std::size_t k);
   double read(const SignalRef& r, std::size_t i = 0) const { return r.delayed ? bus_prev_[r.offset + i] : bus_[r.offset + i]; }
   Vec3 read3(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2)}; }
   math::Quat read_quat(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2), read(r, 3)}; }
@@ -311,6 +312,7 @@ class SpacecraftSystem final : public HybridSystem {
     math::Quat last_measurement = math::Quat::Zero();
   };
   std::vector<MekfRuntime> mekf_state_;
+  std::vector<control::PwmCarry> pwm_carry_;  ///< per thruster_allocation module
   std::vector<std::size_t> tank_blocks_;  ///< offset of each tank's propellant state
   std::vector<double> tank_empty_at_;     ///< -1 while the tank has propellant
   int jets_L_ = -1, jets_W_ = -1;         ///< the jets' audit states (angular impulse, work)
