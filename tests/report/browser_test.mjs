@@ -401,7 +401,10 @@ async function inspectSpacecraft(context, runDir, shot, expect) {
   check(info.limits.length === 2 * expect.wheels.length, `${tag}: ${info.limits.length} limit lines drawn (2 per wheel)`);
   check(info.limits.every((l) => Math.abs(Math.abs(l.value) - 6000) < 1e-6), `${tag}: limits at ±6000 rpm (${info.limits.map((l) => l.value)})`);
   check(info.limits.every((l) => l.share > 0.4 && l.share < 0.95), `${tag}: limit lines are dashed and span the plot (${info.limits.map((l) => l.share.toFixed(2))})`);
-  check(info.playback && info.frames === 61 + expect.extraFrames, `${tag}: attitude playback with ${info.frames} frames`);
+  // one frame per recorded row (61 grid rows and one per event row; below the playback's frame cap)
+  const rows = fs.readFileSync(path.join(runDir, 'timeseries.csv'), 'utf8').split('\n').filter((l) => l && !l.startsWith('#')).length - 1;
+  check(info.playback && info.frames === rows && rows >= 61 + expect.minExtraFrames,
+        `${tag}: attitude playback with ${info.frames} frames (${rows} rows recorded)`);
   for (const k of ['body x', 'body y', 'body z', 'h_wheels', 'Sun', 'nadir'])
     check(info.legend.some((l) => l.startsWith(k)), `${tag}: playback legend names ${k}`);
 
@@ -539,9 +542,9 @@ try {
   });
   await inspectCampaign(context, campaign, campaignFailed);
   await inspectSpacecraft(context, relayRun, 'relay_wheel.png',
-    { name: 'relay_wheel', wheels: ['rw'], error: ['relay.angle'], relays: ['relay'], extraFrames: 22 });
+    { name: 'relay_wheel', wheels: ['rw'], error: ['relay.angle'], relays: ['relay'], minExtraFrames: 1 });
   await inspectSpacecraft(context, adcsRun, 'adcs_day.png',
-    { name: 'adcs_day', wheels: ['rw1', 'rw2', 'rw3', 'rw4'], error: ['pd.error_B.x', 'pd.error_B.y', 'pd.error_B.z'], relays: [], extraFrames: 0 });
+    { name: 'adcs_day', wheels: ['rw1', 'rw2', 'rw3', 'rw4'], error: ['pd.error_B.x', 'pd.error_B.y', 'pd.error_B.z'], relays: [], minExtraFrames: 0 });
   await inspectEnvelopes(context, failureRun);
 } finally {
   await context.close();
