@@ -6,6 +6,8 @@
 
 #include <climits>
 #include <Eigen/Geometry>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -304,6 +306,70 @@ const FieldTable<TankSpec>& tank_table() {
       {
           text(&TankSpec::name, "name", required, "Component name"),
           quantity(&TankSpec::propellant, "propellant", dim::mass, required, Range::non_negative(), "Propellant at t = 0"),
+      }};
+  return t;
+}
+
+// ---- magnetorquers (issue 16) ----------------------------------------------------------------------
+
+std::string magnetorquer_preset_choices() {
+  std::string s;
+  for (const auto& p : act::magnetorquer_preset_names()) s += (s.empty() ? "" : ", ") + p;
+  return s;
+}
+
+struct CoilSpec {
+  std::string name, preset;
+  Eigen::Vector3d axis{1, 0, 0};
+  std::optional<double> max_dipole, max_power;
+};
+const FieldTable<CoilSpec>& coil_table() {
+  static const FieldTable<CoilSpec> t{
+      "magnetorquer_coil",
+      "One rod of a magnetorquer: its axis and dipole limit (or a book preset).",
+      {
+          text(&CoilSpec::name, "name", "", "Coil name (default: x, y, z for three coils, else c0, c1, ...)"),
+          vec3(&CoilSpec::axis, "axis", dim::none, required, "Coil axis in body axes (normalised)"),
+          text(&CoilSpec::preset, "preset", "", "A torquer of the book, §6.2.1: " + magnetorquer_preset_choices() + " (fills max_dipole)"),
+          optional_quantity(&CoilSpec::max_dipole, "max_dipole", dim::magnetic_dipole, Range::positive(),
+                            "Dipole limit m_max (default: the magnetorquer's max_dipole or preset)"),
+          optional_quantity(&CoilSpec::max_power, "max_power", dim::power, Range::non_negative(),
+                            "Electrical power at m_max (p = p_max (m/m_max)^2; default: the magnetorquer's)"),
+      }};
+  return t;
+}
+
+struct MagnetorquerSpec {
+  std::string name, preset, command_kind = "dipole_B";
+  std::optional<double> max_dipole;
+  double max_power = 0;
+  Eigen::Vector3d residual{0, 0, 0};
+  std::vector<CoilSpec> coils;
+  InputSpec command;
+};
+const FieldTable<MagnetorquerSpec>& magnetorquer_table() {
+  static const FieldTable<MagnetorquerSpec> t{
+      "magnetorquer",
+      "Magnetorquers (book §1.9, §6.2): coils with axes and dipole limits whose moments add as vectors, the torque M = P x B "
+      "in the right-hand side with the environment's field at the current position. The command is latched at each tick: a "
+      "body dipole allocated over the coils and scaled as a whole to the limits (direction kept), or one moment per coil "
+      "clipped to its limit. Without `coils`: three coils on body x, y, z. Signals <name>.dipole_B, <name>.commanded_dipole_B, "
+      "<name>.moment[i], torque.magnetorquers_B.",
+      {
+          text(&MagnetorquerSpec::name, "name", required, "Component name"),
+          section_list(&MagnetorquerSpec::coils, "coils", coil_table(), "The coils (default: three on body x, y, z)"),
+          text(&MagnetorquerSpec::preset, "preset", "", "Every coil a torquer of the book: " + magnetorquer_preset_choices()),
+          optional_quantity(&MagnetorquerSpec::max_dipole, "max_dipole", dim::magnetic_dipole, Range::positive(),
+                            "Dipole limit of every coil that names none (or a preset)"),
+          quantity(&MagnetorquerSpec::max_power, "max_power", dim::power, 0.0, Range::non_negative(),
+                   "Electrical power of a coil at its limit, p = p_max (m/m_max)^2 (0: not modelled)"),
+          vec3(&MagnetorquerSpec::residual, "residual_dipole", dim::magnetic_dipole, Eigen::Vector3d::Zero(),
+               "The coils' residual dipole (remanence), body axes, always acting (the spacecraft's own: spacecraft.residual_dipole "
+               "with disturbances.magnetic)"),
+          input(&MagnetorquerSpec::command, "command", "A m^2: a body dipole (frame B, 3 values) or one value per coil",
+                "The dipole command, e.g. bdot.dipole_B"),
+          choice(&MagnetorquerSpec::command_kind, "command_kind", {"dipole_B", "per_coil"}, "dipole_B",
+                 "dipole_B: a body-frame dipole allocated over the coils; per_coil: one moment per coil (e.g. meteor: x and z)"),
       }};
   return t;
 }
@@ -844,6 +910,103 @@ const FieldTable<RelaySpec>& relay_table() {
   return t;
 }
 
+// ---- magnetic flight software (issue 16) --------------------------------------------------------------
+
+struct BdotSpec {
+  std::string name, derivative = "difference";
+  std::optional<double> period, gain;
+  std::optional<Eigen::Vector3d> max_dipole;
+  InputSpec field, rate;
+};
+const FieldTable<BdotSpec>& bdot_table() {
+  static const FieldTable<BdotSpec> t{
+      "bdot",
+      "B-dot detumbling: P = -(k/|B|^2) dB/dt, dB/dt by differencing successive field samples at the module's period "
+      "(wire a magnetometer of the same period), or -w x B from a rate input. Default gain k = 2 omega_orb (1 + sin i) J_min "
+      "(Avanzini & Giulietti 2012; control/magnetic_unloading.hpp), the orbit's inclination standing for the geomagnetic one. "
+      "Outputs dipole_B (A m^2), field_rate_B (T/s).",
+      {
+          text(&BdotSpec::name, "name", required, "Component name"),
+          optional_quantity(&BdotSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          optional_quantity(&BdotSpec::gain, "gain", dim::angular_momentum, Range::positive(), "k [N m s] (default: the formula above)"),
+          choice(&BdotSpec::derivative, "derivative", {"difference", "rate"}, "difference",
+                 "difference: (B_n - B_n-1)/T; rate: -w x B (needs `rate`)"),
+          optional_vec3(&BdotSpec::max_dipole, "max_dipole", dim::magnetic_dipole,
+                        "Per-axis limit of the command (scaled as a whole; default none: the magnetorquer saturates)"),
+          input(&BdotSpec::field, "field", "T, body axes, e.g. mag.B_B or truth.B_B", "Measured field"),
+          input(&BdotSpec::rate, "rate", "rad/s, body axes", "Measured body rate (derivative: rate)"),
+      }};
+  return t;
+}
+
+struct MagUnloadSpec {
+  std::string name;
+  std::optional<double> period, gain, constant_gain, on_level, off_level;
+  std::optional<Eigen::Vector3d> max_dipole;
+  InputSpec momentum, field, rate;
+};
+const FieldTable<MagUnloadSpec>& magnetic_unloading_table() {
+  static const FieldTable<MagUnloadSpec> t{
+      "magnetic_unloading",
+      "Magnetic unloading by the cross-product law (book (6.3)-(6.5)): P = c (k x B)/B^2 so that M = P x B = -c k_perp (the "
+      "part of k across B decays at the rate c), or (6.6) P = c1 (k x B). k is the wheels' momentum (truth.h_wheels_B), "
+      "plus J w with a rate input (k_c = J w + H). Optional hysteresis on |k|. Outputs dipole_B, torque_B (the torque P x B "
+      "expected in the measured field), active.",
+      {
+          text(&MagUnloadSpec::name, "name", required, "Component name"),
+          optional_quantity(&MagUnloadSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          optional_quantity(&MagUnloadSpec::gain, "gain", dim::rate, Range::positive(), "c [1/s] of (6.4) (or constant_gain)"),
+          optional_quantity(&MagUnloadSpec::constant_gain, "constant_gain", dim::none, Range::positive(),
+                            "c1 of (6.6) in SI, A m^2 per (N m s T) (or gain)"),
+          optional_quantity(&MagUnloadSpec::on_level, "on_level", dim::angular_momentum, Range::positive(),
+                            "Hysteresis: unloading starts when |k| exceeds H_p (with off_level)"),
+          optional_quantity(&MagUnloadSpec::off_level, "off_level", dim::angular_momentum, Range::non_negative(),
+                            "Hysteresis: unloading stops when |k| falls below H_0 < H_p"),
+          optional_vec3(&MagUnloadSpec::max_dipole, "max_dipole", dim::magnetic_dipole,
+                        "Per-axis limit of the command (scaled as a whole; default none: the magnetorquer saturates)"),
+          input(&MagUnloadSpec::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum H"),
+          input(&MagUnloadSpec::field, "field", "T, body axes", "Measured field"),
+          input(&MagUnloadSpec::rate, "rate", "rad/s, body axes", "Body rate: unload k_c = J w + H instead of H"),
+      },
+      [](const Node& node, MagUnloadSpec& s) {
+        if (s.gain.has_value() == s.constant_gain.has_value()) node.fail("one of gain and constant_gain", s.gain ? "both" : "neither");
+        if (s.on_level.has_value() != s.off_level.has_value()) node.fail("both on_level and off_level (hysteresis), or neither");
+        if (s.on_level && !(*s.off_level < *s.on_level))
+          node.child("off_level").fail("off_level < on_level", format_number(*s.off_level) + " N m s");
+      }};
+  return t;
+}
+
+struct MeteorSpec {
+  std::string name, sign = "corrected";
+  std::optional<double> period;
+  double dipole = 400, gate = 0, on_level = 0, off_level = 0;
+  InputSpec momentum, field;
+};
+const FieldTable<MeteorSpec>& meteor_table() {
+  static const FieldTable<MeteorSpec> t{
+      "meteor_relay",
+      "The Meteor two-magnet relay (book §6.2.4, Fig. 6.8): magnets on body x and z, the field's body-y component, hysteresis "
+      "on the wheel momenta H_x, H_z (on above on_level, off below off_level) and the gate |B_y| > field_gate. The digest's "
+      "corrected sign by default (the book's print adds to H_z). Outputs dipole_B (wire a magnetorquer with coils on x and z), "
+      "relays [U_B, U_x, U_z].",
+      {
+          text(&MeteorSpec::name, "name", required, "Component name"),
+          optional_quantity(&MeteorSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          quantity(&MeteorSpec::dipole, "dipole", dim::magnetic_dipole, 400.0, Range::positive(), "P0 of each magnet (book: 400 A m^2)"),
+          quantity(&MeteorSpec::gate, "field_gate", dim::magnetic_field, 0.0, Range::non_negative(), "B_*: the magnets work where |B_y| > B_*"),
+          quantity(&MeteorSpec::on_level, "on_level", dim::angular_momentum, required, Range::positive(), "H_p"),
+          quantity(&MeteorSpec::off_level, "off_level", dim::angular_momentum, required, Range::non_negative(), "H_0 < H_p"),
+          choice(&MeteorSpec::sign, "sign", {"corrected", "as_printed"}, "corrected", "The digest's corrected law, or the book's print"),
+          input(&MeteorSpec::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum (H_x, H_z used)"),
+          input(&MeteorSpec::field, "field", "T, body axes", "Measured field (B_y used)"),
+      },
+      [](const Node& node, MeteorSpec& s) {
+        if (!(s.off_level < s.on_level)) node.child("off_level").fail("off_level < on_level", format_number(s.off_level) + " N m s");
+      }};
+  return t;
+}
+
 struct ClockSpec {
   double base_period = 0.1;
   bool renormalize = true;
@@ -901,7 +1064,7 @@ class TypedListDoc final : public TableDoc {
 
 const TypedListDoc& actuators_doc() {
   static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.",
-                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &tank_table()}};
+                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &tank_table(), &magnetorquer_table()}};
   return d;
 }
 const TypedListDoc& sensors_doc() {
@@ -915,7 +1078,8 @@ const TypedListDoc& sensors_doc() {
 const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
-                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table()}};
+                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &bdot_table(),
+                               &magnetic_unloading_table(), &meteor_table()}};
   return d;
 }
 
@@ -937,7 +1101,7 @@ class SpacecraftKindDoc final : public TableDoc {
   std::vector<FieldDoc> field_docs() const override {
     std::vector<FieldDoc> out = orbit_attitude_kind().table->field_docs();
     for (const FieldDoc& f : extra_table().field_docs()) out.push_back(f);
-    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque, thruster, propellant_tank)", &actuators_doc()});
+    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque, thruster, propellant_tank, magnetorquer)", &actuators_doc()});
     out.push_back(FieldDoc{"sensors", "list", "", "", "empty",
                            "Sensors (truth, rate_gyro, magnetometer, sun_sensor_two_axis, sun_sensor_slit, star_tracker, horizon_sensor, "
                            "wheel_tachometer)",
@@ -1317,11 +1481,16 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   Assembler as(m);
-  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "propellant_tank"});
+  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "propellant_tank", "magnetorquer"});
   std::vector<Element> actuators;  // the wheels, in order
   std::vector<Element> thruster_elements;
+  std::vector<Element> magnetorquer_elements;
   std::map<std::string, std::size_t> tank_index;
   for (const Element& e : all_actuators) {
+    if (e.type == "magnetorquer") {
+      magnetorquer_elements.push_back(e);
+      continue;
+    }
     if (e.type == "reaction_wheel") {
       actuators.push_back(e);
       continue;
@@ -1342,7 +1511,8 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     m.constant_torques.push_back({s.name, s.torque_B, s.torque_I});
   }
   const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
-  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile"});
+  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile",
+                                                                              "bdot", "magnetic_unloading", "meteor_relay"});
 
   // actuators: parameters now, wiring after every slot exists
   std::vector<WheelSpec> wheel_specs;
@@ -1452,6 +1622,59 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     thruster_specs.push_back(s);
   }
 
+  // magnetorquers (issue 16): coils from the list (or three on the body axes), limits from the coil,
+  // the magnetorquer's max_dipole or a preset, checked by the model's validate()
+  std::vector<MagnetorquerSpec> magnetorquer_specs;
+  for (const Element& e : magnetorquer_elements) {
+    const MagnetorquerSpec s = magnetorquer_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::MagnetorquerComponent q;
+    q.name = s.name;
+    q.coils.residual_dipole_B_Am2 = s.residual;
+    std::vector<CoilSpec> coils = s.coils;
+    const bool listed = !coils.empty();
+    if (!listed) {
+      for (int i = 0; i < 3; ++i) {
+        CoilSpec c;
+        c.name = std::string(1, "xyz"[i]);
+        c.axis = Eigen::Vector3d::Unit(i);
+        coils.push_back(c);
+      }
+    }
+    for (std::size_t i = 0; i < coils.size(); ++i) {
+      const CoilSpec& c = coils[i];
+      const Node where = listed ? e.node.child("coils").elements()[i] : e.node;
+      const std::string preset = c.preset.empty() ? s.preset : c.preset;
+      act::MagnetorquerCoil coil;
+      if (!preset.empty()) {
+        try {
+          coil = act::magnetorquer_preset(preset, c.axis);
+        } catch (const std::invalid_argument&) {
+          (c.preset.empty() ? e.node : where).child("preset").fail("a preset (" + magnetorquer_preset_choices() + ")", "'" + preset + "'");
+        }
+      }
+      coil.name = !c.name.empty() ? c.name : "c" + std::to_string(i);
+      if (!(c.axis.norm() > 0)) where.child("axis").fail("a non-zero vector");
+      coil.axis_B = c.axis;
+      if (c.max_dipole) {
+        coil.max_dipole_Am2 = *c.max_dipole;
+      } else if (preset.empty()) {
+        if (!s.max_dipole) (listed ? where : e.node).fail("a `max_dipole` [A m^2] or a `preset` for every coil", "neither");
+        coil.max_dipole_Am2 = *s.max_dipole;
+      }
+      coil.max_power_W = c.max_power.value_or(s.max_power);
+      q.coils.coils.push_back(coil);
+    }
+    q.command_kind = s.command_kind == "per_coil" ? sc::MagnetorquerCommandKind::PerCoil : sc::MagnetorquerCommandKind::DipoleB;
+    try {
+      act::validate(q.coils);
+    } catch (const std::invalid_argument& err) {
+      e.node.fail("consistent magnetorquer coils", err.what());
+    }
+    m.magnetorquers.push_back(q);
+    magnetorquer_specs.push_back(s);
+  }
+
   m.sensors.seed = static_cast<std::uint64_t>(extra.seed);
   const double initial_altitude_m = out.orbit.r_I.norm() - m.base.environment.body.radius_m;
   for (std::size_t i_sensor = 0; i_sensor < sensors.size(); ++i_sensor) {
@@ -1481,6 +1704,9 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<AxisPdSpec> axis_specs;
   std::vector<TachoSpec> tacho_specs;
   std::vector<DistSpec> dist_specs;
+  std::vector<BdotSpec> bdot_specs;
+  std::vector<MagUnloadSpec> unload_specs;
+  std::vector<MeteorSpec> meteor_specs;
   const Mat3& J = m.base.rigid.J_B;
   int order = 0;
   std::vector<int> orders;
@@ -1644,6 +1870,66 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       cp.out_value = as.add_slot(s.name, "value", s.unit, "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::CommandProfile, m.command_profiles.size()});
       m.command_profiles.push_back(cp);
+    } else if (e.type == "bdot") {
+      const BdotSpec s = bdot_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::BdotModule b;
+      b.name = s.name;
+      b.every_ticks = as.every_ticks(s.period, e.node);
+      b.use_rate = s.derivative == "rate";
+      if (s.gain) {
+        b.params.gain_Nms = *s.gain;
+      } else {
+        // k = 2 omega_orb (1 + sin xi_m) J_min (Avanzini & Giulietti 2012), from the initial orbit: the
+        // mean motion of its osculating semi-major axis, its inclination to the Earth's equator for
+        // xi_m (the dipole's tilt neglected), the smallest principal moment of inertia
+        const double mu = m.base.environment.body.mu_m3_s2;
+        const Vec3 r = out.orbit.r_I, v = out.orbit.v_I;
+        const double a = 1.0 / (2.0 / r.norm() - v.squaredNorm() / mu);
+        if (!(a > 0)) e.node.child("gain").fail("a gain: the default needs an elliptic orbit");
+        const double incl = std::acos(std::clamp(r.cross(v).normalized().dot(m.base.environment.earth.pole_I.normalized()), -1.0, 1.0));
+        const double J_min = Eigen::SelfAdjointEigenSolver<Mat3>(J).eigenvalues().minCoeff();
+        b.params.gain_Nms = control::bdot_gain_Nms(std::sqrt(mu / (a * a * a)), incl, J_min);
+      }
+      if (s.max_dipole) b.params.max_dipole_Am2 = *s.max_dipole;
+      b.out_dipole_B = as.add_slot(s.name, "dipole_B", "A m^2", "B", 3, my_order);
+      b.out_field_rate_B = as.add_slot(s.name, "field_rate_B", "T/s", "B", 3, my_order);
+      m.schedule.push_back({sc::ModuleType::Bdot, m.bdots.size()});
+      m.bdots.push_back(b);
+      bdot_specs.push_back(s);
+    } else if (e.type == "magnetic_unloading") {
+      const MagUnloadSpec s = magnetic_unloading_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::MagneticUnloadingModule u;
+      u.name = s.name;
+      u.every_ticks = as.every_ticks(s.period, e.node);
+      u.law.gain_form = s.gain ? control::CrossProductGain::Normalised : control::CrossProductGain::Constant;
+      u.law.gain = s.gain ? *s.gain : *s.constant_gain;
+      if (s.max_dipole) u.law.max_dipole_Am2 = *s.max_dipole;
+      u.hysteresis = s.on_level.has_value();
+      if (u.hysteresis) u.levels = {*s.on_level, *s.off_level};
+      u.J_B = J;
+      u.out_dipole_B = as.add_slot(s.name, "dipole_B", "A m^2", "B", 3, my_order);
+      u.out_torque_B = as.add_slot(s.name, "torque_B", "N m", "B", 3, my_order);
+      u.out_active = as.add_slot(s.name, "active", "1", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::MagneticUnloading, m.magnetic_unloadings.size()});
+      m.magnetic_unloadings.push_back(u);
+      unload_specs.push_back(s);
+    } else if (e.type == "meteor_relay") {
+      const MeteorSpec s = meteor_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::MeteorRelayModule r;
+      r.name = s.name;
+      r.every_ticks = as.every_ticks(s.period, e.node);
+      r.params.dipole_Am2 = s.dipole;
+      r.params.field_gate_T = s.gate;
+      r.params.momentum = {s.on_level, s.off_level};
+      r.params.sign = s.sign == "as_printed" ? control::MeteorSign::AsPrinted : control::MeteorSign::Corrected;
+      r.out_dipole_B = as.add_slot(s.name, "dipole_B", "A m^2", "B", 3, my_order);
+      r.out_U = as.add_slot(s.name, "relays", "1", "", 3, my_order);
+      m.schedule.push_back({sc::ModuleType::MeteorRelay, m.meteor_relays.size()});
+      m.meteor_relays.push_back(r);
+      meteor_specs.push_back(s);
     } else {
       const RelaySpec s = relay_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -1666,6 +1952,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
 
   // wiring
   std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0;
+  std::size_t i_bdot = 0, i_unload = 0, i_meteor = 0;
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
     const int ord = orders[k];
@@ -1699,6 +1986,23 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const DistSpec& s = dist_specs[i_dist++];
       d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
       d.wheel_speeds = as.resolve(s.wheel_speeds, e.node, "wheel_speeds", "rad/s", "", n_wheels, ord, false);
+    } else if (e.type == "bdot") {
+      sc::BdotModule& b = m.bdots[i_bdot];
+      const BdotSpec& s = bdot_specs[i_bdot++];
+      b.field = as.resolve(s.field, e.node, "field", "T", "B", 3, ord, true);
+      b.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, b.use_rate);
+      if (!b.use_rate && b.rate.wired()) e.node.child("rate").fail("no `rate` with derivative: difference (or derivative: rate)");
+    } else if (e.type == "magnetic_unloading") {
+      sc::MagneticUnloadingModule& u = m.magnetic_unloadings[i_unload];
+      const MagUnloadSpec& s = unload_specs[i_unload++];
+      u.momentum = as.resolve(s.momentum, e.node, "momentum", "N m s", "B", 3, ord, true);
+      u.field = as.resolve(s.field, e.node, "field", "T", "B", 3, ord, true);
+      u.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, false);
+    } else if (e.type == "meteor_relay") {
+      sc::MeteorRelayModule& r = m.meteor_relays[i_meteor];
+      const MeteorSpec& s = meteor_specs[i_meteor++];
+      r.momentum = as.resolve(s.momentum, e.node, "momentum", "N m s", "B", 3, ord, true);
+      r.field = as.resolve(s.field, e.node, "field", "T", "B", 3, ord, true);
     }
   }
   for (std::size_t k = 0; k < n_wheels; ++k) {
@@ -1708,6 +2012,12 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   for (std::size_t k = 0; k < m.thrusters.size(); ++k) {
     const bool on_time = m.thrusters[k].command_kind == sc::ThrusterCommandKind::OnTime;
     m.thrusters[k].command = as.resolve(thruster_specs[k].command, thruster_elements[k].node, "command", on_time ? "s" : "1", "", 1, INT_MAX, false);
+  }
+  for (std::size_t k = 0; k < m.magnetorquers.size(); ++k) {
+    sc::MagnetorquerComponent& q = m.magnetorquers[k];
+    const bool per_coil = q.command_kind == sc::MagnetorquerCommandKind::PerCoil;
+    q.command = as.resolve(magnetorquer_specs[k].command, magnetorquer_elements[k].node, "command", "A m^2", per_coil ? "" : "B",
+                           per_coil ? q.coils.coils.size() : 3, INT_MAX, false);
   }
   try {
     sc::validate(m);
@@ -1841,6 +2151,21 @@ class SpacecraftMonitor final : public sim::Observer {
         tanks.push_back(j);
       }
       results["tanks"] = tanks;
+    }
+    // Magnetorquers (issue 16): the coils' energy over the run (power held over each tick), how
+    // often the command saturated, the largest dipole made.
+    if (!m.magnetorquers.empty()) {
+      nlohmann::json mtq = nlohmann::json::array();
+      for (std::size_t k = 0; k < m.magnetorquers.size(); ++k) {
+        const auto& rec = sys_.magnetorquer_record(k);
+        nlohmann::json coils = nlohmann::json::array();
+        for (const auto& c : m.magnetorquers[k].coils.coils)
+          coils.push_back({{"name", c.name}, {"axis_B", {c.axis_B.x(), c.axis_B.y(), c.axis_B.z()}}, {"max_dipole_Am2", c.max_dipole_Am2}});
+        mtq.push_back({{"name", m.magnetorquers[k].name}, {"coils", coils}, {"energy_J", rec.energy_J}, {"latches", rec.latches},
+                       {"saturated_fraction", rec.latches > 0 ? static_cast<double>(rec.saturated_latches) / rec.latches : 0.0},
+                       {"max_dipole_norm_Am2", rec.max_dipole_norm_Am2}});
+      }
+      results["magnetorquers"] = mtq;
     }
     std::map<std::string, int> counts;
     for (const sim::EventRecord& ev : r.events) counts[ev.name]++;

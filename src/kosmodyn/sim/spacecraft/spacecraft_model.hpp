@@ -25,6 +25,8 @@
 #include "kosmodyn/control/attitude_laws.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
+#include "kosmodyn/models/actuators/magnetorquer.hpp"
+#include "kosmodyn/control/magnetic_unloading.hpp"
 #include "kosmodyn/sim/orbit_attitude_model.hpp"
 #include "kosmodyn/sim/spacecraft/sensor_components.hpp"
 
@@ -128,6 +130,25 @@ struct TankComponent {
   double propellant_kg = 0.0;  ///< initial
 };
 
+/// How a magnetorquer reads its command (issue 16): a body-frame dipole [A m^2] allocated over the
+/// coils (least squares, then one common scale so that every coil is within its limit: the
+/// direction is kept, models/actuators/magnetorquer.hpp allocate_dipole), or one moment per coil,
+/// each clipped to its own limit.
+enum class MagnetorquerCommandKind : std::uint8_t { DipoleB, PerCoil };
+
+/// Magnetorquers (rod electromagnets, book §1.9, §6.2): a force/torque component without
+/// continuous state. The coils' moments are latched at the ticks (held between them); the torque
+/// M = P x B_B is evaluated in the right-hand side with the current field (the environment's field
+/// model at r_I), P the latched coil dipole plus the set's residual dipole.
+struct MagnetorquerComponent {
+  std::string name;
+  models::actuators::MagnetorquerSet coils;  ///< coils with axes and limits, residual dipole
+  SignalRef command;
+  MagnetorquerCommandKind command_kind = MagnetorquerCommandKind::DipoleB;
+  /// n x 3 pseudo-inverse of the coils' axes (built by validate): the allocation of a body dipole.
+  Eigen::MatrixXd allocation;
+};
+
 // ---- sensors -------------------------------------------------------------------------------------
 
 /// The exact state, until the sensor models of part 3: attitude, rate, position, velocity, the
@@ -217,7 +238,42 @@ struct CommandProfileModule {
   std::size_t out_value = 0;
 };
 
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile };
+/// B-dot detumbling (control/magnetic_unloading.hpp bdot_law): P = -(k/|B|^2) dB/dt, dB/dt by
+/// differencing the field input at the module's period, or -w x B from a rate input.
+struct BdotModule {
+  std::string name;
+  int every_ticks = 1;
+  control::BdotParams params;  ///< gain k [N m s], per-axis limits (infinity: the coils saturate)
+  bool use_rate = false;       ///< dB/dt = -w x B from `rate` instead of differencing
+  SignalRef field, rate;
+  std::size_t out_dipole_B = 0, out_field_rate_B = 0;
+};
+
+/// Magnetic unloading by the cross-product law (6.3)-(6.6): P = c (k x B)/B^2 (or c1 (k x B)), k
+/// the wheels' momentum (plus J w with a rate input: k_c = J w + H), optional on/off hysteresis on
+/// |k| (on above on_level, off below off_level).
+struct MagneticUnloadingModule {
+  std::string name;
+  int every_ticks = 1;
+  control::CrossProductLawParams law;
+  bool hysteresis = false;
+  control::HysteresisLevels levels;
+  Mat3 J_B = Mat3::Identity();  ///< the spacecraft's inertia for k_c = J w + H
+  SignalRef momentum, field, rate;
+  std::size_t out_dipole_B = 0, out_torque_B = 0, out_active = 0;
+};
+
+/// The Meteor two-magnet relay (§6.2.4, Fig. 6.8; digest's corrected sign by default): magnets on
+/// body x and z, the field's y component, hysteresis on H_x, H_z, the gate |B_y| > B_*.
+struct MeteorRelayModule {
+  std::string name;
+  int every_ticks = 1;
+  control::MeteorRelayParams params;
+  SignalRef momentum, field;
+  std::size_t out_dipole_B = 0, out_U = 0;
+};
+
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Bdot, MagneticUnloading, MeteorRelay };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -249,6 +305,7 @@ struct SpacecraftModel {
   std::vector<ConstantTorqueComponent> constant_torques;
   std::vector<ThrusterComponent> thrusters;
   std::vector<TankComponent> tanks;
+  std::vector<MagnetorquerComponent> magnetorquers;
   std::vector<TruthSensor> truth_sensors;
   /// The sampled sensors with their error models (sensor_components.hpp).
   SensorSet sensors;
@@ -258,6 +315,9 @@ struct SpacecraftModel {
   std::vector<DistributionModule> distributions;
   std::vector<CommandProfileModule> command_profiles;
   std::vector<RelayModule> relays;
+  std::vector<BdotModule> bdots;
+  std::vector<MagneticUnloadingModule> magnetic_unloadings;
+  std::vector<MeteorRelayModule> meteor_relays;
   std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick
   std::vector<Slot> slots;
   std::size_t bus_size = 0;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <Eigen/QR>
 
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/models/environment/geomagnetic.hpp"
@@ -29,6 +30,33 @@ bool locked(WheelMode m) { return m != WheelMode::Free; }
 }  // namespace
 
 namespace {
+/// Magnetorquers and the magnetic modules (issue 16): the coils by their model's validate(), the
+/// command's size, an orbit (the field), and each module's law parameters.
+void validate_magnetics(SpacecraftModel& m) {
+  if (!m.magnetorquers.empty() && (!m.orbit || m.base.held_C_BA))
+    throw std::invalid_argument("spacecraft: magnetorquers need an orbit (the field) and a free attitude");
+  for (MagnetorquerComponent& q : m.magnetorquers) {
+    try {
+      act::validate(q.coils);
+    } catch (const std::invalid_argument& err) {
+      throw std::invalid_argument("magnetorquer '" + q.name + "': " + err.what());
+    }
+    const auto n = static_cast<Eigen::Index>(q.coils.coils.size());
+    const std::size_t want = q.command_kind == MagnetorquerCommandKind::PerCoil ? static_cast<std::size_t>(n) : 3u;
+    if (q.command.wired() && q.command.size != want)
+      throw std::invalid_argument("magnetorquer '" + q.name + "': the command must have " + std::to_string(want) + " values");
+    Eigen::Matrix<double, 3, Eigen::Dynamic> A(3, n);
+    for (Eigen::Index k = 0; k < n; ++k) A.col(k) = q.coils.coils[static_cast<std::size_t>(k)].axis_B;
+    q.allocation = A.completeOrthogonalDecomposition().pseudoInverse();  // minimum-norm least squares, as allocate_dipole
+  }
+  for (const BdotModule& b : m.bdots) control::validate(b.params);
+  for (const MagneticUnloadingModule& u : m.magnetic_unloadings) {
+    control::validate(u.law);
+    if (u.hysteresis) control::validate(u.levels, "magnetic_unloading");
+  }
+  for (const MeteorRelayModule& r : m.meteor_relays) control::validate(r.params);
+}
+
 /// The sensors' parameters by their models' validate() (std::invalid_argument naming the sensor).
 void validate_sensors(const SpacecraftModel& m) {
   namespace sen = models::sensors;
@@ -83,6 +111,7 @@ void validate(SpacecraftModel& m) {
     if (th.tank >= m.tanks.size()) throw std::invalid_argument("thruster '" + th.params.name + "': no such tank");
     if (th.fire_when != 1 && th.fire_when != -1) throw std::invalid_argument("thruster '" + th.params.name + "': fire_when must be +1 or -1");
   }
+  validate_magnetics(m);
   for (const Slot& s : m.slots)
     if (s.offset + s.size > m.bus_size) throw std::invalid_argument("spacecraft: bus slot '" + s.name + "' lies outside the bus");
 }
@@ -95,6 +124,7 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   wheel_state_.assign(model_.wheels.size(), WheelDiscrete{});
   relay_state_.assign(model_.relays.size(), RelayDiscrete{});
   thruster_state_.assign(model_.thrusters.size(), ThrusterDiscrete{});
+  reset_magnetics();
   tank_empty_at_.assign(model_.tanks.size(), -1.0);
   tank_flow_kg_s_.assign(model_.tanks.size(), 0.0);
   dry_mass_kg_ = model_.base.mass_kg;
@@ -115,6 +145,7 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   bool wired_wheel = false;
   for (const WheelComponent& w : model_.wheels) wired_wheel = wired_wheel || w.command.wired();
   for (const ThrusterComponent& th : model_.thrusters) wired_wheel = wired_wheel || th.command.wired();
+  for (const MagnetorquerComponent& q : model_.magnetorquers) wired_wheel = wired_wheel || q.command.wired();
   has_clock_ = !model_.truth_sensors.empty() || !model_.sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
@@ -232,6 +263,7 @@ void SpacecraftSystem::build_layout_and_signals() {
     signals_.push_back({r.name + ".rate", "rad/s"});
   }
   add_thruster_signals();
+  add_magnetorquer_signals();
   for (const Slot& s : model_.slots) {
     if (s.size == 1) {
       signals_.push_back({s.name, s.unit});
@@ -336,6 +368,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   for (std::size_t k = 0; k < model_.tanks.size(); ++k)
     if (model_.tanks[k].propellant_kg == 0.0) tank_empty_at_[k] = 0.0;
   refresh_jets();
+  reset_magnetics();
   reset_sensor_states();
   refresh_discrete_caches();
   for (std::size_t d = 0; d < model_.distributions.size(); ++d) solve_distribution(d);
@@ -430,6 +463,7 @@ inline Vec3 SpacecraftSystem::body_acceleration_B(const SpacecraftEvaluation& e,
   Vec3 M = M_B;
   for (const ConstantTorqueComponent& c : model_.constant_torques) M += c.torque_B + e.C_BI * c.torque_I;
   M += jet_torque_B_;  // the open valves' moment (zero without thrusters)
+  M += e.magnetorquer_torque_B;  // P x B of the coils (zero without magnetorquers)
   return J_reduced_inv_B_ * (M - e.w_B.cross(model_.base.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B);
 }
 
@@ -462,6 +496,7 @@ inline void SpacecraftSystem::evaluate_body_and_environment(double t, const Vect
     e.C_BI = models::dcm_from_attitude_state(m.attitude, body_.attitude.of(x));
   }
   if (model_.orbit) orbit_environment_and_forces(m, t, e.r_I, e.v_I, e.C_BI, e.env, e.disturbance, e.a_I);
+  if (!model_.magnetorquers.empty()) magnetorquer_torque(t, e);  // the field at r_I now (it turns along the orbit)
 }
 
 inline void SpacecraftSystem::plain_wheel_derivatives(const Vector& x, Vector& xdot) const {
@@ -951,6 +986,11 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::Distribution:
       run_distribution(entry.index);
       return;
+    case ModuleType::Bdot:
+    case ModuleType::MagneticUnloading:
+    case ModuleType::MeteorRelay:
+      run_magnetic_module(entry, t);
+      return;
   }
 }
 
@@ -1159,12 +1199,16 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::Tachometric: every = model_.tachometrics[e.index].every_ticks; break;
       case ModuleType::Distribution: every = model_.distributions[e.index].every_ticks; break;
       case ModuleType::CommandProfile: every = model_.command_profiles[e.index].every_ticks; break;
+      case ModuleType::Bdot: every = model_.bdots[e.index].every_ticks; break;
+      case ModuleType::MagneticUnloading: every = model_.magnetic_unloadings[e.index].every_ticks; break;
+      case ModuleType::MeteorRelay: every = model_.meteor_relays[e.index].every_ticks; break;
     }
     if (tick % every == 0) run_module(e, tick, t);
   }
   // 5. commands latched (wheels, then thrusters), wheel modes settled
   latch_commands();
   latch_thrusters(t, true);
+  latch_magnetorquers(t);
   settle_wheel_modes(t, x);
   // 6. a relay already past its threshold (at the start) switches now: a crossing cannot show it
   for (std::size_t k = 0; k < model_.relays.size(); ++k) {
@@ -1225,6 +1269,7 @@ bool SpacecraftSystem::has_invariants() const {
       model_.base.held_C_BA)
     return false;
   if (!model_.constant_torques.empty()) return false;
+  if (!model_.magnetorquers.empty()) return false;  // P x B is an external torque
   for (const WheelComponent& w : model_.wheels) {
     if (w.params.imbalance.any()) return false;
     // without the energy states the motors' work is known only for ideal speed loops and for
@@ -1344,6 +1389,7 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
     y[k++] = c.rate[r.axis];
   }
   thruster_outputs(x, y, k);
+  magnetorquer_outputs(y, k);
   for (const Slot& s : model_.slots)
     for (std::size_t i = 0; i < s.size; ++i) y[k++] = bus_[s.offset + i];
 }

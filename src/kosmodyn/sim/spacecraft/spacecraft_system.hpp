@@ -66,6 +66,8 @@ struct SpacecraftEvaluation {
   Vec3 h_wheels_B = Vec3::Zero();       ///< wheels' momentum relative to the body
   Vec3 wheel_torque_B = Vec3::Zero();   ///< sum of the wheels' torques on the body
   Vec3 jitter_torque_B = Vec3::Zero(), jitter_force_B = Vec3::Zero();
+  /// With magnetorquers (issue 16): the field at r_I in body axes and M = P x B_B of the coils.
+  Vec3 magnetorquer_field_B = Vec3::Zero(), magnetorquer_torque_B = Vec3::Zero();
 };
 
 /// Per-wheel results of an evaluation.
@@ -168,6 +170,22 @@ class SpacecraftSystem final : public HybridSystem {
   Vec3 jets_body_angular_impulse_I(const Vector& x) const;
   double jets_body_work_J(const Vector& x) const;
 
+  /// Magnetorquer k (issue 16): the latched coil moments [A m^2], their dipole (coils only) and
+  /// the commanded dipole in body axes, whether the last latch saturated, and the coils'
+  /// electrical energy so far (power held over each tick) [J].
+  const Eigen::VectorXd& magnetorquer_moments(std::size_t k) const { return mtq_state_[k].moments; }
+  Vec3 magnetorquer_dipole_B(std::size_t k) const { return mtq_state_[k].dipole_B; }
+  Vec3 magnetorquer_commanded_B(std::size_t k) const { return mtq_state_[k].commanded_B; }
+  bool magnetorquer_saturated(std::size_t k) const { return mtq_state_[k].saturated; }
+  struct MagnetorquerRecord {
+    double energy_J = 0.0;
+    long latches = 0, saturated_latches = 0;
+    double max_dipole_norm_Am2 = 0.0;
+  };
+  const MagnetorquerRecord& magnetorquer_record(std::size_t k) const { return mtq_state_[k].record; }
+  /// The whole dipole acting now: every magnetorquer's coils and residual [A m^2].
+  Vec3 magnetorquers_dipole_B() const { return mtq_total_dipole_B_; }
+
   /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
   std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
 
@@ -217,7 +235,27 @@ class SpacecraftSystem final : public HybridSystem {
     double failed_at_s = -1.0;
   };
 
+  struct MagnetorquerDiscrete {
+    Eigen::VectorXd moments;           ///< latched per coil [A m^2]
+    Vec3 commanded_B = Vec3::Zero();   ///< the command's dipole (per coil: sum m_k a_k unclipped)
+    Vec3 dipole_B = Vec3::Zero();      ///< the coils' dipole after saturation
+    bool saturated = false;
+    MagnetorquerRecord record;
+  };
+
   void build_layout_and_signals();
+  // magnetorquers and magnetic flight software (spacecraft_magnetics.cpp)
+  void add_magnetorquer_signals();
+  void magnetorquer_outputs(Vector& y, Eigen::Index& k) const;
+  /// The field at (t, r_I) in inertial axes [T]: the environment's model (the disturbance
+  /// sample's when it has one, else the tilted dipole or a field-only sample).
+  Vec3 field_I(double t, const Vec3& r_I, const Vec3& v_I) const;
+  /// In the right-hand side: e.magnetorquer_field_B and M = P x B_B.
+  void magnetorquer_torque(double t, SpacecraftEvaluation& e) const;
+  /// At a tick: every magnetorquer reads its command, allocates and saturates it.
+  void latch_magnetorquers(double t);
+  void reset_magnetics();
+  void run_magnetic_module(const ScheduleEntry& e, double t);
   // thrusters (spacecraft_thrusters.cpp)
   void add_thruster_blocks_and_events();
   void add_thruster_signals();
@@ -305,6 +343,13 @@ class SpacecraftSystem final : public HybridSystem {
   Vec3 jet_force_B_ = Vec3::Zero(), jet_torque_B_ = Vec3::Zero();
   std::vector<double> tank_flow_kg_s_;    ///< per tank, while its valves are as they are
   double jet_flow_kg_s_ = 0.0;            ///< total
+  // magnetorquers (changed at ticks only) and the magnetic modules' memories
+  std::vector<MagnetorquerDiscrete> mtq_state_;
+  Vec3 mtq_total_dipole_B_ = Vec3::Zero();  ///< coils + residual dipoles of every magnetorquer
+  std::vector<Vec3> bdot_prev_B_;           ///< per B-dot module: the previous field sample
+  std::vector<char> bdot_have_prev_;
+  std::vector<int> unloading_state_;         ///< per unloading module: hysteresis state (0/1)
+  std::vector<control::MeteorRelayState> meteor_state_;
   // the sensors' States, one per sensor of each type (model_.sensors), changed only at ticks
   std::vector<models::sensors::RateGyroState> gyro_state_;
   std::vector<models::sensors::MagnetometerState> magnetometer_state_;
