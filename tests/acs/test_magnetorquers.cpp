@@ -333,6 +333,43 @@ TEST(MagneticUnloadingInTheAssembly, TheDayKeepsTheWheelMomentumBoundedAndWithou
               n_B.dot(h_without.back()), expected, worst_with, n_B.dot(h_with.back()), steady, with.system->magnetorquer_record(0).energy_J);
 }
 
+// The same day with the Meteor two-magnet relay instead (§6.2.4, Fig. 6.8; H_p = 0.3, H_0 = 0.1 N m s,
+// P0 = 100 A m^2, gate |B_y| > 5e-6 T, body y radial as the book has it): with the digest's
+// corrected sign |H_x| and |H_z| stay below H_p plus what the disturbance adds while the gate is
+// shut (|M| = 5.7e-5 N m for the ~300 s a pass of B_y through zero lasts: 0.02 N m s); with the
+// book's printed sign M_z adds to H_z and the wheels reach their limits (29 N m s along z).
+TEST(MeteorRelayInTheAssembly, TheCorrectedSignHoldsHxAndHzBelowHpAllDayAndThePrintedSignDoesNot) {
+  const std::string text = replaced(scenario_text("magnetic_unloading_day.yaml"),
+                                    "  - {type: magnetic_unloading, name: unload, period: 1 s, gain: 1e-3 1/s, momentum: truth.h_wheels_B, field: mag.B_B}",
+                                    "  - {type: meteor_relay, name: unload, period: 1 s, dipole: 100 A m^2, field_gate: 5e-6 T, on_level: 0.3 N m s,"
+                                    " off_level: 0.1 N m s, momentum: truth.h_wheels_B, field: mag.B_B}");
+  for (const bool printed : {false, true}) {
+    auto r = load(printed ? replaced(text, "off_level: 0.1 N m s,", "off_level: 0.1 N m s, sign: as_printed,") : text);
+    RowKeeper rows(*r.system);
+    run(r, {&rows});
+    double max_x = 0.0, max_z = 0.0;
+    int switched = 0;
+    const std::vector<double> U_x = rows.series("unload.relays[1]"), U_z = rows.series("unload.relays[2]");
+    for (std::size_t i = 0; i < rows.t().size(); ++i) {
+      const Vec3 h = series3(rows, "h_wheels_B", i);
+      max_x = std::max(max_x, std::abs(h.x()));
+      max_z = std::max(max_z, std::abs(h.z()));
+      switched += U_x[i] != 0.0 || U_z[i] != 0.0;
+      // the dipole is the relay's (P_x, 0, P_z), made exactly by the x and z coils
+      EXPECT_EQ(rows.series("mtq.dipole_B.y")[i], 0.0);
+    }
+    if (!printed) {
+      EXPECT_LT(max_x, 0.3 + 0.02);
+      EXPECT_LT(max_z, 0.3 + 0.02);
+      EXPECT_GT(max_z, 0.3 - 0.01);  // it did reach H_p: the relay worked
+      EXPECT_GT(switched, 0);
+    } else {
+      EXPECT_GT(max_z, 10.0);
+    }
+    std::printf("Meteor relay over the day (%s sign): max |H_x| %.4f, max |H_z| %.4f N m s\n", printed ? "printed" : "corrected", max_x, max_z);
+  }
+}
+
 // ---- the loader ------------------------------------------------------------------------------------------
 
 std::string error_of(const std::string& text) {
