@@ -204,3 +204,37 @@ TEST(SpacecraftLoading, ATickWithEverySensorTypeDoesNotAllocate) {
 
 }  // namespace
 }  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+// Magnetorquers and the magnetic modules (issue 16): the right-hand side (the field at r_I, P x B), the
+// event functions and the ticks (the modules, the allocation over the coils) do not allocate. Here
+// because the allocation counter may live in one source of test_acs only.
+TEST(SpacecraftLoading, TheMagnetorquerPathsDoNotAllocate) {
+  auto r = testing::load(testing::spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[10, 20, 30]", "[0, 0, 0]", "[0.01, 0.02, 0.03]") +
+                "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01}\n"
+                "  - {type: magnetorquer, name: mtq, max_dipole: 0.01 A m^2, command: b.dipole_B, max_power: 1 W}\n"
+                "  - {type: magnetorquer, name: m2, coils: [{axis: [0, 1, 1], max_dipole: 1}], command_kind: per_coil, command: \"u.dipole_B[0]\"}\n"
+                "  - {type: magnetorquer, name: m3, max_dipole: 1, command: me.dipole_B}\n"
+                "sensors: [{type: truth, name: truth}, {type: magnetometer, name: mag}]\n"
+                "flight_software:\n  - {type: bdot, name: b, field: mag.B_B}\n"
+                "  - {type: magnetic_unloading, name: u, gain: 1e-3, on_level: 1e-9, off_level: 0, momentum: truth.h_wheels_B, field: truth.B_B, rate: truth.w_B}\n"
+                "  - {type: meteor_relay, name: me, on_level: 1e-9, off_level: 0, momentum: truth.h_wheels_B, field: truth.B_B}\n"
+                "  - {type: bdot, name: b2, derivative: rate, field: truth.B_B, rate: truth.w_B}\n");
+  sim::HybridSystem& sys = *r.system;
+  sim::Vector x = r.loaded.job->initial_state();
+  sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
+  sys.on_sample(0, 0, 0.0, x);
+  g_allocations = 0;
+  g_armed = true;
+  for (int i = 1; i < 50; ++i) {
+    sys.derivatives(0.1 * i, x, xdot);
+    sys.event_functions(0.1 * i, x, g);
+    sys.on_sample(0, i, 0.1 * i, x);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(r.system->magnetorquer_dipole_B(0).norm(), 0.0);
+}
+}  // namespace
+}  // namespace kosmodyn
