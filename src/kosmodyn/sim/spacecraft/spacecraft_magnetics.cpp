@@ -15,6 +15,7 @@
 //   meteor_relay        the Meteor two-magnet relay of Fig. 6.8 (the digest's corrected sign).
 // A field input of (near) zero, e.g. a magnetometer that is off, gives no dipole (the laws divide
 // by |B|^2) and restarts the B-dot difference.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -141,8 +142,7 @@ void SpacecraftSystem::latch_magnetorquers(double t) {
   }
 }
 
-void SpacecraftSystem::run_magnetic_module(const ScheduleEntry& entry, double t) {
-  (void)t;
+void SpacecraftSystem::run_magnetic_module(const ScheduleEntry& entry, double /*t*/) {
   auto put3 = [&](std::size_t off, const Vec3& v) {
     for (int i = 0; i < 3; ++i) bus_[off + static_cast<std::size_t>(i)] = v[i];
   };
