@@ -393,6 +393,8 @@ TEST(MagnetorquerLoading, BadKeysAreNamedWithFileLineAndKey) {
   expect("actuators:\n  - {type: magnetorquer, name: mtq}\n", "test.yaml:14", "a `max_dipole` [A m^2] or a `preset`");
   expect("actuators:\n  - {type: magnetorquer, name: mtq, preset: meteor_600}\n", "test.yaml:14: actuators[0].preset",
          "meteor_560, meteor_400, small_100");
+  expect("actuators:\n  - {type: magnetorquer, name: mtq, preset: small_100, max_dipole: 3 A m^2}\n", "test.yaml:14: actuators[0].max_dipole",
+         "one of preset and max_dipole");
   expect("actuators:\n  - {type: magnetorquer, name: mtq, coils: [{axis: [0, 0, 0], max_dipole: 1}]}\n", "actuators[0].coils[0].axis",
          "non-zero");
   expect("actuators:\n  - {type: magnetorquer, name: mtq, max_dipole: -1 A m^2}\n", "actuators[0].max_dipole", "");

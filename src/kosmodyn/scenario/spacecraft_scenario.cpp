@@ -369,7 +369,7 @@ const FieldTable<MagnetorquerSpec>& magnetorquer_table() {
           input(&MagnetorquerSpec::command, "command", "A m^2: a body dipole (frame B, 3 values) or one value per coil",
                 "The dipole command, e.g. bdot.dipole_B"),
           choice(&MagnetorquerSpec::command_kind, "command_kind", {"dipole_B", "per_coil"}, "dipole_B",
-                 "dipole_B: a body-frame dipole allocated over the coils; per_coil: one moment per coil (e.g. meteor: x and z)"),
+                 "dipole_B: a body-frame dipole allocated over the coils; per_coil: one moment per coil (e.g. one coil on \"bdot.dipole_B[1]\")"),
       }};
   return t;
 }
@@ -1628,6 +1628,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   for (const Element& e : magnetorquer_elements) {
     const MagnetorquerSpec s = magnetorquer_table().read(e.node);
     as.declare_name(s.name, e.node);
+    if (!s.preset.empty() && s.max_dipole) e.node.child("max_dipole").fail("one of preset and max_dipole", "both");
     sc::MagnetorquerComponent q;
     q.name = s.name;
     q.coils.residual_dipole_B_Am2 = s.residual;
