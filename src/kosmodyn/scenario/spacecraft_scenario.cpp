@@ -910,6 +910,64 @@ const FieldTable<RelaySpec>& relay_table() {
   return t;
 }
 
+struct MekfSpec {
+  std::string name, gyro, star_tracker;
+  std::optional<double> period, rate_random_walk;
+  double sigma_attitude = 0.01, sigma_bias = 1e-4;
+  InputSpec rate, measurement, measurement_valid;
+};
+const FieldTable<MekfSpec>& mekf_table() {
+  static const FieldTable<MekfSpec> t{
+      "mekf",
+      "The multiplicative extended Kalman filter with gyro-bias estimation (issue 13; docs/estimation.md): propagated with "
+      "the gyro's rate, updated with each new valid star-tracker attitude; its noise model is taken from the named sensors. "
+      "Outputs q_BI, w_B (bias removed), bias_B, sigma_attitude_B, sigma_bias_B (1 sigma), nis, valid. Wire a controller's "
+      "attitude and rate to mekf.q_BI and mekf.w_B to close the loop on the estimate.",
+      {
+          text(&MekfSpec::name, "name", required, "Component name"),
+          optional_quantity(&MekfSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          text(&MekfSpec::gyro, "gyro", required, "The rate_gyro it reads (3 axes): its white noise sets the angle random walk"),
+          text(&MekfSpec::star_tracker, "star_tracker", required, "The star_tracker it reads: its mounting and per-axis noise set R"),
+          optional_quantity(&MekfSpec::rate_random_walk, "rate_random_walk", dim::none, Range::positive(),
+                            "sigma_u [rad/s/sqrt(s)] of the bias model (default: the gyro's random_walk, else 1e-10)"),
+          quantity(&MekfSpec::sigma_attitude, "initial_sigma_attitude", dim::angle, 0.01, Range::positive(), "Initial attitude sigma per axis"),
+          quantity(&MekfSpec::sigma_bias, "initial_sigma_bias", dim::angular_rate, 1e-4, Range::positive(), "Initial bias sigma per axis"),
+          input(&MekfSpec::rate, "rate", "rad/s in B", "The gyro rate (default: <gyro>.rate_B)"),
+          input(&MekfSpec::measurement, "measurement", "an attitude q_BI", "The attitude measurement (default: <star_tracker>.q_BI)"),
+          input(&MekfSpec::measurement_valid, "measurement_valid", "a signal in 1", "Its validity (default: <star_tracker>.valid)"),
+      }};
+  return t;
+}
+
+struct AllocSpec {
+  std::string name, rule = "drop";
+  std::optional<double> period, max_on_time;
+  std::vector<std::string> thrusters;
+  bool force_free = true, carry = true;
+  InputSpec torque;
+};
+const FieldTable<AllocSpec>& alloc_table() {
+  static const FieldTable<AllocSpec> t{
+      "thruster_allocation",
+      "A body torque allocated over thrusters (issue 14; control/thruster_allocation.hpp): non-negative bounded thrusts "
+      "at minimum fuel on the thrusters' nominal geometry (force_free: with zero net force, pure couples), then "
+      "pulse-width modulation over the period with the thrusters' minimum on-time. Outputs on_time (s, one per listed "
+      "thruster: wire each thruster's command to <name>.on_time[i] with command_kind: on_time), thrust, "
+      "achieved_torque_B, error.",
+      {
+          text(&AllocSpec::name, "name", required, "Component name"),
+          optional_quantity(&AllocSpec::period, "period", dim::time, Range::positive(), "Period T of the modulation (a multiple of clock.base_period)"),
+          name_list(&AllocSpec::thrusters, "thrusters", "The thrusters, in the order of the outputs"),
+          input(&AllocSpec::torque, "torque", "N m in B", "The commanded torque (e.g. pd.torque_B)"),
+          boolean(&AllocSpec::force_free, "force_free", true, "Also ask for zero net force (pure couples: the orbit is left alone)"),
+          choice(&AllocSpec::rule, "min_impulse_rule", {"drop", "round_up"}, "drop",
+                 "An on-time below the minimum: dropped, or rounded up to it"),
+          boolean(&AllocSpec::carry, "carry", true, "Carry what the minimum-impulse rule removed or added to the next period"),
+          optional_quantity(&AllocSpec::max_on_time, "max_on_time", dim::time, Range::positive(), "Longest on-time in a period (default: the period)"),
+      }};
+  return t;
+}
+
 // ---- magnetic flight software (issue 16) --------------------------------------------------------------
 
 struct BdotSpec {
@@ -986,7 +1044,7 @@ struct MeteorSpec {
 const FieldTable<MeteorSpec>& meteor_table() {
   static const FieldTable<MeteorSpec> t{
       "meteor_relay",
-      "The Meteor two-magnet relay (book §6.2.4, Fig. 6.8): magnets on body x and z, the field's body-y component, hysteresis "
+      "The Meteor two-magnet relay of book §6.2.4 (its figure 6.8): magnets on body x and z, the field's body-y component, hysteresis "
       "on the wheel momenta H_x, H_z (on above on_level, off below off_level) and the gate |B_y| > field_gate. The digest's "
       "corrected sign by default (the book's print adds to H_z). Outputs dipole_B (wire a magnetorquer with coils on x and z), "
       "relays [U_B, U_x, U_z].",
@@ -1078,8 +1136,8 @@ const TypedListDoc& sensors_doc() {
 const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
-                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &bdot_table(),
-                               &magnetic_unloading_table(), &meteor_table()}};
+                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table(), &alloc_table(),
+                               &bdot_table(), &magnetic_unloading_table(), &meteor_table()}};
   return d;
 }
 
@@ -1511,7 +1569,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     m.constant_torques.push_back({s.name, s.torque_B, s.torque_I});
   }
   const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
-  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile",
+  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf", "thruster_allocation",
                                                                               "bdot", "magnetic_unloading", "meteor_relay"});
 
   // actuators: parameters now, wiring after every slot exists
@@ -1705,6 +1763,8 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<AxisPdSpec> axis_specs;
   std::vector<TachoSpec> tacho_specs;
   std::vector<DistSpec> dist_specs;
+  std::vector<MekfSpec> mekf_specs;
+  std::vector<AllocSpec> alloc_specs;
   std::vector<BdotSpec> bdot_specs;
   std::vector<MagUnloadSpec> unload_specs;
   std::vector<MeteorSpec> meteor_specs;
@@ -1871,6 +1931,96 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       cp.out_value = as.add_slot(s.name, "value", s.unit, "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::CommandProfile, m.command_profiles.size()});
       m.command_profiles.push_back(cp);
+    } else if (e.type == "thruster_allocation") {
+      const AllocSpec s = alloc_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::ThrusterAllocationModule al;
+      al.name = s.name;
+      al.every_ticks = as.every_ticks(s.period, e.node);
+      std::vector<act::ThrusterGeometry> set;
+      std::set<std::string> seen;
+      double min_on = 0.0;
+      for (std::size_t i = 0; i < s.thrusters.size(); ++i) {
+        const Node tn = e.node.child("thrusters").elements()[i];
+        std::size_t idx = m.thrusters.size();
+        for (std::size_t j = 0; j < m.thrusters.size(); ++j)
+          if (m.thrusters[j].params.name == s.thrusters[i]) idx = j;
+        if (idx == m.thrusters.size()) tn.fail("the name of a thruster in `actuators`", "'" + s.thrusters[i] + "'");
+        if (!seen.insert(s.thrusters[i]).second) tn.fail("each thruster once", "'" + s.thrusters[i] + "' twice");
+        const sc::ThrusterComponent& th = m.thrusters[idx];
+        if (th.command_kind != sc::ThrusterCommandKind::OnTime)
+          tn.fail("a thruster with command_kind: on_time (it reads its on-time from this module)", "'" + s.thrusters[i] + "'");
+        set.push_back({th.params.name, th.params.position_B, th.nominal_direction_B, th.nominal_thrust_N});
+        min_on = std::max(min_on, th.params.min_on_s);
+        al.thrusters.push_back(idx);
+      }
+      if (set.size() > static_cast<std::size_t>(control::kMaxThrusters))
+        e.node.child("thrusters").fail("at most " + std::to_string(control::kMaxThrusters) + " thrusters", std::to_string(set.size()));
+      try {
+        al.problem = control::make_allocation_problem(set, Vec3::Zero(), s.force_free ? control::AllocationAxes::TorqueAndForce
+                                                                                        : control::AllocationAxes::Torque);
+        control::validate_allocation_problem(al.problem);
+      } catch (const std::invalid_argument& err) {
+        e.node.child("thrusters").fail("thrusters that make an allocation problem", err.what());
+      }
+      al.pwm.period_s = al.every_ticks * m.base_period_s;
+      al.pwm.min_on_time_s = min_on;
+      al.pwm.max_on_time_s = s.max_on_time.value_or(al.pwm.period_s);
+      if (al.pwm.max_on_time_s > al.pwm.period_s * (1 + 1e-12) || al.pwm.max_on_time_s < min_on)
+        e.node.child("max_on_time").fail("a time between the thrusters' min_on (" + format_number(min_on) + " s) and the period (" +
+                                             format_number(al.pwm.period_s) + " s)",
+                                         format_number(al.pwm.max_on_time_s) + " s");
+      if (min_on > al.pwm.period_s)
+        e.node.child("thrusters").fail("thrusters whose min_on fits in the period (" + format_number(al.pwm.period_s) + " s)", format_number(min_on) + " s");
+      al.pwm.rule = s.rule == "round_up" ? control::MinimumImpulseRule::RoundUp : control::MinimumImpulseRule::Drop;
+      al.pwm.carry_remainder = s.carry;
+      al.out_on_time = as.add_slot(s.name, "on_time", "s", "", set.size(), my_order);
+      al.out_thrust = as.add_slot(s.name, "thrust", "N", "", set.size(), my_order);
+      al.out_achieved_torque_B = as.add_slot(s.name, "achieved_torque_B", "N m", "B", 3, my_order);
+      al.out_error = as.add_slot(s.name, "error", "N m", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::ThrusterAllocation, m.thruster_allocations.size()});
+      m.thruster_allocations.push_back(al);
+      alloc_specs.push_back(s);
+    } else if (e.type == "mekf") {
+      MekfSpec s = mekf_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::MekfModule mk;
+      mk.name = s.name;
+      mk.every_ticks = as.every_ticks(s.period, e.node);
+      mk.dt_s = mk.every_ticks * m.base_period_s;
+      const models::sensors::RateGyroParams* gyro = nullptr;
+      for (const auto& g : m.sensors.rate_gyros)
+        if (g.params.name == s.gyro) gyro = &g.params;
+      if (gyro == nullptr) e.node.child("gyro").fail("the name of a rate_gyro in `sensors` (listed before this module)", "'" + s.gyro + "'");
+      if (gyro->chain.axes != 3) e.node.child("gyro").fail("a rate gyro with 3 axes", "'" + s.gyro + "' with " + std::to_string(gyro->chain.axes));
+      const models::sensors::StarTrackerParams* st = nullptr;
+      for (const auto& c : m.sensors.star_trackers)
+        if (c.params.name == s.star_tracker) st = &c.params;
+      if (st == nullptr) e.node.child("star_tracker").fail("the name of a star_tracker in `sensors`", "'" + s.star_tracker + "'");
+      // white noise sigma per sample at the gyro's period T is an angle random walk sigma sqrt(T)
+      mk.noise.arw_rad_sqrt_s = gyro->chain.white_sigma.maxCoeff() * std::sqrt(gyro->chain.period_s);
+      mk.noise.rrw_rad_s_sqrt_s = s.rate_random_walk ? *s.rate_random_walk
+                                  : gyro->chain.rw_density.maxCoeff() > 0 ? gyro->chain.rw_density.maxCoeff()
+                                                                           : 1e-10;
+      mk.C_SB = st->chain.C_SB;
+      mk.sigma_S_rad = st->chain.white_sigma;
+      if (!(mk.sigma_S_rad.minCoeff() > 0))
+        e.node.child("star_tracker").fail("a star tracker with noise on every axis (the filter's R)", "'" + s.star_tracker + "' with a zero sigma");
+      mk.sigma_attitude0_rad = s.sigma_attitude;
+      mk.sigma_bias0_rad_s = s.sigma_bias;
+      if (s.rate.signal.empty()) s.rate = {s.gyro + ".rate_B", false, e.node};
+      if (s.measurement.signal.empty()) s.measurement = {s.star_tracker + ".q_BI", false, e.node};
+      if (s.measurement_valid.signal.empty()) s.measurement_valid = {s.star_tracker + ".valid", false, e.node};
+      mk.out_q_BI = as.add_slot(s.name, "q_BI", "1", "BI", 4, my_order);
+      mk.out_w_B = as.add_slot(s.name, "w_B", "rad/s", "B", 3, my_order);
+      mk.out_bias_B = as.add_slot(s.name, "bias_B", "rad/s", "B", 3, my_order);
+      mk.out_sigma_attitude_B = as.add_slot(s.name, "sigma_attitude_B", "rad", "B", 3, my_order);
+      mk.out_sigma_bias_B = as.add_slot(s.name, "sigma_bias_B", "rad/s", "B", 3, my_order);
+      mk.out_nis = as.add_slot(s.name, "nis", "1", "", 1, my_order);
+      mk.out_valid = as.add_slot(s.name, "valid", "1", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::Mekf, m.mekfs.size()});
+      m.mekfs.push_back(mk);
+      mekf_specs.push_back(s);
     } else if (e.type == "bdot") {
       const BdotSpec s = bdot_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -1952,7 +2102,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   // wiring
-  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0;
+  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0, i_alloc = 0;
   std::size_t i_bdot = 0, i_unload = 0, i_meteor = 0;
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
@@ -1987,6 +2137,16 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const DistSpec& s = dist_specs[i_dist++];
       d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
       d.wheel_speeds = as.resolve(s.wheel_speeds, e.node, "wheel_speeds", "rad/s", "", n_wheels, ord, false);
+    } else if (e.type == "thruster_allocation") {
+      sc::ThrusterAllocationModule& al = m.thruster_allocations[i_alloc];
+      const AllocSpec& s = alloc_specs[i_alloc++];
+      al.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
+    } else if (e.type == "mekf") {
+      sc::MekfModule& mk = m.mekfs[i_mekf];
+      const MekfSpec& s = mekf_specs[i_mekf++];
+      mk.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, true);
+      mk.measurement = as.resolve(s.measurement, e.node, "measurement", "1", "BI", 4, ord, true);
+      mk.measurement_valid = as.resolve(s.measurement_valid, e.node, "measurement_valid", "1", "", 1, ord, true);
     } else if (e.type == "bdot") {
       sc::BdotModule& b = m.bdots[i_bdot];
       const BdotSpec& s = bdot_specs[i_bdot++];

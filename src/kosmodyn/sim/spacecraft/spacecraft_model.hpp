@@ -22,7 +22,9 @@
 #include <utility>
 #include <vector>
 
+#include "kosmodyn/control/attitude_determination.hpp"
 #include "kosmodyn/control/attitude_laws.hpp"
+#include "kosmodyn/control/thruster_allocation.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
 #include "kosmodyn/models/actuators/magnetorquer.hpp"
@@ -238,6 +240,39 @@ struct CommandProfileModule {
   std::size_t out_value = 0;
 };
 
+/// The multiplicative extended Kalman filter with gyro-bias estimation (issue 13;
+/// control/attitude_determination.hpp): propagated at its period with the gyro's rate held over
+/// the interval, updated with each new valid star-tracker attitude. It starts at the first valid
+/// measurement (q from it, bias zero, P from the initial sigmas); until then it outputs valid = 0.
+/// Its noise model comes from the sensors it reads (the gyro's white noise and bias walk, the star
+/// tracker's mounting and per-axis sigmas), so a wiring change puts the loop on the estimate.
+struct MekfModule {
+  std::string name;
+  int every_ticks = 1;
+  double dt_s = 0.1;                   ///< its period
+  control::GyroNoiseModel noise;       ///< sigma_v [rad/sqrt(s)], sigma_u [rad/s/sqrt(s)]
+  Mat3 C_SB = Mat3::Identity();        ///< the star tracker's camera mounting
+  Vec3 sigma_S_rad = Vec3::Zero();     ///< its error per camera axis (1 sigma)
+  double sigma_attitude0_rad = 0.01, sigma_bias0_rad_s = 1e-4;
+  SignalRef rate, measurement, measurement_valid;
+  std::size_t out_q_BI = 0, out_w_B = 0, out_bias_B = 0, out_sigma_attitude_B = 0, out_sigma_bias_B = 0, out_nis = 0, out_valid = 0;
+};
+
+/// A body torque (and, force_free, a zero net force) allocated over a set of thrusters with
+/// non-negative bounded thrusts at minimum fuel (control/thruster_allocation.hpp, on their nominal
+/// geometry), then turned into on-times for one period by pulse-width modulation with the minimum
+/// impulse bit (issue 14, the book's pulse mode [E10.6], F26). Each thruster reads its on-time
+/// (`command_kind: on_time`).
+struct ThrusterAllocationModule {
+  std::string name;
+  int every_ticks = 1;
+  std::vector<std::size_t> thrusters;  ///< model indices, one per column
+  control::AllocationProblem problem;
+  control::PwmParams pwm;
+  SignalRef torque;
+  std::size_t out_on_time = 0, out_thrust = 0, out_achieved_torque_B = 0, out_error = 0;
+};
+
 /// B-dot detumbling (control/magnetic_unloading.hpp bdot_law): P = -(k/|B|^2) dB/dt, dB/dt by
 /// differencing the field input at the module's period, or -w x B from a rate input.
 struct BdotModule {
@@ -273,7 +308,7 @@ struct MeteorRelayModule {
   std::size_t out_dipole_B = 0, out_U = 0;
 };
 
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Bdot, MagneticUnloading, MeteorRelay };
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, Bdot, MagneticUnloading, MeteorRelay };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -314,6 +349,8 @@ struct SpacecraftModel {
   std::vector<TachometricModule> tachometrics;
   std::vector<DistributionModule> distributions;
   std::vector<CommandProfileModule> command_profiles;
+  std::vector<MekfModule> mekfs;
+  std::vector<ThrusterAllocationModule> thruster_allocations;
   std::vector<RelayModule> relays;
   std::vector<BdotModule> bdots;
   std::vector<MagneticUnloadingModule> magnetic_unloadings;

@@ -124,6 +124,9 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   wheel_state_.assign(model_.wheels.size(), WheelDiscrete{});
   relay_state_.assign(model_.relays.size(), RelayDiscrete{});
   thruster_state_.assign(model_.thrusters.size(), ThrusterDiscrete{});
+  mekf_state_.assign(model_.mekfs.size(), MekfRuntime{});
+  for (const ThrusterAllocationModule& a : model_.thruster_allocations)
+    pwm_carry_.push_back(control::pwm_initial_carry(static_cast<int>(a.thrusters.size())));
   reset_magnetics();
   tank_empty_at_.assign(model_.tanks.size(), -1.0);
   tank_flow_kg_s_.assign(model_.tanks.size(), 0.0);
@@ -263,6 +266,12 @@ void SpacecraftSystem::build_layout_and_signals() {
     signals_.push_back({r.name + ".rate", "rad/s"});
   }
   add_thruster_signals();
+  // an estimator's error against the truth (for plots beside its 3-sigma outputs; never on the bus)
+  for (const MekfModule& mk : model_.mekfs) {
+    vec(mk.name + ".attitude_error_B", "rad");
+    vec(mk.name + ".three_sigma_B", "rad");        // +-3 sqrt(diag P11): the bounds to plot the error in
+    vec(mk.name + ".minus_three_sigma_B", "rad");
+  }
   add_magnetorquer_signals();
   for (const Slot& s : model_.slots) {
     if (s.size == 1) {
@@ -355,6 +364,9 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
   for (ThrusterDiscrete& ts : thruster_state_) ts = ThrusterDiscrete{};
+  for (MekfRuntime& mr : mekf_state_) mr = MekfRuntime{};
+  for (std::size_t k = 0; k < pwm_carry_.size(); ++k)
+    pwm_carry_[k] = control::pwm_initial_carry(static_cast<int>(model_.thruster_allocations[k].thrusters.size()));
   std::fill(tank_empty_at_.begin(), tank_empty_at_.end(), -1.0);
   for (std::size_t k = 0; k < model_.tanks.size(); ++k) x[static_cast<Eigen::Index>(tank_blocks_[k])] = model_.tanks[k].propellant_kg;
   for (std::size_t k = 0; k < model_.thrusters.size(); ++k) {
@@ -986,12 +998,72 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::Distribution:
       run_distribution(entry.index);
       return;
+    case ModuleType::Mekf:
+      run_mekf(entry.index, t);
+      return;
+    case ModuleType::ThrusterAllocation:
+      run_thruster_allocation(entry.index);
+      return;
     case ModuleType::Bdot:
     case ModuleType::MagneticUnloading:
     case ModuleType::MeteorRelay:
       run_magnetic_module(entry, t);
       return;
   }
+}
+
+void SpacecraftSystem::run_mekf(std::size_t k, double t) {
+  const MekfModule& m = model_.mekfs[k];
+  MekfRuntime& r = mekf_state_[k];
+  const math::Quat q_meas = read_quat(m.measurement);
+  const bool valid = read(m.measurement_valid) > 0.5 && q_meas.squaredNorm() > 0.0;
+  const bool fresh = valid && q_meas != r.last_measurement;
+  double nis = 0.0;
+  if (!r.started) {
+    if (fresh) {  // starts at the first valid measurement
+      r.s = control::mekf_initialize(q_meas.normalized(), Vec3::Zero(), m.sigma_attitude0_rad, m.sigma_bias0_rad_s, t);
+      r.started = true;
+      r.last_measurement = q_meas;
+    }
+  } else {
+    // over the interval since the last tick: the mean of the previous and the new gyro sample (the
+    // new one is on the bus: sensors sample before the modules). Holding the previous sample
+    // alone would lag the rate by half a period; in closed loop that lag correlates with the
+    // estimate and biases the gyro-bias estimate (seen as a bias NEES of 8 instead of 3).
+    control::mekf_propagate(m.noise, r.s, 0.5 * (r.held_rate_B + read3(m.rate)), m.dt_s);
+    if (fresh) {
+      nis = control::mekf_update_star_tracker(r.s, q_meas.normalized(), m.C_SB, m.sigma_S_rad).nis;
+      r.last_measurement = q_meas;
+    }
+  }
+  r.held_rate_B = read3(m.rate);
+  const Vec3 w_hat = control::mekf_rate_estimate_B(r.s, r.held_rate_B);
+  for (int i = 0; i < 4; ++i) bus_[m.out_q_BI + static_cast<std::size_t>(i)] = r.started ? r.s.q_BI[i] : (i == 0 ? 1.0 : 0.0);
+  for (int i = 0; i < 3; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    bus_[m.out_w_B + ii] = r.started ? w_hat[i] : r.held_rate_B[i];
+    bus_[m.out_bias_B + ii] = r.s.bias_B[i];
+    bus_[m.out_sigma_attitude_B + ii] = r.started ? std::sqrt(r.s.P(i, i)) : 0.0;
+    bus_[m.out_sigma_bias_B + ii] = r.started ? std::sqrt(r.s.P(i + 3, i + 3)) : 0.0;
+  }
+  bus_[m.out_nis] = nis;
+  bus_[m.out_valid] = r.started ? 1.0 : 0.0;
+}
+
+void SpacecraftSystem::run_thruster_allocation(std::size_t k) {
+  const ThrusterAllocationModule& m = model_.thruster_allocations[k];
+  control::AllocationOptions opt;
+  opt.on_iteration_limit = control::IterationLimitPolicy::ReturnBest;  // never throw inside the loop
+  const control::AllocationResult a = control::allocate_thrusts(m.problem, read3(m.torque), Vec3::Zero(), opt);
+  const control::PwmOutput pw = control::pwm_on_times(m.pwm, a.thrust_N, m.problem.max_thrust_N, pwm_carry_[k]);
+  pwm_carry_[k] = pw.carry;
+  for (std::size_t i = 0; i < m.thrusters.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    bus_[m.out_on_time + i] = pw.on_time_s[ii];
+    bus_[m.out_thrust + i] = a.thrust_N[ii];
+  }
+  for (int i = 0; i < 3; ++i) bus_[m.out_achieved_torque_B + static_cast<std::size_t>(i)] = a.achieved[i];
+  bus_[m.out_error] = a.error_norm;
 }
 
 void SpacecraftSystem::run_distribution(std::size_t d) {
@@ -1199,6 +1271,8 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::Tachometric: every = model_.tachometrics[e.index].every_ticks; break;
       case ModuleType::Distribution: every = model_.distributions[e.index].every_ticks; break;
       case ModuleType::CommandProfile: every = model_.command_profiles[e.index].every_ticks; break;
+      case ModuleType::Mekf: every = model_.mekfs[e.index].every_ticks; break;
+      case ModuleType::ThrusterAllocation: every = model_.thruster_allocations[e.index].every_ticks; break;
       case ModuleType::Bdot: every = model_.bdots[e.index].every_ticks; break;
       case ModuleType::MagneticUnloading: every = model_.magnetic_unloadings[e.index].every_ticks; break;
       case ModuleType::MeteorRelay: every = model_.meteor_relays[e.index].every_ticks; break;
@@ -1389,6 +1463,25 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
     y[k++] = c.rate[r.axis];
   }
   thruster_outputs(x, y, k);
+  if (!model_.mekfs.empty()) {
+    const math::Quat q_true = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x)).normalized();
+    for (std::size_t i = 0; i < model_.mekfs.size(); ++i) {
+      // the rotation vector of q_hat^* (x) q_true in body axes (the filter's error convention), the
+      // estimate carried from its tick to t with its rate estimate (a row at a tick's time is
+      // recorded before that tick runs: compared raw, the error would include w dt)
+      const MekfRuntime& mr = mekf_state_[i];
+      Vec3 err = Vec3::Zero();
+      if (mr.started) {
+        const math::Quat q_hat =
+            control::propagate_quat_constant_rate(mr.s.q_BI, control::mekf_rate_estimate_B(mr.s, mr.held_rate_B), t - mr.s.t_s);
+        err = math::rotation_vector_from_quat(math::quat_multiply(math::quat_conjugate(q_hat), q_true));
+      }
+      put3(err);
+      const Vec3 three_sigma = mr.started ? Vec3(3.0 * mr.s.P.diagonal().head<3>().cwiseSqrt()) : Vec3::Zero();
+      put3(three_sigma);
+      put3(-three_sigma);
+    }
+  }
   magnetorquer_outputs(y, k);
   for (const Slot& s : model_.slots)
     for (std::size_t i = 0; i < s.size; ++i) y[k++] = bus_[s.offset + i];
