@@ -339,6 +339,11 @@ TEST(ThrusterLoading, BadThrusterKeysAreNamed) {
                     "flight_software:\n  - {type: command_profile, name: p, unit: \"1\", initial: 1}\n",
              "a signal in s");
   fails_with("actuators:\n  - {type: propellant_tank, name: tank, propellant: 500 kg}\n", "less than the spacecraft's mass");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, propellant: cold_gas, tank: tank}\n",
+             "propellant");
+  // a propellant class of book §1.10 gives the midpoint of the book's range (hydrazine 180-230 s)
+  auto r = load(h + tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, propellant: hydrazine, tank: tank}\n");
+  EXPECT_DOUBLE_EQ(r.system->model().thrusters.at(0).params.isp_s, 205.0);
   fails_with("actuators: []\nflight_software:\n  - {type: command_profile, name: p, unit: s, initial: 1, step_time: 2 s, step_times: [1 s], step_values: [0]}\n",
              "step_times");
 }

@@ -252,7 +252,7 @@ const FieldTable<ThrusterFailureSpec>& thruster_failure_table() {
 }
 
 struct ThrusterSpec {
-  std::string name, tank, command_kind = "level", fire_when = "positive";
+  std::string name, tank, command_kind = "level", fire_when = "positive", propellant;
   Eigen::Vector3d position{0, 0, 0}, direction{1, 0, 0}, misalignment{0, 0, 0};
   double thrust = 0, isp_g = act::kStandardGravity_m_s2, opening_delay = 0, closing_delay = 0, min_on = 0, max_on = 0, thrust_error = 0;
   std::optional<double> isp, exhaust_velocity;
@@ -273,6 +273,12 @@ const FieldTable<ThrusterSpec>& thruster_table() {
           optional_quantity(&ThrusterSpec::isp, "isp", dim::time, Range::positive(), "Specific impulse q = w/g (book [E10.2]); or exhaust_velocity"),
           optional_quantity(&ThrusterSpec::exhaust_velocity, "exhaust_velocity", dim::velocity, Range::positive(),
                             "Specific impulse as P dt / dm = w (book [E10.3]); or isp"),
+          text(&ThrusterSpec::propellant, "propellant", "",
+               "A propellant class of book §1.10 whose nominal isp is used when neither isp nor exhaust_velocity is given: " + [] {
+                 std::string names;
+                 for (const auto& n : act::propellant_preset_names()) names += (names.empty() ? "" : ", ") + n;
+                 return names;
+               }()),
           quantity(&ThrusterSpec::isp_g, "isp_gravity", dim::acceleration, act::kStandardGravity_m_s2, Range::positive(),
                    "The g that isp is defined with (the book's examples use 9.8 m/s^2)"),
           text(&ThrusterSpec::tank, "tank", required, "Name of the propellant_tank it draws from"),
@@ -1648,9 +1654,18 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     p.direction_B = angle > 0 ? Vec3(Eigen::AngleAxisd(angle, s.misalignment / angle) * th.nominal_direction_B).normalized() : th.nominal_direction_B;
     p.thrust_N = s.thrust * (1.0 + s.thrust_error);
     if (s.isp && s.exhaust_velocity) e.node.child("exhaust_velocity").fail("one of isp and exhaust_velocity", "both");
-    if (!s.isp && !s.exhaust_velocity) e.node.fail("an `isp` [s] or an `exhaust_velocity` [m/s]", "neither");
+    std::optional<double> isp = s.isp;
+    if (!s.propellant.empty()) {
+      try {
+        const act::PropellantPreset pre = act::propellant_preset(s.propellant);
+        if (!s.isp && !s.exhaust_velocity) isp = pre.isp_nominal_s;
+      } catch (const std::invalid_argument& err) {
+        e.node.child("propellant").fail("a propellant of book §1.10", err.what());
+      }
+    }
+    if (!isp && !s.exhaust_velocity) e.node.fail("an `isp` [s], an `exhaust_velocity` [m/s] or a `propellant`", "none of them");
     p.isp_gravity_m_s2 = s.isp_g;
-    p.isp_s = s.isp ? *s.isp : act::isp_seconds_from_exhaust_velocity(*s.exhaust_velocity, s.isp_g);
+    p.isp_s = isp ? *isp : act::isp_seconds_from_exhaust_velocity(*s.exhaust_velocity, s.isp_g);
     p.opening_delay_s = s.opening_delay;
     p.closing_delay_s = s.closing_delay;
     p.min_on_s = s.min_on;
