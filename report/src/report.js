@@ -628,7 +628,7 @@
   // A relay's phase plane (book §3.2, Figs. 3.5-3.11): the trajectory (phi, phi'), in deg and
   // deg/s, and the switching lines k1 phi + k2 phi' = ±sigma_on (solid), ±sigma_off (dashed).
   // The trajectory follows the plots' time zoom; an orange dot marks the playback time.
-  const PHASE = { trajectory: '#1f77b4', on: '#d62728', off: '#9467bd', now: '#e67e22' };
+  const PHASE = { trajectory: '#1f77b4', on: '#d62728', off: '#9467bd', now: '#e67e22', predicted: '#2ca02c' };
   function renderPhasePlane(pp, host) {
     const card = el('div', { class: 'card phase', id: 'phase-' + pp.relay });
     card.append(el('h3', { text: `Phase plane: ${pp.relay}` }));
@@ -637,8 +637,11 @@
     box.append(canvas);
     card.append(box);
     const legend = el('div', { class: 'legend-row' });
-    for (const [c, what, dashed] of [[PHASE.trajectory, 'trajectory'], [PHASE.on, 'σ = ±σ_on (switch on)'],
-      [PHASE.off, 'σ = ±σ_off (switch off)', true], [PHASE.now, 'playback time']])
+    const predicted = pp.predicted && pp.predicted.angle && pp.predicted.angle.length > 1 ? pp.predicted : null;
+    const keys = [[PHASE.trajectory, 'trajectory'], [PHASE.on, 'σ = ±σ_on (switch on)'],
+      [PHASE.off, 'σ = ±σ_off (switch off)', true], [PHASE.now, 'playback time']];
+    if (predicted) keys.push([PHASE.predicted, `${predicted.label}, T = ${predicted.period_s.toPrecision(6)} s`, true]);
+    for (const [c, what, dashed] of keys)
       legend.append(el('span', { class: 'key' }, el('span', { class: 'swatch' + (dashed ? ' dashed' : ''), style: `background:${c}` }), what));
     card.append(legend);
     const phiOn = pp.sigma_on / pp.k1 * DEG, phiOff = pp.sigma_off / pp.k1 * DEG;
@@ -656,13 +659,15 @@
       const pad = 0.08 * (hi - lo || 1);
       return [lo - pad, hi + pad];
     };
-    const [x0, x1] = span(xs, [-1.2 * phiOn, 1.2 * phiOn]);
+    const px_pred = predicted ? predicted.angle.map((v) => v * DEG) : [], py_pred = predicted ? predicted.rate.map((v) => v * DEG) : [];
+    const [x0, x1] = span(xs, [-1.2 * phiOn, 1.2 * phiOn, ...px_pred]);
     const rateOn = pp.k2_s !== 0 ? Math.abs(pp.sigma_on / pp.k2_s) * DEG : 0;
-    const [y0, y1] = span(ys, [-1.2 * rateOn, 1.2 * rateOn]);
+    const [y0, y1] = span(ys, [-1.2 * rateOn, 1.2 * rateOn, ...py_pred]);
     // k1 x + k2 y = c (display units: both sides scale by DEG), clipped to the view.
     const lines = [['+σ_on', pp.sigma_on, 'on'], ['−σ_on', -pp.sigma_on, 'on'], ['+σ_off', pp.sigma_off, 'off'], ['−σ_off', -pp.sigma_off, 'off']]
       .map(([label, sigma, kind]) => ({ label, kind, seg: clipLine(pp.k1, pp.k2_s, sigma * DEG, x0, x1, y0, y1) }));
-    const entry = { relay: pp.relay, canvas, points: xs.filter((v) => v != null).length, lines: [], draw: null };
+    const entry = { relay: pp.relay, canvas, points: xs.filter((v) => v != null).length, lines: [], draw: null,
+      predicted: predicted ? predicted.angle.length : 0 };
 
     function draw() {
       const { ctx, W, H, dpr } = clearCanvas(canvas);
@@ -702,6 +707,14 @@
         entry.lines.push({ label: ln.label, kind: ln.kind, from: [px(a) * dpr, py(b) * dpr], to: [px(c) * dpr, py(d) * dpr] });
       }
       ctx.setLineDash([]);
+      // the predicted cycle (dashed, over the switching lines, under the trajectory)
+      if (predicted) {
+        ctx.strokeStyle = PHASE.predicted; ctx.lineWidth = 2.2; ctx.setLineDash([6, 4]);
+        ctx.beginPath();
+        px_pred.forEach((x, i) => (i ? ctx.lineTo(px(x), py(py_pred[i])) : ctx.moveTo(px(x), py(py_pred[i]))));
+        ctx.stroke();
+        ctx.setLineDash([]);
+      }
       // the trajectory within the plots' time zoom
       const tmin = sharedX.min == null ? -Infinity : sharedX.min, tmax = sharedX.max == null ? Infinity : sharedX.max;
       ctx.strokeStyle = PHASE.trajectory; ctx.lineWidth = 1.5;

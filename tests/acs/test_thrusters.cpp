@@ -530,3 +530,32 @@ TEST(ThrusterAllocationModule, ThePwmHoldNeverPushesTheOrbitAndSavesFuelAgainstT
 
 }  // namespace
 }  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+
+TEST(JetRelay, ThePredictedCycleCurveForTheReportClosesOnItself) {
+  // The closed curve the report draws over the phase plane is built from the finite-pulse cycle's
+  // switch-on points and rates by integrating its arcs (scenario::predicted_cycle_curve): that it
+  // comes back to its start checks the reading of the cycle's sign conventions, both kinds.
+  for (const char* name : {"jet_two_sided_cycle.yaml", "jet_one_sided_cycle.yaml"}) {
+    scenario::LoadedScenario s = scenario::load_scenario_text(scenario_text(name), name, scenario::builtin_registry());
+    const scenario::JetLoopCheck c = scenario::check_jet_loop(s, "", false);
+    const scenario::PhasePlaneCurve curve = scenario::predicted_cycle_curve(c.request);
+    ASSERT_GT(curve.phi_rad.size(), 20u) << name;
+    double lo = 1e300, hi = -1e300, rlo = 1e300, rhi = -1e300;
+    for (std::size_t i = 0; i < curve.phi_rad.size(); ++i) {
+      lo = std::min(lo, curve.phi_rad[i]);
+      hi = std::max(hi, curve.phi_rad[i]);
+      rlo = std::min(rlo, curve.rate_rad_s[i]);
+      rhi = std::max(rhi, curve.rate_rad_s[i]);
+    }
+    EXPECT_NEAR(curve.phi_rad.back(), curve.phi_rad.front(), 1e-9 * (hi - lo)) << name;
+    EXPECT_NEAR(curve.rate_rad_s.back(), curve.rate_rad_s.front(), 1e-9 * (rhi - rlo)) << name;
+    EXPECT_GT(curve.period_s, 0.0);
+    EXPECT_GT(curve.mean_fuel_rate_kg_s, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace kosmodyn

@@ -178,7 +178,25 @@ std::vector<PhasePlane> phase_planes(const TimeSeries& ts, const nlohmann::order
       notes.push_back("relay " + name + ": no " + name + ".angle [rad] and " + name + ".rate [rad/s] recorded: no phase plane");
       continue;
     }
-    out.push_back({name, *k1, *k2, *on, *off, ca, cr});
+    PhasePlane pp{name, *k1, *k2, *on, *off, ca, cr};
+    if (r.contains("predicted_cycle") && r["predicted_cycle"].is_object()) {
+      const auto& c = r["predicted_cycle"];
+      try {
+        pp.predicted_phi_rad = c.at("phi_rad").get<std::vector<double>>();
+        pp.predicted_rate_rad_s = c.at("rate_rad_s").get<std::vector<double>>();
+        pp.predicted_label = c.at("label").get<std::string>();
+        pp.predicted_period_s = c.at("period_s").get<double>();
+      } catch (const nlohmann::json::exception&) {
+        pp.predicted_phi_rad.clear();
+        pp.predicted_rate_rad_s.clear();
+        notes.push_back("relay " + name + ": summary.json's predicted_cycle is incomplete: not drawn");
+      }
+      if (pp.predicted_phi_rad.size() != pp.predicted_rate_rad_s.size()) {
+        pp.predicted_phi_rad.clear();
+        pp.predicted_rate_rad_s.clear();
+      }
+    }
+    out.push_back(std::move(pp));
   }
   return out;
 }

@@ -55,6 +55,11 @@ struct PhasePlane {
   std::string relay;
   double k1 = 1.0, k2_s = 0.0, sigma_on = 0.0, sigma_off = 0.0;
   std::size_t angle_column = 0, rate_column = 0;  ///< <relay>.angle [rad], <relay>.rate [rad/s]
+  /// The predicted limit cycle (summary.json relays[].predicted_cycle, for relays that fire
+  /// thrusters): a closed curve [rad], [rad/s], and what it is.
+  std::vector<double> predicted_phi_rad, predicted_rate_rad_s;
+  std::string predicted_label;
+  double predicted_period_s = 0.0;
 };
 
 /// A wheel distribution's momentum envelope from summary.json (results.distributions): all its

@@ -97,7 +97,9 @@ nlohmann::ordered_json attitude_json(const TimeSeries& ts, const AttitudeSection
     }
     j["phase_planes"].push_back({{"relay", pp.relay}, {"k1", pp.k1}, {"k2_s", pp.k2_s}, {"sigma_on", pp.sigma_on},
                                  {"sigma_off", pp.sigma_off}, {"rows_total", ts.row_count()}, {"rows_shown", rows.size()},
-                                 {"t", std::move(t)}, {"angle", std::move(a)}, {"rate", std::move(r)}});
+                                 {"t", std::move(t)}, {"angle", std::move(a)}, {"rate", std::move(r)},
+                                 {"predicted", {{"label", pp.predicted_label}, {"period_s", pp.predicted_period_s},
+                                                {"angle", pp.predicted_phi_rad}, {"rate", pp.predicted_rate_rad_s}}}});
   }
   j["envelopes"] = nlohmann::ordered_json::array();
   for (const auto& e : s.envelopes)

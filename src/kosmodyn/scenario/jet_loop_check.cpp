@@ -54,24 +54,9 @@ class RelayWatch final : public sim::Observer {
 
 }  // namespace
 
-JetLoopCheck check_jet_loop(LoadedScenario& loaded, const std::string& relay_name, bool simulate) {
-  auto* sys = dynamic_cast<sc::SpacecraftSystem*>(&loaded.job->system());
-  if (sys == nullptr) throw std::invalid_argument("phase-plane: the scenario is not of kind spacecraft");
-  const sc::SpacecraftModel& m = sys->model();
-  if (m.relays.empty()) throw std::invalid_argument("phase-plane: the scenario has no relay in flight_software");
-  std::size_t k = 0;
-  if (relay_name.empty()) {
-    if (m.relays.size() > 1) throw std::invalid_argument("phase-plane: the scenario has " + std::to_string(m.relays.size()) + " relays: name one with --relay");
-  } else {
-    k = m.relays.size();
-    for (std::size_t i = 0; i < m.relays.size(); ++i)
-      if (m.relays[i].name == relay_name) k = i;
-    if (k == m.relays.size()) throw std::invalid_argument("phase-plane: no relay '" + relay_name + "' in flight_software");
-  }
-  const sc::RelayModule& r = m.relays[k];
-  JetLoopCheck out;
-  out.relay = r.name;
-  control::JetLoopRequest& q = out.request;
+control::JetLoopRequest jet_loop_request(const sc::SpacecraftModel& m, std::size_t k, std::vector<std::string>& notes) {
+  const sc::RelayModule& r = m.relays.at(k);
+  control::JetLoopRequest q;
 
   // The thrusters the relay's state fires, per sign: each side's torque about the relay's axis,
   // its mass flow and its delays. The request's single thruster is the equivalent one: thrust
@@ -110,7 +95,7 @@ JetLoopCheck check_jet_loop(LoadedScenario& loaded, const std::string& relay_nam
   for (const sc::WheelComponent& w : m.wheels) J -= w.params.inertia_kgm2 * w.params.axis_B[r.axis] * w.params.axis_B[r.axis];
   const Eigen::Vector3d e = Eigen::Vector3d::Unit(r.axis);
   for (int i = 0; i < 3; ++i)
-    if (i != r.axis && std::abs(m.base.rigid.J_B(r.axis, i)) > 0.0) out.notes.push_back("products of inertia about the relay's axis are neglected");
+    if (i != r.axis && std::abs(m.base.rigid.J_B(r.axis, i)) > 0.0) notes.push_back("products of inertia about the relay's axis are neglected");
   q.inertia_kgm2 = J;
   q.exhaust_velocity_m_s = side[0].w;
   q.thrust_N = side[0].flow * side[0].w;
@@ -125,12 +110,33 @@ JetLoopCheck check_jet_loop(LoadedScenario& loaded, const std::string& relay_nam
   double M_B = 0.0;
   for (const sc::ConstantTorqueComponent& c : m.constant_torques) {
     M_B += c.torque_B.dot(e);
-    if (c.torque_I.squaredNorm() > 0.0) out.notes.push_back("constant_torque '" + c.name + "': its inertial part is not counted");
+    if (c.torque_I.squaredNorm() > 0.0) notes.push_back("constant_torque '" + c.name + "': its inertial part is not counted");
   }
   if (M_B != 0.0) q.disturbance_torque_Nm = M_B;
   const auto& tq = m.base.torques;
   if (tq.gravity_gradient || tq.aerodynamic || tq.solar_pressure || tq.magnetic)
-    out.notes.push_back("environment torques act in the run; the prediction counts only the constant torques");
+    notes.push_back("environment torques act in the run; the prediction counts only the constant torques");
+  return q;
+}
+
+JetLoopCheck check_jet_loop(LoadedScenario& loaded, const std::string& relay_name, bool simulate) {
+  auto* sys = dynamic_cast<sc::SpacecraftSystem*>(&loaded.job->system());
+  if (sys == nullptr) throw std::invalid_argument("phase-plane: the scenario is not of kind spacecraft");
+  const sc::SpacecraftModel& m = sys->model();
+  if (m.relays.empty()) throw std::invalid_argument("phase-plane: the scenario has no relay in flight_software");
+  std::size_t k = 0;
+  if (relay_name.empty()) {
+    if (m.relays.size() > 1) throw std::invalid_argument("phase-plane: the scenario has " + std::to_string(m.relays.size()) + " relays: name one with --relay");
+  } else {
+    k = m.relays.size();
+    for (std::size_t i = 0; i < m.relays.size(); ++i)
+      if (m.relays[i].name == relay_name) k = i;
+    if (k == m.relays.size()) throw std::invalid_argument("phase-plane: no relay '" + relay_name + "' in flight_software");
+  }
+  JetLoopCheck out;
+  out.relay = m.relays[k].name;
+  out.request = jet_loop_request(m, k, out.notes);
+  control::JetLoopRequest& q = out.request;
   if (!simulate) return out;
 
   RelayWatch watch(*sys, k);
@@ -180,6 +186,65 @@ JetLoopCheck check_jet_loop(LoadedScenario& loaded, const std::string& relay_nam
   // the two-sided cycle the run settled into: its coast rate
   if (!q.disturbance_torque_Nm && n_left > 0) q.cycle_rate_rad_s = c.rate_left_rad_s;
   return out;
+}
+
+PhasePlaneCurve predicted_cycle_curve(const control::JetLoopRequest& q) {
+  PhasePlaneCurve c;
+  const control::JetLoopPrediction p = control::predict_jet_loop(q);
+  const double eps = p.accel_rad_s2, h0 = q.delay_s, dt = p.pulse_torque_time_s;
+  // one pulse of torque sign s from (phi, rate): the coast of the delay h0, then the arc
+  auto pulse = [&](double phi, double rate, double s) {
+    phi += rate * h0;
+    c.phi_rad.push_back(phi);
+    c.rate_rad_s.push_back(rate);
+    for (int i = 1; i <= 16; ++i) {
+      const double t = dt * i / 16.0;
+      c.phi_rad.push_back(phi + rate * t + 0.5 * s * eps * t * t);
+      c.rate_rad_s.push_back(rate + s * eps * t);
+    }
+  };
+  if (p.one_sided_finite) {
+    const control::FinitePulseOneSidedCycle& o = *p.one_sided_finite;
+    if (!o.exists) return c;
+    // the disturbance bends the coast into a parabola; the pulses fire on one line only
+    const double eps_B = *q.disturbance_torque_Nm / q.inertia_kgm2;
+    const double side = o.line_side;  // +1: the right line (eps_B > 0), the jets push back with -M
+    const double r0 = side * o.switch_on_rate_rad_s;  // the rate at the switch-on, toward the line
+    double phi = o.phi_on_rad, rate = r0;
+    // delay and pulse under the disturbance too: phi'' = -side eps + eps_B
+    const double a_pulse = -side * eps + eps_B;
+    phi += rate * h0 + 0.5 * eps_B * h0 * h0;
+    rate += eps_B * h0;
+    for (int i = 0; i <= 16; ++i) {
+      const double t = dt * i / 16.0;
+      c.phi_rad.push_back(phi + rate * t + 0.5 * a_pulse * t * t);
+      c.rate_rad_s.push_back(rate + a_pulse * t);
+    }
+    phi += rate * dt + 0.5 * a_pulse * dt * dt;
+    rate += a_pulse * dt;
+    // the coast back to the switch-on point: phi'' = eps_B, until the rate is r0 again
+    const double t_coast = (r0 - rate) / eps_B;
+    for (int i = 1; i <= 32; ++i) {
+      const double t = t_coast * i / 32.0;
+      c.phi_rad.push_back(phi + rate * t + 0.5 * eps_B * t * t);
+      c.rate_rad_s.push_back(rate + eps_B * t);
+    }
+    c.label = "predicted one-sided cycle (finite pulse; one pulse every T, the book counts two per period)";
+    c.period_s = o.elementary_period_s;
+    c.mean_fuel_rate_kg_s = o.mean_fuel_rate_kg_s;
+    return c;
+  }
+  const control::FinitePulseCycle& f = p.two_sided_finite;
+  if (!f.exists) return c;
+  // right line: moving right at b, the jets give -M; then left at -a to the left line, +M
+  pulse(f.phi_on_right_rad, f.rate_right_rad_s, -1.0);
+  pulse(f.phi_on_left_rad, -f.rate_left_rad_s, +1.0);
+  c.phi_rad.push_back(f.phi_on_right_rad);  // the coast back to the start closes the loop
+  c.rate_rad_s.push_back(f.rate_right_rad_s);
+  c.label = "predicted symmetric two-sided cycle (finite pulse)";
+  c.period_s = f.period_s;
+  c.mean_fuel_rate_kg_s = f.mean_fuel_rate_kg_s;
+  return c;
 }
 
 }  // namespace kosmodyn::scenario

@@ -11,6 +11,10 @@
 #include "kosmodyn/control/jet_slew.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 
+namespace kosmodyn::sim::spacecraft {
+struct SpacecraftModel;
+}
+
 namespace kosmodyn::scenario {
 
 /// What the run shows over its second half (t > t_end / 2).
@@ -30,6 +34,23 @@ struct JetLoopCheck {
   std::vector<std::string> notes;    ///< what the reading assumed or could not use
   std::optional<MeasuredJetCycle> measured;  ///< after the run (at least 3 switch-ons in the window)
 };
+
+/// The request for relay k of a spacecraft model: its gains and thresholds, the thrusters its
+/// state fires (an equivalent single thruster with the same torque and mass flow), the inertia
+/// about its axis with the rotors free, the constant disturbance torques about it; `notes` gets
+/// what the reading neglects. Throws std::invalid_argument when the relay fires no thrusters or
+/// fires unequal ones.
+control::JetLoopRequest jet_loop_request(const sim::spacecraft::SpacecraftModel& m, std::size_t relay, std::vector<std::string>& notes);
+
+/// The predicted cycle as a closed curve on the phase plane (phi [rad], phi' [rad/s]), for the
+/// report: the symmetric two-sided finite-pulse cycle without a disturbance, the one-sided one with
+/// it; empty when none exists. `label` says which.
+struct PhasePlaneCurve {
+  std::string label;
+  double period_s = 0.0, mean_fuel_rate_kg_s = 0.0;
+  std::vector<double> phi_rad, rate_rad_s;
+};
+PhasePlaneCurve predicted_cycle_curve(const control::JetLoopRequest& request);
 
 /// Reads the request from a loaded spacecraft scenario (relay: its name; empty: the only relay)
 /// and, with simulate, runs the scenario and measures the cycle. Throws std::invalid_argument

@@ -17,6 +17,7 @@
 #include "kosmodyn/control/momentum_envelope.hpp"
 #include "kosmodyn/control/slew_design.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
+#include "kosmodyn/scenario/jet_loop_check.hpp"
 #include "kosmodyn/scenario/orbit_scenario.hpp"
 
 namespace kosmodyn::scenario {
@@ -2299,6 +2300,19 @@ class SpacecraftMonitor final : public sim::Observer {
                        {"sigma_on", rl.sigma_on}, {"sigma_off", rl.sigma_off}, {"delay_s", rl.delay_s}, {"min_on_s", rl.min_on_s},
                        {"torque_Nm", rl.torque_Nm}, {"pulses", sys_.relay_pulses(k)}, {"on_time_s", on},
                        {"duty_cycle", r.t_end_s > 0 ? on / r.t_end_s : 0.0}};
+      // a relay that fires thrusters: the phase-plane prediction of its cycle, for the report
+      // (scenario/jet_loop_check.hpp; `kosmodyn phase-plane SCENARIO` prints it beside the run)
+      if (!m.thrusters.empty()) {
+        try {
+          std::vector<std::string> notes;
+          const PhasePlaneCurve c = predicted_cycle_curve(jet_loop_request(m, k, notes));
+          if (!c.phi_rad.empty())
+            j["predicted_cycle"] = {{"label", c.label}, {"period_s", c.period_s}, {"mean_fuel_rate_kg_s", c.mean_fuel_rate_kg_s},
+                                    {"phi_rad", c.phi_rad}, {"rate_rad_s", c.rate_rad_s}, {"notes", notes}};
+        } catch (const std::invalid_argument&) {
+          // a relay without thrusters on both sides (it drives a wheel): no jet prediction
+        }
+      }
       relays.push_back(j);
     }
     results["relays"] = relays;
