@@ -2,8 +2,9 @@
 # attitude relative to the tethers is unstable, phi is lost and the formation fails. Here: the
 # roll about each tether left by the tilted omega_0 (0.05, 0.068, 0.018 1/s) is never damped, the
 # body-fixed thrust turns about the tethers, the arc-1 spin-up is lost (0.0015 1/s at t1), the
-# tensions vanish, the satellites tumble after t2 and tether 1 touches the hub at t = 772.7 s
-# (docs/tether_spatial.md, "fig6_no_damping: how it fails").
+# tensions vanish, the satellites tumble after t2 and tether 2 touches the hub at t = 946.7 s
+# (a chaotic tumble: the time moves with rounding-level changes; docs/tether_spatial.md,
+# "fig6_no_damping: how it fails").
 name: fig6_no_damping
 kind: tether_spatial
 description: "Fig. 6 data with K_omega = 0 (paper: unstable, formation fails)"
