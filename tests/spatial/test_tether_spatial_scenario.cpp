@@ -125,3 +125,38 @@ TEST(TetherSpatialScenario, OverlappingBodiesAtSeparationAreAnError) {
   sim::SpatialFormationSystem sys30(c30.model, c30.program, c30.deployers);
   EXPECT_NO_THROW((void)sys30.initial_state(c30.ic));
 }
+
+#include <fstream>
+#include <sstream>
+
+#include "kosmodyn/scenario/registry.hpp"
+
+TEST(TetherSpatialScenario, AnInfeasibleProgramIsRefusedAtItsKeyWithBoundedWork) {
+  // issue 19: a thrust angle of -60 deg never spins the formation up; `check` used to run the
+  // planar program for 1e5 s beyond t2 (11-19 s) and report "(top level)". Now the program may
+  // take t2 + max(10 t2, 1e4 s), and the message names satellites.thrust_angle at its line.
+  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/fig5.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string fig5 = ss.str();
+  auto refused = [](const std::string& text, const std::string& key, const std::string& what) {
+    try {
+      scenario::load_scenario_text(text, "t.yaml", scenario::builtin_registry());
+      ADD_FAILURE() << "accepted";
+    } catch (const scenario::ScenarioError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(key + ":"), std::string::npos) << m;
+      EXPECT_NE(m.find(what), std::string::npos) << m;
+      EXPECT_EQ(m.find("(top level)"), std::string::npos) << m;
+    }
+  };
+  std::string neg = fig5;
+  neg.replace(neg.find("thrust_angle: 60 deg"), 20, "thrust_angle: -60 deg");
+  refused(neg, "satellites.thrust_angle", "by t = 10600 s");
+  std::string t2 = fig5;
+  t2.replace(t2.find("orbit:"), 6, "nominal: {t2: 1e308 s}\norbit:");
+  refused(t2, "nominal.t2", "[0, 1e+06] s");
+  std::string dt = fig5;
+  dt.replace(dt.find("orbit:"), 6, "nominal: {table_step: 1e-5 s}\norbit:");
+  refused(dt, "nominal.table_step", "at most 2e6 rows");
+}

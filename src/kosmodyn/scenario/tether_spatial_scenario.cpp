@@ -103,6 +103,11 @@ const FieldTable<SpatialDeployerSpec>& deployer_table() {
   return t;
 }
 
+/// How long the planar program may take to reach omega_end: t2 plus ten times t2, at least 1e4 s
+/// (Table 1: t_end = 1713 s with t2 = 600 s). A program that needs longer is refused; this bounds
+/// what `check` and `run` spend on an infeasible program (issue 19: 11-19 s and unbounded memory).
+double planar_program_horizon_s(double t2_s) { return t2_s + std::max(10.0 * t2_s, 1e4); }
+
 const FieldTable<SpatialNominalSpec>& nominal_table() {
   using N = SpatialNominalSpec;
   static const FieldTable<N> t{
@@ -119,13 +124,20 @@ const FieldTable<SpatialNominalSpec>& nominal_table() {
           quantity(&N::k_theta_Nms, "k_theta", dim::angular_momentum, -100.0, Range{std::nullopt, 0.0},
                    "source planar: hub gain of eq. (11) in the planar program (Table 1: -100 kg m^2/s; "
                    "independent of hub.k_theta)"),
-          quantity(&N::t1_s, "t1", dim::time, 200.0, Range::non_negative(), "End of thrust arc 1 (Table 1: tau_1 = 20)"),
-          quantity(&N::t2_s, "t2", dim::time, 600.0, Range::non_negative(), "Start of arc 3 (Table 1: tau_2 = 60)"),
+          quantity(&N::t1_s, "t1", dim::time, 200.0, Range::closed(0.0, 1e6), "End of thrust arc 1 (Table 1: tau_1 = 20)"),
+          quantity(&N::t2_s, "t2", dim::time, 600.0, Range::closed(0.0, 1e6), "Start of arc 3 (Table 1: tau_2 = 60)"),
           quantity(&N::dt_s, "table_step", dim::time, 0.5, Range::positive(),
                    "Spacing of the tabulated program (planar: output grid of the planar run, plus its event times)"),
       },
       [](const Node& n, N& v) {
         if (v.t2_s < v.t1_s) n.child("t2").fail("t2 >= t1");
+        // the planar program is tabulated at table_step up to its t_end, which check and run wait
+        // for at most planar_program_horizon_s: bound the rows (memory) before running it
+        const double rows = planar_program_horizon_s(v.t2_s) / v.dt_s;
+        if (rows > 2e6)
+          (n.has("table_step") ? n.child("table_step") : n).fail("a table_step giving at most 2e6 rows over the program's horizon of " +
+                                                                   format_number(planar_program_horizon_s(v.t2_s)) + " s",
+                                                               format_number(v.dt_s) + " s (" + std::to_string(std::llround(rows)) + " rows)");
       }};
   return t;
 }
@@ -245,13 +257,17 @@ control::NominalProgram planar_program_for(const TetherSpatialSpec& spec, std::s
   pc.stop_at_t_end = true;
   // Long enough for any physical spin-up (Table 1: t_end = 1713 s); a program that does not
   // reach omega_end by then is rejected by build_nominal_trajectory.
-  sim::RunOptions o = sim::default_planar_run_options(spec.nominal.t2_s + 1e5);
+  sim::RunOptions o = sim::default_planar_run_options(planar_program_horizon_s(spec.nominal.t2_s));
   o.output_interval_s = spec.nominal.dt_s;
   sim::NominalRun run;
   try {
     run = sim::build_nominal_trajectory(pc, o);
   } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("nominal.source = planar: ") + e.what());
+    // the keys that shape the planned spin-up, in the order a user would look at them: the message
+    // is reported at the first of them the file has (throw_model_error)
+    throw std::invalid_argument(std::string("satellites.thrust_angle, satellites.thrust, nominal.spin_rate_end, nominal.spin_rate0, "
+                                            "nominal.brake_gain, nominal.t1, nominal.t2 (nominal.source = planar): the planned deployment ") +
+                                e.what());
   }
   control::ThrustSchedule sch;
   sch.t1_s = spec.nominal.t1_s;
