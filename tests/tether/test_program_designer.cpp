@@ -75,6 +75,7 @@ TEST(ProgramDesigner, OneFreeParameterClosesTheLengthExactly) {
   // the start-up transient moves it by a few seconds.
   EXPECT_NEAR(d.changes[0].after, 240.0, 10.0);
   EXPECT_LT(d.simulations, 40);
+  std::printf("[measured] t1 only: l(t2) - 1000 = %.2e m, %d runs\n", d.verification.end_of_braking_length_m - 1000.0, d.simulations);
 }
 
 TEST(ProgramDesigner, T1AndKvFreeReachesTheTargetsWithNoMoreResidualSpeedThanTable1) {
@@ -86,6 +87,8 @@ TEST(ProgramDesigner, T1AndKvFreeReachesTheTargetsWithNoMoreResidualSpeedThanTab
   // has its minimum 0.035 m/s near t1 = 325 s, k_v = 0.33 kg/s (docs/tether_planar.md).
   EXPECT_LT(d.verification.end_of_braking_speed_mps, 0.04);
   EXPECT_NEAR(d.verification.arrest_impulse_Ns, 20.0 * d.verification.end_of_braking_speed_mps, 1e-3);
+  std::printf("[measured] t1, k_v: l(t2) - 1000 = %.2e m, residual %.4f m/s, %d runs\n", d.verification.end_of_braking_length_m - 1000.0,
+              d.verification.end_of_braking_speed_mps, d.simulations);
 }
 
 TEST(ProgramDesigner, T2FreeAsWellMeetsAMillimetrePerSecondBound) {
@@ -94,6 +97,8 @@ TEST(ProgramDesigner, T2FreeAsWellMeetsAMillimetrePerSecondBound) {
   q.free = {{DesignParameter::T1}, {DesignParameter::BrakeGain}, {DesignParameter::T2}};
   const DesignResult d = sim::design_program(q);
   expect_meets_targets(d, 1e-3);
+  std::printf("[measured] t1, k_v, t2: l(t2) - 1000 = %.2e m, residual %.2e m/s, %d runs\n", d.verification.end_of_braking_length_m - 1000.0,
+              d.verification.end_of_braking_speed_mps, d.simulations);
 }
 
 TEST(ProgramDesigner, FourAndFiveSatellites) {
