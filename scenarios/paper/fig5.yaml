@@ -11,4 +11,7 @@ hub: {mass: 200 kg, radius: 2 m, inertia: {value: [320, 320, 352], unit: kg m^2}
 satellites: {count: 3, model: point, mass: 20 kg, stiffness: 7070 N, reel_inertia: 0.2 kg, thrust: 2 N, thrust_angle: 60 deg}
 deployer: {law: feedforward, K_l: 0.2 kg/s^2, K_v: 7.8 kg/s}
 separation: {omega0: {value: [0.05, -0.05, 0.1], unit: rad/s}}
+# the program is planned with the design hub of Table 1 (J = 320 kg m^2); the disturbed hub above
+# (J_zc = 352, cm offset) acts on the plant only: the deployers must not know it (issue 18 §2)
+nominal: {hub_inertia: 320 kg m^2}
 orbit: {altitude: 500 km}

@@ -8,4 +8,7 @@ run: {t_final: 2500 s, output_interval: 1 s}
 hub: {mass: 200 kg, radius: 2 m, inertia: {value: [320, 320, 352], unit: kg m^2}, cm_offset: {value: [0.2, 0, 0], unit: m}, k_theta: -100 kg m^2/s}
 satellites: {count: 3, model: rigid, mass: 20 kg, inertia: {value: [0.32, 0.32, 0.32], unit: kg m^2}, size: 0.2 m, rate_damping: -0.1 kg m^2/s}
 separation: {omega0: {value: [0.05, -0.05, 0.1], unit: rad/s}}
+# the program is planned with the design hub of Table 1 (J = 320 kg m^2); the disturbed hub above
+# (J_zc = 352, cm offset) acts on the plant only: the deployers must not know it (issue 18 §2)
+nominal: {hub_inertia: 320 kg m^2}
 orbit: {altitude: 500 km}

@@ -98,6 +98,12 @@ TEST(Dispersion, RunsTrackTheUndispersedProgram) {
   auto spec = c.spec;
   (void)scenario::apply_dispersions(c.mc, 3, spec);
   EXPECT_NE(spec.hub.inertia_kgm2.z(), c.spec.hub.inertia_kgm2.z());
+  // fig5_montecarlo plans with the design hub (nominal.hub_inertia: 320, issue 18 §2): even a
+  // program compiled from the dispersed spec is the planned one ...
+  ASSERT_TRUE(spec.nominal.hub_inertia_kgm2.has_value());
+  EXPECT_EQ(scenario::compile_tether_spatial(spec).program->schedule().t_end_s, planned.schedule().t_end_s);
+  // ... while one planned from the dispersed hub itself would differ (the dispersion matters)
+  spec.nominal.hub_inertia_kgm2.reset();
   const auto from_dispersed = *scenario::compile_tether_spatial(spec).program;
   EXPECT_NE(from_dispersed.schedule().t_end_s, planned.schedule().t_end_s);
 }

@@ -154,9 +154,29 @@ TEST(TetherSpatialScenario, AnInfeasibleProgramIsRefusedAtItsKeyWithBoundedWork)
   neg.replace(neg.find("thrust_angle: 60 deg"), 20, "thrust_angle: -60 deg");
   refused(neg, "satellites.thrust_angle", "by t = 10600 s");
   std::string t2 = fig5;
-  t2.replace(t2.find("orbit:"), 6, "nominal: {t2: 1e308 s}\norbit:");
+  t2.replace(t2.find("nominal: {hub_inertia: 320 kg m^2}"), 34, "nominal: {hub_inertia: 320 kg m^2, t2: 1e308 s}");
   refused(t2, "nominal.t2", "[0, 1e+06] s");
   std::string dt = fig5;
-  dt.replace(dt.find("orbit:"), 6, "nominal: {table_step: 1e-5 s}\norbit:");
+  dt.replace(dt.find("nominal: {hub_inertia: 320 kg m^2}"), 34, "nominal: {hub_inertia: 320 kg m^2, table_step: 1e-5 s}");
   refused(dt, "nominal.table_step", "at most 2e6 rows");
+}
+
+TEST(TetherSpatialScenario, Fig5AndFig6PlanWithTheDesignHubNotTheDisturbedOne) {
+  // issue 18 §2: the deployers must not know the disturbance they reject. fig5 and fig6 disturb
+  // the hub (J_zc = 352, a 0.2 m offset); their program is planned with the design hub of Table 1
+  // (J = 320 kg m^2), so it is the program of the undisturbed case exactly, and its t_end is the
+  // independent implementation's "about 1712.5 s" (against 1713.19 s planned from the disturbed hub).
+  for (const char* f : {"fig5.yaml", "fig6.yaml"}) {
+    auto spec = read_file(f);
+    ASSERT_TRUE(spec.nominal.hub_inertia_kgm2.has_value()) << f;
+    const auto planned = scenario::compile_tether_spatial(spec).program;
+    auto undisturbed = spec;
+    undisturbed.hub.inertia_kgm2 = Eigen::Vector3d(320, 320, 320);
+    undisturbed.hub.cm_offset_m = Eigen::Vector3d::Zero();
+    undisturbed.nominal.hub_inertia_kgm2.reset();
+    const auto reference = scenario::compile_tether_spatial(undisturbed).program;
+    EXPECT_EQ(planned->schedule().t_end_s, reference->schedule().t_end_s) << f;
+    for (double t : {100.0, 400.0, 600.0, 1200.0}) EXPECT_EQ(planned->at(t).l_m, reference->at(t).l_m) << f << " " << t;
+    EXPECT_NEAR(planned->schedule().t_end_s, 1712.5, 0.05) << f;
+  }
 }

@@ -126,6 +126,9 @@ const FieldTable<SpatialNominalSpec>& nominal_table() {
                    "independent of hub.k_theta)"),
           quantity(&N::t1_s, "t1", dim::time, 200.0, Range::closed(0.0, 1e6), "End of thrust arc 1 (Table 1: tau_1 = 20)"),
           quantity(&N::t2_s, "t2", dim::time, 600.0, Range::closed(0.0, 1e6), "Start of arc 3 (Table 1: tau_2 = 60)"),
+          optional_quantity(&N::hub_inertia_kgm2, "hub_inertia", dim::inertia, Range::positive(),
+                            "The hub's z inertia the program is planned with: the design value (Table 1: 320 kg m^2); default: "
+                            "hub.inertia's z. A disturbed hub then acts on the plant only (the deployers do not know it)"),
           quantity(&N::dt_s, "table_step", dim::time, 0.5, Range::positive(),
                    "Spacing of the tabulated program (planar: output grid of the planar run, plus its event times)"),
       },
@@ -217,7 +220,7 @@ SpatialSatelliteOverride& override_for(TetherSpatialSpec& spec, std::size_t k) {
 control::NominalProgram aligned_program_for(const TetherSpatialSpec& spec, std::size_t N) {
   control::AlignedProgramParams ap;
   ap.satellites = static_cast<int>(N);
-  ap.hub_inertia_kgm2 = spec.hub.inertia_kgm2.z();
+  ap.hub_inertia_kgm2 = spec.nominal.hub_inertia_kgm2.value_or(spec.hub.inertia_kgm2.z());
   ap.satellite_mass_kg = spec.satellites.mass_kg;
   ap.hub_radius_m = spec.hub.radius_m;
   ap.thrust_N = spec.satellites.thrust_N;
@@ -241,7 +244,7 @@ control::NominalProgram aligned_program_for(const TetherSpatialSpec& spec, std::
 control::NominalProgram planar_program_for(const TetherSpatialSpec& spec, std::size_t N) {
   sim::PlanarDeploymentConfig pc;
   pc.model.satellite_count = static_cast<int>(N);
-  pc.model.hub_inertia_kgm2 = spec.hub.inertia_kgm2.z();
+  pc.model.hub_inertia_kgm2 = spec.nominal.hub_inertia_kgm2.value_or(spec.hub.inertia_kgm2.z());
   pc.model.hub_radius_m = spec.hub.radius_m;
   pc.model.satellite_mass_kg = spec.satellites.mass_kg;
   pc.program.thrust_N = spec.satellites.thrust_N;

@@ -73,6 +73,10 @@ struct SpatialNominalSpec {
   double k_theta_Nms = -100;
   double t1_s = 200, t2_s = 600;   // Table 1
   double dt_s = 0.5;
+  /// The hub's z inertia the program is planned with (the design value, Table 1: 320 kg m^2);
+  /// unset: the hub's own. A disturbed hub (Fig. 5, 6: J_zc = 352) acts on the plant only: the
+  /// deployers must not know the disturbance they reject (issue 18 §2).
+  std::optional<double> hub_inertia_kgm2;
 };
 
 struct SpatialSeparationSpec {
