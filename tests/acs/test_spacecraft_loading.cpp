@@ -238,3 +238,47 @@ TEST(SpacecraftLoading, TheMagnetorquerPathsDoNotAllocate) {
 }
 }  // namespace
 }  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+// CMGs and cmg_steering (issue 15): the right-hand side (the cluster's momentum and its rate), the
+// ticks (truth.cmg_angles, each law of the module, the latch) and the outputs do not allocate.
+TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
+  std::string text = testing::spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, 0.02, 0.03]") +
+                     "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01}\n";
+  const char* h[4] = {"[1, 1, 1]", "[-1, 1, 1]", "[-1, -1, 1]", "[1, -1, 1]"};
+  const char* g[4] = {"[-1, 1, 0]", "[-1, -1, 0]", "[1, -1, 0]", "[1, 1, 0]"};
+  for (int k = 0; k < 4; ++k)
+    text += "  - {type: cmg, name: c" + std::to_string(k) + ", momentum: 100 N m s, gimbal_axis: " + h[k] + ", spin_ref: " + g[k] +
+            ", initial_angle: 10 deg, command: \"s" + std::to_string(k % 3) + ".rates[" + std::to_string(k) + "]\"}\n";
+  text += "  - {type: cmg, name: p0, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: 60 deg, command: \"sp.rates[0]\"}\n"
+          "  - {type: cmg, name: p1, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: -60 deg, command: \"sp.rates[1]\"}\n"
+          "sensors: [{type: truth, name: truth}]\nflight_software:\n"
+          "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, target_angles: [5 deg, 3 deg, 1 deg], "
+          "gyroscopic_compensation: true, wheel_momentum: truth.h_cmg_B, attitude: truth.q_BI, rate: truth.w_B}\n";
+  const char* laws[3] = {"sr_inverse", "pseudo_inverse", "weighted, weights: [1, 2, 1, 0.5]"};
+  for (int k = 0; k < 3; ++k)
+    text += "  - {type: cmg_steering, name: s" + std::to_string(k) + ", cmgs: [c0, c1, c2, c3], law: " + laws[k] +
+            ", torque: pd.torque_B, angles: truth.cmg_angles, rate: truth.w_B}\n";
+  text += "  - {type: cmg_steering, name: sp, cmgs: [p0, p1], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n"
+          "  - {type: cmg_steering, name: sq, cmgs: [p0, p1], law: parallel, torque: pd.torque_B, angles: truth.cmg_angles}\n";
+  auto r = testing::load(text);
+  sim::HybridSystem& sys = *r.system;
+  sim::Vector x = r.loaded.job->initial_state();
+  sim::Vector xdot(x.size()), g_(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
+  sys.on_sample(0, 0, 0.0, x);
+  g_allocations = 0;
+  g_armed = true;
+  for (int i = 1; i < 50; ++i) {
+    sys.derivatives(0.1 * i, x, xdot);
+    sys.event_functions(0.1 * i, x, g_);
+    sys.on_sample(0, i, 0.1 * i, x);
+    sys.outputs(0.1 * i, x, y);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(0)), 0.0);
+  EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(4)), 0.0);
+}
+}  // namespace
+}  // namespace kosmodyn

@@ -381,6 +381,37 @@ const FieldTable<MagnetorquerSpec>& magnetorquer_table() {
   return t;
 }
 
+// ---- control moment gyros (issue 15) ---------------------------------------------------------------
+
+struct CmgSpec {
+  std::string name, preset;
+  std::optional<double> momentum, rate_limit;
+  Eigen::Vector3d gimbal_axis{0, 0, 1}, spin_ref{1, 0, 0};
+  double initial_angle = 0;
+  InputSpec command;
+};
+const FieldTable<CmgSpec>& cmg_table() {
+  static const FieldTable<CmgSpec> t{
+      "cmg",
+      "A single-gimbal control moment gyro (book §1.12, §5.2; models/actuators/cmg.hpp): rotor momentum G along g(beta) = cos beta "
+      "g_ref + sin beta (h x g_ref), the gimbal angle beta a state. The gimbal-rate command is latched at each tick, clipped to the "
+      "rate limit and held; the body gets -dh/dt - w x h (gimbal inertia not modelled). Signals <name>.angle, <name>.rate, "
+      "<name>.momentum_B, h_cmg_B, torque.cmgs_B (-dh/dt), cmgs.work (the motors' work).",
+      {
+          text(&CmgSpec::name, "name", required, "Component name"),
+          text(&CmgSpec::preset, "preset", "", "gyrodyne: the book's gyrodyne (§1.12), G = 1000 N m s, 12 deg/s"),
+          optional_quantity(&CmgSpec::momentum, "momentum", dim::angular_momentum, Range::positive(), "Rotor momentum G (constant; or a preset)"),
+          optional_quantity(&CmgSpec::rate_limit, "rate_limit", dim::angular_rate, Range::positive(),
+                            "Gimbal rate limit lambda* (default 12 deg/s, the book's)"),
+          vec3(&CmgSpec::gimbal_axis, "gimbal_axis", dim::none, required, "Gimbal axis h in body axes (normalised)"),
+          vec3(&CmgSpec::spin_ref, "spin_ref", dim::none, required,
+               "Rotor direction g_ref at beta = 0, body axes, perpendicular to the gimbal axis (normalised)"),
+          quantity(&CmgSpec::initial_angle, "initial_angle", dim::angle, 0.0, Range{}, "Gimbal angle beta at t = 0"),
+          input(&CmgSpec::command, "command", "rad/s, e.g. \"steer.rates[0]\"", "The gimbal-rate command"),
+      }};
+  return t;
+}
+
 struct TruthSpec {
   std::string name;
   std::optional<double> period;
@@ -1072,6 +1103,49 @@ const FieldTable<MeteorSpec>& meteor_table() {
   return t;
 }
 
+
+struct CmgSteeringSpec {
+  std::string name, law = "sr_inverse";
+  std::optional<double> period;
+  std::vector<std::string> cmgs;
+  std::vector<double> weights;
+  double k0 = 0.01, mu = 10.0, dither_amplitude = 0.01, dither_frequency = 0.5 * 3.14159265358979323846, det_min = 1e-14;
+  bool scale_to_limit = true;
+  InputSpec torque, angles, rate;
+};
+const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
+  static const FieldTable<CmgSteeringSpec> t{
+      "cmg_steering",
+      "CMG steering (issue 15; control/cmg_steering.hpp): a body torque command into gimbal-rate commands for the listed CMGs (equal G "
+      "and rate limit). The CMGs realise u = -dh/dt = G A lambda (the wheel distribution's convention: w x h belongs on the command "
+      "side, attitude_pd gyroscopic_compensation with truth.h_cmg_B); with `rate` wired the law solves A lambda = u/G + w x g, so that "
+      "-dh/dt - w x h = u. Outputs rates (one per CMG), gram_determinant det(A A^T), determinant (the law's own), singular, scale.",
+      {
+          text(&CmgSteeringSpec::name, "name", required, "Component name"),
+          optional_quantity(&CmgSteeringSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          name_list(&CmgSteeringSpec::cmgs, "cmgs", "The CMGs, in the order of the output"),
+          choice(&CmgSteeringSpec::law, "law", {"pseudo_inverse", "sr_inverse", "weighted", "pair", "parallel"}, "sr_inverse",
+                 "pseudo_inverse: A^T (A A^T)^-1 (zero rates below det_min); sr_inverse: A^T (A A^T + k E(t))^-1, k = k0 exp(-mu det(A A^T)) "
+                 "with dither; weighted: W A^T (A W A^T)^-1; pair: Cramer's rule (5.6) for two CMGs with gimbals along +z, g_ref = +x; "
+                 "parallel: (5.10) for n CMGs with gimbals along +z, g_ref = +x (the x, y torque)"),
+          quantity(&CmgSteeringSpec::k0, "k0", dim::none, 0.01, Range::non_negative(), "sr_inverse: k0"),
+          quantity(&CmgSteeringSpec::mu, "mu", dim::none, 10.0, Range::non_negative(), "sr_inverse: mu (k = k0 exp(-mu det(A A^T)))"),
+          quantity(&CmgSteeringSpec::dither_amplitude, "dither_amplitude", dim::none, 0.01, Range::closed(0.0, 0.49),
+                   "sr_inverse: e0 of the dither E(t) (< 0.5 keeps E positive definite)"),
+          quantity(&CmgSteeringSpec::dither_frequency, "dither_frequency", dim::angular_rate, 0.5 * 3.14159265358979323846, Range::non_negative(),
+                   "sr_inverse: the dither's frequency w"),
+          quantity_list(&CmgSteeringSpec::weights, "weights", dim::none, Range::non_negative(), "weighted: w_i per CMG (0 locks a gimbal)"),
+          quantity(&CmgSteeringSpec::det_min, "det_min", dim::none, 1e-14, Range::non_negative(),
+                   "Below this determinant the pseudo-inverse, weighted, pair and parallel laws give zero rates"),
+          boolean(&CmgSteeringSpec::scale_to_limit, "scale_to_limit", true,
+                  "Scale every rate by one factor into the rate limit (torque direction kept); otherwise each CMG clips its own"),
+          input(&CmgSteeringSpec::torque, "torque", "N m, body axes, e.g. pd.torque_B", "Commanded body torque"),
+          input(&CmgSteeringSpec::angles, "angles", "rad, every CMG of the model (truth.cmg_angles)", "The gimbal angles"),
+          input(&CmgSteeringSpec::rate, "rate", "rad/s, body axes", "Body rate: the law then also cancels w x h (optional)"),
+      }};
+  return t;
+}
+
 struct ClockSpec {
   double base_period = 0.1;
   bool renormalize = true;
@@ -1129,7 +1203,7 @@ class TypedListDoc final : public TableDoc {
 
 const TypedListDoc& actuators_doc() {
   static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.",
-                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &tank_table(), &magnetorquer_table()}};
+                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &tank_table(), &magnetorquer_table(), &cmg_table()}};
   return d;
 }
 const TypedListDoc& sensors_doc() {
@@ -1144,7 +1218,7 @@ const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
                               {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table(), &alloc_table(),
-                               &bdot_table(), &magnetic_unloading_table(), &meteor_table()}};
+                               &bdot_table(), &magnetic_unloading_table(), &meteor_table(), &cmg_steering_table()}};
   return d;
 }
 
@@ -1166,7 +1240,7 @@ class SpacecraftKindDoc final : public TableDoc {
   std::vector<FieldDoc> field_docs() const override {
     std::vector<FieldDoc> out = orbit_attitude_kind().table->field_docs();
     for (const FieldDoc& f : extra_table().field_docs()) out.push_back(f);
-    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque, thruster, propellant_tank, magnetorquer)", &actuators_doc()});
+    out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque, thruster, propellant_tank, magnetorquer, cmg)", &actuators_doc()});
     out.push_back(FieldDoc{"sensors", "list", "", "", "empty",
                            "Sensors (truth, rate_gyro, magnetometer, sun_sensor_two_axis, sun_sensor_slit, star_tracker, horizon_sensor, "
                            "wheel_tachometer)",
@@ -1546,12 +1620,17 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   Assembler as(m);
-  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "propellant_tank", "magnetorquer"});
+  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "propellant_tank", "magnetorquer", "cmg"});
   std::vector<Element> actuators;  // the wheels, in order
   std::vector<Element> thruster_elements;
   std::vector<Element> magnetorquer_elements;
+  std::vector<Element> cmg_elements;
   std::map<std::string, std::size_t> tank_index;
   for (const Element& e : all_actuators) {
+    if (e.type == "cmg") {
+      cmg_elements.push_back(e);
+      continue;
+    }
     if (e.type == "magnetorquer") {
       magnetorquer_elements.push_back(e);
       continue;
@@ -1577,7 +1656,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
   const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
   const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf", "thruster_allocation",
-                                                                              "bdot", "magnetic_unloading", "meteor_relay"});
+                                                                              "bdot", "magnetic_unloading", "meteor_relay", "cmg_steering"});
 
   // actuators: parameters now, wiring after every slot exists
   std::vector<WheelSpec> wheel_specs;
@@ -1750,6 +1829,37 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     magnetorquer_specs.push_back(s);
   }
 
+  // CMGs (issue 15): G and the rate limit from the keys or the gyrodyne preset, the axes checked by
+  // the model's validate() (unit within 1e-6 is normalised here; g_ref perpendicular to h)
+  std::vector<CmgSpec> cmg_specs;
+  std::map<std::string, std::size_t> cmg_index;
+  for (const Element& e : cmg_elements) {
+    const CmgSpec s = cmg_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::CmgComponent c;
+    c.name = s.name;
+    if (!s.preset.empty()) {
+      if (s.preset != "gyrodyne") e.node.child("preset").fail("a preset (gyrodyne)", "'" + s.preset + "'");
+      c.params = act::gyrodyne_preset();
+    } else if (!s.momentum) {
+      e.node.fail("a `momentum` (or preset: gyrodyne)", "neither");
+    }
+    if (s.momentum) c.params.momentum_Nms = *s.momentum;
+    if (s.rate_limit) c.params.gimbal_rate_limit_rad_s = *s.rate_limit;
+    if (!(s.gimbal_axis.norm() > 0)) e.node.child("gimbal_axis").fail("a non-zero vector");
+    if (!(s.spin_ref.norm() > 0)) e.node.child("spin_ref").fail("a non-zero vector");
+    c.params.gimbal_axis_B = s.gimbal_axis.normalized();
+    c.params.spin_ref_B = s.spin_ref.normalized();
+    if (std::abs(c.params.gimbal_axis_B.dot(c.params.spin_ref_B)) > 1e-9)
+      e.node.child("spin_ref").fail("a direction perpendicular to gimbal_axis",
+                                    "an angle of " + format_number(std::acos(std::clamp(c.params.gimbal_axis_B.dot(c.params.spin_ref_B), -1.0, 1.0)) * 180.0 / 3.14159265358979323846) + " deg");
+    c.initial_angle_rad = s.initial_angle;
+    cmg_index[s.name] = m.cmgs.size();
+    m.cmgs.push_back(c);
+    cmg_specs.push_back(s);
+  }
+  const std::size_t n_cmgs = m.cmgs.size();
+
   m.sensors.seed = static_cast<std::uint64_t>(extra.seed);
   const double initial_altitude_m = out.orbit.r_I.norm() - m.base.environment.body.radius_m;
   for (std::size_t i_sensor = 0; i_sensor < sensors.size(); ++i_sensor) {
@@ -1771,6 +1881,10 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     t.B_B = as.add_slot(s.name, "B_B", "T", "B", 3, -1);
     if (n_wheels > 0) t.wheel_speed = as.add_slot(s.name, "wheel_speed", "rad/s", "", n_wheels, -1);
     t.h_wheels_B = as.add_slot(s.name, "h_wheels_B", "N m s", "B", 3, -1);
+    if (n_cmgs > 0) {
+      t.cmg_angles = as.add_slot(s.name, "cmg_angles", "rad", "", n_cmgs, -1);
+      t.h_cmg_B = as.add_slot(s.name, "h_cmg_B", "N m s", "B", 3, -1);
+    }
     m.truth_sensors.push_back(t);
   }
 
@@ -1784,6 +1898,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<BdotSpec> bdot_specs;
   std::vector<MagUnloadSpec> unload_specs;
   std::vector<MeteorSpec> meteor_specs;
+  std::vector<CmgSteeringSpec> steer_specs;
   const Mat3& J = m.base.rigid.J_B;
   int order = 0;
   std::vector<int> orders;
@@ -2097,6 +2212,66 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       m.schedule.push_back({sc::ModuleType::MeteorRelay, m.meteor_relays.size()});
       m.meteor_relays.push_back(r);
       meteor_specs.push_back(s);
+    } else if (e.type == "cmg_steering") {
+      const CmgSteeringSpec s = cmg_steering_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::CmgSteeringModule st;
+      st.name = s.name;
+      st.every_ticks = as.every_ticks(s.period, e.node);
+      const auto n = static_cast<Eigen::Index>(s.cmgs.size());
+      if (n == 0 || n > control::kMaxCmgs) e.node.child("cmgs").fail("1 to " + std::to_string(control::kMaxCmgs) + " CMGs", std::to_string(n));
+      Eigen::Matrix3Xd H(3, n), R(3, n);
+      std::set<std::string> seen;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::string& cn = s.cmgs[static_cast<std::size_t>(i)];
+        const Node where = e.node.child("cmgs").elements()[static_cast<std::size_t>(i)];
+        const auto ci = cmg_index.find(cn);
+        if (ci == cmg_index.end()) where.fail("the name of a cmg in `actuators`", "'" + cn + "'");
+        if (!seen.insert(cn).second) where.fail("each CMG once", "'" + cn + "' twice");
+        const act::CmgParams& p = m.cmgs[ci->second].params;
+        const act::CmgParams& p0 = m.cmgs[cmg_index.at(s.cmgs[0])].params;
+        if (p.momentum_Nms != p0.momentum_Nms || p.gimbal_rate_limit_rad_s != p0.gimbal_rate_limit_rad_s)
+          where.fail("CMGs of one momentum and rate limit (as the first, " + s.cmgs[0] + ")", "'" + cn + "'");
+        H.col(i) = p.gimbal_axis_B;
+        R.col(i) = p.spin_ref_B;
+        st.cmgs.push_back(ci->second);
+      }
+      const act::CmgParams& p0 = m.cmgs[st.cmgs[0]].params;
+      st.cluster = control::make_cmg_cluster(H, R, p0.momentum_Nms, p0.gimbal_rate_limit_rad_s);
+      if (s.law == "pseudo_inverse") st.law = sc::CmgSteeringLaw::PseudoInverse;
+      else if (s.law == "sr_inverse") st.law = sc::CmgSteeringLaw::SrInverse;
+      else if (s.law == "weighted") st.law = sc::CmgSteeringLaw::Weighted;
+      else if (s.law == "pair") st.law = sc::CmgSteeringLaw::Pair;
+      else st.law = sc::CmgSteeringLaw::Parallel;
+      if (st.law == sc::CmgSteeringLaw::Pair || st.law == sc::CmgSteeringLaw::Parallel) {
+        if (st.law == sc::CmgSteeringLaw::Pair && n != 2) e.node.child("cmgs").fail("two CMGs for law: pair", std::to_string(n));
+        for (Eigen::Index i = 0; i < n; ++i)
+          if ((H.col(i) - Vec3::UnitZ()).norm() > 1e-9 || (R.col(i) - Vec3::UnitX()).norm() > 1e-9)
+            e.node.child("law").fail("CMGs with gimbal_axis [0, 0, 1] and spin_ref [1, 0, 0] for law: " + s.law + " (the book's (5.6), (5.10))",
+                                     "'" + s.cmgs[static_cast<std::size_t>(i)] + "' otherwise");
+      }
+      if (st.law == sc::CmgSteeringLaw::Weighted) {
+        if (static_cast<Eigen::Index>(s.weights.size()) != n)
+          e.node.child("weights").fail("one weight per listed CMG (" + std::to_string(n) + ")", std::to_string(s.weights.size()));
+      } else if (!s.weights.empty()) {
+        e.node.child("weights").fail("no `weights` unless law: weighted");
+      }
+      st.weights = control::CmgVector::Ones(n);
+      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.weights.size()); ++i) st.weights[i] = s.weights[static_cast<std::size_t>(i)];
+      st.sr.k0 = s.k0;
+      st.sr.mu = s.mu;
+      st.sr.dither_amplitude = s.dither_amplitude;
+      st.sr.dither_frequency_rad_s = s.dither_frequency;
+      st.det_min = s.det_min;
+      st.scale_to_limit = s.scale_to_limit;
+      st.out_rates = as.add_slot(s.name, "rates", "rad/s", "", static_cast<std::size_t>(n), my_order);
+      st.out_gram = as.add_slot(s.name, "gram_determinant", "1", "", 1, my_order);
+      st.out_determinant = as.add_slot(s.name, "determinant", "1", "", 1, my_order);
+      st.out_singular = as.add_slot(s.name, "singular", "1", "", 1, my_order);
+      st.out_scale = as.add_slot(s.name, "scale", "1", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::CmgSteering, m.cmg_steerings.size()});
+      m.cmg_steerings.push_back(st);
+      steer_specs.push_back(s);
     } else {
       const RelaySpec s = relay_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -2119,7 +2294,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
 
   // wiring
   std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0, i_alloc = 0;
-  std::size_t i_bdot = 0, i_unload = 0, i_meteor = 0;
+  std::size_t i_bdot = 0, i_unload = 0, i_meteor = 0, i_steer = 0;
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
     const int ord = orders[k];
@@ -2180,6 +2355,12 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const MeteorSpec& s = meteor_specs[i_meteor++];
       r.momentum = as.resolve(s.momentum, e.node, "momentum", "N m s", "B", 3, ord, true);
       r.field = as.resolve(s.field, e.node, "field", "T", "B", 3, ord, true);
+    } else if (e.type == "cmg_steering") {
+      sc::CmgSteeringModule& st = m.cmg_steerings[i_steer];
+      const CmgSteeringSpec& s = steer_specs[i_steer++];
+      st.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
+      st.angles = as.resolve(s.angles, e.node, "angles", "rad", "", n_cmgs, ord, true);
+      st.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, false);
     }
   }
   for (std::size_t k = 0; k < n_wheels; ++k) {
@@ -2196,6 +2377,8 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     q.command = as.resolve(magnetorquer_specs[k].command, magnetorquer_elements[k].node, "command", "A m^2", per_coil ? "" : "B",
                            per_coil ? q.coils.coils.size() : 3, INT_MAX, false);
   }
+  for (std::size_t k = 0; k < n_cmgs; ++k)
+    m.cmgs[k].command = as.resolve(cmg_specs[k].command, cmg_elements[k].node, "command", "rad/s", "", 1, INT_MAX, false);
   try {
     sc::validate(m);
   } catch (const std::invalid_argument& err) {

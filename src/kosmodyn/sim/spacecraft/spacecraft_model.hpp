@@ -29,6 +29,9 @@
 #include "kosmodyn/models/actuators/thruster.hpp"
 #include "kosmodyn/models/actuators/magnetorquer.hpp"
 #include "kosmodyn/control/magnetic_unloading.hpp"
+#include "kosmodyn/control/cmg_cluster.hpp"
+#include "kosmodyn/control/cmg_steering.hpp"
+#include "kosmodyn/models/actuators/cmg.hpp"
 #include "kosmodyn/sim/orbit_attitude_model.hpp"
 #include "kosmodyn/sim/spacecraft/sensor_components.hpp"
 
@@ -84,6 +87,18 @@ struct WheelComponent {
   WheelFailure failure;
 };
 
+/// A single-gimbal control moment gyro (issue 15; models/actuators/cmg.hpp): a state component
+/// whose gimbal angle beta is a continuous state. The gimbal rate is commanded from the bus [rad/s],
+/// clipped to the rate limit at the latch and held to the next one (like a wheel's command); the
+/// gimbal follows it exactly (an ideal rate loop; the gimbal's own inertia is not modelled). Its
+/// momentum h = G g(beta) joins the body's, and its rate dh/dt = beta' G (h x g) is the reaction
+/// on the body (spacecraft_cmgs.cpp).
+struct CmgComponent {
+  std::string name;
+  models::actuators::CmgParams params;  ///< G, lambda*, gimbal axis h, reference rotor direction g_ref (body axes)
+  double initial_angle_rad = 0.0;
+  SignalRef command;                    ///< gimbal rate [rad/s]
+};
 // ---- force/torque components (no state) ------------------------------------------------------------
 
 /// A constant external torque (the book's step disturbance M_B of §4.5.1, or a test load): body
@@ -160,6 +175,8 @@ struct TruthSensor {
   std::string name;
   int every_ticks = 1;
   std::size_t q_BI = 0, w_B = 0, r_I = 0, v_I = 0, sun_B = 0, B_B = 0, wheel_speed = 0, h_wheels_B = 0;
+  /// With CMGs (issue 15): every gimbal angle [rad] in the order of `actuators`, the CMGs' momentum.
+  std::size_t cmg_angles = 0, h_cmg_B = 0;
 };
 
 // ---- flight software -------------------------------------------------------------------------------
@@ -308,7 +325,27 @@ struct MeteorRelayModule {
   std::size_t out_dipole_B = 0, out_U = 0;
 };
 
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, Bdot, MagneticUnloading, MeteorRelay };
+/// Which law a cmg_steering module uses (control/cmg_steering.hpp).
+enum class CmgSteeringLaw : std::uint8_t { PseudoInverse, SrInverse, Weighted, Pair, Parallel };
+/// CMG steering (issue 15): a body torque command u [N m, B] into gimbal-rate commands for the
+/// listed CMGs (identical G and lambda*). The torque realised is the CMGs' -dh/dt = G A lambda,
+/// the wheel distribution's convention: the gyroscopic term w x h belongs on the command side
+/// (attitude_pd's gyroscopic_compensation). With `rate` wired the law solves the library's
+/// A lambda = u/G + w x g instead, so that the whole CMG torque -dh/dt - w x h equals u.
+struct CmgSteeringModule {
+  std::string name;
+  int every_ticks = 1;
+  CmgSteeringLaw law = CmgSteeringLaw::SrInverse;
+  std::vector<std::size_t> cmgs;  ///< model indices, one per column
+  control::CmgCluster cluster;
+  control::SrInverseParams sr;
+  control::CmgVector weights;     ///< the weighted law's w_i
+  double det_min = 1e-14;
+  bool scale_to_limit = true;     ///< scale all rates by one factor into the rate limit (direction kept)
+  SignalRef torque, angles, rate;
+  std::size_t out_rates = 0, out_gram = 0, out_determinant = 0, out_singular = 0, out_scale = 0;
+};
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, Bdot, MagneticUnloading, MeteorRelay, CmgSteering };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -341,6 +378,7 @@ struct SpacecraftModel {
   std::vector<ThrusterComponent> thrusters;
   std::vector<TankComponent> tanks;
   std::vector<MagnetorquerComponent> magnetorquers;
+  std::vector<CmgComponent> cmgs;
   std::vector<TruthSensor> truth_sensors;
   /// The sampled sensors with their error models (sensor_components.hpp).
   SensorSet sensors;
@@ -355,6 +393,7 @@ struct SpacecraftModel {
   std::vector<BdotModule> bdots;
   std::vector<MagneticUnloadingModule> magnetic_unloadings;
   std::vector<MeteorRelayModule> meteor_relays;
+  std::vector<CmgSteeringModule> cmg_steerings;
   std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick
   std::vector<Slot> slots;
   std::size_t bus_size = 0;

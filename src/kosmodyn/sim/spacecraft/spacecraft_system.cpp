@@ -29,6 +29,9 @@ int sign_of(double v) { return v > 0.0 ? 1 : (v < 0.0 ? -1 : 0); }
 bool locked(WheelMode m) { return m != WheelMode::Free; }
 }  // namespace
 
+/// CMGs and their steering (issue 15), spacecraft_cmgs.cpp.
+void validate_cmgs(SpacecraftModel& m);
+
 namespace {
 /// Magnetorquers and the magnetic modules (issue 16): the coils by their model's validate(), the
 /// command's size, an orbit (the field), and each module's law parameters.
@@ -112,6 +115,7 @@ void validate(SpacecraftModel& m) {
     if (th.fire_when != 1 && th.fire_when != -1) throw std::invalid_argument("thruster '" + th.params.name + "': fire_when must be +1 or -1");
   }
   validate_magnetics(m);
+  validate_cmgs(m);
   for (const Slot& s : m.slots)
     if (s.offset + s.size > m.bus_size) throw std::invalid_argument("spacecraft: bus slot '" + s.name + "' lies outside the bus");
 }
@@ -149,6 +153,7 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   for (const WheelComponent& w : model_.wheels) wired_wheel = wired_wheel || w.command.wired();
   for (const ThrusterComponent& th : model_.thrusters) wired_wheel = wired_wheel || th.command.wired();
   for (const MagnetorquerComponent& q : model_.magnetorquers) wired_wheel = wired_wheel || q.command.wired();
+  for (const CmgComponent& c : model_.cmgs) wired_wheel = wired_wheel || c.command.wired();
   has_clock_ = !model_.truth_sensors.empty() || !model_.sensors.empty() || !model_.schedule.empty() || wired_wheel || model_.renormalize_at_tick;
   dipole_axis_E_ = env::dipole_axis_E(model_.base.environment.dipole);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
@@ -204,6 +209,7 @@ void SpacecraftSystem::build_layout_and_signals() {
     for (EventKind kind : {EventKind::RelayOn, EventKind::RelayOff, EventKind::RelayMinOn, EventKind::RelayApply}) events_.push_back({kind, i});
   }
   add_thruster_blocks_and_events();
+  add_cmg_blocks();
 
   if (model_.signal_style == SpacecraftModel::Signals::RigidBody) {
     build_rigid_body_signals();
@@ -273,6 +279,7 @@ void SpacecraftSystem::build_layout_and_signals() {
     vec(mk.name + ".minus_three_sigma_B", "rad");
   }
   add_magnetorquer_signals();
+  add_cmg_signals();
   for (const Slot& s : model_.slots) {
     if (s.size == 1) {
       signals_.push_back({s.name, s.unit});
@@ -381,6 +388,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
     if (model_.tanks[k].propellant_kg == 0.0) tank_empty_at_[k] = 0.0;
   refresh_jets();
   reset_magnetics();
+  reset_cmgs(x);
   reset_sensor_states();
   refresh_discrete_caches();
   for (std::size_t d = 0; d < model_.distributions.size(); ++d) solve_distribution(d);
@@ -476,7 +484,8 @@ inline Vec3 SpacecraftSystem::body_acceleration_B(const SpacecraftEvaluation& e,
   for (const ConstantTorqueComponent& c : model_.constant_torques) M += c.torque_B + e.C_BI * c.torque_I;
   M += jet_torque_B_;  // the open valves' moment (zero without thrusters)
   M += e.magnetorquer_torque_B;  // P x B of the coils (zero without magnetorquers)
-  return J_reduced_inv_B_ * (M - e.w_B.cross(model_.base.rigid.J_B * e.w_B + e.h_wheels_B) - free_reaction_B);
+  M -= e.cmg_momentum_rate_B;    // the CMGs' reaction -dh/dt (zero without CMGs)
+  return J_reduced_inv_B_ * (M - e.w_B.cross(model_.base.rigid.J_B * e.w_B + e.h_wheels_B + e.h_cmg_B) - free_reaction_B);
 }
 
 void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation& e, std::vector<WheelEvaluation>& we) const {
@@ -509,6 +518,7 @@ inline void SpacecraftSystem::evaluate_body_and_environment(double t, const Vect
   }
   if (model_.orbit) orbit_environment_and_forces(m, t, e.r_I, e.v_I, e.C_BI, e.env, e.disturbance, e.a_I);
   if (!model_.magnetorquers.empty()) magnetorquer_torque(t, e);  // the field at r_I now (it turns along the orbit)
+  if (!model_.cmgs.empty()) cmg_momentum(x, e);
 }
 
 inline void SpacecraftSystem::plain_wheel_derivatives(const Vector& x, Vector& xdot) const {
@@ -542,6 +552,7 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
     xdot.segment<4>(off) = math::quat_derivative(x.segment<4>(off), e.w_B);
     plain_wheel_derivatives(x, xdot);
     if (!tank_blocks_.empty() || jets_L_ >= 0) thruster_derivatives(e, x, xdot);
+    if (!cmg_blocks_.empty()) cmg_derivatives(e, xdot);
     return RhsStatus::Ok;
   }
   evaluate_wheels_and_body(x, eval_, wheel_eval_);
@@ -555,6 +566,7 @@ RhsStatus SpacecraftSystem::derivatives(double t, const Vector& x, Vector& xdot)
     models::attitude_derivative(model_.base.attitude, body_.attitude.of(x), e.w_B, att_dot);
   }
   body_.w_B.of(xdot) = e.w_dot_B;
+  if (!cmg_blocks_.empty()) cmg_derivatives(e, xdot);
   if (speed_states_only_) {
     // every wheel has its speed as its only state
     for (std::size_t k = 0; k < wheel_hot_.size(); ++k) xdot[wheel_hot_[k].Omega] = wheel_eval_[k].Omega_dot;
@@ -925,6 +937,10 @@ void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Ve
     h += (model_.wheels[k].params.inertia_kgm2 * Om) * model_.wheels[k].params.axis_B;
   }
   put(s.h_wheels_B, h);
+  if (!model_.cmgs.empty()) {
+    for (std::size_t k = 0; k < model_.cmgs.size(); ++k) bus_[s.cmg_angles + k] = cmg_angle_rad(x, k);
+    put(s.h_cmg_B, cmg_momentum_B(x));
+  }
 }
 
 void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tick*/, double t) {
@@ -1008,6 +1024,9 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::MagneticUnloading:
     case ModuleType::MeteorRelay:
       run_magnetic_module(entry, t);
+      return;
+    case ModuleType::CmgSteering:
+      run_cmg_steering(entry.index, t);
       return;
   }
 }
@@ -1276,6 +1295,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::Bdot: every = model_.bdots[e.index].every_ticks; break;
       case ModuleType::MagneticUnloading: every = model_.magnetic_unloadings[e.index].every_ticks; break;
       case ModuleType::MeteorRelay: every = model_.meteor_relays[e.index].every_ticks; break;
+      case ModuleType::CmgSteering: every = model_.cmg_steerings[e.index].every_ticks; break;
     }
     if (tick % every == 0) run_module(e, tick, t);
   }
@@ -1283,6 +1303,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
   latch_commands();
   latch_thrusters(t, true);
   latch_magnetorquers(t);
+  latch_cmgs();
   settle_wheel_modes(t, x);
   // 6. a relay already past its threshold (at the start) switches now: a crossing cannot show it
   for (std::size_t k = 0; k < model_.relays.size(); ++k) {
@@ -1318,6 +1339,8 @@ double SpacecraftSystem::rotational_kinetic_energy(const Vector& x) const {
     const double Om = x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)];
     T += p.inertia_kgm2 * Om * (p.axis_B.dot(w) + 0.5 * Om);
   }
+  // the CMGs' rotors: w.h (their spin energy G^2/(2 I_s) is constant and left out)
+  if (!model_.cmgs.empty()) T += w.dot(cmg_momentum_B(x));
   return T;
 }
 
@@ -1328,6 +1351,7 @@ Vec3 SpacecraftSystem::attitude_momentum_I(const Vector& x) const {
     const auto& p = model_.wheels[k].params;
     H += (p.inertia_kgm2 * x[static_cast<Eigen::Index>(wheel_blocks_[k].Omega)]) * p.axis_B;
   }
+  if (!model_.cmgs.empty()) H += cmg_momentum_B(x);
   return attitude_dcm(x).transpose() * H;
 }
 
@@ -1362,6 +1386,7 @@ double SpacecraftSystem::energy(double, const Vector& x) const {
     E += mass_kg(x) * (0.5 * v.squaredNorm() - model_.base.environment.body.mu_m3_s2 / r.norm());
   }
   E -= jets_work_J(x);  // what the jets did (zero without thrusters)
+  E -= cmg_work_J(x);   // what the CMGs' gimbal and rotor motors did (zero without CMGs)
   const Vec3 w = body_rate_B(x);
   for (std::size_t k = 0; k < model_.wheels.size(); ++k) {
     if (model_.energy_accounting) {
@@ -1483,6 +1508,7 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
     }
   }
   magnetorquer_outputs(y, k);
+  cmg_outputs(x, y, k);
   for (const Slot& s : model_.slots)
     for (std::size_t i = 0; i < s.size; ++i) y[k++] = bus_[s.offset + i];
 }

@@ -68,6 +68,9 @@ struct SpacecraftEvaluation {
   Vec3 jitter_torque_B = Vec3::Zero(), jitter_force_B = Vec3::Zero();
   /// With magnetorquers (issue 16): the field at r_I in body axes and M = P x B_B of the coils.
   Vec3 magnetorquer_field_B = Vec3::Zero(), magnetorquer_torque_B = Vec3::Zero();
+  /// With CMGs (issue 15): their momentum G sum g_i and its rate dh/dt = G sum beta_i' h_i x g_i
+  /// (body axes; the body gets -dh/dt and carries h in its gyroscopic term).
+  Vec3 h_cmg_B = Vec3::Zero(), cmg_momentum_rate_B = Vec3::Zero();
 };
 
 /// Per-wheel results of an evaluation.
@@ -189,6 +192,16 @@ class SpacecraftSystem final : public HybridSystem {
   /// The whole dipole acting now: every magnetorquer's coils and residual [A m^2].
   Vec3 magnetorquers_dipole_B() const { return mtq_total_dipole_B_; }
 
+  /// CMG k (issue 15): its gimbal angle at x [rad], the latched gimbal rate [rad/s], and the CMGs'
+  /// momentum at x [N m s, B]; the gimbal and rotor-loop motors' work so far [J] (the audit state
+  /// that keeps the energy invariant: d/dt = w_dot . h_cmg, spacecraft_cmgs.cpp).
+  double cmg_angle_rad(const Vector& x, std::size_t k) const { return x[static_cast<Eigen::Index>(cmg_blocks_[k])]; }
+  double cmg_rate_rad_s(std::size_t k) const { return cmg_rate_[k]; }
+  Vec3 cmg_momentum_B(const Vector& x) const;
+  double cmg_work_J(const Vector& x) const { return cmg_work_ < 0 ? 0.0 : x[cmg_work_]; }
+  /// The last output of cmg_steering module k: the largest |rate| asked before scaling [rad/s].
+  double cmg_steering_peak_rate(std::size_t k) const { return cmg_steer_peak_[k]; }
+
   /// Per-wheel energy states (electrical, motor work, friction work) [J]; zeros without accounting.
   std::array<double, 3> wheel_energy(const Vector& x, std::size_t k) const;
 
@@ -259,6 +272,17 @@ class SpacecraftSystem final : public HybridSystem {
   void latch_magnetorquers(double t);
   void reset_magnetics();
   void run_magnetic_module(const ScheduleEntry& e, double t);
+  // control moment gyros (spacecraft_cmgs.cpp)
+  void add_cmg_blocks();
+  void add_cmg_signals();
+  void cmg_outputs(const Vector& x, Vector& y, Eigen::Index& k) const;
+  /// In the right-hand side: e.h_cmg_B and e.cmg_momentum_rate_B at x with the latched rates.
+  void cmg_momentum(const Vector& x, SpacecraftEvaluation& e) const;
+  void cmg_derivatives(const SpacecraftEvaluation& e, Vector& xdot) const;
+  /// Step 5: every CMG reads its gimbal-rate command, clipped to its rate limit.
+  void latch_cmgs();
+  void run_cmg_steering(std::size_t k, double t);
+  void reset_cmgs(Vector& x);
   // thrusters (spacecraft_thrusters.cpp)
   void add_thruster_blocks_and_events();
   void add_thruster_signals();
@@ -365,6 +389,11 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<char> bdot_have_prev_;
   std::vector<int> unloading_state_;         ///< per unloading module: hysteresis state (0/1)
   std::vector<control::MeteorRelayState> meteor_state_;
+  // control moment gyros: the gimbal-angle state offsets, the latched rates, the work state
+  std::vector<std::size_t> cmg_blocks_;
+  std::vector<double> cmg_rate_;
+  int cmg_work_ = -1;
+  std::vector<double> cmg_steer_peak_;  ///< per cmg_steering module
   // the sensors' States, one per sensor of each type (model_.sensors), changed only at ticks
   std::vector<models::sensors::RateGyroState> gyro_state_;
   std::vector<models::sensors::MagnetometerState> magnetometer_state_;

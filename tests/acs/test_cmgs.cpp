@@ -1,0 +1,260 @@
+// Control moment gyros in the spacecraft assembly (issue 15): the CMG as a state component (the
+// gimbal angle a state, the rate latched and limited), the body's momentum and energy with it, the
+// cmg_steering module, the pyramid slew past a singularity, the loader's messages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "kosmodyn/control/cmg_cluster.hpp"
+#include "kosmodyn/models/actuators/cmg.hpp"
+#include "spacecraft_fixture.hpp"
+
+namespace kosmodyn {
+namespace {
+
+using math::Mat3;
+using math::Vec3;
+using testing::load;
+using testing::RowKeeper;
+using testing::spacecraft_head;
+
+constexpr double kPi = 3.14159265358979323846;
+const std::string kTight = "{method: dop853, rtol: 1e-13, atol: 1e-15}";
+
+// The 54.74 deg pyramid's axes as control::pyramid_cluster builds them (h_k at 54.74 deg from +z,
+// azimuths 45 + k 90 deg; g_ref = unit(z x h_k)), written out here as the scenario would.
+std::string pyramid_cmgs(double G, const std::string& cmd_prefix, const std::string& cmd_suffix, const std::string& extra = "") {
+  const char* h[4] = {"[1, 1, 1]", "[-1, 1, 1]", "[-1, -1, 1]", "[1, -1, 1]"};
+  const char* g[4] = {"[-1, 1, 0]", "[-1, -1, 0]", "[1, -1, 0]", "[1, 1, 0]"};
+  std::string s;
+  for (int k = 0; k < 4; ++k)
+    s += "  - {type: cmg, name: c" + std::to_string(k + 1) + ", momentum: " + std::to_string(G) + " N m s, gimbal_axis: " + h[k] +
+         ", spin_ref: " + g[k] + ", command: \"" + cmd_prefix + std::to_string(k) + cmd_suffix + "\"" + extra + "}\n";
+  return s;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Body + CMG momentum C_IB (J w + h_cmg) and T - W (kinetic energy less the motors' work) are
+// invariants with no external torque, while four gimbals swing at rates that step at the ticks.
+TEST(CmgAssembly, BodyAndCmgMomentumAndEnergyAreConserved) {
+  std::string text = spacecraft_head(kTight, 60, 0.5, "[30, 40, 50]", "[10 deg, -20 deg, 5 deg]", "[0.02, -0.01, 0.03]") +
+                     "actuators:\n" + pyramid_cmgs(5.0, "p", ".value") + "flight_software:\n";
+  // each gimbal its own staircase of rates (rad/s), inside the 12 deg/s limit
+  const char* profiles[4] = {"initial: 0.1, step_time: 0, step_times: [10, 25, 40], step_values: [-0.15, 0.05, 0.2]",
+                             "initial: -0.05, step_time: 0, step_times: [12, 30], step_values: [0.18, -0.1]",
+                             "initial: 0.2, step_time: 0, step_times: [20, 35, 50], step_values: [0.0, -0.2, 0.07]",
+                             "initial: 0.0, step_time: 0, step_times: [5, 45], step_values: [0.12, -0.17]"};
+  for (int k = 0; k < 4; ++k)
+    text += "  - {type: command_profile, name: p" + std::to_string(k) + ", unit: rad/s, " + profiles[k] + "}\n";
+  auto r = load(text);
+  ASSERT_TRUE(r.system->has_invariants());
+  RowKeeper keep(*r.system);
+  sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), {&keep});
+  const auto& xs = keep.x();
+  ASSERT_GT(xs.size(), 100u);
+  const Vec3 H0 = r.system->attitude_momentum_I(xs.front());
+  const double E0 = r.system->rotational_kinetic_energy(xs.front()) - r.system->cmg_work_J(xs.front());
+  double dH = 0, dE = 0, swing = 0, work = 0;
+  for (const auto& x : xs) {
+    dH = std::max(dH, (r.system->attitude_momentum_I(x) - H0).norm());
+    dE = std::max(dE, std::abs(r.system->rotational_kinetic_energy(x) - r.system->cmg_work_J(x) - E0));
+    swing = std::max(swing, std::abs(r.system->cmg_angle_rad(x, 0) - r.system->model().cmgs[0].initial_angle_rad));
+    work = std::max(work, std::abs(r.system->cmg_work_J(x)));
+  }
+  EXPECT_GT(swing, 1.0);  // the gimbals really moved (rad)
+  EXPECT_GT(r.system->cmg_momentum_B(xs.back()).norm(), 1.0);
+  EXPECT_GT(work, 1e-4);  // the motors did work: the invariant is T - W, not T
+  EXPECT_LT(dH / H0.norm(), 1e-12) << dH;
+  EXPECT_LT(dE / E0, 1e-11) << dE;
+  // the same check through the HybridSystem's own invariants (orbit included)
+  const double Horb = r.system->angular_momentum_I(0, xs.front()).norm();
+  EXPECT_LT((r.system->angular_momentum_I(0, xs.back()) - r.system->angular_momentum_I(0, xs.front())).norm() / Horb, 1e-12);
+}
+
+// One CMG at a commanded rate above its limit: the latch clips it to lambda* (12 deg/s), beta grows
+// as beta0 + lambda* t, and the torque on the body is -dh/dt = -lambda* G (h x g(beta)) from the
+// closed form g(beta) = cos beta g_ref + sin beta (h x g_ref); the body's acceleration is
+// J^-1 (-dh/dt - w x (J w + h)).
+TEST(CmgAssembly, TheTorqueOnTheBodyIsMinusDhDt) {
+  auto r = load(spacecraft_head(kTight, 20, 0.5, "[300, 400, 500]", "[0, 0, 0]", "[0.01, 0.02, -0.01]") +
+                "actuators:\n  - {type: cmg, name: c, preset: gyrodyne, momentum: 50 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], "
+                "initial_angle: 30 deg, command: p.value}\n"
+                "flight_software:\n  - {type: command_profile, name: p, unit: rad/s, initial: 0.5}\n");
+  RowKeeper keep(*r.system);
+  sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), {&keep});
+  const double lam = 12.0 * kPi / 180.0, G = 50.0, b0 = 30.0 * kPi / 180.0;
+  const Mat3 J = Vec3(300, 400, 500).asDiagonal();
+  sim::spacecraft::SpacecraftEvaluation e;
+  std::vector<sim::spacecraft::WheelEvaluation> we;
+  const auto tq = keep.series("torque.cmgs_B.x"), tqy = keep.series("torque.cmgs_B.y"), tqz = keep.series("torque.cmgs_B.z");
+  int checked = 0;
+  for (std::size_t i = 1; i < keep.t().size(); ++i) {
+    const double t = keep.t()[i];
+    const sim::Vector& x = keep.x()[i];
+    const double beta = r.system->cmg_angle_rad(x, 0);
+    EXPECT_NEAR(beta, b0 + lam * t, 1e-10 * (1 + lam * t));
+    const Vec3 g(std::cos(beta), std::sin(beta), 0.0);
+    const Vec3 torque = -lam * G * Vec3::UnitZ().cross(g);
+    EXPECT_NEAR((Vec3(tq[i], tqy[i], tqz[i]) - torque).norm(), 0.0, 1e-12 * G * lam);
+    r.system->evaluate(t, x, e, we);
+    const Vec3 w = r.system->body_rate_B(x);
+    const Vec3 wdot = J.inverse() * (torque - w.cross(J * w + G * g));
+    EXPECT_LT((e.w_dot_B - wdot).norm(), 1e-13 * wdot.norm() + 1e-16);
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+  EXPECT_NEAR(r.system->cmg_rate_rad_s(0), lam, 1e-15);  // clipped at the latch
+}
+
+// The steering realises the commanded torque: pseudo-inverse exactly (A lambda = u/G), the SR inverse
+// to its regularisation (|error|/|u| <= k/(sigma_min^2) with k = k0 exp(-mu det), here < 2 %), both
+// away from singular states; with `rate` wired, -dh/dt - w x h = u.
+TEST(CmgAssembly, SteeringFollowsTheCommandedTorque) {
+  for (const std::string law : {"pseudo_inverse", "sr_inverse", "sr_inverse_rate"}) {
+    const bool with_rate = law == "sr_inverse_rate";
+    const std::string l = with_rate ? "sr_inverse" : law;
+    auto r = load(spacecraft_head(kTight, 1, 0.5, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, -0.02, 0.015]") + "actuators:\n" +
+                  pyramid_cmgs(100.0, "s.rates[", "]", ", initial_angle: 20 deg") +
+                  "sensors: [{type: truth, name: truth}]\nflight_software:\n"
+                  "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
+                  "attitude: truth.q_BI, rate: truth.w_B}\n"
+                  "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: " + l + ", mu: 0, torque: pd.torque_B, angles: truth.cmg_angles" +
+                  (with_rate ? ", rate: truth.w_B" : "") + "}\n");
+    sim::HybridSystem& sys = *r.system;
+    sim::Vector x = r.loaded.job->initial_state();
+    sys.on_sample(0, 0, 0.0, x);
+    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
+    sys.outputs(0.0, x, y);
+    RowKeeper names(sys);
+    auto get3 = [&](const std::string& n) {
+      return Vec3(y[static_cast<Eigen::Index>(names.signal(n + ".x"))], y[static_cast<Eigen::Index>(names.signal(n + ".y"))],
+                  y[static_cast<Eigen::Index>(names.signal(n + ".z"))]);
+    };
+    const Vec3 u = get3("pd.torque_B");
+    Vec3 realised = get3("torque.cmgs_B");  // -dh/dt
+    if (with_rate) realised -= r.system->body_rate_B(x).cross(get3("h_cmg_B"));
+    const double det = y[static_cast<Eigen::Index>(names.signal("s.gram_determinant"))];
+    EXPECT_GT(det, 0.1) << law;  // away from singular states
+    EXPECT_EQ(y[static_cast<Eigen::Index>(names.signal("s.scale"))], 1.0);
+    ASSERT_GT(u.norm(), 1.0);
+    if (law == "pseudo_inverse") {
+      EXPECT_LT((realised - u).norm() / u.norm(), 1e-12) << law;
+    } else {
+      // the SR inverse's closed form at t = 0 with mu = 0 (k = k0 = 0.01): the dither e_i = e0 sin(phase_i)
+      // with the phases (0, pi/2, pi) gives e2 = e0 only; realised = G A A^T (A A^T + k E)^-1 m
+      control::CmgCluster c = control::pyramid_cluster(100.0, 12.0 * kPi / 180.0);
+      control::CmgVector beta = control::CmgVector::Constant(4, 20.0 * kPi / 180.0);
+      const control::CmgMatrix A = control::torque_jacobian(c, beta);
+      const Vec3 w = r.system->body_rate_B(x);
+      const Vec3 m = with_rate ? control::required_fixed_base_torque(c, beta, u, w) : Vec3(u / 100.0);
+      Mat3 E = Mat3::Identity();
+      E(0, 1) = E(1, 0) = 0.01 * std::sin(kPi);
+      E(0, 2) = E(2, 0) = 0.01;
+      const Mat3 AAt = A * A.transpose();
+      const Vec3 fixed_base = 100.0 * AAt * (AAt + 0.01 * E).inverse() * m;  // G A lambda
+      const Vec3 expected = with_rate ? Vec3(fixed_base - w.cross(control::cluster_momentum_B(c, beta))) : fixed_base;
+      EXPECT_LT((realised - expected).norm() / u.norm(), 1e-12) << law;
+      const double err = (realised - u).norm() / u.norm();
+      EXPECT_GT(err, 1e-4) << law;  // the regularisation is there,
+      EXPECT_LT(err, 0.05) << law;  // and small away from singular states
+    }
+  }
+}
+
+
+
+// The shipped pyramid slew (scenarios/acs/cmg_pyramid_slew.yaml): about (1, 1, 0)/sqrt2 from beta = 0
+// the pseudo-inverse is trapped at the internal elliptic singularity |h| = 1.155 G (Wie's pyramid
+// example: (2/sqrt3) G along the axis between two gimbal planes), asking for rates > 100 lambda*;
+// the SR inverse passes it: |h| goes beyond 1.5 G, det(A A^T) falls below 1e-6, every gimbal rate
+// stays within 12 deg/s, and the body reaches its 40 deg target.
+struct SlewStats {
+  double max_h = 0, min_det = 1e300, min_scale = 1, max_rate = 0, max_err = 0, final_err = 0;
+};
+SlewStats run_pyramid(const std::string& law_line_from, const std::string& law_line_to) {
+  std::string text = read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pyramid_slew.yaml");
+  if (!law_line_from.empty()) {
+    const auto pos = text.find(law_line_from);
+    EXPECT_NE(pos, std::string::npos);
+    text.replace(pos, law_line_from.size(), law_line_to);
+  }
+  auto r = load(text);
+  RowKeeper keep(*r.system);
+  sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), {&keep});
+  SlewStats s;
+  const auto det = keep.series("steer.gram_determinant"), scale = keep.series("steer.scale");
+  const auto ex = keep.series("pd.error_B.x"), ey = keep.series("pd.error_B.y"), ez = keep.series("pd.error_B.z");
+  for (std::size_t i = 0; i < keep.t().size(); ++i) {
+    s.max_h = std::max(s.max_h, r.system->cmg_momentum_B(keep.x()[i]).norm());
+    s.min_det = std::min(s.min_det, det[i]);
+    s.min_scale = std::min(s.min_scale, scale[i]);
+    for (int k = 1; k <= 4; ++k) s.max_rate = std::max(s.max_rate, std::abs(keep.series("c" + std::to_string(k) + ".rate")[i]));
+    s.max_err = std::max(s.max_err, Vec3(ex[i], ey[i], ez[i]).norm());
+  }
+  s.final_err = Vec3(ex.back(), ey.back(), ez.back()).norm();
+  return s;
+}
+
+TEST(CmgAssembly, PyramidSrSlewPassesTheSingularity) {
+  const double G = 100.0, lam = 12.0 * kPi / 180.0;
+  const SlewStats sr = run_pyramid("", "");
+  EXPECT_GT(sr.max_h, 1.5 * G);          // past the 1.155 G singular surface
+  EXPECT_LT(sr.min_det, 1e-6);           // through (near) the singular state
+  EXPECT_LE(sr.max_rate, lam * (1 + 1e-12));
+  EXPECT_LT(sr.final_err, 1e-8);         // the target reached (rad)
+  const SlewStats pinv = run_pyramid("law: sr_inverse, k0: 0.01, mu: 10,", "law: pseudo_inverse,");
+  EXPECT_NEAR(pinv.max_h, 2.0 / std::sqrt(3.0) * G, 0.01 * G);  // trapped at the elliptic singularity
+  EXPECT_LT(pinv.min_scale, 0.01);       // it asked for more than 100 times the rate limit
+  EXPECT_LE(pinv.max_rate, lam * (1 + 1e-12));  // (the latch clips)
+  EXPECT_GT(pinv.max_err, 1.5 * sr.max_err);    // and it tracked worse
+}
+
+// Bad keys are refused with the file, the line and the key (the style of ThrusterLoading).
+TEST(CmgLoading, BadCmgKeysAreNamed) {
+  const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[300, 400, 500]");
+  auto fails_with = [&](const std::string& body, const std::string& what) {
+    try {
+      load(h + body);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
+    }
+  };
+  const std::string ok = "actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]";
+  fails_with("actuators:\n  - {type: cmg, name: a, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n", "a `momentum`");
+  fails_with("actuators:\n  - {type: cmg, name: a, preset: gyrodin, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n", "preset");
+  fails_with("actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 1]}\n",
+             "perpendicular to gimbal_axis");
+  fails_with("actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 0], spin_ref: [1, 0, 0]}\n", "gimbal_axis");
+  fails_with("actuators:\n  - {type: cmg, name: a, momentum: -10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n", "momentum");
+  fails_with("actuators:\n  - {type: cmg, name: a, momentum: 10 N m, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n", "momentum");
+  fails_with(ok + ", command: p.value}\nflight_software:\n  - {type: command_profile, name: p, unit: N m}\n", "a signal in rad/s");
+  fails_with(ok + ", gimbal_rate: 1}\n", "gimbal_rate");
+  const std::string two = ok + "}\n  - {type: cmg, name: b, momentum: 10 N m s, gimbal_axis: [0, 1, 0], spin_ref: [1, 0, 0]}\n"
+                               "sensors: [{type: truth, name: truth}]\nflight_software:\n"
+                               "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, attitude: truth.q_BI, rate: truth.w_B}\n";
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, c], torque: pd.torque_B, angles: truth.cmg_angles}\n", "the name of a cmg");
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n",
+             "gimbal_axis [0, 0, 1]");
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: weighted, weights: [1], torque: pd.torque_B, angles: truth.cmg_angles}\n",
+             "one weight per listed CMG");
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: sr, torque: pd.torque_B, angles: truth.cmg_angles}\n", "law");
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], torque: truth.w_B, angles: truth.cmg_angles}\n", "a signal in N m");
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], torque: pd.torque_B, angles: truth.w_B}\n", "a signal in rad");
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], torque: pd.torque_B}\n", "`angles`");
+  // a good one loads
+  EXPECT_NO_THROW(load(h + two + "  - {type: cmg_steering, name: s, cmgs: [a, b], torque: pd.torque_B, angles: truth.cmg_angles}\n"));
+}
+
+}  // namespace
+}  // namespace kosmodyn
