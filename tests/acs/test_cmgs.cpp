@@ -218,6 +218,31 @@ TEST(CmgAssembly, PyramidSrSlewPassesTheSingularity) {
   EXPECT_GT(pinv.max_err, 1.5 * sr.max_err);    // and it tracked worse
 }
 
+// The shipped scissored-pair slew (scenarios/acs/cmg_pair_slew.yaml): Cramer's rule (5.6) keeps the
+// scissor symmetric (beta1 + beta2 = 0), the momentum along +x and, at the coast, h_x = sqrt2 G - J_x w_n
+// (momentum exchange with the body: 141.421 - 5000 * 1 deg/s = 54.155 N m s; to the PD's tracking lag,
+// 0.1 %); D = sin(beta1 - beta2) stays above 0.5 and the body reaches its 20 deg target.
+TEST(CmgAssembly, PairSlewScissorsSymmetrically) {
+  auto r = load(read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pair_slew.yaml"));
+  RowKeeper keep(*r.system);
+  sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), {&keep});
+  const auto b1 = keep.series("g1.angle"), b2 = keep.series("g2.angle"), hx = keep.series("h_cmg_B.x"), hy = keep.series("h_cmg_B.y");
+  const auto D = keep.series("steer.determinant"), ex = keep.series("pd.error_B.x");
+  double sym = 0, min_hx = 1e300, max_hy = 0, min_D = 1e300;
+  for (std::size_t i = 0; i < b1.size(); ++i) {
+    sym = std::max(sym, std::abs(b1[i] + b2[i]));
+    min_hx = std::min(min_hx, hx[i]);
+    max_hy = std::max(max_hy, std::abs(hy[i]));
+    min_D = std::min(min_D, std::abs(D[i]));
+  }
+  const double expected = std::sqrt(2.0) * 100.0 - 5000.0 * kPi / 180.0;
+  EXPECT_LT(sym, 1e-12);
+  EXPECT_LT(max_hy, 1e-9);
+  EXPECT_NEAR(min_hx, expected, 1e-3 * expected);
+  EXPECT_GT(min_D, 0.5);
+  EXPECT_LT(std::abs(ex.back()), 1e-8);
+}
+
 // Bad keys are refused with the file, the line and the key (the style of ThrusterLoading).
 TEST(CmgLoading, BadCmgKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[300, 400, 500]");
