@@ -243,6 +243,75 @@ TEST(CmgAssembly, PairSlewScissorsSymmetrically) {
   EXPECT_LT(std::abs(ex.back()), 1e-8);
 }
 
+// The two-pair system (Fig. 5.48) under the tuning law (5.15) with each Delta* selector, at a generic
+// state (beta = -30, 50, 120, -140 deg) and a PD torque: the CMGs realise u exactly (-dh/dt = G A lambda
+// = u), and Delta = x12 - x34 moves at (Delta* - Delta)/tau, Delta' = sum_{1,2} -sin(beta_i) lambda_i -
+// sum_{3,4} -sin(beta_i) lambda_i, with Delta* = control::select_delta at g = H/G (the library's rules).
+TEST(CmgAssembly, TwoPairTuningLawRealisesTheTorqueAndTunesDelta) {
+  using control::DeltaSelector;
+  const std::pair<const char*, DeltaSelector> sels[4] = {{"rhombus_area", DeltaSelector::RhombusArea},
+                                                         {"gram", DeltaSelector::Gram},
+                                                         {"w_volume", DeltaSelector::WVolume},
+                                                         {"equal_modulus", DeltaSelector::EqualModulus}};
+  const double b[4] = {-30, 50, 120, -140};
+  for (const auto& [name, sel] : sels) {
+    std::string text = spacecraft_head(kTight, 1, 0.5, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, -0.02, 0.015]") + "actuators:\n";
+    for (int k = 0; k < 4; ++k)
+      text += "  - {type: cmg, name: c" + std::to_string(k + 1) + ", momentum: 100 N m s, gimbal_axis: " + (k < 2 ? "[0, 0, 1]" : "[0, -1, 0]") +
+              ", spin_ref: [1, 0, 0], initial_angle: " + std::to_string(b[k]) + " deg, command: \"s.rates[" + std::to_string(k) + "]\"}\n";
+    text += std::string("sensors: [{type: truth, name: truth}]\nflight_software:\n"
+            "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
+            "attitude: truth.q_BI, rate: truth.w_B}\n"
+            "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: two_pair, delta_selector: ") + name +
+            ", tau: 30 s, scale_to_limit: false, torque: pd.torque_B, angles: truth.cmg_angles}\n";
+    auto r = load(text);
+    sim::HybridSystem& sys = *r.system;
+    sim::Vector x = r.loaded.job->initial_state();
+    sys.on_sample(0, 0, 0.0, x);
+    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
+    sys.outputs(0.0, x, y);
+    RowKeeper names(sys);
+    auto get = [&](const std::string& n) { return y[static_cast<Eigen::Index>(names.signal(n))]; };
+    const Vec3 u(get("pd.torque_B.x"), get("pd.torque_B.y"), get("pd.torque_B.z"));
+    const Vec3 realised(get("torque.cmgs_B.x"), get("torque.cmgs_B.y"), get("torque.cmgs_B.z"));
+    ASSERT_GT(u.norm(), 1.0);
+    EXPECT_LT((realised - u).norm() / u.norm(), 1e-12) << name;
+    double beta[4], lam[4];
+    for (int k = 0; k < 4; ++k) {
+      beta[k] = r.system->cmg_angle_rad(x, static_cast<std::size_t>(k));
+      lam[k] = r.system->cmg_rate_rad_s(static_cast<std::size_t>(k));
+    }
+    const Vec3 g = r.system->cmg_momentum_B(x) / 100.0;
+    const double delta = std::cos(beta[0]) + std::cos(beta[1]) - std::cos(beta[2]) - std::cos(beta[3]);
+    const double delta_dot = -std::sin(beta[0]) * lam[0] - std::sin(beta[1]) * lam[1] + std::sin(beta[2]) * lam[2] + std::sin(beta[3]) * lam[3];
+    const double delta_star = control::select_delta(sel, g.x(), g.y(), g.z());
+    // off the axis (y, z != 0) the Gram and W-volume selectors search numerically (golden section): a
+    // rounding-level change of g moves their optimum within the search's resolution, 1e-8
+    EXPECT_NEAR(get("s.delta_star"), delta_star, 1e-8) << name;
+    EXPECT_NEAR(delta_dot, (get("s.delta_star") - delta) / 30.0, 1e-12) << name;
+    EXPECT_GT(std::abs(delta_star - delta), 0.05) << name;  // the tuning is at work
+  }
+}
+
+// The shipped two-pair slew reaches its target under each selector.
+TEST(CmgAssembly, TwoPairSlewReachesTheTargetWithEachSelector) {
+  const std::string base = read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_two_pair_slew.yaml");
+  for (const char* sel : {"rhombus_area", "gram", "w_volume", "equal_modulus"}) {
+    std::string text = base;
+    const std::string from = "delta_selector: rhombus_area";
+    text.replace(text.find(from), from.size(), std::string("delta_selector: ") + sel);
+    auto r = load(text);
+    RowKeeper keep(*r.system);
+    sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), {&keep});
+    const auto ex = keep.series("pd.error_B.x"), ey = keep.series("pd.error_B.y"), ez = keep.series("pd.error_B.z");
+    EXPECT_LT(Vec3(ex.back(), ey.back(), ez.back()).norm(), 1e-8) << sel;
+    double max_rate = 0;
+    for (int k = 1; k <= 4; ++k)
+      for (double v : keep.series("c" + std::to_string(k) + ".rate")) max_rate = std::max(max_rate, std::abs(v));
+    EXPECT_LE(max_rate, 12.0 * kPi / 180.0 * (1 + 1e-12)) << sel;
+  }
+}
+
 // Bad keys are refused with the file, the line and the key (the style of ThrusterLoading).
 TEST(CmgLoading, BadCmgKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[300, 400, 500]");
@@ -271,6 +340,8 @@ TEST(CmgLoading, BadCmgKeysAreNamed) {
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, c], torque: pd.torque_B, angles: truth.cmg_angles}\n", "the name of a cmg");
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n",
              "gimbal_axis [0, 0, 1]");
+  fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: two_pair, torque: pd.torque_B, angles: truth.cmg_angles}\n",
+             "four CMGs for law: two_pair");
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: weighted, weights: [1], torque: pd.torque_B, angles: truth.cmg_angles}\n",
              "one weight per listed CMG");
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: sr, torque: pd.torque_B, angles: truth.cmg_angles}\n", "law");

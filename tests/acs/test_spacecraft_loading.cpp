@@ -242,7 +242,7 @@ TEST(SpacecraftLoading, TheMagnetorquerPathsDoNotAllocate) {
 namespace kosmodyn {
 namespace {
 // CMGs and cmg_steering (issue 15): the right-hand side (the cluster's momentum and its rate), the
-// ticks (truth.cmg_angles, each law of the module, the latch) and the outputs do not allocate.
+// ticks (truth.cmg_angles, each law of the module including two_pair with the numeric Gram selector, the latch) and the outputs do not allocate.
 TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
   std::string text = testing::spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, 0.02, 0.03]") +
                      "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01}\n";
@@ -253,6 +253,10 @@ TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
             ", initial_angle: 10 deg, command: \"s" + std::to_string(k % 3) + ".rates[" + std::to_string(k) + "]\"}\n";
   text += "  - {type: cmg, name: p0, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: 60 deg, command: \"sp.rates[0]\"}\n"
           "  - {type: cmg, name: p1, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: -60 deg, command: \"sp.rates[1]\"}\n"
+          "  - {type: cmg, name: t1, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: -30 deg, command: \"st.rates[0]\"}\n"
+          "  - {type: cmg, name: t2, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: 50 deg, command: \"st.rates[1]\"}\n"
+          "  - {type: cmg, name: t3, momentum: 100 N m s, gimbal_axis: [0, -1, 0], spin_ref: [1, 0, 0], initial_angle: 120 deg, command: \"st.rates[2]\"}\n"
+          "  - {type: cmg, name: t4, momentum: 100 N m s, gimbal_axis: [0, -1, 0], spin_ref: [1, 0, 0], initial_angle: -140 deg, command: \"st.rates[3]\"}\n"
           "sensors: [{type: truth, name: truth}]\nflight_software:\n"
           "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, target_angles: [5 deg, 3 deg, 1 deg], "
           "gyroscopic_compensation: true, wheel_momentum: truth.h_cmg_B, attitude: truth.q_BI, rate: truth.w_B}\n";
@@ -261,7 +265,8 @@ TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
     text += "  - {type: cmg_steering, name: s" + std::to_string(k) + ", cmgs: [c0, c1, c2, c3], law: " + laws[k] +
             ", torque: pd.torque_B, angles: truth.cmg_angles, rate: truth.w_B}\n";
   text += "  - {type: cmg_steering, name: sp, cmgs: [p0, p1], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n"
-          "  - {type: cmg_steering, name: sq, cmgs: [p0, p1], law: parallel, torque: pd.torque_B, angles: truth.cmg_angles}\n";
+          "  - {type: cmg_steering, name: sq, cmgs: [p0, p1], law: parallel, torque: pd.torque_B, angles: truth.cmg_angles}\n"
+          "  - {type: cmg_steering, name: st, cmgs: [t1, t2, t3, t4], law: two_pair, delta_selector: gram, torque: pd.torque_B, angles: truth.cmg_angles}\n";
   auto r = testing::load(text);
   sim::HybridSystem& sys = *r.system;
   sim::Vector x = r.loaded.job->initial_state();
@@ -279,6 +284,7 @@ TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(0)), 0.0);
   EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(4)), 0.0);
+  EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(6)), 0.0);
 }
 }  // namespace
 }  // namespace kosmodyn

@@ -1105,7 +1105,8 @@ const FieldTable<MeteorSpec>& meteor_table() {
 
 
 struct CmgSteeringSpec {
-  std::string name, law = "sr_inverse";
+  std::string name, law = "sr_inverse", delta_selector = "rhombus_area";
+  double tau = 1.0;
   std::optional<double> period;
   std::vector<std::string> cmgs;
   std::vector<double> weights;
@@ -1124,10 +1125,15 @@ const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
           text(&CmgSteeringSpec::name, "name", required, "Component name"),
           optional_quantity(&CmgSteeringSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
           name_list(&CmgSteeringSpec::cmgs, "cmgs", "The CMGs, in the order of the output"),
-          choice(&CmgSteeringSpec::law, "law", {"pseudo_inverse", "sr_inverse", "weighted", "pair", "parallel"}, "sr_inverse",
+          choice(&CmgSteeringSpec::law, "law", {"pseudo_inverse", "sr_inverse", "weighted", "pair", "parallel", "two_pair"}, "sr_inverse",
                  "pseudo_inverse: A^T (A A^T)^-1 (zero rates below det_min); sr_inverse: A^T (A A^T + k E(t))^-1, k = k0 exp(-mu det(A A^T)) "
                  "with dither; weighted: W A^T (A W A^T)^-1; pair: Cramer's rule (5.6) for two CMGs with gimbals along +z, g_ref = +x; "
-                 "parallel: (5.10) for n CMGs with gimbals along +z, g_ref = +x (the x, y torque)"),
+                 "parallel: (5.10) for n CMGs with gimbals along +z, g_ref = +x (the x, y torque); two_pair: the tuning law (5.15) for the "
+                 "two-pair system of Fig. 5.48 (CMGs 1, 2 with gimbals along +z, 3, 4 along -y, all g_ref = +x) with a Delta* selector"),
+          choice(&CmgSteeringSpec::delta_selector, "delta_selector", {"rhombus_area", "gram", "w_volume", "equal_modulus"}, "rhombus_area",
+                 "two_pair: Delta* maximising min(f1, f2) (5.16), the Gram determinant, the W volume, or equal moduli (5.21; the "
+                 "rhombus-area rule where it is not admissible)"),
+          quantity(&CmgSteeringSpec::tau, "tau", dim::time, 1.0, Range::positive(), "two_pair: the tuning time constant, tau Delta' + Delta = Delta*"),
           quantity(&CmgSteeringSpec::k0, "k0", dim::none, 0.01, Range::non_negative(), "sr_inverse: k0"),
           quantity(&CmgSteeringSpec::mu, "mu", dim::none, 10.0, Range::non_negative(), "sr_inverse: mu (k = k0 exp(-mu det(A A^T)))"),
           quantity(&CmgSteeringSpec::dither_amplitude, "dither_amplitude", dim::none, 0.01, Range::closed(0.0, 0.49),
@@ -2242,6 +2248,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       else if (s.law == "sr_inverse") st.law = sc::CmgSteeringLaw::SrInverse;
       else if (s.law == "weighted") st.law = sc::CmgSteeringLaw::Weighted;
       else if (s.law == "pair") st.law = sc::CmgSteeringLaw::Pair;
+      else if (s.law == "two_pair") st.law = sc::CmgSteeringLaw::TwoPair;
       else st.law = sc::CmgSteeringLaw::Parallel;
       if (st.law == sc::CmgSteeringLaw::Pair || st.law == sc::CmgSteeringLaw::Parallel) {
         if (st.law == sc::CmgSteeringLaw::Pair && n != 2) e.node.child("cmgs").fail("two CMGs for law: pair", std::to_string(n));
@@ -2249,6 +2256,20 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
           if ((H.col(i) - Vec3::UnitZ()).norm() > 1e-9 || (R.col(i) - Vec3::UnitX()).norm() > 1e-9)
             e.node.child("law").fail("CMGs with gimbal_axis [0, 0, 1] and spin_ref [1, 0, 0] for law: " + s.law + " (the book's (5.6), (5.10))",
                                      "'" + s.cmgs[static_cast<std::size_t>(i)] + "' otherwise");
+      }
+      if (st.law == sc::CmgSteeringLaw::TwoPair) {
+        const control::CmgCluster ref = control::two_pair_cluster(1.0, 1.0);
+        if (n != 4) e.node.child("cmgs").fail("four CMGs for law: two_pair", std::to_string(n));
+        for (Eigen::Index i = 0; i < n; ++i)
+          if ((H.col(i) - ref.gimbal_axes_B.col(i)).norm() > 1e-9 || (R.col(i) - ref.spin_refs_B.col(i)).norm() > 1e-9)
+            e.node.child("law").fail("the two-pair system of Fig. 5.48 for law: two_pair (gimbal_axis [0, 0, 1] for CMGs 1, 2 and [0, -1, 0] "
+                                     "for 3, 4, spin_ref [1, 0, 0])",
+                                     "'" + s.cmgs[static_cast<std::size_t>(i)] + "' otherwise");
+        st.delta_selector = s.delta_selector == "gram"            ? control::DeltaSelector::Gram
+                            : s.delta_selector == "w_volume"      ? control::DeltaSelector::WVolume
+                            : s.delta_selector == "equal_modulus" ? control::DeltaSelector::EqualModulus
+                                                                  : control::DeltaSelector::RhombusArea;
+        st.tau_s = s.tau;
       }
       if (st.law == sc::CmgSteeringLaw::Weighted) {
         if (static_cast<Eigen::Index>(s.weights.size()) != n)
@@ -2269,6 +2290,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       st.out_determinant = as.add_slot(s.name, "determinant", "1", "", 1, my_order);
       st.out_singular = as.add_slot(s.name, "singular", "1", "", 1, my_order);
       st.out_scale = as.add_slot(s.name, "scale", "1", "", 1, my_order);
+      if (st.law == sc::CmgSteeringLaw::TwoPair) st.out_delta_star = as.add_slot(s.name, "delta_star", "1", "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::CmgSteering, m.cmg_steerings.size()});
       m.cmg_steerings.push_back(st);
       steer_specs.push_back(s);

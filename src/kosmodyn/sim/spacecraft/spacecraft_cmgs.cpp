@@ -20,6 +20,7 @@
 // G beta' h.(w x g)) and the rotor loops (G d(g.w)/dt) do that work. It is integrated as the
 // audit state "cmgs.work", so energy() = T - W stays an invariant as with the jets' work.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -159,6 +160,24 @@ void SpacecraftSystem::run_cmg_steering(std::size_t k, double t) {
       // (5.6): the gyroscopic terms from w_z only when a rate is wired
       r = control::pair_steering_cramer(beta[0], beta[1], u.x(), u.y(), w.z(), c.momentum_Nms, s.det_min);
       break;
+    case CmgSteeringLaw::TwoPair: {
+      // (5.15) with Delta* from the selector at the normalised momentum g = H/G (digest A6-A9); outside
+      // the envelope S (no feasible Delta) the selector throws: then Delta* = the current Delta (no tuning)
+      const std::array<double, 4> b{beta[0], beta[1], beta[2], beta[3]};
+      const Vec3 gn = control::normalised_momentum(c, beta);
+      double delta_star = control::two_pair_state(b).delta;
+      try {
+        delta_star = control::select_delta(s.delta_selector, gn.x(), gn.y(), gn.z());
+      } catch (const std::invalid_argument&) {
+      }
+      const control::TwoPairSteeringResult tp = control::two_pair_tuning_steering(b, m, delta_star, s.tau_s, s.det_min);
+      r.rates_rad_s = control::CmgVector(4);
+      for (int i = 0; i < 4; ++i) r.rates_rad_s[i] = tp.rates_rad_s[static_cast<std::size_t>(i)];
+      r.determinant = std::min(std::abs(tp.D1), std::abs(tp.D2));  // the smaller rhombus area
+      r.singular = tp.singular;
+      bus_[s.out_delta_star] = delta_star;
+      break;
+    }
     case CmgSteeringLaw::Parallel: {
       // (5.10) takes the normalised torque (m_x, m_y) of a group with gimbals along +z
       r = control::parallel_group_steering(beta, m.x(), m.y(), s.det_min);

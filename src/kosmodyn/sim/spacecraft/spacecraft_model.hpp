@@ -326,7 +326,7 @@ struct MeteorRelayModule {
 };
 
 /// Which law a cmg_steering module uses (control/cmg_steering.hpp).
-enum class CmgSteeringLaw : std::uint8_t { PseudoInverse, SrInverse, Weighted, Pair, Parallel };
+enum class CmgSteeringLaw : std::uint8_t { PseudoInverse, SrInverse, Weighted, Pair, Parallel, TwoPair };
 /// CMG steering (issue 15): a body torque command u [N m, B] into gimbal-rate commands for the
 /// listed CMGs (identical G and lambda*). The torque realised is the CMGs' -dh/dt = G A lambda,
 /// the wheel distribution's convention: the gyroscopic term w x h belongs on the command side
@@ -344,6 +344,10 @@ struct CmgSteeringModule {
   bool scale_to_limit = true;     ///< scale all rates by one factor into the rate limit (direction kept)
   SignalRef torque, angles, rate;
   std::size_t out_rates = 0, out_gram = 0, out_determinant = 0, out_singular = 0, out_scale = 0;
+  /// TwoPair (the tuning law (5.15)): the Delta* selector, the tuning time constant, the output delta_star.
+  control::DeltaSelector delta_selector = control::DeltaSelector::RhombusArea;
+  double tau_s = 1.0;
+  std::size_t out_delta_star = 0;
 };
 enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, Bdot, MagneticUnloading, MeteorRelay, CmgSteering };
 struct ScheduleEntry {
