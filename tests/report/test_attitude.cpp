@@ -334,3 +334,28 @@ TEST(ReportAttitude, ARealRelayWheelRunGivesTheSection) {
   EXPECT_EQ(s->playback->arrows.size(), 6u);
   EXPECT_TRUE(s->notes.empty()) << s->notes.front();
 }
+
+TEST(ReportAttitude, CmgGimbalAnglesRatesAndSingularityGetTheirPlots) {
+  // the assembly's CMG signals (issue 15): <cmg>.angle, .rate, .momentum_B; a relay's .angle and .rate
+  // (no .momentum_B) are not a CMG's
+  const TimeSeries ts = series({"q_BI.q0 [1]", "c1.angle [rad]", "c1.rate [rad/s]", "c1.momentum_B.x [N m s]", "c2.angle [rad]",
+                                "c2.rate [rad/s]", "c2.momentum_B.x [N m s]", "relay.angle [rad]", "relay.rate [rad/s]",
+                                "steer.gram_determinant [1]", "h_cmg_B.x [N m s]", "h_cmg_B.y [N m s]", "h_cmg_B.z [N m s]",
+                                "torque.cmgs_B.x [N m]", "torque.cmgs_B.y [N m]", "torque.cmgs_B.z [N m]"});
+  const json summary = json::parse(R"({"scenario": {"kind": "spacecraft", "name": "t"}, "results": {}})");
+  const auto s = extract_attitude(ts, &summary, 100);
+  ASSERT_TRUE(s.has_value());
+  const auto* a = plot(*s, "cmg_angles");
+  const auto* r = plot(*s, "cmg_rates");
+  const auto* d = plot(*s, "cmg_singularity");
+  const auto* h = plot(*s, "cmg_momentum");
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(r, nullptr);
+  ASSERT_NE(d, nullptr);
+  ASSERT_NE(h, nullptr);
+  EXPECT_EQ(names(ts, a->columns), (std::vector<std::string>{"c1.angle", "c2.angle"}));
+  EXPECT_EQ(names(ts, r->columns), (std::vector<std::string>{"c1.rate", "c2.rate"}));
+  EXPECT_EQ(a->display_unit, "deg");
+  EXPECT_EQ(names(ts, d->columns), (std::vector<std::string>{"steer.gram_determinant"}));
+  EXPECT_EQ(h->columns.size(), 6u);
+}

@@ -322,6 +322,33 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
       if (ends_with(ts.columns[c].name, ".propellant")) f.columns.push_back(c);
     plots.push_back(std::move(f));
   }
+  {
+    // control moment gyros (issue 15): each CMG's gimbal angle and latched rate (a CMG is a column
+    // <name>.angle with a <name>.momentum_B.x beside it: a relay records .angle and .rate too), every
+    // steering module's singularity measure det(A A^T), the CMGs' momentum and their torque -dh/dt
+    std::vector<std::string> cmgs;
+    for (const auto& col : ts.columns) {
+      if (!ends_with(col.name, ".angle") || col.unit != "rad") continue;
+      const std::string n = col.name.substr(0, col.name.size() - std::string(".angle").size());
+      if (ts.find(n + ".momentum_B.x") != npos) cmgs.push_back(n);
+    }
+    AttitudePlot a{"cmg_angles", "CMG gimbal angles", {}, "rad", "deg", kRadToDeg, {}};
+    AttitudePlot r{"cmg_rates", "CMG gimbal rates (latched)", {}, "rad/s", "deg/s", kRadToDeg, {}};
+    for (const auto& n : cmgs) {
+      add_existing(ts, a.columns, {n + ".angle"}, "rad");
+      add_existing(ts, r.columns, {n + ".rate"}, "rad/s");
+    }
+    plots.push_back(std::move(a));
+    plots.push_back(std::move(r));
+    AttitudePlot d{"cmg_singularity", "CMG singularity measure det(A A^T) (0: singular)", {}, "", "", 1.0, {}};
+    for (std::size_t c = 0; c < ts.columns.size(); ++c)
+      if (ends_with(ts.columns[c].name, ".gram_determinant")) d.columns.push_back(c);
+    plots.push_back(std::move(d));
+    AttitudePlot h{"cmg_momentum", "CMG momentum h_cmg_B and torque on the body -dh/dt", {}, "", "", 1.0, {}};
+    add_existing(ts, h.columns, components("h_cmg_B"));
+    add_existing(ts, h.columns, components("torque.cmgs_B"));
+    plots.push_back(std::move(h));
+  }
   // estimators (issue 13): the error against the truth beside +-3 sigma, per MEKF
   for (std::size_t c = 0; c < ts.columns.size(); ++c) {
     const std::string& n = ts.columns[c].name;
