@@ -312,6 +312,38 @@ TEST(CmgAssembly, TwoPairSlewReachesTheTargetWithEachSelector) {
   }
 }
 
+// summary.json's CMG records (scenario/spacecraft_scenario.cpp SpacecraftMonitor) on the pyramid slew:
+// the largest latched rate of each gimbal against its limit, the CMGs' largest momentum, the steering
+// module's smallest det(A A^T) over the ticks and its smallest rate scale.
+TEST(CmgAssembly, SummaryRecordsTheGimbalsAndTheSingularity) {
+  auto r = load(read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pyramid_slew.yaml"));
+  std::vector<sim::Observer*> obs = r.loaded.job->observers();
+  RowKeeper keep(*r.system);
+  obs.push_back(&keep);
+  const sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
+  ASSERT_TRUE(res.ok);
+  nlohmann::json results;
+  std::vector<std::string> warnings;
+  r.loaded.job->add_results(res, results, warnings);
+  ASSERT_TRUE(results.contains("cmgs"));
+  const double lam = 12.0 * kPi / 180.0;
+  double max_rate_rows = 0, max_h_rows = 0, min_det_rows = 1e300;
+  for (std::size_t i = 0; i < keep.t().size(); ++i) {
+    max_h_rows = std::max(max_h_rows, r.system->cmg_momentum_B(keep.x()[i]).norm());
+    min_det_rows = std::min(min_det_rows, keep.series("steer.gram_determinant")[i]);
+  }
+  for (const auto& c : results["cmgs"]) {
+    EXPECT_LE(c["max_abs_rate_rad_s"].get<double>(), lam * (1 + 1e-12));
+    EXPECT_DOUBLE_EQ(c["rate_limit_rad_s"].get<double>(), lam);
+    max_rate_rows = std::max(max_rate_rows, c["max_abs_rate_rad_s"].get<double>());
+  }
+  EXPECT_NEAR(max_rate_rows, lam, 1e-15);  // the limit bites on this slew
+  // every tick and step is observed: at least what the output rows show
+  EXPECT_GE(results["cmg_momentum"]["max_norm_N_m_s"].get<double>(), max_h_rows * (1 - 1e-12));
+  EXPECT_LE(results["cmg_steering"][0]["min_gram_determinant"].get<double>(), min_det_rows);
+  EXPECT_LT(results["cmg_steering"][0]["min_scale"].get<double>(), 0.5);
+}
+
 // Bad keys are refused with the file, the line and the key (the style of ThrusterLoading).
 TEST(CmgLoading, BadCmgKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[300, 400, 500]");

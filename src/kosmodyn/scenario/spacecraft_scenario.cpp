@@ -2418,6 +2418,9 @@ class SpacecraftMonitor final : public sim::Observer {
     max_speed_.assign(sys.model().wheels.size(), 0.0);
     for (const auto& w : sys.model().wheels) omega_offset_.push_back(sys.layout().block(w.params.name + ".Omega").offset);
     max_err_half_.assign(sys.model().attitude_pds.size(), 0.0);
+    cmg_max_rate_.assign(sys.model().cmgs.size(), 0.0);
+    steer_min_gram_.assign(sys.model().cmg_steerings.size(), 1e300);
+    steer_min_scale_.assign(sys.model().cmg_steerings.size(), 1.0);
   }
   void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
     if (reason == sim::OutputReason::EventBefore) return;
@@ -2430,11 +2433,17 @@ class SpacecraftMonitor final : public sim::Observer {
     }
     max_h_ = std::max(max_h_, h.norm());
     final_h_ = h;
+    if (!m.cmgs.empty()) max_h_cmg_ = std::max(max_h_cmg_, sys_.cmg_momentum_B(x).norm());
+    for (std::size_t k = 0; k < m.cmgs.size(); ++k) cmg_max_rate_[k] = std::max(cmg_max_rate_[k], std::abs(sys_.cmg_rate_rad_s(k)));
     if (reason != sim::OutputReason::Sample && reason != sim::OutputReason::Final && reason != sim::OutputReason::Grid) return;
     for (std::size_t i = 0; i < m.attitude_pds.size(); ++i) {
       const std::size_t off = m.attitude_pds[i].out_error_B;
       const Vec3 e(sys_.bus()[off], sys_.bus()[off + 1], sys_.bus()[off + 2]);
       if (t >= 0.5 * t_final_) max_err_half_[i] = std::max(max_err_half_[i], e.norm());
+    }
+    for (std::size_t i = 0; i < m.cmg_steerings.size(); ++i) {
+      steer_min_gram_[i] = std::min(steer_min_gram_[i], sys_.bus()[m.cmg_steerings[i].out_gram]);
+      steer_min_scale_[i] = std::min(steer_min_scale_[i], sys_.bus()[m.cmg_steerings[i].out_scale]);
     }
   }
   void write(const sim::RunResult& r, nlohmann::json& results) const {
@@ -2562,6 +2571,25 @@ class SpacecraftMonitor final : public sim::Observer {
       }
       results["magnetorquers"] = mtq;
     }
+    // CMGs (issue 15): each gimbal's largest latched rate against its limit and its final angle, the
+    // CMGs' largest momentum, each steering module's smallest det(A A^T) and rate scale
+    if (!m.cmgs.empty()) {
+      nlohmann::json cmgs = nlohmann::json::array();
+      const bool have_x = r.x_end.size() == static_cast<Eigen::Index>(sys_.state_size());
+      for (std::size_t k = 0; k < m.cmgs.size(); ++k) {
+        nlohmann::json c{{"name", m.cmgs[k].name}, {"max_abs_rate_rad_s", cmg_max_rate_[k]},
+                         {"rate_limit_rad_s", m.cmgs[k].params.gimbal_rate_limit_rad_s}};
+        if (have_x) c["final_angle_rad"] = sys_.cmg_angle_rad(r.x_end, k);
+        cmgs.push_back(c);
+      }
+      results["cmgs"] = cmgs;
+      results["cmg_momentum"] = {{"max_norm_N_m_s", max_h_cmg_}};
+      if (have_x) results["cmg_momentum"]["motors_work_J"] = sys_.cmg_work_J(r.x_end);
+      nlohmann::json steer = nlohmann::json::array();
+      for (std::size_t i = 0; i < m.cmg_steerings.size(); ++i)
+        steer.push_back({{"name", m.cmg_steerings[i].name}, {"min_gram_determinant", steer_min_gram_[i]}, {"min_scale", steer_min_scale_[i]}});
+      if (!steer.empty()) results["cmg_steering"] = steer;
+    }
     std::map<std::string, int> counts;
     for (const sim::EventRecord& ev : r.events) counts[ev.name]++;
     results["event_counts"] = counts;
@@ -2574,6 +2602,8 @@ class SpacecraftMonitor final : public sim::Observer {
   std::vector<std::size_t> omega_offset_;
   double max_h_ = 0.0;
   Vec3 final_h_ = Vec3::Zero();
+  std::vector<double> cmg_max_rate_, steer_min_gram_, steer_min_scale_;
+  double max_h_cmg_ = 0.0;
 };
 
 class SpacecraftJob final : public Job {
