@@ -45,9 +45,18 @@ std::string read_text(const std::string& path) {
 
 // Body + CMG momentum C_IB (J w + h_cmg) and T - W (kinetic energy less the motors' work) are
 // invariants with no external torque, while four gimbals swing at rates that step at the ticks.
+// Run twice: CMGs alone (the right-hand side's fast path), and beside a wheel with a lag and viscous
+// friction driven by a torque step (the general path; its friction work is in the energy states).
 TEST(CmgAssembly, BodyAndCmgMomentumAndEnergyAreConserved) {
+ for (const bool with_wheel : {false, true}) {
+  SCOPED_TRACE(with_wheel ? "with a wheel" : "CMGs alone");
   std::string text = spacecraft_head(kTight, 60, 0.5, "[30, 40, 50]", "[10 deg, -20 deg, 5 deg]", "[0.02, -0.01, 0.03]") +
-                     "actuators:\n" + pyramid_cmgs(5.0, "p", ".value") + "flight_software:\n";
+                     "actuators:\n" + pyramid_cmgs(5.0, "p", ".value") +
+                     (with_wheel ? "  - {type: reaction_wheel, name: rw, axis: [1, 2, 3], inertia: 0.05, initial_speed: 20 rad/s, lag: 0.5 s, "
+                                   "friction: {viscous: 1e-4}, command: q.value}\n"
+                                 : "") +
+                     "flight_software:\n" +
+                     (with_wheel ? "  - {type: command_profile, name: q, initial: 0.01, step_time: 30, final: -0.02}\n" : "");
   // each gimbal its own staircase of rates (rad/s), inside the 12 deg/s limit
   const char* profiles[4] = {"initial: 0.1, step_time: 0, step_times: [10, 25, 40], step_values: [-0.15, 0.05, 0.2]",
                              "initial: -0.05, step_time: 0, step_times: [12, 30], step_values: [0.18, -0.1]",
@@ -66,7 +75,12 @@ TEST(CmgAssembly, BodyAndCmgMomentumAndEnergyAreConserved) {
   double dH = 0, dE = 0, swing = 0, work = 0;
   for (const auto& x : xs) {
     dH = std::max(dH, (r.system->attitude_momentum_I(x) - H0).norm());
-    dE = std::max(dE, std::abs(r.system->rotational_kinetic_energy(x) - r.system->cmg_work_J(x) - E0));
+    double wheel_terms = 0.0;  // less the wheel motor's work, plus what its friction dissipated
+    for (std::size_t k = 0; k < r.system->model().wheels.size(); ++k) {
+      const auto en = r.system->wheel_energy(x, k);
+      wheel_terms += -en[1] + en[2];
+    }
+    dE = std::max(dE, std::abs(r.system->rotational_kinetic_energy(x) - r.system->cmg_work_J(x) + wheel_terms - E0));
     swing = std::max(swing, std::abs(r.system->cmg_angle_rad(x, 0) - r.system->model().cmgs[0].initial_angle_rad));
     work = std::max(work, std::abs(r.system->cmg_work_J(x)));
   }
@@ -78,6 +92,7 @@ TEST(CmgAssembly, BodyAndCmgMomentumAndEnergyAreConserved) {
   // the same check through the HybridSystem's own invariants (orbit included)
   const double Horb = r.system->angular_momentum_I(0, xs.front()).norm();
   EXPECT_LT((r.system->angular_momentum_I(0, xs.back()) - r.system->angular_momentum_I(0, xs.front())).norm() / Horb, 1e-12);
+ }
 }
 
 // One CMG at a commanded rate above its limit: the latch clips it to lambda* (12 deg/s), beta grows

@@ -420,7 +420,7 @@ const FieldTable<TruthSpec>& truth_table() {
   static const FieldTable<TruthSpec> t{
       "truth",
       "The exact state at each tick: outputs q_BI, w_B, r_I, v_I, sun_B (unit), B_B (T), wheel_speed (one per wheel, in the "
-      "order of `actuators`), h_wheels_B.",
+      "order of `actuators`), h_wheels_B; with CMGs also cmg_angles (one per CMG, in the order of `actuators`) and h_cmg_B.",
       {
           text(&TruthSpec::name, "name", required, "Component name"),
           optional_quantity(&TruthSpec::period, "period", dim::time, Range::positive(), "Sample period (a multiple of clock.base_period)"),
