@@ -327,6 +327,49 @@ TEST(CmgAssembly, TwoPairSlewReachesTheTargetWithEachSelector) {
   }
 }
 
+// The other laws at a tick, against what each can realise: weighted with w = (1, 2, 1, 0) locks CMG 4
+// (its rate exactly 0) and the other three realise u; the pair's (5.6) and three parallel CMGs' (5.10)
+// realise the x, y torque (their torque lies in the plane normal to the common gimbal axis).
+TEST(CmgAssembly, WeightedPairAndParallelLawsRealiseWhatTheyCan) {
+  auto realise = [](const std::string& actuators, const std::string& steering, std::vector<double>* rates) {
+    auto r = load(spacecraft_head(kTight, 1, 0.5, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, -0.02, 0.015]") + "actuators:\n" + actuators +
+                  "sensors: [{type: truth, name: truth}]\nflight_software:\n"
+                  "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
+                  "attitude: truth.q_BI, rate: truth.w_B}\n" + steering);
+    sim::HybridSystem& sys = *r.system;
+    sim::Vector x = r.loaded.job->initial_state();
+    sys.on_sample(0, 0, 0.0, x);
+    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
+    sys.outputs(0.0, x, y);
+    RowKeeper names(sys);
+    auto get3 = [&](const std::string& n) {
+      return Vec3(y[static_cast<Eigen::Index>(names.signal(n + ".x"))], y[static_cast<Eigen::Index>(names.signal(n + ".y"))],
+                  y[static_cast<Eigen::Index>(names.signal(n + ".z"))]);
+    };
+    if (rates)
+      for (std::size_t k = 0; k < r.system->model().cmgs.size(); ++k) rates->push_back(r.system->cmg_rate_rad_s(k));
+    return std::make_pair(get3("pd.torque_B"), get3("torque.cmgs_B"));
+  };
+  std::vector<double> rates;
+  auto [u, m] = realise(pyramid_cmgs(100.0, "s.rates[", "]", ", initial_angle: 20 deg"),
+                        "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: weighted, weights: [1, 2, 1, 0], torque: pd.torque_B, "
+                        "angles: truth.cmg_angles}\n",
+                        &rates);
+  ASSERT_GT(u.norm(), 1.0);
+  EXPECT_LT((m - u).norm() / u.norm(), 1e-12);
+  EXPECT_EQ(rates[3], 0.0);
+  EXPECT_NE(rates[1], 0.0);
+  const std::string parallel = "  - {type: cmg, name: a, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: 20 deg, command: \"s.rates[0]\"}\n"
+                               "  - {type: cmg, name: b, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: 150 deg, command: \"s.rates[1]\"}\n";
+  auto [u2, m2] = realise(parallel, "  - {type: cmg_steering, name: s, cmgs: [a, b], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n", nullptr);
+  EXPECT_LT(std::hypot(m2.x() - u2.x(), m2.y() - u2.y()) / std::hypot(u2.x(), u2.y()), 1e-12);
+  EXPECT_EQ(m2.z(), 0.0);
+  const std::string three = parallel +
+                            "  - {type: cmg, name: c, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: -100 deg, command: \"s.rates[2]\"}\n";
+  auto [u3, m3] = realise(three, "  - {type: cmg_steering, name: s, cmgs: [a, b, c], law: parallel, torque: pd.torque_B, angles: truth.cmg_angles}\n", nullptr);
+  EXPECT_LT(std::hypot(m3.x() - u3.x(), m3.y() - u3.y()) / std::hypot(u3.x(), u3.y()), 1e-12);
+}
+
 // summary.json's CMG records (scenario/spacecraft_scenario.cpp SpacecraftMonitor) on the pyramid slew:
 // the largest latched rate of each gimbal against its limit, the CMGs' largest momentum, the steering
 // module's smallest det(A A^T) over the ticks and its smallest rate scale.
