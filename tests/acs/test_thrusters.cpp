@@ -559,3 +559,40 @@ TEST(JetRelay, ThePredictedCycleCurveForTheReportClosesOnItself) {
 
 }  // namespace
 }  // namespace kosmodyn
+
+#include "kosmodyn/control/jet_slew.hpp"
+
+namespace kosmodyn {
+namespace {
+
+TEST(SwitchingCurveModule, AMovingStartReachesTheTargetInTheTimeOptimalClosedForm) {
+  // scenarios/acs/jet_time_optimal_slew.yaml (F8): from phi = 0 at 0.2 deg/s to 20 deg with eps =
+  // 1e-3 rad/s^2. The closed form (control/jet_slew.hpp) gives the switching time and the arrival;
+  // the law is sampled at 0.05 s (each switching late by up to one period) and stops inside its
+  // dead band (rate 0.005 deg/s: about 0.09 s before the exact arrival), hence 0.1 s and 0.2 s.
+  std::string text = scenario_text("jet_time_optimal_slew.yaml");
+  text.replace(text.find("run: {t_final: 400 s, output_interval: 0.5 s}"), 45, "run: {t_final: 60 s, output_interval: 0.05 s}");
+  auto r = load(text);
+  RowKeeper rows(*r.system);
+  run(r, {&rows});
+  control::SwitchingCurveLaw law;
+  law.accel_rad_s2 = 1.0 / 1000.0;
+  law.target_rad = 20.0 * kPi / 180.0;
+  const double w0 = 0.2 * kPi / 180.0;
+  const double t_switch = control::switching_curve_switch_time_s(law, 0.0, w0);
+  const double t_arrive = control::switching_curve_time_to_target_s(law, 0.0, w0);
+  EXPECT_NEAR(t_arrive, 34.2006, 1e-4);
+  const std::vector<double> st = rows.series("slew.state"), phi = rows.series("slew.angle");
+  double first_brake = -1, first_stop = -1;
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    if (first_brake < 0 && st[i] < -0.5) first_brake = rows.t()[i];
+    if (first_stop < 0 && rows.t()[i] > 1.0 && std::abs(st[i]) < 0.5) first_stop = rows.t()[i];
+  }
+  EXPECT_NEAR(first_brake, t_switch, 0.1);
+  EXPECT_NEAR(first_stop, t_arrive, 0.2);
+  // at rest on the target: within the angle dead band 0.05 deg at the end
+  EXPECT_LT(std::abs(phi.back() - law.target_rad), 0.05 * kPi / 180.0);
+}
+
+}  // namespace
+}  // namespace kosmodyn

@@ -1152,6 +1152,43 @@ const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
   return t;
 }
 
+struct CurveSpec {
+  std::string name, reference = "inertial", axis = "x";
+  std::optional<double> period, acceleration, torque;
+  double target = 0, step_time = 0, angle_deadband = 0, rate_deadband = 0;
+  InputSpec attitude, rate, position, velocity;
+};
+const FieldTable<CurveSpec>& curve_table() {
+  static const FieldTable<CurveSpec> t{
+      "switching_curve",
+      "The time-optimal switching-curve law (book §3.5, F8; control/jet_slew.hpp) about one body axis, sampled: torque "
+      "-sign(s), s = (phi - phi_n) + phi'|phi'|/(2 eps), zero inside the dead band. Outputs state (-1/0/+1: wire "
+      "level thrusters to <name>.state as to a relay's), curve (s), angle.",
+      {
+          text(&CurveSpec::name, "name", required, "Component name"),
+          optional_quantity(&CurveSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          choice(&CurveSpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
+          choice(&CurveSpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+          optional_quantity(&CurveSpec::acceleration, "acceleration", dim::angular_acceleration, Range::positive(),
+                            "eps = M/J of the jets about the axis (or give torque)"),
+          optional_quantity(&CurveSpec::torque, "torque", dim::torque, Range::positive(),
+                            "M of the jets about the axis: eps = M / J_axis (the rotors free)"),
+          quantity(&CurveSpec::target, "target", dim::angle, 0.0, Range{}, "phi_n"),
+          quantity(&CurveSpec::step_time, "step_time", dim::time, 0.0, Range::non_negative(), "When phi_n is commanded (before: 0)"),
+          quantity(&CurveSpec::angle_deadband, "angle_deadband", dim::angle, 0.0, Range::non_negative(), "|phi - phi_n| within this ..."),
+          quantity(&CurveSpec::rate_deadband, "rate_deadband", dim::angular_rate, 0.0, Range::non_negative(), "... and |phi'| within this: no torque"),
+          input(&CurveSpec::attitude, "attitude", "q_BI", "Measured attitude"),
+          input(&CurveSpec::rate, "rate", "rad/s, body axes", "Measured body rate"),
+          input(&CurveSpec::position, "position", "m, inertial", "Position (orbital reference)"),
+          input(&CurveSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
+      },
+      [](const Node& node, CurveSpec& s) {
+        if (s.acceleration.has_value() == s.torque.has_value())
+          node.fail("one of acceleration and torque", s.acceleration ? "both" : "neither");
+      }};
+  return t;
+}
+
 struct ClockSpec {
   double base_period = 0.1;
   bool renormalize = true;
@@ -1223,7 +1260,7 @@ const TypedListDoc& sensors_doc() {
 const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
-                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table(), &alloc_table(),
+                              {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table(), &alloc_table(), &curve_table(),
                                &bdot_table(), &magnetic_unloading_table(), &meteor_table(), &cmg_steering_table()}};
   return d;
 }
@@ -1661,7 +1698,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     m.constant_torques.push_back({s.name, s.torque_B, s.torque_I});
   }
   const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
-  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf", "thruster_allocation",
+  const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf", "thruster_allocation", "switching_curve",
                                                                               "bdot", "magnetic_unloading", "meteor_relay", "cmg_steering"});
 
   // actuators: parameters now, wiring after every slot exists
@@ -1901,6 +1938,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<DistSpec> dist_specs;
   std::vector<MekfSpec> mekf_specs;
   std::vector<AllocSpec> alloc_specs;
+  std::vector<CurveSpec> curve_specs;
   std::vector<BdotSpec> bdot_specs;
   std::vector<MagUnloadSpec> unload_specs;
   std::vector<MeteorSpec> meteor_specs;
@@ -2068,6 +2106,27 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       cp.out_value = as.add_slot(s.name, "value", s.unit, "", 1, my_order);
       m.schedule.push_back({sc::ModuleType::CommandProfile, m.command_profiles.size()});
       m.command_profiles.push_back(cp);
+    } else if (e.type == "switching_curve") {
+      const CurveSpec s = curve_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::SwitchingCurveModule sw;
+      sw.name = s.name;
+      sw.every_ticks = as.every_ticks(s.period, e.node);
+      sw.reference = reference_of(s.reference);
+      sw.axis = axis_of(s.axis);
+      double J_axis = J(sw.axis, sw.axis);
+      for (const sc::WheelComponent& w : m.wheels) J_axis -= w.params.inertia_kgm2 * w.params.axis_B[sw.axis] * w.params.axis_B[sw.axis];
+      sw.law.accel_rad_s2 = s.acceleration ? *s.acceleration : *s.torque / J_axis;
+      sw.law.target_rad = s.target;
+      sw.law.angle_deadband_rad = s.angle_deadband;
+      sw.law.rate_deadband_rad_s = s.rate_deadband;
+      sw.step_time_s = s.step_time;
+      sw.out_state = as.add_slot(s.name, "state", "1", "", 1, my_order);
+      sw.out_curve = as.add_slot(s.name, "curve", "rad", "", 1, my_order);
+      sw.out_angle = as.add_slot(s.name, "angle", "rad", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::SwitchingCurve, m.switching_curves.size()});
+      m.switching_curves.push_back(sw);
+      curve_specs.push_back(s);
     } else if (e.type == "thruster_allocation") {
       const AllocSpec s = alloc_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -2315,7 +2374,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   // wiring
-  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0, i_alloc = 0;
+  std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0, i_alloc = 0, i_curve = 0;
   std::size_t i_bdot = 0, i_unload = 0, i_meteor = 0, i_steer = 0;
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
@@ -2350,6 +2409,14 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       const DistSpec& s = dist_specs[i_dist++];
       d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
       d.wheel_speeds = as.resolve(s.wheel_speeds, e.node, "wheel_speeds", "rad/s", "", n_wheels, ord, false);
+    } else if (e.type == "switching_curve") {
+      sc::SwitchingCurveModule& sw = m.switching_curves[i_curve];
+      const CurveSpec& s = curve_specs[i_curve++];
+      const bool orbital = sw.reference == sc::Reference::OrbitalBookA;
+      sw.attitude = as.resolve(s.attitude, e.node, "attitude", "1", "BI", 4, ord, true);
+      sw.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, true);
+      sw.position = as.resolve(s.position, e.node, "position", "m", "I", 3, ord, orbital);
+      sw.velocity = as.resolve(s.velocity, e.node, "velocity", "m/s", "I", 3, ord, orbital);
     } else if (e.type == "thruster_allocation") {
       sc::ThrusterAllocationModule& al = m.thruster_allocations[i_alloc];
       const AllocSpec& s = alloc_specs[i_alloc++];

@@ -24,6 +24,7 @@
 
 #include "kosmodyn/control/attitude_determination.hpp"
 #include "kosmodyn/control/attitude_laws.hpp"
+#include "kosmodyn/control/jet_slew.hpp"
 #include "kosmodyn/control/thruster_allocation.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
@@ -349,7 +350,22 @@ struct CmgSteeringModule {
   double tau_s = 1.0;
   std::size_t out_delta_star = 0;
 };
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, Bdot, MagneticUnloading, MeteorRelay, CmgSteering };
+/// The time-optimal switching-curve law for slews not starting at rest (book §3.5, digest F8;
+/// control/jet_slew.hpp): about one body axis, torque -sign(s) with s = (phi - phi_n) +
+/// phi'|phi'|/(2 eps), sampled at its period; its `state` (-1/0/+1) fires level-commanded thrusters
+/// as a relay's does. A dead band around the target stops it.
+struct SwitchingCurveModule {
+  std::string name;
+  int every_ticks = 1;
+  Reference reference = Reference::Inertial;
+  int axis = 0;
+  control::SwitchingCurveLaw law;
+  double step_time_s = 0.0;  ///< the target applies from then (before: hold 0)
+  SignalRef attitude, rate, position, velocity;
+  std::size_t out_state = 0, out_curve = 0, out_angle = 0;
+};
+
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, SwitchingCurve, Bdot, MagneticUnloading, MeteorRelay, CmgSteering };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -393,6 +409,7 @@ struct SpacecraftModel {
   std::vector<CommandProfileModule> command_profiles;
   std::vector<MekfModule> mekfs;
   std::vector<ThrusterAllocationModule> thruster_allocations;
+  std::vector<SwitchingCurveModule> switching_curves;
   std::vector<RelayModule> relays;
   std::vector<BdotModule> bdots;
   std::vector<MagneticUnloadingModule> magnetic_unloadings;

@@ -1020,6 +1020,21 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::ThrusterAllocation:
       run_thruster_allocation(entry.index);
       return;
+    case ModuleType::SwitchingCurve: {
+      const SwitchingCurveModule& m = model_.switching_curves[entry.index];
+      const Mat3 C_BI = math::dcm_from_quat(read_quat(m.attitude));
+      Mat3 C_RI;
+      Vec3 w_RI_I;
+      reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
+      const ChannelError c = channel_error(C_BI, read3(m.rate), C_RI, w_RI_I);
+      control::SwitchingCurveLaw law = m.law;
+      if (t < m.step_time_s - 1e-12) law.target_rad = 0.0;
+      const double phi = c.angle[m.axis], rate = c.rate[m.axis];
+      bus_[m.out_state] = control::switching_curve_torque_sign(law, phi, rate);
+      bus_[m.out_curve] = control::switching_curve_value(law, phi, rate);
+      bus_[m.out_angle] = phi;
+      return;
+    }
     case ModuleType::Bdot:
     case ModuleType::MagneticUnloading:
     case ModuleType::MeteorRelay:
@@ -1292,6 +1307,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::CommandProfile: every = model_.command_profiles[e.index].every_ticks; break;
       case ModuleType::Mekf: every = model_.mekfs[e.index].every_ticks; break;
       case ModuleType::ThrusterAllocation: every = model_.thruster_allocations[e.index].every_ticks; break;
+      case ModuleType::SwitchingCurve: every = model_.switching_curves[e.index].every_ticks; break;
       case ModuleType::Bdot: every = model_.bdots[e.index].every_ticks; break;
       case ModuleType::MagneticUnloading: every = model_.magnetic_unloadings[e.index].every_ticks; break;
       case ModuleType::MeteorRelay: every = model_.meteor_relays[e.index].every_ticks; break;
