@@ -26,6 +26,22 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Hardening builds (docs/hardening.md), each in its own build directory (e.g. build-asan/):
+#   KOSMODYN_SANITIZE: AddressSanitizer + UndefinedBehaviorSanitizer, every UB report fatal;
+#   KOSMODYN_FUZZ: Clang's libFuzzer coverage instrumentation and the fuzz targets in fuzz/.
+option(KOSMODYN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KOSMODYN_FUZZ "Build the libFuzzer targets in fuzz/ (Clang only)" OFF)
+if(KOSMODYN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(KOSMODYN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KOSMODYN_FUZZ needs Clang with libFuzzer (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # The library: one folder a layer (see ../shared/design.md and docs/architecture.md).
 # Sources are globbed per layer so that new model files need no edit here.
 file(GLOB_RECURSE KOSMODYN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/*.cpp)
@@ -47,6 +63,9 @@ target_link_libraries(kosmodyn PRIVATE CLI11::CLI11)
 if(KOSMODYN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(KOSMODYN_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(KOSMODYN_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -17,6 +17,8 @@ PACKAGES=(
 )
 if [ "$main_only" -eq 0 ]; then
   PACKAGES+=(libgtest-dev libgmock-dev libbenchmark-dev chromium chromium-driver python3-pytest)
+  # The hardening stage (tools/hardening.sh): Clang and its sanitizer/libFuzzer runtimes.
+  PACKAGES+=(clang libclang-rt-14-dev)
 fi
 # The report's front end (report/) is an npm project; Node.js 20 and npm come with the machine
 # image. Debian's nodejs/npm are taken only where no node/npm exists at all.
