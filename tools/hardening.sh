@@ -23,7 +23,10 @@ fi
 build="${KOSMODYN_ASAN_BUILD:-build-asan}"
 jobs="${KOSMODYN_JOBS:-$(nproc)}"
 fuzz_seconds="${KOSMODYN_FUZZ_SECONDS:-90}"
-tests=(test_scenario test_models test_sensors)
+# The loader's and the models' tests. Not the executables with a no-allocation test
+# (tests/common/allocation_counter.hpp replaces malloc, which ASan must own: test_sensors,
+# test_rigid, test_orbit, test_tether, ...).
+tests=(test_scenario test_models)
 t0=$(date +%s)
 
 # Clang with libFuzzer? Link a trivial fuzz target to find out.

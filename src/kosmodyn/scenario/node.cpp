@@ -81,6 +81,9 @@ std::string format_error(const std::string& file, int line, const std::string& p
                     ": expected " + expected + ", got " + got;
   // One line, always: a multi-line YAML scalar or parser message is folded.
   std::replace(msg.begin(), msg.end(), '\n', ' ');
+  // A NUL byte echoed from the file (a quoted key or value may hold one) would cut what() short,
+  // losing "expected ..." (found by fuzz/fuzz_scenario_loader): write it as \x00.
+  for (std::size_t z = msg.find('\0'); z != std::string::npos; z = msg.find('\0', z + 4)) msg.replace(z, 1, "\\x00");
   return msg;
 }
 
