@@ -5,6 +5,7 @@
 // "FILE:LINE: KEY.PATH: expected <what>, got <what>" whose LINE lies inside the text.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -89,6 +90,7 @@ TEST(FuzzRegressions, EverySeedInputLoadsOrIsRefusedWithOneClearLine) {
       EXPECT_LE(line, lines + 1) << entry.path() << ": " << message;
     }
   }
+  std::printf("[measured] seed corpus: %d files, %d load, %d refused with a clear line\n", files, loaded, refused);
   // 37 shipped scenarios (all load), 59 edge cases, the findings.
   EXPECT_GE(files, 97);
   EXPECT_GE(loaded, 37);
