@@ -56,6 +56,11 @@ CASES = {
         "g: &g [*f, *f, *f, *f, *f, *f, *f, *f, *f]\n"
         "name: bomb\nkind: rigid_body\nrun: {t_final: *g, output_interval: *g}\n"
     ).encode(),
+    # The same bomb inside a key the loader reads (a 3-vector), so the refusal comes after the expansion.
+    "alias_bomb_known_key": sub("torque: {body: [0.1 N m, 0, 0]}\n", "torque: {body: [0.1 N m, 0, 0]}\n"
+        "initial_rate: [&a [1, 1, 1, 1, 1, 1, 1, 1, 1], &b [*a, *a, *a, *a, *a, *a, *a, *a, *a],"
+        " &c [*b, *b, *b, *b, *b, *b, *b, *b, *b], &d [*c, *c, *c, *c, *c, *c, *c, *c, *c],"
+        " &e [*d, *d, *d, *d, *d, *d, *d, *d, *d], [*e, *e, *e, *e, *e, *e, *e, *e, *e]]\n"),
     "alias_value": sub("run: {t_final: 10 s, output_interval: 1 s}", "run: {t_final: &t 10 s, output_interval: *t}"),
     "merge_key": sub("run: {t_final: 10 s, output_interval: 1 s}", "defaults: &d {t_final: 10 s}\nrun: {<<: *d, output_interval: 1 s}"),
     "tiny_max_step": sub("atol: 1e-12}", "atol: 1e-12, max_step: 1e-300}"),

@@ -91,8 +91,8 @@ TEST(FuzzRegressions, EverySeedInputLoadsOrIsRefusedWithOneClearLine) {
     }
   }
   std::printf("[measured] seed corpus: %d files, %d load, %d refused with a clear line\n", files, loaded, refused);
-  // 37 shipped scenarios (all load), 59 edge cases, the findings.
-  EXPECT_GE(files, 97);
+  // 37 shipped scenarios (all load), 60 edge cases, the findings.
+  EXPECT_GE(files, 98);
   EXPECT_GE(loaded, 37);
   EXPECT_GE(refused, 50);
 }
