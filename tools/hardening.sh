@@ -90,6 +90,6 @@ echo "kosmodyn hardening: fuzzing the scenario loader for ${fuzz_seconds} s"
   echo "kosmodyn hardening: the fuzzer found an input the loader mishandles: $build/fuzz-artifacts/ (docs/hardening.md)"
   exit 1
 }
-grep -E '^(#[0-9]+ +DONE|stat::)' "$build/fuzz.log" || tail -n 5 "$build/fuzz.log"
+grep -E '^(#[0-9]+[[:space:]]+DONE|stat::)' "$build/fuzz.log" || tail -n 5 "$build/fuzz.log"
 t3=$(date +%s)
 echo "kosmodyn hardening: fuzzing took $((t3 - t2)) s; the whole stage $((t3 - t0)) s"
