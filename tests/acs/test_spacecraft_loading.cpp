@@ -288,3 +288,41 @@ TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
 }
 }  // namespace
 }  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+// Thrusters, tanks, mekf, thruster_allocation, switching_curve and a jet relay (issues 13, 14): the
+// right-hand side, the event functions and the ticks (valve scheduling, PWM, the filter's
+// propagation and update) do not allocate.
+TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
+  auto r = testing::load(testing::spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[100, 120, 140]", "[1 deg, 0, 0]", "[0.01, 0.02, 0.03]") +
+                "actuators:\n  - {type: propellant_tank, name: tank, propellant: 5 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 1 N, isp: 200 s, tank: tank, command: \"al.on_time[0]\", command_kind: on_time, min_on: 0.01 s, opening_delay: 0.02 s}\n"
+                "  - {type: thruster, name: b, position: [0, -1 m, 0], direction: [0, 0, -1], thrust: 1 N, isp: 200 s, tank: tank, command: \"al.on_time[1]\", command_kind: on_time, min_on: 0.01 s}\n"
+                "  - {type: thruster, name: c, position: [0, 0, 1 m], direction: [1, 0, 0], thrust: 1 N, isp: 200 s, tank: tank, command: sw.state, max_on: 0.5 s}\n"
+                "  - {type: thruster, name: d, position: [0, 0, 1 m], direction: [-1, 0, 0], thrust: 1 N, isp: 200 s, tank: tank, command: rl.state, fire_when: negative, closing_delay: 0.03 s}\n"
+                "sensors:\n  - {type: truth, name: truth}\n  - {type: rate_gyro, name: gyro, noise: 0.1 deg/h}\n"
+                "  - {type: star_tracker, name: st, noise: [5 arcsec, 5 arcsec, 50 arcsec], max_rate: 10 deg/s}\n"
+                "flight_software:\n  - {type: mekf, name: mk, gyro: gyro, star_tracker: st}\n"
+                "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, attitude: mk.q_BI, rate: mk.w_B}\n"
+                "  - {type: thruster_allocation, name: al, thrusters: [a, b], torque: pd.torque_B, force_free: false}\n"
+                "  - {type: switching_curve, name: sw, axis: y, torque: 1 N m, target: 1 deg, attitude: truth.q_BI, rate: truth.w_B}\n"
+                "  - {type: relay, name: rl, axis: y, k1: 1, k2: 1 s, sigma_on: 1e-3, sigma_off: 1e-3, min_on: 0.1 s, torque: 1 N m}\n");
+  sim::HybridSystem& sys = *r.system;
+  sim::Vector x = r.loaded.job->initial_state();
+  sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count()));
+  sys.on_sample(0, 0, 0.0, x);
+  sys.on_sample(0, 1, 0.1, x);  // the filter starts at its first measurement
+  g_allocations = 0;
+  g_armed = true;
+  for (int i = 2; i < 50; ++i) {
+    sys.derivatives(0.1 * i, x, xdot);
+    sys.event_functions(0.1 * i, x, g);
+    sys.on_sample(0, i, 0.1 * i, x);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_TRUE(r.system->mekf_started(0));
+}
+}  // namespace
+}  // namespace kosmodyn
