@@ -364,3 +364,12 @@ TEST(NodeText, AliasBombIsCheap) {
   }
   EXPECT_EQ(error_of([&] { parse(text); }), "(no error)");
 }
+
+// Issue 19: a subnormal double is refused in a unit-once list and in a matrix given with one unit,
+// as it is for a scalar (Registry.SubnormalNumbersAreRefusedAtEveryKey).
+TEST(Node, SubnormalNumbersAreRefusedInListsAndMatrices) {
+  const auto root = parse("a: {value: [1, 4.9e-324], unit: m}\nb: {value: [[1, 0, 0], [0, 1e-310, 0], [0, 0, 1]], unit: kg m^2}\n");
+  const std::string refused = "expected a number that is 0 or of magnitude at least 2.2e-308 (a subnormal double has lost precision)";
+  EXPECT_EQ(error_of([&] { root.child("a").as_quantity_list(dim::length); }), "t.yaml:1: a.value[1]: " + refused + ", got \"4.9e-324\"");
+  EXPECT_EQ(error_of([&] { root.mat3("b", dim::inertia); }), "t.yaml:2: b.value[1][1]: " + refused + ", got \"1e-310\"");
+}

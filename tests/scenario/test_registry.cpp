@@ -213,3 +213,16 @@ TEST(Registry, AModelConstructorRefusalNamesTheKeyItIsAbout) {
   // A plain word inside the sentence is not taken for a key ("the run ends ..." is not run:).
   EXPECT_EQ(msg("the name of the hub is wrong"), "m.yaml:1: (top level): expected a consistent k scenario, got the name of the hub is wrong");
 }
+
+// Issue 19: `t_final: 4.9e-324 s` loaded because it is > 0. A subnormal double is refused for
+// every key (scalars, unit-once lists and matrices), whatever the key's own range; 0 and the
+// smallest normal double still load.
+TEST(Registry, SubnormalNumbersAreRefusedAtEveryKey) {
+  const std::string refused = "expected a number that is 0 or of magnitude at least 2.2e-308 (a subnormal double has lost precision)";
+  EXPECT_EQ(load_error(replace(kGood, "t_final: 2 s", "t_final: 4.9e-324 s")), "s.yaml:6: run.t_final: " + refused + ", got \"4.9e-324 s\"");
+  EXPECT_EQ(load_error(replace(kGood, "t_final: 2 s", "t_final: {value: -1e-310, unit: s}")),
+            "s.yaml:6: run.t_final: " + refused + ", got \"-1e-310 s\"");
+  // 2.2250738585072014e-308 is the smallest normal double: it passes this rule, and t_final's own
+  // range then speaks (the step budget).
+  EXPECT_EQ(load_error(replace(kGood, "t_final: 2 s", "t_final: 2.2250738585072014e-308 s")).find("subnormal"), std::string::npos);
+}

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <system_error>
@@ -484,6 +485,12 @@ bool is_numeric_text(std::string_view s) {
   return !s.empty() && parse_leading_number(s, v) == s.size();
 }
 
+// A subnormal double (0 < |x| < 2.2e-308) holds fewer than 53 significant bits and is never a
+// physical value in a scenario (issue 19: `t_final: 4.9e-324 s` loaded as "> 0"); refusing it here
+// refuses it for every key, whatever the key's own range.
+bool is_subnormal(double x) { return x != 0.0 && std::isfinite(x) && std::fabs(x) < std::numeric_limits<double>::min(); }
+constexpr const char* kNotSubnormal = "a number that is 0 or of magnitude at least 2.2e-308 (a subnormal double has lost precision)";
+
 std::string quantity_expectation(const Dimension& d) {
   if (d == dim::none) return "a number";
   return dimension_phrase(d) + " (" + unit_examples(d) + ")";
@@ -530,6 +537,7 @@ double Node::as_quantity(const Dimension& d, const Range& range) const {
   }
   const double si = value * factor;
   if (!std::isfinite(si)) fail("a finite number", "\"" + written + "\"");
+  if (is_subnormal(si) || is_subnormal(value)) fail(kNotSubnormal, "\"" + written + "\"");
   if (!range.contains(si)) {
     const std::string what = d == dim::none ? "a number" : dimension_phrase(d);
     std::string got = "\"" + written + "\"";
@@ -594,6 +602,7 @@ std::vector<double> Node::as_quantity_list(const Dimension& d, const Range& each
       parse_leading_number(trim(e.node_.Scalar()), x);
       const double si = x * unit->factor;
       if (!std::isfinite(si)) e.fail("a finite number");
+      if (is_subnormal(si) || is_subnormal(x)) e.fail(kNotSubnormal);
       if (!each.contains(si)) e.fail(quantity_expectation(d) + " " + each.text(si_unit(d)));
       out.push_back(si);
     }
@@ -646,6 +655,7 @@ Eigen::Matrix3d Node::as_mat3(const Dimension& d) const {
         parse_leading_number(trim(c.node_.Scalar()), x);
         m(i, j) = x * unit->factor;
         if (!std::isfinite(m(i, j))) c.fail("a finite number");
+        if (is_subnormal(m(i, j)) || is_subnormal(x)) c.fail(kNotSubnormal);
       } else {
         m(i, j) = c.as_quantity(d);
       }
