@@ -23,10 +23,11 @@ fi
 build="${KOSMODYN_ASAN_BUILD:-build-asan}"
 jobs="${KOSMODYN_JOBS:-$(nproc)}"
 fuzz_seconds="${KOSMODYN_FUZZ_SECONDS:-90}"
-# The loader's and the models' tests. Not the executables with a no-allocation test
-# (tests/common/allocation_counter.hpp replaces malloc, which ASan must own: test_sensors,
-# test_rigid, test_orbit, test_tether, ...).
-tests=(test_scenario test_models)
+# The loader's, the models' and the sensors' tests, and the rigid-body tests with their
+# no-allocation checks (tests/common/allocation_counter.hpp counts through ASan's allocator hooks
+# in this build, since ASan owns malloc). The other executables are left to the normal build to
+# keep this stage inside CI's time.
+tests=(test_scenario test_models test_sensors test_rigid)
 t0=$(date +%s)
 
 # Clang with libFuzzer? Link a trivial fuzz target to find out.

@@ -446,6 +446,45 @@ TEST(JetRelay, TwoSidedCycleMatchesTheFinitePulsePhasePlanePrediction) {
               f.impulsive_period_s, m.mean_fuel_rate_kg_s);
 }
 
+TEST(JetRelay, ExampleThreeOneBySimulation) {
+  // The book's Example 3.1 (§3.3, digest book_ch3_4 V1): J = 1e5 kg m^2, I = 100 s, L = 1 m,
+  // dphi' = 1e-4 rad/s, phi0 = 1e-3 rad, started on the symmetric (maximum-fuel-rate) cycle.
+  // Independent expectation, derived by hand: the pulse (P = 100 N, dt = 0.1 s) starts where
+  // sigma = phi + tau phi' reaches phi0 at the coast rate a = dphi'/2, i.e. at phi_s = phi0 - tau a;
+  // the rate falls linearly from a to -a, so the pulse ends at phi_s, and the coast to -phi_s takes
+  // 2 phi_s / a. Hence T = 2 (dt + 2 phi_s / a) = 80.16 s, two pulses of P dt / (g I) per period.
+  // Tolerance 1e-7 of the period: the relay reads 2 q_x for phi (an O(phi^3) difference) and the
+  // switchings are located to 1e-10 s.
+  scenario::LoadedScenario s =
+      scenario::load_scenario_text(scenario_text("jet_example_3_1.yaml"), "jet_example_3_1.yaml", scenario::builtin_registry());
+  const scenario::JetLoopCheck c = scenario::check_jet_loop(s, "", true);
+  ASSERT_TRUE(c.measured.has_value());
+  const scenario::MeasuredJetCycle& m = *c.measured;
+  const double J = 1e5, I = 100.0, g = 9.8, L = 1.0, P = 100.0, dt = 0.1, phi0 = 1e-3, tau = 0.01;
+  const double dphi = P * L * dt / J;  // 1e-4 rad/s, the example's pulse
+  ASSERT_NEAR(dphi, 1e-4, 1e-18);
+  const double a = dphi / 2, phi_s = phi0 - tau * a;
+  const double period = 2 * (dt + 2 * phi_s / a);
+  const double fuel_rate = 2 * P * dt / (g * I) / period;
+  EXPECT_NEAR(period, 80.16, 1e-12);
+  EXPECT_NEAR(m.period_s, period, 1e-7 * period);
+  EXPECT_NEAR(m.rate_left_rad_s, a, 1e-7 * a);
+  EXPECT_NEAR(m.rate_right_rad_s, a, 1e-7 * a);
+  EXPECT_NEAR(m.mean_fuel_rate_kg_s, fuel_rate, 1e-7 * fuel_rate);
+  // The book's numbers: U_m = J / (g I L) = 102.04 kg s, printed "= 100"; m_max = U_m dphi'^2 / (4 phi0)
+  // is 0.918 kg/h and 22.04 kg/day exactly, printed 0.9 and 21.6 with the rounded U_m. The finite
+  // pulse lengthens the period by 2 dt - 4 tau (from 80 s), so the measured rate is 80 / 80.16 of
+  // the exact impulsive one, and 1.8 % above the book's rounded figures.
+  const double U_m = J / (g * I * L);
+  const double impulsive = U_m * dphi * dphi / (4 * phi0);
+  EXPECT_NEAR(impulsive * 3600, 0.918367, 1e-6);
+  EXPECT_NEAR(m.mean_fuel_rate_kg_s / impulsive, 80.0 / 80.16, 1e-7);
+  EXPECT_NEAR(m.mean_fuel_rate_kg_s * 3600, 0.9, 0.021 * 0.9);      // the book's "0.9 kg per hour"
+  EXPECT_NEAR(m.mean_fuel_rate_kg_s * 86400, 21.6, 0.021 * 21.6);   // the book's "21.6 kg per day"
+  std::printf("[measured] Example 3.1: period %.9f s, fuel %.6f kg/h, %.4f kg/day\n", m.period_s, m.mean_fuel_rate_kg_s * 3600,
+              m.mean_fuel_rate_kg_s * 86400);
+}
+
 TEST(JetRelay, ThePhasePlaneCheckNamesWhatAScenarioLacks) {
   auto refused = [](const std::string& text, const std::string& what) {
     scenario::LoadedScenario s = scenario::load_scenario_text(text, "t.yaml", scenario::builtin_registry());
