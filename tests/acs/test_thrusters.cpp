@@ -368,6 +368,76 @@ std::vector<double> openings(const sim::RunResult& r, const std::string& relay, 
   return out;
 }
 
+TEST(ThrusterLoading, TheFig31SetIsTheListedTwelveThrusterLayout) {
+  // A thruster_set with layout fig3_1 (book §3.1, Fig. 3.1) expands into the 12 thrusters that
+  // scenarios/acs/jet_three_axis_hold.yaml lists by hand (the same sites, directions and order):
+  // the run must be the same run, state for state and bit for bit, over 3000 s of relay control.
+  const std::string listed = scenario_text("jet_three_axis_hold.yaml");
+  const std::size_t from = listed.find("  # A1: +x couple"), to = listed.find("flight_software:");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  const std::string set = listed.substr(0, from) +
+                          "  - {type: thruster_set, name: rcs, layout: fig3_1, thrust: 0.5 N, arms: [2 m, 1.6 m, 1.2 m], isp: 220 s, tank: tank,\n"
+                          "     command_x: rx.state, command_y: ry.state, command_z: rz.state}\n" +
+                          listed.substr(to);
+  auto a = load(listed);
+  auto b = load(set);
+  const auto& ta = a.system->model().thrusters;
+  const auto& tb = b.system->model().thrusters;
+  ASSERT_EQ(ta.size(), 12u);
+  ASSERT_EQ(tb.size(), 12u);
+  for (std::size_t k = 0; k < 12; ++k) {
+    EXPECT_EQ(tb[k].params.name, "rcs_" + ta[k].params.name);
+    EXPECT_EQ(tb[k].params.position_B, ta[k].params.position_B) << ta[k].params.name;
+    EXPECT_EQ(tb[k].params.direction_B, ta[k].params.direction_B) << ta[k].params.name;
+    EXPECT_EQ(tb[k].fire_when, ta[k].fire_when) << ta[k].params.name;
+  }
+  // the couples of Fig. 3.1: A1 +P L1 about x, B1 +P L2 about y, C1 +P L3 about z (0.5 N x 2, 1.6, 1.2 m)
+  const double expected[3] = {1.0, 0.8, 0.6};
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto& p = tb[static_cast<std::size_t>(4 * axis)].params;
+    const auto& q = tb[static_cast<std::size_t>(4 * axis + 1)].params;
+    const Eigen::Vector3d couple = p.position_B.cross(p.thrust_N * p.direction_B) + q.position_B.cross(q.thrust_N * q.direction_B);
+    EXPECT_NEAR(couple[axis], expected[axis], 1e-15);
+    EXPECT_NEAR(couple.norm(), expected[axis], 1e-15);
+    EXPECT_EQ((p.thrust_N * p.direction_B + q.thrust_N * q.direction_B).norm(), 0.0);
+  }
+  RowKeeper ka(*a.system), kb(*b.system);
+  run(a, {&ka});
+  run(b, {&kb});
+  ASSERT_EQ(ka.x().size(), kb.x().size());
+  for (std::size_t i = 0; i < ka.x().size(); ++i) ASSERT_EQ(ka.x()[i], kb.x()[i]) << "row " << i;
+  EXPECT_GT(ka.x().size(), 3000u);
+}
+
+TEST(ThrusterLoading, BadThrusterSetKeysAreNamed) {
+  const std::string h = head(1, 0.5, "[200, 300, 250]", 400);
+  auto message = [&](const std::string& body) -> std::string {
+    try {
+      load(h + body);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  const std::string tank = "actuators:\n  - {type: propellant_tank, name: tank, propellant: 1 kg}\n";
+  EXPECT_EQ(message(tank + "  - {type: thruster_set, name: rcs, thrust: 1 N, arms: [1 m, 0, 1 m], isp: 200 s, tank: tank}\n"),
+            "test.yaml:13: actuators[1].arms: expected three separations L1, L2, L3 > 0, got 0 m at [1]");
+  EXPECT_NE(message(tank + "  - {type: thruster_set, name: rcs, thrust: 1 N, arms: [1 m, 1 m, 1 m], isp: 200 s, tank: tnak}\n").find("did you mean 'tank'"),
+            std::string::npos);
+  EXPECT_NE(message(tank + "  - {type: thruster_set, name: rcs, layout: fig3_2, thrust: 1 N, arms: [1 m, 1 m, 1 m], isp: 200 s, tank: tank}\n")
+                .find("actuators[1].layout"),
+            std::string::npos);
+  EXPECT_NE(message(tank + "  - {type: thruster_set, name: rcs, thrust: 1 N, arms: [1 m, 1 m, 1 m], isp: 200 s, tank: tank, command_y: p.value}\n"
+                           "flight_software:\n  - {type: command_profile, name: p, unit: s, initial: 1}\n")
+                .find("a signal in 1 for `command_y`"),
+            std::string::npos);
+  EXPECT_NE(message(tank + "  - {type: thruster_set, name: rcs, thrust: 1 N, arms: [1 m, 1 m, 1 m], isp: 200 s, tank: tank}\n"
+                           "  - {type: thruster, name: rcs_B2a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, tank: tank}\n")
+                .find("a name used once"),
+            std::string::npos);
+}
+
 TEST(JetRelay, OneSidedCycleUnderAConstantDisturbanceHasTheBooksPeriodAndFuelV3) {
   // scenarios/acs/jet_one_sided_cycle.yaml: M_B = 0.01 N m, four times the onset threshold
   // J dphi'^2 / (4 phi0) = 2.5e-3 N m (digest §1.5). Only the thruster against the disturbance

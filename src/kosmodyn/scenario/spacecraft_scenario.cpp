@@ -16,6 +16,7 @@
 #include "kosmodyn/control/linear_loop.hpp"
 #include "kosmodyn/control/momentum_envelope.hpp"
 #include "kosmodyn/control/slew_design.hpp"
+#include "kosmodyn/models/actuators/thruster_layouts.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/scenario/jet_loop_check.hpp"
 #include "kosmodyn/scenario/orbit_scenario.hpp"
@@ -299,6 +300,82 @@ const FieldTable<ThrusterSpec>& thruster_table() {
           section(&ThrusterSpec::failure, "failure", thruster_failure_table(), "Failure injection"),
       }};
   return t;
+}
+
+/// A preset thruster layout expanded into individual thrusters (issue 14: the book's Fig. 3.1 as a
+/// scenario key). The members are ordinary thrusters named <set>_<member> (A1a, A1b, ... C2b), so
+/// every signal, event and report plot of a thruster applies to them.
+struct ThrusterSetSpec {
+  std::string name, layout = "fig3_1", tank, propellant;
+  Eigen::Vector3d arms{0, 0, 0}, centre{0, 0, 0};
+  double thrust = 0, isp_g = act::kStandardGravity_m_s2, opening_delay = 0, closing_delay = 0, min_on = 0, max_on = 0;
+  std::optional<double> isp, exhaust_velocity;
+  InputSpec command_x, command_y, command_z;
+};
+const FieldTable<ThrusterSetSpec>& thruster_set_table() {
+  static const FieldTable<ThrusterSetSpec> t{
+      "thruster_set",
+      "A preset thruster layout expanded into thrusters named <name>_<member>. layout fig3_1: the book's Fig. 3.1 (§3.1, "
+      "digest book_ch3_4 §1.1), 12 thrusters of thrust P in 6 pure-couple pairs, A1 (+x, +P L1), A2 (-x), B1 (+y, +P L2), "
+      "B2 (-y), C1 (+z, +P L3), C2 (-z), members A1a A1b A2a A2b B1a B1b B2a B2b C1a C1b C2a C2b at the sites of "
+      "docs/thrusters.md. Axis i's positive pair fires while command_<i> > 0.5, its negative pair while command_<i> < -0.5 "
+      "(a relay's state). For per-thruster errors, failures or on-time (PWM) commands, list the thrusters one by one.",
+      {
+          text(&ThrusterSetSpec::name, "name", required, "Set name; the members are <name>_A1a ... <name>_C2b"),
+          choice(&ThrusterSetSpec::layout, "layout", {"fig3_1"}, "fig3_1", "The layout preset"),
+          quantity(&ThrusterSetSpec::thrust, "thrust", dim::force, required, Range::positive(), "Thrust P of every member"),
+          vec3(&ThrusterSetSpec::arms, "arms", dim::length, required, "L1, L2, L3: the separation of each pair's lines of action (couples P L_i)"),
+          vec3(&ThrusterSetSpec::centre, "centre", dim::length, Eigen::Vector3d::Zero(),
+               "The point the pairs are symmetric about, from the centre of mass (zero: pure couples about the centre of mass)"),
+          optional_quantity(&ThrusterSetSpec::isp, "isp", dim::time, Range::positive(), "Specific impulse q = w/g (book [E10.2]); or exhaust_velocity"),
+          optional_quantity(&ThrusterSetSpec::exhaust_velocity, "exhaust_velocity", dim::velocity, Range::positive(),
+                            "Specific impulse as P dt / dm = w (book [E10.3]); or isp"),
+          text(&ThrusterSetSpec::propellant, "propellant", "", "A propellant class of book §1.10 (as for a thruster)"),
+          quantity(&ThrusterSetSpec::isp_g, "isp_gravity", dim::acceleration, act::kStandardGravity_m_s2, Range::positive(),
+                   "The g that isp is defined with (the book's examples use 9.8 m/s^2)"),
+          text(&ThrusterSetSpec::tank, "tank", required, "Name of the propellant_tank every member draws from"),
+          input(&ThrusterSetSpec::command_x, "command_x", "a signal in 1 (a relay's state)", "Fires A1 (> 0.5) or A2 (< -0.5)"),
+          input(&ThrusterSetSpec::command_y, "command_y", "a signal in 1 (a relay's state)", "Fires B1 (> 0.5) or B2 (< -0.5)"),
+          input(&ThrusterSetSpec::command_z, "command_z", "a signal in 1 (a relay's state)", "Fires C1 (> 0.5) or C2 (< -0.5)"),
+          quantity(&ThrusterSetSpec::opening_delay, "opening_delay", dim::time, 0.0, Range::non_negative(), "tau0 of every member"),
+          quantity(&ThrusterSetSpec::closing_delay, "closing_delay", dim::time, 0.0, Range::non_negative(), "tau1 of every member"),
+          quantity(&ThrusterSetSpec::min_on, "min_on", dim::time, 0.0, Range::non_negative(), "Minimum command length of every member"),
+          quantity(&ThrusterSetSpec::max_on, "max_on", dim::time, 0.0, Range::non_negative(), "Longest continuous firing (0: no limit)"),
+      }};
+  return t;
+}
+
+/// The members of a set as thruster specs (the same path into the assembly as a listed thruster),
+/// each with the key of the command it reads.
+std::vector<std::pair<ThrusterSpec, std::string>> thruster_set_members(const ThrusterSetSpec& set, const Node& where) {
+  for (int i = 0; i < 3; ++i)
+    if (!(set.arms[i] > 0)) where.child("arms").fail("three separations L1, L2, L3 > 0", format_number(set.arms[i]) + " m at [" + std::to_string(i) + "]");
+  const act::Fig31Layout layout = act::fig31_layout(set.thrust, set.arms[0], set.arms[1], set.arms[2], set.centre);
+  std::vector<std::pair<ThrusterSpec, std::string>> out;
+  for (const act::CouplePair& pair : layout.pairs) {
+    for (const int k : {pair.first, pair.second}) {
+      const act::ThrusterGeometry& g = layout.thrusters[static_cast<std::size_t>(k)];
+      ThrusterSpec t;
+      t.name = set.name + "_" + g.name;
+      t.position = g.position_B;
+      t.direction = g.direction_B;
+      t.thrust = g.thrust_N;
+      t.isp = set.isp;
+      t.exhaust_velocity = set.exhaust_velocity;
+      t.propellant = set.propellant;
+      t.isp_g = set.isp_g;
+      t.tank = set.tank;
+      t.opening_delay = set.opening_delay;
+      t.closing_delay = set.closing_delay;
+      t.min_on = set.min_on;
+      t.max_on = set.max_on;
+      t.fire_when = pair.sign > 0 ? "positive" : "negative";
+      const InputSpec& c = pair.axis == 0 ? set.command_x : pair.axis == 1 ? set.command_y : set.command_z;
+      t.command = c;
+      out.push_back({t, std::string("command_") + "xyz"[pair.axis]});
+    }
+  }
+  return out;
 }
 
 struct TankSpec {
@@ -1246,7 +1323,7 @@ class TypedListDoc final : public TableDoc {
 
 const TypedListDoc& actuators_doc() {
   static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.",
-                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &tank_table(), &magnetorquer_table(), &cmg_table()}};
+                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &thruster_set_table(), &tank_table(), &magnetorquer_table(), &cmg_table()}};
   return d;
 }
 const TypedListDoc& sensors_doc() {
@@ -1663,7 +1740,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   Assembler as(m);
-  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "propellant_tank", "magnetorquer", "cmg"});
+  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "thruster_set", "propellant_tank", "magnetorquer", "cmg"});
   std::vector<Element> actuators;  // the wheels, in order
   std::vector<Element> thruster_elements;
   std::vector<Element> magnetorquer_elements;
@@ -1682,7 +1759,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       actuators.push_back(e);
       continue;
     }
-    if (e.type == "thruster") {
+    if (e.type == "thruster" || e.type == "thruster_set") {
       thruster_elements.push_back(e);
       continue;
     }
@@ -1761,9 +1838,26 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
   const std::size_t n_wheels = m.wheels.size();
 
+  // thrusters, listed one by one or expanded from a thruster_set; thruster_nodes[k] is where member
+  // k was written and thruster_command_keys[k] the key its command came from (messages)
   std::vector<ThrusterSpec> thruster_specs;
+  std::vector<Node> thruster_nodes;
+  std::vector<std::string> thruster_command_keys;
+  std::vector<std::pair<ThrusterSpec, Element>> thruster_members;
   for (const Element& e : thruster_elements) {
-    const ThrusterSpec s = thruster_table().read(e.node);
+    if (e.type == "thruster") {
+      thruster_members.push_back({thruster_table().read(e.node), e});
+      thruster_command_keys.push_back("command");
+      continue;
+    }
+    const ThrusterSetSpec set = thruster_set_table().read(e.node);
+    as.declare_name(set.name, e.node);
+    for (auto& [spec, key] : thruster_set_members(set, e.node)) {
+      thruster_members.push_back({spec, e});
+      thruster_command_keys.push_back(key);
+    }
+  }
+  for (const auto& [s, e] : thruster_members) {
     as.declare_name(s.name, e.node);
     sc::ThrusterComponent th;
     auto& p = th.params;
@@ -1816,6 +1910,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     }
     m.thrusters.push_back(th);
     thruster_specs.push_back(s);
+    thruster_nodes.push_back(e.node);
   }
 
   // magnetorquers (issue 16): coils from the list (or three on the body axes), limits from the coil,
@@ -2458,7 +2553,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
   for (std::size_t k = 0; k < m.thrusters.size(); ++k) {
     const bool on_time = m.thrusters[k].command_kind == sc::ThrusterCommandKind::OnTime;
-    m.thrusters[k].command = as.resolve(thruster_specs[k].command, thruster_elements[k].node, "command", on_time ? "s" : "1", "", 1, INT_MAX, false);
+    m.thrusters[k].command = as.resolve(thruster_specs[k].command, thruster_nodes[k], thruster_command_keys[k], on_time ? "s" : "1", "", 1, INT_MAX, false);
   }
   for (std::size_t k = 0; k < m.magnetorquers.size(); ++k) {
     sc::MagnetorquerComponent& q = m.magnetorquers[k];
