@@ -300,14 +300,19 @@ TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
                 "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 1 N, isp: 200 s, tank: tank, command: \"al.on_time[0]\", command_kind: on_time, min_on: 0.01 s, opening_delay: 0.02 s}\n"
                 "  - {type: thruster, name: b, position: [0, -1 m, 0], direction: [0, 0, -1], thrust: 1 N, isp: 200 s, tank: tank, command: \"al.on_time[1]\", command_kind: on_time, min_on: 0.01 s}\n"
                 "  - {type: thruster, name: c, position: [0, 0, 1 m], direction: [1, 0, 0], thrust: 1 N, isp: 200 s, tank: tank, command: sw.state, max_on: 0.5 s}\n"
-                "  - {type: thruster, name: d, position: [0, 0, 1 m], direction: [-1, 0, 0], thrust: 1 N, isp: 200 s, tank: tank, command: rl.state, fire_when: negative, closing_delay: 0.03 s}\n"
+                "  - {type: thruster, name: d, position: [0, 0, 1 m], direction: [-1, 0, 0], thrust: 1 N, isp: 200 s, tank: tank, command: rl.state, fire_when: negative, closing_delay: 0.03 s,"
+                " ramp: {rise: 0.01 s, fall: 0.02 s, tail_fraction: 0.2, tail_time_constant: 0.01 s}}\n"
+                // opens at the first tick and stays in its (unhandled) rise: jets_at runs in every evaluation
+                "  - {type: thruster, name: e, position: [1 m, 0, 0], direction: [0, 1, 0], thrust: 0.1 N, isp: 200 s, tank: tank, command: on.value,"
+                " ramp: {rise: 100 s}}\n"
                 "sensors:\n  - {type: truth, name: truth}\n  - {type: rate_gyro, name: gyro, noise: 0.1 deg/h}\n"
                 "  - {type: star_tracker, name: st, noise: [5 arcsec, 5 arcsec, 50 arcsec], max_rate: 10 deg/s}\n"
                 "flight_software:\n  - {type: mekf, name: mk, gyro: gyro, star_tracker: st}\n"
                 "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, attitude: mk.q_BI, rate: mk.w_B}\n"
                 "  - {type: thruster_allocation, name: al, thrusters: [a, b], torque: pd.torque_B, force_free: false}\n"
                 "  - {type: switching_curve, name: sw, axis: y, torque: 1 N m, target: 1 deg, attitude: truth.q_BI, rate: truth.w_B}\n"
-                "  - {type: relay, name: rl, axis: y, k1: 1, k2: 1 s, sigma_on: 1e-3, sigma_off: 1e-3, min_on: 0.1 s, torque: 1 N m}\n");
+                "  - {type: relay, name: rl, axis: y, k1: 1, k2: 1 s, sigma_on: 1e-3, sigma_off: 1e-3, min_on: 0.1 s, torque: 1 N m}\n"
+                "  - {type: command_profile, name: on, unit: \"1\", initial: 1}\n");
   sim::HybridSystem& sys = *r.system;
   sim::Vector x = r.loaded.job->initial_state();
   sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count()));
@@ -323,6 +328,7 @@ TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
   g_armed = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_TRUE(r.system->mekf_started(0));
+  EXPECT_TRUE(r.system->thruster_open(4));  // e ramps: the ramp path was the one evaluated
 }
 }  // namespace
 }  // namespace kosmodyn

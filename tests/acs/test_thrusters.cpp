@@ -227,6 +227,61 @@ TEST(Thrusters, DelaysAndMinimumAndMaximumOnTimeAreLocated) {
   EXPECT_TRUE(r.system->thruster_open(0));
 }
 
+TEST(Thrusters, TheValveRampsOfFig143GiveTheClosedFormImpulse) {
+  // Book Fig. 1.43, solid line (digest book_ch1 [E10.4], A3): a pure couple (2 x 2 N at +-0.75 m,
+  // 3 N m at full thrust) with tau0 = 0.05 s, tau1 = 0.03 s, a rise of 0.1 s, a fall of 0.2 s (P -> 0)
+  // down to a quarter of P, then a tail-off of time constant 0.05 s. The command is on from 0 s to
+  // 3 s. By hand: the valve opens at 0.05 s, the rise ends at 0.15 s, the valve closes at 3.03 s,
+  // the fall to 0.25 ends 0.75 x 0.2 s later (3.18 s), the tail-off at 3.18 + 0.05 ln(0.25 / 1e-6) s.
+  // The thrust integral F = 0.1/2 + (3.03 - 0.15) + (1 + 0.25)/2 x 0.15 + 0.05 (0.25 - 1e-6) s; the
+  // body (at rest, principal axes) ends with H = 3 N m x F about inertial x, each tank loses
+  // 2 x P / (g q) x F. Tolerances: 1e-10 relative (the for the impulse), events 1e-9 s.
+  auto r = load(head(5, 0.01, "[200, 300, 250]", 400) +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: tank, propellant: 5 kg}\n"
+                "  - {type: thruster, name: a, position: [0, 0.75 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value, opening_delay: 0.05 s, closing_delay: 0.03 s,"
+                " ramp: {rise: 0.1 s, fall: 0.2 s, tail_fraction: 0.25, tail_time_constant: 0.05 s}}\n"
+                "  - {type: thruster, name: b, position: [0, -0.75 m, 0], direction: [0, 0, -1], thrust: 2 N, isp: 220 s, tank: tank,"
+                " command: fire.value, opening_delay: 0.05 s, closing_delay: 0.03 s,"
+                " ramp: {rise: 0.1 s, fall: 0.2 s, tail_fraction: 0.25, tail_time_constant: 0.05 s}}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: fire, unit: \"1\", initial: 1, final: 0, step_time: 3 s}\n");
+  RowKeeper rows(*r.system);
+  const sim::RunResult res = run(r, {&rows});
+  const double tail_end = 3.18 + 0.05 * std::log(0.25 / 1e-6);
+  const std::vector<double> ramp = event_times(res, "a.ramp"), valve = event_times(res, "a.valve");
+  ASSERT_EQ(valve.size(), 2u);
+  EXPECT_NEAR(valve[0], 0.05, 1e-9);
+  EXPECT_NEAR(valve[1], 3.03, 1e-9);
+  ASSERT_EQ(ramp.size(), 3u);
+  EXPECT_NEAR(ramp[0], 0.15, 1e-9);
+  EXPECT_NEAR(ramp[1], 3.18, 1e-9);
+  EXPECT_NEAR(ramp[2], tail_end, 1e-9);
+  const double F = 0.05 + (3.03 - 0.15) + 0.625 * 0.15 + 0.05 * (0.25 - 1e-6);
+  const Eigen::Vector3d H = r.system->attitude_momentum_I(res.x_end);
+  EXPECT_LT((H - Eigen::Vector3d(3.0 * F, 0, 0)).norm() / (3.0 * F), 1e-10);
+  const auto rec = r.system->thruster_record(0, res.t_end_s);
+  EXPECT_NEAR(rec.full_thrust_time_s, F, 1e-12);
+  EXPECT_NEAR(rec.on_time_s, 3.03 - 0.05, 1e-9);  // the valve's time open, not the thrust's
+  const double used = 5.0 - r.system->tank_propellant_kg(res.x_end, 0);
+  EXPECT_NEAR(used, 2 * 2.0 / (act::kStandardGravity_m_s2 * 220.0) * F, 1e-10 * used);
+  // the thrust signal: half of P halfway up the rise, P on the plateau, 0.25 P + the fall's half at
+  // 3.105 s, the tail-off's exponential, zero after it
+  const std::vector<double> thrust = rows.series("a.thrust");
+  auto at = [&](double t) {
+    for (std::size_t i = 0; i < rows.t().size(); ++i)
+      if (std::abs(rows.t()[i] - t) < 1e-9) return thrust[i];
+    ADD_FAILURE() << "no row at " << t;
+    return 0.0;
+  };
+  EXPECT_NEAR(at(0.1), 1.0, 1e-9);
+  EXPECT_NEAR(at(2.0), 2.0, 1e-12);
+  EXPECT_NEAR(at(3.13), 2.0 * (1.0 - 0.1 / 0.2), 1e-9);
+  EXPECT_NEAR(at(3.23), 2.0 * 0.25 * std::exp(-0.05 / 0.05), 1e-9);
+  EXPECT_EQ(at(4.0), 0.0);
+}
+
 TEST(Thrusters, AnEmptyTankStopsItsThrustersAtTheLocatedTime) {
   // 0.02 kg at P / (g q) = 10 / (9.80665 * 50) kg/s lasts 0.98067 s; the thruster then stops for
   // good (its command stays on), the propellant is exactly zero and the rate stays where it was.
@@ -339,6 +394,8 @@ TEST(ThrusterLoading, BadThrusterKeysAreNamed) {
                     "flight_software:\n  - {type: command_profile, name: p, unit: \"1\", initial: 1}\n",
              "a signal in s");
   fails_with("actuators:\n  - {type: propellant_tank, name: tank, propellant: 500 kg}\n", "less than the spacecraft's mass");
+  fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, tank: tank, ramp: {fall: 1 s, tail_fraction: 0.3}}\n",
+             "actuators[1].ramp: expected a consistent ramp, got thruster 'a': ramp: a tail_fraction > 0 needs a tail_time_constant > 0 s");
   fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, propellant: cold_gas, tank: tank}\n",
              "propellant");
   // a propellant class of book §1.10 gives the midpoint of the book's range (hydrazine 180-230 s)

@@ -253,6 +253,37 @@ const FieldTable<ThrusterFailureSpec>& thruster_failure_table() {
   return t;
 }
 
+struct ThrusterRampSpec {
+  double rise = 0, fall = 0, tail_fraction = 0, tail_time_constant = 0;
+};
+const FieldTable<ThrusterRampSpec>& thruster_ramp_table() {
+  static const FieldTable<ThrusterRampSpec> t{
+      "thruster_ramp",
+      "The valve's thrust transients, book Fig. 1.43 (solid line, feature A3): after the opening delay the thrust rises "
+      "linearly to P in `rise`; after the closing delay it falls linearly (P to 0 in `fall`) down to tail_fraction P, then "
+      "decays as tail_fraction P exp(-t / tail_time_constant) (the gas trapped behind the valve) until below 1e-6 P. "
+      "Each phase end is a located event `<thruster>.ramp`; a valve that reverses mid-ramp starts from the level reached. "
+      "Mass flow follows the thrust. Omitted: the dashed line (thrust jumps).",
+      {
+          quantity(&ThrusterRampSpec::rise, "rise", dim::time, 0.0, Range::closed(0.0, 1e3), "0 -> P (t1 -> t2 of Fig. 1.43)"),
+          quantity(&ThrusterRampSpec::fall, "fall", dim::time, 0.0, Range::closed(0.0, 1e3), "P -> 0 would take this long (t4 -> t5)"),
+          quantity(&ThrusterRampSpec::tail_fraction, "tail_fraction", dim::none, 0.0, Range::closed(0.0, 0.99),
+                   "Level (of P) where the exponential tail-off takes over (0: none)"),
+          quantity(&ThrusterRampSpec::tail_time_constant, "tail_time_constant", dim::time, 0.0, Range::closed(0.0, 1e3),
+                   "Time constant of the tail-off after t5"),
+      }};
+  return t;
+}
+models::actuators::ThrusterRamp thruster_ramp_of(const ThrusterRampSpec& s, const std::string& thruster, const Node& element) {
+  const models::actuators::ThrusterRamp r{s.rise, s.fall, s.tail_fraction, s.tail_time_constant};
+  try {
+    models::actuators::validate(r, thruster);
+  } catch (const std::invalid_argument& err) {
+    element.child("ramp").fail("a consistent ramp", err.what());
+  }
+  return r;
+}
+
 struct ThrusterSpec {
   std::string name, tank, command_kind = "level", fire_when = "positive", propellant;
   Eigen::Vector3d position{0, 0, 0}, direction{1, 0, 0}, misalignment{0, 0, 0};
@@ -260,6 +291,7 @@ struct ThrusterSpec {
   std::optional<double> isp, exhaust_velocity;
   InputSpec command;
   ThrusterFailureSpec failure;
+  ThrusterRampSpec ramp;
 };
 const FieldTable<ThrusterSpec>& thruster_table() {
   static const FieldTable<ThrusterSpec> t{
@@ -298,6 +330,7 @@ const FieldTable<ThrusterSpec>& thruster_table() {
           vec3(&ThrusterSpec::misalignment, "misalignment", dim::angle, Eigen::Vector3d::Zero(),
                "Direction error as a small rotation vector in body axes (dispersible)"),
           section(&ThrusterSpec::failure, "failure", thruster_failure_table(), "Failure injection"),
+          section(&ThrusterSpec::ramp, "ramp", thruster_ramp_table(), "Thrust transients of the valve (Fig. 1.43); omitted: none"),
       }};
   return t;
 }
@@ -311,6 +344,7 @@ struct ThrusterSetSpec {
   double thrust = 0, isp_g = act::kStandardGravity_m_s2, opening_delay = 0, closing_delay = 0, min_on = 0, max_on = 0;
   std::optional<double> isp, exhaust_velocity;
   InputSpec command_x, command_y, command_z;
+  ThrusterRampSpec ramp;
 };
 const FieldTable<ThrusterSetSpec>& thruster_set_table() {
   static const FieldTable<ThrusterSetSpec> t{
@@ -341,6 +375,7 @@ const FieldTable<ThrusterSetSpec>& thruster_set_table() {
           quantity(&ThrusterSetSpec::closing_delay, "closing_delay", dim::time, 0.0, Range::non_negative(), "tau1 of every member"),
           quantity(&ThrusterSetSpec::min_on, "min_on", dim::time, 0.0, Range::non_negative(), "Minimum command length of every member"),
           quantity(&ThrusterSetSpec::max_on, "max_on", dim::time, 0.0, Range::non_negative(), "Longest continuous firing (0: no limit)"),
+          section(&ThrusterSetSpec::ramp, "ramp", thruster_ramp_table(), "Thrust transients of every member's valve (Fig. 1.43)"),
       }};
   return t;
 }
@@ -369,6 +404,7 @@ std::vector<std::pair<ThrusterSpec, std::string>> thruster_set_members(const Thr
       t.closing_delay = set.closing_delay;
       t.min_on = set.min_on;
       t.max_on = set.max_on;
+      t.ramp = set.ramp;
       t.fire_when = pair.sign > 0 ? "positive" : "negative";
       const InputSpec& c = pair.axis == 0 ? set.command_x : pair.axis == 1 ? set.command_y : set.command_z;
       t.command = c;
@@ -1903,6 +1939,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
                       : s.failure.mode == "stuck_on" ? sc::ThrusterFailureMode::StuckOn
                                                      : sc::ThrusterFailureMode::None;
     th.failure.time_s = s.failure.time;
+    th.ramp = thruster_ramp_of(s.ramp, s.name, e.node);
     try {
       act::validate(p);
     } catch (const std::invalid_argument& err) {
@@ -2700,8 +2737,8 @@ class SpacecraftMonitor final : public sim::Observer {
         const auto& p = m.thrusters[k].params;
         const auto rec = sys_.thruster_record(k, r.t_end_s);
         nlohmann::json j{{"name", p.name}, {"thrust_N", p.thrust_N}, {"isp_s", p.isp_s}, {"pulses", rec.pulses},
-                         {"on_time_s", rec.on_time_s}, {"impulse_N_s", p.thrust_N * rec.on_time_s},
-                         {"propellant_kg", rec.on_time_s * act::mass_flow_kg_s(p)}, {"tank", m.tanks[m.thrusters[k].tank].name}};
+                         {"on_time_s", rec.on_time_s}, {"impulse_N_s", p.thrust_N * rec.full_thrust_time_s},
+                         {"propellant_kg", rec.full_thrust_time_s * act::mass_flow_kg_s(p)}, {"tank", m.tanks[m.thrusters[k].tank].name}};
         if (rec.failed_at_s >= 0.0) j["failed_at_s"] = rec.failed_at_s;
         thr.push_back(j);
       }

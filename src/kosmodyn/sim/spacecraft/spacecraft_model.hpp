@@ -26,6 +26,7 @@
 #include "kosmodyn/control/attitude_laws.hpp"
 #include "kosmodyn/control/jet_slew.hpp"
 #include "kosmodyn/control/thruster_allocation.hpp"
+#include "kosmodyn/models/actuators/thruster_ramp.hpp"
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
 #include "kosmodyn/models/actuators/magnetorquer.hpp"
@@ -138,6 +139,8 @@ struct ThrusterComponent {
   int fire_when = 1;       ///< Level: +1 fires on a positive value, -1 on a negative one
   std::size_t tank = 0;    ///< index into SpacecraftModel::tanks
   ThrusterFailure failure;
+  /// The valve's thrust transients (book Fig. 1.43, solid line; all zero: the dashed line).
+  models::actuators::ThrusterRamp ramp;
 };
 
 /// A propellant tank: its propellant is a state; the spacecraft's mass is the dry mass plus every

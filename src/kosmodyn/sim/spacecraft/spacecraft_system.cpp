@@ -134,6 +134,8 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   reset_magnetics();
   tank_empty_at_.assign(model_.tanks.size(), -1.0);
   tank_flow_kg_s_.assign(model_.tanks.size(), 0.0);
+  tank_flow_now_kg_s_.assign(model_.tanks.size(), 0.0);
+  ramping_.reserve(model_.thrusters.size());
   dry_mass_kg_ = model_.base.mass_kg;
   for (const TankComponent& tk : model_.tanks) dry_mass_kg_ -= tk.propellant_kg;
   tacho_integral_.assign(model_.tachometrics.size(), 0.0);
@@ -382,6 +384,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
       thruster_state_[k].failed = true;
       thruster_state_[k].failed_at_s = 0.0;
       thruster_state_[k].open = f.mode == ThrusterFailureMode::StuckOn;
+      if (thruster_state_[k].open) thruster_state_[k].ramp = {models::actuators::RampPhase::Open, 0.0, 1.0};
     }
   }
   for (std::size_t k = 0; k < model_.tanks.size(); ++k)
@@ -482,7 +485,7 @@ inline Vec3 SpacecraftSystem::body_acceleration_B(const SpacecraftEvaluation& e,
   // (J - sum_free I_a a a^T) w_dot = M - w x (J w + h) - sum_free a M_m, M with the constant torques
   Vec3 M = M_B;
   for (const ConstantTorqueComponent& c : model_.constant_torques) M += c.torque_B + e.C_BI * c.torque_I;
-  M += jet_torque_B_;  // the open valves' moment (zero without thrusters)
+  M += jet_torque_now_B_;  // the jets' moment (zero without thrusters; jets_at of this evaluation)
   M += e.magnetorquer_torque_B;  // P x B of the coils (zero without magnetorquers)
   M -= e.cmg_momentum_rate_B;    // the CMGs' reaction -dh/dt (zero without CMGs)
   return J_reduced_inv_B_ * (M - e.w_B.cross(model_.base.rigid.J_B * e.w_B + e.h_wheels_B + e.h_cmg_B) - free_reaction_B);
@@ -495,6 +498,7 @@ void SpacecraftSystem::evaluate(double t, const Vector& x, SpacecraftEvaluation&
 
 inline void SpacecraftSystem::evaluate_body_and_environment(double t, const Vector& x, SpacecraftEvaluation& e) const {
   const OrbitAttitudeModel& m = model_.base;
+  if (!ramping_.empty()) jets_at(t);
   if (model_.orbit) {
     e.r_I = body_.r_I.of(x);
     e.v_I = body_.v_I.of(x);
@@ -596,7 +600,8 @@ EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
   const bool relay_event = id.kind == EventKind::RelayOn || id.kind == EventKind::RelayOff || id.kind == EventKind::RelayMinOn ||
                            id.kind == EventKind::RelayApply;
   const std::string rn = relay_event ? model_.relays[id.index].name : "";
-  const bool thruster_event = id.kind == EventKind::ThrusterValve || id.kind == EventKind::ThrusterMaxOn || id.kind == EventKind::ThrusterFailure;
+  const bool thruster_event = id.kind == EventKind::ThrusterValve || id.kind == EventKind::ThrusterMaxOn || id.kind == EventKind::ThrusterFailure ||
+                              id.kind == EventKind::ThrusterRamp;
   const std::string tn = thruster_event ? model_.thrusters[id.index].params.name : "";
   switch (id.kind) {
     case EventKind::Ground: return {"sc.ground", Crossing::Falling};
@@ -611,6 +616,7 @@ EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
     case EventKind::ThrusterMaxOn: return {tn + ".max_on", Crossing::Rising};
     case EventKind::ThrusterFailure: return {tn + ".failure", Crossing::Rising};
     case EventKind::TankEmpty: return {model_.tanks[id.index].name + ".empty", Crossing::Falling};
+    case EventKind::ThrusterRamp: return {tn + ".ramp", Crossing::Rising};
   }
   return {};
 }
@@ -728,6 +734,7 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
       case EventKind::ThrusterMaxOn:
       case EventKind::ThrusterFailure:
       case EventKind::TankEmpty:
+      case EventKind::ThrusterRamp:
         thruster_event_function(id, t, x, g[ii]);
         break;
     }
@@ -885,6 +892,7 @@ EventOutcome SpacecraftSystem::handle_event(std::size_t i, double t, Vector& x) 
     case EventKind::ThrusterMaxOn:
     case EventKind::ThrusterFailure:
     case EventKind::TankEmpty:
+    case EventKind::ThrusterRamp:
       handle_thruster_event(id, t, x);
       return EventOutcome::Continue;
   }
@@ -1503,7 +1511,7 @@ void SpacecraftSystem::outputs(double t, const Vector& x, Vector& y) const {
     y[k++] = c.angle[r.axis];
     y[k++] = c.rate[r.axis];
   }
-  thruster_outputs(x, y, k);
+  thruster_outputs(t, x, y, k);
   if (!model_.mekfs.empty()) {
     const math::Quat q_true = models::quat_from_attitude_state(model_.base.attitude, body_.attitude.of(x)).normalized();
     for (std::size_t i = 0; i < model_.mekfs.size(); ++i) {

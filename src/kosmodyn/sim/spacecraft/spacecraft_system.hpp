@@ -51,6 +51,7 @@ enum class EventKind : std::uint8_t {
   ThrusterMaxOn,   ///< a thruster has fired for its maximum on-time: the valve closes
   ThrusterFailure, ///< a thruster's failure time (ThrusterComponent::failure)
   TankEmpty,       ///< a tank's propellant reaches zero: its thrusters stop
+  ThrusterRamp,    ///< a thruster's thrust ramp (rise, fall, tail-off) reaches its end
 };
 struct EventId {
   EventKind kind;
@@ -152,6 +153,9 @@ class SpacecraftSystem final : public HybridSystem {
     long pulses = 0;
     double on_time_s = 0.0;
     double failed_at_s = -1.0;  ///< -1: it did not fail
+    /// The integral of the thrust level: the impulse is P times it, the propellant m_c times it
+    /// (equal to on_time_s without a ramp; with one, the transients of Fig. 1.43 counted) [s].
+    double full_thrust_time_s = 0.0;
   };
   ThrusterRecord thruster_record(std::size_t k, double t) const;
   bool thruster_open(std::size_t k) const { return thruster_state_[k].open; }
@@ -249,6 +253,8 @@ class SpacecraftSystem final : public HybridSystem {
     long pulses = 0;
     double on_time_s = 0.0;     ///< time open up to t_opened's last closing
     double failed_at_s = -1.0;
+    models::actuators::RampState ramp;  ///< the thrust level's phase (thruster_ramp.hpp)
+    double full_thrust_time_s = 0.0;   ///< integral of the level over the phases before `ramp`
   };
 
   struct MagnetorquerDiscrete {
@@ -298,7 +304,12 @@ class SpacecraftSystem final : public HybridSystem {
   void thruster_event_function(const EventId& id, double t, const Vector& x, double& g) const;
   void handle_thruster_event(const EventId& id, double t, Vector& x);
   void thruster_derivatives(const SpacecraftEvaluation& e, const Vector& x, Vector& xdot) const;
-  void thruster_outputs(const Vector& x, Vector& y, Eigen::Index& k) const;
+  void thruster_outputs(double t, const Vector& x, Vector& y, Eigen::Index& k) const;
+  /// The jets' force, torque and flows at t: the steady sums of refresh_jets plus every thruster
+  /// in a ramp at its level now (nothing to add, and no loop, when none is ramping).
+  void jets_at(double t) const;
+  /// Ends thruster k's thrust phase at t (its integral into full_thrust_time_s) and starts `next`.
+  void set_ramp(std::size_t k, const models::actuators::RampState& next, double t);
   void build_rigid_body_signals();
   void rigid_body_outputs(const Vector& x, Vector& y) const;
   /// Kinematics, environment, disturbances, orbit: the head of the pipeline.
@@ -380,6 +391,11 @@ class SpacecraftSystem final : public HybridSystem {
   double dry_mass_kg_ = 0.0;
   // refreshed at every valve change (refresh_jets): what the open valves give
   Vec3 jet_force_B_ = Vec3::Zero(), jet_torque_B_ = Vec3::Zero();
+  std::vector<std::size_t> ramping_;      ///< thrusters in a ramp phase (capacity: every thruster)
+  // the jets at the time of the last jets_at (the steady sums while no thruster ramps)
+  mutable Vec3 jet_force_now_B_ = Vec3::Zero(), jet_torque_now_B_ = Vec3::Zero();
+  mutable double jet_flow_now_kg_s_ = 0.0;
+  mutable std::vector<double> tank_flow_now_kg_s_;
   std::vector<double> tank_flow_kg_s_;    ///< per tank, while its valves are as they are
   double jet_flow_kg_s_ = 0.0;            ///< total
   // magnetorquers (changed at ticks only) and the magnetic modules' memories

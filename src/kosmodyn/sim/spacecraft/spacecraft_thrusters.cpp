@@ -9,13 +9,17 @@
 //   ThrusterValve  (t = the scheduled time)   -> the valve opens or closes;
 //   ThrusterMaxOn  (open for max_on)          -> the valve closes until the command drops;
 //   ThrusterFailure (the failure's time)      -> closed (off) or open (stuck_on) for good;
-//   TankEmpty      (propellant = 0)           -> every valve on the tank closes for good.
+//   TankEmpty      (propellant = 0)           -> every valve on the tank closes for good;
+//   ThrusterRamp   (a ramp phase's end)       -> rising -> open, falling -> tail-off -> off
+//                                                (only with `ramp`: book Fig. 1.43, A3).
 // Between them the jets' force, torque and mass flow are constants (refresh_jets), so the
-// right-hand side adds three cached vectors and no thruster loop.
+// right-hand side adds three cached vectors and no thruster loop; a thruster in a ramp phase adds
+// its level f(t) times its share (jets_at), only while it ramps.
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "kosmodyn/models/actuators/thruster_ramp.hpp"
 #include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 namespace kosmodyn::sim::spacecraft {
@@ -37,6 +41,7 @@ void SpacecraftSystem::add_thruster_blocks_and_events() {
     events_.push_back({EventKind::ThrusterValve, i});
     if (th.params.max_on_s > 0.0) events_.push_back({EventKind::ThrusterMaxOn, i});
     if (th.failure.mode != ThrusterFailureMode::None && th.failure.time_s > 0.0) events_.push_back({EventKind::ThrusterFailure, i});
+    if (th.ramp.any()) events_.push_back({EventKind::ThrusterRamp, i});
   }
   for (std::size_t k = 0; k < model_.tanks.size(); ++k) events_.push_back({EventKind::TankEmpty, static_cast<std::uint32_t>(k)});
 }
@@ -54,23 +59,26 @@ void SpacecraftSystem::add_thruster_signals() {
   signals_.push_back({"mass", "kg"});
   for (const ThrusterComponent& th : model_.thrusters) {
     signals_.push_back({th.params.name + ".valve", "1"});
+    signals_.push_back({th.params.name + ".thrust", "N"});
     signals_.push_back({th.params.name + ".command", th.command_kind == ThrusterCommandKind::OnTime ? "s" : "1"});
   }
   for (const TankComponent& tk : model_.tanks) signals_.push_back({tk.name + ".propellant", "kg"});
 }
 
-void SpacecraftSystem::thruster_outputs(const Vector& x, Vector& y, Eigen::Index& k) const {
+void SpacecraftSystem::thruster_outputs(double t, const Vector& x, Vector& y, Eigen::Index& k) const {
   if (model_.thrusters.empty() && model_.tanks.empty()) return;
   if (!model_.thrusters.empty()) {
-    y.segment<3>(k) = jet_torque_B_;
-    y.segment<3>(k + 3) = jet_force_B_;
-    y[k + 6] = jet_flow_kg_s_;
+    if (!ramping_.empty()) jets_at(t);
+    y.segment<3>(k) = jet_torque_now_B_;
+    y.segment<3>(k + 3) = jet_force_now_B_;
+    y[k + 6] = jet_flow_now_kg_s_;
     k += 7;
   }
   y[k++] = mass_kg(x);
   for (std::size_t i = 0; i < model_.thrusters.size(); ++i) {
     const ThrusterComponent& th = model_.thrusters[i];
     y[k++] = thruster_state_[i].open ? 1.0 : 0.0;
+    y[k++] = th.params.thrust_N * act::ramp_level(th.ramp, thruster_state_[i].ramp, t);
     y[k++] = th.command.wired() ? read(th.command) : 0.0;
   }
   for (std::size_t t = 0; t < model_.tanks.size(); ++t) y[k++] = tank_propellant_kg(x, t);
@@ -97,8 +105,14 @@ void SpacecraftSystem::refresh_jets() {
   jet_torque_B_.setZero();
   std::fill(tank_flow_kg_s_.begin(), tank_flow_kg_s_.end(), 0.0);
   jet_flow_kg_s_ = 0.0;
+  ramping_.clear();  // keeps its capacity: no allocation
   for (std::size_t k = 0; k < model_.thrusters.size(); ++k) {
-    if (!thruster_state_[k].open) continue;
+    const act::RampPhase phase = thruster_state_[k].ramp.phase;
+    if (phase == act::RampPhase::Off) continue;
+    if (phase != act::RampPhase::Open) {
+      ramping_.push_back(k);
+      continue;
+    }
     const act::ThrusterParams& p = model_.thrusters[k].params;
     jet_force_B_ += act::force_B(p);
     jet_torque_B_ += act::torque_B(p);
@@ -106,17 +120,44 @@ void SpacecraftSystem::refresh_jets() {
     tank_flow_kg_s_[model_.thrusters[k].tank] += flow;
     jet_flow_kg_s_ += flow;
   }
+  jet_force_now_B_ = jet_force_B_;
+  jet_torque_now_B_ = jet_torque_B_;
+  jet_flow_now_kg_s_ = jet_flow_kg_s_;
+  std::copy(tank_flow_kg_s_.begin(), tank_flow_kg_s_.end(), tank_flow_now_kg_s_.begin());
+}
+
+void SpacecraftSystem::jets_at(double t) const {
+  jet_force_now_B_ = jet_force_B_;
+  jet_torque_now_B_ = jet_torque_B_;
+  jet_flow_now_kg_s_ = jet_flow_kg_s_;
+  std::copy(tank_flow_kg_s_.begin(), tank_flow_kg_s_.end(), tank_flow_now_kg_s_.begin());
+  for (const std::size_t k : ramping_) {
+    const ThrusterComponent& th = model_.thrusters[k];
+    const double f = act::ramp_level(th.ramp, thruster_state_[k].ramp, t);
+    jet_force_now_B_ += f * act::force_B(th.params);
+    jet_torque_now_B_ += f * act::torque_B(th.params);
+    const double flow = f * act::mass_flow_kg_s(th.params);
+    tank_flow_now_kg_s_[th.tank] += flow;
+    jet_flow_now_kg_s_ += flow;
+  }
+}
+
+void SpacecraftSystem::set_ramp(std::size_t k, const act::RampState& next, double t) {
+  ThrusterDiscrete& ts = thruster_state_[k];
+  ts.full_thrust_time_s += act::ramp_integral_s(model_.thrusters[k].ramp, ts.ramp, ts.ramp.t_start_s, t);
+  ts.ramp = next;
 }
 
 void SpacecraftSystem::thruster_derivatives(const SpacecraftEvaluation& e, const Vector& x, Vector& xdot) const {
-  for (std::size_t t = 0; t < tank_blocks_.size(); ++t) xdot[static_cast<Eigen::Index>(tank_blocks_[t])] = -tank_flow_kg_s_[t];
+  // the jets "now" (jets_at of this evaluation; the steady sums while no thruster ramps)
+  for (std::size_t t = 0; t < tank_blocks_.size(); ++t) xdot[static_cast<Eigen::Index>(tank_blocks_[t])] = -tank_flow_now_kg_s_[t];
   if (jets_L_ < 0) return;
   // the jets' force on the centre of mass (inertial axes) and the mass loss
   const Mat3 C_IB = e.C_BI.transpose();
-  const Vec3 F_I = C_IB * jet_force_B_;
-  const double m_dot = -jet_flow_kg_s_;
-  xdot.segment<3>(jets_L_) = C_IB * jet_torque_B_;
-  xdot[jets_W_] = jet_torque_B_.dot(e.w_B);
+  const Vec3 F_I = C_IB * jet_force_now_B_;
+  const double m_dot = -jet_flow_now_kg_s_;
+  xdot.segment<3>(jets_L_) = C_IB * jet_torque_now_B_;
+  xdot[jets_W_] = jet_torque_now_B_.dot(e.w_B);
   Vec3 L_dot = Vec3::Zero();
   double W_dot = 0.0;
   if (model_.orbit) {
@@ -149,6 +190,9 @@ void SpacecraftSystem::set_valve(std::size_t k, bool open, double t) {
     ts.on_time_s += t - ts.t_opened;
   }
   ts.open = open;
+  // the thrust follows the valve through its ramp (at once without one); an empty tank has
+  // nothing left to expel, so its thrusters stop at once whatever their ramp
+  set_ramp(k, tank_empty_at_[th.tank] >= 0.0 ? act::RampState{act::RampPhase::Off, t, 0.0} : act::ramp_valve(th.ramp, ts.ramp, t, open), t);
   refresh_jets();
 }
 
@@ -210,7 +254,8 @@ void SpacecraftSystem::latch_thrusters(double t, bool tick) {
 
 SpacecraftSystem::ThrusterRecord SpacecraftSystem::thruster_record(std::size_t k, double t) const {
   const ThrusterDiscrete& ts = thruster_state_[k];
-  return {ts.pulses, ts.on_time_s + (ts.open ? t - ts.t_opened : 0.0), ts.failed_at_s};
+  const double full = ts.full_thrust_time_s + act::ramp_integral_s(model_.thrusters[k].ramp, ts.ramp, ts.ramp.t_start_s, t);
+  return {ts.pulses, ts.on_time_s + (ts.open ? t - ts.t_opened : 0.0), ts.failed_at_s, full};
 }
 
 // ---- events ------------------------------------------------------------------------------------------
@@ -234,6 +279,11 @@ void SpacecraftSystem::thruster_event_function(const EventId& id, double t, cons
     case EventKind::TankEmpty:
       g = tank_empty_at_[id.index] >= 0.0 ? 1.0 : tank_propellant_kg(x, id.index);
       return;
+    case EventKind::ThrusterRamp: {
+      const double end = act::ramp_phase_end_s(model_.thrusters[id.index].ramp, thruster_state_[id.index].ramp);
+      g = std::isfinite(end) ? t - end : -1.0;
+      return;
+    }
     default:
       g = 1.0;
       return;
@@ -275,7 +325,15 @@ void SpacecraftSystem::handle_thruster_event(const EventId& id, double t, Vector
         if (model_.thrusters[j].tank != k) continue;
         thruster_state_[j].pending_count = 0;
         set_valve(j, false, t);
+        set_ramp(j, {act::RampPhase::Off, t, 0.0}, t);  // a closed valve still in its tail-off
       }
+      refresh_jets();
+      return;
+    }
+    case EventKind::ThrusterRamp: {
+      const ThrusterDiscrete& ts = thruster_state_[k];
+      set_ramp(k, act::ramp_next(model_.thrusters[k].ramp, ts.ramp, t), t);
+      refresh_jets();
       return;
     }
     default: return;
