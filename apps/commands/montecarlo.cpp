@@ -1,6 +1,6 @@
 // `kosmodyn montecarlo SCENARIO.yaml --runs N [--threads K] [--seed S] [--out DIR] [--resume]
-//  [--rerun I]`: a thin face over scenario::run_tether_spatial_once and sim::run_campaign
-// (docs/montecarlo.md). No physics here.
+//  [--rerun I]`: a thin face over scenario::run_campaign_once (any scenario kind,
+// scenario/campaign.hpp) and sim::run_campaign (docs/montecarlo.md). No physics here.
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -10,8 +10,8 @@
 #include <iostream>
 #include <limits>
 
+#include "kosmodyn/scenario/campaign.hpp"
 #include "kosmodyn/scenario/dispersion.hpp"
-#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 #include "options.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
 
@@ -39,10 +39,10 @@ struct MonteCarloArgs {
 
 int run_montecarlo(const MonteCarloArgs& a) {
   try {
-    scenario::TetherSpatialCampaign c = scenario::load_tether_spatial_campaign(a.scenario);
+    scenario::Campaign c = scenario::load_campaign(a.scenario);
     if (a.runs > 0) c.mc.runs = a.runs;
     if (a.seed >= 0) c.mc.seed = a.seed;
-    const std::string out = a.out.empty() ? "results/" + c.common.name + "_montecarlo" : a.out;
+    const std::string out = a.out.empty() ? "results/" + c.name + "_montecarlo" : a.out;
     if (a.rerun >= c.mc.runs) {
       std::cerr << "kosmodyn montecarlo: --rerun: expected a run index in [0, " << c.mc.runs - 1 << "] (the campaign has "
                 << c.mc.runs << " runs), got " << a.rerun << "\n";
@@ -52,13 +52,7 @@ int run_montecarlo(const MonteCarloArgs& a) {
       // One run with its full time series, the same draws as in the campaign.
       const auto i = static_cast<std::size_t>(a.rerun);
       const std::filesystem::path dir = std::filesystem::path(out) / ("rerun_" + std::to_string(i));
-      std::filesystem::create_directories(dir);
-      auto prepared = scenario::prepare_tether_spatial_run(c, i);
-      sim::SignalCsvWriter writer(prepared.job->system(), (dir / "timeseries.csv").string());
-      nlohmann::json row = scenario::run_prepared(prepared, {&writer});
-      row["index"] = i;
-      row["seed"] = c.mc.seed;
-      std::ofstream(dir / "row.json") << row.dump(2) << "\n";
+      const nlohmann::json row = scenario::rerun_campaign_run(c, i, dir.string());
       std::cout << "run " << i << ": " << (row["success"].get<bool>() ? "success" : "FAILED") << " ("
                 << row["reason"].get<std::string>() << "); time series in " << (dir / "timeseries.csv").string() << "\n";
       return 0;
@@ -68,13 +62,10 @@ int run_montecarlo(const MonteCarloArgs& a) {
     o.threads = a.threads;
     o.out_dir = out;
     o.resume = a.resume;
-    o.identity = {{"scenario_file", c.file},
-                  {"scenario_sha256", c.sha256},
-                  {"seed", c.mc.seed},
-                  {"rng", "Philox4x32-10 (Random123), key = seed, counter = (run, draw)"}};
+    o.identity = scenario::campaign_identity(c);
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
-    const auto res = sim::run_campaign(o, [&](std::size_t i) { return scenario::run_tether_spatial_once(c, i); }, &g_stop);
+    const auto res = sim::run_campaign(o, [&](std::size_t i) { return scenario::run_campaign_once(c, i); }, &g_stop);
     const auto& ag = res.aggregate;
     std::cout << "runs done: " << res.total_done << " of " << o.runs << " (" << res.completed_now << " now, "
               << res.already_done << " before) in " << res.wall_time_s << " s on " << o.threads << " thread(s)\n";
@@ -100,8 +91,8 @@ int run_montecarlo(const MonteCarloArgs& a) {
 /// Adds the `montecarlo` subcommand to the CLI (called from apps/kosmodyn.cpp).
 void add_montecarlo_command(CLI::App& app) {
   auto args = std::make_shared<MonteCarloArgs>();
-  CLI::App* cmd = app.add_subcommand("montecarlo", "Monte Carlo campaign of a tether_spatial scenario (docs/montecarlo.md)");
-  cmd->add_option("scenario", args->scenario, "Scenario file (kind tether_spatial, with a montecarlo section)")->required();
+  CLI::App* cmd = app.add_subcommand("montecarlo", "Monte Carlo campaign of a scenario of any kind (docs/montecarlo.md)");
+  cmd->add_option("scenario", args->scenario, "Scenario file with a montecarlo section")->required();
   cmd->add_option("--runs", args->runs, "Number of runs (default: the file's montecarlo.runs)")->check(integer_in(1, scenario::kMaxCampaignRuns));
   cmd->add_option("--threads", args->threads, "Worker threads")->check(integer_in(1, 256));
   cmd->add_option("--seed", args->seed, "Campaign seed (default: the file's montecarlo.seed)")

@@ -11,60 +11,6 @@ namespace kosmodyn::python {
 using scenario::ScenarioError;
 using scenario::format_error;
 
-std::vector<PathStep> parse_key_path(const std::string& path) {
-  std::vector<PathStep> out;
-  std::size_t i = 0;
-  const auto bad = [&](const std::string& why) {
-    throw std::invalid_argument("key path '" + path + "': " + why);
-  };
-  if (path.empty()) bad("expected a key path such as run.t_final, got an empty string");
-  while (i < path.size()) {
-    if (path[i] == '[') {
-      const std::size_t close = path.find(']', i);
-      if (close == std::string::npos) bad("expected ']' after '['");
-      const std::string digits = path.substr(i + 1, close - i - 1);
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
-        bad("expected a list index of digits in [], got '" + digits + "'");
-      // More digits than any list can have: refused here (std::stoull would throw out_of_range).
-      if (digits.size() > 9) bad("expected a list index below 1000000000, got '" + digits + "'");
-      out.emplace_back(static_cast<std::size_t>(std::stoull(digits)));
-      i = close + 1;
-      if (i < path.size() && path[i] == '.') {
-        ++i;
-        if (i == path.size()) bad("expected a key after the last '.'");
-      }
-      continue;
-    }
-    std::size_t end = path.find_first_of(".[", i);
-    if (end == std::string::npos) end = path.size();
-    const std::string key = path.substr(i, end - i);
-    if (key.empty()) bad("expected a key between separators");
-    out.emplace_back(key);
-    i = end;
-    if (i < path.size() && path[i] == '.') {
-      ++i;
-      if (i == path.size()) bad("expected a key after the last '.'");
-    }
-  }
-  return out;
-}
-
-std::string key_path_text(const std::vector<PathStep>& steps, std::size_t count) {
-  std::string s;
-  for (std::size_t i = 0; i < count && i < steps.size(); ++i) {
-    if (const auto* k = std::get_if<std::string>(&steps[i])) {
-      if (!s.empty()) s += '.';
-      s += *k;
-    } else {
-      // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::string.
-      s += '[';
-      s += std::to_string(std::get<std::size_t>(steps[i]));
-      s += ']';
-    }
-  }
-  return s;
-}
-
 std::string flow_text(const YAML::Node& value) {
   YAML::Emitter e;
   e.SetMapFormat(YAML::Flow);
@@ -77,66 +23,11 @@ namespace {
 
 std::string dump(const YAML::Node& n) { return flow_text(n); }
 
-int line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 1; }
+int line_of(const YAML::Node& n) { return scenario::yaml_line(n); }
 
-std::string describe(const YAML::Node& n) {
-  if (!n.IsDefined()) return "nothing";
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "an empty value";
-    case YAML::NodeType::Scalar: return "\"" + n.Scalar() + "\"";
-    case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " element" : " elements");
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "nothing";
-  }
-}
-
-// The child under `key` of a mapping, found without creating it (const lookup), together
-// with its key node (whose mark is the key's place in the text).
-struct Found {
-  YAML::Node key, value;
-};
-std::optional<Found> find_key(const YAML::Node& map, const std::string& key) {
-  for (auto it = map.begin(); it != map.end(); ++it)
-    if (it->first.IsScalar() && it->first.Scalar() == key) return Found{it->first, it->second};
-  return std::nullopt;
-}
-
-// Where the walk along the path ended.
-struct Walk {
-  std::vector<YAML::Node> chain;  ///< chain[i] is the node reached after i steps (chain[0] = root)
-  std::size_t found = 0;          ///< number of steps that exist (== steps.size(): target exists)
-};
-
+using Walk = scenario::KeyWalk;
 Walk walk(const YAML::Node& root, const std::vector<PathStep>& steps, const std::string& file) {
-  Walk w;
-  w.chain.push_back(root);
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    const YAML::Node cur = w.chain.back();
-    const std::string where = key_path_text(steps, i);
-    if (const auto* key = std::get_if<std::string>(&steps[i])) {
-      if (!cur.IsMap()) {
-        throw ScenarioError(format_error(file, line_of(cur), where, "a mapping that can hold the key '" + *key + "'",
-                                         describe(cur)));
-      }
-      const auto f = find_key(cur, *key);
-      if (!f) return w;
-      w.chain.push_back(f->value);
-    } else {
-      const std::size_t idx = std::get<std::size_t>(steps[i]);
-      if (!cur.IsSequence()) {
-        throw ScenarioError(format_error(file, line_of(cur), where, "a list to index with [" + std::to_string(idx) + "]",
-                                         describe(cur)));
-      }
-      if (idx >= cur.size()) {
-        throw ScenarioError(format_error(file, line_of(cur), key_path_text(steps, i + 1),
-                                         "an index below " + std::to_string(cur.size()) + " (the list's length)",
-                                         std::to_string(idx)));
-      }
-      w.chain.push_back(cur[idx]);
-    }
-    ++w.found;
-  }
-  return w;
+  return scenario::walk_key_path(root, steps, file);
 }
 
 bool is_flow(const YAML::Node& n) { return n.Style() == YAML::EmitterStyle::Flow; }
@@ -202,7 +93,7 @@ YAML::Node nested(const std::vector<PathStep>& steps, std::size_t from, const YA
                   const std::string& file, int line) {
   YAML::Node v = value;
   for (std::size_t j = steps.size(); j-- > from;) {
-    const auto* key = std::get_if<std::string>(&steps[j]);
+    const std::string* key = steps[j].is_key() ? &steps[j].key : nullptr;
     if (!key) {
       throw ScenarioError(format_error(file, line, key_path_text(steps, j + 1),
                                        "a list element that exists (set the whole list instead)", "nothing"));
@@ -249,7 +140,7 @@ std::optional<std::string> edit_in_place(const std::string& text, const YAML::No
   }
   // Add the missing key (and any missing sections below it) to the mapping reached so far.
   const YAML::Node map = w.chain.back();
-  const auto* key = std::get_if<std::string>(&steps[w.found]);
+  const std::string* key = steps[w.found].is_key() ? &steps[w.found].key : nullptr;
   if (!key || !map.IsMap()) return std::nullopt;
   const YAML::Node v = nested(steps, w.found, value, file, line_of(map));
   const std::string entry = flow_text(YAML::Node(*key)) + ": " + flow_text(v);
@@ -289,10 +180,12 @@ std::string re_emit(const std::string& text, const std::vector<PathStep>& steps,
   YAML::Node parent = w.chain[w.found == steps.size() ? w.chain.size() - 2 : w.chain.size() - 1];
   const std::size_t at = w.found == steps.size() ? steps.size() - 1 : w.found;
   const YAML::Node v = at + 1 == steps.size() ? value : nested(steps, at, value, file, line_of(parent));
-  if (const auto* key = std::get_if<std::string>(&steps[at])) {
-    parent[*key] = v;
+  // A name step that exists is set through the index it names.
+  const PathStep& step = at < w.resolved.size() ? w.resolved[at] : steps[at];
+  if (step.is_key()) {
+    parent[step.key] = v;
   } else {
-    parent[std::get<std::size_t>(steps[at])] = v;
+    parent[step.index] = v;
   }
   YAML::Emitter e;
   e << root;

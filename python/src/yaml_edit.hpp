@@ -16,17 +16,15 @@
 #include <vector>
 #include <yaml-cpp/yaml.h>
 
+#include "kosmodyn/scenario/key_path.hpp"
+
 namespace kosmodyn::python {
 
-/// One step of a key path: a mapping key or a list index.
-using PathStep = std::variant<std::string, std::size_t>;
-
-/// Splits "a.b[2].c" into {"a", "b", 2, "c"}. Throws std::invalid_argument for an empty path,
-/// an empty key or a bad index.
-std::vector<PathStep> parse_key_path(const std::string& path);
-
-/// "a.b[2].c" again (for messages).
-std::string key_path_text(const std::vector<PathStep>& steps, std::size_t count);
+/// Key paths are parsed and walked by the scenario layer's one walker (scenario/key_path.hpp):
+/// the same steps, names ("actuators[rw2]") and messages as the Monte Carlo campaign.
+using PathStep = scenario::KeyStep;
+using scenario::key_path_text;
+using scenario::parse_key_path;
 
 struct EditResult {
   std::string text;

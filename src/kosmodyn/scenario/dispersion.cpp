@@ -1,5 +1,6 @@
 #include "kosmodyn/scenario/dispersion.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
@@ -95,6 +96,48 @@ double apply_mode(const DispersionSpec& d, double nominal, double drawn) {
   if (d.mode == "scale") return nominal * drawn;
   if (d.mode == "set") return drawn;
   return nominal + drawn;
+}
+
+Eigen::Vector4d draw_uniform_quaternion(sim::CounterRng& rng) {
+  constexpr double two_pi = 6.283185307179586476925;
+  const double u1 = rng.uniform01(), u2 = rng.uniform01(), u3 = rng.uniform01();
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  Eigen::Vector4d q(b * std::cos(two_pi * u3), a * std::sin(two_pi * u2), a * std::cos(two_pi * u2), b * std::sin(two_pi * u3));
+  return q / q.norm();
+}
+
+Eigen::Vector3d draw_rotation_vector(const std::vector<double>& sigma, sim::CounterRng& rng) {
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = sigma[static_cast<std::size_t>(sigma.size() == 3 ? i : 0)] * rng.normal();
+  return v;
+}
+
+Eigen::Vector4d quaternion_product(const Eigen::Vector4d& p, const Eigen::Vector4d& q) {
+  const double p0 = p[0], q0 = q[0];
+  const Eigen::Vector3d pv = p.tail<3>(), qv = q.tail<3>();
+  Eigen::Vector4d r;
+  r[0] = p0 * q0 - pv.dot(qv);
+  r.tail<3>() = p0 * qv + q0 * pv + pv.cross(qv);
+  return r;
+}
+
+Eigen::Vector4d quaternion_from_rotation_vector(const Eigen::Vector3d& v) {
+  const double a = v.norm();
+  Eigen::Vector4d q;
+  q[0] = std::cos(0.5 * a);
+  // sin(a/2)/a -> 1/2 as a -> 0 (series below 1e-8 rad, where the quotient loses digits)
+  const double k = a > 1e-8 ? std::sin(0.5 * a) / a : 0.5 - a * a / 48.0;
+  q.tail<3>() = k * v;
+  return q;
+}
+
+Eigen::Vector3d rotation_vector_from_quaternion(const Eigen::Vector4d& q_in) {
+  Eigen::Vector4d q = q_in / q_in.norm();
+  if (q[0] < 0) q = -q;  // the same rotation; angle in [0, pi]
+  const double s = q.tail<3>().norm();
+  const double a = 2.0 * std::atan2(s, q[0]);
+  if (s < 1e-15) return 2.0 * q.tail<3>();
+  return (a / s) * q.tail<3>();
 }
 
 }  // namespace kosmodyn::scenario

@@ -12,6 +12,7 @@
 // mode add (default): nominal + draw; scale: nominal * draw (dimensionless); set: draw.
 // Vectors take a list of 3 or one value for all components. Draws are made in declaration
 // order from the run's counter-based stream (sim::CounterRng), per satellite in index order.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,8 @@ struct DispersibleParameter {
 };
 
 struct DispersionSpec {
-  std::string parameter;
-  std::string distribution;  ///< normal | uniform | truncated_normal
+  std::string parameter;     ///< a tether_spatial parameter name, or the key path (campaign.hpp)
+  std::string distribution;  ///< normal | uniform | truncated_normal | uniform_rotation (campaign.hpp)
   std::string mode = "add";  ///< add | scale | set
   bool per_satellite = false;
   std::vector<double> mean, sigma, low, high;  ///< SI (or dimensionless for scale), size width
@@ -59,5 +60,20 @@ MonteCarloSpec read_montecarlo(const Node& node, const std::vector<DispersiblePa
 std::vector<double> draw(const DispersionSpec& d, sim::CounterRng& rng);
 /// Applies a draw to a nominal value (component-wise): add, scale or set.
 double apply_mode(const DispersionSpec& d, double nominal, double drawn);
+
+/// A rotation drawn uniformly over SO(3) (the Haar measure) as a unit quaternion [q0, q1, q2,
+/// q3], scalar first: Shoemake's subgroup algorithm (K. Shoemake, "Uniform random rotations",
+/// Graphics Gems III, 1992) from three uniforms u1, u2, u3 of the stream:
+///   q = (sqrt(u1) cos 2 pi u3, sqrt(1 - u1) sin 2 pi u2, sqrt(1 - u1) cos 2 pi u2, sqrt(u1) sin 2 pi u3).
+/// Its rotation angle has the density (1 - cos a) / pi on [0, pi] (mean pi/2 + 2/pi).
+Eigen::Vector4d draw_uniform_quaternion(sim::CounterRng& rng);
+/// A small rotation: a rotation vector with independent N(0, sigma_i^2) components (rad).
+Eigen::Vector3d draw_rotation_vector(const std::vector<double>& sigma, sim::CounterRng& rng);
+/// Hamilton product p * q of quaternions, scalar first.
+Eigen::Vector4d quaternion_product(const Eigen::Vector4d& p, const Eigen::Vector4d& q);
+/// The unit quaternion of a rotation vector (angle |v| about v / |v|), scalar first.
+Eigen::Vector4d quaternion_from_rotation_vector(const Eigen::Vector3d& v);
+/// The rotation vector of a unit quaternion (angle in [0, pi]).
+Eigen::Vector3d rotation_vector_from_quaternion(const Eigen::Vector4d& q);
 
 }  // namespace kosmodyn::scenario
