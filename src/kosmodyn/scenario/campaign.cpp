@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kosmodyn/math/rotation.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 
 namespace kosmodyn::scenario {
@@ -201,7 +202,7 @@ DispersionTarget make_target(const KeyTarget& k, const std::vector<const TableDo
 
 PathDispersion read_path_dispersion(const Node& e, const YAML::Node& doc, const std::vector<const TableDoc*>& tops) {
   e.require_map("keys of a dispersion");
-  e.reject_unknown_keys({"path", "parameter", "distribution", "mode", "mean", "sigma", "low", "high"});
+  e.reject_unknown_keys({"path", "parameter", "distribution", "mode", "mean", "sigma", "low", "high", "rotation"});
   if (e.has("path") && e.has("parameter")) e.child("parameter").fail("one of path and parameter (they are the same)", "both");
   const Node pn = e.has("path") ? e.child("path") : e.child("parameter", "the key path of the value to disperse (path: ...)");
   PathDispersion d;
@@ -236,7 +237,12 @@ PathDispersion read_path_dispersion(const Node& e, const YAML::Node& doc, const 
     if (static_cast<int>(t.nominal.size()) != d.spec.width)
       pn.fail("elements of the same size under [*]", t.path + " has " + std::to_string(t.nominal.size()) + " components, " + t0.path +
                                                          " " + std::to_string(d.spec.width));
+  if (!rotation && e.has("rotation")) e.child("rotation").fail("no rotation (it is for distribution uniform_rotation)", e.child("rotation").describe());
   if (rotation) {
+    d.rotation = e.choice_or("rotation", {"quaternion", "rotation_vector", "angles_123"}, d.spec.width == 4 ? "quaternion" : "rotation_vector");
+    if ((d.rotation == "quaternion") != (d.spec.width == 4))
+      e.child("rotation").fail(d.spec.width == 4 ? "quaternion (the key holds 4 numbers)" : "rotation_vector or angles_123 (the key holds 3 angles)",
+                              d.rotation);
     // no sigma: uniform over SO(3); sigma: a small rotation, rotation vector ~ N(0, sigma^2 I)
     for (const char* k : {"mean", "low", "high"})
       if (e.has(k)) e.child(k).fail("no " + std::string(k) + " for uniform_rotation (give sigma for a small rotation, or nothing)", e.child(k).describe());
@@ -324,8 +330,17 @@ SuccessBound read_bound(const Node& n, const std::string& key, const MetricInfo&
   if (p->second && !(p->second->dimension == m.dimension))
     n.fail(dimension_phrase(m.dimension) + " for " + m.name, "\"" + text + "\" (" + dimension_phrase(p->second->dimension) + ")");
   b.limit = p->first;
+  if (p->second) {
+    b.unit_factor = p->second->factor;
+    std::string num_end = value_text;
+    const char* beg = num_end.c_str();
+    char* e = nullptr;
+    (void)std::strtod(beg, &e);
+    b.unit = trim(std::string(e));
+  }
   const std::string sfx = metric_unit_suffix(m.dimension);
-  b.column = std::string(b.upper ? "max_" : "min_") + m.name + (b.after_s ? "_" + after_text(*b.after_s) : "") + sfx;
+  // a windowed metric's row column is max_<name>[_after_<t>s]_<unit>; the others are <name>_<unit>
+  b.column = m.windowed ? "max_" + m.name + (b.after_s ? "_" + after_text(*b.after_s) : "") + sfx : m.name + sfx;
   if (m.windowed && !b.upper) n.fail("max_" + m.name + " (a maximum over time has no lower bound)", key);
   return b;
 }
@@ -598,6 +613,16 @@ Node parse_without_campaign(const Campaign& c) {
 YAML::Node yaml_number(double v) { return YAML::Node(format_number(v)); }
 
 // Writes run `index`'s draws into `doc`; returns the parameters (the values written, by path).
+// The name of a target in the rows: its path with list elements as (name) or (index), because
+// summary.csv writes vector components as name[i] (sim/montecarlo.cpp).
+std::string row_name(const std::string& path) {
+  std::string s = path;
+  for (char& ch : s)
+    if (ch == '[') ch = '(';
+    else if (ch == ']') ch = ')';
+  return s;
+}
+
 nlohmann::json apply_path_dispersions(const Campaign& c, std::size_t index, YAML::Node doc) {
   sim::CounterRng rng(static_cast<std::uint64_t>(c.mc.seed), index);
   nlohmann::json drawn = nlohmann::json::object();
@@ -614,7 +639,14 @@ nlohmann::json apply_path_dispersions(const Campaign& c, std::size_t index, YAML
           Eigen::Vector4d q = d.mode == "set" ? dq : quaternion_product(dq, q0);
           if (q[0] < 0) q = -q;
           v.assign(q.data(), q.data() + 4);
-          drawn[t.path + ".rotation_angle"] = 2.0 * std::atan2(dq.tail<3>().norm(), std::abs(dq[0]));
+          drawn[row_name(t.path) + ".rotation_angle"] = 2.0 * std::atan2(dq.tail<3>().norm(), std::abs(dq[0]));
+        } else if (pd.rotation == "angles_123") {
+          // the body frame turned by dq: C_new = C(dq) C_123(angles), back to 1-2-3 angles
+          const Eigen::Vector3d a0(t.nominal[0], t.nominal[1], t.nominal[2]);
+          const math::Mat3 C0 = d.mode == "set" ? math::Mat3::Identity() : math::dcm_from_angles(math::kSeq123, a0);
+          const Eigen::Vector3d a = math::angles_from_dcm(math::kSeq123, math::dcm_from_quat(dq) * C0);
+          v.assign(a.data(), a.data() + 3);
+          drawn[row_name(t.path) + ".rotation_angle"] = 2.0 * std::atan2(dq.tail<3>().norm(), std::abs(dq[0]));
         } else {
           const Eigen::Vector3d r0(t.nominal[0], t.nominal[1], t.nominal[2]);
           const Eigen::Vector4d q = d.mode == "set" ? dq : quaternion_product(dq, quaternion_from_rotation_vector(r0));
@@ -630,10 +662,10 @@ nlohmann::json apply_path_dispersions(const Campaign& c, std::size_t index, YAML
         out = YAML::Node(YAML::NodeType::Sequence);
         for (double x : v) out.push_back(yaml_number(x));
         out.SetStyle(YAML::EmitterStyle::Flow);
-        drawn[t.path] = v;
+        drawn[row_name(t.path)] = v;
       } else {
         out = yaml_number(v[0]);
-        drawn[t.path] = v[0];
+        drawn[row_name(t.path)] = v[0];
       }
       set_key_path(doc, t.steps, out);
     }
@@ -670,8 +702,11 @@ PreparedRun prepare_run(const Campaign& c, std::size_t index) {
 }
 
 std::string bound_reason(const SuccessBound& b, double value, const std::optional<Dimension>& d) {
-  std::string s = b.key + ": " + format_number(value) + unit_of(d) + (b.upper ? " > " : " < ") + b.written;
-  return s;
+  // the value in the unit the bound is written in: "0.153 deg > 0.1 deg after 600 s"
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", value / b.unit_factor);
+  const std::string u = b.unit.empty() ? unit_of(d) : " " + b.unit;
+  return b.key + ": " + buf + u + (b.upper ? " > " : " < ") + b.written;
 }
 
 nlohmann::json finish_run(const Campaign& c, PreparedRun& p, const std::vector<sim::Observer*>& extra) {

@@ -62,6 +62,9 @@ struct DispersionTarget {
 /// truncated_normal | uniform_rotation, mode add | scale | set) and where it applies.
 struct PathDispersion {
   DispersionSpec spec;
+  /// uniform_rotation: how the key holds an attitude: quaternion (4 numbers, scalar first),
+  /// rotation_vector (3 angles: a misalignment) or angles_123 (the 1-2-3 angles of `attitude.angles`).
+  std::string rotation;
   std::vector<DispersionTarget> targets;
 };
 
@@ -83,6 +86,8 @@ struct SuccessBound {
   double limit = 0;        ///< SI
   std::optional<double> after_s;
   std::string written;     ///< as written, for the reason ("0.1 deg after 600 s")
+  std::string unit;        ///< the unit the limit is written in ("deg"; "" for a bare SI number)
+  double unit_factor = 1;  ///< SI per that unit
   std::string column;      ///< the row's metric it is checked against ("max_pointing_error_after_600s_rad")
   std::string where;       ///< "FILE:LINE: montecarlo.success.max_pointing_error"
 };

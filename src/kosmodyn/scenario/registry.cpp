@@ -299,9 +299,12 @@ LoadedScenario load_scenario_text(const std::string& text, const std::string& fi
   out.file = file_name;
   out.sha256 = sha256_hex(text);
   const FieldTable<CommonSpec> common = common_table(registry.names());
-  out.common = common.read(root.with_known_keys(info.table->keys()));
+  // `montecarlo` is read by `kosmodyn montecarlo` (scenario/campaign.hpp), not by a run.
+  out.common = common.read(root.with_known_keys(info.table->keys()).with_known_keys({"montecarlo"}));
   try {
-    out.job = info.make(root.with_known_keys(common.keys()), out.common);
+    std::vector<std::string> known = common.keys();
+    known.push_back("montecarlo");
+    out.job = info.make(root.with_known_keys(known), out.common);
   } catch (const ScenarioError&) {
     throw;
   } catch (const std::invalid_argument& e) {
