@@ -873,17 +873,34 @@ nlohmann::json campaign_identity(const Campaign& c) {
           {"rng", "Philox4x32-10 (Random123), key = seed, counter = (run, draw)"}};
 }
 
+namespace {
+// The tether campaign with the seed of `c` (which `kosmodyn montecarlo --seed` may have changed
+// after loading): the shared one when it is the same, else a copy in `storage` (the spec and the
+// shared program; small next to a run).
+const TetherSpatialCampaign& tether_with_seed(const Campaign& c, std::optional<TetherSpatialCampaign>& storage) {
+  if (c.tether->mc.seed == c.mc.seed) return *c.tether;
+  storage.emplace(*c.tether);
+  storage->mc.seed = c.mc.seed;
+  return *storage;
+}
+}  // namespace
+
 nlohmann::json campaign_draws(const Campaign& c, std::size_t index) {
   if (c.tether) {
-    TetherSpatialSpec spec = c.tether->spec;
-    return apply_dispersions(c.tether->mc, index, spec);
+    std::optional<TetherSpatialCampaign> copy;
+    const TetherSpatialCampaign& t = tether_with_seed(c, copy);
+    TetherSpatialSpec spec = t.spec;
+    return apply_dispersions(t.mc, index, spec);
   }
   Node root = parse_without_campaign(c);
   return apply_path_dispersions(c, index, root.yaml());
 }
 
 nlohmann::json run_campaign_once(const Campaign& c, std::size_t index, const std::vector<sim::Observer*>& observers) {
-  if (c.tether) return run_tether_spatial_once(*c.tether, index, observers);
+  if (c.tether) {
+    std::optional<TetherSpatialCampaign> copy;
+    return run_tether_spatial_once(tether_with_seed(c, copy), index, observers);
+  }
   try {
     PreparedRun p = prepare_run(c, index);
     return finish_run(c, p, observers);
@@ -905,7 +922,8 @@ nlohmann::json rerun_campaign_run(const Campaign& c, std::size_t index, const st
   fs::create_directories(dir);
   nlohmann::json row;
   if (c.tether) {
-    auto prepared = prepare_tether_spatial_run(*c.tether, index);
+    std::optional<TetherSpatialCampaign> copy;
+    auto prepared = prepare_tether_spatial_run(tether_with_seed(c, copy), index);
     sim::SignalCsvWriter writer(prepared.job->system(), (dir / "timeseries.csv").string());
     row = run_prepared(prepared, {&writer});
   } else {

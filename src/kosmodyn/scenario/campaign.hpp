@@ -115,7 +115,9 @@ struct Campaign {
 /// every dispersion path, distribution and value, and every success key. Throws ScenarioError
 /// "FILE:LINE: KEY.PATH: expected ..., got ..." for any bad input.
 Campaign load_campaign(const std::string& file_path);
-/// The same from text (`file_name` in messages); `registry` null: the built-in kinds.
+/// The same from text (`file_name` in messages); `registry` null: the built-in kinds. (A file
+/// for the tether campaign, see above, is read again from `file_name`.)
+/// After loading, mc.seed may be changed (`--seed`); every function below uses c.mc.seed.
 Campaign load_campaign_text(const std::string& text, const std::string& file_name,
                             std::shared_ptr<const Registry> registry = nullptr);
 

@@ -1,5 +1,6 @@
 #include "kosmodyn/scenario/registry.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -295,16 +296,23 @@ LoadedScenario load_scenario_text(const std::string& text, const std::string& fi
   const std::string kind = root.choice("kind", registry.names());
   const KindInfo& info = *registry.find(kind);
 
+  // `montecarlo` is read by `kosmodyn montecarlo` (scenario/campaign.hpp), not by a run: dropped
+  // here for a kind whose own table does not read it (tether_spatial's does).
+  if (root.has("montecarlo")) {
+    const auto own = info.table->keys();
+    if (std::find(own.begin(), own.end(), "montecarlo") == own.end()) {
+      YAML::Node doc = root.yaml();  // a handle on the parsed document
+      doc.remove("montecarlo");
+    }
+  }
+
   LoadedScenario out;
   out.file = file_name;
   out.sha256 = sha256_hex(text);
   const FieldTable<CommonSpec> common = common_table(registry.names());
-  // `montecarlo` is read by `kosmodyn montecarlo` (scenario/campaign.hpp), not by a run.
-  out.common = common.read(root.with_known_keys(info.table->keys()).with_known_keys({"montecarlo"}));
+  out.common = common.read(root.with_known_keys(info.table->keys()));
   try {
-    std::vector<std::string> known = common.keys();
-    known.push_back("montecarlo");
-    out.job = info.make(root.with_known_keys(known), out.common);
+    out.job = info.make(root.with_known_keys(common.keys()), out.common);
   } catch (const ScenarioError&) {
     throw;
   } catch (const std::invalid_argument& e) {
