@@ -71,6 +71,22 @@ TEST(CampaignTether, Fig5IsByteIdenticalToTheTetherOnlyCampaign) {
   }
 }
 
+TEST(CampaignTether, ASeedChangedAfterLoadingReachesTheTetherEngine) {
+  // `kosmodyn montecarlo --seed S` sets c.mc.seed after loading: the rows must be those of the
+  // tether campaign loaded with seed S (scenario/tether_spatial_scenario.hpp), not of the file's seed.
+  const std::string f = kSrc + "/scenarios/paper/fig5_montecarlo.yaml";
+  Campaign c = load_campaign(f);
+  const nlohmann::json file_seed = campaign_draws(c, 0);
+  c.mc.seed = 5;
+  TetherSpatialCampaign t = load_tether_spatial_campaign(f);
+  t.mc.seed = 5;
+  TetherSpatialSpec spec = t.spec;
+  const nlohmann::json want = apply_dispersions(t.mc, 0, spec);
+  EXPECT_EQ(campaign_draws(c, 0), want);
+  EXPECT_NE(want, file_seed);
+  EXPECT_EQ(run_campaign_once(c, 0)["parameters"], want);
+}
+
 TEST(CampaignTether, KeyPathsRunThroughTheGenericEngineWithDocumentedDefaults) {
   // satellites.size is not written in fig5.yaml: its documented default (0.2 m, paper Table 2) is the nominal
   const fs::path dir = temp_dir("tether_paths");
@@ -222,7 +238,7 @@ TEST(CampaignErrors, BadSuccessKeysAndPathsAreRefusedWithFileAndLine) {
   const std::string head = base.substr(0, base.find("montecarlo:"));
   const int mc_line = static_cast<int>(std::count(head.begin(), head.end(), '\n')) + 1;
   auto with = [&](const std::string& name, const std::string& section) { return write_scenario(dir, name, head + section); };
-  const std::string l2 = std::to_string(mc_line + 1), l3 = std::to_string(mc_line + 2);
+  const std::string l3 = std::to_string(mc_line + 2);  // the line of the bad key: montecarlo, success, key
   const std::string f1 = with("key", "montecarlo:\n  success:\n    max_pointing_eror: 0.1 deg\n");
   EXPECT_EQ(error_of(f1), f1 + ":" + l3 +
                               ": montecarlo.success.max_pointing_eror: expected a known key (did you mean 'max_pointing_error'?), got "
@@ -248,7 +264,6 @@ TEST(CampaignErrors, BadSuccessKeysAndPathsAreRefusedWithFileAndLine) {
                                                          "montecarlo:\n  success:\n    max_pointing_error: 1 deg\n");
   EXPECT_NE(error_of(f7).find("montecarlo.success.max_pointing_error: expected a metric this scenario records"), std::string::npos)
       << error_of(f7);
-  (void)l2;
   fs::remove_all(dir);
 }
 

@@ -316,12 +316,10 @@ SuccessBound read_bound(const Node& n, const std::string& key, const MetricInfo&
     if (!m.windowed) n.fail("a bound without `after` (" + m.name + " is not a maximum over time)", "\"" + text + "\"");
     value_text = trim(text.substr(0, at));
     const std::string t_text = trim(text.substr(at + 7));
-    const Node tn = Node::load_string("x: \"" + t_text + "\"", n.file()).child("x");
     std::string err;
     const auto p = parse_scalar_text(t_text, &err);
     if (!p || (p->second && !(p->second->dimension == dim::time)) || !(p->first >= 0))
       n.fail("a time >= 0 after `after` (\"600 s\")", "\"" + text + "\"");
-    (void)tn;
     b.after_s = p->first;
   }
   std::string err;
