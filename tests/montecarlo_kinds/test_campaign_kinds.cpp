@@ -217,6 +217,12 @@ TEST(CampaignSpacecraft, VerdictsFollowTheBoundsAndRerunReproducesARow) {
   EXPECT_EQ(res.aggregate["successes"].get<std::size_t>(), ok);
   EXPECT_GT(ok, 0u);
   EXPECT_LT(ok, 20u);  // the example is made to have both outcomes
+  // the same bytes on 1 thread as on 2
+  const fs::path one = temp_dir("hold_1");
+  run_all(c, 20, 1, one);
+  EXPECT_EQ(slurp(one / "summary.csv"), slurp(out / "summary.csv"));
+  EXPECT_EQ(slurp(one / "aggregate.json"), slurp(out / "aggregate.json"));
+  fs::remove_all(one);
   // --rerun 3: the same row, and a time series of every output instant (0, 1, ..., 300 s)
   const nlohmann::json again = rerun_campaign_run(c, 3, (out / "rerun_3").string());
   nlohmann::json r3;
