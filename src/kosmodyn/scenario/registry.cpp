@@ -1,5 +1,6 @@
 #include "kosmodyn/scenario/registry.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -294,6 +295,16 @@ LoadedScenario load_scenario_text(const std::string& text, const std::string& fi
   if (registry.kinds().empty()) root.fail("a build of kosmodyn with at least one scenario kind", "none registered");
   const std::string kind = root.choice("kind", registry.names());
   const KindInfo& info = *registry.find(kind);
+
+  // `montecarlo` is read by `kosmodyn montecarlo` (scenario/campaign.hpp), not by a run: dropped
+  // here for a kind whose own table does not read it (tether_spatial's does).
+  if (root.has("montecarlo")) {
+    const auto own = info.table->keys();
+    if (std::find(own.begin(), own.end(), "montecarlo") == own.end()) {
+      YAML::Node doc = root.yaml();  // a handle on the parsed document
+      doc.remove("montecarlo");
+    }
+  }
 
   LoadedScenario out;
   out.file = file_name;
