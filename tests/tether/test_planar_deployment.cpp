@@ -115,12 +115,19 @@ TEST(PlanarDeployment, Table1NominalProgram) {
   const PlanarDeploymentResult r = sim::run_planar_deployment(c, sim::default_planar_run_options(2500.0));
   ASSERT_TRUE(r.completed) << r.failure;
   EXPECT_NEAR(r.end_of_braking_time_s, 600.0, 1e-8);
-  EXPECT_NEAR(r.end_of_braking_length_m, 1000.0, 1.0);
+  // The paper's "1 km tethers" hold to 0.3 m; the model's numbers are those of the independent
+  // RK4 integration of the corrected equations (PlanarIndependent.Table1ProgramMatchesAnIndependentRk4Integration:
+  // l(t2) = 1000.2978061228 m, l'(t2) = 0.0773785588 m/s, t_end = 1712.676273338 s; that reference's
+  // error < 1e-9), to the model's requested accuracy rtol 1e-10 (1e-7 m of 1 km; t_end: 1e-5 s).
+  EXPECT_NEAR(r.end_of_braking_length_m, 1000.0, 0.3);
+  EXPECT_NEAR(r.end_of_braking_length_m, 1000.2978061228, 1e-7);
   // Residual speed: the aligned closed form gives 0.0758 m/s; the transient changes it by 2 %.
   EXPECT_NEAR(r.end_of_braking_speed_mps, 0.0758, 0.003);
+  EXPECT_NEAR(r.end_of_braking_speed_mps, 0.0773785588, 1e-9);
   EXPECT_NEAR(r.arrest_impulse_Ns, c.model.satellite_mass_kg * r.end_of_braking_speed_mps, 1e-3);
   // t_end: paper Table 1 tau_3 = 170 = omega0 t_end (digest §9.10) -> 1700 s, to 2 %.
   EXPECT_NEAR(r.t_end_s, 1700.0, 34.0);
+  EXPECT_NEAR(r.t_end_s, 1712.676273338, 1e-5);  // the independent RK4 (above)
   EXPECT_NEAR(r.theta_t_dot_at_t_end_radps, 0.1, 1e-9);
   EXPECT_NEAR(r.theta_dot_at_t_end_radps, 0.1, 1e-6);  // digest §10.4: equal to ~4e-8
   // Arc-3 spin-up rate ~ N F0 sin(phi) (l + r) / (J + N m (l + r)^2) (digest §11: 8.64e-5 s^-2),

@@ -363,6 +363,27 @@ Vec3 angular_momentum_origin_I(const SpatialFormationModel& model, const Spatial
   return H;
 }
 
+Vec3 angular_momentum_cm_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x) {
+  double M = model.hub.mass_kg;
+  Vec3 p = Vec3::Zero(), q = Vec3::Zero();  // sum m r_SH, sum m v_SH (relative to the hub)
+  for (std::size_t k = 0; k < layout.sat.size(); ++k) {
+    M += model.satellites[k].mass_kg;
+    p += model.satellites[k].mass_kg * load3(x + layout.sat[k].r);
+    q += model.satellites[k].mass_kg * load3(x + layout.sat[k].v);
+  }
+  const Vec3 rho_cm = p / M, v_cm = q / M;  // system CM relative to the hub CM
+  const Mat3 C_hub = nearest_rotation_step(load_dcm(x + layout.hub.C));
+  Vec3 H = model.hub.mass_kg * rho_cm.cross(v_cm) + C_hub.transpose() * (model.hub.J_B * load3(x + layout.hub.w));
+  for (std::size_t k = 0; k < layout.sat.size(); ++k) {
+    const auto& s = model.satellites[k];
+    const auto& o = layout.sat[k];
+    const Vec3 r = load3(x + o.r) - rho_cm, v = load3(x + o.v) - v_cm;
+    H += s.mass_kg * r.cross(v);
+    if (s.rigid) H += nearest_rotation_step(load_dcm(x + o.C)).transpose() * (s.J_B * load3(x + o.w));
+  }
+  return H;
+}
+
 double total_energy(const SpatialFormationModel& model, const SpatialLayout& layout, const SpatialModes& modes,
                     const double* x) {
   const Vec3 r_hub = load3(x + layout.hub.r), v_hub = load3(x + layout.hub.v);

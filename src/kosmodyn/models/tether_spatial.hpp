@@ -234,6 +234,11 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
 Vec3 linear_momentum_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x);
 /// Total angular momentum about the OXYZ origin [N m s], bodies' spins included.
 Vec3 angular_momentum_origin_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x);
+/// Total angular momentum (hub, satellites, their spins) about the system CM, OXYZ. Built from
+/// the relative coordinates, not as H_origin - M R_cm x V_cm (that difference of 1e13 kg m^2/s
+/// terms would cost ~1e-3 of a 6e6 kg m^2/s formation). Its direction is the axis the formation
+/// spins about (issue 18 §3).
+Vec3 angular_momentum_cm_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x);
 /// Kinetic + gravitational + elastic (taut tethers) + reel kinetic energy [J].
 double total_energy(const SpatialFormationModel& model, const SpatialLayout& layout, const SpatialModes& modes,
                     const double* x);

@@ -99,6 +99,11 @@ const FieldTable<SpatialDeployerSpec>& deployer_table() {
           quantity(&D::K_v, "K_v", dim::damping, 7.8, Range::non_negative(), "Rate gain (Table 2: 7.8 kg/s)"),
           boolean(&D::hold_after_t2, "hold_after_t2", true, "Lock the reels from t2 on (digest §10.2)"),
           quantity(&D::min_brake_N, "min_brake", dim::force, 0.0, Range::non_negative(), "Smallest brake force"),
+          choice(&D::initial_state, "initial_state", {"preloaded", "reel_equilibrium", "paper"}, "reel_equilibrium",
+                 "Tethers and reels at t = 0: stretched to the nominal tension F_c(0) with the reel at the opening "
+                 "rate (preloaded); at the tension that keeps the stretch steady under the brake law "
+                 "(reel_equilibrium); unstretched, L(0) = l0, L'(0) = V_r, the paper's l(0), l'(0) (paper). "
+                 "docs/tether_spatial.md"),
       }};
   return t;
 }
@@ -382,6 +387,10 @@ TetherSpatialCase compile_case(const TetherSpatialSpec& spec, std::shared_ptr<co
   c.ic.raan_rad = spec.orbit.raan_rad;
   c.ic.arg_latitude_rad = spec.orbit.arg_latitude_rad;
   c.ic.w0_B = spec.separation.omega0_radps;
+  using Start = sim::SpatialInitialConditions::TetherStart;
+  c.ic.tether_start = spec.deployer.initial_state == "reel_equilibrium" ? Start::ReelEquilibrium
+                      : spec.deployer.initial_state == "paper"          ? Start::Paper
+                                                                        : Start::Preloaded;
 
   c.success.length_tol_rel = spec.success.length_tol;
   c.success.speed_tol_mps = spec.success.speed_tol_mps;
@@ -426,7 +435,11 @@ nlohmann::json summary_json(const sim::SpatialRunSummary& s) {
           {"max_alpha_surface_rad", s.max_alpha_surface_rad},
           {"final_alpha_sat_rad", s.final_alpha_sat_rad},
           {"min_tension_N", s.min_tension_N},
+          {"min_tension_after_lock_N", s.min_tension_after_lock_N},
+          {"min_tension_after_lock_dt_s", s.min_tension_after_lock_dt_s},
           {"final_spin_rate_radps", s.final_spin_rate_radps},
+          {"final_spin_rate_normal_radps", s.final_spin_rate_normal_radps},
+          {"final_spin_axis_tilt_rad", s.final_spin_axis_tilt_rad},
           {"final_spin_error_rel", s.final_spin_error_rel},
           {"max_symmetry_error_rad", s.max_symmetry_error_rad},
           {"final_symmetry_error_rad", s.final_symmetry_error_rad},

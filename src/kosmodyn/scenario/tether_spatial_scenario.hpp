@@ -56,6 +56,9 @@ struct SpatialDeployerSpec {
   double K_v = 7.8;                 // paper Table 2
   bool hold_after_t2 = true;
   double min_brake_N = 0;
+  /// The tethers' and reels' state at t = 0: preloaded | reel_equilibrium | paper
+  /// (sim::SpatialInitialConditions::TetherStart, docs/tether_spatial.md; issue 18 §1).
+  std::string initial_state = "reel_equilibrium";
 };
 
 struct SpatialNominalSpec {

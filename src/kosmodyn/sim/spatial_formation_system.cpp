@@ -181,15 +181,59 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_->schedule().on(0.0);
   models::spatial_kinematics(model_, layout_, modes_, p, ws_);
-  const double T0 = std::isnan(ic.initial_tension_N) ? program_->at(0.0).tension_N : ic.initial_tension_N;
+  using Start = SpatialInitialConditions::TetherStart;
+  double T0 = 0.0;  // Paper: unstretched, L(0) = d(0)
+  if (ic.tether_start == Start::Preloaded)
+    T0 = std::isnan(ic.initial_tension_N) ? program_->at(0.0).tension_N : ic.initial_tension_N;
   if (!(T0 >= 0.0)) throw std::invalid_argument("initial conditions: initial tension must be >= 0");
+  std::vector<double> d0(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto& o = layout_.sat[k];
     const double d = ws_.d_m[k];
+    d0[k] = d;
     p[o.L] = d / (1.0 + T0 / model_.satellites[k].stiffness_N);
     const double d_dot = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / d;
     p[o.L_dot] = std::max(d_dot, 0.0);
     if (!(d_dot > 0.0)) modes_.reel[k] = ReelMode::Stopped;
+  }
+  initial_tension_.assign(n, T0);
+  if (ic.tether_start == Start::ReelEquilibrium) {
+    // Stretch steady at t = 0+: f_k(T) = L''_k - d''_k = 0 with L'' = (T - U(T)) / m_in (15) and
+    // d''(T) falling with T (the tension decelerates the satellite, accelerates the hub). Both are
+    // linear in T (U is the brake law at L = d / (1 + T / C), linear to O(T / C)), so secant steps
+    // from T = 0 and T = the nominal tension converge in one step; three bound the O(T / C) part.
+    // The tethers are coupled through the hub: all are stepped together, each on its own residual.
+    auto set_tension = [&](const std::vector<double>& T) {
+      for (std::size_t k = 0; k < n; ++k)
+        p[layout_.sat[k].L] = d0[k] / (1.0 + T[k] / model_.satellites[k].stiffness_N);
+    };
+    auto residuals = [&](const std::vector<double>& T) {
+      set_tension(T);
+      std::vector<double> f(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto [dd, LL] = stretch_accelerations(0.0, x, k);
+        f[k] = modes_.reel[k] == ReelMode::Paying ? LL - dd : 0.0;
+      }
+      return f;
+    };
+    std::vector<double> Ta(n, 0.0), Tb(n, std::max(program_->at(0.0).tension_N, 0.1));
+    std::vector<double> fa = residuals(Ta), fb = residuals(Tb);
+    for (int it = 0; it < 3; ++it) {
+      std::vector<double> Tc(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double df = fb[k] - fa[k];
+        Tc[k] = df != 0.0 ? Tb[k] - fb[k] * (Tb[k] - Ta[k]) / df : Tb[k];
+        if (!(Tc[k] >= 0.0) || !std::isfinite(Tc[k]))
+          throw std::invalid_argument("initial conditions: no reel equilibrium with a taut tether for satellite " +
+                                      std::to_string(k + 1) + " (the reel would need a negative tension)");
+      }
+      Ta = Tb;
+      fa = fb;
+      Tb = Tc;
+      fb = residuals(Tb);
+    }
+    set_tension(Tb);
+    initial_tension_ = Tb;
   }
   // The assembly must be physical: no two bodies overlapping at separation (many satellites or
   // large ones on a small hub, or attachment angles too close).
@@ -206,6 +250,22 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
           format_gap("satellites " + std::to_string(i + 1) + " and " + std::to_string(j + 1), gap));
   }
   return x;
+}
+
+std::pair<double, double> SpatialFormationSystem::stretch_accelerations(double t, const Vector& x, std::size_t k) const {
+  Vector xdot(x.size());
+  if (derivatives(t, x, xdot) != RhsStatus::Ok) throw std::invalid_argument("initial conditions: right-hand side failed");
+  const auto& o = layout_.sat[k];
+  const double L_ddot = xdot[static_cast<Eigen::Index>(o.L_dot)];
+  // d' along the flow at t +- h (d' = dr . dr' / d, models::spatial_kinematics).
+  const double h = 1e-5;
+  auto d_dot_at = [&](double s) {
+    const Vector xs = x + s * xdot;
+    models::spatial_kinematics(model_, layout_, modes_, xs.data(), ws_);
+    return ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / ws_.d_m[k];
+  };
+  const double d_ddot = (d_dot_at(h) - d_dot_at(-h)) / (2.0 * h);
+  return {d_ddot, L_ddot};
 }
 
 std::string SpatialFormationSystem::state_name(std::size_t i) const {
@@ -679,7 +739,10 @@ SpatialRunMonitor::SpatialRunMonitor(const SpatialFormationSystem& system, Succe
 void SpatialRunMonitor::reset() {
   s_ = SpatialRunSummary{};
   s_.min_tension_N = std::numeric_limits<double>::infinity();
+  s_.min_tension_after_lock_N = std::numeric_limits<double>::infinity();
   taut_last_.clear();
+  lock_samples_.clear();
+  lock_count_.clear();
   any_ = false;
 }
 
@@ -694,6 +757,7 @@ void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason /*reason
     s_.max_alpha_surface_rad = std::max(s_.max_alpha_surface_rad, ts.alpha_surface);
     if (t >= 1.0) s_.min_tension_N = std::min(s_.min_tension_N, ts.tension);
     if (t <= t2) s_.max_tracking_error_m = std::max(s_.max_tracking_error_m, std::abs(ts.L - l_nom));
+    if (t >= t2) track_lock_minimum(k, t, ts.tension, modes.taut[k] != 0);
   }
   const double sym = sys_->symmetry_error_rad(x);
   if (t >= 1.0) s_.max_symmetry_error_rad = std::max(s_.max_symmetry_error_rad, sym);
@@ -709,10 +773,52 @@ void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason /*reason
   any_ = true;
 }
 
+void SpatialRunMonitor::track_lock_minimum(std::size_t k, double t, double T, bool taut) {
+  const double t2 = sys_->program().schedule().t2_s;
+  if (lock_samples_.size() <= k) {
+    lock_samples_.resize(sys_->model().satellites.size());
+    lock_count_.assign(sys_->model().satellites.size(), 0);
+  }
+  auto& q = lock_samples_[k];
+  double best = T, t_best = t;
+  if (lock_count_[k] >= 2 && q[1].t > q[0].t && t > q[1].t && q[0].taut && q[1].taut && taut &&
+      q[1].T <= q[0].T && q[1].T <= T) {
+    // The previous sample is a local minimum: the vertex of the parabola through the three
+    // (general spacing). With a 1 s grid it locates the post-lock minimum to ~2 mN (against
+    // 20 mN for the samples alone; measured on a 0.02 s grid, docs/tether_spatial.md).
+    const double t0 = q[0].t, t1 = q[1].t, y0 = q[0].T, y1 = q[1].T;
+    const double s01 = (y1 - y0) / (t1 - t0), s12 = (T - y1) / (t - t1);
+    const double a = (s12 - s01) / (t - t0);  // half the second derivative
+    if (a > 0.0) {
+      const double tv = 0.5 * (t0 + t1) - s01 / (2.0 * a);
+      if (tv > t0 && tv < t) {
+        const double yv = y1 + (tv - t1) * (s01 + a * (tv - t0)) ;
+        // y(tv) from the Newton form y1 + (tv - t1) (s01 + a (tv - t0)) of the parabola.
+        if (yv < best && yv <= y1) {
+          best = yv;
+          t_best = tv;
+        }
+      }
+    }
+    if (y1 < best) {
+      best = y1;
+      t_best = t1;
+    }
+  }
+  if (best < s_.min_tension_after_lock_N) {
+    s_.min_tension_after_lock_N = best;
+    s_.min_tension_after_lock_dt_s = t_best - t2;
+  }
+  q[0] = q[1];
+  q[1] = TensionSample{t, T, taut};
+  ++lock_count_[k];
+}
+
 SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
   SpatialRunSummary s = s_;
   s.t_end_s = result.t_end_s;
   if (!std::isfinite(s.min_tension_N)) s.min_tension_N = 0.0;
+  if (!std::isfinite(s.min_tension_after_lock_N)) s.min_tension_after_lock_N = 0.0;
   const Vector& x = result.x_end.size() == static_cast<Eigen::Index>(sys_->state_size()) ? result.x_end : x_last_;
   if (x.size() == static_cast<Eigen::Index>(sys_->state_size()) && x.allFinite()) {
     const auto& prog = sys_->program();
@@ -726,8 +832,16 @@ SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
       s.final_alpha_sat_rad = std::max(s.final_alpha_sat_rad, ts.alpha_sat);
       all_taut = all_taut && sys_->modes().taut[k];
     }
+    // The formation "rotates at omega_end" about its angular momentum: with rigid satellites and
+    // the tilted omega_0 the whole formation ends tilted (fig6: 13 deg), and the orbit-normal
+    // component understates that rotation by 1 - cos(tilt) (issue 18 §3; docs/tether_spatial.md).
     const math::Vec3 Om = models::formation_spin_rate_I(sys_->model(), sys_->layout(), x.data());
-    s.final_spin_rate_radps = Om.dot(sys_->model().spin_axis_I);
+    const math::Vec3 H = models::angular_momentum_cm_I(sys_->model(), sys_->layout(), x.data());
+    const math::Vec3 n = sys_->model().spin_axis_I;
+    const math::Vec3 h = H.norm() > 0.0 ? math::Vec3(H.normalized()) : n;
+    s.final_spin_rate_radps = Om.dot(h);
+    s.final_spin_rate_normal_radps = Om.dot(n);
+    s.final_spin_axis_tilt_rad = std::atan2(h.cross(n).norm(), h.dot(n));
     s.final_spin_error_rel = std::abs(s.final_spin_rate_radps - w_end) / w_end;
     s.final_symmetry_error_rad = sys_->symmetry_error_rad(x);
     // The verdict, first failed criterion named.

@@ -24,6 +24,7 @@
 //                                the DCM of (18) by the nearest rotation (paper §5, ref. [27])
 // Every event function is declared with a Falling crossing.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -61,8 +62,22 @@ struct SpatialInitialConditions {
   std::vector<math::Vec3> tether_dir_B;
   std::vector<double> l0_m;
   std::vector<math::Vec3> V_r_B;
-  /// Initial pre-tension [N] of each tether (L(0) = d(0) / (1 + T0/C)), default: the nominal
-  /// program's tension at t = 0. NaN: use the nominal value.
+  /// How the tethers and reels start (docs/tether_spatial.md, "Initial tether and reel state";
+  /// issue 18 §1). In every case the reel starts at the tether's own opening rate, L'(0) = d'(0).
+  ///  * Preloaded: each tether stretched to the pre-tension T0 (`initial_tension_N`, default the
+  ///    nominal program's F_c(0) = 0.42 N for Table 1), L(0) = d(0) / (1 + T0/C). With the literal
+  ///    law (16) (U(0) ~ 0) the 0.2 kg reel is then far from its equilibrium: T0 - U = m_in L''
+  ///    accelerates it at ~2 m/s^2 away from the satellite (stick-slip).
+  ///  * ReelEquilibrium: T0 chosen so that the stretch d - L stays constant at t = 0+: the reel's
+  ///    acceleration (15), (T0 - U(T0)) / m_in, equals the opening acceleration d''(T0) of the
+  ///    tether, both evaluated from the right-hand side (the relation is linear in T0, solved by
+  ///    secant steps per tether). Table 1, literal law: T0 = 0.0147 N.
+  ///  * Paper: the paper's initial conditions of (5), l(0) = l0 and l'(0) = V_r, read as the
+  ///    reel's: L(0) = l0 = d(0) (unstretched, T0 = 0) and L'(0) = d'(0) = V_r.
+  enum class TetherStart { Preloaded, ReelEquilibrium, Paper };
+  TetherStart tether_start = TetherStart::Preloaded;
+  /// Initial pre-tension [N] of each tether when Preloaded (L(0) = d(0) / (1 + T0/C)), default:
+  /// the nominal program's tension at t = 0. NaN: use the nominal value.
   double initial_tension_N = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -107,6 +122,11 @@ class SpatialFormationSystem final : public HybridSystem {
   /// Initial state after separation, and the initial discrete state (all taut, paying, thrust
   /// per schedule). Also returns the separation details.
   Vector initial_state(const SpatialInitialConditions& ic, models::SeparationResult* separation = nullptr);
+  /// Tether k's pre-tension at the last initial_state (C (d - L) / L at t = 0) [N].
+  double initial_tension_N(std::size_t k) const { return k < initial_tension_.size() ? initial_tension_[k] : 0.0; }
+  /// Opening acceleration d'' of tether k and its reel's acceleration L'' at (t, x) (the
+  /// right-hand side; d'' by a central difference of d' along the flow, step 1e-5 s).
+  std::pair<double, double> stretch_accelerations(double t, const Vector& x, std::size_t k) const;
 
   // HybridSystem
   std::size_t state_size() const override { return layout_.size; }
@@ -175,6 +195,7 @@ class SpatialFormationSystem final : public HybridSystem {
   mutable std::vector<math::Mat3> dcm_stage_;   // solve_implicit's attitudes
   mutable std::size_t program_hint_ = 0;        // the nominal program's last segment
   std::vector<std::string> rigid_names_;
+  std::vector<double> initial_tension_;  // per tether, at the last initial_state
   std::vector<std::pair<std::size_t, std::size_t>> body_pairs_;  // rigid satellites with a size, i < j
   math::Vec3 plane_x_I_ = math::Vec3::UnitX(), plane_y_I_ = math::Vec3::UnitY();  // orbital plane at t0
   // Preallocated workspace (one system per thread).
@@ -198,8 +219,19 @@ struct SpatialRunSummary {
   double max_alpha_surface_rad = 0;    ///< max angle to the hub surface normal (contact at 90 deg)
   double final_alpha_sat_rad = 0;      ///< max_k alpha_k at the end
   double min_tension_N = 0;            ///< over the recorded samples after t = 1 s
-  double final_spin_rate_radps = 0;    ///< formation spin rate about the spin axis at the end
-  double final_spin_error_rel = 0;     ///< |Omega - omega_end| / omega_end
+  /// Smallest tension after the reels lock at t2 (all tethers), located between output samples
+  /// by the parabola through the three samples around the smallest one (the undamped elastic
+  /// oscillation after the arrest; docs/tether_spatial.md, "The lock at t2"), and when, after t2.
+  double min_tension_after_lock_N = 0;
+  double min_tension_after_lock_dt_s = 0;
+  /// Formation spin rate at the end about the formation's angular momentum (the criterion):
+  /// Omega . H_hat, Omega = H_sat / sum m rho^2 (models::formation_spin_rate_I), H the system's
+  /// angular momentum about its CM (models::angular_momentum_cm_I). Until issue 18 this key was
+  /// the orbit-normal component, now final_spin_rate_normal_radps.
+  double final_spin_rate_radps = 0;
+  double final_spin_rate_normal_radps = 0;  ///< Omega . (orbit normal) at the end
+  double final_spin_axis_tilt_rad = 0;      ///< angle between H and the orbit normal at the end
+  double final_spin_error_rel = 0;     ///< |Omega . H_hat - omega_end| / omega_end
   double max_symmetry_error_rad = 0;
   double final_symmetry_error_rad = 0;
   long slack_events = 0;               ///< taut -> slack transitions, all tethers
@@ -222,6 +254,10 @@ class SpatialRunMonitor final : public Observer {
   SpatialRunSummary s_;
   Vector x_last_;
   std::vector<std::uint8_t> taut_last_;  // modes seen at the previous observation
+  struct TensionSample { double t, T; bool taut; };
+  std::vector<std::array<TensionSample, 2>> lock_samples_;  // per tether: the two previous samples after t2
+  std::vector<int> lock_count_;
+  void track_lock_minimum(std::size_t k, double t, double T, bool taut);
   double t_last_ = 0;
   bool any_ = false;
 };
