@@ -17,8 +17,9 @@ namespace {
 class Windows final : public sim::Observer {
  public:
   explicit Windows(const sim::SpatialFormationSystem& s) : sys_(s) {}
-  void observe(double t, const sim::Vector& x, sim::OutputReason) override {
+  void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
     const auto ts = sys_.tether_state(x, 0);
+    if (reason == sim::OutputReason::Final) final_rate_and_lever(x);
     if (t >= 1000 && t < 1700) a_c_mid = std::max(a_c_mid, ts.alpha_hub);
     if (t >= 1800) a_c_late = std::max(a_c_late, ts.alpha_hub);
     if (t < 600) a_sat_early = std::max(a_sat_early, ts.alpha_sat);
@@ -54,8 +55,46 @@ class Windows final : public sim::Observer {
   double worst_slack_stretch = 0, roll_drift = 0, spin_t1 = 0;
   std::vector<double> roll0, up_crossings;
   double dw_prev = 0, amp_a = 0, amp_b = 0;
+  // At the end: the formation's rate from its angular momentum and inertia about the system CM,
+  // w = H . h / I_h (hub, satellites and their spins, h = H / |H|), the hub's inertia about h,
+  // and sum_k m r_ck (l_k + r_ck) from the tethers' geometry (l_k = d_k + r_k, r_ck = |hub attachment|).
+  double w_H = 0, J_hub_h = 0, lever = 0;
 
  private:
+  void final_rate_and_lever(const sim::Vector& x) {
+    const auto& m = sys_.model();
+    const auto& L = sys_.layout();
+    const Eigen::Vector3d H = models::angular_momentum_cm_I(m, L, x.data());
+    const Eigen::Vector3d h = H.normalized();
+    auto dcm = [&](std::size_t off) {
+      Eigen::Matrix3d C;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) C(i, j) = x[static_cast<Eigen::Index>(off + 3 * i + j)];
+      return C;
+    };
+    const Eigen::Vector3d h_hub = dcm(L.hub.C) * h;
+    J_hub_h = h_hub.dot(m.hub.J_B * h_hub);
+    double I = J_hub_h, M = m.hub.mass_kg;
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < L.sat.size(); ++k) {
+      M += m.satellites[k].mass_kg;
+      p += m.satellites[k].mass_kg * x.segment<3>(static_cast<Eigen::Index>(L.sat[k].r));
+    }
+    const Eigen::Vector3d rho_cm = p / M;
+    I += m.hub.mass_kg * (rho_cm - rho_cm.dot(h) * h).squaredNorm();
+    for (std::size_t k = 0; k < L.sat.size(); ++k) {
+      const auto& s = m.satellites[k];
+      const Eigen::Vector3d rho = x.segment<3>(static_cast<Eigen::Index>(L.sat[k].r)) - rho_cm;
+      I += s.mass_kg * (rho - rho.dot(h) * h).squaredNorm();
+      if (s.rigid) {
+        const Eigen::Vector3d hk = dcm(L.sat[k].C) * h;
+        I += hk.dot(s.J_B * hk);
+      }
+      const double r_ck = s.hub_attach_B.norm();  // the attachment's distance from the hub CM
+      lever += s.mass_kg * r_ck * (sys_.tether_state(x, k).d + s.attach_B.norm() + r_ck);
+    }
+    w_H = H.dot(h) / I;
+  }
   const sim::SpatialFormationSystem& sys_;
 };
 
@@ -65,11 +104,13 @@ struct CaseRun {
   double worst_slack_stretch, roll_drift, spin_t1;
   std::vector<double> roll0, up_crossings;
   double amp_a, amp_b;
+  double w_H, J_hub_h, lever;
 };
 
-CaseRun run_case(const std::string& file, double output_interval_s = 0.0) {
+CaseRun run_case(const std::string& file, double output_interval_s = 0.0, double t_final_s = 0.0) {
   auto c = scenario::load_tether_spatial_campaign(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/" + file);
   if (output_interval_s > 0.0) c.common.run.output_interval_s = output_interval_s;
+  if (t_final_s > 0.0) c.common.run.t_final_s = t_final_s;
   auto p = scenario::prepare_tether_spatial_run(c, 0);
   Windows w(p.job->formation());
   CaseRun r;
@@ -85,6 +126,9 @@ CaseRun run_case(const std::string& file, double output_interval_s = 0.0) {
   r.up_crossings = w.up_crossings;
   r.amp_a = w.amp_a;
   r.amp_b = w.amp_b;
+  r.w_H = w.w_H;
+  r.J_hub_h = w.J_hub_h;
+  r.lever = w.lever;
   return r;
 }
 
@@ -173,29 +217,37 @@ TEST(SpatialCases, Fig6WithoutDampingFails) {
 TEST(SpatialCases, KThetaZeroFormsWithABoundedHubLibration) {
   // paper §7 reports the spatial case with k_theta = 0 unstable; this model forms
   // (docs/tether_spatial.md, "k_theta = 0"). Without M_theta the hub is a centrifugal pendulum
-  // on the tether tensions, digest §11: Omega = w sqrt(3 m r (l + r) / J). At the end
-  // w = 0.0925 1/s (measured by the verdict) and d = 1027 m (1000 m + elastic stretch), so
-  // 2 pi / Omega = 3.459 s. The pendulum is undamped: its amplitude must neither grow nor decay.
+  // on the tether tensions, digest §11: Omega = w sqrt(3 m r (l + r) / J), here
+  // w sqrt(sum_k m r_ck (l_k + r_ck) / J) for the offset CM (r_ck = 1.8, 2.11, 2.11 m). Every input is taken
+  // from the final state's geometry and momentum, not from the run's verdict: w = H . h / I_h
+  // from the angular momentum about the system CM and the inertia about its axis, J the hub's
+  // inertia about that axis (J_zc = 352 kg m^2 in the Fig. 6 data), l + r = d + r_k + r.
+  // The pendulum is undamped: its amplitude must neither grow nor decay.
   const auto r = run_case("spatial_ktheta0.yaml", 0.05);
   EXPECT_TRUE(r.row["success"].get<bool>()) << r.row.dump();
   EXPECT_LT(metric(r, "max_alpha_surface_rad"), 1.0);  // far from contact (90 deg), at any length
   ASSERT_GT(r.up_crossings.size(), 100u);
   const double period = (r.up_crossings.back() - r.up_crossings.front()) / static_cast<double>(r.up_crossings.size() - 1);
-  const double w = metric(r, "final_spin_rate_radps");
-  const double Omega = w * std::sqrt(3.0 * 20.0 * 2.0 * (1027.0 + 2.0) / 320.0);
-  // 3 %: the formula is the planar, inextensible small-swing limit; the hub also nutates
-  // (its w_x, w_y reach 0.13 1/s with the tilted omega_0).
-  EXPECT_NEAR(period, 2.0 * math::kPi / Omega, 0.03 * 2.0 * math::kPi / Omega);
+  EXPECT_NEAR(r.J_hub_h, 352.0, 1.0);  // the hub's z axis stays within a few deg of the angular momentum
+  const double Omega = r.w_H * std::sqrt(r.lever / r.J_hub_h);
+  RecordProperty("period_s", std::to_string(period));
+  RecordProperty("pendulum_period_s", std::to_string(2.0 * math::kPi / Omega));
+  // 1 %: the formula is the planar, inextensible small-swing limit (swing 0.066 rad: +3e-4); the
+  // hub nutates (|w_x|, |w_y| up to 0.13 1/s against Omega = 1.8 1/s: (0.13/1.8)^2 = 0.5 %).
+  // Measured 3.504 s against 3.508 s. (Until issue 18 this test took w from the orbit-normal
+  // spin, 0.0925 1/s, J = 320 and a hard-coded d = 1027 m: two 3-5 % errors that cancelled.)
+  EXPECT_NEAR(period, 2.0 * math::kPi / Omega, 0.01 * 2.0 * math::kPi / Omega);
   EXPECT_GT(r.amp_a, 0.01);
   EXPECT_NEAR(r.amp_b / r.amp_a, 1.0, 0.05);
   EXPECT_LE(r.worst_slack_stretch, 1e-6);
 }
 
-TEST(SpatialCases, LiteralBrakeLawDoesNotTrack) {
-  // Law (16) as printed (no nominal tension fed forward): the free reel outruns the satellite,
-  // the tethers go slack and the deployment does not follow the program; the feed-forward form
-  // tracks to < 1 m (spatial_nominal).
-  const auto r = run_case("spatial_literal_law.yaml");
+TEST(SpatialCases, LiteralBrakeLawPreloadedDoesNotTrack) {
+  // Law (16) as printed (no nominal tension fed forward) from the preloaded start (0.42 N, the
+  // reel far from its equilibrium): the free reel outruns the satellite, stick-slips, the tethers
+  // go slack and the deployment does not follow the program. From the reel's equilibrium (the
+  // default) the same law forms: TetherInitialState.LiteralLawFormsFromEquilibriumAndStickSlipsWhenPreloaded.
+  const auto r = run_case("spatial_literal_preloaded.yaml", 0.0, 650.0);  // to just after t2: 0.2 s, not 0.7 s
   EXPECT_FALSE(r.row["success"].get<bool>());
   EXPECT_GT(metric(r, "slack_events"), 10.0);
   EXPECT_GT(metric(r, "max_tracking_error_m"), 10.0);

@@ -26,7 +26,7 @@ scenario::TetherSpatialSpec read_text(const std::string& text) {
 
 TEST(TetherSpatialScenario, PaperFilesLoadAndCompile) {
   for (const char* f : {"spatial_nominal.yaml", "spatial_nominal_free.yaml", "fig5.yaml", "fig6.yaml", "fig6_no_damping.yaml",
-                        "spatial_ktheta0.yaml", "spatial_literal_law.yaml", "spatial_literal_no_hold.yaml",
+                        "spatial_ktheta0.yaml", "spatial_literal_law.yaml", "spatial_literal_preloaded.yaml", "spatial_literal_no_hold.yaml",
                         "fig5_montecarlo.yaml"}) {
     SCOPED_TRACE(f);
     const auto spec = read_file(f);
