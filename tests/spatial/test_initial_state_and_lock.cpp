@@ -220,3 +220,23 @@ TEST(TetherSpin, SpinAboutTheAngularMomentumIsTheRotationRateOfATiltedFormation)
   EXPECT_NEAR(wn / w, std::cos(tilt), 1e-3);
   EXPECT_GT(1.0 - wn / w, 0.02);  // the orbit-normal component understates the rotation by 3 %
 }
+
+TEST(TetherSpatialVsPlanar, FreeSymmetricCaseFollowsThePlanarProgramToTheReelInertia) {
+  // Without gravity and disturbances the spatial model is the planar one with elastic tethers
+  // and inertial reels. At t2 the planar program (the planar model's run: l(t2) = 1000.07797388 m,
+  // theta_t'(t2-) reproduced by an independent RK4 to 4e-9 m and 1e-12 1/s,
+  // PlanarIndependent.Table1ProgramMatchesAnIndependentRk4Integration) and the spatial run must
+  // differ only by what the feed-forward law leaves: quasi-statically K_l (L - l) = m_in l'' +
+  // (elastic tension excess m w^2 s) = 0.2 * 7.8e-4 + 20 * 1.5e-5 * 0.044 N, i.e. 0.8 mm; the
+  // spin differs by the stretch's share of the inertia and of the thrust lever, 2 s / l ~ 1e-4.
+  const auto c = load("spatial_nominal_free.yaml");
+  const CaseRun r = run(c, "reel_equilibrium", 601.0, 1.0);
+  ASSERT_TRUE(r.probe.at_t2);
+  const auto& prog = *c.nominal_program;
+  const double l_t2 = prog.at(600.0).l_m, w_t2 = prog.spin_rate(600.0 - 1e-9);
+  RecordProperty("L_minus_l_t2_m", std::to_string(r.probe.L_t2 - l_t2));
+  RecordProperty("spin_rel_t2", std::to_string(r.probe.w_t2 / w_t2 - 1.0));
+  EXPECT_NEAR(l_t2, 1000.07797388, 1e-7);
+  EXPECT_NEAR(r.probe.L_t2, l_t2, 5e-3);  // measured 1.6 mm
+  EXPECT_NEAR(r.probe.w_t2 / w_t2, 1.0, 3e-4);  // measured 1.0e-4
+}
