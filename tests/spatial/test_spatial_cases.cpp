@@ -141,7 +141,10 @@ TEST(SpatialCases, NominalWithoutGravityTracksTheProgramAndStaysSymmetric) {
   // breaks the 3-fold symmetry, so the triangle stays exact to round-off.
   const auto r = run_case("spatial_nominal_free.yaml");
   EXPECT_TRUE(r.row["success"].get<bool>()) << r.row.dump();
-  EXPECT_LT(metric(r, "max_tracking_error_m"), 0.15);  // 0.015 % of 1 km
+  // The feed-forward law (16) leaves a quasi-static lag K_l (L - l) = m_in l'' (+ the elastic
+  // tension excess, 1e-5 N): at most m_in max|l''| / K_l = 0.2 * 0.049 / 0.2 = 0.049 m (l'' =
+  // F cos(phi)/m - k_v l'/m at t = 0, the largest of the program). Measured 0.027 m.
+  EXPECT_LT(metric(r, "max_tracking_error_m"), 0.05);
   EXPECT_LT(metric(r, "final_length_error_m"), 0.01);
   EXPECT_LT(metric(r, "max_symmetry_error_rad"), 1e-9);
   // An elastic tether under the planar (inextensible) program: at t_end the tension m (l+r) w^2
