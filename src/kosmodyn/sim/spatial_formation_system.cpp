@@ -223,9 +223,11 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
       for (std::size_t k = 0; k < n; ++k) {
         const double df = fb[k] - fa[k];
         Tc[k] = df != 0.0 ? Tb[k] - fb[k] * (Tb[k] - Ta[k]) / df : Tb[k];
-        if (!(Tc[k] >= 0.0) || !std::isfinite(Tc[k]))
-          throw std::invalid_argument("initial conditions: no reel equilibrium with a taut tether for satellite " +
-                                      std::to_string(k + 1) + " (the reel would need a negative tension)");
+        if (!std::isfinite(Tc[k]))
+          throw std::invalid_argument("initial conditions: no reel equilibrium for satellite " + std::to_string(k + 1));
+        // A negative root: even unbraked the reel would not keep up with the satellite's
+        // deceleration; the tether then starts unstretched (T0 = 0, the paper's start).
+        Tc[k] = std::max(Tc[k], 0.0);
       }
       Ta = Tb;
       fa = fb;
@@ -792,8 +794,8 @@ void SpatialRunMonitor::track_lock_minimum(std::size_t k, double t, double T, bo
     if (a > 0.0) {
       const double tv = 0.5 * (t0 + t1) - s01 / (2.0 * a);
       if (tv > t0 && tv < t) {
-        const double yv = y1 + (tv - t1) * (s01 + a * (tv - t0)) ;
-        // y(tv) from the Newton form y1 + (tv - t1) (s01 + a (tv - t0)) of the parabola.
+        // y(tv) from the Newton form of the parabola, y1 + (tv - t1) (s01 + a (tv - t0)).
+        const double yv = y1 + (tv - t1) * (s01 + a * (tv - t0));
         if (yv < best && yv <= y1) {
           best = yv;
           t_best = tv;

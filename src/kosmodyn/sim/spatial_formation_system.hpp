@@ -71,7 +71,8 @@ struct SpatialInitialConditions {
   ///  * ReelEquilibrium: T0 chosen so that the stretch d - L stays constant at t = 0+: the reel's
   ///    acceleration (15), (T0 - U(T0)) / m_in, equals the opening acceleration d''(T0) of the
   ///    tether, both evaluated from the right-hand side (the relation is linear in T0, solved by
-  ///    secant steps per tether). Table 1, literal law: T0 = 0.0147 N.
+  ///    secant steps per tether; a negative root is taken as 0). Table 1, literal law: T0 =
+  ///    0.013881 N; feed-forward: 0.43190 N.
   ///  * Paper: the paper's initial conditions of (5), l(0) = l0 and l'(0) = V_r, read as the
   ///    reel's: L(0) = l0 = d(0) (unstretched, T0 = 0) and L'(0) = d'(0) = V_r.
   enum class TetherStart { Preloaded, ReelEquilibrium, Paper };
@@ -221,7 +222,8 @@ struct SpatialRunSummary {
   double min_tension_N = 0;            ///< over the recorded samples after t = 1 s
   /// Smallest tension after the reels lock at t2 (all tethers), located between output samples
   /// by the parabola through the three samples around the smallest one (the undamped elastic
-  /// oscillation after the arrest; docs/tether_spatial.md, "The lock at t2"), and when, after t2.
+  /// oscillation after the arrest; docs/tether_spatial.md, "The lock at t2"), and when, after t2
+  /// (both 0 if the run ends before t2).
   double min_tension_after_lock_N = 0;
   double min_tension_after_lock_dt_s = 0;
   /// Formation spin rate at the end about the formation's angular momentum (the criterion):
