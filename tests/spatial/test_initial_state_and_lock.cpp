@@ -36,6 +36,7 @@ class Probe final : public sim::Observer {
       L_t2 = ts.L;
       d_t2 = ts.d;
       d_dot_t2 = ts.d_dot;
+      L_dot_t2 = ts.L_dot;
       w_t2 = models::formation_spin_rate_I(sys_.model(), sys_.layout(), x.data()).dot(sys_.model().spin_axis_I);
     }
     // Reel events: a reel mode (paying / stopped / held) that changed since the last sample.
@@ -48,7 +49,7 @@ class Probe final : public sim::Observer {
       t_min = t - 600.0;
     }
   }
-  double lag_t1 = NAN, lag_t2 = NAN, T_t2 = NAN, L_t2 = NAN, d_t2 = NAN, d_dot_t2 = NAN, w_t2 = NAN;
+  double lag_t1 = NAN, lag_t2 = NAN, T_t2 = NAN, L_t2 = NAN, d_t2 = NAN, d_dot_t2 = NAN, L_dot_t2 = NAN, w_t2 = NAN;
   double T_min = 1e9, t_min = NAN;
   long events_before_30 = 0;
   bool at_t2 = false;
@@ -63,8 +64,10 @@ struct CaseRun {
   Probe probe;
 };
 
-CaseRun run(scenario::TetherSpatialCampaign c, const std::string& start, double t_final_s = 0, double output_s = 0) {
+CaseRun run(scenario::TetherSpatialCampaign c, const std::string& start, double t_final_s = 0, double output_s = 0,
+            double lock_time_s = 0) {
   c.spec.deployer.initial_state = start;
+  c.spec.deployer.lock_time_s = lock_time_s;
   if (t_final_s > 0) c.common.run.t_final_s = t_final_s;
   if (output_s > 0) c.common.run.output_interval_s = output_s;
   auto p = scenario::prepare_tether_spatial_run(c, 0);
@@ -88,6 +91,38 @@ Start start_of(scenario::TetherSpatialSpec spec, const std::string& start, const
   const auto ts = sys.tether_state(x, 0);
   const auto [dd, LL] = sys.stretch_accelerations(0.0, x, 0);
   return {ts.tension, ts.L, ts.d, ts.L_dot, ts.d_dot, dd - LL};
+}
+
+// The 1-DOF oscillator after the lock (no gravity, symmetric): a satellite of mass m on a spring
+// C / L(t), driven by the thrust's radial part F cos(phi) and the centrifugal force m w^2 (d + r),
+// w rising at the arc-3 rate 3 F sin(phi) (l + r) / (J + 3 m (l + r)^2) (digest §11); the reel
+// speed L' = v2 (1 - t / tau) until it reaches 0 (tau = 0: at once). RK4 from the state at t2.
+struct OscillatorMin {
+  double T, t;
+};
+OscillatorMin oscillator_min(const Probe& p, double tau) {
+  double L = p.L_t2, d = p.d_t2, v = p.d_dot_t2, t = 0.0;
+  const double alpha = 3 * kF * kSinPhi * (L + kR) / (kJ + 3 * kM * (L + kR) * (L + kR));
+  auto reel = [&](double tt) { return tau > 0 && tt < tau ? p.L_dot_t2 * (1 - tt / tau) : 0.0; };
+  auto acc = [&](double tt, double dd, double LL) {
+    const double w = p.w_t2 + alpha * tt;
+    return (kF * kCosPhi + kM * w * w * (dd + kR) - kC * (dd - LL) / LL) / kM;
+  };
+  OscillatorMin best{kC * (d - L) / L, 0.0};
+  const double h = 1e-3;
+  while (t < 20.0) {
+    const double k1d = v, k1v = acc(t, d, L), k1L = reel(t);
+    const double k2d = v + h / 2 * k1v, k2v = acc(t + h / 2, d + h / 2 * k1d, L + h / 2 * k1L), k2L = reel(t + h / 2);
+    const double k3d = v + h / 2 * k2v, k3v = acc(t + h / 2, d + h / 2 * k2d, L + h / 2 * k2L), k3L = k2L;
+    const double k4d = v + h * k3v, k4v = acc(t + h, d + h * k3d, L + h * k3L), k4L = reel(t + h);
+    d += h / 6 * (k1d + 2 * k2d + 2 * k3d + k4d);
+    v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    L += h / 6 * (k1L + 2 * k2L + 2 * k3L + k4L);
+    t += h;
+    const double T = kC * (d - L) / L;
+    if (T < best.T) best = {T, t};
+  }
+  return best;
 }
 
 }  // namespace
@@ -164,28 +199,8 @@ TEST(TetherLock, TensionMinimumAfterTheLockIsTheOneDegreeOfFreedomOscillator) {
   const auto c = load("spatial_nominal_free.yaml");
   const CaseRun r = run(c, "reel_equilibrium", 640.0, 0.02);
   ASSERT_TRUE(r.probe.at_t2);
-  const double L = r.probe.L_t2, k = kC / L;
-  double s = r.probe.d_t2 - L, v = r.probe.d_dot_t2, t = 0.0;
-  const double alpha = 3 * kF * kSinPhi * (L + kR) / (kJ + 3 * kM * (L + kR) * (L + kR));
-  auto acc = [&](double tt, double ss) {
-    const double w = r.probe.w_t2 + alpha * tt;
-    return (kF * kCosPhi + kM * w * w * (L + kR + ss) - k * ss) / kM;
-  };
-  double T_min = k * s, t_min = 0.0;
-  const double h = 1e-3;
-  while (t < 20.0) {
-    const double k1s = v, k1v = acc(t, s);
-    const double k2s = v + h / 2 * k1v, k2v = acc(t + h / 2, s + h / 2 * k1s);
-    const double k3s = v + h / 2 * k2v, k3v = acc(t + h / 2, s + h / 2 * k2s);
-    const double k4s = v + h * k3v, k4v = acc(t + h, s + h * k3s);
-    s += h / 6 * (k1s + 2 * k2s + 2 * k3s + k4s);
-    v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    t += h;
-    if (k * s < T_min) {
-      T_min = k * s;
-      t_min = t;
-    }
-  }
+  const OscillatorMin osc = oscillator_min(r.probe, 0.0);
+  const double T_min = osc.T, t_min = osc.t;
   RecordProperty("T_min_model_N", std::to_string(metric(r, "min_tension_after_lock_N")));
   RecordProperty("T_min_oscillator_N", std::to_string(T_min));
   // 0.1034 N at 9.29 s after the lock. Tolerance 1 mN: the oscillator takes w linear in time;
@@ -239,4 +254,27 @@ TEST(TetherSpatialVsPlanar, FreeSymmetricCaseFollowsThePlanarProgramToTheReelIne
   EXPECT_NEAR(l_t2, 1000.07797388, 1e-7);
   EXPECT_NEAR(r.probe.L_t2, l_t2, 5e-3);  // measured 1.6 mm
   EXPECT_NEAR(r.probe.w_t2 / w_t2, 1.0, 3e-4);  // measured 1.0e-4
+}
+
+TEST(TetherLock, AFiniteBrakeRampMatchesTheOscillatorAndCanSlackenTheTethers) {
+  // deployer.lock_time: the reel's speed ramped to zero over tau instead of at once. The same
+  // oscillator with the ramp (the brake imposes the reel speed; its rate loop of 1e4 N s/m
+  // tracks to (T - T(t2)) / 1e4 = 0.3 mm/s). A ramp short against the 10.6 s period adds its
+  // payout to the swing: tau = 0.5 s leaves 0.0105 N, tau = 2 s slackens the tethers, tau = 10 s
+  // (about one period) keeps the tension above T(t2) (docs/tether_spatial.md, "A finite brake").
+  const auto c = load("spatial_nominal_free.yaml");
+  const CaseRun half = run(c, "reel_equilibrium", 640.0, 0.02, 0.5);
+  const OscillatorMin o_half = oscillator_min(half.probe, 0.5);
+  EXPECT_NEAR(o_half.T, 0.0105, 2e-4);
+  // 1 mN as for the instant lock (the oscillator's linear w), plus the loop's 0.15 mm of payout (1 mN).
+  EXPECT_NEAR(metric(half, "min_tension_after_lock_N"), o_half.T, 2e-3);
+  EXPECT_NEAR(metric(half, "min_tension_after_lock_dt_s"), o_half.t, 0.05);
+  EXPECT_EQ(metric(half, "slack_events"), 0.0);
+  const CaseRun two = run(c, "reel_equilibrium", 640.0, 0.02, 2.0);
+  EXPECT_LT(oscillator_min(two.probe, 2.0).T, -0.1);  // the spring would have to push: slack
+  EXPECT_GE(metric(two, "slack_events"), 1.0);
+  EXPECT_EQ(metric(two, "min_tension_after_lock_N"), 0.0);
+  const CaseRun ten = run(c, "reel_equilibrium", 640.0, 0.02, 10.0);
+  EXPECT_NEAR(oscillator_min(ten.probe, 10.0).T, ten.probe.T_t2, 1e-6);  // never below T(t2)
+  EXPECT_NEAR(metric(ten, "min_tension_after_lock_N"), ten.probe.T_t2, 1e-5);
 }

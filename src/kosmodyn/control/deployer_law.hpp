@@ -130,6 +130,12 @@ struct DeployerLawParams {
   /// (g = U - T = 0) from the moment the tether becomes taut, and the crossing could not be
   /// located. 1 mN is 0.3 % of the smallest nominal tension (0.3 N, digest §10.6).
   double release_margin_N = 1e-3;
+  /// The lock at t2 (hold_after_t2) as a finite brake (issue 18 §3): > 0, the brake ramps the
+  /// reel's speed down linearly from L'(t2) to zero over this time (a rate loop of gain
+  /// lock_gain_Nspm tracking the ramp, the tension at t2 fed forward), then holds it; 0: the reel
+  /// stops at t2 at once (digest §10.2). docs/tether_spatial.md, "The lock at t2".
+  double lock_time_s = 0.0;
+  double lock_gain_Nspm = 1e4;  ///< the ramp's tracking error is (T - T(t2)) / gain: 0.3 mm/s per 3 N
 };
 
 /// Brake force U >= min_brake_N of a brake-only deployer (paper eq. (16), the paper's

@@ -104,6 +104,9 @@ const FieldTable<SpatialDeployerSpec>& deployer_table() {
                  "rate (preloaded); at the tension that keeps the stretch steady under the brake law "
                  "(reel_equilibrium); unstretched, L(0) = l0, L'(0) = V_r, the paper's l(0), l'(0) (paper). "
                  "docs/tether_spatial.md"),
+          quantity(&D::lock_time_s, "lock_time", dim::time, 0.0, Range::closed(0.0, 1e4),
+                   "The lock at t2 (hold_after_t2) as a finite brake: the reel's speed ramped linearly to zero over "
+                   "this time; 0: stopped at once (docs/tether_spatial.md, \"The lock at t2\")"),
       }};
   return t;
 }
@@ -379,6 +382,7 @@ TetherSpatialCase compile_case(const TetherSpatialSpec& spec, std::shared_ptr<co
   law.K_v_Nspm = spec.deployer.K_v;
   law.hold_after_t2 = spec.deployer.hold_after_t2;
   law.min_brake_N = spec.deployer.min_brake_N;
+  law.lock_time_s = spec.deployer.lock_time_s;
   c.deployers.assign(N, law);
 
   c.ic.orbit = spec.orbit.enabled;

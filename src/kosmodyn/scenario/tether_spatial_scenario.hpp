@@ -59,6 +59,7 @@ struct SpatialDeployerSpec {
   /// The tethers' and reels' state at t = 0: preloaded | reel_equilibrium | paper
   /// (sim::SpatialInitialConditions::TetherStart, docs/tether_spatial.md; issue 18 §1).
   std::string initial_state = "reel_equilibrium";
+  double lock_time_s = 0;  ///< the lock at t2 as a finite brake (control::DeployerLawParams::lock_time_s)
 };
 
 struct SpatialNominalSpec {

@@ -64,6 +64,16 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
   ws_.resize(n);
   brake_.assign(n, 0.0);
   stage_.assign(n, TetherStageSolution{});
+  ramp_.assign(n, LockRamp{});
+  for (const auto& d : deployers_) {
+    if (!(d.lock_time_s >= 0.0) || !(d.lock_gain_Nspm > 0.0))
+      throw std::invalid_argument("spatial formation: deployer lock time must be >= 0 and lock gain > 0");
+    control::DeployerLawParams l = d;  // U = T(t2) + gain (L' - v_ramp(t)), fed through the feed-forward form
+    l.form = control::BrakeLawForm::NominalTensionFeedForward;
+    l.K_l_Npm = 0.0;
+    l.K_v_Nspm = d.lock_gain_Nspm;
+    lock_law_.push_back(l);
+  }
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_->schedule().on(0.0);
@@ -180,6 +190,7 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_->schedule().on(0.0);
+  ramp_.assign(n, LockRamp{});
   models::spatial_kinematics(model_, layout_, modes_, p, ws_);
   using Start = SpatialInitialConditions::TetherStart;
   double T0 = 0.0;  // Paper: unstretched, L(0) = d(0)
@@ -307,12 +318,25 @@ void SpatialFormationSystem::absolute_tolerance_scale(Vector& scale) const {
   }
 }
 
+const control::DeployerLawParams& SpatialFormationSystem::law_at(std::size_t k, double t, const control::NominalSample& nom,
+                                                                 control::NominalSample& out) const {
+  out = nom;
+  if (!ramp_[k].active) return deployers_[k];
+  // The ramp v(t) = v2 (1 - (t - t2) / tau), continued below zero so that L' crosses zero (the
+  // stop event, which then holds the reel) near t2 + tau.
+  const double t2 = program_->schedule().t2_s;
+  out.l_dot_mps = ramp_[k].v2 * (1.0 - (t - t2) / deployers_[k].lock_time_s);
+  out.tension_N = ramp_[k].T2;
+  return lock_law_[k];
+}
+
 void SpatialFormationSystem::brake_forces(double t, const Vector& x, std::vector<double>& U) const {
   const control::NominalSample nom = program_->at(t, &program_hint_);
+  control::NominalSample nk;
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
-    U[k] = control::deployer_brake_force(deployers_[k], x[static_cast<Eigen::Index>(o.L)],
-                                         x[static_cast<Eigen::Index>(o.L_dot)], nom);
+    const auto& law = law_at(k, t, nom, nk);
+    U[k] = control::deployer_brake_force(law, x[static_cast<Eigen::Index>(o.L)], x[static_cast<Eigen::Index>(o.L_dot)], nk);
   }
 }
 
@@ -418,7 +442,9 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     TetherStageProblem p = tether_stage_problem(k, pa, C_hub, C_sat, gamma);
     p.guess_r = load3(pg + o.r);
     p.guess_V = pg[o.L_dot];
-    stage_[k] = solve_tether_stage(p, deployers_[k], nom);
+    control::NominalSample nk;
+    const auto& law = law_at(k, t, nom, nk);
+    stage_[k] = solve_tether_stage(p, law, nk);
     if (!stage_[k].ok) return RhsStatus::Retry;
   }
   z = a;  // f_I vanishes outside the tethers' rows (the guesses in z are read above)
@@ -450,7 +476,9 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
         model_.satellites[k].rigid ? models::nearest_rotation_step(load_dcm(px + layout_.sat[k].C)) : Mat3::Identity();
     const TetherStageProblem p = tether_stage_problem(k, px, C_hub, C_sat, gamma);
     TetherRowsError e{load3(pe + o.r), load3(pe + o.v), pe[o.L], pe[o.L_dot]};
-    e = filter_tether_error(p, deployers_[k], nom, e);
+    control::NominalSample nk;
+    const auto& law = law_at(k, t, nom, nk);
+    e = filter_tether_error(p, law, nk, e);
     store3(e.r, pe + o.r);
     store3(e.v, pe + o.v);
     pe[o.L] = e.L;
@@ -546,7 +574,9 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     if (modes_.taut[i]) {
       // d fell to L: the tension reached zero. Paper §4: T <= 0 stops a paying reel.
       if (modes_.reel[i] == ReelMode::Paying) {
-        modes_.reel[i] = ReelMode::Stopped;
+        // During the lock ramp the brake holds what it stopped (the lock at t2 is for good).
+        modes_.reel[i] = ramp_[i].active ? ReelMode::Held : ReelMode::Stopped;
+        ramp_[i].active = false;
         x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
       }
       // Slack only if the gap L - d then opens. When the zero tension came from a reel paying
@@ -571,7 +601,8 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     const std::size_t k = i - n;
     const auto& o = layout_.sat[k];
     if (modes_.reel[k] == ReelMode::Paying) {
-      modes_.reel[k] = ReelMode::Stopped;  // L_dot <= 0: L_dot = L_ddot = 0 (paper §4)
+      modes_.reel[k] = ramp_[k].active ? ReelMode::Held : ReelMode::Stopped;  // L_dot <= 0: L_dot = L_ddot = 0 (paper §4)
+      ramp_[k].active = false;
       x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
     } else if (modes_.reel[k] == ReelMode::Stopped) {
       modes_.reel[k] = ReelMode::Paying;
@@ -583,6 +614,13 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     modes_.thrust_on = t < program_->schedule().t_end_s;
     for (std::size_t k = 0; k < n; ++k)
       if (deployers_[k].hold_after_t2) {
+        const double V = x[static_cast<Eigen::Index>(layout_.sat[k].L_dot)];
+        if (deployers_[k].lock_time_s > 0.0 && modes_.reel[k] == ReelMode::Paying && V > 0.0) {
+          // A finite brake: the reel keeps paying while its speed is ramped to zero.
+          models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
+          ramp_[k] = LockRamp{true, V, ws_.tension_N[k]};
+          continue;
+        }
         modes_.reel[k] = ReelMode::Held;  // digest §10.2: the reel is locked at t2 (impulsive arrest)
         x[static_cast<Eigen::Index>(layout_.sat[k].L_dot)] = 0.0;
       }

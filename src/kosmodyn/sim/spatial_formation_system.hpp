@@ -197,6 +197,17 @@ class SpatialFormationSystem final : public HybridSystem {
   mutable std::size_t program_hint_ = 0;        // the nominal program's last segment
   std::vector<std::string> rigid_names_;
   std::vector<double> initial_tension_;  // per tether, at the last initial_state
+  // The finite brake at t2 (DeployerLawParams::lock_time_s): per reel, ramping from t2 on, the
+  // speed at t2 and the tension fed forward; the brake law is then a rate loop on the ramp.
+  struct LockRamp {
+    bool active = false;
+    double v2 = 0.0, T2 = 0.0;
+  };
+  std::vector<LockRamp> ramp_;
+  std::vector<control::DeployerLawParams> lock_law_;  // per reel: the ramp's rate loop
+  /// The law and nominal sample reel k's brake uses at t (the ramp's while it is active).
+  const control::DeployerLawParams& law_at(std::size_t k, double t, const control::NominalSample& nom,
+                                          control::NominalSample& out) const;
   std::vector<std::pair<std::size_t, std::size_t>> body_pairs_;  // rigid satellites with a size, i < j
   math::Vec3 plane_x_I_ = math::Vec3::UnitX(), plane_y_I_ = math::Vec3::UnitY();  // orbital plane at t0
   // Preallocated workspace (one system per thread).
