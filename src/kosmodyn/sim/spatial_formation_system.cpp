@@ -64,6 +64,16 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
   ws_.resize(n);
   brake_.assign(n, 0.0);
   stage_.assign(n, TetherStageSolution{});
+  ramp_.assign(n, LockRamp{});
+  for (const auto& d : deployers_) {
+    if (!(d.lock_time_s >= 0.0) || !(d.lock_gain_Nspm > 0.0))
+      throw std::invalid_argument("spatial formation: deployer lock time must be >= 0 and lock gain > 0");
+    control::DeployerLawParams l = d;  // U = T(t2) + gain (L' - v_ramp(t)), fed through the feed-forward form
+    l.form = control::BrakeLawForm::NominalTensionFeedForward;
+    l.K_l_Npm = 0.0;
+    l.K_v_Nspm = d.lock_gain_Nspm;
+    lock_law_.push_back(l);
+  }
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_->schedule().on(0.0);
@@ -180,16 +190,63 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_->schedule().on(0.0);
+  ramp_.assign(n, LockRamp{});
   models::spatial_kinematics(model_, layout_, modes_, p, ws_);
-  const double T0 = std::isnan(ic.initial_tension_N) ? program_->at(0.0).tension_N : ic.initial_tension_N;
+  using Start = SpatialInitialConditions::TetherStart;
+  double T0 = 0.0;  // Paper: unstretched, L(0) = d(0)
+  if (ic.tether_start == Start::Preloaded)
+    T0 = std::isnan(ic.initial_tension_N) ? program_->at(0.0).tension_N : ic.initial_tension_N;
   if (!(T0 >= 0.0)) throw std::invalid_argument("initial conditions: initial tension must be >= 0");
+  std::vector<double> d0(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto& o = layout_.sat[k];
     const double d = ws_.d_m[k];
+    d0[k] = d;
     p[o.L] = d / (1.0 + T0 / model_.satellites[k].stiffness_N);
     const double d_dot = ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / d;
     p[o.L_dot] = std::max(d_dot, 0.0);
     if (!(d_dot > 0.0)) modes_.reel[k] = ReelMode::Stopped;
+  }
+  initial_tension_.assign(n, T0);
+  if (ic.tether_start == Start::ReelEquilibrium) {
+    // Stretch steady at t = 0+: f_k(T) = L''_k - d''_k = 0 with L'' = (T - U(T)) / m_in (15) and
+    // d''(T) falling with T (the tension decelerates the satellite, accelerates the hub). Both are
+    // linear in T (U is the brake law at L = d / (1 + T / C), linear to O(T / C)), so secant steps
+    // from T = 0 and T = the nominal tension converge in one step; three bound the O(T / C) part.
+    // The tethers are coupled through the hub: all are stepped together, each on its own residual.
+    auto set_tension = [&](const std::vector<double>& T) {
+      for (std::size_t k = 0; k < n; ++k)
+        p[layout_.sat[k].L] = d0[k] / (1.0 + T[k] / model_.satellites[k].stiffness_N);
+    };
+    auto residuals = [&](const std::vector<double>& T) {
+      set_tension(T);
+      std::vector<double> f(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto [dd, LL] = stretch_accelerations(0.0, x, k);
+        f[k] = modes_.reel[k] == ReelMode::Paying ? LL - dd : 0.0;
+      }
+      return f;
+    };
+    std::vector<double> Ta(n, 0.0), Tb(n, std::max(program_->at(0.0).tension_N, 0.1));
+    std::vector<double> fa = residuals(Ta), fb = residuals(Tb);
+    for (int it = 0; it < 3; ++it) {
+      std::vector<double> Tc(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double df = fb[k] - fa[k];
+        Tc[k] = df != 0.0 ? Tb[k] - fb[k] * (Tb[k] - Ta[k]) / df : Tb[k];
+        if (!std::isfinite(Tc[k]))
+          throw std::invalid_argument("initial conditions: no reel equilibrium for satellite " + std::to_string(k + 1));
+        // A negative root: even unbraked the reel would not keep up with the satellite's
+        // deceleration; the tether then starts unstretched (T0 = 0, the paper's start).
+        Tc[k] = std::max(Tc[k], 0.0);
+      }
+      Ta = Tb;
+      fa = fb;
+      Tb = Tc;
+      fb = residuals(Tb);
+    }
+    set_tension(Tb);
+    initial_tension_ = Tb;
   }
   // The assembly must be physical: no two bodies overlapping at separation (many satellites or
   // large ones on a small hub, or attachment angles too close).
@@ -206,6 +263,22 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
           format_gap("satellites " + std::to_string(i + 1) + " and " + std::to_string(j + 1), gap));
   }
   return x;
+}
+
+std::pair<double, double> SpatialFormationSystem::stretch_accelerations(double t, const Vector& x, std::size_t k) const {
+  Vector xdot(x.size());
+  if (derivatives(t, x, xdot) != RhsStatus::Ok) throw std::invalid_argument("initial conditions: right-hand side failed");
+  const auto& o = layout_.sat[k];
+  const double L_ddot = xdot[static_cast<Eigen::Index>(o.L_dot)];
+  // d' along the flow at t +- h (d' = dr . dr' / d, models::spatial_kinematics).
+  const double h = 1e-5;
+  auto d_dot_at = [&](double s) {
+    const Vector xs = x + s * xdot;
+    models::spatial_kinematics(model_, layout_, modes_, xs.data(), ws_);
+    return ws_.dr_I[k].dot(ws_.dr_dot_I[k]) / ws_.d_m[k];
+  };
+  const double d_ddot = (d_dot_at(h) - d_dot_at(-h)) / (2.0 * h);
+  return {d_ddot, L_ddot};
 }
 
 std::string SpatialFormationSystem::state_name(std::size_t i) const {
@@ -245,12 +318,25 @@ void SpatialFormationSystem::absolute_tolerance_scale(Vector& scale) const {
   }
 }
 
+const control::DeployerLawParams& SpatialFormationSystem::law_at(std::size_t k, double t, const control::NominalSample& nom,
+                                                                 control::NominalSample& out) const {
+  out = nom;
+  if (!ramp_[k].active) return deployers_[k];
+  // The ramp v(t) = v2 (1 - (t - t2) / tau), continued below zero so that L' crosses zero (the
+  // stop event, which then holds the reel) near t2 + tau.
+  const double t2 = program_->schedule().t2_s;
+  out.l_dot_mps = ramp_[k].v2 * (1.0 - (t - t2) / deployers_[k].lock_time_s);
+  out.tension_N = ramp_[k].T2;
+  return lock_law_[k];
+}
+
 void SpatialFormationSystem::brake_forces(double t, const Vector& x, std::vector<double>& U) const {
   const control::NominalSample nom = program_->at(t, &program_hint_);
+  control::NominalSample nk;
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
-    U[k] = control::deployer_brake_force(deployers_[k], x[static_cast<Eigen::Index>(o.L)],
-                                         x[static_cast<Eigen::Index>(o.L_dot)], nom);
+    const auto& law = law_at(k, t, nom, nk);
+    U[k] = control::deployer_brake_force(law, x[static_cast<Eigen::Index>(o.L)], x[static_cast<Eigen::Index>(o.L_dot)], nk);
   }
 }
 
@@ -356,7 +442,9 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     TetherStageProblem p = tether_stage_problem(k, pa, C_hub, C_sat, gamma);
     p.guess_r = load3(pg + o.r);
     p.guess_V = pg[o.L_dot];
-    stage_[k] = solve_tether_stage(p, deployers_[k], nom);
+    control::NominalSample nk;
+    const auto& law = law_at(k, t, nom, nk);
+    stage_[k] = solve_tether_stage(p, law, nk);
     if (!stage_[k].ok) return RhsStatus::Retry;
   }
   z = a;  // f_I vanishes outside the tethers' rows (the guesses in z are read above)
@@ -388,7 +476,9 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
         model_.satellites[k].rigid ? models::nearest_rotation_step(load_dcm(px + layout_.sat[k].C)) : Mat3::Identity();
     const TetherStageProblem p = tether_stage_problem(k, px, C_hub, C_sat, gamma);
     TetherRowsError e{load3(pe + o.r), load3(pe + o.v), pe[o.L], pe[o.L_dot]};
-    e = filter_tether_error(p, deployers_[k], nom, e);
+    control::NominalSample nk;
+    const auto& law = law_at(k, t, nom, nk);
+    e = filter_tether_error(p, law, nk, e);
     store3(e.r, pe + o.r);
     store3(e.v, pe + o.v);
     pe[o.L] = e.L;
@@ -484,7 +574,9 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     if (modes_.taut[i]) {
       // d fell to L: the tension reached zero. Paper §4: T <= 0 stops a paying reel.
       if (modes_.reel[i] == ReelMode::Paying) {
-        modes_.reel[i] = ReelMode::Stopped;
+        // During the lock ramp the brake holds what it stopped (the lock at t2 is for good).
+        modes_.reel[i] = ramp_[i].active ? ReelMode::Held : ReelMode::Stopped;
+        ramp_[i].active = false;
         x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
       }
       // Slack only if the gap L - d then opens. When the zero tension came from a reel paying
@@ -509,7 +601,8 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     const std::size_t k = i - n;
     const auto& o = layout_.sat[k];
     if (modes_.reel[k] == ReelMode::Paying) {
-      modes_.reel[k] = ReelMode::Stopped;  // L_dot <= 0: L_dot = L_ddot = 0 (paper §4)
+      modes_.reel[k] = ramp_[k].active ? ReelMode::Held : ReelMode::Stopped;  // L_dot <= 0: L_dot = L_ddot = 0 (paper §4)
+      ramp_[k].active = false;
       x[static_cast<Eigen::Index>(o.L_dot)] = 0.0;
     } else if (modes_.reel[k] == ReelMode::Stopped) {
       modes_.reel[k] = ReelMode::Paying;
@@ -521,6 +614,13 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     modes_.thrust_on = t < program_->schedule().t_end_s;
     for (std::size_t k = 0; k < n; ++k)
       if (deployers_[k].hold_after_t2) {
+        const double V = x[static_cast<Eigen::Index>(layout_.sat[k].L_dot)];
+        if (deployers_[k].lock_time_s > 0.0 && modes_.reel[k] == ReelMode::Paying && V > 0.0) {
+          // A finite brake: the reel keeps paying while its speed is ramped to zero.
+          models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
+          ramp_[k] = LockRamp{true, V, ws_.tension_N[k]};
+          continue;
+        }
         modes_.reel[k] = ReelMode::Held;  // digest §10.2: the reel is locked at t2 (impulsive arrest)
         x[static_cast<Eigen::Index>(layout_.sat[k].L_dot)] = 0.0;
       }
@@ -679,7 +779,10 @@ SpatialRunMonitor::SpatialRunMonitor(const SpatialFormationSystem& system, Succe
 void SpatialRunMonitor::reset() {
   s_ = SpatialRunSummary{};
   s_.min_tension_N = std::numeric_limits<double>::infinity();
+  s_.min_tension_after_lock_N = std::numeric_limits<double>::infinity();
   taut_last_.clear();
+  lock_samples_.clear();
+  lock_count_.clear();
   any_ = false;
 }
 
@@ -694,6 +797,7 @@ void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason /*reason
     s_.max_alpha_surface_rad = std::max(s_.max_alpha_surface_rad, ts.alpha_surface);
     if (t >= 1.0) s_.min_tension_N = std::min(s_.min_tension_N, ts.tension);
     if (t <= t2) s_.max_tracking_error_m = std::max(s_.max_tracking_error_m, std::abs(ts.L - l_nom));
+    if (t >= t2) track_lock_minimum(k, t, ts.tension, modes.taut[k] != 0);
   }
   const double sym = sys_->symmetry_error_rad(x);
   if (t >= 1.0) s_.max_symmetry_error_rad = std::max(s_.max_symmetry_error_rad, sym);
@@ -709,10 +813,52 @@ void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason /*reason
   any_ = true;
 }
 
+void SpatialRunMonitor::track_lock_minimum(std::size_t k, double t, double T, bool taut) {
+  const double t2 = sys_->program().schedule().t2_s;
+  if (lock_samples_.size() <= k) {
+    lock_samples_.resize(sys_->model().satellites.size());
+    lock_count_.assign(sys_->model().satellites.size(), 0);
+  }
+  auto& q = lock_samples_[k];
+  double best = T, t_best = t;
+  if (lock_count_[k] >= 2 && q[1].t > q[0].t && t > q[1].t && q[0].taut && q[1].taut && taut &&
+      q[1].T <= q[0].T && q[1].T <= T) {
+    // The previous sample is a local minimum: the vertex of the parabola through the three
+    // (general spacing). With a 1 s grid it locates the post-lock minimum to ~2 mN (against
+    // 20 mN for the samples alone; measured on a 0.02 s grid, docs/tether_spatial.md).
+    const double t0 = q[0].t, t1 = q[1].t, y0 = q[0].T, y1 = q[1].T;
+    const double s01 = (y1 - y0) / (t1 - t0), s12 = (T - y1) / (t - t1);
+    const double a = (s12 - s01) / (t - t0);  // half the second derivative
+    if (a > 0.0) {
+      const double tv = 0.5 * (t0 + t1) - s01 / (2.0 * a);
+      if (tv > t0 && tv < t) {
+        // y(tv) from the Newton form of the parabola, y1 + (tv - t1) (s01 + a (tv - t0)).
+        const double yv = y1 + (tv - t1) * (s01 + a * (tv - t0));
+        if (yv < best && yv <= y1) {
+          best = yv;
+          t_best = tv;
+        }
+      }
+    }
+    if (y1 < best) {
+      best = y1;
+      t_best = t1;
+    }
+  }
+  if (best < s_.min_tension_after_lock_N) {
+    s_.min_tension_after_lock_N = best;
+    s_.min_tension_after_lock_dt_s = t_best - t2;
+  }
+  q[0] = q[1];
+  q[1] = TensionSample{t, T, taut};
+  ++lock_count_[k];
+}
+
 SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
   SpatialRunSummary s = s_;
   s.t_end_s = result.t_end_s;
   if (!std::isfinite(s.min_tension_N)) s.min_tension_N = 0.0;
+  if (!std::isfinite(s.min_tension_after_lock_N)) s.min_tension_after_lock_N = 0.0;
   const Vector& x = result.x_end.size() == static_cast<Eigen::Index>(sys_->state_size()) ? result.x_end : x_last_;
   if (x.size() == static_cast<Eigen::Index>(sys_->state_size()) && x.allFinite()) {
     const auto& prog = sys_->program();
@@ -726,8 +872,16 @@ SpatialRunSummary SpatialRunMonitor::summary(const RunResult& result) const {
       s.final_alpha_sat_rad = std::max(s.final_alpha_sat_rad, ts.alpha_sat);
       all_taut = all_taut && sys_->modes().taut[k];
     }
+    // The formation "rotates at omega_end" about its angular momentum: with rigid satellites and
+    // the tilted omega_0 the whole formation ends tilted (fig6: 13 deg), and the orbit-normal
+    // component understates that rotation by 1 - cos(tilt) (issue 18 §3; docs/tether_spatial.md).
     const math::Vec3 Om = models::formation_spin_rate_I(sys_->model(), sys_->layout(), x.data());
-    s.final_spin_rate_radps = Om.dot(sys_->model().spin_axis_I);
+    const math::Vec3 H = models::angular_momentum_cm_I(sys_->model(), sys_->layout(), x.data());
+    const math::Vec3 n = sys_->model().spin_axis_I;
+    const math::Vec3 h = H.norm() > 0.0 ? math::Vec3(H.normalized()) : n;
+    s.final_spin_rate_radps = Om.dot(h);
+    s.final_spin_rate_normal_radps = Om.dot(n);
+    s.final_spin_axis_tilt_rad = std::atan2(h.cross(n).norm(), h.dot(n));
     s.final_spin_error_rel = std::abs(s.final_spin_rate_radps - w_end) / w_end;
     s.final_symmetry_error_rad = sys_->symmetry_error_rad(x);
     // The verdict, first failed criterion named.
