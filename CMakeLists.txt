@@ -52,6 +52,7 @@ target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp n
   SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared ${ERFA_LIBRARY})
 target_include_directories(kosmodyn_core SYSTEM PUBLIC ${ERFA_INCLUDE_DIR})
 include(${CMAKE_CURRENT_SOURCE_DIR}/data/geomag/geomag.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/hdf5.cmake)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/kosmodyn/version.hpp @ONLY)
 
 # The CLI: main() in apps/kosmodyn.cpp, one file per subcommand in apps/commands/.
