@@ -14,6 +14,7 @@
 #include "kosmodyn/scenario/dispersion.hpp"
 #include "options.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
+#include "kosmodyn/sim/campaign_hdf5.hpp"
 
 namespace kosmodyn::cli {
 
@@ -35,6 +36,7 @@ struct MonteCarloArgs {
   std::string out;
   bool resume = false;
   long long rerun = -1;
+  std::string format = "csv";  // csv | hdf5 (sim/campaign_hdf5.hpp)
 };
 
 int run_montecarlo(const MonteCarloArgs& a) {
@@ -73,6 +75,7 @@ int run_montecarlo(const MonteCarloArgs& a) {
       std::cout << "interrupted: continue with --resume\n";
       return 130;
     }
+    if (a.format == "hdf5") std::cout << "wrote " << sim::export_campaign_hdf5(out).string() << "\n";
     std::cout << "success rate " << ag["success_rate"].get<double>() << ", Wilson 95 % ["
               << ag["success_rate_wilson95"][0].get<double>() << ", " << ag["success_rate_wilson95"][1].get<double>()
               << "]; results in " << out << "\n";
@@ -99,6 +102,10 @@ void add_montecarlo_command(CLI::App& app) {
       ->check(integer_in(0, std::numeric_limits<long long>::max()));
   cmd->add_option("--out", args->out, "Output directory (default: results/<name>_montecarlo)");
   cmd->add_flag("--resume", args->resume, "Continue an interrupted campaign in --out");
+  cmd->add_option("--format", args->format, "csv (default: runs.jsonl, summary.csv, campaign.csv, aggregate.json) or hdf5 (the same, and campaign.h5)")
+      ->check(CLI::IsMember({"csv", "hdf5"}) & CLI::Validator([](std::string& f) {
+        return f == "hdf5" && !sim::hdf5_built_in() ? "--format hdf5: " + sim::hdf5_missing_message() : std::string();
+      }, "", ""));
   cmd->add_option("--rerun", args->rerun, "Reproduce run I with its full time series")
       ->check(integer_in(0, scenario::kMaxCampaignRuns - 1));
   cmd->callback([args]() {

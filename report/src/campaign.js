@@ -6,6 +6,33 @@
 
   const data = JSON.parse(document.getElementById('kosmodyn-data').textContent);
   const { el, renderSummary } = window.kosmodynCommon;
+  // A large campaign comes compact (report/campaign.hpp, kCompactCampaignRuns): the histograms
+  // binned by kosmodyn, the per-run values as base64 columns of 16-bit codes (k in 0..65534:
+  // lo + k (hi - lo) / 65534; 65535: missing), the failed runs' exact rows apart.
+  function bytesOf(b64) {
+    const s = atob(b64);
+    const out = new Uint8Array(s.length);
+    for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
+    return new DataView(out.buffer);
+  }
+  if (data.compact) {
+    const runs = bytesOf(data.run_b64), oks = bytesOf(data.ok_b64);
+    const n = oks.byteLength;
+    data.run = new Array(n);
+    data.ok = new Array(n);
+    for (let i = 0; i < n; i++) { data.run[i] = runs.getInt32(4 * i, true); data.ok[i] = oks.getUint8(i) === 1; }
+    // A column is decoded when first read (the scatter reads two of them).
+    for (const c of [...data.parameters, ...data.metrics]) {
+      let v = null;
+      Object.defineProperty(c, 'values', { get() {
+        if (v) return v;
+        const q = bytesOf(c.q.b64), step = (c.q.hi - c.q.lo) / 65534;
+        v = new Array(n);
+        for (let i = 0; i < n; i++) { const k = q.getUint16(2 * i, true); v[i] = k === 65535 ? null : c.q.lo + k * step; }
+        return v;
+      } });
+    }
+  }
   const state = { ready: false, errors: [], plots: [], scatter: null };
   window.kosmodynReport = state;
   const OK = '#2ca02c', BAD = '#d62728';
@@ -38,6 +65,21 @@
 
   function plotWidth(box) { return Math.max(300, box.clientWidth - 20); }
 
+  // On a compact (large) page a histogram is drawn when it comes near the view, so that the
+  // page is drawn at once however many columns it has; a small page draws them all at load.
+  const lazy = data.compact && 'IntersectionObserver' in window;
+  state.histogramsPending = 0;
+  const observer = lazy ? new IntersectionObserver((entries) => {
+    for (const e of entries) {
+      if (!e.isIntersecting) continue;
+      observer.unobserve(e.target);
+      const draw = e.target.kosmodynDraw;
+      e.target.kosmodynDraw = null;
+      guarded('a histogram', draw);
+      state.histogramsPending--;
+    }
+  }, { rootMargin: '300px' }) : null;
+
   function renderHistogram(c, index) {
     const h = c.histogram;
     const box = el('div', { class: 'plot', id: 'hist-' + index });
@@ -45,6 +87,17 @@
     if (h.missing) box.append(el('p', { class: 'muted note', text: `${h.missing} runs without a value` }));
     document.getElementById('histograms').append(box);
     if (!h.edges.length) { box.append(el('p', { class: 'muted', text: 'no finite values' })); return; }
+    if (lazy) {
+      box.style.minHeight = '260px';
+      box.kosmodynDraw = () => drawHistogram(c, h, box);
+      state.histogramsPending++;
+      observer.observe(box);
+      return;
+    }
+    drawHistogram(c, h, box);
+  }
+
+  function drawHistogram(c, h, box) {
     const centres = h.success.map((_, b) => 0.5 * (h.edges[b] + h.edges[b + 1]));
     const total = h.success.map((n, b) => n + h.failure[b]);
     const bars = uPlot.paths.bars({ size: [0.92, Infinity], align: 0 });
@@ -104,6 +157,11 @@
       };
       state.scatter = new uPlot(opts, [xs, yOk, yBad, xs.map(() => null)], box);
     };
+    if (data.compact) {
+      document.getElementById('scatter-note').hidden = false;
+      document.getElementById('scatter-note').textContent = `${data.ok.length} runs; the points are placed to 1/65534 of each ` +
+        'column\'s range (the page carries 16-bit codes for a large campaign); the failed-runs table has the exact values.';
+    }
     sx.addEventListener('change', draw);
     sy.addEventListener('change', draw);
     draw();
@@ -111,23 +169,32 @@
 
   function renderFailures() {
     const box = document.getElementById('failures');
-    const failed = data.ok.map((ok, i) => (ok ? -1 : i)).filter((i) => i >= 0);
-    if (!failed.length) { box.append(el('p', { class: 'muted', text: 'None: every run succeeded.' })); return; }
     const LIMIT = 200;
+    // Each listed failed run as [run, value per column]: exact values (a compact page carries them apart).
+    const listed = data.compact ? data.failed.rows
+      : data.ok.map((ok, i) => (ok ? -1 : i)).filter((i) => i >= 0).slice(0, LIMIT)
+        .map((i) => [data.run[i], ...columns.map((c) => c.values[i])]);
+    const count = data.compact ? data.failed.count : data.ok.filter((ok) => !ok).length;
+    if (!count) { box.append(el('p', { class: 'muted', text: 'None: every run succeeded.' })); return; }
     const t = el('table');
-    const head = el('tr', null, el('th', { text: 'run' }));
-    for (const c of columns) head.append(el('th', { text: label(c) }));
-    t.append(head);
-    for (const i of failed.slice(0, LIMIT)) {
-      const tr = el('tr', null, el('td', { class: 'num', text: String(data.run[i]) }));
-      for (const c of columns) tr.append(el('td', { class: 'num', text: c.values[i] == null ? '—' : String(c.values[i]) }));
-      t.append(tr);
-    }
+    const fill = () => {
+      const head = el('tr', null, el('th', { text: 'run' }));
+      for (const c of columns) head.append(el('th', { text: label(c) }));
+      t.append(head);
+      for (const r of listed) {
+        const tr = el('tr', null, el('td', { class: 'num', text: String(r[0]) }));
+        for (let k = 1; k < r.length; k++) tr.append(el('td', { class: 'num', text: r[k] == null ? '—' : String(r[k]) }));
+        t.append(tr);
+      }
+    };
     // A long list is folded away: the plots above say more than a page of numbers.
-    const fold = el('details', null, el('summary', { text: `${failed.length} of ${data.ok.length} runs failed: show them` }), t);
-    if (failed.length <= 20) fold.open = true;
+    const fold = el('details', null, el('summary', { text: `${count} of ${data.ok.length} runs failed: show them` }), t);
+    if (count <= 20) fold.open = true;
+    // A compact page fills the folded table when it is opened, not at load.
+    if (data.compact && !fold.open) fold.addEventListener('toggle', () => { if (!t.firstChild) fill(); });
+    else fill();
     box.append(fold);
-    if (failed.length > LIMIT) box.append(el('p', { class: 'muted', text: `${failed.length - LIMIT} more failed runs not listed` }));
+    if (count > LIMIT) box.append(el('p', { class: 'muted', text: `${count - LIMIT} more failed runs not listed` }));
   }
 
   function renderSensitivity() {
@@ -165,4 +232,5 @@
   guarded('the summary', () => renderSummary(document.getElementById('summary'), document.getElementById('verdict-banner'),
     data.summary, 'No summary.json in the campaign folder.'));
   state.ready = true;
+  state.readyAt = performance.now();  // ms since navigation start: the browser test's load time
 })();

@@ -1,5 +1,6 @@
 // Browser test of report.html: writes two small synthetic run folders (closed-form curves, not
-// simulations) and a synthetic Monte Carlo campaign folder, runs `kosmodyn report` on each, opens the pages in Debian's Chromium through
+// simulations), a synthetic Monte Carlo campaign folder and a synthetic 10,000-run runs.jsonl
+// (timed: the page must be drawn in under 2 s), runs `kosmodyn report` on each, opens the pages in Debian's Chromium through
 // playwright-core and checks what a person would look at: the plots are drawn (non-blank
 // canvases), the expected series are named, the verdicts are shown, the playback draws and
 // moving its slider changes the scene, and the page asks for nothing over the network.
@@ -192,6 +193,124 @@ async function inspectCampaign(context, dir, failed) {
   check(foreign.length === 0, `campaign page: no network requests (${foreign.join(', ')})`);
   await page.close();
 }
+
+// A large campaign: a synthetic runs.jsonl of 10,000 runs (the journal `kosmodyn montecarlo`
+// writes; a fixed linear-congruential stream, not simulations) with 12 scalar and 4 vector
+// parameters (24 parameter columns) and 16 metrics: 40 columns. Runs fail when the drawn thrust
+// scale is too far from 1 or the spin rate too high.
+const LARGE_RUNS = 10000;
+function writeLargeCampaign(dir) {
+  fs.mkdirSync(dir, { recursive: true });
+  let seed = 271828;
+  const uniform = () => { seed = (1103515245 * seed + 12345) % 2147483648; return seed / 2147483648; };
+  const lines = [];
+  let failed = 0;
+  for (let i = 0; i < LARGE_RUNS; i++) {
+    const parameters = {};
+    for (let k = 0; k < 12; k++) parameters[`p${String(k).padStart(2, '0')}`] = 1 + 0.1 * (uniform() - 0.5);
+    for (let k = 0; k < 4; k++) parameters[`v${k}`] = [uniform() - 0.5, 0.01 * uniform(), -uniform()];
+    const thrust = parameters.p00, spin = parameters.v0[1];
+    const ok = Math.abs(thrust - 1) < 0.04 && spin < 0.009;
+    if (!ok) failed++;
+    const metrics = {};
+    for (let k = 0; k < 16; k++) metrics[`m${String(k).padStart(2, '0')}`] = (k + 1) * Math.abs(thrust - 1) + 0.01 * uniform();
+    if (!ok) delete metrics.m15;  // a failed run has no final error
+    lines.push(JSON.stringify({ index: i, status: ok ? 'ok' : 'failed', success: ok, reason: ok ? 'ok' : `thrust ${thrust.toFixed(4)}`,
+      reason_class: ok ? 'ok' : 'thrust', parameters, metrics, timing: { wall_s: 0.01 } }));
+  }
+  fs.writeFileSync(path.join(dir, 'runs.jsonl'), lines.join('\n') + '\n');
+  return failed;
+}
+
+// The embedded page data, for comparing two pages.
+function pageData(html) {
+  const text = fs.readFileSync(html, 'utf8');
+  const m = text.match(/<script type="application\/json" id="kosmodyn-data">([\s\S]*?)<\/script>/);
+  const d = JSON.parse(m[1]);
+  delete d.inputs.table;
+  delete d.title;
+  return d;
+}
+
+async function inspectLargeCampaign(context, dir, failed) {
+  const out = execFileSync(kosmodyn, ['report', dir], { encoding: 'utf8' });
+  const html = path.join(dir, 'report.html');
+  check(!fs.existsSync(path.join(dir, 'campaign.csv')) && out.includes('report.html'), 'kosmodyn report drew the campaign page from runs.jsonl alone');
+  const bytes = fs.statSync(html).size;
+  check(bytes < 3e6, `the 10,000-run page is compact (${(bytes / 1e6).toFixed(2)} MB)`);
+  const page = await context.newPage();
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  const t0 = Date.now();
+  await page.goto(pathToFileURL(html).href);
+  await page.waitForFunction(() => window.kosmodynReport && window.kosmodynReport.ready, null, { timeout: 20000 });
+  // Loaded = navigation start to the first frame painted after the page's script is done.
+  const loadMs = await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(performance.now())))));
+  const wallMs = Date.now() - t0;
+  check(loadMs < 2000, `10,000-run campaign page loaded and drawn in ${loadMs.toFixed(0)} ms (< 2000 ms; ${wallMs} ms from goto)`);
+  largeCampaignTiming = { loadMs, wallMs, bytes };
+  const ink = (sel) => page.evaluate((q) => {
+    const c = document.querySelector(q);
+    if (!c) return 0;
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && (d[i] < 235 || d[i + 1] < 235 || d[i + 2] < 235)) n++;
+    return n;
+  }, sel);
+  const info = await page.evaluate(() => ({
+    errors: window.kosmodynReport.errors,
+    rate: document.getElementById('rate-text').textContent,
+    boxes: document.querySelectorAll('#histograms .plot').length,
+    pending: window.kosmodynReport.histogramsPending,
+    failedSummary: document.querySelector('#failures summary') ? document.querySelector('#failures summary').textContent : '',
+    note: document.getElementById('scatter-note').hidden ? '' : document.getElementById('scatter-note').textContent,
+    firstSensitivity: [...document.querySelectorAll('#sensitivity tr')].slice(1, 2).map((tr) => tr.children[0].textContent)[0],
+  }));
+  check(info.errors.length === 0 && errors.length === 0, `large campaign: no script errors (${[...info.errors, ...errors].join('; ')})`);
+  check(info.rate.startsWith(`${LARGE_RUNS - failed} of ${LARGE_RUNS} runs successful`), `large campaign: success rate text "${info.rate}"`);
+  check(info.boxes === 40, `large campaign: 40 histograms (24 parameter columns, 16 metrics): ${info.boxes}`);
+  check(info.pending > 0, `large campaign: histograms out of view wait to be drawn (${info.pending} pending at load)`);
+  check(info.note.startsWith(`${LARGE_RUNS} runs`), `large campaign: the scatter says how its points are placed ("${info.note.slice(0, 40)}…")`);
+  check(await ink('#scatter canvas') > 1500, 'large campaign: the scatter of 10,000 runs is drawn');
+  check(info.firstSensitivity === 'p00', `large campaign: the sensitivity table ranks the thrust scale p00 first (${info.firstSensitivity})`);
+  check(info.failedSummary.startsWith(`${failed} of ${LARGE_RUNS} runs failed`), `large campaign: "${info.failedSummary}"`);
+  // Scrolling through draws every histogram.
+  const t1 = Date.now();
+  for (let k = 0; k < info.boxes; k++) {
+    await page.locator(`#hist-${k}`).scrollIntoViewIfNeeded();
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  }
+  const drawn = await page.evaluate(() => ({ pending: window.kosmodynReport.histogramsPending, plots: window.kosmodynReport.plots.length }));
+  check(drawn.pending === 0 && drawn.plots === 40, `large campaign: scrolling draws every histogram (${drawn.plots} drawn in ${Date.now() - t1} ms)`);
+  const inks = [];
+  for (const k of [0, 23, 39]) inks.push(await ink(`#hist-${k} canvas`));
+  check(inks.every((n) => n > 1500), `large campaign: histograms 0, 23, 39 are inked (${inks})`);
+  // The failed runs' table is filled when opened: 200 exact rows.
+  await page.locator('#failures summary').click();
+  const rows = await page.evaluate(() => document.querySelectorAll('#failures tr').length - 1);
+  check(rows === Math.min(200, failed), `large campaign: opening the failed runs lists ${rows} of them`);
+  await page.screenshot({ path: path.join(outDir, 'campaign-10000.png') });
+  await page.close();
+
+  // The HDF5 store: the same page from campaign.h5 alone (when this kosmodyn has HDF5).
+  let h5 = null;
+  try {
+    h5 = execFileSync(kosmodyn, ['report', dir, '--format', 'hdf5'], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+  } catch (e) {
+    console.log(`note: no HDF5 in this kosmodyn, the campaign.h5 page is not checked (${String(e.stderr).trim()})`);
+  }
+  if (h5 !== null) {
+    const only = path.join(path.dirname(dir), 'campaign-10000-h5');
+    fs.mkdirSync(only, { recursive: true });
+    fs.copyFileSync(path.join(dir, 'campaign.h5'), path.join(only, 'campaign.h5'));
+    execFileSync(kosmodyn, ['report', only], { encoding: 'utf8' });
+    const same = JSON.stringify(pageData(path.join(only, 'report.html'))) === JSON.stringify(pageData(html));
+    check(same, 'the page drawn from campaign.h5 alone carries the same data as the one from runs.jsonl');
+  }
+}
+let largeCampaignTiming = null;
 
 // ---- checks ---------------------------------------------------------------------------------
 const failures = [];
@@ -517,6 +636,8 @@ writePlanarRun(planar);
 writeSpatialRun(spatial);
 const campaign = path.join(outDir, 'campaign');
 const campaignFailed = writeCampaign(campaign);
+const largeCampaign = path.join(outDir, 'campaign-10000');
+const largeFailed = writeLargeCampaign(largeCampaign);
 const relayRun = writeSpacecraftRun('relay_wheel', path.join(outDir, 'relay_wheel'));
 const adcsRun = writeSpacecraftRun('adcs_day', path.join(outDir, 'adcs_day'));
 const failureRun = writeFailureRun(path.join(outDir, 'wheel_failure'));
@@ -541,6 +662,7 @@ try {
     banner: 'All 1 checks met',
   });
   await inspectCampaign(context, campaign, campaignFailed);
+  await inspectLargeCampaign(context, largeCampaign, largeFailed);
   await inspectSpacecraft(context, relayRun, 'relay_wheel.png',
     { name: 'relay_wheel', wheels: ['rw'], error: ['relay.angle'], relays: ['relay'], minExtraFrames: 1 });
   await inspectSpacecraft(context, adcsRun, 'adcs_day.png',
@@ -551,6 +673,7 @@ try {
   fs.rmSync(profile, { recursive: true, force: true });
 }
 console.log(`screenshots in ${outDir}`);
+if (largeCampaignTiming) console.log(`timing: 10,000-run campaign page ${largeCampaignTiming.loadMs.toFixed(0)} ms to drawn (${(largeCampaignTiming.bytes / 1e6).toFixed(2)} MB)`);
 const total = failures.length;
 console.log(total ? `${total} check(s) failed` : 'all browser checks passed');
 process.exit(total ? 1 : 0);

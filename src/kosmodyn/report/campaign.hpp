@@ -4,6 +4,7 @@
 // confidence interval, histograms of every parameter and metric split by success, a scatter
 // plot of any two columns, and the failed runs. docs/report.md describes the format.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
@@ -56,18 +57,40 @@ Histogram histogram(const std::vector<double>& values, const std::vector<bool>& 
 /// Bins for n values: ⌈√n⌉ clamped to [5, 40] (the square-root rule, bounded for readability).
 std::size_t histogram_bins(std::size_t n);
 
+/// Above this many runs the page is "compact" (issue 17: 10,000 runs load in under 2 s): the
+/// histograms are binned here as always, and the per-run values the scatter plot needs travel
+/// as a column store of 16-bit codes (base64), not as JSON numbers; the failed-runs table gets
+/// its first 200 rows exactly. At or below it the page is what it always was.
+inline constexpr std::size_t kCompactCampaignRuns = 2000;
+
 /// The JSON the campaign page reads.
 nlohmann::ordered_json campaign_data(const CampaignTable& campaign, const std::string& title,
-                             const std::optional<nlohmann::ordered_json>& summary);
+                             const std::optional<nlohmann::ordered_json>& summary,
+                             std::size_t compact_above = kCompactCampaignRuns);
 
 /// The complete campaign page (throws std::runtime_error without uPlot, as for runs).
 std::string render_campaign_html(const CampaignTable& campaign, const std::string& title,
-                                 const std::optional<nlohmann::ordered_json>& summary);
+                                 const std::optional<nlohmann::ordered_json>& summary,
+                                 std::size_t compact_above = kCompactCampaignRuns);
 
-/// Reads CAMPAIGN_DIR/campaign.csv (and summary.json if present) and writes report.html.
+/// Column i of a compact page: code k in 0..65534 stands for lo + k (hi − lo) / 65534, 65535
+/// for a missing value; little-endian bytes. The round-off is at most (hi − lo) / 131068.
+std::vector<std::uint16_t> quantise_column(const std::vector<double>& values, double& lo, double& hi);
+/// RFC 4648 base64 with padding.
+std::string base64(const void* data, std::size_t bytes);
+
+/// The run table from runs.jsonl rows (run_campaign's layout) or from a campaign.h5: run index,
+/// the parameters (vectors as name[i]), success, the numeric metrics; as campaign.csv has them.
+CampaignTable campaign_table_from_rows(const std::vector<nlohmann::json>& rows, const std::string& source);
+CampaignTable read_campaign_hdf5_table(const std::filesystem::path& file);
+
+/// Reads the campaign's run table from CAMPAIGN_DIR, whichever store it holds: campaign.csv,
+/// else campaign.h5 (when built with HDF5), else runs.jsonl; then summary.json if present, and
+/// writes report.html.
 std::filesystem::path write_campaign_report(const std::filesystem::path& dir);
 
-/// `kosmodyn report DIR`: a run folder (timeseries.csv) or a campaign folder (campaign.csv).
+/// `kosmodyn report DIR`: a run folder (timeseries.csv) or a campaign folder (campaign.csv,
+/// campaign.h5 or runs.jsonl).
 std::filesystem::path write_folder_report(const std::filesystem::path& dir, const ReportOptions& options);
 
 }  // namespace kosmodyn::report
