@@ -104,7 +104,7 @@ void add_montecarlo_command(CLI::App& app) {
   cmd->add_flag("--resume", args->resume, "Continue an interrupted campaign in --out");
   cmd->add_option("--format", args->format, "csv (default: runs.jsonl, summary.csv, campaign.csv, aggregate.json) or hdf5 (the same, and campaign.h5)")
       ->check(CLI::IsMember({"csv", "hdf5"}) & CLI::Validator([](std::string& f) {
-        return f == "hdf5" && !sim::hdf5_built_in() ? "--format hdf5: " + sim::hdf5_missing_message() : std::string();
+        return f == "hdf5" && !sim::hdf5_built_in() ? "hdf5: " + sim::hdf5_missing_message() : std::string();
       }, "", ""));
   cmd->add_option("--rerun", args->rerun, "Reproduce run I with its full time series")
       ->check(integer_in(0, scenario::kMaxCampaignRuns - 1));

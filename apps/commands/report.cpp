@@ -41,7 +41,7 @@ void add_report_command(CLI::App& app) {
                   "(docs/montecarlo.md, HDF5 store)")
       ->capture_default_str()
       ->check(CLI::IsMember({"html", "hdf5"}) & CLI::Validator([](std::string& f) {
-        return f == "hdf5" && !kosmodyn::sim::hdf5_built_in() ? "--format hdf5: " + kosmodyn::sim::hdf5_missing_message()
+        return f == "hdf5" && !kosmodyn::sim::hdf5_built_in() ? "hdf5: " + kosmodyn::sim::hdf5_missing_message()
                                                              : std::string();
       }, "", ""));
   cmd->callback([args] {

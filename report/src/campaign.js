@@ -164,6 +164,18 @@
     }
     sx.addEventListener('change', draw);
     sy.addEventListener('change', draw);
+    // A compact page draws its scatter (every run a point) when it comes near the view.
+    if (data.compact && 'IntersectionObserver' in window) {
+      state.scatterPending = true;
+      const seen = new IntersectionObserver((entries) => {
+        if (!entries.some((e) => e.isIntersecting)) return;
+        seen.disconnect();
+        state.scatterPending = false;
+        if (!state.scatter) guarded('the scatter plot', draw);
+      }, { rootMargin: '300px' });
+      seen.observe(box);
+      return;
+    }
     draw();
   }
 

@@ -273,7 +273,10 @@ async function inspectLargeCampaign(context, dir, failed) {
   check(info.boxes === 40, `large campaign: 40 histograms (24 parameter columns, 16 metrics): ${info.boxes}`);
   check(info.pending > 0, `large campaign: histograms out of view wait to be drawn (${info.pending} pending at load)`);
   check(info.note.startsWith(`${LARGE_RUNS} runs`), `large campaign: the scatter says how its points are placed ("${info.note.slice(0, 40)}…")`);
-  check(await ink('#scatter canvas') > 1500, 'large campaign: the scatter of 10,000 runs is drawn');
+  check(await page.evaluate(() => window.kosmodynReport.scatterPending === true), 'large campaign: the scatter, out of view, waits to be drawn');
+  await page.locator('#scatter').scrollIntoViewIfNeeded();
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  check(await ink('#scatter canvas') > 1500, 'large campaign: scrolled into view, the scatter of 10,000 runs is drawn');
   check(info.firstSensitivity === 'p00', `large campaign: the sensitivity table ranks the thrust scale p00 first (${info.firstSensitivity})`);
   check(info.failedSummary.startsWith(`${failed} of ${LARGE_RUNS} runs failed`), `large campaign: "${info.failedSummary}"`);
   // Scrolling through draws every histogram.

@@ -161,7 +161,7 @@ CampaignSeries campaign_series(const std::vector<json>& unsorted) {
 
 std::string hdf5_missing_message() {
   return "this kosmodyn is built without HDF5 (install Debian's libhdf5-dev, e.g. with scripts/install-deps.sh, "
-         "and configure again); the campaign's runs.jsonl, summary.csv and campaign.csv are written as usual";
+         "and configure again); runs.jsonl, summary.csv and campaign.csv need no HDF5";
 }
 
 namespace {
