@@ -272,6 +272,17 @@ hid_t bool_type() {
   return t;
 }
 
+// File access without HDF5's flock-based file locking, which fails on some cluster file systems
+// (NFS, Lustre) and is not needed here: a writer owns its temporary file, readers see only
+// complete, renamed files.
+hid_t file_access() {
+  const hid_t p = H5Pcreate(H5P_FILE_ACCESS);
+#if H5_VERSION_GE(1, 10, 7)
+  H5Pset_file_locking(p, 0, 1);
+#endif
+  return p;
+}
+
 // Property lists without modification times, so that the same rows give the same bytes.
 hid_t group_plist() {
   const hid_t p = H5Pcreate(H5P_GROUP_CREATE);
@@ -402,7 +413,8 @@ void write_campaign_hdf5(const fs::path& file, const std::vector<json>& rows, co
   fs::remove(tmp, ec);  // a torn file of a killed writer: never read, replaced here
   try {
     {
-      Handle f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "creating " + tmp.string());
+      Handle fa(file_access(), H5Pclose, "file access list");
+      Handle f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fa), H5Fclose, "creating " + tmp.string());
       write_string_attribute(f, "format", "kosmodyn campaign hdf5 1");
       write_string_attribute(f, "kosmodyn_version", kVersion);
       write_json_attribute(f, "runs", static_cast<std::int64_t>(c.size()));
@@ -516,7 +528,8 @@ CampaignStore read_campaign_hdf5(const fs::path& file) {
   quiet_hdf5();
   if (!fs::exists(file)) throw std::runtime_error(file.string() + ": no such file");
   CampaignStore st;
-  Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + file.string() + " (not an HDF5 file?)");
+  Handle fa(file_access(), H5Pclose, "file access list");
+  Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, fa), H5Fclose, "opening " + file.string() + " (not an HDF5 file?)");
   if (read_string_attribute(f, "format", "") != "kosmodyn campaign hdf5 1")
     throw std::runtime_error(file.string() + ": not a kosmodyn campaign store (attribute format)");
   {
@@ -615,7 +628,8 @@ CampaignStore read_campaign_hdf5(const fs::path& file) {
 
 Hdf5DatasetLayout hdf5_dataset_layout(const fs::path& file, const std::string& dataset) {
   quiet_hdf5();
-  Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "opening " + file.string());
+  Handle fa(file_access(), H5Pclose, "file access list");
+  Handle f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, fa), H5Fclose, "opening " + file.string());
   Handle d(H5Dopen2(f, dataset.c_str(), H5P_DEFAULT), H5Dclose, "opening " + dataset);
   Handle p(H5Dget_create_plist(d), H5Pclose, "creation list of " + dataset);
   Handle space(H5Dget_space(d), H5Sclose, "dataspace of " + dataset);
