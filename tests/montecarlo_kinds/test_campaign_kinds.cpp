@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "kosmodyn/scenario/campaign.hpp"
@@ -55,20 +56,64 @@ std::string error_of(const std::string& file) {
   return "";
 }
 
-// Golden bytes from the tether-only campaign before this engine (data/README.md).
+/// summary.csv as column -> cells (one per run, the text as written).
+std::map<std::string, std::vector<std::string>> csv_columns(const std::string& text) {
+  std::map<std::string, std::vector<std::string>> out;
+  std::istringstream in(text);
+  std::string line;
+  std::vector<std::string> names;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ls(l);
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  if (std::getline(in, line)) names = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    for (std::size_t i = 0; i < names.size() && i < cells.size(); ++i) out[names[i]].push_back(cells[i]);
+  }
+  return out;
+}
+
+// Golden bytes from the tether-only campaign before this engine (data/README.md), written with
+// the tethers preloaded at the start, the only start then. Issue 18 then made reel_equilibrium the
+// default (so the file runs with `deployer.initial_state: preloaded`, the old start), added metrics
+// and redefined two: final_spin_rate_radps is now the spin about the angular momentum (the old,
+// orbit-normal value is final_spin_rate_normal_radps) and final_spin_error_rel follows it. Every
+// parameter and every other metric of the old table must come back byte for byte, on 1 and 2 threads.
 TEST(CampaignTether, Fig5IsByteIdenticalToTheTetherOnlyCampaign) {
-  const Campaign c = load_campaign(kSrc + "/scenarios/paper/fig5_montecarlo.yaml");
+  std::string text = slurp(kSrc + "/scenarios/paper/fig5_montecarlo.yaml");
+  const std::size_t at = text.find("\nmontecarlo:");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 1, "deployer: {initial_state: preloaded}\n");
+  const fs::path dir = temp_dir("fig5_preloaded");
+  const Campaign c = load_campaign(write_scenario(dir, "fig5_montecarlo", text));
   ASSERT_TRUE(c.tether) << "the parameter names must select the tether campaign";
-  const std::string want_summary = slurp(kSrc + "/tests/montecarlo_kinds/data/fig5_montecarlo_4runs_summary.csv");
-  const std::string want_aggregate = slurp(kSrc + "/tests/montecarlo_kinds/data/fig5_montecarlo_4runs_aggregate.json");
-  ASSERT_FALSE(want_summary.empty());
+  const auto want = csv_columns(slurp(kSrc + "/tests/montecarlo_kinds/data/fig5_montecarlo_4runs_summary.csv"));
+  const nlohmann::json want_aggregate = nlohmann::json::parse(slurp(kSrc + "/tests/montecarlo_kinds/data/fig5_montecarlo_4runs_aggregate.json"));
+  ASSERT_EQ(want.size(), 48u);
   for (unsigned threads : {1u, 2u}) {
     const fs::path out = temp_dir("fig5_" + std::to_string(threads));
     run_all(c, 4, threads, out);
-    EXPECT_EQ(slurp(out / "summary.csv"), want_summary) << threads << " thread(s)";
-    EXPECT_EQ(slurp(out / "aggregate.json"), want_aggregate) << threads << " thread(s)";
+    const auto got = csv_columns(slurp(out / "summary.csv"));
+    for (const auto& [name, cells] : want) {
+      if (name == "metric.final_spin_error_rel") continue;
+      const std::string now = name == "metric.final_spin_rate_radps" ? "metric.final_spin_rate_normal_radps" : name;
+      ASSERT_TRUE(got.count(now)) << now;
+      EXPECT_EQ(got.at(now), cells) << name << ", " << threads << " thread(s)";
+    }
+    const nlohmann::json ag = nlohmann::json::parse(slurp(out / "aggregate.json"));
+    for (const std::string key : {"by_reason", "by_status", "runs", "success_rate", "success_rate_wilson95", "successes"})
+      EXPECT_EQ(ag.at(key), want_aggregate.at(key)) << key;
+    for (const auto& [metric, stats] : want_aggregate.at("metrics").items()) {
+      if (metric == "final_spin_error_rel") continue;
+      EXPECT_EQ(ag.at("metrics").at(metric == "final_spin_rate_radps" ? "final_spin_rate_normal_radps" : metric), stats) << metric;
+    }
     fs::remove_all(out);
   }
+  fs::remove_all(dir);
 }
 
 TEST(CampaignTether, ASeedChangedAfterLoadingReachesTheTetherEngine) {

@@ -984,7 +984,7 @@ struct DistSpec {
   std::string name;
   std::optional<double> period;
   std::vector<std::string> wheels;
-  InputSpec torque, wheel_speeds;
+  InputSpec torque, wheel_speeds, feed_forward;
   bool momentum_limits = false;
   NullMotionSpec null_motion;
 };
@@ -999,6 +999,7 @@ const FieldTable<DistSpec>& dist_table() {
           optional_quantity(&DistSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
           name_list(&DistSpec::wheels, "wheels", "The wheels, in the order of the output"),
           input(&DistSpec::torque, "torque", "N m, body axes", "Commanded body torque"),
+          input(&DistSpec::feed_forward, "feed_forward", "N m, body axes", "Added to `torque` (a jet_unloading's wheel_torque_B)"),
           input(&DistSpec::wheel_speeds, "wheel_speeds", "rad/s, every wheel of the model",
                 "The wheel speeds (truth.wheel_speed): momentum limits, null motion and the output envelope_margin [N m s]"),
           boolean(&DistSpec::momentum_limits, "momentum_limits", false,
@@ -1144,6 +1145,40 @@ const FieldTable<BdotSpec>& bdot_table() {
                         "Per-axis limit of the command (scaled as a whole; default none: the magnetorquer saturates)"),
           input(&BdotSpec::field, "field", "T, body axes, e.g. mag.B_B or truth.B_B", "Measured field"),
           input(&BdotSpec::rate, "rate", "rad/s, body axes", "Measured body rate (derivative: rate)"),
+      }};
+  return t;
+}
+
+struct JetUnloadSpec {
+  std::string name, scheme = "open_loop", trigger = "wheel_momentum";
+  std::optional<double> period;
+  Eigen::Vector3d on_level{0, 0, 0}, off_level{0, 0, 0}, jet_torque{0, 0, 0}, brake_torque{0, 0, 0};
+  double feedforward_gain = -1.0;
+  InputSpec momentum, rate;
+};
+const FieldTable<JetUnloadSpec>& jet_unloading_table() {
+  static const FieldTable<JetUnloadSpec> t{
+      "jet_unloading",
+      "Momentum unloading by jets (book §6.1, Figs. 6.2-6.4; control/jet_unloading.hpp): per body axis, when |k_i| > H_p "
+      "the jets of axis i fire against the sign of k_i (latched) until |k_i| <= H_0. open_loop: the wheels keep the "
+      "attitude and their momentum decays; closed_loop: the wheel is braked (wheel_torque_B) while the jets hold the axis; "
+      "feed_forward: the wheel gets k_M times the jets' torque (wheel_torque_B; k_M = -1 cancels it). k: the wheels' H "
+      "(trigger wheel_momentum) or k_c = J w + H (total_momentum, needs `rate`; for missions with slews, §2.4). Outputs "
+      "state (3 values: the jets' torque sign per axis, for level thrusters, e.g. a thruster_set's command_x: "
+      "unload.state[0]), jet_torque_B, wheel_torque_B (for a wheel_distribution's feed_forward), active.",
+      {
+          text(&JetUnloadSpec::name, "name", required, "Component name"),
+          optional_quantity(&JetUnloadSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          choice(&JetUnloadSpec::scheme, "scheme", {"open_loop", "closed_loop", "feed_forward"}, "open_loop", "The scheme of §2.1-2.3"),
+          choice(&JetUnloadSpec::trigger, "trigger", {"wheel_momentum", "total_momentum"}, "wheel_momentum", "The trigger signal of §2.4"),
+          vec3(&JetUnloadSpec::on_level, "on_level", dim::angular_momentum, required, "H_p per body axis"),
+          vec3(&JetUnloadSpec::off_level, "off_level", dim::angular_momentum, required, "H_0 per body axis, < H_p"),
+          vec3(&JetUnloadSpec::jet_torque, "jet_torque", dim::torque, required, "M_p per axis: the jets' unloading torque (> M_b)"),
+          vec3(&JetUnloadSpec::brake_torque, "brake_torque", dim::torque, Eigen::Vector3d::Zero(), "closed_loop: the wheel braking torque per axis"),
+          quantity(&JetUnloadSpec::feedforward_gain, "feedforward_gain", dim::none, -1.0, Range::closed(-10.0, 10.0),
+                   "feed_forward: k_M (-1: the wheel's torque cancels the jets')"),
+          input(&JetUnloadSpec::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum H"),
+          input(&JetUnloadSpec::rate, "rate", "rad/s, body axes", "Body rate (trigger total_momentum)"),
       }};
   return t;
 }
@@ -1374,7 +1409,7 @@ const TypedListDoc& fsw_doc() {
   static const TypedListDoc d{"flight_software",
                               "Flight-software modules, run in list order within a tick; each element picks its keys by `type:`.",
                               {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table(), &alloc_table(), &curve_table(),
-                               &bdot_table(), &magnetic_unloading_table(), &meteor_table(), &cmg_steering_table()}};
+                               &bdot_table(), &magnetic_unloading_table(), &meteor_table(), &cmg_steering_table(), &jet_unloading_table()}};
   return d;
 }
 
@@ -1812,7 +1847,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
   const std::vector<Element> sensors = typed_elements(root, "sensors", sensor_types());
   const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf", "thruster_allocation", "switching_curve",
-                                                                              "bdot", "magnetic_unloading", "meteor_relay", "cmg_steering"});
+                                                                              "bdot", "magnetic_unloading", "meteor_relay", "cmg_steering", "jet_unloading"});
 
   // actuators: parameters now, wiring after every slot exists
   std::vector<WheelSpec> wheel_specs;
@@ -2073,6 +2108,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<CurveSpec> curve_specs;
   std::vector<BdotSpec> bdot_specs;
   std::vector<MagUnloadSpec> unload_specs;
+  std::vector<JetUnloadSpec> jet_unload_specs;
   std::vector<MeteorSpec> meteor_specs;
   std::vector<CmgSteeringSpec> steer_specs;
   const Mat3& J = m.base.rigid.J_B;
@@ -2376,6 +2412,35 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       m.schedule.push_back({sc::ModuleType::Bdot, m.bdots.size()});
       m.bdots.push_back(b);
       bdot_specs.push_back(s);
+    } else if (e.type == "jet_unloading") {
+      const JetUnloadSpec s = jet_unloading_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::JetUnloadingModule u;
+      u.name = s.name;
+      u.every_ticks = as.every_ticks(s.period, e.node);
+      auto& p = u.params;
+      p.scheme = s.scheme == "closed_loop"    ? control::JetUnloadingScheme::ClosedLoop
+                 : s.scheme == "feed_forward" ? control::JetUnloadingScheme::FeedForward
+                                              : control::JetUnloadingScheme::OpenLoop;
+      p.trigger = s.trigger == "total_momentum" ? control::JetUnloadingTrigger::TotalMomentum : control::JetUnloadingTrigger::WheelMomentum;
+      p.on_level_Nms = s.on_level;
+      p.off_level_Nms = s.off_level;
+      p.jet_torque_Nm = s.jet_torque;
+      p.brake_torque_Nm = s.brake_torque;
+      p.feedforward_gain = s.feedforward_gain;
+      try {
+        control::validate(p);
+      } catch (const std::invalid_argument& err) {
+        e.node.fail("consistent unloading levels and torques", err.what());
+      }
+      u.J_B = J;
+      u.out_state = as.add_slot(s.name, "state", "1", "", 3, my_order);
+      u.out_jet_torque_B = as.add_slot(s.name, "jet_torque_B", "N m", "B", 3, my_order);
+      u.out_wheel_torque_B = as.add_slot(s.name, "wheel_torque_B", "N m", "B", 3, my_order);
+      u.out_active = as.add_slot(s.name, "active", "1", "", 1, my_order);
+      m.schedule.push_back({sc::ModuleType::JetUnloading, m.jet_unloadings.size()});
+      m.jet_unloadings.push_back(u);
+      jet_unload_specs.push_back(s);
     } else if (e.type == "magnetic_unloading") {
       const MagUnloadSpec s = magnetic_unloading_table().read(e.node);
       as.declare_name(s.name, e.node);
@@ -2507,7 +2572,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
 
   // wiring
   std::size_t i_pd = 0, i_axis = 0, i_tacho = 0, i_dist = 0, i_mekf = 0, i_alloc = 0, i_curve = 0;
-  std::size_t i_bdot = 0, i_unload = 0, i_meteor = 0, i_steer = 0;
+  std::size_t i_bdot = 0, i_unload = 0, i_meteor = 0, i_steer = 0, i_jet_unload = 0;
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
     const int ord = orders[k];
@@ -2540,6 +2605,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       sc::DistributionModule& d = m.distributions[i_dist];
       const DistSpec& s = dist_specs[i_dist++];
       d.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
+      d.feed_forward = as.resolve(s.feed_forward, e.node, "feed_forward", "N m", "B", 3, ord, false);
       d.wheel_speeds = as.resolve(s.wheel_speeds, e.node, "wheel_speeds", "rad/s", "", n_wheels, ord, false);
     } else if (e.type == "switching_curve") {
       sc::SwitchingCurveModule& sw = m.switching_curves[i_curve];
@@ -2565,6 +2631,13 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       b.field = as.resolve(s.field, e.node, "field", "T", "B", 3, ord, true);
       b.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, b.use_rate);
       if (!b.use_rate && b.rate.wired()) e.node.child("rate").fail("no `rate` with derivative: difference (or derivative: rate)");
+    } else if (e.type == "jet_unloading") {
+      sc::JetUnloadingModule& u = m.jet_unloadings[i_jet_unload];
+      const JetUnloadSpec& s = jet_unload_specs[i_jet_unload++];
+      u.momentum = as.resolve(s.momentum, e.node, "momentum", "N m s", "B", 3, ord, true);
+      const bool total = u.params.trigger == control::JetUnloadingTrigger::TotalMomentum;
+      u.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, total);
+      if (!total && u.rate.wired()) e.node.child("rate").fail("no `rate` with trigger wheel_momentum (or trigger: total_momentum)");
     } else if (e.type == "magnetic_unloading") {
       sc::MagneticUnloadingModule& u = m.magnetic_unloadings[i_unload];
       const MagUnloadSpec& s = unload_specs[i_unload++];

@@ -30,6 +30,7 @@
 #include "kosmodyn/models/actuators/reaction_wheel.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
 #include "kosmodyn/models/actuators/magnetorquer.hpp"
+#include "kosmodyn/control/jet_unloading.hpp"
 #include "kosmodyn/control/magnetic_unloading.hpp"
 #include "kosmodyn/control/cmg_cluster.hpp"
 #include "kosmodyn/control/cmg_steering.hpp"
@@ -239,6 +240,8 @@ struct DistributionModule {
   Eigen::VectorXd limit_Nm;  ///< per wheel
   std::vector<std::size_t> wheels;  ///< model wheel index of each column
   SignalRef torque;
+  /// Added to `torque` when wired (a jet_unloading's wheel_torque_B: braking or feed-forward).
+  SignalRef feed_forward;
   /// The speeds of every wheel of the model (truth.wheel_speed), for the momentum limits, null
   /// motion and the envelope margin; unwired: none of them.
   SignalRef wheel_speeds;
@@ -319,6 +322,20 @@ struct MagneticUnloadingModule {
   std::size_t out_dipole_B = 0, out_torque_B = 0, out_active = 0;
 };
 
+/// Momentum unloading by jets (book §6.1, control/jet_unloading.hpp): per body axis a relay with
+/// hysteresis on the trigger signal (the wheels' H, or k_c = J w + H with a rate input), out the
+/// jets' torque sign per axis (`state`, for level thrusters), the jets' nominal torque and the
+/// wheels' extra torque (closed-loop braking, feed-forward k_M u_p) for a wheel_distribution's
+/// `feed_forward`.
+struct JetUnloadingModule {
+  std::string name;
+  int every_ticks = 1;
+  control::JetUnloadingParams params;
+  Mat3 J_B = Mat3::Identity();  ///< the spacecraft's inertia for k_c = J w + H
+  SignalRef momentum, rate;
+  std::size_t out_state = 0, out_jet_torque_B = 0, out_wheel_torque_B = 0, out_active = 0;
+};
+
 /// The Meteor two-magnet relay (§6.2.4, Fig. 6.8; digest's corrected sign by default): magnets on
 /// body x and z, the field's y component, hysteresis on H_x, H_z, the gate |B_y| > B_*.
 struct MeteorRelayModule {
@@ -368,7 +385,7 @@ struct SwitchingCurveModule {
   std::size_t out_state = 0, out_curve = 0, out_angle = 0;
 };
 
-enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, SwitchingCurve, Bdot, MagneticUnloading, MeteorRelay, CmgSteering };
+enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, SwitchingCurve, Bdot, MagneticUnloading, MeteorRelay, CmgSteering, JetUnloading };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -416,6 +433,7 @@ struct SpacecraftModel {
   std::vector<RelayModule> relays;
   std::vector<BdotModule> bdots;
   std::vector<MagneticUnloadingModule> magnetic_unloadings;
+  std::vector<JetUnloadingModule> jet_unloadings;
   std::vector<MeteorRelayModule> meteor_relays;
   std::vector<CmgSteeringModule> cmg_steerings;
   std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick

@@ -53,6 +53,7 @@ void validate_magnetics(SpacecraftModel& m) {
     q.allocation = A.completeOrthogonalDecomposition().pseudoInverse();  // minimum-norm least squares, as allocate_dipole
   }
   for (const BdotModule& b : m.bdots) control::validate(b.params);
+  for (const JetUnloadingModule& u : m.jet_unloadings) control::validate(u.params);
   for (const MagneticUnloadingModule& u : m.magnetic_unloadings) {
     control::validate(u.law);
     if (u.hysteresis) control::validate(u.levels, "magnetic_unloading");
@@ -374,6 +375,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
   for (ThrusterDiscrete& ts : thruster_state_) ts = ThrusterDiscrete{};
   for (MekfRuntime& mr : mekf_state_) mr = MekfRuntime{};
+  jet_unloading_state_.assign(model_.jet_unloadings.size(), control::JetUnloadingState{});
   for (std::size_t k = 0; k < pwm_carry_.size(); ++k)
     pwm_carry_[k] = control::pwm_initial_carry(static_cast<int>(model_.thruster_allocations[k].thrusters.size()));
   std::fill(tank_empty_at_.begin(), tank_empty_at_.end(), -1.0);
@@ -1051,6 +1053,19 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::CmgSteering:
       run_cmg_steering(entry.index, t);
       return;
+    case ModuleType::JetUnloading: {
+      const JetUnloadingModule& m = model_.jet_unloadings[entry.index];
+      const Vec3 H = read3(m.momentum);
+      const Vec3 k = m.rate.wired() ? control::jet_unloading_trigger_B(control::JetUnloadingTrigger::TotalMomentum, H, m.J_B, read3(m.rate)) : H;
+      const control::JetUnloadingCommand c = control::jet_unloading_step(m.params, jet_unloading_state_[entry.index], k);
+      for (int i = 0; i < 3; ++i) bus_[m.out_state + static_cast<std::size_t>(i)] = c.thrusters[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 3; ++i) {
+        bus_[m.out_jet_torque_B + static_cast<std::size_t>(i)] = c.jet_torque_B_Nm[i];
+        bus_[m.out_wheel_torque_B + static_cast<std::size_t>(i)] = c.wheel_torque_B_Nm[i];
+      }
+      bus_[m.out_active] = c.active ? 1.0 : 0.0;
+      return;
+    }
   }
 }
 
@@ -1112,7 +1127,7 @@ void SpacecraftSystem::run_distribution(std::size_t d) {
   const DistributionModule& m = model_.distributions[d];
   const auto n = static_cast<Eigen::Index>(m.wheel_count);
   const Eigen::MatrixXd& P = dist_pinv_[d];
-  const Vec3 M = read3(m.torque);
+  const Vec3 M = m.feed_forward.wired() ? Vec3(read3(m.torque) + read3(m.feed_forward)) : read3(m.torque);
   auto out = dist_work_.head(n);
   if (!m.wheel_speeds.wired()) {
     control::distribute_minimum_norm(P, M, m.limit_Nm, out);
@@ -1320,6 +1335,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::MagneticUnloading: every = model_.magnetic_unloadings[e.index].every_ticks; break;
       case ModuleType::MeteorRelay: every = model_.meteor_relays[e.index].every_ticks; break;
       case ModuleType::CmgSteering: every = model_.cmg_steerings[e.index].every_ticks; break;
+      case ModuleType::JetUnloading: every = model_.jet_unloadings[e.index].every_ticks; break;
     }
     if (tick % every == 0) run_module(e, tick, t);
   }

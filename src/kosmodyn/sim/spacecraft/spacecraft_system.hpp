@@ -384,7 +384,8 @@ class SpacecraftSystem final : public HybridSystem {
     math::Quat last_measurement = math::Quat::Zero();
   };
   std::vector<MekfRuntime> mekf_state_;
-  std::vector<control::PwmCarry> pwm_carry_;  ///< per thruster_allocation module
+  std::vector<control::PwmCarry> pwm_carry_;
+  std::vector<control::JetUnloadingState> jet_unloading_state_;  ///< per jet_unloading module  ///< per thruster_allocation module
   std::vector<std::size_t> tank_blocks_;  ///< offset of each tank's propellant state
   std::vector<double> tank_empty_at_;     ///< -1 while the tank has propellant
   int jets_L_ = -1, jets_W_ = -1;         ///< the jets' audit states (angular impulse, work)

@@ -1,0 +1,126 @@
+// The jet_unloading flight-software module in the assembly (issue 16; book §6.1, digest
+// book_ch6_8 §1.2-§1.4, §2.1-§2.4): scenarios/acs/jet_unloading.yaml against the book's times.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "kosmodyn/scenario/registry.hpp"
+#include "spacecraft_fixture.hpp"
+
+namespace kosmodyn {
+namespace {
+
+using testing::load;
+using testing::RowKeeper;
+
+std::string scenario_text(const std::string& name) {
+  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
+  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
+  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
+  EXPECT_TRUE(res.ok) << res.failure;
+  return res;
+}
+
+TEST(JetUnloadingModule, OpenLoopUnloadingHasTheBooksJetTimeAndPeriod) {
+  // Book §6.1 (Fig. 6.2, [6.1-d]): with the trigger k_c = J w + H, which only the external torques
+  // change (k_c' = M_b while the jets are off, M_b - M_p while they fire), the jets fire when k_c
+  // passes H_p = 2 N m s (first at H_p / M_b = 1000 s), for (H_p - H_0)/(M_p - M_b) = 187.5 s, and
+  // come back after (H_p - H_0)/M_b = 750 s more. The module samples at the 0.1 s tick and the
+  // thrusters open at its command (no delays), so each switching lies within one tick after the
+  // closed-form crossing. The A2 pair (rcs_A2a, rcs_A2b: the -x couple) does the work; fuel per
+  // firing: 2 m_c t_on.
+  std::string text = scenario_text("jet_unloading.yaml");
+  const std::string grid = "output_interval: 1 s";
+  ASSERT_NE(text.find(grid), std::string::npos);
+  text.replace(text.find(grid), grid.size(), "output_interval: 0.1 s");  // a row at every tick
+  auto r = load(text);
+  RowKeeper rows(*r.system);
+  const sim::RunResult res = run(r, {&rows});
+  const auto& th = r.system->model().thrusters;
+  ASSERT_EQ(th.size(), 12u);
+  std::size_t a2a = 0;
+  for (std::size_t k = 0; k < th.size(); ++k)
+    if (th[k].params.name == "rcs_A2a") a2a = k;
+  const auto rec = r.system->thruster_record(a2a, res.t_end_s);
+  for (std::size_t k = 0; k < th.size(); ++k) {
+    if (th[k].params.name == "rcs_A2a" || th[k].params.name == "rcs_A2b") continue;
+    EXPECT_EQ(r.system->thruster_record(k, res.t_end_s).pulses, 0) << th[k].params.name;  // no other jet fires
+  }
+  // the firings from the valve's rows: on at the first tick past each crossing, off likewise
+  const std::vector<double> valve = rows.series("rcs_A2a.valve");
+  std::vector<double> on, off;
+  for (std::size_t i = 1; i < valve.size(); ++i) {
+    if (valve[i] > 0.5 && valve[i - 1] < 0.5) on.push_back(rows.t()[i]);
+    if (valve[i] < 0.5 && valve[i - 1] > 0.5) off.push_back(rows.t()[i]);
+  }
+  ASSERT_EQ(on.size(), 3u);
+  ASSERT_EQ(off.size(), 2u);
+  EXPECT_EQ(rec.pulses, 3);
+  const double tick = 0.1, t_jets = 1.5 / (0.01 - 2e-3), t_coast = 1.5 / 2e-3;
+  EXPECT_NEAR(t_jets, 187.5, 1e-12);
+  EXPECT_NEAR(t_coast, 750.0, 1e-12);
+  // each switching comes up to one tick (plus the row's own tick) after its crossing, and a late
+  // switch-off leaves k below H_0 by at most (M_p - M_b) tick, which lengthens the next coast
+  EXPECT_GE(on[0], 1000.0 - 1e-9);
+  EXPECT_LE(on[0], 1000.0 + 2 * tick + 1e-9);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(off[i] - on[i], t_jets, 2 * tick + 1e-9) << "firing " << i;
+    EXPECT_NEAR(on[i + 1] - off[i], t_coast, 2 * tick + (0.01 - 2e-3) * tick / 2e-3 + 1e-9) << "coast " << i;
+  }
+  // the valve's record agrees with the rows to a tick per switching
+  EXPECT_NEAR(rec.on_time_s, (off[0] - on[0]) + (off[1] - on[1]) + (3000.0 - on[2]), 5 * tick);
+  // The momentum budget, independent of the sampling: body + wheel momentum at the end equals the
+  // disturbance's impulse M_b t plus the jets' angular impulse, and that is -M_p times the time the
+  // -x couple was open. Tolerance 1e-5: the body holds x only to the PD's steady offset
+  // M_b / (J wn^2) = 2e-3 rad, which tilts the body-fixed torques by a cosine of 1 - 2e-6.
+  const Eigen::Vector3d H_I = r.system->attitude_momentum_I(res.x_end);
+  const Eigen::Vector3d jets_I = r.system->jets_body_angular_impulse_I(res.x_end);
+  EXPECT_NEAR(jets_I.x(), -0.01 * rec.on_time_s, 1e-5 * 0.01 * rec.on_time_s);
+  EXPECT_NEAR(H_I.x() - jets_I.x(), 2e-3 * 3000.0, 1e-5 * 6.0);
+  // at the end the third firing is on: k_c = H_p - (M_p - M_b)(3000 s - its onset), to the onset's tick
+  EXPECT_NEAR(H_I.x(), 2.0 - (0.01 - 2e-3) * (3000.0 - on[2]), (0.01 - 2e-3) * 2 * tick + 2e-3 * 2 * tick);
+  // the stored momentum stays within [H_0, H_p] after the first onset (the wheel set's budget)
+  EXPECT_LT(std::abs(H_I.x()), 2.0 + 2e-3 * 0.1 + 1e-9);
+}
+
+}  // namespace
+}  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+
+TEST(JetUnloadingModule, BadKeysAreNamed) {
+  const std::string base = scenario_text("jet_unloading.yaml");
+  auto message = [&](const std::string& from, const std::string& to) -> std::string {
+    std::string text = base;
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) return "(pattern not found: " + from + ")";
+    text.replace(at, from.size(), to);
+    try {
+      testing::load(text);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  // H_0 must be below H_p (control::validate), named at the element
+  EXPECT_NE(message("off_level: [0.5 N m s, 0.5 N m s, 0.5 N m s]", "off_level: [0.5 N m s, 3 N m s, 0.5 N m s]").find("flight_software[1]: expected consistent unloading levels and torques"),
+            std::string::npos);
+  // the total-momentum trigger needs the body rate
+  EXPECT_NE(message("momentum: truth.h_wheels_B, rate: truth.w_B}", "momentum: truth.h_wheels_B}").find("an input `rate` wired to a signal"), std::string::npos);
+  // a wheel-momentum trigger takes no rate
+  EXPECT_NE(message("trigger: total_momentum", "trigger: wheel_momentum").find("flight_software[1].rate: expected no `rate`"), std::string::npos);
+  EXPECT_NE(message("scheme: open_loop", "scheme: open").find("flight_software[1].scheme"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace kosmodyn
