@@ -292,7 +292,7 @@ class MonteCarlo:
 
 def monte_carlo(path: "str | os.PathLike[str]", runs: Optional[int] = None, threads: int = 1,
                 seed: Optional[int] = None) -> MonteCarlo:
-    """Runs the Monte Carlo campaign of a tether_spatial scenario file (its `montecarlo:`
+    """Runs the Monte Carlo campaign of a scenario file of any kind (its `montecarlo:`
     section; `runs` and `seed` override it) on `threads` C++ threads, without files.
     Run i's draws depend only on (seed, i): the rows are the same for any thread count and
     the same as `kosmodyn montecarlo`'s runs.jsonl rows."""
@@ -310,7 +310,7 @@ def monte_carlo_run(path: "str | os.PathLike[str]", index: int, seed: Optional[i
         "t_end_s": float(d["time"][-1]) if len(d["time"]) else 0.0,
         "time": d["time"], "series": d["series"], "units": d["units"], "reasons": d["reasons"],
         "events": [],
-        "summary": {"row": row, "scenario": {"name": d["name"], "kind": "tether_spatial", "file": _os.fspath(path)}},
+        "summary": {"row": row, "scenario": {"name": d["name"], "kind": d["kind"], "file": _os.fspath(path)}},
     })
 
 

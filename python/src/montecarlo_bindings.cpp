@@ -1,5 +1,5 @@
-// Monte Carlo campaigns of kind tether_spatial from Python, in memory: the spatial layer's
-// campaign functions (scenario/tether_spatial_scenario.hpp, sim/montecarlo.hpp) run on C++
+// Monte Carlo campaigns of every scenario kind from Python, in memory: the campaign functions
+// (scenario/campaign.hpp, sim/montecarlo.hpp: the same as `kosmodyn montecarlo`) run on C++
 // threads with the GIL released (no files: sim::run_campaign writes runs.jsonl and friends, so
 // the few lines of its worker loop are repeated here without the I/O); rows and the aggregate come back as dicts, and a single run
 // of the campaign (its draws) as a full time series. Only glue: draws, runs, verdicts and
@@ -11,11 +11,12 @@
 #include <algorithm>
 #include <atomic>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <thread>
 
+#include "kosmodyn/scenario/campaign.hpp"
 #include "kosmodyn/scenario/dispersion.hpp"
-#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 #include "kosmodyn/sim/memory_recorder.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
 
@@ -40,8 +41,8 @@ std::optional<long long> integer_arg(const py::object& v, const char* function, 
   return x;
 }
 
-scenario::TetherSpatialCampaign load(const std::string& path, std::optional<long long> runs, std::optional<long long> seed) {
-  scenario::TetherSpatialCampaign c = scenario::load_tether_spatial_campaign(path);
+scenario::Campaign load(const std::string& path, std::optional<long long> runs, std::optional<long long> seed) {
+  scenario::Campaign c = scenario::load_campaign(path);
   if (runs) {
     // The file's montecarlo.runs has the same bound: one row per run is kept in memory.
     if (*runs < 1 || *runs > scenario::kMaxCampaignRuns)
@@ -68,7 +69,7 @@ void bind_montecarlo(py::module_& m, JsonToPy json_to_py, ArrayFromVector owned_
         const auto runs = integer_arg(runs_arg, fn, "runs", 1, scenario::kMaxCampaignRuns);
         const long long threads = *integer_arg(threads_arg, fn, "threads", 1, 256, false);  // as the CLI's --threads
         const auto seed = integer_arg(seed_arg, fn, "seed", 0, std::numeric_limits<long long>::max());
-        const scenario::TetherSpatialCampaign c = load(path, runs, seed);
+        const scenario::Campaign c = load(path, runs, seed);
         const auto n = static_cast<std::size_t>(c.mc.runs);
         std::vector<nlohmann::json> rows(n);
         nlohmann::json aggregate;
@@ -78,7 +79,7 @@ void bind_montecarlo(py::module_& m, JsonToPy json_to_py, ArrayFromVector owned_
           auto worker = [&] {
             for (std::size_t i = next++; i < n; i = next++) {
               try {
-                rows[i] = scenario::run_tether_spatial_once(c, i);
+                rows[i] = scenario::run_campaign_once(c, i);
               } catch (const std::exception& e) {  // documented not to throw; keep the campaign going anyway
                 rows[i] = {{"status", "error"}, {"success", false}, {"reason", e.what()}};
               }
@@ -110,34 +111,37 @@ void bind_montecarlo(py::module_& m, JsonToPy json_to_py, ArrayFromVector owned_
       [json_to_py, owned_array](const std::string& path, const py::object& index_arg, const py::object& seed_arg) {
         const char* fn = "kosmodyn.monte_carlo_rerun";
         const auto seed = integer_arg(seed_arg, fn, "seed", 0, std::numeric_limits<long long>::max());
-        const scenario::TetherSpatialCampaign c = load(path, std::nullopt, seed);
+        const scenario::Campaign c = load(path, std::nullopt, seed);
         const long long index = *integer_arg(index_arg, fn, "index", 0, std::numeric_limits<long long>::max(), false);
         if (index >= c.mc.runs)
           throw py::value_error("kosmodyn.monte_carlo_rerun: index must be in [0, " + std::to_string(c.mc.runs - 1) +
                                 "] (the campaign has " + std::to_string(c.mc.runs) + " runs), got " + std::to_string(index));
-        scenario::PreparedSpatialRun prepared = scenario::prepare_tether_spatial_run(c, static_cast<std::size_t>(index));
-        sim::MemoryRecorder recorder(prepared.job->system());
-        recorder.reserve_for(prepared.job->run_options());
+        std::unique_ptr<sim::MemoryRecorder> recorder;
         nlohmann::json row;
         {
           py::gil_scoped_release release;
-          row = scenario::run_prepared(prepared, {&recorder});
+          row = scenario::replay_campaign_run(c, static_cast<std::size_t>(index), [&](const sim::HybridSystem& system) {
+            recorder = std::make_unique<sim::MemoryRecorder>(system);
+            return std::vector<sim::Observer*>{recorder.get()};
+          });
         }
         row["index"] = index;
+        row.erase("seed");  // the campaign's row, as monte_carlo() returns it (the seed is out["seed"])
         py::dict series, units;
-        for (std::size_t i = 0; i < recorder.signals().size(); ++i) {
-          series[py::str(recorder.signals()[i].name)] = owned_array(recorder.column(i));
-          units[py::str(recorder.signals()[i].name)] = py::str(recorder.signals()[i].unit);
+        for (std::size_t i = 0; i < recorder->signals().size(); ++i) {
+          series[py::str(recorder->signals()[i].name)] = owned_array(recorder->column(i));
+          units[py::str(recorder->signals()[i].name)] = py::str(recorder->signals()[i].unit);
         }
         py::list reasons;
-        for (auto r : recorder.reasons()) reasons.append(py::str(sim::output_reason_name(r)));
+        for (auto r : recorder->reasons()) reasons.append(py::str(sim::output_reason_name(r)));
         py::dict out;
         out["row"] = json_to_py(row);
-        out["time"] = owned_array(recorder.time());
+        out["time"] = owned_array(recorder->time());
         out["series"] = series;
         out["units"] = units;
         out["reasons"] = reasons;
         out["name"] = c.common.name;
+        out["kind"] = c.kind;
         return out;
       },
       py::arg("path"), py::arg("index"), py::arg("seed") = py::none());

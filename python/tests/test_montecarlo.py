@@ -1,4 +1,4 @@
-"""kosmodyn.monte_carlo and kosmodyn.monte_carlo_run: tether_spatial campaigns in memory.
+"""kosmodyn.monte_carlo and kosmodyn.monte_carlo_run: campaigns in memory (tether_spatial, spacecraft).
 
 The campaign is scenarios/paper/fig5_montecarlo.yaml with only two runs (each a full
 2500 s spatial deployment), so the module takes seconds.
@@ -93,7 +93,7 @@ def test_campaign_errors(campaign_path, source_dir):
         kosmodyn.monte_carlo(campaign_path, runs=1, threads=1.5)
     with pytest.raises(ValueError, match=r"index must be in \[0, 99\]"):
         kosmodyn.monte_carlo_run(campaign_path, 100)
-    with pytest.raises(kosmodyn.ScenarioError):  # kind tether_planar: no campaign
+    with pytest.raises(kosmodyn.ScenarioError, match=r"montecarlo:` section"):  # a file without a campaign
         kosmodyn.monte_carlo(os.path.join(source_dir, "scenarios", "paper", "fig3_nominal.yaml"))
 
 
@@ -114,3 +114,20 @@ def test_campaign_csv_holds_the_rows(one_thread, tmp_path):
         assert t["success"] == ("1" if r["success"] else "0")
         assert [float(t[f"hub.cm_offset[{i}]"]) for i in range(3)] == r["parameters"]["hub.cm_offset"]
         assert float(t["final_length_error_m"]) == r["metrics"]["final_length_error_m"]
+
+
+def test_a_spacecraft_campaign_runs_in_memory_and_replays_a_run():
+    # Every kind goes through the same campaign as `kosmodyn montecarlo` (scenario/campaign.hpp):
+    # the wheel-hold campaign of scenarios/acs/, its rows independent of the thread count, and run 2
+    # replayed alone with its time series gives the campaign's row for run 2.
+    source_dir = os.environ.get("KOSMODYN_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+    path = os.path.join(source_dir, "scenarios", "acs", "mc_wheel_hold.yaml")
+    one = kosmodyn.monte_carlo(path, runs=4, threads=1)
+    two = kosmodyn.monte_carlo(path, runs=4, threads=2)
+    assert [without_timing(r) for r in one.rows] == [without_timing(r) for r in two.rows]
+    assert all(isinstance(r["success"], bool) for r in one.rows)
+    assert len({repr(r["parameters"]) for r in one.rows}) == 4  # every run draws its own values
+    run = kosmodyn.monte_carlo_run(path, 2)
+    assert without_timing(run.summary["row"]) == without_timing(one.rows[2])
+    assert run.summary["scenario"]["kind"] == "spacecraft"
+    assert len(run.time) > 10 and "truth.w_B.x" in run.series

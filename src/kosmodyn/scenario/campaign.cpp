@@ -791,7 +791,9 @@ Campaign load_campaign_text(const std::string& text, const std::string& file_nam
   if (!root.is_map()) root.fail("a mapping of scenario keys (name, kind, run, ...)");
   c.kind = root.choice("kind", c.registry->names());
   const auto mc_node = root.find("montecarlo");
-  if (c.kind == "tether_spatial" && (!mc_node || is_legacy_tether(*mc_node))) {
+  // A campaign of a file without one would run the nominal case `runs` times: a mistake, named.
+  if (!mc_node) root.fail("a `montecarlo:` section (runs, seed, dispersions; docs/montecarlo.md) for a campaign", "none in the file");
+  if (c.kind == "tether_spatial" && is_legacy_tether(*mc_node)) {
     // The tether campaign, unchanged (byte-identical rows): see campaign.hpp.
     auto t = std::make_shared<TetherSpatialCampaign>(load_tether_spatial_campaign(file_name == "" ? "" : file_name));
     c.common = t->common;
@@ -915,22 +917,30 @@ nlohmann::json run_campaign_once(const Campaign& c, std::size_t index, const std
   }
 }
 
-nlohmann::json rerun_campaign_run(const Campaign& c, std::size_t index, const std::string& out_dir) {
-  const fs::path dir(out_dir);
-  fs::create_directories(dir);
+nlohmann::json replay_campaign_run(const Campaign& c, std::size_t index, const ObserverFactory& make_observers) {
   nlohmann::json row;
   if (c.tether) {
     std::optional<TetherSpatialCampaign> copy;
     auto prepared = prepare_tether_spatial_run(tether_with_seed(c, copy), index);
-    sim::SignalCsvWriter writer(prepared.job->system(), (dir / "timeseries.csv").string());
-    row = run_prepared(prepared, {&writer});
+    row = run_prepared(prepared, make_observers(prepared.job->system()));
   } else {
     PreparedRun p = prepare_run(c, index);
-    sim::SignalCsvWriter writer(p.job->system(), (dir / "timeseries.csv").string());
-    row = finish_run(c, p, {&writer});
+    row = finish_run(c, p, make_observers(p.job->system()));
   }
   row["index"] = index;
   row["seed"] = c.mc.seed;
+  return row;
+}
+
+nlohmann::json rerun_campaign_run(const Campaign& c, std::size_t index, const std::string& out_dir) {
+  const fs::path dir(out_dir);
+  fs::create_directories(dir);
+  std::unique_ptr<sim::SignalCsvWriter> writer;
+  const nlohmann::json row = replay_campaign_run(c, index, [&](const sim::HybridSystem& system) {
+    writer = std::make_unique<sim::SignalCsvWriter>(system, (dir / "timeseries.csv").string());
+    return std::vector<sim::Observer*>{writer.get()};
+  });
+  writer.reset();  // closes timeseries.csv before row.json is written
   std::ofstream out(dir / "row.json");
   if (!out) throw std::runtime_error("cannot write " + (dir / "row.json").string());
   out << row.dump(2) << "\n";

@@ -29,6 +29,7 @@
 // through the tether campaign of tether_spatial_scenario.hpp, unchanged: the same rows, bytes and
 // draws as before this file existed.
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -135,6 +136,15 @@ nlohmann::json run_campaign_once(const Campaign& c, std::size_t index, const std
 /// returns the row. The draws are those of the campaign. Throws std::runtime_error for I/O
 /// problems.
 nlohmann::json rerun_campaign_run(const Campaign& c, std::size_t index, const std::string& out_dir);
+
+/// Builds the observers of one replayed run from its system (a CSV writer, an in-memory recorder,
+/// ...); they must outlive the call that uses them, so the factory owns them (e.g. in a holder the
+/// caller keeps) and returns plain pointers.
+using ObserverFactory = std::function<std::vector<sim::Observer*>(const sim::HybridSystem& system)>;
+/// Replays run `index` with the observers the factory builds for its system, and returns the row
+/// (with index and seed). Throws what the run's setup throws (a replay is asked for by name: an
+/// invalid run is an error here, not a row).
+nlohmann::json replay_campaign_run(const Campaign& c, std::size_t index, const ObserverFactory& make_observers);
 
 /// The parameter values run `index` draws (the row's "parameters"), without running it.
 nlohmann::json campaign_draws(const Campaign& c, std::size_t index);
