@@ -33,8 +33,18 @@ TEST(AllocationCounter, SeesMallocEigenAndNew) {
               EXPECT_EQ(v.sum(), 0.0);
             }),
             1);
-  EXPECT_EQ(count([] { std::free(std::malloc(24)); }), 1);
-  EXPECT_EQ(count([] { std::free(std::calloc(3, 8)); }), 1);
+  // through a volatile pointer: a malloc/free pair with nothing between may be optimised away
+  // (clang does so at -O1 where malloc is not replaced: the sanitizer build)
+  EXPECT_EQ(count([] {
+              void* volatile p = std::malloc(24);
+              std::free(p);
+            }),
+            1);
+  EXPECT_EQ(count([] {
+              void* volatile p = std::calloc(3, 8);
+              std::free(p);
+            }),
+            1);
   EXPECT_EQ(count([] { delete new int(3); }), 1);
   EXPECT_EQ(count([] { delete[] new double[5]; }), 1);
   EXPECT_EQ(count([] {
