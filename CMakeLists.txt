@@ -23,6 +23,16 @@ find_path(ERFA_INCLUDE_DIR erfa.h REQUIRED)
 find_library(ERFA_LIBRARY erfa REQUIRED)
 # SHA-256 of scenario files for summary.json (Debian libssl-dev).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+# The MPI engine of Monte Carlo campaigns (sim/campaign_mpi.cpp, Debian libopenmpi-dev): optional,
+# on when MPI is found; without it the library builds as before and the engine throws.
+# FindMPI's C component needs the C language, which the rest of the project does not use.
+include(CheckLanguage)
+check_language(C)
+if(CMAKE_C_COMPILER)
+  enable_language(C)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+option(KOSMODYN_MPI "Build the MPI engine of Monte Carlo campaigns" ${MPI_C_FOUND})
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -51,6 +61,15 @@ target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp n
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared ${ERFA_LIBRARY})
 target_include_directories(kosmodyn_core SYSTEM PUBLIC ${ERFA_INCLUDE_DIR})
+if(KOSMODYN_MPI)
+  if(NOT MPI_C_FOUND)
+    message(FATAL_ERROR "KOSMODYN_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
+  endif()
+  # Only campaign_mpi.cpp sees MPI (the other objects keep their flags, and their ccache entries).
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/sim/campaign_mpi.cpp PROPERTIES
+    COMPILE_DEFINITIONS KOSMODYN_HAVE_MPI INCLUDE_DIRECTORIES "${MPI_C_INCLUDE_DIRS}")
+  target_link_libraries(kosmodyn_core PRIVATE $<LINK_ONLY:MPI::MPI_C>)
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/data/geomag/geomag.cmake)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/kosmodyn/version.hpp @ONLY)
 

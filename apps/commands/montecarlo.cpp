@@ -12,6 +12,7 @@
 
 #include "kosmodyn/scenario/dispersion.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+#include "montecarlo_cluster.hpp"
 #include "options.hpp"
 #include "kosmodyn/sim/montecarlo.hpp"
 
@@ -37,7 +38,7 @@ struct MonteCarloArgs {
   long long rerun = -1;
 };
 
-int run_montecarlo(const MonteCarloArgs& a) {
+int run_montecarlo(const MonteCarloArgs& a, const EngineArgs& engine) {
   try {
     scenario::TetherSpatialCampaign c = scenario::load_tether_spatial_campaign(a.scenario);
     if (a.runs > 0) c.mc.runs = a.runs;
@@ -74,7 +75,8 @@ int run_montecarlo(const MonteCarloArgs& a) {
                   {"rng", "Philox4x32-10 (Random123), key = seed, counter = (run, draw)"}};
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
-    const auto res = sim::run_campaign(o, [&](std::size_t i) { return scenario::run_tether_spatial_once(c, i); }, &g_stop);
+    const auto res = run_campaign_on_engine(o, [&](std::size_t i) { return scenario::run_tether_spatial_once(c, i); }, &g_stop, engine);
+    if (res.worker_rank) return 0;  // an MPI worker: rank 0 reports
     const auto& ag = res.aggregate;
     std::cout << "runs done: " << res.total_done << " of " << o.runs << " (" << res.completed_now << " now, "
               << res.already_done << " before) in " << res.wall_time_s << " s on " << o.threads << " thread(s)\n";
@@ -101,7 +103,7 @@ int run_montecarlo(const MonteCarloArgs& a) {
 void add_montecarlo_command(CLI::App& app) {
   auto args = std::make_shared<MonteCarloArgs>();
   CLI::App* cmd = app.add_subcommand("montecarlo", "Monte Carlo campaign of a tether_spatial scenario (docs/montecarlo.md)");
-  cmd->add_option("scenario", args->scenario, "Scenario file (kind tether_spatial, with a montecarlo section)")->required();
+  cmd->add_option("scenario", args->scenario, "Scenario file (kind tether_spatial, with a montecarlo section)");
   cmd->add_option("--runs", args->runs, "Number of runs (default: the file's montecarlo.runs)")->check(integer_in(1, scenario::kMaxCampaignRuns));
   cmd->add_option("--threads", args->threads, "Worker threads")->check(integer_in(1, 256));
   cmd->add_option("--seed", args->seed, "Campaign seed (default: the file's montecarlo.seed)")
@@ -110,8 +112,11 @@ void add_montecarlo_command(CLI::App& app) {
   cmd->add_flag("--resume", args->resume, "Continue an interrupted campaign in --out");
   cmd->add_option("--rerun", args->rerun, "Reproduce run I with its full time series")
       ->check(integer_in(0, scenario::kMaxCampaignRuns - 1));
-  cmd->callback([args]() {
-    const int rc = run_montecarlo(*args);
+  auto engine = add_montecarlo_cluster(cmd);  // plan | shard | merge, --retries, --run-timeout
+  cmd->callback([args, engine, cmd]() {
+    if (montecarlo_cluster_subcommand_used(cmd)) return;
+    if (args->scenario.empty()) throw CLI::RequiredError("montecarlo: a SCENARIO file (or plan | shard | merge)");
+    const int rc = run_montecarlo(*args, *engine);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

@@ -308,106 +308,151 @@ void write_campaign_csv(const fs::path& p, const std::vector<nlohmann::json>& ro
 
 }  // namespace
 
-CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, std::atomic<bool>* stop) {
+nlohmann::json write_campaign_outputs(const std::string& dir_name, std::vector<nlohmann::json> rows) {
+  const fs::path dir(dir_name);
+  std::sort(rows.begin(), rows.end(),
+            [](const nlohmann::json& a, const nlohmann::json& b) { return a["index"].get<std::size_t>() < b["index"].get<std::size_t>(); });
+  nlohmann::json aggregate = aggregate_rows(rows);
+  write_summary_csv(dir / "summary.csv", rows);
+  write_campaign_csv(dir / "campaign.csv", rows);
+  write_file(dir / "aggregate.json", aggregate.dump(2) + "\n");
+  return aggregate;
+}
+
+nlohmann::json run_guarded(const RunFunction& run, std::size_t index) {
+  nlohmann::json row;
+  try {
+    row = run(index);
+  } catch (const std::exception& e) {
+    row = {{"status", "error"}, {"success", false}, {"reason", std::string("exception: ") + e.what()},
+           {"reason_class", "exception"}};
+  }
+  row["index"] = index;
+  return row;
+}
+
+CampaignJournal::CampaignJournal(const CampaignOptions& opt) : opt_(opt), dir_(opt.out_dir) {
   if (opt.runs == 0) throw std::invalid_argument("montecarlo: expected runs >= 1");
-  if (opt.threads == 0) throw std::invalid_argument("montecarlo: expected threads >= 1");
   if (opt.out_dir.empty()) throw std::invalid_argument("montecarlo: expected an output directory");
-  const auto t_start = std::chrono::steady_clock::now();
   const fs::path dir(opt.out_dir);
   fs::create_directories(dir);
   const fs::path rows_path = dir / "runs.jsonl", manifest_path = dir / "manifest.json";
 
-  nlohmann::json manifest = {{"identity", opt.identity}, {"runs", opt.runs}, {"format", "kosmodyn montecarlo 1"}};
+  manifest_ = {{"identity", opt.identity}, {"runs", opt.runs}, {"format", "kosmodyn montecarlo 1"}};
+  // A shard's range; absent for a whole campaign, so its manifest is what it always was.
+  if (opt.first_index != 0) manifest_["first_index"] = opt.first_index;
   std::set<std::size_t> done;
-  std::vector<nlohmann::json> rows;
   if (fs::exists(rows_path) || fs::exists(manifest_path)) {
     if (!opt.resume)
       throw std::runtime_error("montecarlo: " + dir.string() + " already holds a campaign; use --resume or another --out");
     std::ifstream mi(manifest_path);
     const nlohmann::json old = mi ? nlohmann::json::parse(mi, nullptr, false) : nlohmann::json();
-    if (old.is_discarded() || !old.contains("identity") || old["identity"] != opt.identity || old.value("runs", 0ul) != opt.runs)
+    if (old.is_discarded() || !old.contains("identity") || old["identity"] != opt.identity || old.value("runs", 0ul) != opt.runs ||
+        old.value("first_index", 0ul) != opt.first_index)
       throw std::runtime_error("montecarlo: --resume refused: " + manifest_path.string() +
                                " describes another campaign (scenario, seed or runs differ)");
-    rows = read_run_rows(rows_path.string(), true);
-    for (const auto& r : rows) done.insert(r["index"].get<std::size_t>());
+    std::vector<nlohmann::json> rows = read_run_rows(rows_path.string(), true);
     // A duplicate can only come from a foreign edit: keep the first row of each index.
-    std::vector<nlohmann::json> unique;
-    std::set<std::size_t> seen;
     for (auto& r : rows)
-      if (seen.insert(r["index"].get<std::size_t>()).second) unique.push_back(std::move(r));
-    rows = std::move(unique);
+      if (done.insert(r["index"].get<std::size_t>()).second) rows_.push_back(std::move(r));
   }
-  manifest["status"] = "running";
-  write_file(manifest_path, manifest.dump(2) + "\n");
+  manifest_["status"] = "running";
+  write_file(manifest_path, manifest_.dump(2) + "\n");
+  already_done_ = done.size();
+  for (std::size_t i = opt.first_index; i < opt.first_index + opt.runs; ++i)
+    if (!done.count(i)) pending_.push_back(i);
+  fd_ = ::open(rows_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd_ < 0) throw std::runtime_error("montecarlo: cannot open " + rows_path.string());
+}
 
+CampaignJournal::~CampaignJournal() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CampaignJournal::append(nlohmann::json row) {
+  const std::string line = row.dump() + "\n";
+  std::lock_guard<std::mutex> lock(mu_);
+  // One write(2) of a whole line with O_APPEND: a kill leaves at most a torn LAST line,
+  // which read_run_rows drops on --resume.
+  const ssize_t w = ::write(fd_, line.data(), line.size());
+  if (w != static_cast<ssize_t>(line.size()))
+    throw std::runtime_error("montecarlo: write to " + (fs::path(dir_) / "runs.jsonl").string() + " failed");
+  rows_.push_back(std::move(row));
+  ++appended_;
+}
+
+void CampaignJournal::note(const std::string& key, nlohmann::json value) {
+  std::lock_guard<std::mutex> lock(mu_);
+  manifest_[key] = std::move(value);
+}
+
+CampaignResult CampaignJournal::finish(unsigned workers, double wall_time_s) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (fd_ >= 0) {
+    ::fsync(fd_);
+    ::close(fd_);
+    fd_ = -1;
+  }
   CampaignResult res;
-  res.already_done = done.size();
-  std::vector<std::size_t> pending;
-  for (std::size_t i = 0; i < opt.runs; ++i)
-    if (!done.count(i)) pending.push_back(i);
+  res.already_done = already_done_;
+  res.completed_now = appended_;
+  res.total_done = rows_.size();
+  res.interrupted = res.total_done < opt_.runs;
+  res.wall_time_s = wall_time_s;
+  const fs::path dir(dir_);
+  manifest_["status"] = res.interrupted ? "interrupted" : "complete";
+  manifest_["runs_done"] = res.total_done;
+  manifest_["threads_last_invocation"] = workers;
+  manifest_["wall_time_last_invocation_s"] = wall_time_s;
+  manifest_["files"] = {{"rows", "runs.jsonl"}, {"summary", "summary.csv"}, {"aggregate", "aggregate.json"},
+                        {"report_table", "campaign.csv"}};
+  if (!res.interrupted)
+    res.aggregate = write_campaign_outputs(dir_, rows_);
+  else {
+    std::vector<nlohmann::json> sorted = rows_;
+    std::sort(sorted.begin(), sorted.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+      return a["index"].get<std::size_t>() < b["index"].get<std::size_t>();
+    });
+    res.aggregate = aggregate_rows(sorted);
+  }
+  write_file(dir / "manifest.json", manifest_.dump(2) + "\n");
+  return res;
+}
 
-  const int fd = ::open(rows_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  if (fd < 0) throw std::runtime_error("montecarlo: cannot open " + rows_path.string());
-  std::mutex mu;
+CampaignResult run_campaign(const CampaignOptions& opt, const RunFunction& run, std::atomic<bool>* stop) {
+  if (opt.threads == 0) throw std::invalid_argument("montecarlo: expected threads >= 1");
+  const auto t_start = std::chrono::steady_clock::now();
+  CampaignJournal journal(opt);
+  const std::vector<std::size_t>& pending = journal.pending();
   std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> finished{0};
+  std::mutex err_mu;
   std::string io_error;
+  std::atomic<bool> failed{false};
   auto worker = [&]() {
     for (;;) {
-      if (stop && stop->load()) return;
+      if ((stop && stop->load()) || failed.load()) return;
       const std::size_t j = next.fetch_add(1);
       if (j >= pending.size()) return;
-      const std::size_t i = pending[j];
-      nlohmann::json row;
+      nlohmann::json row = run_guarded(run, pending[j]);
       try {
-        row = run(i);
+        journal.append(std::move(row));
       } catch (const std::exception& e) {
-        row = {{"status", "error"}, {"success", false}, {"reason", std::string("exception: ") + e.what()},
-               {"reason_class", "exception"}};
-      }
-      row["index"] = i;
-      const std::string line = row.dump() + "\n";
-      std::lock_guard<std::mutex> lock(mu);
-      // One write(2) of a whole line with O_APPEND: a kill leaves at most a torn LAST line,
-      // which read_run_rows drops on --resume.
-      const ssize_t w = ::write(fd, line.data(), line.size());
-      if (w != static_cast<ssize_t>(line.size())) {
-        io_error = "montecarlo: write to " + rows_path.string() + " failed";
+        std::lock_guard<std::mutex> lock(err_mu);
+        io_error = e.what();
+        failed.store(true);
         if (stop) stop->store(true);
         return;
       }
-      rows.push_back(std::move(row));
-      ++finished;
     }
   };
   std::vector<std::thread> pool;
   const unsigned nt = std::min<unsigned>(opt.threads, static_cast<unsigned>(std::max<std::size_t>(pending.size(), 1)));
   for (unsigned t = 0; t < nt; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  ::fsync(fd);
-  ::close(fd);
   if (!io_error.empty()) throw std::runtime_error(io_error);
-
-  res.completed_now = finished.load();
-  res.total_done = rows.size();
-  res.interrupted = res.total_done < opt.runs;
-  std::sort(rows.begin(), rows.end(),
-            [](const nlohmann::json& a, const nlohmann::json& b) { return a["index"].get<std::size_t>() < b["index"].get<std::size_t>(); });
-  res.aggregate = aggregate_rows(rows);
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  manifest["status"] = res.interrupted ? "interrupted" : "complete";
-  manifest["runs_done"] = res.total_done;
-  manifest["threads_last_invocation"] = opt.threads;
-  manifest["wall_time_last_invocation_s"] = res.wall_time_s;
-  manifest["files"] = {{"rows", "runs.jsonl"}, {"summary", "summary.csv"}, {"aggregate", "aggregate.json"},
-                       {"report_table", "campaign.csv"}};
-  if (!res.interrupted) {
-    write_summary_csv(dir / "summary.csv", rows);
-    write_campaign_csv(dir / "campaign.csv", rows);
-    write_file(dir / "aggregate.json", res.aggregate.dump(2) + "\n");
-  }
-  write_file(manifest_path, manifest.dump(2) + "\n");
-  return res;
+  journal.note("engine", "threads");
+  return journal.finish(opt.threads,
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
 }
 
 }  // namespace kosmodyn::sim

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -74,6 +75,9 @@ using RunFunction = std::function<nlohmann::json(std::size_t index)>;
 
 struct CampaignOptions {
   std::size_t runs = 0;
+  /// The campaign covers run indices [first_index, first_index + runs): 0 for a whole campaign,
+  /// the start of its range for a shard (sim/campaign_shards.hpp).
+  std::size_t first_index = 0;
   unsigned threads = 1;
   std::string out_dir;
   bool resume = false;
@@ -90,7 +94,55 @@ struct CampaignResult {
   bool interrupted = false;
   double wall_time_s = 0;
   nlohmann::json aggregate;
+  /// True on an MPI worker rank (sim/campaign_mpi.hpp): rank 0 holds the files and the result.
+  bool worker_rank = false;
 };
+
+/// The files of a campaign directory, shared by every engine (threads here, MPI ranks in
+/// sim/campaign_mpi.hpp, shards in sim/campaign_shards.hpp), so that every engine writes the
+/// same runs.jsonl, summary.csv, campaign.csv, aggregate.json and manifest.json.
+class CampaignJournal {
+ public:
+  /// Creates out_dir; with files already there, refuses unless resume is set and the manifest's
+  /// identity, runs and first_index match; then reads runs.jsonl (cutting a torn last line).
+  /// Throws std::invalid_argument for bad options, std::runtime_error for I/O or a bad resume.
+  explicit CampaignJournal(const CampaignOptions& options);
+  ~CampaignJournal();
+  CampaignJournal(const CampaignJournal&) = delete;
+  CampaignJournal& operator=(const CampaignJournal&) = delete;
+
+  /// Run indices of the campaign not yet in runs.jsonl, ascending.
+  const std::vector<std::size_t>& pending() const { return pending_; }
+  std::size_t already_done() const { return already_done_; }
+  /// Appends one finished row (its "index" set) to runs.jsonl with ONE write(2) of a whole line
+  /// (O_APPEND: a kill leaves at most a torn last line). Thread-safe. Throws std::runtime_error
+  /// when the write fails.
+  void append(nlohmann::json row);
+  /// Extra keys for manifest.json (engine, worker failures, ...).
+  void note(const std::string& key, nlohmann::json value);
+  /// fsync and close runs.jsonl; when every run is done, write summary.csv, campaign.csv and
+  /// aggregate.json; always write manifest.json (status complete | interrupted).
+  CampaignResult finish(unsigned workers, double wall_time_s);
+
+ private:
+  CampaignOptions opt_;
+  std::string dir_;
+  nlohmann::json manifest_;
+  std::vector<nlohmann::json> rows_;
+  std::vector<std::size_t> pending_;
+  std::size_t already_done_ = 0, appended_ = 0;
+  int fd_ = -1;
+  std::mutex mu_;
+};
+
+/// run(i) with its exceptions turned into an "error" row, and "index" set: what every engine
+/// records for run i.
+nlohmann::json run_guarded(const RunFunction& run, std::size_t index);
+
+/// Writes summary.csv, campaign.csv and aggregate.json of complete rows into dir (the rows are
+/// sorted by index here) and returns the aggregate. Used by CampaignJournal::finish and by the
+/// merge of shards.
+nlohmann::json write_campaign_outputs(const std::string& dir, std::vector<nlohmann::json> rows);
 
 /// Runs the campaign. `stop` (may be null) is polled between runs: when it becomes true, the
 /// workers finish the run in hand and the campaign returns with interrupted = true (no

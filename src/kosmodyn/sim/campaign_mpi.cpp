@@ -1,0 +1,294 @@
+#include "kosmodyn/sim/campaign_mpi.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <deque>
+#include <future>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sys/types.h>
+#include <unistd.h>
+
+#ifdef KOSMODYN_HAVE_MPI
+// The C API only: no Open MPI / MPICH C++ bindings (deprecated, and in another library).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
+
+namespace kosmodyn::sim {
+
+namespace {
+long env_size(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? std::strtol(v, nullptr, 10) : 0;
+}
+}  // namespace
+
+bool launched_under_mpi() { return env_size("OMPI_COMM_WORLD_SIZE") > 1 || env_size("PMI_SIZE") > 1; }
+
+#ifndef KOSMODYN_HAVE_MPI
+
+bool mpi_available() { return false; }
+
+CampaignResult run_campaign_mpi(const CampaignOptions&, const RunFunction&, std::atomic<bool>*, const MpiCampaignOptions&) {
+  throw std::runtime_error("montecarlo: this kosmodyn was built without MPI (install libopenmpi-dev and reconfigure)");
+}
+
+#else
+
+bool mpi_available() { return true; }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Message tags of the hand-out protocol.
+enum Tag : int { kTask = 1, kStop = 2, kResult = 3, kHeartbeat = 4, kHello = 5 };
+
+void check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) {
+    char msg[MPI_MAX_ERROR_STRING];
+    int len = 0;
+    MPI_Error_string(rc, msg, &len);
+    throw std::runtime_error(std::string("montecarlo (MPI): ") + what + ": " + std::string(msg, static_cast<std::size_t>(len)));
+  }
+}
+
+void finalize_at_exit() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+void ensure_initialised() {
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (initialised) return;
+  // Only the main thread calls MPI; a worker computes its run on a second thread.
+  int provided = 0;
+  check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+  std::atexit(finalize_at_exit);
+}
+
+std::string host_name() {
+  char h[256] = {0};
+  ::gethostname(h, sizeof h - 1);
+  return h;
+}
+
+// ---- worker ----------------------------------------------------------------------------------
+
+void worker_loop(MPI_Comm comm, const RunFunction& run, const MpiCampaignOptions& mo) {
+  const std::string hello = std::to_string(::getpid()) + " " + host_name();
+  MPI_Send(hello.data(), static_cast<int>(hello.size()), MPI_CHAR, 0, kHello, comm);
+  for (;;) {
+    unsigned long long index = 0;
+    MPI_Status st;
+    MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, comm, &st);
+    if (st.MPI_TAG != kTask) return;
+    // The run on its own thread, so that this (MPI) thread can send heartbeats and hear a stop.
+    std::promise<std::string> promise;
+    std::future<std::string> row = promise.get_future();
+    std::thread([&run, index, p = std::move(promise)]() mutable {
+      p.set_value(run_guarded(run, static_cast<std::size_t>(index)).dump());
+    }).detach();
+    const auto beat = std::chrono::duration<double>(mo.heartbeat_s);
+    while (row.wait_for(beat) != std::future_status::ready) {
+      MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, kHeartbeat, comm);
+      int flag = 0;
+      MPI_Iprobe(0, kStop, comm, &flag, MPI_STATUS_IGNORE);
+      if (flag) {
+        // The master is done (this run timed out and was recorded): leave without waiting for
+        // the run, whose thread would outlive main's return.
+        MPI_Finalize();
+        std::_Exit(0);
+      }
+    }
+    const std::string text = row.get();
+    MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kResult, comm);
+  }
+}
+
+// ---- master ----------------------------------------------------------------------------------
+
+struct WorkerState {
+  bool alive = true, busy = false, stale = false;
+  std::size_t index = 0;
+  Clock::time_point started, last_heard;
+  long pid = -1;
+  bool same_host = false;
+};
+
+nlohmann::json status_row(std::size_t index, const std::string& status, const std::string& reason,
+                          const std::string& reason_class) {
+  return {{"index", index}, {"status", status}, {"success", false}, {"reason", reason}, {"reason_class", reason_class}};
+}
+
+CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, std::atomic<bool>* stop,
+                           const MpiCampaignOptions& mo) {
+  const auto t_start = Clock::now();
+  std::unique_ptr<CampaignJournal> journal;
+  try {
+    journal = std::make_unique<CampaignJournal>(opt);
+  } catch (...) {
+    // The workers wait for a task: release them before reporting.
+    unsigned long long none = 0;
+    for (int r = 1; r < size; ++r) MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, r, kStop, comm);
+    throw;
+  }
+  std::deque<std::size_t> queue(journal->pending().begin(), journal->pending().end());
+  const std::size_t to_record = queue.size();
+  std::size_t recorded = 0;
+  std::map<std::size_t, unsigned> attempts;
+  nlohmann::json failures = nlohmann::json::array();
+  std::size_t timeouts = 0;
+  std::vector<WorkerState> w(static_cast<std::size_t>(size));
+  w[0].alive = false;
+  const std::string my_host = host_name();
+
+  auto hand_out = [&](int r) {
+    if (queue.empty() || (stop && stop->load())) return;
+    auto& s = w[static_cast<std::size_t>(r)];
+    unsigned long long index = queue.front();
+    queue.pop_front();
+    check(MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, r, kTask, comm), "send a task");
+    s.busy = true;
+    s.stale = false;
+    s.index = static_cast<std::size_t>(index);
+    s.started = s.last_heard = Clock::now();
+    ++attempts[s.index];
+  };
+  auto record = [&](nlohmann::json row) {
+    journal->append(std::move(row));
+    ++recorded;
+  };
+  auto worker_died = [&](int r, const char* how) {
+    auto& s = w[static_cast<std::size_t>(r)];
+    s.alive = false;
+    if (!s.busy) return;
+    s.busy = false;
+    failures.push_back({{"rank", r}, {"index", s.index}, {"attempt", attempts[s.index]}, {"detected_by", how}});
+    if (s.stale) return;  // already recorded as timed out
+    if (attempts[s.index] <= mo.retries)
+      queue.push_front(s.index);  // retried first, on the next free rank
+    else
+      record(status_row(s.index, "lost",
+                        "the worker died during the run (rank " + std::to_string(r) + ", " + std::to_string(attempts[s.index]) +
+                            " attempts)",
+                        "worker died"));
+  };
+
+  for (int r = 1; r < size; ++r) hand_out(r);
+  std::vector<char> buf;
+  auto last_check = Clock::now();
+  for (;;) {
+    bool any_busy = false, any_alive = false;
+    for (int r = 1; r < size; ++r) {
+      any_busy = any_busy || (w[static_cast<std::size_t>(r)].alive && w[static_cast<std::size_t>(r)].busy);
+      any_alive = any_alive || w[static_cast<std::size_t>(r)].alive;
+    }
+    const bool no_more = queue.empty() || (stop && stop->load()) || !any_alive;
+    if (!any_busy && (recorded == to_record || no_more)) break;
+
+    int flag = 0;
+    MPI_Status st;
+    check(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, comm, &flag, &st), "probe");
+    if (flag) {
+      int count = 0;
+      MPI_Get_count(&st, MPI_CHAR, &count);
+      const int r = st.MPI_SOURCE;
+      auto& s = w[static_cast<std::size_t>(r)];
+      if (st.MPI_TAG == kHeartbeat) {
+        unsigned long long index = 0;
+        check(MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, r, kHeartbeat, comm, MPI_STATUS_IGNORE), "receive a heartbeat");
+        s.last_heard = Clock::now();
+      } else {
+        buf.resize(static_cast<std::size_t>(count));
+        check(MPI_Recv(buf.data(), count, MPI_CHAR, r, st.MPI_TAG, comm, MPI_STATUS_IGNORE), "receive");
+        const std::string text(buf.begin(), buf.end());
+        if (st.MPI_TAG == kHello) {
+          const auto sp = text.find(' ');
+          s.pid = std::strtol(text.substr(0, sp).c_str(), nullptr, 10);
+          s.same_host = sp != std::string::npos && text.substr(sp + 1) == my_host;
+        } else if (st.MPI_TAG == kResult && s.alive) {
+          if (s.busy && !s.stale) {
+            nlohmann::json row = nlohmann::json::parse(text);
+            row["index"] = s.index;
+            record(std::move(row));
+          }
+          s.busy = false;
+          s.stale = false;
+          hand_out(r);
+        }
+      }
+      continue;
+    }
+    // Nothing to receive: check the runs in hand every 50 ms, then yield the core briefly
+    // (the master shares the machine with its workers).
+    if (seconds_since(last_check) > 0.05) {
+      last_check = Clock::now();
+      for (int r = 1; r < size; ++r) {
+        auto& s = w[static_cast<std::size_t>(r)];
+        if (!s.alive || !s.busy) continue;
+        if (s.same_host && s.pid > 0 && ::kill(static_cast<pid_t>(s.pid), 0) != 0 && errno == ESRCH)
+          worker_died(r, "process gone");
+        else if (seconds_since(s.last_heard) > mo.worker_silence_s)
+          worker_died(r, "no heartbeat");
+        else if (mo.run_timeout_s > 0 && !s.stale && seconds_since(s.started) > mo.run_timeout_s) {
+          s.stale = true;
+          ++timeouts;
+          record(status_row(s.index, "timeout",
+                            "the run exceeded --run-timeout " + std::to_string(mo.run_timeout_s) + " s", "timeout"));
+        }
+      }
+      for (int r = 1; r < size; ++r)
+        if (w[static_cast<std::size_t>(r)].alive && !w[static_cast<std::size_t>(r)].busy) hand_out(r);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+  unsigned long long none = 0;
+  for (int r = 1; r < size; ++r)
+    if (w[static_cast<std::size_t>(r)].alive) MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, r, kStop, comm);
+  journal->note("engine", {{"name", "mpi"}, {"ranks", size}, {"retries", mo.retries}, {"run_timeout_s", mo.run_timeout_s}});
+  journal->note("worker_failures", failures);
+  journal->note("timeouts", timeouts);
+  return journal->finish(static_cast<unsigned>(size - 1), seconds_since(t_start));
+}
+
+}  // namespace
+
+CampaignResult run_campaign_mpi(const CampaignOptions& opt, const RunFunction& run, std::atomic<bool>* stop,
+                                const MpiCampaignOptions& mo) {
+  if (!(mo.run_timeout_s >= 0)) throw std::invalid_argument("montecarlo: expected run_timeout_s >= 0");
+  if (!(mo.heartbeat_s > 0) || !(mo.worker_silence_s > mo.heartbeat_s))
+    throw std::invalid_argument("montecarlo: expected 0 < heartbeat_s < worker_silence_s");
+  ensure_initialised();
+  int size = 1, rank = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (size == 1) return run_campaign(opt, run, stop);
+  // Each campaign on its own communicator, so that a late message cannot reach the next one.
+  MPI_Comm comm;
+  check(MPI_Comm_dup(MPI_COMM_WORLD, &comm), "MPI_Comm_dup");
+  // Errors come back as codes: the master decides (a dead peer must not abort the master).
+  MPI_Comm_set_errhandler(comm, MPI_ERRORS_RETURN);
+  if (rank != 0) {
+    worker_loop(comm, run, mo);
+    CampaignResult res;
+    res.worker_rank = true;
+    return res;
+  }
+  return master_loop(comm, size, opt, stop, mo);
+}
+
+#endif
+
+}  // namespace kosmodyn::sim
