@@ -5,6 +5,7 @@
 #include "montecarlo_cluster.hpp"
 
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -130,7 +131,14 @@ std::shared_ptr<EngineArgs> add_montecarlo_cluster(CLI::App* mc) {
       ->check(integer_in(0, 100));
   mc->add_option("--run-timeout", engine->run_timeout_s, "MPI: record a run in hand longer than this (s) as timed out")
       ->check(finite_number())
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            if (std::strtod(v.c_str(), nullptr) > 0 && !sim::launched_under_mpi())
+              return "needs the MPI engine (mpirun): a run in hand on a thread cannot be stopped";
+            return std::string();
+          },
+          "under mpirun"));
 
   auto plan = std::make_shared<PlanArgs>();
   CLI::App* p = mc->add_subcommand("plan", "Split a campaign into shards for a job array (docs/montecarlo.md)");

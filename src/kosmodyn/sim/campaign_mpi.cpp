@@ -195,8 +195,11 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
       any_busy = any_busy || (w[static_cast<std::size_t>(r)].alive && w[static_cast<std::size_t>(r)].busy);
       any_alive = any_alive || w[static_cast<std::size_t>(r)].alive;
     }
+    // Every run recorded: done, even with a timed-out run still in a worker's hands (the stop
+    // below makes that worker leave).
+    if (recorded == to_record) break;
     const bool no_more = queue.empty() || (stop && stop->load()) || !any_alive;
-    if (!any_busy && (recorded == to_record || no_more)) break;
+    if (!any_busy && no_more) break;
 
     int flag = 0;
     MPI_Status st;
