@@ -31,7 +31,8 @@ namespace {
 const std::string kBin = KOSMODYN_BINARY;
 const std::string kScenario = std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/paper/fig5_montecarlo.yaml";
 constexpr int kRuns = 12;  // 12 runs of fig5_montecarlo: about 0.5 s on one thread
-const std::string kMpirun = "mpirun --oversubscribe --allow-run-as-root --enable-recovery";
+// `timeout`: a hang (e.g. in MPI_Finalize) fails the test instead of blocking it.
+const std::string kMpirun = "timeout 120 mpirun --oversubscribe --allow-run-as-root --enable-recovery";
 
 fs::path scratch() {
   static const fs::path d = fs::temp_directory_path() / ("kosmodyn_mc_cluster_" + std::to_string(::getpid()));
@@ -96,6 +97,7 @@ TEST(MonteCarloCluster, ShardRangesSplitTheRunsEvenly) {
 
 TEST(MonteCarloCluster, TwoThreadsGiveTheBytesOfOneThread) {
   const fs::path out = scratch() / "threads2";
+  fs::remove_all(out);
   ASSERT_EQ(sh(kBin + " montecarlo " + kScenario + " --runs " + std::to_string(kRuns) + " --threads 2 --out " + out.string()), 0);
   expect_same_results(out);
 }
@@ -104,6 +106,7 @@ TEST(MonteCarloCluster, FourMpiRanksGiveTheBytesOfOneThread) {
   if (!have_mpirun()) GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin)";
   if (!sim::mpi_available()) GTEST_SKIP() << "kosmodyn built without MPI (KOSMODYN_MPI=OFF or no libopenmpi-dev)";
   const fs::path out = scratch() / "mpi4";
+  fs::remove_all(out);
   ASSERT_EQ(sh(kMpirun + " -np 4 " + kBin + " montecarlo " + kScenario + " --runs " + std::to_string(kRuns) + " --out " +
                out.string()),
             0);
@@ -174,8 +177,9 @@ TEST(MonteCarloCluster, AKilledRankLosesOnlyItsRunInHandWhichIsRetried) {
   // campaign equals the undisturbed 1-thread one.
   const int runs = 120;
   const fs::path ref = scratch() / "ref_killed", out = scratch() / "mpi_killed";
-  ASSERT_EQ(sh(kBin + " montecarlo " + kScenario + " --runs " + std::to_string(runs) + " --out " + ref.string()), 0);
+  fs::remove_all(ref);
   fs::remove_all(out);
+  ASSERT_EQ(sh(kBin + " montecarlo " + kScenario + " --runs " + std::to_string(runs) + " --out " + ref.string()), 0);
   const std::string log = (scratch() / "mpi_killed.log").string();
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);

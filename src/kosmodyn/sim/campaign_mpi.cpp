@@ -62,10 +62,15 @@ void check(int rc, const char* what) {
   }
 }
 
+// Set when a rank of the job has died: MPI_Finalize's closing fence can then wait for the dead
+// rank forever (seen with Open MPI 4.1.4 and --enable-recovery, not every time), so the process
+// leaves without it; under --enable-recovery mpirun accepts that (exit code 0, measured).
+std::atomic<bool> g_rank_died{false};
+
 void finalize_at_exit() {
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (!finalized) MPI_Finalize();
+  if (!finalized && !g_rank_died.load()) MPI_Finalize();
 }
 
 void ensure_initialised() {
@@ -93,7 +98,10 @@ void worker_loop(MPI_Comm comm, const RunFunction& run, const MpiCampaignOptions
     unsigned long long index = 0;
     MPI_Status st;
     MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, comm, &st);
-    if (st.MPI_TAG != kTask) return;
+    if (st.MPI_TAG != kTask) {
+      if (index == 1) g_rank_died.store(true);  // the stop says a rank died
+      return;
+    }
     // The run on its own thread, so that this (MPI) thread can send heartbeats and hear a stop.
     std::promise<std::string> promise;
     std::future<std::string> row = promise.get_future();
@@ -108,7 +116,9 @@ void worker_loop(MPI_Comm comm, const RunFunction& run, const MpiCampaignOptions
       if (flag) {
         // The master is done (this run timed out and was recorded): leave without waiting for
         // the run, whose thread would outlive main's return.
-        MPI_Finalize();
+        unsigned long long died = 0;
+        MPI_Recv(&died, 1, MPI_UNSIGNED_LONG_LONG, 0, kStop, comm, MPI_STATUS_IGNORE);
+        if (died != 1) MPI_Finalize();
         std::_Exit(0);
       }
     }
@@ -257,9 +267,11 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
     }
     std::this_thread::sleep_for(std::chrono::microseconds(50));
   }
-  unsigned long long none = 0;
+  // The stop carries 1 when a rank has died (every live rank then leaves without MPI_Finalize).
+  if (!failures.empty()) g_rank_died.store(true);
+  unsigned long long died = failures.empty() ? 0 : 1;
   for (int r = 1; r < size; ++r)
-    if (w[static_cast<std::size_t>(r)].alive) MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, r, kStop, comm);
+    if (w[static_cast<std::size_t>(r)].alive) MPI_Send(&died, 1, MPI_UNSIGNED_LONG_LONG, r, kStop, comm);
   journal->note("engine", {{"name", "mpi"}, {"ranks", size}, {"retries", mo.retries}, {"run_timeout_s", mo.run_timeout_s}});
   journal->note("worker_failures", failures);
   journal->note("timeouts", timeouts);
