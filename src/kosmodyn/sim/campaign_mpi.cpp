@@ -1,5 +1,6 @@
 #include "kosmodyn/sim/campaign_mpi.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -129,10 +130,17 @@ void worker_loop(MPI_Comm comm, const RunFunction& run, const MpiCampaignOptions
 
 // ---- master ----------------------------------------------------------------------------------
 
+// Each worker holds up to kDepth run indices: the one it runs (front) and the next, already
+// sent, so that it never waits for the master between runs (the hand-out latency is hidden;
+// docs/benchmarks.md). Only the front one is "in hand": a dead worker's next run is handed out
+// again without counting as an attempt. With a run timeout, one at a time: a run queued behind
+// a hung one would wait for it.
+std::size_t hand_depth(const MpiCampaignOptions& mo) { return mo.run_timeout_s > 0 ? 1 : 2; }
+
 struct WorkerState {
-  bool alive = true, busy = false, stale = false;
-  std::size_t index = 0;
-  Clock::time_point started, last_heard;
+  bool alive = true, stale = false;  ///< stale: the front run timed out and is recorded
+  std::deque<std::size_t> hand;      ///< sent indices, in order; front() is running
+  Clock::time_point started, last_heard;  ///< started: when front() began (as the master knows)
   long pid = -1;
   bool same_host = false;
 };
@@ -164,17 +172,20 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
   w[0].alive = false;
   const std::string my_host = host_name();
 
+  const std::size_t depth = hand_depth(mo);
   auto hand_out = [&](int r) {
-    if (queue.empty() || (stop && stop->load())) return;
     auto& s = w[static_cast<std::size_t>(r)];
-    unsigned long long index = queue.front();
-    queue.pop_front();
-    check(MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, r, kTask, comm), "send a task");
-    s.busy = true;
-    s.stale = false;
-    s.index = static_cast<std::size_t>(index);
-    s.started = s.last_heard = Clock::now();
-    ++attempts[s.index];
+    while (s.hand.size() < depth && !queue.empty() && !(stop && stop->load())) {
+      unsigned long long index = queue.front();
+      queue.pop_front();
+      check(MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, r, kTask, comm), "send a task");
+      if (s.hand.empty()) {
+        s.started = s.last_heard = Clock::now();
+        s.stale = false;
+      }
+      s.hand.push_back(static_cast<std::size_t>(index));
+      ++attempts[static_cast<std::size_t>(index)];
+    }
   };
   auto record = [&](nlohmann::json row) {
     journal->append(std::move(row));
@@ -183,15 +194,21 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
   auto worker_died = [&](int r, const char* how) {
     auto& s = w[static_cast<std::size_t>(r)];
     s.alive = false;
-    if (!s.busy) return;
-    s.busy = false;
-    failures.push_back({{"rank", r}, {"index", s.index}, {"attempt", attempts[s.index]}, {"detected_by", how}});
+    if (s.hand.empty()) return;
+    // The runs sent but not begun go back first, uncounted.
+    for (std::size_t k = s.hand.size(); k-- > 1;) {
+      --attempts[s.hand[k]];
+      queue.push_front(s.hand[k]);
+    }
+    const std::size_t index = s.hand.front();
+    s.hand.clear();
+    failures.push_back({{"rank", r}, {"index", index}, {"attempt", attempts[index]}, {"detected_by", how}});
     if (s.stale) return;  // already recorded as timed out
-    if (attempts[s.index] <= mo.retries)
-      queue.push_front(s.index);  // retried first, on the next free rank
+    if (attempts[index] <= mo.retries)
+      queue.push_front(index);  // retried first, on the next free rank
     else
-      record(status_row(s.index, "lost",
-                        "the worker died during the run (rank " + std::to_string(r) + ", " + std::to_string(attempts[s.index]) +
+      record(status_row(index, "lost",
+                        "the worker died during the run (rank " + std::to_string(r) + ", " + std::to_string(attempts[index]) +
                             " attempts)",
                         "worker died"));
   };
@@ -199,10 +216,11 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
   for (int r = 1; r < size; ++r) hand_out(r);
   std::vector<char> buf;
   auto last_check = Clock::now();
+  int idle_sleep_us = 20;
   for (;;) {
     bool any_busy = false, any_alive = false;
     for (int r = 1; r < size; ++r) {
-      any_busy = any_busy || (w[static_cast<std::size_t>(r)].alive && w[static_cast<std::size_t>(r)].busy);
+      any_busy = any_busy || (w[static_cast<std::size_t>(r)].alive && !w[static_cast<std::size_t>(r)].hand.empty());
       any_alive = any_alive || w[static_cast<std::size_t>(r)].alive;
     }
     // Every run recorded: done, even with a timed-out run still in a worker's hands (the stop
@@ -215,6 +233,7 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
     MPI_Status st;
     check(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, comm, &flag, &st), "probe");
     if (flag) {
+      idle_sleep_us = 20;
       int count = 0;
       MPI_Get_count(&st, MPI_CHAR, &count);
       const int r = st.MPI_SOURCE;
@@ -231,26 +250,29 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
           const auto sp = text.find(' ');
           s.pid = std::strtol(text.substr(0, sp).c_str(), nullptr, 10);
           s.same_host = sp != std::string::npos && text.substr(sp + 1) == my_host;
-        } else if (st.MPI_TAG == kResult && s.alive) {
-          if (s.busy && !s.stale) {
+        } else if (st.MPI_TAG == kResult && s.alive && !s.hand.empty()) {
+          // A worker runs its indices in the order sent: this row is the front one's.
+          if (!s.stale) {
             nlohmann::json row = nlohmann::json::parse(text);
-            row["index"] = s.index;
+            row["index"] = s.hand.front();
             record(std::move(row));
           }
-          s.busy = false;
+          s.hand.pop_front();
           s.stale = false;
+          s.started = s.last_heard = Clock::now();
           hand_out(r);
         }
       }
       continue;
     }
-    // Nothing to receive: check the runs in hand every 50 ms, then yield the core briefly
-    // (the master shares the machine with its workers).
+    // Nothing to receive: check the runs in hand every 50 ms, then sleep, longer the longer
+    // nothing comes (20 us doubling to 1 ms): the master shares the cores with its workers, and
+    // the next run already in each worker's hands hides the latency.
     if (seconds_since(last_check) > 0.05) {
       last_check = Clock::now();
       for (int r = 1; r < size; ++r) {
         auto& s = w[static_cast<std::size_t>(r)];
-        if (!s.alive || !s.busy) continue;
+        if (!s.alive || s.hand.empty()) continue;
         if (s.same_host && s.pid > 0 && ::kill(static_cast<pid_t>(s.pid), 0) != 0 && errno == ESRCH)
           worker_died(r, "process gone");
         else if (seconds_since(s.last_heard) > mo.worker_silence_s)
@@ -258,14 +280,15 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
         else if (mo.run_timeout_s > 0 && !s.stale && seconds_since(s.started) > mo.run_timeout_s) {
           s.stale = true;
           ++timeouts;
-          record(status_row(s.index, "timeout",
+          record(status_row(s.hand.front(), "timeout",
                             "the run exceeded --run-timeout " + std::to_string(mo.run_timeout_s) + " s", "timeout"));
         }
       }
       for (int r = 1; r < size; ++r)
-        if (w[static_cast<std::size_t>(r)].alive && !w[static_cast<std::size_t>(r)].busy) hand_out(r);
+        if (w[static_cast<std::size_t>(r)].alive) hand_out(r);
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(50));
+    std::this_thread::sleep_for(std::chrono::microseconds(idle_sleep_us));
+    idle_sleep_us = std::min(2 * idle_sleep_us, 1000);
   }
   // The stop carries 1 when a rank has died (every live rank then leaves without MPI_Finalize).
   if (!failures.empty()) g_rank_died.store(true);

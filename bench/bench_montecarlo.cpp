@@ -1,0 +1,89 @@
+// Campaign engines (docs/benchmarks.md, "Campaign engines"): runs per minute of the Fig. 5
+// Monte Carlo campaign on 1 and 2 threads, and the cost of handing one run out, measured with
+// a trivial run function on threads and on MPI ranks:
+//   build/bench/kosmodyn_bench --benchmark_filter='campaign/threads|hand_out/threads'
+//   mpirun --oversubscribe --allow-run-as-root -np 2 build/bench/kosmodyn_bench --benchmark_filter='/mpi'
+// (under mpirun every rank prints the benchmark line; rank 0's, the master's, is the first one.)
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "kosmodyn/scenario/tether_spatial_scenario.hpp"
+#include "kosmodyn/sim/campaign_mpi.hpp"
+
+using namespace kosmodyn;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string repo_dir() { return KOSMODYN_SOURCE_DIR; }  // bench/CMakeLists.txt
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("kosmodyn_bench_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// 100 runs of fig5_montecarlo (2500 s each, 8 dispersed parameters) into a fresh folder per
+// iteration: what `kosmodyn montecarlo ... --runs 100 --threads K` does after loading; and the
+// same on the MPI engine (under mpirun -np P: P - 1 workers, rank 0 the master).
+void fig5_campaign(benchmark::State& state, bool mpi) {
+  if (mpi && !sim::launched_under_mpi()) {
+    state.SkipWithError("run under mpirun -np 2 (or more)");
+    return;
+  }
+  const auto c = scenario::load_tether_spatial_campaign(repo_dir() + "/scenarios/paper/fig5_montecarlo.yaml");
+  const std::size_t runs = 100;
+  std::size_t ok = 0;
+  for (auto _ : state) {
+    sim::CampaignOptions o;
+    o.runs = runs;
+    o.threads = mpi ? 1 : static_cast<unsigned>(state.range(0));
+    o.out_dir = fresh_dir("fig5").string();
+    const auto fn = [&](std::size_t i) { return scenario::run_tether_spatial_once(c, i); };
+    const auto r = mpi ? sim::run_campaign_mpi(o, fn, nullptr, sim::MpiCampaignOptions{}) : sim::run_campaign(o, fn, nullptr);
+    if (!r.worker_rank) ok = r.aggregate["successes"].get<std::size_t>();
+    fs::remove_all(o.out_dir);
+  }
+  // kIsRate divides by the seconds: x 60 gives runs per minute.
+  state.counters["runs_per_min"] =
+      benchmark::Counter(static_cast<double>(runs * state.iterations()) * 60.0, benchmark::Counter::kIsRate);
+  state.counters["successes"] = static_cast<double>(ok);
+}
+BENCHMARK_CAPTURE(fig5_campaign, threads, false)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(fig5_campaign, mpi, true)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+nlohmann::json trivial_row(std::size_t i) {
+  return {{"status", "ok"}, {"success", true}, {"reason", "ok"}, {"reason_class", "ok"},
+          {"parameters", {{"p", static_cast<double>(i)}}}, {"metrics", {{"m", 1.0}}}};
+}
+
+// The engine's own cost per run: a run function that does nothing but return a small row, so
+// the time is the hand-out, the journal line and the final files. Per-run figure: the counter
+// us_per_run (wall time / runs).
+void hand_out(benchmark::State& state, bool mpi) {
+  const std::size_t runs = 2000;
+  if (mpi && !sim::launched_under_mpi()) {
+    state.SkipWithError("run under mpirun -np 2 (or more)");
+    return;
+  }
+  for (auto _ : state) {
+    sim::CampaignOptions o;
+    o.runs = runs;
+    o.out_dir = fresh_dir("handout").string();
+    if (mpi)
+      sim::run_campaign_mpi(o, trivial_row, nullptr, sim::MpiCampaignOptions{});
+    else
+      sim::run_campaign(o, trivial_row, nullptr);
+    fs::remove_all(o.out_dir);
+  }
+  state.counters["us_per_run"] = benchmark::Counter(static_cast<double>(runs * state.iterations()) * 1e-6,
+                                                    benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+// Fixed iterations: under MPI every rank must enter the same number of campaigns.
+BENCHMARK_CAPTURE(hand_out, threads, false)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(hand_out, mpi, true)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
