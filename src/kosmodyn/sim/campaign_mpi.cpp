@@ -217,6 +217,7 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
   std::vector<char> buf;
   auto last_check = Clock::now();
   int idle_sleep_us = 20;
+  double typical_run_s = 0;
   for (;;) {
     bool any_busy = false, any_alive = false;
     for (int r = 1; r < size; ++r) {
@@ -259,6 +260,7 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
           }
           s.hand.pop_front();
           s.stale = false;
+          typical_run_s = seconds_since(s.started);  // a worker with a next run never idles
           s.started = s.last_heard = Clock::now();
           hand_out(r);
         }
@@ -266,8 +268,10 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
       continue;
     }
     // Nothing to receive: check the runs in hand every 50 ms, then sleep, longer the longer
-    // nothing comes (20 us doubling to 1 ms): the master shares the cores with its workers, and
-    // the next run already in each worker's hands hides the latency.
+    // nothing comes (20 us doubling up to a quarter of the last run's duration, at most 10 ms):
+    // the master shares the cores with its workers, its polling costs CPU (about 50 us a wake-up
+    // with Open MPI 4.1 here), and the next run already in each worker's hands hides the
+    // latency as long as the sleep is shorter than a run.
     if (seconds_since(last_check) > 0.05) {
       last_check = Clock::now();
       for (int r = 1; r < size; ++r) {
@@ -288,7 +292,8 @@ CampaignResult master_loop(MPI_Comm comm, int size, const CampaignOptions& opt, 
         if (w[static_cast<std::size_t>(r)].alive) hand_out(r);
     }
     std::this_thread::sleep_for(std::chrono::microseconds(idle_sleep_us));
-    idle_sleep_us = std::min(2 * idle_sleep_us, 1000);
+    const int cap_us = static_cast<int>(std::clamp(typical_run_s * 0.25e6, 20.0, 10000.0));
+    idle_sleep_us = std::min(2 * idle_sleep_us, cap_us);
   }
   // The stop carries 1 when a rank has died (every live rank then leaves without MPI_Finalize).
   if (!failures.empty()) g_rank_died.store(true);
