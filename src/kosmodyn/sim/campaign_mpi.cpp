@@ -109,8 +109,6 @@ void worker_loop(MPI_Comm comm, const RunFunction& run, const MpiCampaignOptions
     std::thread([&run, index, p = std::move(promise)]() mutable {
       p.set_value(run_guarded(run, static_cast<std::size_t>(index)).dump());
     }).detach();
-    // An integral duration: libstdc++ 12's future::wait_for with a duration<double> returned at
-    // once here, and the loop then spun (a whole core, measured with ps -L).
     const auto beat = std::chrono::microseconds(static_cast<long long>(mo.heartbeat_s * 1e6));
     while (row.wait_for(beat) != std::future_status::ready) {
       MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, kHeartbeat, comm);
