@@ -52,6 +52,15 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+// The scratch folder goes when every test of the process passed (kept for a look otherwise).
+class RemoveScratchWhenPassed : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(scratch());
+  }
+};
+[[maybe_unused]] const auto* const kScratchCleanup = ::testing::AddGlobalTestEnvironment(new RemoveScratchWhenPassed);
+
 bool have_mpirun() { return std::system("command -v mpirun >/dev/null 2>&1") == 0; }
 
 // The 1-thread campaign every engine is compared with (made once).
