@@ -95,12 +95,22 @@ std::string host_name() {
 void worker_loop(MPI_Comm comm, const RunFunction& run, const MpiCampaignOptions& mo) {
   const std::string hello = std::to_string(::getpid()) + " " + host_name();
   MPI_Send(hello.data(), static_cast<int>(hello.size()), MPI_CHAR, 0, kHello, comm);
+  // The last row goes out with MPI_Isend and the worker goes on with its next run: a blocking
+  // send of a 1.6 kB row waited for the master's next poll (0.3 s in 100 Fig. 5 runs, measured
+  // with a timer in the worker), although Open MPI calls the message eager.
+  std::string sending;
+  MPI_Request sent = MPI_REQUEST_NULL;
   for (;;) {
     unsigned long long index = 0;
     MPI_Status st;
     MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, comm, &st);
     if (st.MPI_TAG != kTask) {
       if (index == 1) g_rank_died.store(true);  // the stop says a rank died
+      // The master received every row it wanted before the stop; a late row it no longer
+      // waits for (a timed-out run's) is let go.
+      int done = 0;
+      MPI_Test(&sent, &done, MPI_STATUS_IGNORE);
+      if (!done) MPI_Request_free(&sent);
       return;
     }
     // The run on its own thread, so that this (MPI) thread can send heartbeats and hear a stop.
@@ -123,8 +133,9 @@ void worker_loop(MPI_Comm comm, const RunFunction& run, const MpiCampaignOptions
         std::_Exit(0);
       }
     }
-    const std::string text = row.get();
-    MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kResult, comm);
+    MPI_Wait(&sent, MPI_STATUS_IGNORE);  // the previous row, long received by now
+    sending = row.get();
+    MPI_Isend(sending.data(), static_cast<int>(sending.size()), MPI_CHAR, 0, kResult, comm, &sent);
   }
 }
 
