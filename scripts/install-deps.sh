@@ -17,8 +17,9 @@ PACKAGES=(
 )
 if [ "$main_only" -eq 0 ]; then
   PACKAGES+=(libgtest-dev libgmock-dev libbenchmark-dev chromium chromium-driver python3-pytest)
-  # Monte Carlo at scale (issue 17): the HDF5 campaign store and the h5py check of it.
-  PACKAGES+=(libhdf5-dev python3-h5py)
+  # Monte Carlo at scale (issue 17): the HDF5 campaign store and the h5py check of it; the MPI
+  # engine (Open MPI); a real single-node Slurm (slurm-wlm, munge) for the job-array test.
+  PACKAGES+=(libhdf5-dev python3-h5py openmpi-bin libopenmpi-dev slurm-wlm munge)
   # The hardening stage (tools/hardening.sh): Clang and its sanitizer/libFuzzer runtimes.
   PACKAGES+=(clang libclang-rt-14-dev)
 fi
