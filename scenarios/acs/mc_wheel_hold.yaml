@@ -46,6 +46,8 @@ montecarlo:
     - {path: attitude.angles, distribution: uniform_rotation, rotation: angles_123, sigma: 2 deg}
     - {path: attitude.rate, distribution: normal, sigma: 0.02 deg/s}
     - {path: "actuators[*].friction.coulomb", distribution: uniform, mode: scale, low: 0.5, high: 2}
+  # every run's body rate on a 10 s grid: its row's "series", campaign.h5's /series/ (--format hdf5)
+  series: {signals: [truth.w_B.x, truth.w_B.y, truth.w_B.z], interval: 10 s}
   success:
     max_pointing_error: 0.06 deg after 200 s
     max_rate_error: 0.005 deg/s after 200 s

@@ -565,7 +565,7 @@ std::string spatial_column(const std::string& metric) {
 }
 
 bool is_legacy_tether(const Node& mc) {
-  if (mc.has("success")) return false;
+  if (mc.has("success") || mc.has("series")) return false;
   const auto list = mc.find("dispersions");
   if (!list || !list->is_list()) return true;
   std::set<std::string> names;
@@ -671,11 +671,57 @@ nlohmann::json apply_path_dispersions(const Campaign& c, std::size_t index, YAML
   return drawn;
 }
 
+/// Records the campaign's `series` signals at t = k * interval (k = 0, 1, ...) from the output
+/// rows that fall there (the interval is a whole multiple of the output interval, checked at
+/// load), as the row's "series" of sim/campaign_hdf5.hpp.
+class SeriesRecorder final : public sim::Observer {
+ public:
+  SeriesRecorder(const sim::HybridSystem& sys, const Campaign::SeriesSpec& spec) : sys_(&sys), interval_(spec.interval_s) {
+    const auto decl = sys.signals();
+    y_.resize(static_cast<Eigen::Index>(decl.size()));
+    for (const std::string& name : spec.signals)
+      for (std::size_t i = 0; i < decl.size(); ++i)
+        if (decl[i].name == name) picks_.push_back({name, decl[i].unit, i});
+    values_.resize(picks_.size());
+  }
+  void observe(double t, const sim::Vector& x, sim::OutputReason reason) override {
+    if (reason != sim::OutputReason::Initial && reason != sim::OutputReason::Grid && reason != sim::OutputReason::Final) return;
+    const double k = std::round(t / interval_);
+    if (std::abs(t - k * interval_) > 1e-9 * std::max(1.0, std::abs(t))) return;
+    if (!grid_.empty() && k * interval_ <= grid_.back()) return;  // one value per grid point
+    sys_->outputs(t, x, y_);
+    grid_.push_back(k * interval_);
+    for (std::size_t j = 0; j < picks_.size(); ++j) values_[j].push_back(y_[static_cast<Eigen::Index>(picks_[j].index)]);
+  }
+  nlohmann::json json() const {
+    nlohmann::json signals = nlohmann::json::object();
+    for (std::size_t j = 0; j < picks_.size(); ++j) {
+      nlohmann::json vals = nlohmann::json::array();
+      for (const double v : values_[j]) vals.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json());
+      signals[picks_[j].name] = {{"unit", picks_[j].unit}, {"values", vals}};
+    }
+    return {{"grid", grid_}, {"grid_name", "t"}, {"grid_unit", "s"}, {"signals", signals}};
+  }
+
+ private:
+  struct Pick {
+    std::string name, unit;
+    std::size_t index;
+  };
+  const sim::HybridSystem* sys_;
+  double interval_;
+  sim::Vector y_;
+  std::vector<Pick> picks_;
+  std::vector<double> grid_;
+  std::vector<std::vector<double>> values_;
+};
+
 struct PreparedRun {
   nlohmann::json parameters;
   CommonSpec common;
   std::unique_ptr<Job> job;
   std::unique_ptr<MetricRecorder> metrics;
+  std::unique_ptr<SeriesRecorder> series;
 };
 
 PreparedRun prepare_run(const Campaign& c, std::size_t index) {
@@ -696,6 +742,7 @@ PreparedRun prepare_run(const Campaign& c, std::size_t index) {
     tracks.push_back(std::move(t));
   }
   p.metrics = std::make_unique<MetricRecorder>(p.job->system(), std::move(tracks));
+  if (c.series) p.series = std::make_unique<SeriesRecorder>(p.job->system(), *c.series);
   return p;
 }
 
@@ -711,6 +758,7 @@ nlohmann::json finish_run(const Campaign& c, PreparedRun& p, const std::vector<s
   nlohmann::json row = {{"status", "error"}, {"success", false}, {"reason", ""}, {"parameters", p.parameters}};
   std::vector<sim::Observer*> obs = p.job->observers();
   obs.push_back(p.metrics.get());
+  if (p.series) obs.push_back(p.series.get());
   obs.insert(obs.end(), extra.begin(), extra.end());
   sim::RunResult res;
   try {
@@ -776,6 +824,7 @@ nlohmann::json finish_run(const Campaign& c, PreparedRun& p, const std::vector<s
   row["reason_class"] = v.reason_class;
   row["metrics"] = m;
   row["timing"] = {{"wall_time_s", res.wall_time_s}};  // not a metric: it varies from run to run
+  if (p.series) row["series"] = p.series->json();
   return row;
 }
 
@@ -822,7 +871,7 @@ Campaign load_campaign_text(const std::string& text, const std::string& file_nam
   if (!mc_node) return c;
   const Node& mc = *mc_node;
   mc.require_map("keys of the montecarlo section");
-  mc.reject_unknown_keys({"runs", "seed", "dispersions", "success"});
+  mc.reject_unknown_keys({"runs", "seed", "dispersions", "success", "series"});
   c.mc.runs = mc.integer_or("runs", 100, Range::closed(1, static_cast<double>(kMaxCampaignRuns)));
   c.mc.seed = mc.integer_or("seed", 1, Range::non_negative());
   const KindInfo& info = *c.registry->find(c.kind);
@@ -835,6 +884,35 @@ Campaign load_campaign_text(const std::string& text, const std::string& file_nam
       c.mc.dispersions.push_back(d.spec);
       c.dispersions.push_back(std::move(d));
     }
+  }
+  if (auto s = mc.find("series")) {
+    // montecarlo.series: {signals: [truth.w_B.x, ...], interval: 10 s}, checked against the
+    // signals of the nominal case and its output interval
+    s->require_map("{signals: [names of the scenario's signals], interval: a time}");
+    s->reject_unknown_keys({"signals", "interval"});
+    Campaign::SeriesSpec spec;
+    spec.interval_s = s->quantity("interval", dim::time, Range::positive());
+    CommonSpec common;
+    const auto job = make_job(c, nominal, common);
+    const double out = common.run.output_interval_s;
+    const double k = std::round(spec.interval_s / out);
+    if (k < 1 || std::abs(k * out - spec.interval_s) > 1e-9 * spec.interval_s)
+      s->child("interval").fail("a whole multiple of run.output_interval = " + format_number(out) + " s", format_number(spec.interval_s) + " s");
+    const auto sig = job->system().signals();
+    std::vector<std::string> names;
+    for (const auto& d : sig) names.push_back(d.name);
+    const Node list = s->child("signals", "a list of signal names");
+    for (const Node& e : list.elements("a list of signal names")) {
+      const std::string name = e.as_string();
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        const auto hint = closest_match(name, names);
+        e.fail("a signal of this scenario (as in its timeseries.csv header)" + (hint ? " (did you mean '" + *hint + "'?)" : std::string()),
+               "'" + name + "'");
+      }
+      spec.signals.push_back(name);
+    }
+    if (spec.signals.empty()) list.fail("at least one signal name");
+    c.series = spec;
   }
   if (auto s = mc.find("success")) {
     s->require_map("success bounds such as max_pointing_error: 0.1 deg after 600 s");

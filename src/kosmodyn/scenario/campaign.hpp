@@ -104,6 +104,13 @@ struct Campaign {
   MonteCarloSpec mc;                     ///< runs, seed, the dispersions as declared
   std::vector<PathDispersion> dispersions;  ///< the same with their targets (not for the tether engine)
   std::vector<SuccessBound> success;
+  /// montecarlo.series: signals every run records on the grid k * interval (a whole multiple of
+  /// run.output_interval), into its row's "series" (sim/campaign_hdf5.hpp: /series/ in campaign.h5).
+  struct SeriesSpec {
+    std::vector<std::string> signals;
+    double interval_s = 0;
+  };
+  std::optional<SeriesSpec> series;
   std::shared_ptr<const Registry> registry;
   /// Set when the file runs through the tether campaign (the parameter names, see above).
   std::shared_ptr<const TetherSpatialCampaign> tether;
