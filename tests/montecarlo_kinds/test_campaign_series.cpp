@@ -25,8 +25,11 @@ std::string slurp_file(const std::string& p) {
 
 std::string with_series(const std::string& series_yaml) {
   std::string text = slurp_file(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/mc_wheel_hold.yaml");
-  const std::string key = "  success:\n";
-  const std::size_t at = text.find(key);
+  // the file's own series line is replaced by the one under test
+  const std::size_t own = text.find("  series: ");
+  if (own == std::string::npos) return "";
+  text.erase(own, text.find('\n', own) + 1 - own);
+  const std::size_t at = text.find("  success:\n");
   if (at == std::string::npos) return "";
   text.insert(at, series_yaml);
   return text;
