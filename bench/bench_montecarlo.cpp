@@ -1,7 +1,8 @@
 // Campaign engines (docs/benchmarks.md, "Campaign engines"): runs per minute of the Fig. 5
-// Monte Carlo campaign on 1 and 2 threads, and the cost of handing one run out, measured with
-// a trivial run function on threads and on MPI ranks:
-//   build/bench/kosmodyn_bench --benchmark_filter='campaign/threads|hand_out/threads'
+// Monte Carlo campaign and of an ADCS campaign (the ADCS day of part 1 shortened to one orbit,
+// scenario::load_campaign: the kind-generic engine) on 1 and 2 threads, and the cost of handing
+// one run out, measured with a trivial run function on threads and on MPI ranks:
+//   build/bench/kosmodyn_bench --benchmark_filter='campaign/threads|adcs_campaign|hand_out/threads'
 //   mpirun --oversubscribe --allow-run-as-root -np 2 build/bench/kosmodyn_bench --benchmark_filter='/mpi'
 // (under mpirun every rank prints the benchmark line; rank 0's, the master's, is the first one.)
 #include <benchmark/benchmark.h>
@@ -10,6 +11,10 @@
 #include <string>
 #include <unistd.h>
 
+#include <fstream>
+#include <sstream>
+
+#include "kosmodyn/scenario/campaign.hpp"
 #include "kosmodyn/scenario/tether_spatial_scenario.hpp"
 #include "kosmodyn/sim/campaign_mpi.hpp"
 
@@ -54,6 +59,44 @@ void fig5_campaign(benchmark::State& state, bool mpi) {
 }
 BENCHMARK_CAPTURE(fig5_campaign, threads, false)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(fig5_campaign, mpi, true)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// scenarios/acs/adcs_day.yaml (4-wheel pyramid, quaternion PD at 10 Hz, gravity gradient, RK4 at
+// 0.1 s) for one orbit of 500 km (5677 s) instead of a day, as a 20-run campaign dispersing the
+// inertia (5 %), the initial rate and the initial attitude (a 2 deg rotation): issue 17's ADCS case.
+scenario::Campaign adcs_orbit_campaign() {
+  std::ifstream in(repo_dir() + "/scenarios/acs/adcs_day.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string day = "t_final: 86400 s";
+  text.replace(text.find(day), day.size(), "t_final: 5677 s");
+  text +=
+      "montecarlo:\n  runs: 20\n  seed: 11\n  dispersions:\n"
+      "    - {path: spacecraft.moments_of_inertia, distribution: normal, mode: scale, sigma: 0.05}\n"
+      "    - {path: attitude.rate, distribution: normal, sigma: 0.01 deg/s}\n"
+      "    - {path: attitude.angles, distribution: uniform_rotation, rotation: angles_123, sigma: 2 deg}\n"
+      "  success: {max_pointing_error: 0.5 deg after 3000 s}\n";
+  return scenario::load_campaign_text(text, "adcs_orbit_montecarlo.yaml");
+}
+
+void adcs_campaign(benchmark::State& state) {
+  const scenario::Campaign c = adcs_orbit_campaign();
+  const std::size_t runs = static_cast<std::size_t>(c.mc.runs);
+  std::size_t ok = 0;
+  for (auto _ : state) {
+    sim::CampaignOptions o;
+    o.runs = runs;
+    o.threads = static_cast<unsigned>(state.range(0));
+    o.out_dir = fresh_dir("adcs").string();
+    const auto r = sim::run_campaign(o, [&](std::size_t i) { return scenario::run_campaign_once(c, i); }, nullptr);
+    ok = r.aggregate["successes"].get<std::size_t>();
+    fs::remove_all(o.out_dir);
+  }
+  state.counters["runs_per_min"] =
+      benchmark::Counter(static_cast<double>(runs * state.iterations()) * 60.0, benchmark::Counter::kIsRate);
+  state.counters["successes"] = static_cast<double>(ok);
+}
+BENCHMARK(adcs_campaign)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 nlohmann::json trivial_row(std::size_t i) {
   return {{"status", "ok"}, {"success", true}, {"reason", "ok"}, {"reason_class", "ok"},
