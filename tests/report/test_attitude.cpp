@@ -359,3 +359,38 @@ TEST(ReportAttitude, CmgGimbalAnglesRatesAndSingularityGetTheirPlots) {
   EXPECT_EQ(names(ts, d->columns), (std::vector<std::string>{"steer.gram_determinant"}));
   EXPECT_EQ(h->columns.size(), 6u);
 }
+
+namespace {
+
+TEST(ReportAttitude, UnloadingLevelsAreDrawnOnTheStoredMomentumAndDipolesGetTheirPlot) {
+  // summary.json's results.unloading (a jet_unloading module, issue 16): +-H_p and +-H_0 per body
+  // axis on that axis' h_wheels_B series; the modules' `active` flags; the acting dipole of the
+  // magnetorquers and each commanding module's dipole_B
+  const TimeSeries ts = series({"q_BI.q0 [1]", "h_wheels_B.x [N m s]", "h_wheels_B.y [N m s]", "h_wheels_B.z [N m s]", "unload.active [1]",
+                                "dipole.magnetorquers_B.x [A m^2]", "dipole.magnetorquers_B.y [A m^2]", "dipole.magnetorquers_B.z [A m^2]",
+                                "mu.dipole_B.x [A m^2]", "mu.dipole_B.y [A m^2]", "mu.dipole_B.z [A m^2]"});
+  const json summary = json::parse(R"({"scenario": {"kind": "spacecraft"}, "results": {"unloading": [
+      {"name": "unload", "kind": "jet", "on_level_Nms": [2, 3, 4], "off_level_Nms": [0.5, 0.6, 0.7]}]}})");
+  const auto s = extract_attitude(ts, &summary, 10);
+  ASSERT_TRUE(s.has_value());
+  const auto* u = plot(*s, "unloading");
+  ASSERT_NE(u, nullptr);
+  EXPECT_EQ(names(ts, u->columns), (std::vector<std::string>{"h_wheels_B.x", "h_wheels_B.y", "h_wheels_B.z"}));
+  ASSERT_EQ(u->limits.size(), 12u);
+  EXPECT_EQ(u->limits[0].value, 2.0);
+  EXPECT_EQ(u->limits[0].label, "unload H_p");
+  EXPECT_EQ(u->limits[0].series, 0u);
+  EXPECT_EQ(u->limits[1].value, 0.5);
+  EXPECT_EQ(u->limits[2].value, -2.0);
+  EXPECT_EQ(u->limits[11].value, -0.7);
+  EXPECT_EQ(u->limits[11].series, 2u);
+  EXPECT_EQ(names(ts, plot(*s, "unloading_active")->columns), (std::vector<std::string>{"unload.active"}));
+  EXPECT_EQ(names(ts, plot(*s, "dipoles")->columns),
+            (std::vector<std::string>{"dipole.magnetorquers_B.x", "dipole.magnetorquers_B.y", "dipole.magnetorquers_B.z", "mu.dipole_B.x",
+                                      "mu.dipole_B.y", "mu.dipole_B.z"}));
+  // without the summary's levels, no unloading plot (the stored momentum is in "momentum")
+  const json bare = json::parse(R"({"scenario": {"kind": "spacecraft"}})");
+  EXPECT_EQ(plot(*extract_attitude(ts, &bare, 10), "unloading"), nullptr);
+}
+
+}  // namespace

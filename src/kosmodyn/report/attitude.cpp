@@ -313,6 +313,42 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
     plots.push_back(std::move(p));
   }
   {
+    // momentum unloading (issue 16): the wheels' stored momentum per body axis with each jet
+    // unloading module's on (H_p) and off (H_0) levels, the modules' activity, and the dipoles
+    // of the magnetorquers (what acts) and of the modules that command them
+    AttitudePlot u{"unloading", "Stored momentum h_wheels_B with the unloading levels H_p, H_0", {}, "", "", 1.0, {}};
+    add_existing(ts, u.columns, components("h_wheels_B"));
+    if (const auto* listed = results_array(summary, "unloading"); listed && u.columns.size() == 3) {
+      for (const auto& mod : *listed) {
+        if (!mod.is_object() || !mod.contains("on_level_Nms") || !mod.contains("off_level_Nms")) continue;
+        const std::string name = mod.contains("name") && mod["name"].is_string() ? mod["name"].get<std::string>() : "unloading";
+        for (std::size_t i = 0; i < 3; ++i) {
+          const auto& on = mod["on_level_Nms"];
+          const auto& off = mod["off_level_Nms"];
+          if (!on.is_array() || !off.is_array() || on.size() != 3 || off.size() != 3 || !on[i].is_number() || !off[i].is_number()) continue;
+          for (const double sign : {1.0, -1.0}) {
+            u.limits.push_back({sign * on[i].get<double>(), name + " H_p", i});
+            u.limits.push_back({sign * off[i].get<double>(), name + " H_0", i});
+          }
+        }
+      }
+    }
+    if (!u.limits.empty()) plots.push_back(std::move(u));
+    AttitudePlot act{"unloading_active", "Unloading active (1: on)", {}, "", "", 1.0, {}};
+    for (std::size_t c = 0; c < ts.columns.size(); ++c)
+      if (ends_with(ts.columns[c].name, ".active") && ts.columns[c].unit == "1") act.columns.push_back(c);
+    plots.push_back(std::move(act));
+    AttitudePlot d{"dipoles", "Magnetic dipoles: acting (magnetorquers) and commanded", {}, "", "", 1.0, {}};
+    add_existing(ts, d.columns, components("dipole.magnetorquers_B"));
+    for (std::size_t c = 0; c < ts.columns.size(); ++c) {
+      const std::string& n = ts.columns[c].name;
+      if (n.size() > 11 && (ends_with(n, ".dipole_B.x") || ends_with(n, ".dipole_B.y") || ends_with(n, ".dipole_B.z")) &&
+          n.rfind("dipole.", 0) != 0)
+        d.columns.push_back(c);
+    }
+    plots.push_back(std::move(d));
+  }
+  {
     // jets (issue 14): their torque on the body, and the propellant left in each tank
     AttitudePlot p{"jet_torque", "Jet torque on the body", {}, "", "", 1.0, {}};
     add_existing(ts, p.columns, components("torque.jets_B"));

@@ -2828,6 +2828,19 @@ class SpacecraftMonitor final : public sim::Observer {
       }
       results["tanks"] = tanks;
     }
+    // Unloading modules (issue 16): their levels, for the report's stored-momentum plot
+    if (!m.jet_unloadings.empty()) {
+      nlohmann::json un = nlohmann::json::array();
+      for (const auto& u : m.jet_unloadings) {
+        const auto& p = u.params;
+        un.push_back({{"name", u.name},
+                      {"kind", "jet"},
+                      {"trigger", p.trigger == control::JetUnloadingTrigger::TotalMomentum ? "total_momentum" : "wheel_momentum"},
+                      {"on_level_Nms", {p.on_level_Nms.x(), p.on_level_Nms.y(), p.on_level_Nms.z()}},
+                      {"off_level_Nms", {p.off_level_Nms.x(), p.off_level_Nms.y(), p.off_level_Nms.z()}}});
+      }
+      results["unloading"] = un;
+    }
     // Magnetorquers (issue 16): the coils' energy over the run (power held over each tick), how
     // often the command saturated, the largest dipole made.
     if (!m.magnetorquers.empty()) {
