@@ -79,24 +79,30 @@ scenario::Campaign adcs_orbit_campaign() {
   return scenario::load_campaign_text(text, "adcs_orbit_montecarlo.yaml");
 }
 
-void adcs_campaign(benchmark::State& state) {
+void adcs_campaign(benchmark::State& state, bool mpi) {
+  if (mpi && !sim::launched_under_mpi()) {
+    state.SkipWithError("run under mpirun -np 2 (or more)");
+    return;
+  }
   const scenario::Campaign c = adcs_orbit_campaign();
   const std::size_t runs = static_cast<std::size_t>(c.mc.runs);
   std::size_t ok = 0;
   for (auto _ : state) {
     sim::CampaignOptions o;
     o.runs = runs;
-    o.threads = static_cast<unsigned>(state.range(0));
+    o.threads = mpi ? 1 : static_cast<unsigned>(state.range(0));
     o.out_dir = fresh_dir("adcs").string();
-    const auto r = sim::run_campaign(o, [&](std::size_t i) { return scenario::run_campaign_once(c, i); }, nullptr);
-    ok = r.aggregate["successes"].get<std::size_t>();
+    const auto fn = [&](std::size_t i) { return scenario::run_campaign_once(c, i); };
+    const auto r = mpi ? sim::run_campaign_mpi(o, fn, nullptr, sim::MpiCampaignOptions{}) : sim::run_campaign(o, fn, nullptr);
+    if (!r.worker_rank) ok = r.aggregate["successes"].get<std::size_t>();
     fs::remove_all(o.out_dir);
   }
   state.counters["runs_per_min"] =
       benchmark::Counter(static_cast<double>(runs * state.iterations()) * 60.0, benchmark::Counter::kIsRate);
   state.counters["successes"] = static_cast<double>(ok);
 }
-BENCHMARK(adcs_campaign)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(adcs_campaign, threads, false)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(adcs_campaign, mpi, true)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 nlohmann::json trivial_row(std::size_t i) {
   return {{"status", "ok"}, {"success", true}, {"reason", "ok"}, {"reason_class", "ok"},
