@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -120,6 +121,86 @@ TEST(JetUnloadingModule, BadKeysAreNamed) {
   // a wheel-momentum trigger takes no rate
   EXPECT_NE(message("trigger: total_momentum", "trigger: wheel_momentum").find("flight_software[1].rate: expected no `rate`"), std::string::npos);
   EXPECT_NE(message("scheme: open_loop", "scheme: open").find("flight_software[1].scheme"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+
+/// jet_unloading.yaml with three wheels on the body axes under an attitude_pd and a
+/// wheel_distribution (which takes the unloading module's feed-forward), scheme as given.
+std::string three_wheel_unloading(const std::string& scheme, bool feed_forward) {
+  return "name: ju3\nkind: spacecraft\nintegrator: {method: dop853, rtol: 1e-10, atol: 1e-12}\n"
+         "run: {t_final: 1400 s, output_interval: 0.1 s}\n"
+         "orbit: {altitude: 20000 km, inclination: 30 deg, j2: false}\n"
+         "spacecraft: {mass: 500 kg, moments_of_inertia: [100, 120, 140]}\n"
+         "attitude: {reference: inertial}\ndisturbances: {gravity_gradient: false}\nclock: {base_period: 0.1 s}\n"
+         "actuators:\n"
+         "  - {type: reaction_wheel, name: rwx, axis: [1, 0, 0], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[0]\"}\n"
+         "  - {type: reaction_wheel, name: rwy, axis: [0, 1, 0], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[1]\"}\n"
+         "  - {type: reaction_wheel, name: rwz, axis: [0, 0, 1], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[2]\"}\n"
+         "  - {type: constant_torque, name: disturbance, torque_B: [2e-3 N m, 0, 0]}\n"
+         "  - {type: propellant_tank, name: tank, propellant: 2 kg}\n"
+         "  - {type: thruster_set, name: rcs, layout: fig3_1, thrust: 0.01 N, arms: [1 m, 1 m, 1 m], propellant: hydrazine, tank: tank,"
+         " command_x: \"unload.state[0]\"}\n"
+         "sensors:\n  - {type: truth, name: truth}\n"
+         "flight_software:\n"
+         "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1 1/s, damping: 0.7071067811865476,"
+         " attitude: truth.q_BI, rate: truth.w_B}\n"
+         "  - {type: jet_unloading, name: unload, scheme: " + scheme +
+         ", trigger: wheel_momentum, on_level: [2 N m s, 2 N m s, 2 N m s],"
+         " off_level: [0.5 N m s, 0.5 N m s, 0.5 N m s], jet_torque: [0.01 N m, 0.01 N m, 0.01 N m], momentum: truth.h_wheels_B}\n"
+         "  - {type: wheel_distribution, name: dist, wheels: [rwx, rwy, rwz], torque: pd.torque_B" +
+         (feed_forward ? std::string(", feed_forward: unload.wheel_torque_B") : std::string()) + "}\n";
+}
+
+TEST(JetUnloadingModule, FeedForwardKeepsTheAttitudeWhereOpenLoopTakesTheJetsStep) {
+  // Book §6.1, Figs. 6.2 and 6.4. Open loop: at switch-on the x loop (J = 100 kg m^2, wn = 0.1
+  // rad/s, zeta = 1/sqrt 2) takes the jets' -M_p = -10 mN m as a step: the angle moves from
+  // M_b / (J wn^2) = 2e-3 rad toward (M_b - M_p) / (J wn^2) = -8e-3 rad and overshoots it by
+  // exp(-pi zeta / sqrt(1 - zeta^2)) = exp(-pi) of the step, a minimum of 2e-3 - 1e-2 (1 + e^-pi)
+  // = -8.432e-3 rad, and at switch-off it overshoots back to 2e-3 + 1e-2 e^-pi (tolerance 1e-3 of
+  // the step: the PD is sampled at 0.1 s, wn T = 0.01, and reads 2 q_x for phi). Feed-forward with
+  // k_M = -1: the wheels take the jets' torque at the same tick, so the body sees none and the
+  // angle stays at M_b / (J wn^2) (1e-6 rad), while the
+  // wheel momentum falls at M_p - M_b as in open loop.
+  auto angle_x = [](const std::string& text, double* h_min_after) {
+    auto r = testing::load(text);
+    testing::RowKeeper rows(*r.system);
+    run(r, {&rows});
+    const std::vector<double> ex = rows.series("pd.error_B.x"), hx = rows.series("h_wheels_B.x");
+    double lo = 1e9, hi = -1e9;
+    *h_min_after = 1e9;
+    for (std::size_t i = 0; i < ex.size(); ++i) {
+      if (rows.t()[i] < 900.0) continue;  // settled at M_b / (J wn^2) before the first onset (1000 s)
+      lo = std::min(lo, ex[i]);
+      hi = std::max(hi, ex[i]);
+      if (rows.t()[i] > 1000.5) *h_min_after = std::min(*h_min_after, hx[i]);
+    }
+    return std::pair{lo, hi};
+  };
+  double h_open = 0, h_ff = 0;
+  const auto [open_lo, open_hi] = angle_x(three_wheel_unloading("open_loop", false), &h_open);
+  const auto [ff_lo, ff_hi] = angle_x(three_wheel_unloading("feed_forward", true), &h_ff);
+  // pd.error_B is the attitude error as the law reads it (2 q_vec of the error: phi to O(phi^3));
+  // its sign is the body's angle from the reference
+  const double steady = 2e-3 / (100 * 0.01), step = 1e-2 / (100 * 0.01);
+  const double overshoot = std::exp(-3.14159265358979323846);
+  EXPECT_NEAR(open_lo, steady - step * (1 + overshoot), 1e-3 * step);  // the jets on
+  EXPECT_NEAR(open_hi, steady + step * overshoot, 1e-3 * step);        // and off again: the step back
+  EXPECT_NEAR(ff_lo, steady, 1e-6);
+  EXPECT_NEAR(ff_hi, steady, 1e-6);
+  // both unload to H_0 = 0.5 N m s. Feed-forward: the wheel stops there (within a tick of
+  // M_p - M_b). Open loop: at switch-off the loop takes the +M_p step back, and the body's rate
+  // peak J step wn exp(-pi/4) = 0.0456 N m s (second-order step response, zeta = 1/sqrt 2) comes
+  // out of the wheel: its momentum dips below H_0 by at most that
+  std::printf("[measured] open loop: angle in [%.6e, %.6e] rad, wheel min %.5f N m s; feed-forward: [%.6e, %.6e] rad, wheel min %.5f\n",
+              open_lo, open_hi, h_open, ff_lo, ff_hi, h_ff);
+  EXPECT_NEAR(h_ff, 0.5, 0.01 * 0.1 + 2e-3);
+  EXPECT_LT(h_open, 0.5);
+  EXPECT_GT(h_open, 0.5 - 100 * step * 0.1 * std::exp(-3.14159265358979323846 / 4) - 0.01 * 0.1);
 }
 
 }  // namespace
