@@ -34,20 +34,19 @@ fs::path fresh_dir(const std::string& name) {
 // 100 runs of fig5_montecarlo (2500 s each, 8 dispersed parameters) into a fresh folder per
 // iteration: what `kosmodyn montecarlo ... --runs 100 --threads K` does after loading; and the
 // same on the MPI engine (under mpirun -np P: P - 1 workers, rank 0 the master).
-void fig5_campaign(benchmark::State& state, bool mpi) {
+// One benchmark campaign: `runs` runs of `fn` into a fresh folder per iteration, on state.range(0)
+// threads or (mpi) on the MPI engine; counters runs_per_min and successes (rank 0's).
+void time_campaign(benchmark::State& state, bool mpi, std::size_t runs, const sim::RunFunction& fn, const std::string& name) {
   if (mpi && !sim::launched_under_mpi()) {
     state.SkipWithError("run under mpirun -np 2 (or more)");
     return;
   }
-  const auto c = scenario::load_tether_spatial_campaign(repo_dir() + "/scenarios/paper/fig5_montecarlo.yaml");
-  const std::size_t runs = 100;
   std::size_t ok = 0;
   for (auto _ : state) {
     sim::CampaignOptions o;
     o.runs = runs;
     o.threads = mpi ? 1 : static_cast<unsigned>(state.range(0));
-    o.out_dir = fresh_dir("fig5").string();
-    const auto fn = [&](std::size_t i) { return scenario::run_tether_spatial_once(c, i); };
+    o.out_dir = fresh_dir(name).string();
     const auto r = mpi ? sim::run_campaign_mpi(o, fn, nullptr, sim::MpiCampaignOptions{}) : sim::run_campaign(o, fn, nullptr);
     if (!r.worker_rank) ok = r.aggregate["successes"].get<std::size_t>();
     fs::remove_all(o.out_dir);
@@ -56,6 +55,11 @@ void fig5_campaign(benchmark::State& state, bool mpi) {
   state.counters["runs_per_min"] =
       benchmark::Counter(static_cast<double>(runs * state.iterations()) * 60.0, benchmark::Counter::kIsRate);
   state.counters["successes"] = static_cast<double>(ok);
+}
+
+void fig5_campaign(benchmark::State& state, bool mpi) {
+  const auto c = scenario::load_tether_spatial_campaign(repo_dir() + "/scenarios/paper/fig5_montecarlo.yaml");
+  time_campaign(state, mpi, 100, [&](std::size_t i) { return scenario::run_tether_spatial_once(c, i); }, "fig5");
 }
 BENCHMARK_CAPTURE(fig5_campaign, threads, false)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(fig5_campaign, mpi, true)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -80,26 +84,8 @@ scenario::Campaign adcs_orbit_campaign() {
 }
 
 void adcs_campaign(benchmark::State& state, bool mpi) {
-  if (mpi && !sim::launched_under_mpi()) {
-    state.SkipWithError("run under mpirun -np 2 (or more)");
-    return;
-  }
   const scenario::Campaign c = adcs_orbit_campaign();
-  const std::size_t runs = static_cast<std::size_t>(c.mc.runs);
-  std::size_t ok = 0;
-  for (auto _ : state) {
-    sim::CampaignOptions o;
-    o.runs = runs;
-    o.threads = mpi ? 1 : static_cast<unsigned>(state.range(0));
-    o.out_dir = fresh_dir("adcs").string();
-    const auto fn = [&](std::size_t i) { return scenario::run_campaign_once(c, i); };
-    const auto r = mpi ? sim::run_campaign_mpi(o, fn, nullptr, sim::MpiCampaignOptions{}) : sim::run_campaign(o, fn, nullptr);
-    if (!r.worker_rank) ok = r.aggregate["successes"].get<std::size_t>();
-    fs::remove_all(o.out_dir);
-  }
-  state.counters["runs_per_min"] =
-      benchmark::Counter(static_cast<double>(runs * state.iterations()) * 60.0, benchmark::Counter::kIsRate);
-  state.counters["successes"] = static_cast<double>(ok);
+  time_campaign(state, mpi, static_cast<std::size_t>(c.mc.runs), [&](std::size_t i) { return scenario::run_campaign_once(c, i); }, "adcs");
 }
 BENCHMARK_CAPTURE(adcs_campaign, threads, false)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(adcs_campaign, mpi, true)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
