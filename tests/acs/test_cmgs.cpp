@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -440,6 +441,79 @@ TEST(CmgLoading, BadCmgKeysAreNamed) {
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], torque: pd.torque_B}\n", "`angles`");
   // a good one loads
   EXPECT_NO_THROW(load(h + two + "  - {type: cmg_steering, name: s, cmgs: [a, b], torque: pd.torque_B, angles: truth.cmg_angles}\n"));
+}
+
+}  // namespace
+}  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+
+TEST(CmgLoading, APyramidClusterKeyIsTheListedPyramid) {
+  // {type: cmg_cluster, layout: pyramid} (issue 15: a cluster preset as a scenario key) expands into
+  // c_1 ... c_4 with control::pyramid_cluster's axes: those that scenarios/acs/cmg_pyramid_slew.yaml
+  // writes out by hand (to their 17 digits), so the slew past the singularity is the same run.
+  std::ifstream f(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pyramid_slew.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string listed = ss.str();
+  const std::size_t from = listed.find("  - {type: cmg, name: c1"), to = listed.find("sensors:");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  std::string cluster = listed.substr(0, from) +
+                        "  - {type: cmg_cluster, name: c, layout: pyramid, momentum: 100 N m s, command: steer.rates}\n" + listed.substr(to);
+  const std::string steer = "cmgs: [c1, c2, c3, c4]";
+  ASSERT_NE(cluster.find(steer), std::string::npos);
+  cluster.replace(cluster.find(steer), steer.size(), "cmgs: [c_1, c_2, c_3, c_4]");
+  auto a = load(listed);
+  auto b = load(cluster);
+  const auto& ca = a.system->model().cmgs;
+  const auto& cb = b.system->model().cmgs;
+  ASSERT_EQ(cb.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(cb[k].name, "c_" + std::to_string(k + 1));
+    EXPECT_LT((cb[k].params.gimbal_axis_B - ca[k].params.gimbal_axis_B).norm(), 1e-15) << k;
+    EXPECT_LT((cb[k].params.spin_ref_B - ca[k].params.spin_ref_B).norm(), 1e-15) << k;
+    EXPECT_EQ(cb[k].params.momentum_Nms, 100.0);
+  }
+  RowKeeper ka(*a.system), kb(*b.system);
+  const auto run_it = [](testing::LoadedRun& r, RowKeeper& k) {
+    std::vector<sim::Observer*> obs{&k};
+    for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
+    return sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
+  };
+  const auto ra = run_it(a, ka), rb = run_it(b, kb);
+  ASSERT_TRUE(ra.ok && rb.ok);
+  // the axes agree to rounding (1e-16): the same slew, every state to 1e-10 (the SR inverse near
+  // the singularity amplifies a last-digit difference, but not to this)
+  ASSERT_EQ(ra.x_end.size(), rb.x_end.size());
+  EXPECT_LT((ra.x_end - rb.x_end).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, ra.x_end.cwiseAbs().maxCoeff()));
+  std::printf("[measured] pyramid cluster key against the listed CMGs: max state difference at the end %.3e\n",
+              (ra.x_end - rb.x_end).cwiseAbs().maxCoeff());
+}
+
+TEST(CmgLoading, BadClusterKeysAreNamed) {
+  const std::string head = spacecraft_head(kTight, 1, 0.5, "[1000, 1000, 1000]");
+  auto message = [&](const std::string& body) -> std::string {
+    try {
+      load(head + body);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  EXPECT_NE(message("actuators:\n  - {type: cmg_cluster, name: c, layout: cube, momentum: 1 N m s}\n").find("actuators[0].layout"), std::string::npos);
+  EXPECT_NE(message("actuators:\n  - {type: cmg_cluster, name: c, layout: pyramid, momentum: 1 N m s, initial_angles: [0, 0]}\n")
+                .find("actuators[0].initial_angles: expected one angle per member (4 for pyramid), got 2"),
+            std::string::npos);
+  EXPECT_NE(message("actuators:\n  - {type: cmg_cluster, name: c, layout: pair, momentum: 1 N m s, command: \"p.value[0]\"}\n"
+                    "flight_software:\n  - {type: command_profile, name: p, unit: rad/s, initial: 0}\n")
+                .find("without an index"),
+            std::string::npos);
+  EXPECT_NE(message("actuators:\n  - {type: cmg_cluster, name: c, layout: pair, momentum: 1 N m s}\n  - {type: cmg, name: c_2, momentum: 1 N m s, "
+                    "gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n")
+                .find("a name used once"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "kosmodyn/control/linear_loop.hpp"
 #include "kosmodyn/control/momentum_envelope.hpp"
 #include "kosmodyn/control/slew_design.hpp"
+#include "kosmodyn/control/cmg_cluster.hpp"
 #include "kosmodyn/models/actuators/thruster_layouts.hpp"
 #include "kosmodyn/models/orbit/frames.hpp"
 #include "kosmodyn/scenario/jet_loop_check.hpp"
@@ -521,6 +522,35 @@ const FieldTable<CmgSpec>& cmg_table() {
                "Rotor direction g_ref at beta = 0, body axes, perpendicular to the gimbal axis (normalised)"),
           quantity(&CmgSpec::initial_angle, "initial_angle", dim::angle, 0.0, Range{}, "Gimbal angle beta at t = 0"),
           input(&CmgSpec::command, "command", "rad/s, e.g. \"steer.rates[0]\"", "The gimbal-rate command"),
+      }};
+  return t;
+}
+
+/// A named CMG cluster of book ch. 5 expanded into single-gimbal CMGs <name>_1 ... <name>_n (issue
+/// 15: a cluster preset as a scenario key), the geometry of control/cmg_cluster.hpp.
+struct CmgClusterSpec {
+  std::string name, layout;
+  double momentum = 0;
+  std::optional<double> rate_limit;
+  std::vector<double> initial_angles;
+  InputSpec command;
+};
+const FieldTable<CmgClusterSpec>& cmg_cluster_table() {
+  static const FieldTable<CmgClusterSpec> t{
+      "cmg_cluster",
+      "A CMG cluster preset of book ch. 5 (control/cmg_cluster.hpp, docs/cmg.md) expanded into cmg components <name>_1 ... <name>_n "
+      "with the preset's gimbal axes and reference rotor directions: pair (the scissored pair), parallel3 (three parallel "
+      "gimbals), two_pair (Fig. 5.48), pyramid (54.74 deg, azimuths 45 + k 90 deg), octahedron, dodecahedron (as on Mir), "
+      "icosahedron. Member i reads `command`[i-1] (e.g. a cmg_steering's rates); list the members in the steering module.",
+      {
+          text(&CmgClusterSpec::name, "name", required, "Cluster name; the members are <name>_1 ... <name>_n"),
+          choice(&CmgClusterSpec::layout, "layout", control::named_cmg_cluster_names(), required, "The cluster preset"),
+          quantity(&CmgClusterSpec::momentum, "momentum", dim::angular_momentum, required, Range::positive(), "Rotor momentum G of every member"),
+          optional_quantity(&CmgClusterSpec::rate_limit, "rate_limit", dim::angular_rate, Range::positive(),
+                            "Gimbal rate limit lambda* of every member (default 12 deg/s, the book's)"),
+          quantity_list(&CmgClusterSpec::initial_angles, "initial_angles", dim::angle, Range{},
+                        "Gimbal angles at t = 0, one per member (default all 0)"),
+          input(&CmgClusterSpec::command, "command", "rad/s, one value per member, e.g. steer.rates", "The gimbal-rate commands"),
       }};
   return t;
 }
@@ -1394,7 +1424,7 @@ class TypedListDoc final : public TableDoc {
 
 const TypedListDoc& actuators_doc() {
   static const TypedListDoc d{"actuators", "State and force/torque components; each element picks its keys by `type:`.",
-                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &thruster_set_table(), &tank_table(), &magnetorquer_table(), &cmg_table()}};
+                                {&wheel_table(), &constant_torque_table(), &thruster_table(), &thruster_set_table(), &tank_table(), &magnetorquer_table(), &cmg_table(), &cmg_cluster_table()}};
   return d;
 }
 const TypedListDoc& sensors_doc() {
@@ -1811,14 +1841,14 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   }
 
   Assembler as(m);
-  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "thruster_set", "propellant_tank", "magnetorquer", "cmg"});
+  const std::vector<Element> all_actuators = typed_elements(root, "actuators", {"reaction_wheel", "constant_torque", "thruster", "thruster_set", "propellant_tank", "magnetorquer", "cmg", "cmg_cluster"});
   std::vector<Element> actuators;  // the wheels, in order
   std::vector<Element> thruster_elements;
   std::vector<Element> magnetorquer_elements;
   std::vector<Element> cmg_elements;
   std::map<std::string, std::size_t> tank_index;
   for (const Element& e : all_actuators) {
-    if (e.type == "cmg") {
+    if (e.type == "cmg" || e.type == "cmg_cluster") {
       cmg_elements.push_back(e);
       continue;
     }
@@ -2043,8 +2073,36 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   // the model's validate() (unit within 1e-6 is normalised here; g_ref perpendicular to h)
   std::vector<CmgSpec> cmg_specs;
   std::map<std::string, std::size_t> cmg_index;
+  // CMGs listed one by one or expanded from a cmg_cluster; cmg_nodes[k] is where member k was written
+  std::vector<std::pair<CmgSpec, Element>> cmg_members;
   for (const Element& e : cmg_elements) {
-    const CmgSpec s = cmg_table().read(e.node);
+    if (e.type == "cmg") {
+      cmg_members.push_back({cmg_table().read(e.node), e});
+      continue;
+    }
+    const CmgClusterSpec cl = cmg_cluster_table().read(e.node);
+    as.declare_name(cl.name, e.node);
+    const control::CmgCluster preset = control::named_cmg_cluster(cl.layout, cl.momentum, cl.rate_limit.value_or(act::CmgParams{}.gimbal_rate_limit_rad_s));
+    const auto n = static_cast<std::size_t>(preset.size());
+    if (!cl.initial_angles.empty() && cl.initial_angles.size() != n)
+      e.node.child("initial_angles").fail("one angle per member (" + std::to_string(n) + " for " + cl.layout + ")", std::to_string(cl.initial_angles.size()));
+    if (cl.command.signal.find('[') != std::string::npos)
+      cl.command.node->fail("a signal of " + std::to_string(n) + " values without an index (member i reads its i-th value)", "'" + cl.command.signal + "'");
+    for (std::size_t i = 0; i < n; ++i) {
+      CmgSpec s;
+      s.name = cl.name + "_" + std::to_string(i + 1);
+      s.momentum = cl.momentum;
+      s.rate_limit = cl.rate_limit;
+      s.gimbal_axis = preset.gimbal_axes_B.col(static_cast<Eigen::Index>(i));
+      s.spin_ref = preset.spin_refs_B.col(static_cast<Eigen::Index>(i));
+      s.initial_angle = cl.initial_angles.empty() ? 0.0 : cl.initial_angles[i];
+      s.command = cl.command;
+      if (!cl.command.signal.empty()) s.command.signal = cl.command.signal + "[" + std::to_string(i) + "]";
+      cmg_members.push_back({s, e});
+    }
+  }
+  std::vector<Node> cmg_nodes;
+  for (const auto& [s, e] : cmg_members) {
     as.declare_name(s.name, e.node);
     sc::CmgComponent c;
     c.name = s.name;
@@ -2067,6 +2125,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     cmg_index[s.name] = m.cmgs.size();
     m.cmgs.push_back(c);
     cmg_specs.push_back(s);
+    cmg_nodes.push_back(e.node);
   }
   const std::size_t n_cmgs = m.cmgs.size();
 
@@ -2672,7 +2731,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
                            per_coil ? q.coils.coils.size() : 3, INT_MAX, false);
   }
   for (std::size_t k = 0; k < n_cmgs; ++k)
-    m.cmgs[k].command = as.resolve(cmg_specs[k].command, cmg_elements[k].node, "command", "rad/s", "", 1, INT_MAX, false);
+    m.cmgs[k].command = as.resolve(cmg_specs[k].command, cmg_nodes[k], "command", "rad/s", "", 1, INT_MAX, false);
   try {
     sc::validate(m);
   } catch (const std::invalid_argument& err) {
