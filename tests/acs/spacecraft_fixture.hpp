@@ -3,6 +3,8 @@
 // in a high inertial-reference orbit (no disturbance), and a run that keeps every output row.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,23 @@ inline LoadedRun load(const std::string& text) {
   LoadedRun r{scenario::load_scenario_text(text, "test.yaml", scenario::builtin_registry()), nullptr};
   r.system = dynamic_cast<sim::spacecraft::SpacecraftSystem*>(&r.loaded.job->system());
   return r;
+}
+
+/// Runs a loaded scenario with its job's own observers (the recorder of the run's results) and
+/// `obs`; the run must complete.
+inline sim::RunResult run(LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
+  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
+  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
+  EXPECT_TRUE(res.ok) << res.failure;
+  return res;
+}
+
+/// The text of a shipped scenario, scenarios/acs/NAME.
+inline std::string scenario_text(const std::string& name) {
+  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace kosmodyn::testing

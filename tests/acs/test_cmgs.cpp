@@ -20,6 +20,7 @@ using math::Mat3;
 using math::Vec3;
 using testing::load;
 using testing::RowKeeper;
+using testing::scenario_text;
 using testing::spacecraft_head;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -37,12 +38,6 @@ std::string pyramid_cmgs(double G, const std::string& cmd_prefix, const std::str
   return s;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 // Body + CMG momentum C_IB (J w + h_cmg) and T - W (kinetic energy less the motors' work) are
 // invariants with no external torque, while four gimbals swing at rates that step at the ticks.
@@ -197,7 +192,7 @@ struct SlewStats {
   double max_h = 0, min_det = 1e300, min_scale = 1, max_rate = 0, max_err = 0, final_err = 0;
 };
 SlewStats run_pyramid(const std::string& law_line_from, const std::string& law_line_to) {
-  std::string text = read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pyramid_slew.yaml");
+  std::string text = scenario_text("cmg_pyramid_slew.yaml");
   if (!law_line_from.empty()) {
     const auto pos = text.find(law_line_from);
     EXPECT_NE(pos, std::string::npos);
@@ -239,7 +234,7 @@ TEST(CmgAssembly, PyramidSrSlewPassesTheSingularity) {
 // (momentum exchange with the body: 141.421 - 5000 * 1 deg/s = 54.155 N m s; to the PD's tracking lag,
 // 0.1 %); D = sin(beta1 - beta2) stays above 0.5 and the body reaches its 20 deg target.
 TEST(CmgAssembly, PairSlewScissorsSymmetrically) {
-  auto r = load(read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pair_slew.yaml"));
+  auto r = load(scenario_text("cmg_pair_slew.yaml"));
   RowKeeper keep(*r.system);
   sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), {&keep});
   const auto b1 = keep.series("g1.angle"), b2 = keep.series("g2.angle"), hx = keep.series("h_cmg_B.x"), hy = keep.series("h_cmg_B.y");
@@ -311,7 +306,7 @@ TEST(CmgAssembly, TwoPairTuningLawRealisesTheTorqueAndTunesDelta) {
 
 // The shipped two-pair slew reaches its target under each selector.
 TEST(CmgAssembly, TwoPairSlewReachesTheTargetWithEachSelector) {
-  const std::string base = read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_two_pair_slew.yaml");
+  const std::string base = scenario_text("cmg_two_pair_slew.yaml");
   for (const char* sel : {"rhombus_area", "gram", "w_volume", "equal_modulus"}) {
     std::string text = base;
     const std::string from = "delta_selector: rhombus_area";
@@ -375,7 +370,7 @@ TEST(CmgAssembly, WeightedPairAndParallelLawsRealiseWhatTheyCan) {
 // the largest latched rate of each gimbal against its limit, the CMGs' largest momentum, the steering
 // module's smallest det(A A^T) over the ticks and its smallest rate scale.
 TEST(CmgAssembly, SummaryRecordsTheGimbalsAndTheSingularity) {
-  auto r = load(read_text(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pyramid_slew.yaml"));
+  auto r = load(scenario_text("cmg_pyramid_slew.yaml"));
   std::vector<sim::Observer*> obs = r.loaded.job->observers();
   RowKeeper keep(*r.system);
   obs.push_back(&keep);
@@ -453,10 +448,7 @@ TEST(CmgLoading, APyramidClusterKeyIsTheListedPyramid) {
   // {type: cmg_cluster, layout: pyramid} (issue 15: a cluster preset as a scenario key) expands into
   // c_1 ... c_4 with control::pyramid_cluster's axes: those that scenarios/acs/cmg_pyramid_slew.yaml
   // writes out by hand (to their 17 digits), so the slew past the singularity is the same run.
-  std::ifstream f(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/cmg_pyramid_slew.yaml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string listed = ss.str();
+  const std::string listed = scenario_text("cmg_pyramid_slew.yaml");
   const std::size_t from = listed.find("  - {type: cmg, name: c1"), to = listed.find("sensors:");
   ASSERT_NE(from, std::string::npos);
   ASSERT_NE(to, std::string::npos);
@@ -477,12 +469,7 @@ TEST(CmgLoading, APyramidClusterKeyIsTheListedPyramid) {
     EXPECT_EQ(cb[k].params.momentum_Nms, 100.0);
   }
   RowKeeper ka(*a.system), kb(*b.system);
-  const auto run_it = [](testing::LoadedRun& r, RowKeeper& k) {
-    std::vector<sim::Observer*> obs{&k};
-    for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-    return sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  };
-  const auto ra = run_it(a, ka), rb = run_it(b, kb);
+  const auto ra = testing::run(a, {&ka}), rb = testing::run(b, {&kb});
   ASSERT_TRUE(ra.ok && rb.ok);
   // the axes agree to rounding (1e-16): the same slew, every state to 1e-10 (the SR inverse near
   // the singularity amplifies a last-digit difference, but not to this)

@@ -14,22 +14,11 @@
 namespace kosmodyn {
 namespace {
 
+using testing::run;
+using testing::scenario_text;
+
 using testing::load;
 using testing::RowKeeper;
-
-std::string scenario_text(const std::string& name) {
-  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
-  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
-}
 
 TEST(JetUnloadingModule, OpenLoopUnloadingHasTheBooksJetTimeAndPeriod) {
   // Book §6.1 (Fig. 6.2, [6.1-d]): with the trigger k_c = J w + H, which only the external torques

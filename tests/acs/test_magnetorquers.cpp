@@ -21,6 +21,9 @@
 namespace kosmodyn {
 namespace {
 
+using testing::run;
+using testing::scenario_text;
+
 using testing::load;
 using testing::RowKeeper;
 namespace act = models::actuators;
@@ -38,22 +41,8 @@ std::string leo_head(double t_final, double output, const std::string& rate, con
          rate + "}\ndisturbances: " + disturbances + "\nclock: {base_period: " + std::to_string(base_period) + "}\nenergy_accounting: false\n";
 }
 
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
-  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
-}
-
 Vec3 series3(const RowKeeper& rows, const std::string& name, std::size_t i) {
   return {rows.series(name + ".x")[i], rows.series(name + ".y")[i], rows.series(name + ".z")[i]};
-}
-
-std::string scenario_text(const std::string& name) {
-  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string replaced(std::string s, const std::string& from, const std::string& to) {

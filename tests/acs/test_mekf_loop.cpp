@@ -16,6 +16,8 @@
 namespace kosmodyn {
 namespace {
 
+using testing::run;
+
 using testing::load;
 using testing::RowKeeper;
 constexpr double kPi = 3.14159265358979323846;
@@ -32,13 +34,6 @@ std::string with(std::string text, const std::string& from, const std::string& t
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) text.replace(at, from.size(), to);
   return text;
-}
-
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
-  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
 }
 
 math::Quat true_q(const testing::LoadedRun& r, const sim::Vector& x) {

@@ -21,11 +21,7 @@ using math::Vec3;
 using testing::load;
 using testing::RowKeeper;
 
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs) {
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
-}
+using testing::run;
 
 // The book's pyramid (alpha = arctan sqrt2, beta1 = pi/4, digest (4.9)): axes (1, +-1, +-1)/sqrt3.
 std::string pyramid(const std::string& extra = "", double max_torque = 0.2) {

@@ -19,18 +19,13 @@
 namespace kosmodyn {
 namespace {
 
+using testing::run;
+
 using testing::load;
 using testing::RowKeeper;
 using testing::spacecraft_head;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegPerHour = kPi / 180.0 / 3600.0;
-
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
-  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
-}
 
 std::size_t slot_offset(const sim::spacecraft::SpacecraftSystem& sys, const std::string& name) {
   for (const auto& s : sys.model().slots)

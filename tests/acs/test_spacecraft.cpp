@@ -14,19 +14,14 @@
 namespace kosmodyn {
 namespace {
 
+using testing::run;
+
 using testing::load;
 using testing::RowKeeper;
 using testing::spacecraft_head;
 namespace act = models::actuators;
 namespace sc = sim::spacecraft;
 constexpr double kPi = 3.14159265358979323846;
-
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
-  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
-}
 
 double event_time(const sim::RunResult& r, const std::string& name, int nth = 0) {
   int k = 0;

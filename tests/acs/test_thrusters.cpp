@@ -15,6 +15,9 @@
 namespace kosmodyn {
 namespace {
 
+using testing::run;
+using testing::scenario_text;
+
 using testing::load;
 using testing::RowKeeper;
 namespace act = models::actuators;
@@ -29,13 +32,6 @@ std::string head(double t_final, double output, const std::string& moments, doub
          "spacecraft: {mass: " + std::to_string(mass_kg) + " kg, moments_of_inertia: " + moments +
          "}\nattitude: {reference: inertial, angles: [0, 0, 0], rate: " + rate +
          "}\ndisturbances: {gravity_gradient: false}\nclock: {base_period: " + std::to_string(base_period) + "}\n";
-}
-
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs = {}) {
-  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
 }
 
 std::vector<double> event_times(const sim::RunResult& r, const std::string& name) {
@@ -410,13 +406,6 @@ TEST(ThrusterLoading, BadThrusterKeysAreNamed) {
 
 namespace kosmodyn {
 namespace {
-
-std::string scenario_text(const std::string& name) {
-  std::ifstream in(std::string(KOSMODYN_SOURCE_DIR) + "/scenarios/acs/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<double> openings(const sim::RunResult& r, const std::string& relay, double after) {
   std::vector<double> out;

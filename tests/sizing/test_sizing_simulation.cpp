@@ -23,12 +23,7 @@ using testing::load;
 using testing::RowKeeper;
 constexpr double kPi = 3.14159265358979323846;
 
-sim::RunResult run(testing::LoadedRun& r, std::vector<sim::Observer*> obs) {
-  for (sim::Observer* o : r.loaded.job->observers()) obs.push_back(o);
-  sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
-  EXPECT_TRUE(res.ok) << res.failure;
-  return res;
-}
+using testing::run;
 
 std::string ideal_wheels(double inertia) {
   std::string s = "actuators:\n";

@@ -851,7 +851,9 @@ Campaign load_campaign_text(const std::string& text, const std::string& file_nam
     c.tether = std::move(t);
     return c;
   }
-  // The nominal scenario must load (and is checked) as it is, without its campaign.
+  // The nominal scenario must load (and is checked) as it is, without its campaign; its job gives
+  // the signals the series and the success bounds are checked against.
+  std::unique_ptr<Job> nominal_job;
   {
     CommonSpec common;
     if (c.kind == "tether_spatial") {
@@ -864,7 +866,7 @@ Campaign load_campaign_text(const std::string& text, const std::string& file_nam
       }
     }
     const Node r = parse_without_campaign(c);
-    (void)make_job(c, r, common);
+    nominal_job = make_job(c, r, common);
     c.common = common;
     c.name = common.name;
   }
@@ -892,13 +894,11 @@ Campaign load_campaign_text(const std::string& text, const std::string& file_nam
     s->reject_unknown_keys({"signals", "interval"});
     Campaign::SeriesSpec spec;
     spec.interval_s = s->quantity("interval", dim::time, Range::positive());
-    CommonSpec common;
-    const auto job = make_job(c, nominal, common);
-    const double out = common.run.output_interval_s;
+    const double out = c.common.run.output_interval_s;
     const double k = std::round(spec.interval_s / out);
     if (k < 1 || std::abs(k * out - spec.interval_s) > 1e-9 * spec.interval_s)
       s->child("interval").fail("a whole multiple of run.output_interval = " + format_number(out) + " s", format_number(spec.interval_s) + " s");
-    const auto sig = job->system().signals();
+    const auto sig = nominal_job->system().signals();
     std::vector<std::string> names;
     for (const auto& d : sig) names.push_back(d.name);
     const Node list = s->child("signals", "a list of signal names");
@@ -923,9 +923,7 @@ Campaign load_campaign_text(const std::string& text, const std::string& file_nam
     }
     s->reject_unknown_keys(known);
     // a windowed metric must be recorded by this scenario (a pointing error needs an attitude_pd)
-    CommonSpec common;
-    const auto job = make_job(c, nominal, common);
-    const auto sig = job->system().signals();
+    const auto sig = nominal_job->system().signals();
     for (const std::string& key : s->keys()) {
       const std::string metric = key.substr(4);
       const MetricInfo* mi = nullptr;

@@ -624,11 +624,6 @@ EventDecl SpacecraftSystem::event_decl(std::size_t i) const {
 }
 
 namespace {
-/// The body's attitude and rate errors relative to a reference frame (C_RI, turning at w_RI_I):
-/// e = 2 q_vec of the error, de = w_B - C_BI w_RI_I. Every channel law reads its angle and rate so.
-struct ChannelError {
-  Vec3 angle, rate;
-};
 ChannelError channel_error(const Mat3& C_BI, const Vec3& w_B, const Mat3& C_RI, const Vec3& w_RI_I) {
   return {control::attitude_error_B(C_BI, C_RI), w_B - C_BI * w_RI_I};
 }
@@ -912,6 +907,14 @@ void SpacecraftSystem::reference_frame(Reference ref, const SignalRef& pos, cons
   reference_from_orbit(ref, read3(pos), read3(vel), C_RI, w_RI_I);
 }
 
+ChannelError SpacecraftSystem::measured_channel(Reference ref, const SignalRef& attitude, const SignalRef& rate, const SignalRef& pos,
+                                                const SignalRef& vel) const {
+  Mat3 C_RI;
+  Vec3 w_RI_I;
+  reference_frame(ref, pos, vel, C_RI, w_RI_I);
+  return channel_error(math::dcm_from_quat(read_quat(attitude)), read3(rate), C_RI, w_RI_I);
+}
+
 void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Vector& x) {
   const Vec3 r = body_.r_I.of(x), v = body_.v_I.of(x);
   // At a tick the attitude was just renormalised (step 1): read it as it is.
@@ -986,11 +989,7 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     }
     case ModuleType::AxisPd: {
       const AxisPdModule& m = model_.axis_pds[entry.index];
-      const Mat3 C_BI = math::dcm_from_quat(read_quat(m.attitude));
-      Mat3 C_RI;
-      Vec3 w_RI_I;
-      reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
-      const ChannelError c = channel_error(C_BI, read3(m.rate), C_RI, w_RI_I);
+      const ChannelError c = measured_channel(m.reference, m.attitude, m.rate, m.position, m.velocity);
       const double phi_n = t >= m.step_time_s - 1e-12 ? m.commanded_angle_rad : 0.0;
       const double M = -m.k1 * (c.angle[m.axis] - phi_n) - m.k2 * c.rate[m.axis];  // book §4.5.1
       bus_[m.out_torque] = M;
@@ -1032,11 +1031,7 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
       return;
     case ModuleType::SwitchingCurve: {
       const SwitchingCurveModule& m = model_.switching_curves[entry.index];
-      const Mat3 C_BI = math::dcm_from_quat(read_quat(m.attitude));
-      Mat3 C_RI;
-      Vec3 w_RI_I;
-      reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
-      const ChannelError c = channel_error(C_BI, read3(m.rate), C_RI, w_RI_I);
+      const ChannelError c = measured_channel(m.reference, m.attitude, m.rate, m.position, m.velocity);
       control::SwitchingCurveLaw law = m.law;
       if (t < m.step_time_s - 1e-12) law.target_rad = 0.0;
       const double phi = c.angle[m.axis], rate = c.rate[m.axis];

@@ -86,6 +86,12 @@ struct WheelEvaluation {
   double power_W = 0;
 };
 
+/// The body's attitude and rate errors relative to a reference frame (C_RI, turning at w_RI_I):
+/// e = 2 q_vec of the error, de = w_B - C_BI w_RI_I. Every channel law reads its angle and rate so.
+struct ChannelError {
+  Vec3 angle, rate;
+};
+
 class SpacecraftSystem final : public HybridSystem {
  public:
   explicit SpacecraftSystem(SpacecraftModel model);
@@ -345,6 +351,10 @@ class SpacecraftSystem final : public HybridSystem {
   math::Quat read_quat(const SignalRef& r) const { return {read(r, 0), read(r, 1), read(r, 2), read(r, 3)}; }
   /// Reference frame C_RI and its rate in inertial axes from the position and velocity inputs.
   void reference_frame(Reference ref, const SignalRef& pos, const SignalRef& vel, Mat3& C_RI, Vec3& w_RI_I) const;
+  /// A single-axis module's measured angle and rate errors from its attitude and rate inputs,
+  /// against its reference frame (axis_pd, switching_curve).
+  ChannelError measured_channel(Reference ref, const SignalRef& attitude, const SignalRef& rate, const SignalRef& pos,
+                                const SignalRef& vel) const;
   /// Relay signal sigma and the angle, rate from the true state.
   double relay_sigma(const RelayModule& r, const Vector& x) const;
   void relay_switch(std::size_t k, int logical, double t);

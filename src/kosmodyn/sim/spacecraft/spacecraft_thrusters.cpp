@@ -68,7 +68,7 @@ void SpacecraftSystem::add_thruster_signals() {
 void SpacecraftSystem::thruster_outputs(double t, const Vector& x, Vector& y, Eigen::Index& k) const {
   if (model_.thrusters.empty() && model_.tanks.empty()) return;
   if (!model_.thrusters.empty()) {
-    if (!ramping_.empty()) jets_at(t);
+    // the jets at t: outputs() evaluated the system at t first, which ran jets_at(t)
     y.segment<3>(k) = jet_torque_now_B_;
     y.segment<3>(k + 3) = jet_force_now_B_;
     y[k + 6] = jet_flow_now_kg_s_;
