@@ -291,7 +291,8 @@ TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
 
 namespace kosmodyn {
 namespace {
-// Thrusters, tanks, mekf, thruster_allocation, switching_curve and a jet relay (issues 13, 14): the
+// Thrusters (with ramps, and a Fig. 3.1 set), tanks, mekf, thruster_allocation, switching_curve, a jet
+// relay and a jet_unloading module (issues 13, 14, 16): the
 // right-hand side, the event functions and the ticks (valve scheduling, PWM, the filter's
 // propagation and update) do not allocate.
 TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
@@ -305,6 +306,10 @@ TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
                 // opens at the first tick and stays in its (unhandled) rise: jets_at runs in every evaluation
                 "  - {type: thruster, name: e, position: [1 m, 0, 0], direction: [0, 1, 0], thrust: 0.1 N, isp: 200 s, tank: tank, command: on.value,"
                 " ramp: {rise: 100 s}}\n"
+                // the Fig. 3.1 set driven by a jet_unloading module that is unloading on every axis
+                // from the first tick (k_c = J w of 1 to 4 N m s > H_p = 0.5 N m s)
+                "  - {type: thruster_set, name: rcs, thrust: 0.01 N, arms: [1 m, 1 m, 1 m], isp: 200 s, tank: tank,"
+                " command_x: \"un.state[0]\", command_y: \"un.state[1]\", command_z: \"un.state[2]\"}\n"
                 "sensors:\n  - {type: truth, name: truth}\n  - {type: rate_gyro, name: gyro, noise: 0.1 deg/h}\n"
                 "  - {type: star_tracker, name: st, noise: [5 arcsec, 5 arcsec, 50 arcsec], max_rate: 10 deg/s}\n"
                 "flight_software:\n  - {type: mekf, name: mk, gyro: gyro, star_tracker: st}\n"
@@ -312,7 +317,9 @@ TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
                 "  - {type: thruster_allocation, name: al, thrusters: [a, b], torque: pd.torque_B, force_free: false}\n"
                 "  - {type: switching_curve, name: sw, axis: y, torque: 1 N m, target: 1 deg, attitude: truth.q_BI, rate: truth.w_B}\n"
                 "  - {type: relay, name: rl, axis: y, k1: 1, k2: 1 s, sigma_on: 1e-3, sigma_off: 1e-3, min_on: 0.1 s, torque: 1 N m}\n"
-                "  - {type: command_profile, name: on, unit: \"1\", initial: 1}\n");
+                "  - {type: command_profile, name: on, unit: \"1\", initial: 1}\n"
+                "  - {type: jet_unloading, name: un, scheme: feed_forward, trigger: total_momentum, on_level: [0.5, 0.5, 0.5],"
+                " off_level: [0.1, 0.1, 0.1], jet_torque: [0.01, 0.01, 0.01], momentum: truth.h_wheels_B, rate: truth.w_B}\n");
   sim::HybridSystem& sys = *r.system;
   sim::Vector x = r.loaded.job->initial_state();
   sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count()));
@@ -329,6 +336,10 @@ TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_TRUE(r.system->mekf_started(0));
   EXPECT_TRUE(r.system->thruster_open(4));  // e ramps: the ramp path was the one evaluated
+  // the unloading module fired the set against k_x = J_x w_x = 1 N m s > 0: the -x couple A2
+  // (rcs_A2a, thruster 7 after a..e and rcs_A1a, rcs_A1b), not A1
+  EXPECT_TRUE(r.system->thruster_open(7));
+  EXPECT_FALSE(r.system->thruster_open(5));
 }
 }  // namespace
 }  // namespace kosmodyn

@@ -94,6 +94,30 @@ TEST_F(Cli, BadScenarioIsExit2WithTheLoaderLine) {
   EXPECT_FALSE(fs::exists(dir_ / "results"));  // nothing runs, nothing is written
 }
 
+TEST_F(Cli, CheckRefusesWhatMontecarloWouldRefuse) {
+  // a campaign file: `check` loads its montecarlo section as `kosmodyn montecarlo` does, so a bad
+  // series signal (or dispersion path, or success key) is refused by check, not only at the campaign
+  std::ifstream in(source("scenarios/acs/mc_wheel_hold.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string good = "signals: [truth.w_B.x, truth.w_B.y, truth.w_B.z]";
+  ASSERT_NE(text.find(good), std::string::npos);
+  write("mc_good.yaml", text);
+  Result r = run("check mc_good.yaml");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "ok: mc_good.yaml (spacecraft; montecarlo: 20 runs)\n");
+  text.replace(text.find(good), good.size(), "signals: [truth.w_B.q]");
+  write("mc_bad.yaml", text);
+  r = run("check mc_bad.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("mc_bad.yaml:50: montecarlo.series.signals[0]: expected a signal of this scenario"), std::string::npos) << r.err;
+  const Result m = run("montecarlo mc_bad.yaml --runs 1");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_EQ(m.err, r.err);
+}
+
 TEST_F(Cli, BadUnitAndMissingFile) {
   write("unit.yaml", std::string(kSmall) + "torque: {body: [0, 0, 1 kg]}\n");
   Result r = run("check unit.yaml");
