@@ -21,10 +21,13 @@ find_package(nlohmann_json 3 REQUIRED)
 # ERFA (Debian liberfa-dev) ships no CMake config: sidereal time, Earth rotation, Sun ephemeris.
 find_path(ERFA_INCLUDE_DIR erfa.h REQUIRED)
 find_library(ERFA_LIBRARY erfa REQUIRED)
-# SHA-256 of scenario files for summary.json (Debian libssl-dev).
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-# The MPI engine of Monte Carlo campaigns (sim/campaign_mpi.cpp, Debian libopenmpi-dev): optional,
-# on when MPI is found; without it the library builds as before and the engine throws.
+# SHA-256 of scenario files for summary.json: GNU Nettle (Debian nettle-dev), which has no
+# provider initialisation (OpenSSL 3's cost ~1.3-2 ms on the first digest of every process;
+# docs/benchmarks.md, issue 18 §5).
+find_path(NETTLE_INCLUDE_DIR nettle/sha2.h REQUIRED)
+find_library(NETTLE_LIBRARY nettle REQUIRED)
+# The MPI engine of Monte Carlo campaigns (the plugin kosmodyn_mpi.so below, Debian
+# libopenmpi-dev): optional, on when MPI is found; without it the engine throws.
 # FindMPI's C component needs the C language, which the rest of the project does not use.
 include(CheckLanguage)
 check_language(C)
@@ -57,18 +60,43 @@ endif()
 file(GLOB_RECURSE KOSMODYN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/*.cpp)
 add_library(kosmodyn_core STATIC ${KOSMODYN_SOURCES})
 target_include_directories(kosmodyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp nlohmann_json::nlohmann_json OpenSSL::Crypto
+target_link_libraries(kosmodyn_core PUBLIC Eigen3::Eigen Boost::boost yaml-cpp nlohmann_json::nlohmann_json
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared ${ERFA_LIBRARY})
-target_include_directories(kosmodyn_core SYSTEM PUBLIC ${ERFA_INCLUDE_DIR})
+  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared ${ERFA_LIBRARY} ${NETTLE_LIBRARY} ${CMAKE_DL_LIBS})
+target_include_directories(kosmodyn_core SYSTEM PUBLIC ${ERFA_INCLUDE_DIR} ${NETTLE_INCLUDE_DIR})
+
+# Plugins (sim/plugin.hpp, sim/plugin_abi.hpp, issue 18 §5): the MPI engine and the HDF5 store
+# are MODULE libraries opened with dlopen only when asked for, so that kosmodyn_core, the CLI and
+# the tests link neither Open MPI nor HDF5 (39 of a run's 50 shared libraries, ~11-13 ms of
+# every process start). They are built next to the executable (build/kosmodyn_mpi.so) and
+# installed to LIBDIR/kosmodyn; they are not dependencies of `kosmodyn`, so the main job
+# (scripts/build.sh --main) does not build them. A plugin links no part of kosmodyn_core
+# (-Wl,--no-undefined checks it; not with the sanitizers, whose runtime the executable holds).
+include(GNUInstallDirs)
+set(KOSMODYN_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/kosmodyn)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/sim/plugin.cpp PROPERTIES COMPILE_DEFINITIONS
+  "KOSMODYN_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_PREFIX}/${KOSMODYN_PLUGIN_INSTALL_DIR}\";KOSMODYN_PLUGIN_BUILD_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
+set(KOSMODYN_PLUGINS)
+function(kosmodyn_add_plugin name source)
+  add_library(${name} MODULE ${source})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json ${ARGN})
+  set_target_properties(${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  if(NOT KOSMODYN_SANITIZE AND NOT KOSMODYN_FUZZ)
+    target_link_options(${name} PRIVATE -Wl,--no-undefined)
+  endif()
+  install(TARGETS ${name} LIBRARY DESTINATION ${KOSMODYN_PLUGIN_INSTALL_DIR})
+  set(KOSMODYN_PLUGINS ${KOSMODYN_PLUGINS} ${name} PARENT_SCOPE)
+endfunction()
 if(KOSMODYN_MPI)
   if(NOT MPI_C_FOUND)
     message(FATAL_ERROR "KOSMODYN_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
   endif()
-  # Only campaign_mpi.cpp sees MPI (the other objects keep their flags, and their ccache entries).
+  kosmodyn_add_plugin(kosmodyn_mpi src/plugins/mpi_engine.cpp MPI::MPI_C)
+  # The core's side says that the engine exists (the other objects keep their ccache entries).
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kosmodyn/sim/campaign_mpi.cpp PROPERTIES
-    COMPILE_DEFINITIONS KOSMODYN_HAVE_MPI INCLUDE_DIRECTORIES "${MPI_C_INCLUDE_DIRS}")
-  target_link_libraries(kosmodyn_core PRIVATE $<LINK_ONLY:MPI::MPI_C>)
+    COMPILE_DEFINITIONS KOSMODYN_HAVE_MPI)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/data/geomag/geomag.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/hdf5.cmake)
@@ -79,6 +107,7 @@ file(GLOB KOSMODYN_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ap
 add_executable(kosmodyn apps/kosmodyn.cpp ${KOSMODYN_CLI_COMMANDS})
 target_link_libraries(kosmodyn PRIVATE kosmodyn_core)
 target_link_libraries(kosmodyn PRIVATE CLI11::CLI11)
+install(TARGETS kosmodyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(KOSMODYN_BUILD_TESTS)
   enable_testing()

@@ -11,7 +11,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libboost-dev
   nlohmann-json3-dev librandom123-dev liberfa-dev
-  libssl-dev
+  nettle-dev
   python3
   python3-dev pybind11-dev python3-numpy python3-matplotlib
 )

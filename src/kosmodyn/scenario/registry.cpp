@@ -9,7 +9,8 @@
 #include <optional>
 #include <limits>
 #include <memory>
-#include <openssl/evp.h>
+#include <cstdint>
+#include <nettle/sha2.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -331,17 +332,20 @@ LoadedScenario load_scenario_file(const std::string& file_path, const Registry& 
 }
 
 std::string sha256_hex(const std::string& bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr) != 1) {
-    throw std::runtime_error("SHA-256 failed (OpenSSL EVP_Digest)");
-  }
+  // GNU Nettle: no provider initialisation on the first digest of a process, which was OpenSSL
+  // 3's ~1.3-2 ms of every `kosmodyn run` (docs/benchmarks.md, issue 18 §5). The same digests
+  // (FIPS 180-4), checked against the NIST vectors and sha256sum on every shipped scenario.
+  sha256_ctx ctx;
+  sha256_init(&ctx);
+  sha256_update(&ctx, bytes.size(), reinterpret_cast<const std::uint8_t*>(bytes.data()));
+  std::uint8_t digest[SHA256_DIGEST_SIZE];
+  sha256_digest(&ctx, SHA256_DIGEST_SIZE, digest);
   static constexpr char hex[] = "0123456789abcdef";
   std::string out;
-  out.reserve(2 * len);
-  for (unsigned int i = 0; i < len; ++i) {
-    out += hex[digest[i] >> 4];
-    out += hex[digest[i] & 0xF];
+  out.reserve(2 * SHA256_DIGEST_SIZE);
+  for (const std::uint8_t b : digest) {
+    out += hex[b >> 4];
+    out += hex[b & 0xF];
   }
   return out;
 }

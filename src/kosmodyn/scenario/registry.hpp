@@ -154,7 +154,7 @@ struct LoadedScenario {
 LoadedScenario load_scenario_text(const std::string& text, const std::string& file_name, const Registry& registry);
 LoadedScenario load_scenario_file(const std::string& file_path, const Registry& registry);
 
-/// Hex SHA-256 of bytes (OpenSSL libcrypto).
+/// Hex SHA-256 of bytes (GNU Nettle).
 std::string sha256_hex(const std::string& bytes);
 
 }  // namespace kosmodyn::scenario

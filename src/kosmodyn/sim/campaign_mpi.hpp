@@ -13,7 +13,8 @@
 //    on Debian's 4.1.4; without it a killed rank ends the job and `--resume` continues it).
 //  * A run in hand longer than run_timeout_s is recorded as "timeout" (not retried: the same
 //    draws would time out again); the worker's late row is discarded.
-// Built only when CMake finds MPI (KOSMODYN_HAVE_MPI); otherwise run_campaign_mpi throws.
+// Built only when CMake finds MPI (KOSMODYN_HAVE_MPI), as the plugin kosmodyn_mpi.so opened here
+// on first use (sim/plugin.hpp; src/plugins/mpi_engine.cpp); otherwise run_campaign_mpi throws.
 #include <atomic>
 
 #include "kosmodyn/sim/montecarlo.hpp"
