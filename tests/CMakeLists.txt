@@ -18,7 +18,7 @@ foreach(dir ${KOSMODYN_TEST_DIRS})
         KOSMODYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KOSMODYN_BINARY="$<TARGET_FILE:kosmodyn>")
       # The tests that run a campaign under mpirun or write an HDF5 store, in process or through
       # the CLI, find the plugins in the build tree (sim/plugin.hpp): build them first.
-      if(name MATCHES "^(montecarlo|montecarlo_cluster|montecarlo_store|cli|report|plugins)$" AND KOSMODYN_PLUGINS)
+      if(name MATCHES "^(montecarlo|montecarlo_cluster|montecarlo_store|cli|report|startup)$" AND KOSMODYN_PLUGINS)
         add_dependencies(test_${name} ${KOSMODYN_PLUGINS})
       endif()
       gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
