@@ -68,7 +68,10 @@ int run_montecarlo(const MonteCarloArgs& a, const EngineArgs& engine) {
       std::cout << "interrupted: continue with --resume\n";
       return 130;
     }
-    if (a.format == "hdf5") std::cout << "wrote " << sim::export_campaign_hdf5(out).string() << "\n";
+    if (a.format == "hdf5") {
+      const auto store = sim::export_campaign_hdf5(out);  // before "wrote": it may fail (no plugin)
+      std::cout << "wrote " << store.string() << "\n";
+    }
     std::cout << "success rate " << ag["success_rate"].get<double>() << ", Wilson 95 % ["
               << ag["success_rate_wilson95"][0].get<double>() << ", " << ag["success_rate_wilson95"][1].get<double>()
               << "]; results in " << out << "\n";

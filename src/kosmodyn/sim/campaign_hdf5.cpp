@@ -222,8 +222,7 @@ bool hdf5_built_in() { return true; }
 namespace {
 
 const PluginSpec kHdf5Plugin{"kosmodyn_hdf5", "the HDF5 campaign store (campaign.h5)",
-                             "HDF5 (Debian libhdf5-dev) at build time and the target kosmodyn_hdf5 "
-                             "(cmake --build build --target kosmodyn_hdf5)"};
+                             "HDF5 (Debian libhdf5-dev)"};
 
 template <class F>
 F hdf5_entry(const char* symbol) {

@@ -25,8 +25,7 @@ long env_size(const char* name) {
 
 #ifdef KOSMODYN_HAVE_MPI
 const PluginSpec kMpiPlugin{"kosmodyn_mpi", "montecarlo under mpirun (the MPI engine)",
-                            "Open MPI (Debian libopenmpi-dev, openmpi-bin) at build time and the target kosmodyn_mpi "
-                            "(cmake --build build --target kosmodyn_mpi)"};
+                            "Open MPI (Debian libopenmpi-dev, openmpi-bin)"};
 
 // What the plugin's callbacks reach: the campaign, the journal, and the first error raised in a
 // callback (rethrown here once the plugin has returned, so that it keeps its type).

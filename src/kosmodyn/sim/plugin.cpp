@@ -41,13 +41,11 @@ fs::path library_object_dir() {
   return ec ? fs::path() : p.parent_path();
 }
 
-struct Loaded {
-  void* handle = nullptr;
-};
-
+// Each plugin opened once (RTLD_NODELETE: never unmapped; the MPI engine's atexit handler
+// lives in it).
 std::mutex g_mu;
-std::map<std::string, Loaded>& loaded() {
-  static std::map<std::string, Loaded> m;
+std::map<std::string, void*>& loaded() {
+  static std::map<std::string, void*> m;
   return m;
 }
 
@@ -65,7 +63,7 @@ void* open_plugin(const PluginSpec& spec) {
     if (!h) {
       const char* e = ::dlerror();
       throw std::runtime_error(std::string(spec.needed_for) + ": cannot load the plugin " + path.string() + ": " +
-                               (e ? e : "dlopen failed") + " (it needs " + spec.install + ")");
+                               (e ? e : "dlopen failed") + " (it needs " + spec.needs + " installed)");
     }
     auto abi = reinterpret_cast<kosmodyn_plugin_abi_fn>(::dlsym(h, "kosmodyn_plugin_abi"));
     auto version = reinterpret_cast<kosmodyn_plugin_version_fn>(::dlsym(h, "kosmodyn_plugin_version"));
@@ -76,8 +74,9 @@ void* open_plugin(const PluginSpec& spec) {
     return h;
   }
   throw std::runtime_error(std::string(spec.needed_for) + " needs the plugin " + file + ", which was not found (looked for " +
-                           looked + "); it needs " + spec.install +
-                           " (or `cmake --install build`), or set KOSMODYN_PLUGIN_DIR to the folder that holds it");
+                           looked + "). Install " + spec.needs + ", configure and build it (cmake --build build --target " +
+                           spec.name + "), or install kosmodyn with it (cmake --install build), or set KOSMODYN_PLUGIN_DIR to "
+                           "the folder that holds it");
 }
 
 }  // namespace
@@ -107,9 +106,9 @@ void* plugin_symbol(const PluginSpec& spec, const char* symbol) {
   void* h = nullptr;
   {
     std::lock_guard<std::mutex> lock(g_mu);
-    Loaded& l = loaded()[spec.name];
-    if (!l.handle) l.handle = open_plugin(spec);
-    h = l.handle;
+    void*& l = loaded()[spec.name];
+    if (!l) l = open_plugin(spec);
+    h = l;
   }
   void* s = ::dlsym(h, symbol);
   if (!s)

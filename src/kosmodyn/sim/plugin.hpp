@@ -20,7 +20,7 @@ namespace kosmodyn::sim {
 struct PluginSpec {
   const char* name;        ///< file stem: "kosmodyn_mpi" -> kosmodyn_mpi.so
   const char* needed_for;  ///< "the MPI engine of `kosmodyn montecarlo` under mpirun"
-  const char* install;     ///< what provides it: "libopenmpi-dev (Debian), then cmake --build build --target kosmodyn_mpi"
+  const char* needs;       ///< what it is built with: "Open MPI (Debian libopenmpi-dev, openmpi-bin)"
 };
 
 /// The folders searched, in order (above).
