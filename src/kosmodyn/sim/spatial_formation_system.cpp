@@ -318,17 +318,16 @@ void SpatialFormationSystem::absolute_tolerance_scale(Vector& scale) const {
   }
   // ---- reel speed tolerance (issue 18 §5)
   // A reel speed error dV is not a length error of its own size per second: the brake's
-  // viscous term K_v (paper eq. (16)) takes it out within m_in / K_v (21 ms for Table 2), and
+  // viscous term K_v (paper eq. (16)) takes it out within m_in / K_v (26 ms for Table 2), and
   // the spring of the tether makes that an oscillation of amplitude dV / omega at most as fast,
   // so it moves the length by at most dV m_in / K_v. The L_dot rows are therefore asked for the
-  // length accuracy of the L rows: atol(L_dot) = atol K_v / m_in (x 39 1/s for Table 2). With
-  // the same atol for both, the error estimate asked the reel speed to 1e-9 m/s, i.e. the
-  // tension to ~1e-8 N through K_v, and held the steps of the first minute to the reel-on-tether
-  // oscillation (docs/benchmarks.md, "Issue 18 §5: the deployment part").
+  // length accuracy of the L rows: atol(L_dot) [m/s] = atol [m] K_v / m_in (39 1/s for Table 2),
+  // never less than the common atol. With the common atol the reel speed was asked to ~3e-9 m/s
+  // (the tension to ~2e-8 N through K_v) and was the error norm's largest component in every
+  // step of Fig. 5's first 50 s (docs/benchmarks.md, "Issue 18 §5, the deployment part").
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const double m_in = model_.satellites[k].reel_inertia_kg, K_v = deployers_[k].K_v_Nspm;
-    if (m_in > 0.0 && K_v > m_in)
-      scale[static_cast<Eigen::Index>(layout_.sat[k].L_dot)] = K_v / m_in * 1.0;  // [1/s] x 1 s
+    if (m_in > 0.0 && K_v > m_in) scale[static_cast<Eigen::Index>(layout_.sat[k].L_dot)] = K_v / m_in;  // x 1 s
   }
 }
 
