@@ -2,6 +2,7 @@
 // per run for every kind, draws that reach the loader, success bounds and their errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -77,13 +78,30 @@ std::map<std::string, std::vector<std::string>> csv_columns(const std::string& t
   return out;
 }
 
-// Golden bytes from the tether-only campaign before this engine (data/README.md), written with
+// Golden outputs of the tether-only campaign before this engine (data/README.md), written with
 // the tethers preloaded at the start, the only start then. Issue 18 then made reel_equilibrium the
 // default (so the file runs with `deployer.initial_state: preloaded`, the old start), added metrics
 // and redefined two: final_spin_rate_radps is now the spin about the angular momentum (the old,
-// orbit-normal value is final_spin_rate_normal_radps) and final_spin_error_rel follows it. Every
-// parameter and every other metric of the old table must come back byte for byte, on 1 and 2 threads.
-TEST(CampaignTether, Fig5IsByteIdenticalToTheTetherOnlyCampaign) {
+// orbit-normal value is final_spin_rate_normal_radps) and final_spin_error_rel follows it.
+// What must come back byte for byte, on 1 and 2 threads: every drawn parameter, the status, the
+// verdict and its reason, the slack-event counts. What may not: the physics metrics are outputs of
+// an rtol 1e-8 integration, and issue 18 §5 (session 9) changed the error weights of the reel-speed
+// rows (atol x K_v / m_in, docs/benchmarks.md), which moves them within the integration's accuracy:
+// by at most 3.1e-5 relative (final_speed_error_mps of run 0, 0.1307944 -> 0.1307903; the other
+// metrics 3e-9 to 2.7e-5). They are held to 1e-4 relative (floor 1e-9 absolute): a 1 % change of K_v moves
+// final_speed_error_mps of fig5.yaml by 1.6e-3 relative (0.14166 -> 0.14144 m/s), 16 times that. steps and rhs_evaluations measure the solver's work,
+// not the formation, and are not compared.
+bool is_solver_cost(const std::string& metric) { return metric == "steps" || metric == "rhs_evaluations"; }
+
+bool is_exact_column(const std::string& name) {
+  return name.rfind("metric.", 0) != 0 || name == "metric.slack_events";
+}
+
+void expect_metric_near(double got, double want, const std::string& what) {
+  EXPECT_NEAR(got, want, std::max(1e-9, 1e-4 * std::abs(want))) << what;
+}
+
+TEST(CampaignTether, Fig5MatchesTheTetherOnlyCampaign) {
   std::string text = slurp(kSrc + "/scenarios/paper/fig5_montecarlo.yaml");
   const std::size_t at = text.find("\nmontecarlo:");
   ASSERT_NE(at, std::string::npos);
@@ -99,17 +117,31 @@ TEST(CampaignTether, Fig5IsByteIdenticalToTheTetherOnlyCampaign) {
     run_all(c, 4, threads, out);
     const auto got = csv_columns(slurp(out / "summary.csv"));
     for (const auto& [name, cells] : want) {
-      if (name == "metric.final_spin_error_rel") continue;
+      if (name == "metric.final_spin_error_rel" || is_solver_cost(name.substr(name.find('.') + 1))) continue;
       const std::string now = name == "metric.final_spin_rate_radps" ? "metric.final_spin_rate_normal_radps" : name;
       ASSERT_TRUE(got.count(now)) << now;
-      EXPECT_EQ(got.at(now), cells) << name << ", " << threads << " thread(s)";
+      const std::string what = name + ", " + std::to_string(threads) + " thread(s)";
+      if (is_exact_column(name)) {
+        EXPECT_EQ(got.at(now), cells) << what;
+        continue;
+      }
+      ASSERT_EQ(got.at(now).size(), cells.size()) << what;
+      for (std::size_t i = 0; i < cells.size(); ++i) expect_metric_near(std::stod(got.at(now)[i]), std::stod(cells[i]), what + ", run " + std::to_string(i));
     }
     const nlohmann::json ag = nlohmann::json::parse(slurp(out / "aggregate.json"));
     for (const std::string key : {"by_reason", "by_status", "runs", "success_rate", "success_rate_wilson95", "successes"})
       EXPECT_EQ(ag.at(key), want_aggregate.at(key)) << key;
     for (const auto& [metric, stats] : want_aggregate.at("metrics").items()) {
-      if (metric == "final_spin_error_rel") continue;
-      EXPECT_EQ(ag.at("metrics").at(metric == "final_spin_rate_radps" ? "final_spin_rate_normal_radps" : metric), stats) << metric;
+      if (metric == "final_spin_error_rel" || is_solver_cost(metric)) continue;
+      const nlohmann::json& now = ag.at("metrics").at(metric == "final_spin_rate_radps" ? "final_spin_rate_normal_radps" : metric);
+      if (metric == "slack_events") {
+        EXPECT_EQ(now, stats) << metric;
+        continue;
+      }
+      for (const auto& [stat, value] : stats.items()) {
+        if (stat == "n") EXPECT_EQ(now.at(stat), value) << metric;
+        else expect_metric_near(now.at(stat).get<double>(), value.get<double>(), metric + "." + stat);
+      }
     }
     fs::remove_all(out);
   }
