@@ -1422,6 +1422,7 @@ const FieldTable<ProfileSpec>& profile_table() {
 struct RelaySpec {
   std::string name, reference = "inertial", axis = "x";
   double k1 = 1, k2 = 0, sigma_on = 0, sigma_off = 0, delay = 0, min_on = 0, torque = 0;
+  InputSpec enable;  // ---- axis hand-over (issue 16, F18)
 };
 const FieldTable<RelaySpec>& relay_table() {
   static const FieldTable<RelaySpec> t{
@@ -1440,6 +1441,10 @@ const FieldTable<RelaySpec>& relay_table() {
           quantity(&RelaySpec::delay, "delay", dim::time, 0.0, Range::non_negative(), "Switching delay h"),
           quantity(&RelaySpec::min_on, "min_on", dim::time, 0.0, Range::non_negative(), "Minimum pulse Delta t"),
           quantity(&RelaySpec::torque, "torque", dim::torque, required, Range::positive(), "Output level M0"),
+          // ---- axis hand-over (issue 16, F18)
+          input(&RelaySpec::enable, "enable", "1 value in 1, e.g. a jet_unloading's state[0]",
+                "Optional: the relay works while |enable| > 0.5 (held from the tick) and is switched off, and idle, otherwise "
+                "(closed-loop jet unloading hands it the axis; docs/unloading.md)"),
       },
       [](const Node& node, RelaySpec& r) {
         if (r.sigma_off > r.sigma_on) node.child("sigma_off").fail("sigma_off <= sigma_on", format_number(r.sigma_off));
@@ -1716,6 +1721,31 @@ const FieldTable<GravityUnloadSpec>& gravity_unloading_table() {
   return t;
 }
 
+// ---- axis hand-over (issue 16, F18): a per-axis selector between two commands ----------------------
+struct AxisSelectSpec {
+  std::string name, unit = "N m";
+  std::optional<double> period;
+  InputSpec primary, secondary, select;
+};
+const FieldTable<AxisSelectSpec>& axis_select_table() {
+  static const FieldTable<AxisSelectSpec> t{
+      "axis_select",
+      "Per body axis, the secondary input where |select_i| > 0.5, else the primary (sim/spacecraft/spacecraft_handover.cpp). The "
+      "hand-over of closed-loop jet unloading (book §6.1, Fig. 6.3): primary the wheel loop's torque_B, secondary a jet_unloading's "
+      "wheel_torque_B (the brake), select its state; the jet relays' `enable` wired to the same state. Outputs value (3 values, "
+      "body axes, in `unit`; wire it into a wheel_distribution's torque) and selected (3 values, 1 where the secondary is used).",
+      {
+          text(&AxisSelectSpec::name, "name", required, "Component name"),
+          optional_quantity(&AxisSelectSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          choice(&AxisSelectSpec::unit, "unit", {"N m", "rad/s", "rad", "A m^2", "1"}, "N m", "Unit of primary, secondary and value"),
+          input(&AxisSelectSpec::primary, "primary", "3 values in `unit`, body axes, e.g. pd.torque_B", "Used on an axis whose select is 0"),
+          input(&AxisSelectSpec::secondary, "secondary", "3 values in `unit`, body axes, e.g. unload.wheel_torque_B",
+                "Used on an axis whose |select| > 0.5"),
+          input(&AxisSelectSpec::select, "select", "3 values in 1, e.g. unload.state", "The mask per body axis"),
+      }};
+  return t;
+}
+
 // ---- earth acquisition (issue 13): rate damping, Sun search and pointing, Earth search, nadir hold ----
 struct AcquisitionSpec {
   std::string name, gyro, sun_sensor, horizon_sensor;
@@ -1925,7 +1955,7 @@ const TypedListDoc& fsw_doc() {
                               {&attitude_pd_table(), &axis_pd_table(), &tacho_table(), &dist_table(), &relay_table(), &profile_table(), &mekf_table(), &alloc_table(), &curve_table(),
                                &bdot_table(), &magnetic_unloading_table(), &meteor_table(), &cmg_steering_table(), &jet_unloading_table(),
                                &three_magnet_table(), &gravity_unloading_table(), &solar_array_tracking_table(),
-                               &earth_acquisition_table() /* issue 13 */}};
+                               &earth_acquisition_table() /* issue 13 */, &axis_select_table() /* issue 16, F18 */}};
   return d;
 }
 
@@ -2391,7 +2421,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   const std::vector<Element> fsw = typed_elements(root, "flight_software", {"attitude_pd", "axis_pd", "tachometric", "wheel_distribution", "relay", "command_profile", "mekf", "thruster_allocation", "switching_curve",
                                                                               "bdot", "magnetic_unloading", "meteor_relay", "cmg_steering", "jet_unloading",
                                                                               "three_magnet", "gravity_unloading", "solar_array_tracking",
-                                                                              "earth_acquisition" /* issue 13 */});
+                                                                              "earth_acquisition" /* issue 13 */, "axis_select" /* issue 16, F18 */});
 
   // actuators: parameters now, wiring after every slot exists
   std::vector<WheelSpec> wheel_specs;
@@ -2789,6 +2819,8 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::vector<GravityUnloadSpec> gravity_unload_specs;
   std::vector<AcquisitionSpec> acquisition_specs;  // issue 13
   std::vector<ArrayTrackingSpec> track_specs;
+  std::vector<AxisSelectSpec> select_specs;  // ---- axis hand-over (issue 16, F18)
+  std::vector<RelaySpec> relay_specs;
   const Mat3& J = m.base.rigid.J_B;
   int order = 0;
   std::vector<int> orders;
@@ -3427,8 +3459,20 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       m.schedule.push_back({sc::ModuleType::SolarArrayTracking, m.solar_array_trackings.size()});
       m.solar_array_trackings.push_back(tr);
       track_specs.push_back(s);
+    } else if (e.type == "axis_select") {  // ---- axis hand-over (issue 16, F18)
+      const AxisSelectSpec s = axis_select_table().read(e.node);
+      as.declare_name(s.name, e.node);
+      sc::AxisSelectModule a;
+      a.name = s.name;
+      a.every_ticks = as.every_ticks(s.period, e.node);
+      a.out_value = as.add_slot(s.name, "value", s.unit, "B", 3, my_order);
+      a.out_selected = as.add_slot(s.name, "selected", "1", "", 3, my_order);
+      m.schedule.push_back({sc::ModuleType::AxisSelect, m.axis_selects.size()});
+      m.axis_selects.push_back(a);
+      select_specs.push_back(s);
     } else {
       const RelaySpec s = relay_table().read(e.node);
+      relay_specs.push_back(s);  // ---- axis hand-over (issue 16, F18): its enable is wired below
       as.declare_name(s.name, e.node);
       sc::RelayModule r;
       r.name = s.name;
@@ -3453,6 +3497,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   std::size_t i_three_magnet = 0, i_gravity_unload = 0;  // issue 16
   std::size_t i_track = 0;  // issue 16, solar arrays
   std::size_t i_acquisition = 0;  // issue 13, earth acquisition
+  std::size_t i_select = 0, i_relay = 0;  // ---- axis hand-over (issue 16, F18)
   for (std::size_t k = 0; k < fsw.size(); ++k) {
     const Element& e = fsw[k];
     const int ord = orders[k];
@@ -3575,6 +3620,16 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       tr.sun = as.resolve(s.sun, e.node, "sun", "1", "B", 3, ord, true);
       tr.angle = as.resolve(s.angle, e.node, "angle", "rad", "", 1, ord, true);
       tr.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "", 1, ord, false);
+    } else if (e.type == "axis_select") {  // ---- axis hand-over (issue 16, F18)
+      sc::AxisSelectModule& a = m.axis_selects[i_select];
+      const AxisSelectSpec& s = select_specs[i_select++];
+      a.primary = as.resolve(s.primary, e.node, "primary", s.unit, "B", 3, ord, true);
+      a.secondary = as.resolve(s.secondary, e.node, "secondary", s.unit, "B", 3, ord, true);
+      a.select = as.resolve(s.select, e.node, "select", "1", "", 3, ord, true);
+    } else if (e.type == "relay") {
+      // continuous: the enable is read between ticks, after every module has run (like an actuator's command)
+      m.relays[i_relay].enable = as.resolve(relay_specs[i_relay].enable, e.node, "enable", "1", "", 1, INT_MAX, false);
+      ++i_relay;
     }
   }
   for (std::size_t k = 0; k < n_wheels; ++k) {

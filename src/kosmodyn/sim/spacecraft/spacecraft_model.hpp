@@ -545,7 +545,7 @@ struct EarthAcquisitionModule {
 
 enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, SwitchingCurve, Bdot, MagneticUnloading, MeteorRelay, CmgSteering, JetUnloading,
                                       ThreeMagnet, GravityUnloading, SolarArrayTracking,
-                                      EarthAcquisition /* issue 13 */ };
+                                      EarthAcquisition /* issue 13 */, AxisSelect /* issue 16, F18 */ };
 struct ScheduleEntry {
   ModuleType type;
   std::size_t index;  ///< into the array of its type
@@ -566,6 +566,22 @@ struct RelayModule {
   double delay_s = 0.0, min_on_s = 0.0;
   double torque_Nm = 0.0;  ///< M0, the output level (a wheel command or a jet pair)
   std::size_t out_torque = 0, out_state = 0, out_sigma = 0;
+  // ---- axis hand-over (issue 16, F18; spacecraft_handover.cpp): an optional enable input. Unwired,
+  // the relay always works; wired, it works while |enable| > 0.5 (the value held from the last
+  // tick) and is switched off at the first tick the value falls (idle: its RelayOn is not armed).
+  SignalRef enable;
+};
+
+// ---- axis hand-over (issue 16, F18; spacecraft_handover.cpp) -----------------------------------
+/// A per-axis selector between two 3-vectors of one unit (body axes): value_i = secondary_i where
+/// |select_i| > 0.5, else primary_i; `selected` says which (0/1 per axis). The wiring piece that
+/// hands an axis from one loop to another (book §6.1 Fig. 6.3: the wheel loop's command replaced
+/// by the brake while jet_unloading's state is nonzero; the jet relay enabled by the same signal).
+struct AxisSelectModule {
+  std::string name;
+  int every_ticks = 1;
+  SignalRef primary, secondary, select;
+  std::size_t out_value = 0, out_selected = 0;
 };
 
 // ---- the whole model -------------------------------------------------------------------------------
@@ -608,6 +624,7 @@ struct SpacecraftModel {
   std::vector<GravityUnloadingModule> gravity_unloadings;
   std::vector<SolarArrayTrackingModule> solar_array_trackings;  ///< issue 16
   std::vector<EarthAcquisitionModule> earth_acquisitions;       ///< issue 13
+  std::vector<AxisSelectModule> axis_selects;                   ///< ---- axis hand-over (issue 16, F18)
   std::vector<ScheduleEntry> schedule;  ///< flight-software order within a tick
   std::vector<Slot> slots;
   std::size_t bus_size = 0;

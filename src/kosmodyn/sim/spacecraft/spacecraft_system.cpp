@@ -738,7 +738,8 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
       }
       case EventKind::RelayOn: {
         const RelayModule& r = model_.relays[id.index];
-        g[ii] = relay_state_[id.index].logical == 0 ? std::abs(relay_sigma(r, x)) - r.sigma_on : -1.0;
+        // ---- axis hand-over (issue 16, F18): a disabled relay is not armed
+        g[ii] = relay_state_[id.index].logical == 0 && relay_enabled(id.index) ? std::abs(relay_sigma(r, x)) - r.sigma_on : -1.0;
         break;
       }
       case EventKind::RelayOff: {
@@ -787,6 +788,7 @@ void SpacecraftSystem::relay_retrigger(std::size_t k, double t, const Vector& x)
   // lasts min_on, so this cannot repeat without time passing.
   const RelayModule& r = model_.relays[k];
   if (r.min_on_s <= 0.0 || relay_state_[k].logical != 0) return;
+  if (!relay_enabled(k)) return;  // ---- axis hand-over (issue 16, F18)
   const double sigma = relay_sigma(r, x);
   if (std::abs(sigma) < r.sigma_on * (1.0 - 1e-12)) return;
   evaluate(t, x, eval_, wheel_eval_);
@@ -1126,6 +1128,9 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
     case ModuleType::SolarArrayTracking:  // issue 16, spacecraft_solar_arrays.cpp
       run_solar_array_tracking(entry.index, t);
       return;
+    case ModuleType::AxisSelect:  // ---- axis hand-over (issue 16, F18), spacecraft_handover.cpp
+      run_axis_select(entry.index);
+      return;
     case ModuleType::EarthAcquisition:  // issue 13, spacecraft_acquisition.cpp
       run_earth_acquisition(entry.index, t);
       return;
@@ -1406,6 +1411,7 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
       case ModuleType::GravityUnloading: every = model_.gravity_unloadings[e.index].every_ticks; break;
       case ModuleType::SolarArrayTracking: every = model_.solar_array_trackings[e.index].every_ticks; break;
       case ModuleType::EarthAcquisition: every = model_.earth_acquisitions[e.index].every_ticks; break;  // issue 13
+      case ModuleType::AxisSelect: every = model_.axis_selects[e.index].every_ticks; break;  // ---- axis hand-over (issue 16, F18)
     }
     if (tick % every == 0) run_module(e, tick, t);
   }
@@ -1419,6 +1425,11 @@ void SpacecraftSystem::on_sample(std::size_t, std::int64_t tick, double t, Vecto
   // 6. a relay already past its threshold (at the start) switches now: a crossing cannot show it
   for (std::size_t k = 0; k < model_.relays.size(); ++k) {
     const RelayModule& r = model_.relays[k];
+    // ---- axis hand-over (issue 16, F18): a relay whose enable fell is switched off (through its delay)
+    if (!relay_enabled(k)) {
+      if (relay_state_[k].logical != 0) relay_switch(k, 0, t);
+      continue;
+    }
     if (relay_state_[k].logical != 0) continue;
     const double sigma = relay_sigma(r, x);
     if (std::abs(sigma) >= r.sigma_on) relay_switch(k, sigma > 0.0 ? -1 : 1, t);

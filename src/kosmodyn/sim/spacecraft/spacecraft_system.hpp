@@ -369,6 +369,10 @@ class SpacecraftSystem final : public HybridSystem {
   // ---- earth acquisition (issue 13; spacecraft_acquisition.cpp)
   void reset_acquisition_modules();
   void run_earth_acquisition(std::size_t k, double t);
+  // ---- axis hand-over (issue 16, F18; spacecraft_handover.cpp)
+  void run_axis_select(std::size_t k);
+  /// Relay k works now: no `enable` wired, or its held value |enable| > 0.5.
+  bool relay_enabled(std::size_t k) const;
   // control moment gyros (spacecraft_cmgs.cpp)
   void add_cmg_blocks();
   void add_cmg_signals();

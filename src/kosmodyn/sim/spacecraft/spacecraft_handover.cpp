@@ -1,0 +1,43 @@
+// Axis hand-over (issue 16, F18; book §6.1, Fig. 6.3; digest book_ch6_8 §2.2): the two wiring
+// pieces that let an attitude axis pass from one loop to another and back, per body axis.
+//
+//   axis_select   value_i = secondary_i where |select_i| > 0.5, else primary_i (a 3-vector of one
+//                 unit, body axes), and selected_i in {0, 1}. Closed-loop jet unloading wires the
+//                 wheel loop's torque as primary, jet_unloading's wheel_torque_B (the brake
+//                 +M_brake s_i) as secondary and jet_unloading's state as select: on a handed axis
+//                 the wheel gets the brake alone.
+//   relay enable  a relay with `enable` wired is armed only while |enable| > 0.5 (held from the
+//                 tick) and is switched off at the first tick the value falls (spacecraft_system.cpp,
+//                 RelayOn and step 6 of on_sample). Wired to jet_unloading.state[i], the jet relay
+//                 of axis i holds the attitude while the wheel brakes and is idle otherwise.
+//
+// Why two small pieces instead of a special case inside jet_unloading: the hand-over is wiring,
+// not a law. The same selector hands an axis to any loop (a wheel failure to the jets, book §6.1
+// item 4; an acquisition mode to a fine loop) and the same enable gates any relay; jet_unloading
+// keeps to its own job (the hysteresis, the brake and the sign), and the modules on either side of
+// the switch need not know of each other. docs/unloading.md, "Closed-loop jet unloading in the
+// assembly".
+#include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
+
+namespace kosmodyn::sim::spacecraft {
+
+namespace {
+/// A 0/1 or -1/0/+1 signal is "on" above one half in magnitude (a relay's state, a mode flag).
+constexpr double kOnLevel = 0.5;
+}  // namespace
+
+void SpacecraftSystem::run_axis_select(std::size_t k) {
+  const AxisSelectModule& m = model_.axis_selects[k];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const bool second = std::abs(read(m.select, i)) > kOnLevel;
+    bus_[m.out_value + i] = second ? read(m.secondary, i) : read(m.primary, i);
+    bus_[m.out_selected + i] = second ? 1.0 : 0.0;
+  }
+}
+
+bool SpacecraftSystem::relay_enabled(std::size_t k) const {
+  const RelayModule& r = model_.relays[k];
+  return !r.enable.wired() || std::abs(read(r.enable)) > kOnLevel;
+}
+
+}  // namespace kosmodyn::sim::spacecraft
