@@ -13,10 +13,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "kosmodyn/control/phase_plane.hpp"
+#include "kosmodyn/report/attitude.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -123,13 +127,15 @@ TEST_F(JetHandover, TheWheelBrakesAtExactlyMBrakeAndHandsBackAfterTheClosedFormT
       EXPECT_NEAR(T_closed, 150.0, 1e-12);
       EXPECT_GE(T, T_closed - kTick - 1e-3);
       EXPECT_LE(T, T_closed + kTick + std::abs(ax.Mb) * kTick / kBrake + 1e-3);
-      EXPECT_GT(std::abs(T - (kHp - kH0) / (kBrake - std::abs(ax.Mb))), 30.0);  // not the open-loop time (187.5 s for x)
+      EXPECT_GT(std::abs(T - (kHp - kH0) / (kBrake - std::abs(ax.Mb))), 10.0);  // not the open-loop time (187.5 s for x, 166.7 s for z)
+      std::printf("%s: hand-over at %.1f s for %.3f s, brake residual %.3e N m s\n", ax.sel, t[h.first], T, worst);
     }
     if (iv.size() == 2) {
       // back on the wheels the momentum grows at M_b again: the next hand-over (H_0 -> H_p) after
       // (H_p - H_0)/M_b = 750 s, to the ticks of both ends and the off tick's undershoot
       const double coast = t[iv[1].first] - t[iv[0].last + 1];
       EXPECT_NEAR(coast, (kHp - kH0) / std::abs(ax.Mb), 2 * kTick + kBrake * kTick / std::abs(ax.Mb) + 1e-2);
+      std::printf("coast %.3f s\n", coast);
     }
   }
   // y is never handed over
@@ -169,16 +175,19 @@ TEST_F(JetHandover, TheJetRelayHoldsTheAxisOnItsOneSidedCycleAndIsIdleOtherwise)
         far_side = std::max(far_side, -side * phi[i]);
       }
       EXPECT_LE(outer, side * c.phi_outer_rad + 1e-7);
+      std::printf("%s: max %.9e (outer %.9e inner %.9e), far side %.3e\n", ax.angle, outer, side * c.phi_outer_rad, side * c.phi_inner_rad, far_side);
       EXPECT_LT(far_side, kPhi0);
-      // in its last 50 s it is on the cycle: the outer and inner vertices of the prediction (the
-      // rows, 0.1 s apart plus the events, see a vertex to eps (0.05 s)^2/2 < 1e-6 rad)
+      // in its last 50 s it is on the cycle: the outer and inner vertices of the prediction, to
+      // what rows 0.1 s apart can miss of a vertex, (eps - eps_B)(0.05 s)^2/2 = 1.6e-7 rad (inside
+      // a pulse) or eps_B (0.05 s)^2/2 = 1.5e-7 rad (a coast; over 60 cycles a row comes closer)
       outer = -1e300;
       for (std::size_t i = h.last - 500; i <= h.last; ++i) {
         outer = std::max(outer, side * phi[i]);
         inner = std::min(inner, side * phi[i]);
       }
-      EXPECT_NEAR(outer, side * c.phi_outer_rad, 1e-6);
-      EXPECT_NEAR(inner, side * c.phi_inner_rad, 1e-6);
+      EXPECT_NEAR(outer, side * c.phi_outer_rad, 2e-7);
+      EXPECT_NEAR(inner, side * c.phi_inner_rad, 2e-7);
+      std::printf("  settled: outer %.9e inner %.9e\n", outer, inner);
     }
     // the jets fire only while the axis is handed over (their valve closes at the hand-back tick),
     // and the opposite couple never
@@ -195,8 +204,8 @@ TEST_F(JetHandover, TheJetRelayHoldsTheAxisOnItsOneSidedCycleAndIsIdleOtherwise)
 TEST_F(JetHandover, TheAxisGoesBackToTheWheelsWithoutATransient) {
   // After the hand-back the quaternion PD (nu = 0.3 1/s, xi = 0.707, k1 = J nu^2) takes the
   // attitude from inside the jets' band to its steady offset M_b / k1 (book §4.5.1): it never
-  // leaves the band |phi| <= phi0 the jets held, and 60 s later (13 time constants 1/(xi nu))
-  // it is at M_b / k1 to 1e-7 rad.
+  // leaves the band |phi| <= phi0 the jets held, and 60 s later (12.7 time constants 1/(xi nu))
+  // it is at M_b / k1 to 2e-8 rad (the transient's residue e^-12.7 x 1.7 mrad = 5e-9 rad).
   ASSERT_TRUE(result_->ok);
   const auto& t = rows_->t();
   const std::vector<double> sel = rows_->series("hand.selected[0]"), phi = rows_->series("rx.angle");
@@ -211,7 +220,8 @@ TEST_F(JetHandover, TheAxisGoesBackToTheWheelsWithoutATransient) {
     ASSERT_LT(at60, t.size());
     for (std::size_t i = back; i <= at60; ++i) worst = std::max(worst, std::abs(phi[i]));
     EXPECT_LT(worst, kPhi0);
-    EXPECT_NEAR(phi[at60], kMbX / k1, 1e-7);
+    EXPECT_NEAR(phi[at60], kMbX / k1, 2e-8);
+    std::printf("hand-back: max |phi| %.6e, phi(+60 s) %.9e vs %.9e\n", worst, phi[at60], kMbX / k1);
   }
 }
 
@@ -238,6 +248,8 @@ TEST_F(JetHandover, PropellantAndTheMomentumBudgetClose) {
   const Eigen::Vector3d L = sys.jets_body_angular_impulse_I(result_->x_end);
   const Eigen::Vector3d M_I(kMbX, 0.0, kMbZ);
   EXPECT_LT((H1 - H0 - M_I * t_end - L).norm(), 1e-10 * H0.norm());
+  std::printf("propellant %.9e vs %.9e kg; budget residual %.3e of %.6f\n", used, expected,
+              (H1 - H0 - M_I * t_end - L).norm(), H0.norm());
   // the jets' impulse: the couples' torque times their on-time, about x (A2, negative) and z (C1,
   // positive), to the body's tilt (phi < 3 mrad: a cosine of 1 - 5e-6)
   EXPECT_NEAR(L.x(), -kJetTorque * on_x, 1e-5 * kJetTorque * on_x);
@@ -250,6 +262,8 @@ TEST_F(JetHandover, PropellantAndTheMomentumBudgetClose) {
   // each hand-over's ends: a tick of (|M_b| + M_brake) and J |w| <= 140 x 5e-5 N m s
   EXPECT_NEAR(kJetTorque * on_x, (kMbX + kBrake) * Tx, 2 * (0.012 * kTick + 7e-3));
   EXPECT_NEAR(kJetTorque * on_z, (-kMbZ + kBrake) * Tz, 1 * (0.011 * kTick + 7e-3));
+  std::printf("jets: x %.6f N m s over %.3f s (closed form %.6f), z %.6f over %.3f s (%.6f)\n", kJetTorque * on_x, Tx, (kMbX + kBrake) * Tx,
+              kJetTorque * on_z, Tz, (-kMbZ + kBrake) * Tz);
   // propellant from the momentum: each couple burns 2 P t_on = 2 |L_i| / L_arm of thrust time
   const double w = th[0].params.isp_s * th[0].params.isp_gravity_m_s2;
   EXPECT_NEAR(used, 2.0 * (std::abs(L.x()) + std::abs(L.z())) / (1.0 * w), 1e-5 * used);
@@ -318,6 +332,55 @@ TEST(JetHandoverWiring, BadWiringIsRefusedWithTheFileTheKeyAndWhatWasExpected) {
   e = load_error(with("name: hand,", "name: hand, unit: furlong,"));
   EXPECT_NE(e.find("unit"), std::string::npos) << e;
   EXPECT_NE(e.find("N m"), std::string::npos) << e;
+}
+
+TEST(JetHandoverReport, ModePerAxisWheelMomentumWithLevelsAndAttitudeWithTheDeadBand) {
+  // The report's plots from the recorded signal names (the loaded system's own) and a summary
+  // with the scenario's jet_unloading levels and relays (src/kosmodyn/report/attitude.cpp)
+  auto r = load(scenario_text("jet_unloading_handover.yaml"));
+  report::TimeSeries ts;
+  ts.columns.push_back({"t", "s"});
+  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
+  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const auto summary = nlohmann::ordered_json::parse(R"({"scenario": {"kind": "spacecraft"}, "results": {
+      "unloading": [{"name": "unload", "kind": "jet", "on_level_Nms": [2, 2, 2], "off_level_Nms": [0.5, 0.5, 0.5]}],
+      "relays": [{"name": "rx", "k1": 1, "k2_s": 2, "sigma_on": 0.002, "sigma_off": 0.002},
+                 {"name": "ry", "k1": 1, "k2_s": 2, "sigma_on": 0.002, "sigma_off": 0.002},
+                 {"name": "rz", "k1": 1, "k2_s": 2, "sigma_on": 0.002, "sigma_off": 0.002}]}})");
+  const auto s = report::extract_attitude(ts, &summary, 10);
+  ASSERT_TRUE(s.has_value());
+  auto plot = [&](const std::string& id) -> const report::AttitudePlot* {
+    for (const auto& p : s->plots)
+      if (p.id == id) return &p;
+    return nullptr;
+  };
+  auto names = [&](const report::AttitudePlot& p) {
+    std::vector<std::string> out;
+    for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
+    return out;
+  };
+  const auto* mode = plot("axis_handover");
+  ASSERT_NE(mode, nullptr);
+  EXPECT_EQ(names(*mode), (std::vector<std::string>{"hand.selected[0]", "hand.selected[1]", "hand.selected[2]"}));
+  const auto* band = plot("handover_attitude");
+  ASSERT_NE(band, nullptr);
+  EXPECT_EQ(names(*band), (std::vector<std::string>{"rx.angle", "ry.angle", "rz.angle"}));
+  ASSERT_EQ(band->limits.size(), 6u);
+  EXPECT_DOUBLE_EQ(band->limits[0].value, 0.002);
+  EXPECT_DOUBLE_EQ(band->limits[1].value, -0.002);
+  EXPECT_EQ(band->display_unit, "deg");
+  const auto* momentum = plot("unloading");  // h_wheels_B with +-H_p, +-H_0 per axis
+  ASSERT_NE(momentum, nullptr);
+  EXPECT_EQ(momentum->limits.size(), 12u);
+  // a scenario without an axis_select has neither plot
+  auto plain = load(scenario_text("jet_unloading.yaml"));
+  report::TimeSeries ts2;
+  ts2.columns.push_back({"t", "s"});
+  for (const auto& d : plain.system->signals()) ts2.columns.push_back({d.name, d.unit});
+  ts2.values.assign(ts2.columns.size(), std::vector<double>{0.0, 1.0});
+  const auto s2 = report::extract_attitude(ts2, &summary, 10);
+  ASSERT_TRUE(s2.has_value());
+  for (const auto& p : s2->plots) EXPECT_NE(p.id, "axis_handover");
 }
 
 }  // namespace

@@ -403,6 +403,32 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
     }
   }
   {
+    // ---- axis hand-over (issue 16, F18): each axis_select's mode per body axis (a column
+    // <name>.selected[i]: 1 while the secondary loop, e.g. the jet relay of closed-loop unloading,
+    // holds the axis) and, with it, the relays' angles with their dead band +-sigma_on/k1
+    AttitudePlot mode{"axis_handover", "Axis hand-over per body axis (1: handed to the secondary loop, e.g. the jets)", {}, "", "", 1.0, {}};
+    for (std::size_t c = 0; c < ts.columns.size(); ++c) {
+      const std::string& n = ts.columns[c].name;
+      if (ts.columns[c].unit == "1" && (ends_with(n, ".selected[0]") || ends_with(n, ".selected[1]") || ends_with(n, ".selected[2]")))
+        mode.columns.push_back(c);
+    }
+    if (!mode.columns.empty()) {
+      plots.push_back(std::move(mode));
+      AttitudePlot band{"handover_attitude", "Relay channels' attitude error with the dead band +-sigma_on/k1", {}, "rad", "deg", kRadToDeg, {}};
+      if (const auto* relays = results_array(summary, "relays"))
+        for (const auto& r : *relays) {
+          if (!r.is_object() || !r.contains("name") || !r["name"].is_string()) continue;
+          const auto k1 = number_field(r, "k1"), on = number_field(r, "sigma_on");
+          const std::string name = r["name"].get<std::string>();
+          const std::size_t c = column(ts, name + ".angle", "rad");
+          if (!k1 || !on || c == npos || !(*k1 > 0)) continue;
+          band.columns.push_back(c);
+          for (const double sign : {1.0, -1.0}) band.limits.push_back({sign * *on / *k1, name + " dead band", band.columns.size() - 1});
+        }
+      if (!band.columns.empty()) plots.push_back(std::move(band));
+    }
+  }
+  {
     // ---- earth acquisition (issue 13): each earth_acquisition module's mode (a column <name>.mode with
     // a <name>.nadir_error beside it: a wheel's .mode has none) and its measured Sun and nadir errors
     AttitudePlot modes{"acquisition_mode", "Earth acquisition mode (0 rate damping, 1 Sun search, 2 Sun pointing, 3 Earth search, 4 nadir hold)", {}, "", "", 1.0, {}};
