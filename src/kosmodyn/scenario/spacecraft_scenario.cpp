@@ -1738,10 +1738,10 @@ const FieldTable<AxisSelectSpec>& axis_select_table() {
           text(&AxisSelectSpec::name, "name", required, "Component name"),
           optional_quantity(&AxisSelectSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
           choice(&AxisSelectSpec::unit, "unit", {"N m", "rad/s", "rad", "A m^2", "1"}, "N m", "Unit of primary, secondary and value"),
-          input(&AxisSelectSpec::primary, "primary", "3 values in `unit`, body axes, e.g. pd.torque_B", "Used on an axis whose select is 0"),
+          input(&AxisSelectSpec::primary, "primary", "3 values in `unit`, body axes, e.g. pd.torque_B", "Required: used on an axis whose select is 0"),
           input(&AxisSelectSpec::secondary, "secondary", "3 values in `unit`, body axes, e.g. unload.wheel_torque_B",
-                "Used on an axis whose |select| > 0.5"),
-          input(&AxisSelectSpec::select, "select", "3 values in 1, e.g. unload.state", "The mask per body axis"),
+                "Required: used on an axis whose |select| > 0.5"),
+          input(&AxisSelectSpec::select, "select", "3 values in 1, e.g. unload.state", "Required: the mask per body axis"),
       }};
   return t;
 }
