@@ -645,6 +645,42 @@ const FieldTable<CmgInnerGimbalSpec>& cmg_inner_gimbal_table() {
   return t;
 }
 
+// ---- rotor suspension (issue 15, G17/G18)
+struct CmgSuspensionSpec {
+  std::string model = "rigid";
+  std::optional<double> transverse_inertia, stiffness;
+  double damping = 0, derivative_time = 0, integral_time = 0;
+  std::vector<double> initial_tilt, initial_tilt_rate;
+};
+const FieldTable<CmgSuspensionSpec>& cmg_suspension_table() {
+  static const FieldTable<CmgSuspensionSpec> t{
+      "cmg_suspension",
+      "The rotor on a compliant suspension (issue 15, G17/G18; sim/spacecraft/spacecraft_cmg_suspension.hpp, docs/cmg.md): the "
+      "rotor tilts relative to its gimbal by alpha1 (about the gimbal axis, signal <name>.tilt_gimbal) and alpha2 (about the "
+      "sensitivity axis g x h, <name>.tilt_sensitivity), states <name>.tilt; its momentum G (g - alpha1 s + alpha2 h) + I3 alpha' "
+      "joins the body's and the suspension's torque acts between rotor and gimbal. elastic: a spring C1 = stiffness (and damping) with "
+      "the rotor's transverse inertia I3, book §5.4.2 Fig. 5.18 (nutation and precession, digest V3); em_bearing: the precession-only "
+      "electromagnetic-bearing model (5.2) as corrected in digest §6 item 6, g = C/G with C = stiffness, the regulator W = 1 + T s (PD) "
+      "or 1 + 1/(T0 s) + T s (PID) and the feedforward G lambda of the gimbal-rate command. Constant-speed single-gimbal CMGs only.",
+      {
+          choice(&CmgSuspensionSpec::model, "model", {"rigid", "elastic", "em_bearing"}, "rigid", "rigid (no tilt states), elastic or em_bearing"),
+          optional_quantity(&CmgSuspensionSpec::transverse_inertia, "transverse_inertia", dim::inertia, Range::positive(),
+                            "elastic: the rotor's equatorial inertia I3 (required)"),
+          optional_quantity(&CmgSuspensionSpec::stiffness, "stiffness", dim::torsional_stiffness, Range::positive(),
+                            "The angular stiffness: C1 (elastic) or C of the bearings (em_bearing; g = C/G); required"),
+          quantity(&CmgSuspensionSpec::damping, "damping", dim::torsional_damping, 0.0, Range::non_negative(),
+                   "elastic: a viscous damper in parallel with the spring"),
+          quantity(&CmgSuspensionSpec::derivative_time, "derivative_time", dim::time, 0.0, Range::non_negative(),
+                   "em_bearing: the regulator's T in W = 1 + T s (book §5.5.2: 0.08 s)"),
+          quantity(&CmgSuspensionSpec::integral_time, "integral_time", dim::time, 0.0, Range::non_negative(),
+                   "em_bearing: the regulator's T0 in W = 1 + 1/(T0 s) + T s (0: PD; book §5.5.2: 0.6 s)"),
+          quantity_list(&CmgSuspensionSpec::initial_tilt, "initial_tilt", dim::angle, Range{}, "[alpha1, alpha2] at t = 0 (default 0)"),
+          quantity_list(&CmgSuspensionSpec::initial_tilt_rate, "initial_tilt_rate", dim::angular_rate, Range{},
+                        "elastic: [alpha1', alpha2'] at t = 0 (default 0)"),
+      }};
+  return t;
+}
+
 struct CmgSpec {
   std::string name, preset;
   std::optional<double> momentum, rate_limit;
@@ -656,6 +692,7 @@ struct CmgSpec {
   CmgFailureSpec failure;
   CmgRotorSpec rotor;
   CmgInnerGimbalSpec inner_gimbal;  // ---- double gimbal (issue 15, G29)
+  CmgSuspensionSpec suspension;     // ---- rotor suspension (issue 15, G17/G18)
 };
 const FieldTable<CmgSpec>& cmg_table() {
   static const FieldTable<CmgSpec> t{
@@ -681,6 +718,7 @@ const FieldTable<CmgSpec>& cmg_table() {
           section(&CmgSpec::failure, "failure", cmg_failure_table(), "Failure injection (G27)"),
           section(&CmgSpec::rotor, "rotor", cmg_rotor_table(), "Variable-speed rotor (G28)"),
           section(&CmgSpec::inner_gimbal, "inner_gimbal", cmg_inner_gimbal_table(), "A second gimbal: the double-gimbal CMG (G29)"),
+          section(&CmgSpec::suspension, "suspension", cmg_suspension_table(), "The rotor on an elastic suspension or EM bearings (G17/G18)"),
       }};
   return t;
 }
@@ -2665,6 +2703,40 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
         e.node.child("inner_gimbal").child("axis").fail("a direction perpendicular to gimbal_axis and spin_ref");
       if (c.drive != sc::CmgDriveModel::Ideal || s.rotor.inertia > 0 || c.failure.mode != sc::CmgFailureMode::None)
         e.node.child("inner_gimbal").fail("no drive model, rotor or failure with a double gimbal (ideal rate loops only)");
+    }
+    // ---- rotor suspension (issue 15, G17/G18): the model's validate_cmg_suspension checks the numbers again
+    if (s.suspension.model != "rigid") {
+      const Node sn = e.node.child("suspension");
+      const CmgSuspensionSpec& sp = s.suspension;
+      auto& su = c.suspension;
+      const bool elastic = sp.model == "elastic";
+      su.model = elastic ? sc::CmgComponent::SuspensionModel::Elastic : sc::CmgComponent::SuspensionModel::EmBearing;
+      if (!sp.stiffness) sn.fail("a `stiffness` (N m/rad) for model " + sp.model);
+      su.stiffness_Nm_rad = *sp.stiffness;
+      if (elastic && !sp.transverse_inertia) sn.fail("a `transverse_inertia` (the rotor's I3, kg m^2) for model elastic");
+      if (!elastic && sp.transverse_inertia) sn.child("transverse_inertia").fail("no transverse_inertia for model em_bearing (its model (5.2) takes I3 -> 0)");
+      if (!elastic && sp.damping != 0) sn.child("damping").fail("no damping for model em_bearing (its regulator W damps)");
+      if (elastic && (sp.derivative_time != 0 || sp.integral_time != 0))
+        sn.child(sp.derivative_time != 0 ? "derivative_time" : "integral_time").fail("no regulator time for model elastic (em_bearing only)");
+      if (!elastic && !sp.initial_tilt_rate.empty()) sn.child("initial_tilt_rate").fail("no initial_tilt_rate for model em_bearing (no tilt-rate state)");
+      su.transverse_inertia_kgm2 = sp.transverse_inertia.value_or(0.0);
+      su.damping_Nms_rad = sp.damping;
+      su.bearing.T_s = sp.derivative_time;
+      su.bearing.T0_s = sp.integral_time;
+      if (!sp.initial_tilt.empty() && sp.initial_tilt.size() != 2) sn.child("initial_tilt").fail("two angles [alpha1, alpha2]", std::to_string(sp.initial_tilt.size()) + " values");
+      if (!sp.initial_tilt_rate.empty() && sp.initial_tilt_rate.size() != 2)
+        sn.child("initial_tilt_rate").fail("two rates [alpha1', alpha2']", std::to_string(sp.initial_tilt_rate.size()) + " values");
+      for (std::size_t j = 0; j < 2; ++j) {
+        if (!sp.initial_tilt.empty()) su.initial_tilt_rad[j] = sp.initial_tilt[j];
+        if (!sp.initial_tilt_rate.empty()) su.initial_tilt_rate_rad_s[j] = sp.initial_tilt_rate[j];
+      }
+      if (c.inner.present) sn.fail("a single-gimbal CMG (no inner_gimbal) for a suspended rotor");
+      if (s.rotor.inertia > 0) sn.fail("a constant-speed rotor (no `rotor` section) for a suspended rotor");
+    } else if (e.node.find("suspension")) {
+      const CmgSuspensionSpec& sp = s.suspension;
+      if (sp.stiffness || sp.transverse_inertia || sp.damping != 0 || sp.derivative_time != 0 || sp.integral_time != 0 || !sp.initial_tilt.empty() ||
+          !sp.initial_tilt_rate.empty())
+        e.node.child("suspension").fail("model: elastic or em_bearing with suspension parameters", "model rigid");
     }
     cmg_index[s.name] = m.cmgs.size();
     m.cmgs.push_back(c);

@@ -183,15 +183,17 @@ Eigen::Vector4d rotor_suspension_derivative(const Eigen::Vector4d& x, double rho
   return d;
 }
 
-EmBearingRates em_bearing_rates(const EmBearingParams& p, const Eigen::Vector4d& x, double beta_rate, double lambda) {
+EmBearingRates em_bearing_rates(const EmBearingParams& p, const Eigen::Vector4d& x, double beta_rate, double lambda,
+                                double sensitivity_rate) {
   require_positive("em_bearing_rates", "g_rad_s", p.g_rad_s);
   if (!std::isfinite(p.T_s) || p.T_s < 0) fail("em_bearing_rates", "T_s must be finite and >= 0");
   if (!std::isfinite(p.T0_s) || p.T0_s < 0) fail("em_bearing_rates", "T0_s must be finite and >= 0");
   const double g = p.g_rad_s, T = p.T_s;
   const double i1 = p.T0_s > 0 ? x[2] / p.T0_s : 0.0, i2 = p.T0_s > 0 ? x[3] / p.T0_s : 0.0;
-  // a1' - g (a2 + i2 + T a2') = u,  a2' + g (a1 + i1 + T a1') = 0,  u = lambda - beta'.
+  // a1' - g (a2 + i2 + T a2') = u,  a2' + g (a1 + i1 + T a1') = -w_s,  u = lambda - beta' (w_s: the base's
+  // rate about the sensitivity axis, 0 in (5.2) as printed)
   const double u = lambda - beta_rate;
-  const double r1 = u + g * (x[1] + i2), r2 = -g * (x[0] + i1);
+  const double r1 = u + g * (x[1] + i2), r2 = -g * (x[0] + i1) - sensitivity_rate;
   // [1, -gT; gT, 1] [a1'; a2'] = [r1; r2]
   const double det = 1.0 + g * g * T * T;
   const double a1d = (r1 + g * T * r2) / det, a2d = (r2 - g * T * r1) / det;

@@ -145,8 +145,11 @@ struct EmBearingRates {
   Eigen::Vector4d derivative;  ///< (alpha1', alpha2', i1', i2')
   double W_alpha1 = 0, W_alpha2 = 0;  ///< W(s) applied to alpha1, alpha2 (for M1 = C W alpha1, M2)
 };
+/// sensitivity_rate_rad_s (issue 15, a gimbal on a moving base): the gimbal frame's absolute rate about the
+/// sensitivity axis, entering the second equation as alpha2' + g W alpha1 = -sensitivity_rate (0 on a fixed base,
+/// as (5.2) is written); gimbal_rate_rad_s is then the absolute precession rate about the gimbal axis.
 EmBearingRates em_bearing_rates(const EmBearingParams& p, const Eigen::Vector4d& state, double gimbal_rate_rad_s,
-                                double rate_cmd_rad_s);
+                                double rate_cmd_rad_s, double sensitivity_rate_rad_s = 0.0);
 
 /// Gimbal (precession) drive (book §5.4.4, Figs. 5.23–5.24; digest §1.7, G19), all angles at the
 /// gearbox output:

@@ -32,6 +32,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kosmodyn/sim/spacecraft/spacecraft_cmg_suspension.hpp"  // ---- rotor suspension (issue 15, G17/G18)
 #include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 namespace kosmodyn::sim::spacecraft {
@@ -106,6 +107,7 @@ void validate_cmgs(SpacecraftModel& m) {
       if (c.inner.command.wired() && c.inner.command.size != 1)
         throw std::invalid_argument("cmg '" + c.name + "': the inner command must be one value (rad/s)");
     }
+    validate_cmg_suspension(c);  // ---- rotor suspension (issue 15, G17/G18)
   }
   for (const CmgSteeringModule& s : m.cmg_steerings) {
     if (s.cmgs.empty() || s.cmgs.size() > static_cast<std::size_t>(control::kMaxCmgs))
@@ -131,6 +133,8 @@ void SpacecraftSystem::add_cmg_blocks() {
     if (c.drive == CmgDriveModel::Book) b.drive = static_cast<int>(layout_.add_block(c.name + ".drive", 3).offset);
     if (c.rotor.inertia_kgm2 > 0.0) b.speed = static_cast<int>(layout_.add_block(c.name + ".rotor_speed", 1, 1e3).offset);
     if (c.inner.present) b.inner = static_cast<int>(layout_.add_block(c.name + ".gamma", 1).offset);  // ---- double gimbal (G29)
+    // ---- rotor suspension (issue 15, G17/G18): the tilt state, small angles (a tighter absolute tolerance)
+    if (c.suspension.model != CmgComponent::SuspensionModel::Rigid) b.tilt = static_cast<int>(layout_.add_block(c.name + ".tilt", kCmgTiltStates, 1e-3).offset);
     cmg_dyn_blocks_.push_back(b);
     if (c.failure.mode != CmgFailureMode::None && c.failure.time_s > 0.0) events_.push_back({EventKind::CmgFailure, static_cast<std::uint32_t>(k)});
   }
@@ -160,6 +164,10 @@ void SpacecraftSystem::add_cmg_signals() {
       signals_.push_back({c.name + ".inner_angle", "rad"});
       signals_.push_back({c.name + ".inner_rate", "rad/s"});
     }
+    if (c.suspension.model != CmgComponent::SuspensionModel::Rigid) {  // ---- rotor suspension (issue 15, G17/G18)
+      signals_.push_back({c.name + ".tilt_gimbal", "rad"});       // alpha1, about the gimbal axis
+      signals_.push_back({c.name + ".tilt_sensitivity", "rad"});  // alpha2, about the sensitivity axis
+    }
   }
 }
 
@@ -174,6 +182,13 @@ void SpacecraftSystem::cmg_outputs(const Vector& x, Vector& y, Eigen::Index& k) 
       dgcmg_momentum(model_.cmgs[i], beta, cmg_inner_angle_rad(x, i), cmg_rate_[i], cmg_inner_rate_[i], hd, hdd);
       h += hd;
       h_dot += hdd;
+      continue;
+    }
+    if (cmg_dyn_blocks_[i].tilt >= 0) {  // ---- rotor suspension (issue 15, G17/G18): the tilted rotor's h_r and dh_r/dt
+      const CmgSuspensionRates sr = cmg_suspension_rates(model_.cmgs[i], beta, cmg_gimbal_rate(x, i), cmg_rate_[i],
+                                                         x.segment<kCmgTiltStates>(cmg_dyn_blocks_[i].tilt), body_rate_B(x));
+      h += sr.h_B + p.gimbal_inertia_kgm2 * cmg_gimbal_rate(x, i) * p.gimbal_axis_B;
+      h_dot += sr.h_dot_B;
       continue;
     }
     const Vec3 hi = (cmg_rotor_momentum_Nms(x, i) / p.momentum_Nms) * act::cmg_momentum_B(p, beta);
@@ -199,6 +214,15 @@ void SpacecraftSystem::cmg_outputs(const Vector& x, Vector& y, Eigen::Index& k) 
       y[k++] = cmg_inner_rate_[i];
       continue;
     }
+    if (cmg_dyn_blocks_[i].tilt >= 0) {  // ---- rotor suspension (issue 15, G17/G18)
+      const Eigen::Vector4d tilt = x.segment<kCmgTiltStates>(cmg_dyn_blocks_[i].tilt);
+      y.segment<3>(k) = cmg_suspended_momentum_B(model_.cmgs[i], beta, tilt);
+      k += 3;
+      const Eigen::Vector2d a = cmg_suspension_tilt(model_.cmgs[i], tilt);
+      y[k++] = a[0];
+      y[k++] = a[1];
+      continue;
+    }
     y.segment<3>(k) = (cmg_rotor_momentum_Nms(x, i) / p.momentum_Nms) * act::cmg_momentum_B(p, beta);
     k += 3;
     if (cmg_dyn_blocks_[i].speed >= 0) y[k++] = x[cmg_dyn_blocks_[i].speed];
@@ -215,7 +239,10 @@ Vec3 SpacecraftSystem::cmg_momentum_B(const Vector& x) const {
       h += hd;
       continue;
     }
-    h += (cmg_rotor_momentum_Nms(x, i) / p.momentum_Nms) * act::cmg_momentum_B(p, cmg_angle_rad(x, i));
+    if (cmg_dyn_blocks_[i].tilt >= 0)  // ---- rotor suspension (issue 15, G17/G18): h_r of the tilted rotor
+      h += cmg_suspended_momentum_B(model_.cmgs[i], cmg_angle_rad(x, i), x.segment<kCmgTiltStates>(cmg_dyn_blocks_[i].tilt));
+    else
+      h += (cmg_rotor_momentum_Nms(x, i) / p.momentum_Nms) * act::cmg_momentum_B(p, cmg_angle_rad(x, i));
     if (cmg_dyn_blocks_[i].rate >= 0) h += p.gimbal_inertia_kgm2 * x[cmg_dyn_blocks_[i].rate] * p.gimbal_axis_B;
   }
   return h;
@@ -240,6 +267,23 @@ void SpacecraftSystem::cmg_momentum(const Vector& x, SpacecraftEvaluation& e) co
       dgcmg_momentum(model_.cmgs[i], beta, x[cmg_dyn_blocks_[i].inner], cmg_rate_[i], cmg_inner_rate_[i], hd, hdd);
       e.h_cmg_B += hd;
       e.cmg_momentum_rate_B += hdd;
+      continue;
+    }
+    if (cmg_dyn_blocks_[i].tilt >= 0) {  // ---- rotor suspension (issue 15, G17/G18): h_r, dh_r/dt, the tilt rates, the gimbal's load
+      const CmgBlocks& b = cmg_dyn_blocks_[i];
+      CmgScratch& sc = cmg_scratch_[i];
+      const double rate = b.rate >= 0 ? x[b.rate] : cmg_rate_[i];
+      const CmgSuspensionRates sr = cmg_suspension_rates(model_.cmgs[i], beta, rate, cmg_rate_[i], x.segment<kCmgTiltStates>(b.tilt), e.w_B);
+      sc.tilt_dot = sr.tilt_dot;
+      sc.suspension_load = sr.gimbal_load_Nm;
+      e.h_cmg_B += sr.h_B;
+      e.cmg_momentum_rate_B += sr.h_dot_B;
+      if (b.rate >= 0) {
+        sc.rate = rate;
+        sc.accel = cmg_gimbal_accel(i, x, e.w_B, sr.h_B, sc);
+        e.h_cmg_B += p.gimbal_inertia_kgm2 * rate * p.gimbal_axis_B;
+        e.cmg_momentum_rate_B += p.gimbal_inertia_kgm2 * sc.accel * p.gimbal_axis_B;
+      }
       continue;
     }
     const double c = std::cos(beta), s = std::sin(beta);
@@ -279,7 +323,8 @@ double SpacecraftSystem::cmg_gimbal_accel(std::size_t i, const Vector& x, const 
   const CmgBlocks& b = cmg_dyn_blocks_[i];
   const double rate = x[b.rate];
   // the gyroscopic load on the gimbal axis, h.(-w x G g) (book §5.2; cmg_gimbal_load_torque_Nm)
-  const double load = -p.gimbal_axis_B.dot(w_B.cross(h_rotor_B));
+  double load = -p.gimbal_axis_B.dot(w_B.cross(h_rotor_B));
+  if (b.tilt >= 0) load = sc.suspension_load;  // ---- rotor suspension (issue 15, G17/G18): the suspension's reaction
   sc.drive_dot.setZero();
   if (cmg_failed_[i]) {
     sc.coupled = c.failure.mode == CmgFailureMode::FreeWheel;
@@ -322,6 +367,7 @@ void SpacecraftSystem::cmg_derivatives(const SpacecraftEvaluation& e, Vector& xd
     const CmgBlocks& b = cmg_dyn_blocks_[i];
     if (b.speed >= 0) xdot[b.speed] = cmg_scratch_[i].speed_dot;
     if (b.inner >= 0) xdot[b.inner] = cmg_inner_rate_[i];  // ---- double gimbal (G29)
+    if (b.tilt >= 0) xdot.segment<kCmgTiltStates>(b.tilt) = cmg_scratch_[i].tilt_dot;  // ---- rotor suspension (G17/G18)
     if (b.rate < 0) {
       xdot[static_cast<Eigen::Index>(cmg_blocks_[i])] = cmg_rate_[i];
       continue;
@@ -364,6 +410,7 @@ void SpacecraftSystem::reset_cmgs(Vector& x) {
     const CmgBlocks& b = cmg_dyn_blocks_[i];
     if (b.rate >= 0) x[b.rate] = 0.0;
     if (b.speed >= 0) x[b.speed] = model_.cmgs[i].rotor.initial_speed_rad_s;
+    if (b.tilt >= 0) x.segment<kCmgTiltStates>(b.tilt) = cmg_suspension_initial_state(model_.cmgs[i]);  // ---- rotor suspension (G17/G18)
     if (b.drive >= 0) {
       x[b.drive] = 0.0;
       x[b.drive + 1] = model_.cmgs[i].initial_angle_rad;

@@ -144,6 +144,22 @@ struct CmgComponent {
     double initial_angle_rad = 0.0;
     SignalRef command;             ///< inner gimbal rate [rad/s]
   } inner;
+  // ---- rotor suspension (issue 15, G17/G18; spacecraft_cmg_suspension.{hpp,cpp}): the rotor tilts
+  // relative to the gimbal by alpha1 (about the gimbal axis h) and alpha2 (about the sensitivity axis
+  // s = g x h), states <name>.tilt. Elastic: a spring C1 (and damper) with the rotor's transverse inertia
+  // I3 (book §5.4.2, Fig. 5.18, models/actuators/cmg.hpp rotor_suspension_derivative); EmBearing: the
+  // precession-only bearing model (5.2) with its PD/PID regulator and the G lambda feedforward
+  // (em_bearing_rates, g = C/G). Constant-speed single-gimbal CMGs only.
+  enum class SuspensionModel : std::uint8_t { Rigid, Elastic, EmBearing };
+  struct Suspension {
+    SuspensionModel model = SuspensionModel::Rigid;
+    double transverse_inertia_kgm2 = 0.0;  ///< I3 (Elastic)
+    double stiffness_Nm_rad = 0.0;         ///< C1 (Elastic) or C (EmBearing), angular
+    double damping_Nms_rad = 0.0;          ///< Elastic: a viscous damper in parallel with C1
+    models::actuators::EmBearingParams bearing;  ///< EmBearing: T, T0 (g_rad_s = C/G is set from C)
+    double initial_tilt_rad[2] = {0.0, 0.0};       ///< (alpha1, alpha2) at t = 0
+    double initial_tilt_rate_rad_s[2] = {0.0, 0.0};  ///< Elastic: (alpha1', alpha2') at t = 0
+  } suspension;
 };
 // ---- solar arrays (issue 16) -----------------------------------------------------------------------
 

@@ -594,6 +594,7 @@ class SpacecraftSystem final : public HybridSystem {
     int rate = -1, drive = -1;  ///< beta' (a dynamic gimbal), the Book drive's (w, gamma, gamma')
     int speed = -1;             ///< a variable-speed rotor's Omega
     int inner = -1;             ///< ---- double gimbal (issue 15, G29): the inner gimbal angle gamma
+    int tilt = -1;              ///< ---- rotor suspension (issue 15, G17/G18): the rotor's tilt state (4)
   };
   struct CmgScratch {
     double rate = 0.0;     ///< beta' at the evaluated x [rad/s]
@@ -601,6 +602,9 @@ class SpacecraftSystem final : public HybridSystem {
     double accel = 0.0;    ///< a_i: beta'' less -h.w' where coupled [rad/s^2]
     bool coupled = false;
     Eigen::Matrix<double, 5, 1> drive_dot = Eigen::Matrix<double, 5, 1>::Zero();
+    // ---- rotor suspension (issue 15, G17/G18)
+    Eigen::Vector4d tilt_dot = Eigen::Vector4d::Zero();
+    double suspension_load = 0.0;  ///< the rotor's torque on the gimbal about h [N m]
   };
   std::vector<CmgBlocks> cmg_dyn_blocks_;
   std::vector<std::uint8_t> cmg_failed_;  ///< 1 after the failure time
