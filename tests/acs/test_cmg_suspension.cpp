@@ -179,15 +179,16 @@ TEST(CmgSuspension, EmBearingClosedLoopPolesMatchTheClosedFormOfEquation52) {
 }
 
 // G17/G18 on a fixed base with a constant gimbal rate lambda (ideal drive): the suspension carries the
-// precession torque. Elastic with damping settles where C1 alpha2 = G lambda, alpha1 = 0 (the steady state
+// precession torque. Elastic with a damper D = G (its precession mode then decays at (C1/G)(D/G)/(1 + D^2/G^2)
+// = 0.5 1/s) settles where C1 alpha2 = G lambda, alpha1 = 0 (the steady state
 // of Fig. 5.18's equations with the nu beta' term), and then the torque on the body is the rigid CMG's
 // -lambda h x G g (to 1e-6 relative); the EM bearings with the feedforward G lambda and beta' = lambda keep
-// alpha1 = alpha2 = 0 exactly (book §5.4.3: the feedforward "prevents excessive rotor deflection").
+// alpha1 = alpha2 = 0 (book §5.4.3: the feedforward "prevents excessive rotor deflection").
 TEST(CmgSuspension, TheSuspensionCarriesThePrecessionTorqueAndTheFeedforwardCancelsIt) {
   const double G = 1.0, C1 = 1.0, lam = 0.1;
   const std::string profile = "flight_software:\n  - {type: command_profile, name: p, unit: rad/s, initial: 0.1}\n";
   auto r = load(spacecraft_head(kTight, 60, 0.5, kHeavy) +
-                one_cmg(G, "{model: elastic, transverse_inertia: 0.01, stiffness: 1, damping: 0.02}", ", command: p.value") + profile);
+                one_cmg(G, "{model: elastic, transverse_inertia: 0.01, stiffness: 1, damping: 1}", ", command: p.value") + profile);
   RowKeeper keep(*r.system);
   testing::run(r, {&keep});
   const double a1 = keep.series("c.tilt_gimbal").back(), a2 = keep.series("c.tilt_sensitivity").back();
@@ -207,7 +208,10 @@ TEST(CmgSuspension, TheSuspensionCarriesThePrecessionTorqueAndTheFeedforwardCanc
   double peak = 0;
   for (const auto& s : {ke.series("c.tilt_gimbal"), ke.series("c.tilt_sensitivity")})
     for (const double v : s) peak = std::max(peak, std::abs(v));
-  EXPECT_LT(peak, 1e-15);
+  // zero but for the heavy body's own rate: it turns at |w| <= G lambda t/J = 2e-9 rad/s, which the rotor
+  // follows with alpha ~ |w|/g = 2e-10 rad (without the feedforward alpha2 would be lambda/g = 1e-2 rad)
+  EXPECT_LT(peak, 1e-9);
+  std::printf("em bearing with feedforward: peak tilt %.1e rad\n", peak);
 }
 
 // Body + CMG angular momentum C_IB (J w + sum h_r + sum I_g beta' h) is conserved to 1e-12 relative with no
@@ -221,13 +225,13 @@ TEST(CmgSuspension, BodyAndTiltedRotorMomentumIsConservedDuringAGimbalSlew) {
                                      "[0.02, -0.01, 0.03]") +
                      "actuators:\n"
                      "  - {type: cmg, name: c1, momentum: 5 N m s, gimbal_axis: [1, 1, 1], spin_ref: [-1, 1, 0], command: p0.value, "
-                     "suspension: {model: elastic, transverse_inertia: 0.05, stiffness: 20, damping: 0.05, initial_tilt: [1e-3, -2e-3]}}\n"
+                     "suspension: {model: elastic, transverse_inertia: 0.05, stiffness: 200, damping: 0.05, initial_tilt: [1e-3, -2e-3]}}\n"
                      "  - {type: cmg, name: c2, momentum: 5 N m s, gimbal_axis: [-1, 1, 1], spin_ref: [-1, -1, 0], command: p1.value, "
                      "gimbal_inertia: 0.5, drive: {model: rate_loop, time_constant: 0.2 s}, "
-                     "suspension: {model: em_bearing, stiffness: 50, derivative_time: 0.08 s, integral_time: 0.6 s}}\n"
+                     "suspension: {model: em_bearing, stiffness: 500, derivative_time: 0.08 s, integral_time: 0.6 s}}\n"
                      "  - {type: cmg, name: c3, momentum: 5 N m s, gimbal_axis: [-1, -1, 1], spin_ref: [1, -1, 0], command: p2.value, "
                      "gimbal_inertia: 0.5, drive: {model: book, motor_friction: 0, gimbal_friction: 0}, "
-                     "suspension: {model: elastic, transverse_inertia: 0.05, stiffness: 20}}\n"
+                     "suspension: {model: elastic, transverse_inertia: 0.05, stiffness: 200}}\n"
                      "flight_software:\n"
                      "  - {type: command_profile, name: p0, unit: rad/s, initial: 0.1, step_time: 0, step_times: [10, 20], step_values: [0.15, -0.05]}\n"
                      "  - {type: command_profile, name: p1, unit: rad/s, initial: -0.05, step_time: 0, step_times: [12, 22], step_values: [0.18, -0.1]}\n"
@@ -266,7 +270,7 @@ TEST(CmgSuspension, RigidRotorAddsNoStatesAndChangesNothing) {
   const std::string cmg = "actuators:\n  - {type: cmg, name: c, momentum: 5 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], command: p.value";
   auto plain = load(head + cmg + "}\n" + fs);
   auto rigid = load(head + cmg + ", suspension: {model: rigid}}\n" + fs);
-  auto elastic = load(head + cmg + ", suspension: {model: elastic, transverse_inertia: 0.05, stiffness: 20}}\n" + fs);
+  auto elastic = load(head + cmg + ", suspension: {model: elastic, transverse_inertia: 0.05, stiffness: 200}}\n" + fs);
   EXPECT_EQ(plain.system->layout().size(), rigid.system->layout().size());
   EXPECT_EQ(elastic.system->layout().size(), plain.system->layout().size() + 4);
   EXPECT_FALSE(plain.system->layout().find("c.tilt").has_value());

@@ -455,6 +455,10 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
     add_existing(ts, h.columns, components("h_cmg_B"));
     add_existing(ts, h.columns, components("torque.cmgs_B"));
     plots.push_back(std::move(h));
+    // ---- rotor suspension (issue 15, G17/G18): each suspended rotor's tilt relative to its gimbal
+    AttitudePlot tilt{"cmg_rotor_tilt", "CMG rotor tilt relative to the gimbal (alpha1 about h, alpha2 about g x h)", {}, "rad", "mrad", 1e3, {}};
+    for (const auto& n : cmgs) add_existing(ts, tilt.columns, {n + ".tilt_gimbal", n + ".tilt_sensitivity"}, "rad");
+    plots.push_back(std::move(tilt));
   }
   {
     // ---- solar arrays (issue 16): each array's angle against the Sun's angle about its axis (theta*),
