@@ -257,6 +257,12 @@ TEST(CmgSuspension, BodyAndTiltedRotorMomentumIsConservedDuringAGimbalSlew) {
     }
   }
   EXPECT_GT(off_nominal, 1e-3);
+  for (const char* n : {"c1", "c2", "c3"}) {
+    double m = 0;
+    for (const char* a : {".tilt_gimbal", ".tilt_sensitivity"})
+      for (const double v : keep.series(std::string(n) + a)) m = std::max(m, std::abs(v));
+    std::printf("  %s: max tilt %.2e rad\n", n, m);
+  }
   EXPECT_GT(tilt, 1e-3);
   EXPECT_LT(dH / H0.norm(), 1e-12) << dH;
   std::printf("suspended slew: max tilt %.2e rad, max |h_r - G g|/G %.2e, dH/H %.2e\n", tilt, off_nominal, dH / H0.norm());
