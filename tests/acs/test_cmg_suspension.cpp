@@ -327,5 +327,78 @@ TEST(CmgSuspension, BadSuspensionKeysAreNamed) {
              "a constant-speed rotor");
 }
 
+// The body's own rotation (the base-motion terms of the rotor equations): a heavy body turning at a constant
+// w = (0.01, 0.02, 0.03) rad/s carries a gimbal held at beta = 0.4 rad; once the damped elastic rotor has
+// settled, its momentum h_r is constant in body axes, so Euler's law for the rotor alone says the
+// suspension's torque on it is d h_r/dt|inertial = w x h_r: -C1 (alpha1 h + alpha2 s) = the (h, s) part of
+// w x h_r (h_r from the recorded <name>.momentum_B), to 1e-9 relative. The EM bearings with the PID regulator
+// take the same load with no steady tilt (the integral action: alpha -> 0, to 1e-9 of w G/C).
+TEST(CmgSuspension, OnATurningBodyTheSuspensionSuppliesWCrossHr) {
+  const Vec3 w(0.01, 0.02, 0.03);
+  const std::string head = spacecraft_head(kTight, 80, 0.5, kHeavy, "[0, 0, 0]", "[0.01, 0.02, 0.03]");
+  auto r = load(head + one_cmg(1.0, "{model: elastic, transverse_inertia: 0.01, stiffness: 1, damping: 1}", ", initial_angle: 0.4 rad"));
+  RowKeeper keep(*r.system);
+  testing::run(r, {&keep});
+  const double beta = 0.4, C1 = 1.0;
+  const Vec3 h = Vec3::UnitZ(), g(std::cos(beta), std::sin(beta), 0.0), s = g.cross(h);
+  const double a1 = keep.series("c.tilt_gimbal").back(), a2 = keep.series("c.tilt_sensitivity").back();
+  const Vec3 hr(keep.series("c.momentum_B.x").back(), keep.series("c.momentum_B.y").back(), keep.series("c.momentum_B.z").back());
+  const Vec3 rate = w.cross(hr);
+  EXPECT_NEAR(-C1 * a1, rate.dot(h), 1e-9 * rate.norm());
+  EXPECT_NEAR(-C1 * a2, rate.dot(s), 1e-9 * rate.norm());
+  EXPECT_GT(std::abs(a1), 1e-3);  // G |w.s|/C1 = 0.022: a real deflection
+  std::printf("turning body: -C1 alpha = (%.9f, %.9f), (w x h_r).(h, s) = (%.9f, %.9f)\n", -C1 * a1, -C1 * a2, rate.dot(h), rate.dot(s));
+
+  auto e = load(head + one_cmg(1000.0, "{model: em_bearing, stiffness: 1e4, derivative_time: 0.08 s, integral_time: 0.6 s}", ", initial_angle: 0.4 rad"));
+  RowKeeper ke(*e.system);
+  testing::run(e, {&ke});
+  const double scale = w.norm() * 1000.0 / 1e4;
+  EXPECT_LT(std::abs(ke.series("c.tilt_gimbal").back()), 1e-9 * scale);
+  EXPECT_LT(std::abs(ke.series("c.tilt_sensitivity").back()), 1e-9 * scale);
+  double peak = 0;
+  for (const double v : ke.series("c.tilt_gimbal")) peak = std::max(peak, std::abs(v));
+  EXPECT_GT(peak, 0.1 * scale);  // it did deflect before the integrators took the load
+}
+
+// The shipped scenario (scenarios/acs/cmg_rotor_suspension.yaml): the pair's 20 deg slew with one rotor on the
+// stiff elastic suspension and one on the EM bearings runs, keeps body + CMG momentum to 1e-12 relative, the
+// tilts stay below 1e-3 rad (the book's "<= 5e-4 rad" scale for the EM suspension, §5.5.2) and settle with the
+// slew, and the elastic rotor's tilt about the sensitivity axis carries the precession torque: C1 alpha2 =
+// G (beta' + w_z), the least-squares ratio over the run 1 to 1 %.
+TEST(CmgSuspension, TheShippedScenarioSlewsWithTheSuspendedRotors) {
+  auto r = load(testing::scenario_text("cmg_rotor_suspension.yaml"));
+  RowKeeper keep(*r.system);
+  testing::run(r, {&keep});
+  const auto& xs = keep.x();
+  const Vec3 H0 = r.system->attitude_momentum_I(xs.front());
+  double dH = 0;
+  for (const auto& x : xs) dH = std::max(dH, (r.system->attitude_momentum_I(x) - H0).norm());
+  EXPECT_LT(dH / H0.norm(), 1e-12);
+  const auto rate = keep.series("g1.rate"), a2 = keep.series("g1.tilt_sensitivity");
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < rate.size(); ++i)
+    if (std::abs(rate[i]) > std::abs(rate[k])) k = i;
+  // the least-squares ratio of C1 alpha2 to G (beta' + w_z) over the run (the held rate steps at every 0.1 s
+  // tick and rings the precession mode for ~1 s, which the fit averages out; the body's w_z adds to beta')
+  const auto wz = keep.series("w_B.z");
+  double spring = 0, precession = 0;
+  for (std::size_t i = 0; i < rate.size(); ++i) {
+    const double p = 100.0 * (rate[i] + wz[i]);
+    spring += 5000.0 * a2[i] * p;
+    precession += p * p;
+  }
+  EXPECT_NEAR(spring / precession, 1.0, 0.01);
+  double peak = 0;
+  for (const char* n : {"g1.tilt_gimbal", "g1.tilt_sensitivity", "g2.tilt_gimbal", "g2.tilt_sensitivity"}) {
+    const auto v = keep.series(n);
+    for (const double x : v) peak = std::max(peak, std::abs(x));
+    EXPECT_LT(std::abs(v.back()), 1e-8) << n;
+  }
+  EXPECT_LT(peak, 1e-3);
+  EXPECT_LT(std::abs(keep.series("pd.error_B.x").back()), 1e-6);
+  std::printf("shipped scenario: dH/H %.1e, peak tilt %.2e rad, C1 alpha2 / G (beta' + w_z) fitted %.4f, max beta' %.4f rad/s\n",
+              dH / H0.norm(), peak, spring / precession, rate[k]);
+}
+
 }  // namespace
 }  // namespace kosmodyn
