@@ -423,5 +423,38 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
     EXPECT_TRUE(xdot.allFinite()) << file;
   }
 }
+
+// ---- rotor suspension (issue 15, G17/G18): elastic rotors on the ideal and the book drive, EM bearings (PID) on
+// the rate loop, allocate nothing in the right-hand side, the ticks or the outputs.
+TEST(SpacecraftLoading, TheCmgSuspensionPathsDoNotAllocate) {
+  const std::string c = "momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]";
+  auto r = testing::load(testing::spacecraft_head("{method: rk4, fixed_step: 0.01}", 10, 1, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, 0.02, 0.03]") +
+                         "actuators:\n"
+                         "  - {type: cmg, name: a, " + c + ", initial_angle: 45 deg, command: \"s.rates[0]\", "
+                         "suspension: {model: elastic, transverse_inertia: 0.5, stiffness: 5000, damping: 5, initial_tilt: [1e-4, 0]}}\n"
+                         "  - {type: cmg, name: b, " + c + ", initial_angle: -45 deg, gimbal_inertia: 0.5, drive: {model: rate_loop}, command: \"s.rates[1]\", "
+                         "suspension: {model: em_bearing, stiffness: 1000, derivative_time: 0.08 s, integral_time: 0.6 s}}\n"
+                         "  - {type: cmg, name: d, " + c + ", gimbal_inertia: 0.5, drive: {model: book}, "
+                         "suspension: {model: elastic, transverse_inertia: 0.5, stiffness: 5000}}\n"
+                         "sensors: [{type: truth, name: truth}]\nflight_software:\n"
+                         "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, target_angles: [5 deg, 3 deg, 1 deg], "
+                         "attitude: truth.q_BI, rate: truth.w_B}\n"
+                         "  - {type: cmg_steering, name: s, cmgs: [a, b], law: pair, torque: pd.torque_B, angles: truth.cmg_angles, rate: truth.w_B}\n");
+  sim::HybridSystem& sys = *r.system;
+  sim::Vector x = r.loaded.job->initial_state();
+  sim::Vector xdot(x.size()), y(static_cast<Eigen::Index>(sys.signals().size()));
+  sys.on_sample(0, 0, 0.0, x);
+  g_allocations = 0;
+  g_armed = true;
+  for (int i = 1; i < 50; ++i) {
+    sys.derivatives(0.1 * i, x, xdot);
+    sys.on_sample(0, i, 0.1 * i, x);
+    sys.outputs(0.1 * i, x, y);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_TRUE(xdot.allFinite());
+  EXPECT_NE(xdot[static_cast<Eigen::Index>(r.system->layout().find("a.tilt")->offset) + 1], 0.0);  // the tilt moves
+}
 }  // namespace
 }  // namespace kosmodyn
