@@ -13,7 +13,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "kosmodyn/models/actuators/cmg.hpp"
+#include "kosmodyn/report/attitude.hpp"
+#include "kosmodyn/report/timeseries.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -398,6 +403,28 @@ TEST(CmgSuspension, TheShippedScenarioSlewsWithTheSuspendedRotors) {
   EXPECT_LT(std::abs(keep.series("pd.error_B.x").back()), 1e-6);
   std::printf("shipped scenario: dH/H %.1e, peak tilt %.2e rad, C1 alpha2 / G (beta' + w_z) fitted %.4f, max beta' %.4f rad/s\n",
               dH / H0.norm(), peak, spring / precession, rate[k]);
+}
+
+
+// The report's attitude section plots each suspended rotor's tilt (report/attitude.cpp, `cmg_rotor_tilt`, in
+// mrad): a CMG is a `<name>.angle` with a `<name>.momentum_B.x`; a rigid CMG adds nothing to the plot.
+TEST(CmgSuspension, TheReportPlotsTheRotorTilt) {
+  std::istringstream in(
+      "t [s],q_BI.q0 [1],c1.angle [rad],c1.rate [rad/s],c1.momentum_B.x [N m s],c1.tilt_gimbal [rad],c1.tilt_sensitivity [rad],"
+      "c2.angle [rad],c2.rate [rad/s],c2.momentum_B.x [N m s]\n0,1,0,0,1,1e-4,2e-4,0,0,1\n1,1,0,0,1,1e-4,2e-4,0,0,1\n");
+  const report::TimeSeries ts = report::parse_timeseries_csv(in, "run/timeseries.csv");
+  const nlohmann::ordered_json summary = nlohmann::ordered_json::parse(R"({"scenario": {"kind": "spacecraft", "name": "t"}, "results": {}})");
+  const auto sec = report::extract_attitude(ts, &summary, 100);
+  ASSERT_TRUE(sec.has_value());
+  const report::AttitudePlot* tilt = nullptr;
+  for (const auto& p : sec->plots)
+    if (p.id == "cmg_rotor_tilt") tilt = &p;
+  ASSERT_NE(tilt, nullptr);
+  ASSERT_EQ(tilt->columns.size(), 2u);
+  EXPECT_EQ(ts.columns[tilt->columns[0]].name, "c1.tilt_gimbal");
+  EXPECT_EQ(ts.columns[tilt->columns[1]].name, "c1.tilt_sensitivity");
+  EXPECT_EQ(tilt->display_unit, "mrad");
+  EXPECT_DOUBLE_EQ(tilt->display_factor, 1e3);
 }
 
 }  // namespace
