@@ -46,7 +46,8 @@ TEST(SunCoordinator, PresetHasTheBookLsbAndAStableNoOvershootLoop) {
 // The loop e_(k+1) = (1 - K T) e_k + w T (rate held over the sample) settles at e = w / K; whole
 // steps add < 2 steps (DERIVED in sun_coordinator.hpp). Checked per axis (outer: the Sun turning
 // about x_G; inner: about y_G) at the GEO orbital rate (Elektro, book L646), at LEO's (500 km) and
-// at 0.95 K * 1', with the measured direction's error against the book's 1' (L665).
+// at 0.85 K * 1' (lag 51'' + 2 steps, inside the 1' track threshold), with the measured direction's error against
+// the book's 1' (L665).
 TEST(SunCoordinator, TrackingLagUnderABodyRateIsRateOverLoopGainWithinTwoSteps) {
   const SunCoordinatorParams p = quiet_preset();
   const double T = p.chain.period_s, K = p.loop_gain_1_s, step = p.outer.step_rad;
@@ -107,6 +108,32 @@ TEST(SunCoordinator, RasterCaptureTimeMatchesTheScanGeometry) {
   const int got = first_capture(rot_x(-30.01 * kDeg, rot_y(3.6 * kDeg, Vec3::UnitZ())));
   EXPECT_GE(got, predicted - 1);
   EXPECT_LE(got, predicted + 2);
+}
+
+// The coarse channel's slew (the book's two-stage scheme, L640): both axes at f_max step
+// (50 steps a sample) to the Sun's angles rounded to 1 deg; the capture is at the first sample whose
+// gimbal position (outer min(50 k, 45000) steps, inner max(-50 k, -18000)) puts the Sun in the head's
+// +-2 deg square, computed here by independent rotations.
+TEST(SunCoordinator, CoarseChannelSlewCapturesWhereTheSlewGeometryPutsTheSunInTheHead) {
+  SunCoordinatorParams p = quiet_preset();
+  p.coarse_half_fov_rad = kPi;
+  validate(p);
+  const double step = p.outer.step_rad, h = p.head_half_fov_rad;
+  const Vec3 sun = rot_x(50.0 * kDeg, rot_y(-20.0 * kDeg, Vec3::UnitZ()));
+  int predicted = -1;
+  for (int k = 0; k < 2000 && predicted < 0; ++k) {
+    const double o = std::min(50 * k, 45000) * step, i = std::max(-50 * k, -18000) * step;
+    const Vec3 s_H = rot_y(-i, rot_x(-o, sun));  // (R_x(o) R_y(i))^T sun
+    if (s_H.z() > 0 && std::abs(std::atan2(s_H.x(), s_H.z())) <= h && std::abs(std::atan2(s_H.y(), s_H.z())) <= h) predicted = k;
+  }
+  ASSERT_GT(predicted, 360);  // the inner has arrived: the entry is on the outer's approach
+  SunCoordinatorState s = make_sun_coordinator_state(p, sensor_noise_stream(1, 0, 0));
+  int got = -1;
+  for (int k = 0; k < 2000 && got < 0; ++k)
+    if (sample_sun_coordinator(p, s, k * p.chain.period_s, sun, Vec3(-7.0e6, 0, 0)).mode == SunCoordinatorMode::Capture) got = k;
+  EXPECT_EQ(got, predicted);
+  // the slew is the far shorter search: the raster needs many lanes for this Sun
+  EXPECT_LT(predicted, 900);
 }
 
 // The output angles are whole multiples of 2'' (book L663) and within half an LSB of the true angles.

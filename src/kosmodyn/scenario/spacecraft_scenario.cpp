@@ -1100,6 +1100,57 @@ const FieldTable<SunSlitSpec>& sun_slit_table() {
   return t;
 }
 
+// ---- sun coordinator (issue 13, S9): the gimbal Sun tracker (models/sensors/sun_coordinator.hpp)
+struct SunCoordinatorSpec : ChainSpec {
+  double motor_step = 1.8 * kPi / 180, gear_ratio = 1620, max_step_rate = 1000, loop_gain = 5;
+  double outer_min = -90 * kPi / 180, outer_max = 90 * kPi / 180, inner_min = -60 * kPi / 180, inner_max = 60 * kPi / 180;
+  double outer_initial = 0, inner_initial = 0;
+  double head_half_fov = 2 * kPi / 180, head_noise = 0, track_threshold = kPi / 180 / 60, hold_time = 10;
+  long long track_samples = 5;
+  std::optional<double> scan_lane;
+  double coarse_half_fov = 0, coarse_lsb = kPi / 180;
+};
+const FieldTable<SunCoordinatorSpec>& sun_coordinator_table() {
+  using S = SunCoordinatorSpec;
+  constexpr double d = kPi / 180;
+  static const FieldTable<S> t{
+      "sun_coordinator",
+      "Sun coordinator (book §1.6 L644-665, the compensation method): a fine Sun head on a two-axis gimbal (outer axis x, "
+      "inner axis y at zero outer angle, line of sight z at zero angles, of the gimbal base `mounting`), each axis a stepper "
+      "through a gear whose step rate is loop_gain x the head's error / step (the V/f converter). Modes 0 search (a raster "
+      "over the gimbal range, or with a coarse channel a slew to its Sun direction), 1 capture, 2 track, 3 hold (the Sun lost). The gimbal angles go through the output chain "
+      "(lsb default 2 arcsec, book L663) and are valid only in track, lit and off the stops. Outputs angles (rad, [outer, "
+      "inner]), sun_B (unit Sun direction from the measured angles, body axes: usable as a Sun sensor's sun_B), mode, "
+      "gimbal (the step positions, rad), head_error (rad, [alpha, beta]), tracking_error (rad, from the truth: the measured "
+      "direction's error while valid, else the line of sight's angle from the Sun), valid.",
+      with_chain<S>(dim::angle, "identity: gimbal base = body axes",
+                    {
+                        quantity<S>(&S::motor_step, "motor_step", dim::angle, 1.8 * d, Range::positive(), "Stepper motor step angle (both axes)"),
+                        quantity<S>(&S::gear_ratio, "gear_ratio", dim::none, 1620, Range::at_least(1), "Gear ratio: gimbal step = motor_step / gear_ratio (default 4 arcsec)"),
+                        quantity<S>(&S::max_step_rate, "max_step_rate", dim::rate, 1000, Range::positive(), "Stepper's largest step rate (Hz); also the search's rate"),
+                        quantity<S>(&S::loop_gain, "loop_gain", dim::rate, 5, Range::positive(),
+                                    "Servo gain K (1/s): step rate = K e / step; steady lag = body rate / K; K period < 2 (stability)"),
+                        quantity<S>(&S::outer_min, "outer_min", dim::angle, -90 * d, Range::closed(-kPi, kPi), "Outer gimbal's lower stop"),
+                        quantity<S>(&S::outer_max, "outer_max", dim::angle, 90 * d, Range::closed(-kPi, kPi), "Outer gimbal's upper stop"),
+                        quantity<S>(&S::inner_min, "inner_min", dim::angle, -60 * d, Range::closed(-kPi / 2, kPi / 2), "Inner gimbal's lower stop"),
+                        quantity<S>(&S::inner_max, "inner_max", dim::angle, 60 * d, Range::closed(-kPi / 2, kPi / 2), "Inner gimbal's upper stop"),
+                        quantity<S>(&S::outer_initial, "outer_initial", dim::angle, 0, Range{}, "Outer angle at switch-on"),
+                        quantity<S>(&S::inner_initial, "inner_initial", dim::angle, 0, Range{}, "Inner angle at switch-on"),
+                        quantity<S>(&S::head_half_fov, "head_half_fov", dim::angle, 2 * d, Range::positive(), "Fine head's half field (square)"),
+                        quantity<S>(&S::head_noise, "head_noise", dim::angle, 0, Range::non_negative(), "Fine head's white noise per axis, 1 sigma"),
+                        quantity<S>(&S::track_threshold, "track_threshold", dim::angle, d / 60, Range::positive(),
+                                    "Capture ends in track when the head's error stays below this (book L665: 1 arcmin)"),
+                        integer<S>(&S::track_samples, "track_samples", 5LL, Range::closed(1, 1000), "... for this many samples in a row"),
+                        quantity<S>(&S::hold_time, "hold_time", dim::time, 10, Range::non_negative(), "After a loss the gimbal holds this long, then searches"),
+                        optional_quantity<S>(&S::scan_lane, "scan_lane", dim::angle, Range::positive(),
+                                             "Inner spacing of the search raster's lanes, <= 2 head_half_fov (default 1.8 head_half_fov)"),
+                        quantity<S>(&S::coarse_half_fov, "coarse_half_fov", dim::angle, 0, Range::closed(0, kPi),
+                                    "Coarse channel's cone about the base's z (0: none): with the Sun in it the search slews to its direction"),
+                        quantity<S>(&S::coarse_lsb, "coarse_lsb", dim::angle, d, Range::positive(), "Coarse channel's angle resolution, < head_half_fov"),
+                    })};
+  return t;
+}
+
 struct StarTrackerSpec : ChainSpec {
   double max_rate = 0.5 * kPi / 180, sun_excl = 30 * kPi / 180, earth_excl = 20 * kPi / 180, moon_excl = 10 * kPi / 180;
 };
@@ -1470,7 +1521,7 @@ const FieldTable<MekfSpec>& mekf_table() {
           optional_quantity(&MekfSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
           text(&MekfSpec::gyro, "gyro", required, "The rate_gyro it reads (3 axes): its white noise sets the angle random walk"),
           text(&MekfSpec::star_tracker, "star_tracker", "", "The star_tracker it reads: its mounting and per-axis noise set R (optional when sun_sensor and magnetometer are named)"),
-          text(&MekfSpec::sun_sensor, "sun_sensor", "", "A sun_sensor_two_axis whose Sun direction it uses (its angle noise sets R)"),
+          text(&MekfSpec::sun_sensor, "sun_sensor", "", "A sun_sensor_two_axis or sun_coordinator whose Sun direction it uses (its angle noise sets R)"),
           text(&MekfSpec::magnetometer, "magnetometer", "", "A 3-axis magnetometer whose field direction it uses (its noise / |B| sets R)"),
           input(&MekfSpec::position, "position", "m in I", "The orbit position of the onboard Sun and field models (required with sun_sensor or magnetometer; e.g. truth.r_I)"),
           optional_quantity(&MekfSpec::rate_random_walk, "rate_random_walk", dim::none, Range::positive(),
@@ -1916,7 +1967,7 @@ const TypedListDoc& sensors_doc() {
                               "Sampled sensors; each element picks its keys by `type:`. Its position in the list is the index of its random "
                               "stream (with the top-level `seed`).",
                               {&truth_table(), &rate_gyro_table(), &magnetometer_table(), &sun_two_axis_table(), &sun_slit_table(),
-                               &star_tracker_table(), &horizon_table(), &tachometer_table()}};
+                               &star_tracker_table(), &horizon_table(), &tachometer_table(), &sun_coordinator_table() /* issue 13 */}};
   return d;
 }
 const TypedListDoc& fsw_doc() {
@@ -1931,7 +1982,8 @@ const TypedListDoc& fsw_doc() {
 
 const std::vector<std::string>& sensor_types() {
   static const std::vector<std::string> t{"truth",        "rate_gyro",      "magnetometer", "sun_sensor_two_axis",
-                                          "sun_sensor_slit", "star_tracker", "horizon_sensor", "wheel_tachometer"};
+                                          "sun_sensor_slit", "star_tracker", "horizon_sensor", "wheel_tachometer",
+                                          "sun_coordinator" /* issue 13 */};
   return t;
 }
 
@@ -1950,7 +2002,7 @@ class SpacecraftKindDoc final : public TableDoc {
     out.push_back(FieldDoc{"actuators", "list", "", "", "empty", "Actuators (reaction_wheel, constant_torque, thruster, propellant_tank, magnetorquer, cmg, solar_array)", &actuators_doc()});
     out.push_back(FieldDoc{"sensors", "list", "", "", "empty",
                            "Sensors (truth, rate_gyro, magnetometer, sun_sensor_two_axis, sun_sensor_slit, star_tracker, horizon_sensor, "
-                           "wheel_tachometer)",
+                           "wheel_tachometer, sun_coordinator)",
                            &sensors_doc()});
     out.push_back(FieldDoc{"flight_software", "list", "", "", "empty", "Flight-software modules in tick order", &fsw_doc()});
     return out;
@@ -2278,6 +2330,57 @@ void read_model_sensor(const Element& e, std::uint32_t index, sc::SpacecraftMode
     g.out_earth_radius = as.add_slot(s.name, "earth_radius", "rad", "", 1, -1);
     g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
     m.sensors.horizon_sensors.push_back(g);
+  } else if (e.type == "sun_coordinator") {  // ---- sun coordinator (issue 13)
+    const SunCoordinatorSpec s = sun_coordinator_table().read(e.node);
+    as.declare_name(s.name, e.node);
+    sc::SunCoordinatorSensor g;
+    g.c.stream_index = index;
+    g.params = sen::sun_coordinator_preset(s.name, Mat3::Identity(), T0);
+    read_chain(s, e.node, as, T0, 2, g.params.chain, g.c);
+    g.params.C_GB = g.params.chain.C_SB;  // `mounting` is the gimbal base; the chain's input is the angles
+    g.params.chain.C_SB = Mat3::Identity();
+    for (sen::GimbalAxisParams* a : {&g.params.outer, &g.params.inner}) {
+      a->step_rad = s.motor_step / s.gear_ratio;
+      a->max_step_rate_hz = s.max_step_rate;
+    }
+    auto check_range = [&](double lo, double hi, double init, const std::string& axis) {
+      if (!(lo < hi)) e.node.child(axis + "_max").fail(axis + "_max > " + axis + "_min", format_number(hi) + " rad <= " + format_number(lo) + " rad");
+      if (init < lo || init > hi) e.node.child(axis + "_initial").fail("an angle within [" + axis + "_min, " + axis + "_max]", format_number(init) + " rad");
+    };
+    check_range(s.outer_min, s.outer_max, s.outer_initial, "outer");
+    check_range(s.inner_min, s.inner_max, s.inner_initial, "inner");
+    g.params.outer.min_rad = s.outer_min;
+    g.params.outer.max_rad = s.outer_max;
+    g.params.outer.initial_rad = s.outer_initial;
+    g.params.inner.min_rad = s.inner_min;
+    g.params.inner.max_rad = s.inner_max;
+    g.params.inner.initial_rad = s.inner_initial;
+    g.params.loop_gain_1_s = s.loop_gain;
+    if (!(s.loop_gain * g.params.chain.period_s < 2.0))
+      e.node.child("loop_gain").fail("below 2 / period = " + format_number(2.0 / g.params.chain.period_s) + " 1/s (the sampled loop's stability)",
+                                     format_number(s.loop_gain) + " 1/s");
+    g.params.head_half_fov_rad = s.head_half_fov;
+    g.params.head_noise_rad = s.head_noise;
+    if (!(s.track_threshold < s.head_half_fov)) e.node.child("track_threshold").fail("below head_half_fov", format_number(s.track_threshold) + " rad");
+    g.params.track_threshold_rad = s.track_threshold;
+    g.params.track_samples = static_cast<int>(s.track_samples);
+    g.params.hold_s = s.hold_time;
+    g.params.scan_lane_rad = s.scan_lane.value_or(1.8 * s.head_half_fov);
+    if (g.params.scan_lane_rad > 2.0 * s.head_half_fov)
+      e.node.child("scan_lane").fail("at most 2 head_half_fov (" + format_number(2.0 * s.head_half_fov) + " rad): wider lanes leave gaps", format_number(g.params.scan_lane_rad) + " rad");
+    g.params.coarse_half_fov_rad = s.coarse_half_fov;
+    if (!(s.coarse_lsb < s.head_half_fov)) e.node.child("coarse_lsb").fail("below head_half_fov (the slew must end with the Sun in the head)", format_number(s.coarse_lsb) + " rad");
+    g.params.coarse_lsb_rad = s.coarse_lsb;
+    g.params.earth_radius_m = R_earth;
+    validate_sensor(g.params, e.node);
+    g.out_angles = as.add_slot(s.name, "angles", "rad", "", 2, -1);
+    g.out_sun_B = as.add_slot(s.name, "sun_B", "1", "B", 3, -1);
+    g.out_mode = as.add_slot(s.name, "mode", "1", "", 1, -1);
+    g.out_gimbal = as.add_slot(s.name, "gimbal", "rad", "", 2, -1);
+    g.out_head_error = as.add_slot(s.name, "head_error", "rad", "", 2, -1);
+    g.out_tracking_error = as.add_slot(s.name, "tracking_error", "rad", "", 1, -1);
+    g.c.out_valid = as.add_slot(s.name, "valid", "1", "", 1, -1);
+    m.sensors.sun_coordinators.push_back(g);
   } else {  // wheel_tachometer
     const TachometerSpec s = tachometer_table().read(e.node);
     as.declare_name(s.name, e.node);
@@ -3051,8 +3154,15 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
         const models::sensors::TwoAxisSunSensorParams* ss = nullptr;
         for (const auto& c : m.sensors.sun_two_axis)
           if (c.params.name == s.sun_sensor) ss = &c.params;
-        if (ss == nullptr) e.node.child("sun_sensor").fail("the name of a sun_sensor_two_axis in `sensors`", "'" + s.sun_sensor + "'");
-        mk.sigma_sun_rad = sigma_of(ss->chain, 2);
+        // ---- sun coordinator (issue 13): its sun_B serves as well; R adds its tracking error, taken as
+        // uniform within +-track_threshold (the error it enters track with: book L665's 1')
+        const models::sensors::SunCoordinatorParams* co = nullptr;
+        for (const auto& c : m.sensors.sun_coordinators)
+          if (c.params.name == s.sun_sensor) co = &c.params;
+        if (ss == nullptr && co == nullptr)
+          e.node.child("sun_sensor").fail("the name of a sun_sensor_two_axis or a sun_coordinator in `sensors`", "'" + s.sun_sensor + "'");
+        mk.sigma_sun_rad = ss != nullptr ? sigma_of(ss->chain, 2)
+                                         : std::sqrt(std::pow(sigma_of(co->chain, 2), 2) + co->track_threshold_rad * co->track_threshold_rad / 3.0);
         if (!(mk.sigma_sun_rad > 0)) e.node.child("sun_sensor").fail("a Sun sensor with noise (the filter's R)", "'" + s.sun_sensor + "' with none");
       }
       if (use_field) {

@@ -96,6 +96,10 @@ void validate(const SunCoordinatorParams& p) {
   require(std::isfinite(p.hold_s) && p.hold_s >= 0.0, who, "hold_time", "finite and >= 0 s");
   require(finite_positive(p.scan_lane_rad) && p.scan_lane_rad <= 2.0 * p.head_half_fov_rad, who, "scan_lane",
           "finite, > 0 and <= twice head_half_fov (lanes must overlap the head's field or the raster leaves gaps)");
+  require(std::isfinite(p.coarse_half_fov_rad) && p.coarse_half_fov_rad >= 0.0 && p.coarse_half_fov_rad <= math::kPi, who,
+          "coarse_half_fov", "in [0, 180] deg (0: no coarse channel)");
+  require(finite_positive(p.coarse_lsb_rad) && p.coarse_lsb_rad < p.head_half_fov_rad, who, "coarse_lsb",
+          "finite, > 0 and below head_half_fov (the slew must end with the Sun in the head)");
   require(finite_positive(p.earth_radius_m), who, "earth_radius", "finite and > 0 m");
 }
 
@@ -176,6 +180,19 @@ SunCoordinatorOutput sample_sun_coordinator(const SunCoordinatorParams& p, SunCo
   } else if (s.mode == Mode::Hold) {
     s.rate_outer_hz = s.rate_inner_hz = 0.0;
     s.phase_outer = s.phase_inner = 0.0;
+  } else if (lit && p.coarse_half_fov_rad > 0.0 && std::acos(std::clamp(s_G.z(), -1.0, 1.0)) <= p.coarse_half_fov_rad) {
+    // the coarse channel's direction, its angles to coarse_lsb: a slew at up to f_max, landing on
+    // the target's whole step (the rate diff / T on the last sample); the raster restarts after it
+    double o_c = 0.0, i_c = 0.0;
+    sun_coordinator_angles_for(s_G, o_c, i_c);
+    o_c = quantize(o_c, p.coarse_lsb_rad);
+    i_c = quantize(i_c, p.coarse_lsb_rad);
+    const auto to = std::clamp<std::int64_t>(std::llround(o_c / p.outer.step_rad), min_steps(p.outer), max_steps(p.outer));
+    const auto ti = std::clamp<std::int64_t>(std::llround(i_c / p.inner.step_rad), min_steps(p.inner), max_steps(p.inner));
+    s.rate_outer_hz = clamp_rate(p.outer, static_cast<double>(to - s.steps_outer) / p.chain.period_s);
+    s.rate_inner_hz = clamp_rate(p.inner, static_cast<double>(ti - s.steps_inner) / p.chain.period_s);
+    s.phase_outer = s.phase_inner = 0.0;
+    s.lane_change = false;
   } else {
     raster(p, s);
   }

@@ -28,8 +28,11 @@
 //    inner limits), Capture (the Sun in the head: the loop drives the error down), Track (the same
 //    loop, entered when the error has stayed below `track_threshold_rad` for `track_samples`
 //    samples: the book's smooth transition), Hold (the Sun lost from Capture or Track: the gimbal
-//    stops for `hold_s`, then Search; the Sun back in the head: Capture). A coarse-sensor-directed
-//    slew is not modelled (the raster is the coordinator's own search).
+//    stops for `hold_s`, then Search; the Sun back in the head: Capture). With a coarse channel
+//    (`coarse_half_fov_rad` > 0; the book's two-stage scheme, L640: "search" and "coarse" sensors
+//    built into one device or separate) Search slews instead, both axes at up to f_max, to the
+//    gimbal angles of the coarse channel's Sun direction rounded to `coarse_lsb_rad`, whenever the
+//    Sun is lit and within coarse_half_fov of z_G; the raster otherwise.
 //  * the output: the two gimbal angles (outer, inner) through the common output chain (axes 2,
 //    LSB 2'' by the preset, noise, bias, faults, delay), valid only in Track, with the Sun lit and
 //    no axis at its limit; the Sun direction in body axes from the measured angles.
@@ -75,6 +78,8 @@ struct SunCoordinatorParams {
   int track_samples = 5;                                    ///< ... for this many samples in a row
   double hold_s = 10.0;                                     ///< Hold before Search after a loss
   double scan_lane_rad = 3.6 * math::kPi / 180.0;           ///< inner spacing of the raster's lanes
+  double coarse_half_fov_rad = 0.0;                         ///< coarse channel's cone about z_G (0: none)
+  double coarse_lsb_rad = 1.0 * math::kPi / 180.0;          ///< its angles' resolution (< head_half_fov)
   double earth_radius_m = 6371.0e3;
 };
 

@@ -14,6 +14,7 @@
 #include "kosmodyn/models/sensors/magnetometer.hpp"
 #include "kosmodyn/models/sensors/rate_gyro.hpp"
 #include "kosmodyn/models/sensors/star_tracker.hpp"
+#include "kosmodyn/models/sensors/sun_coordinator.hpp"  // ---- sun coordinator (issue 13)
 #include "kosmodyn/models/sensors/sun_sensor.hpp"
 #include "kosmodyn/models/sensors/wheel_tachometer.hpp"
 
@@ -82,6 +83,16 @@ struct WheelTachometerSensor {
   std::size_t out_speed = 0;
 };
 
+// ---- sun coordinator (issue 13, S9): the gimbal tracker of models/sensors/sun_coordinator.hpp,
+// sampled in spacecraft_sun_coordinator.cpp. Outputs: the measured gimbal angles (outer, inner), the
+// Sun direction they give (body axes, as a Sun sensor's sun_B), the mode, the gimbal's step
+// positions, the fine head's error and, from the truth, the tracking error (for plots).
+struct SunCoordinatorSensor {
+  SensorCommon c;
+  models::sensors::SunCoordinatorParams params;
+  std::size_t out_angles = 0, out_sun_B = 0, out_mode = 0, out_gimbal = 0, out_head_error = 0, out_tracking_error = 0;
+};
+
 /// Every sampled sensor of the assembly, one flat array per type, plus their random streams'
 /// seed and run index.
 struct SensorSet {
@@ -92,11 +103,13 @@ struct SensorSet {
   std::vector<StarTrackerSensor> star_trackers;
   std::vector<HorizonSensor> horizon_sensors;
   std::vector<WheelTachometerSensor> tachometers;
+  std::vector<SunCoordinatorSensor> sun_coordinators;  ///< ---- sun coordinator (issue 13)
   std::uint64_t seed = 1;          ///< scenario key `seed`
   std::uint32_t run_index = 0;     ///< a Monte Carlo run's index (0: a single run)
   bool empty() const {
     return rate_gyros.empty() && magnetometers.empty() && sun_two_axis.empty() && sun_slit.empty() && star_trackers.empty() &&
-           horizon_sensors.empty() && tachometers.empty();
+           horizon_sensors.empty() && tachometers.empty() &&
+           sun_coordinators.empty();  // ---- sun coordinator (issue 13)
   }
 };
 

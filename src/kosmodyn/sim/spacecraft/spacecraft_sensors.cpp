@@ -33,6 +33,7 @@ void SpacecraftSystem::reset_sensor_states() {
   for (const HorizonSensor& s : S.horizon_sensors) horizon_state_.push_back(sen::make_horizon_sensor_state(stream(s.c)));
   tachometer_state_.clear();
   for (const WheelTachometerSensor& s : S.tachometers) tachometer_state_.push_back(sen::make_tachometer_state(stream(s.c)));
+  reset_sun_coordinator_states();  // ---- sun coordinator (issue 13)
 }
 
 namespace {
@@ -155,6 +156,7 @@ void SpacecraftSystem::run_sensors(std::int64_t tick, double t, const Vector& x)
     bus_[s.out_speed] = o.value[0];
     flag(s.c.out_valid, o.valid);
   }
+  if (!S.sun_coordinators.empty()) run_sun_coordinators(tick, t, x);  // ---- sun coordinator (issue 13)
 }
 
 }  // namespace kosmodyn::sim::spacecraft

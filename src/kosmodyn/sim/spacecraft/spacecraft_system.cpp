@@ -87,6 +87,7 @@ void validate_sensors(const SpacecraftModel& m) {
     sen::validate(s.params);
     if (s.wheel >= m.wheels.size()) throw std::invalid_argument("wheel tachometer '" + s.params.name + "': no such wheel");
   }
+  for (const auto& s : m.sensors.sun_coordinators) sen::validate(s.params);  // ---- sun coordinator (issue 13)
 }
 }  // namespace
 

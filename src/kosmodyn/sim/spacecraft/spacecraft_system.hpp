@@ -613,6 +613,10 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<models::sensors::StarTrackerState> star_tracker_state_;
   std::vector<models::sensors::HorizonSensorState> horizon_state_;
   std::vector<models::sensors::WheelTachometerState> tachometer_state_;
+  // ---- sun coordinator (issue 13): its States, reset and sampled in spacecraft_sun_coordinator.cpp
+  std::vector<models::sensors::SunCoordinatorState> sun_coordinator_state_;
+  void reset_sun_coordinator_states();
+  void run_sun_coordinators(std::int64_t tick, double t, const Vector& x);
   Mat3 J_reduced_inv_B_ = Mat3::Identity();  ///< (J - sum_free I_a a a^T)^-1
   Vec3 dipole_axis_E_ = Vec3::UnitZ();       ///< the tilted dipole's axis, Earth-fixed (constant)
   bool any_imbalance_ = false;               ///< some wheel has an imbalance (jitter signals recorded)
