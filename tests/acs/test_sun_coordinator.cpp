@@ -10,6 +10,7 @@
 #include <string>
 
 #include "kosmodyn/math/rotation.hpp"
+#include "kosmodyn/report/attitude.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -124,6 +125,34 @@ TEST(SunCoordinatorLoop, TheMekfUsesItsSunDirection) {
     }
   ASSERT_GT(count, 100);
   EXPECT_LT(sum / count, 3.0);
+}
+
+// The report plots the mode, the gimbal angles and the tracking error with the 1' line.
+TEST(SunCoordinatorLoop, TheReportPlotsModeGimbalAnglesAndErrorAgainstOneArcminute) {
+  auto r = testing::load(testing::scenario_text("sun_coordinator.yaml"));
+  report::TimeSeries ts;
+  ts.columns.push_back({"t", "s"});
+  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
+  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const auto s = report::extract_attitude(ts, nullptr, 10);
+  ASSERT_TRUE(s.has_value());
+  const report::AttitudePlot* error = nullptr;
+  auto names = [&](const std::string& id) {
+    std::vector<std::string> out;
+    for (const auto& p : s->plots)
+      if (p.id == id) {
+        for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
+        if (id == "sun_coordinator_error") error = &p;
+      }
+    return out;
+  };
+  EXPECT_EQ(names("sun_coordinator_mode"), (std::vector<std::string>{"coord.mode"}));
+  EXPECT_EQ(names("sun_coordinator_gimbal"), (std::vector<std::string>{"coord.gimbal[0]", "coord.gimbal[1]"}));
+  EXPECT_EQ(names("sun_coordinator_error"), (std::vector<std::string>{"coord.tracking_error"}));
+  ASSERT_NE(error, nullptr);
+  ASSERT_EQ(error->limits.size(), 1u);
+  EXPECT_NEAR(error->limits[0].value, 1.0 * kArcmin, 1e-15);
+  EXPECT_EQ(error->display_unit, "arcmin");
 }
 
 TEST(SunCoordinatorLoop, BadKeysAreNamed) {

@@ -420,6 +420,30 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
     }
   }
   {
+    // ---- sun coordinator (issue 13, S9): each sun_coordinator (a column <name>.tracking_error with a
+    // <name>.gimbal[0] beside it): its mode, its gimbal angles and its tracking error against the
+    // book's 1' (§1.6 L665)
+    AttitudePlot modes{"sun_coordinator_mode", "Sun coordinator mode (0 search, 1 capture, 2 track, 3 hold)", {}, "", "", 1.0, {}};
+    AttitudePlot gimbal{"sun_coordinator_gimbal", "Sun coordinator gimbal angles (outer, inner)", {}, "rad", "deg", kRadToDeg, {}};
+    AttitudePlot error{"sun_coordinator_error",
+                       "Sun coordinator tracking error (the measured direction while valid, else the line of sight) against 1 arcmin",
+                       {}, "rad", "arcmin", 60.0 * kRadToDeg, {}};
+    for (const auto& col : ts.columns) {
+      if (!ends_with(col.name, ".tracking_error")) continue;
+      const std::string prefix = col.name.substr(0, col.name.size() - std::string(".tracking_error").size());
+      if (prefix.empty() || ts.find(prefix + ".gimbal[0]") == npos) continue;
+      add_existing(ts, modes.columns, {prefix + ".mode"});
+      add_existing(ts, gimbal.columns, {prefix + ".gimbal[0]", prefix + ".gimbal[1]"});
+      add_existing(ts, error.columns, {col.name});
+      error.limits.push_back({1.0 / 60.0 / kRadToDeg, prefix + " 1'", error.columns.size() - 1});
+    }
+    if (!error.columns.empty()) {
+      plots.push_back(std::move(modes));
+      plots.push_back(std::move(gimbal));
+      plots.push_back(std::move(error));
+    }
+  }
+  {
     // jets (issue 14): their torque on the body, and the propellant left in each tank
     AttitudePlot p{"jet_torque", "Jet torque on the body", {}, "", "", 1.0, {}};
     add_existing(ts, p.columns, components("torque.jets_B"));
