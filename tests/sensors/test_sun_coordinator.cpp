@@ -76,6 +76,8 @@ TEST(SunCoordinator, TrackingLagUnderABodyRateIsRateOverLoopGainWithinTwoSteps) 
       // the output: the lag plus the 2'' LSB (half an LSB per angle, both angles)
       EXPECT_LE(worst_out, w / K + 2.0 * step + std::sqrt(2.0) * kArcsec + 1e-12);
       EXPECT_LT(worst_out, 1.0 * kArcmin) << "w = " << w;
+      RecordProperty("w" + std::to_string(w) + "_axis" + std::to_string(axis) + "_lag_dev_arcsec_out_arcsec",
+                     std::to_string(worst_lag_dev / kArcsec) + " " + std::to_string(worst_out / kArcsec));
     }
   }
 }
@@ -106,6 +108,7 @@ TEST(SunCoordinator, RasterCaptureTimeMatchesTheScanGeometry) {
   // lane 1: each segment in whole samples; the turnarounds may cost one sample each
   const int predicted = 1620 + 65 + 2125;
   const int got = first_capture(rot_x(-30.01 * kDeg, rot_y(3.6 * kDeg, Vec3::UnitZ())));
+  RecordProperty("lane1_samples", got);
   EXPECT_GE(got, predicted - 1);
   EXPECT_LE(got, predicted + 2);
 }
@@ -186,6 +189,8 @@ TEST(SunCoordinator, LosesTheSunInEclipseAndReacquiresAtTheShadowExit) {
     if (first_loss > 0 && first_capture_after < 0 && o.mode == SunCoordinatorMode::Capture) first_capture_after = t;
     if (first_capture_after > 0 && first_track_after < 0 && o.mode == SunCoordinatorMode::Track) first_track_after = t;
   }
+  RecordProperty("loss_capture_track_minus_predicted_s", std::to_string(first_loss - t_in) + " " + std::to_string(first_capture_after - t_out) + " " +
+                                                           std::to_string(first_track_after - first_capture_after));
   EXPECT_LT(last_valid_before, t_in);
   EXPECT_GE(first_loss, t_in);
   EXPECT_LT(first_loss, t_in + T);
@@ -216,6 +221,7 @@ TEST(SunCoordinator, GimbalStopMakesTheOutputInvalidThenTheSunIsLost) {
     if (t_hold < 0 && o.mode == SunCoordinatorMode::Hold) t_hold = t;
   }
   ASSERT_GT(t_stop, 0.0);
+  RecordProperty("stop_hold_s", std::to_string(t_stop) + " " + std::to_string(t_hold));
   EXPECT_DOUBLE_EQ(t_invalid_after_track, t_stop);
   // the stop at 1 deg = 900 steps is reached at w t = 1 deg + lag w/K (within 2 steps, one sample)
   EXPECT_NEAR(t_stop, (1.0 * kDeg + w / p.loop_gain_1_s) / w, 2.0 * p.outer.step_rad / w + T);
