@@ -425,3 +425,25 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
 }
 }  // namespace
 }  // namespace kosmodyn
+
+namespace kosmodyn {
+namespace {
+// ---- sun coordinator (issue 13): its ticks (capture, track, the chain, the mekf reading
+// it) do not allocate. Here because the allocation counter may live in one source of test_acs only.
+TEST(SpacecraftLoading, TheSunCoordinatorTicksDoNotAllocate) {
+  auto r = testing::load(testing::scenario_text("sun_coordinator.yaml"));
+  sim::HybridSystem& sys = *r.system;
+  sim::Vector x = r.loaded.job->initial_state();
+  sim::Vector xdot(x.size());
+  sys.on_sample(0, 0, 0.0, x);  // warm up
+  g_allocations = 0;
+  g_armed = true;
+  for (int i = 1; i < 200; ++i) {  // 10 s: capture and track
+    sys.derivatives(0.05 * i, x, xdot);
+    sys.on_sample(0, i, 0.05 * i, x);
+  }
+  g_armed = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+}  // namespace
+}  // namespace kosmodyn
