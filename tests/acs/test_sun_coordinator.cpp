@@ -125,6 +125,7 @@ TEST(SunCoordinatorLoop, TheMekfUsesItsSunDirection) {
     }
   ASSERT_GT(count, 100);
   EXPECT_LT(sum / count, 3.0);
+  RecordProperty("mean_nis_sun", std::to_string(sum / count));
 }
 
 // The report plots the mode, the gimbal angles and the tracking error with the 1' line.

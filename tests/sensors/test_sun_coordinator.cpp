@@ -82,6 +82,37 @@ TEST(SunCoordinator, TrackingLagUnderABodyRateIsRateOverLoopGainWithinTwoSteps) 
   }
 }
 
+// The fine head's white noise sigma through the loop: e_(k+1) = (1 - K T) e_k - K T n_k gives the
+// gimbal's error the stationary variance sigma^2 (K T)^2 / (1 - (1 - K T)^2) = sigma^2 K T / (2 - K T)
+// (DERIVED), i.e. 0.378 sigma at K T = 0.25; the whole steps (4'' against 40'') add about 1 %.
+// 20000 samples with a correlation time of 1/(K T) = 4 samples: ~1.4 % statistical error on the std.
+TEST(SunCoordinator, HeadNoiseThroughTheLoopMatchesTheSampledLoopVariance) {
+  SunCoordinatorParams p = quiet_preset();
+  p.head_noise_rad = 40.0 * kArcsec;
+  p.track_threshold_rad = 3.0 * kArcmin;
+  validate(p);
+  const double KT = p.loop_gain_1_s * p.chain.period_s, expected = p.head_noise_rad * std::sqrt(KT / (2.0 - KT));
+  const Vec3 sun = rot_x(0.2 * kDeg, rot_y(-0.3 * kDeg, Vec3::UnitZ()));
+  for (const std::uint32_t sensor : {0u, 7u}) {
+    SunCoordinatorState s = make_sun_coordinator_state(p, sensor_noise_stream(2026, 0, sensor));
+    double sum2_o = 0, sum2_i = 0, sum_o = 0, sum_i = 0;
+    int n = 0;
+    for (int k = 0; k < 21000; ++k) {
+      const SunCoordinatorOutput o = sample_sun_coordinator(p, s, k * p.chain.period_s, sun, kFarEarth_B);
+      if (k < 1000) continue;
+      ASSERT_TRUE(o.sun_in_head);
+      const double eo = o.outer_rad - 0.2 * kDeg, ei = o.inner_rad + 0.3 * kDeg;
+      sum_o += eo, sum_i += ei, sum2_o += eo * eo, sum2_i += ei * ei;
+      ++n;
+    }
+    const double sd_o = std::sqrt(sum2_o / n - std::pow(sum_o / n, 2)), sd_i = std::sqrt(sum2_i / n - std::pow(sum_i / n, 2));
+    EXPECT_NEAR(sd_o / expected, 1.0, 0.06) << "sensor " << sensor;
+    EXPECT_NEAR(sd_i / expected, 1.0, 0.06) << "sensor " << sensor;
+    EXPECT_LT(std::abs(sum_o / n), 0.1 * expected);  // no bias from the noise
+    RecordProperty("noise_sd_ratio_sensor" + std::to_string(sensor), std::to_string(sd_o / expected) + " " + std::to_string(sd_i / expected));
+  }
+}
+
 // Capture time from the raster's geometry: the outer axis sweeps at f_max step = 1000 x 4'' =
 // 1.11 deg/s (50 steps a sample at 20 Hz). The Sun on the starting lane (inner 0) at outer 40.01 deg
 // enters the head's +-2 deg field when outer >= 38.01 deg: the first sample k with 50 k steps >=
