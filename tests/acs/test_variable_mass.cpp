@@ -11,10 +11,13 @@
 // acs tests run unchanged).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "kosmodyn/models/actuators/cmg.hpp"
 #include "kosmodyn/models/actuators/thruster.hpp"
 #include "kosmodyn/models/mass_properties.hpp"
 #include "kosmodyn/models/variable_mass.hpp"
@@ -291,6 +294,65 @@ TEST(VariableMass, AThrusterAimedThroughTheInitialCentreTurnsTheBodyAsTheCentreM
   EXPECT_LT(std::abs(H.x()) + std::abs(H.y()), 1e-12 * std::abs(expected));
   EXPECT_LT(expected, -1e-3);  // a fixed centre gives 0
   std::printf("[measured] arm from the moving centre: H_z %.12e against %.12e (%.2e)\n", H.z(), expected, std::abs(H.z() - expected) / std::abs(expected));
+}
+
+// ---- a CMG failure with placed tanks (the cached gimbal coupling) ---------------------------------------
+
+/// At every output row and event during the run (so with the assembly's failure flags of that time),
+/// the evaluation's reduced inertia against a fresh computation: the inertia about the moving centre
+/// (body_inertia_B: the composite of the tanks now) less I_g h h^T of the CMG once it free-wheels
+/// (docs/derivations/variable_mass.md; spacecraft_cmgs.cpp, the gimbal's beta'' takes h.w').
+class ReducedInertiaCheck final : public sim::Observer {
+ public:
+  explicit ReducedInertiaCheck(const sim::spacecraft::SpacecraftSystem& sys) : sys_(sys) {}
+  void observe(double t, const sim::Vector& x, sim::OutputReason) override {
+    sys_.evaluate(t, x, e_, we_);
+    const models::actuators::CmgParams& p = sys_.model().cmgs[0].params;
+    Mat3 J = sys_.body_inertia_B(x);
+    if (sys_.cmg_failed(0)) J -= p.gimbal_inertia_kgm2 * p.gimbal_axis_B * p.gimbal_axis_B.transpose();
+    const Mat3 fresh_inv = J.inverse();
+    worst = std::max(worst, (e_.J_reduced_inv_now_B - fresh_inv).norm() / fresh_inv.norm());
+    coupling = std::max(coupling, (sys_.body_inertia_B(x).inverse() - fresh_inv).norm() / fresh_inv.norm());
+    (sys_.cmg_failed(0) ? after : before) += 1;
+  }
+  double worst = 0, coupling = 0;  ///< against the fresh computation; the coupling's own size
+  int before = 0, after = 0;
+
+ private:
+  const sim::spacecraft::SpacecraftSystem& sys_;
+  sim::spacecraft::SpacecraftEvaluation e_;
+  std::vector<sim::spacecraft::WheelEvaluation> we_;
+};
+
+TEST(VariableMass, ACmgFailureDuringARunKeepsTheReducedInertiaRight) {
+  // A free-wheeling CMG failure at 7.3 s (a located event) on a body whose tank drains through a
+  // firing thruster: the gimbal coupling I_g h h^T (0.2 kg m^2, about 1e-3 of J_zz) enters the
+  // reduced inertia from the failure on, while J_C follows the propellant. Against the fresh
+  // computation to 1e-13 relative (the same sums in another order); a coupling left out or kept
+  // from before the failure would be off by ~1e-3.
+  auto r = load(head(15, 0.25, "[120, 180, 150]", 300, "[0.05, -0.03, 0.04]") +
+                "actuators:\n"
+                "  - {type: propellant_tank, name: ta, propellant: 12 kg, position: [0.5 m, -0.2 m, 0.3 m]}\n"
+                "  - {type: thruster, name: a, position: [0.4 m, 0.9 m, -0.3 m], direction: [0.2, 0.1, 1], thrust: 10 N, isp: 20 s, tank: ta,"
+                " command: fire.value}\n"
+                "  - {type: cmg, name: c, momentum: 20 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], gimbal_inertia: 0.2, "
+                "drive: {model: rate_loop, time_constant: 0.1 s}, failure: {mode: free_wheel, time: 7.3 s, brake: 0.05, brake_activation: 0.05 rad/s}, "
+                "command: p.value}\n"
+                "flight_software:\n"
+                "  - {type: command_profile, name: fire, unit: \"1\", initial: 1}\n"
+                "  - {type: command_profile, name: p, unit: rad/s, initial: 0.1}\n");
+  ASSERT_TRUE(r.system->variable_mass());
+  ReducedInertiaCheck check(*r.system);
+  RowKeeper rows(*r.system);
+  run_all(r, {&check, &rows});
+  const std::vector<double> m = rows.series("ta.propellant");
+  EXPECT_GT(m.front() - m.back(), 0.5);  // the centre and the inertia did move (10 N at 20 s: 0.051 kg/s)
+  EXPECT_GT(check.before, 10);
+  EXPECT_GT(check.after, 10);
+  EXPECT_GT(check.coupling, 1e-4);  // the coupling matters far beyond the tolerance
+  EXPECT_LT(check.worst, 1e-13);
+  std::printf("[measured] reduced inertia against a fresh computation: %.2e relative (coupling %.2e; %d rows before the failure, %d after)\n",
+              check.worst, check.coupling, check.before, check.after);
 }
 
 // ---- the option off, and the loader ----------------------------------------------------------------------------

@@ -103,7 +103,7 @@ void SpacecraftSystem::variable_mass_at(double t, const Vector& x, SpacecraftEva
   Mat3 J_reduced = s.J_C_B;
   for (std::size_t k = 0; k < wheel_hot_.size(); ++k)
     if (wheel_state_[k].mode == WheelMode::Free) J_reduced -= wheel_hot_[k].Ia_axis_B * wheel_hot_[k].axis_B.transpose();
-  J_reduced -= cmg_coupled_inertia_B();  // free-wheeling CMG gimbals, as refresh_discrete_caches does
+  J_reduced -= cmg_coupled_B_;  // free-wheeling CMG gimbals, cached by refresh_discrete_caches (they change only at a CMG failure)
   e.J_reduced_inv_now_B = J_reduced.inverse();
   const Vec3& w = e.w_B;
   // J_C' from the tanks' outflows now (jets_at of this evaluation)

@@ -354,7 +354,8 @@ void SpacecraftSystem::refresh_discrete_caches() {
     // takes the fast path while it is free
     (free && plain_wheel_[k] ? plain_free_ : general_).push_back(static_cast<std::uint32_t>(k));
   }
-  J -= cmg_coupled_inertia_B();  // ---- CMG gimbals whose beta'' takes w' (issue 15, spacecraft_cmgs.cpp)
+  cmg_coupled_B_ = cmg_coupled_inertia_B();  // ---- CMG gimbals whose beta'' takes w' (issue 15, spacecraft_cmgs.cpp)
+  J -= cmg_coupled_B_;
   J_reduced_inv_B_ = J.inverse();
   J_reduced_B_ = J;
   plain_wheels_only_ = general_.empty() && speed_states_only_ && !model_.base.held_C_BA &&

@@ -588,6 +588,7 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<int> array_reversal_, array_switch_trips_;  ///< the limit switch's latch and trip count
   Mat3 array_inertia_const_B_ = Mat3::Zero();  ///< the centres of mass' share of the composite inertia
   Mat3 J_reduced_B_ = Mat3::Identity();        ///< J - sum_free I_a a a^T (refresh_discrete_caches)
+  Mat3 cmg_coupled_B_ = Mat3::Zero();          ///< cmg_coupled_inertia_B(), changed only at a CMG failure (refresh_discrete_caches)
   mutable std::vector<ArrayHot> array_hot_;
   // ---- CMG gimbal dynamics and failures (issue 15)
   struct CmgBlocks {
