@@ -28,15 +28,9 @@ constexpr double kPi = 3.14159265358979323846;
 double deg(double d) { return d * kPi / 180.0; }
 
 std::string with_drum(double t_final_s) {
-  std::string text = scenario_text("solar_array_tracking.yaml");
   const std::string anchor = "    command: track.rate_command\n";
-  EXPECT_NE(text.find(anchor), std::string::npos);
-  text.replace(text.find(anchor), anchor.size(),
-               anchor + "    cable_drum: {min_angle: -200 deg, max_angle: 200 deg, stop_stiffness: 1000 N m/rad, limit_switch: true, switch_margin: 5 deg}\n");
-  const std::string run = "run: {t_final: 5680 s, output_interval: 5 s}";
-  EXPECT_NE(text.find(run), std::string::npos);
-  text.replace(text.find(run), run.size(), "run: {t_final: " + std::to_string(t_final_s) + " s, output_interval: 1 s}");
-  return text;
+  return testing::replace_once(testing::solar_array_tracking("run: {t_final: " + std::to_string(t_final_s) + " s, output_interval: 1 s}"), anchor,
+                               anchor + "    cable_drum: {min_angle: -200 deg, max_angle: 200 deg, stop_stiffness: 1000 N m/rad, limit_switch: true, switch_margin: 5 deg}\n");
 }
 
 TEST(SolarArrayLimitSwitch, TheDriveReversesAtTheSwitchAndNeverReachesTheMechanicalStop) {
@@ -89,15 +83,7 @@ TEST(SolarArrayLimitSwitch, TheDriveReversesAtTheSwitchAndNeverReachesTheMechani
 }
 
 TEST(SolarArrayLimitSwitch, ASwitchMarginOfHalfTheTravelIsRefused) {
-  std::string text = with_drum(10.0);
-  const std::string m = "switch_margin: 5 deg";
-  text.replace(text.find(m), m.size(), "switch_margin: 200 deg");
-  try {
-    load(text);
-    ADD_FAILURE() << "loaded";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("switch_margin"), std::string::npos) << e.what();
-  }
+  testing::expect_load_fails(testing::replace_once(with_drum(10.0), "switch_margin: 5 deg", "switch_margin: 200 deg"), "switch_margin");
 }
 
 }  // namespace
@@ -117,22 +103,12 @@ TEST(SolarArrayLoading, ArraysWithVariableMassArePlacedTanksAreRefused) {
       "actuators:\n"
       "  - {type: propellant_tank, name: ta, propellant: 12 kg, position: [0.5 m, -0.2 m, 0.3 m]}\n"
       "  - {type: thruster, name: a, position: [0.4 m, 0.9 m, -0.3 m], direction: [0, 0, 1], thrust: 10 N, isp: 200 s, tank: ta, command: cmd.value}\n"
-      "  - {type: solar_array, name: sa, hinge_axis: [0, 0, 1], normal: [1, 0, 0], mass: 80 kg, moments_of_inertia: [700, 670, 40], "
-      "gear_ratio: 14400, gear_stiffness: 3400, rotor_inertia: 1e-3, rate_loop_gain: 0.02, command: rate.value}\n"
+      + testing::solar_array_entry("rate.value", "", "") +
       "flight_software:\n  - {type: command_profile, name: cmd, unit: \"1\", initial: 0, final: 0, step_time: 1 s}\n"
       "  - {type: command_profile, name: rate, unit: rad/s, initial: 0, final: 0, step_time: 1 s}\n";
   // the same without the tank's position (an unplaced tank: constant mass properties) loads
-  std::string unplaced = text;
-  const std::string pos = ", position: [0.5 m, -0.2 m, 0.3 m]";
-  unplaced.replace(unplaced.find(pos), pos.size(), "");
-  EXPECT_NO_THROW(testing::load(unplaced));
-  try {
-    testing::load(text);
-    ADD_FAILURE() << "an array with a placed tank loaded";
-  } catch (const std::exception& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("solar arrays and variable mass properties together are not modelled"), std::string::npos) << what;
-  }
+  EXPECT_NO_THROW(testing::load(testing::replace_once(text, ", position: [0.5 m, -0.2 m, 0.3 m]", "")));
+  testing::expect_load_fails(text, "solar arrays and variable mass properties together are not modelled");
 }
 
 }  // namespace
@@ -148,16 +124,11 @@ TEST(ThreeMagnetScenario, TheShippedScenarioRunsAndItsBudgetScalesToADay) {
   // the file's levels; the budget's per-day energy = energy x 86400/6000 (its definition, 1e-12);
   // the wheels' largest |H| below the 4.96 N m s a day of the disturbance would store and, after the
   // 1000 s acquisition, below H_p + |M| x 1000 s = 0.25 N m s (the torque cannot act while B is along H).
-  std::string text = testing::scenario_text("three_magnet_unloading.yaml");
-  const std::string run = "run: {t_final: 86400 s, output_interval: 30 s}";
-  ASSERT_NE(text.find(run), std::string::npos);
-  text.replace(text.find(run), run.size(), "run: {t_final: 6000 s, output_interval: 10 s}");
-  auto r = testing::load(text);
+  auto r = testing::load(testing::replace_once(testing::scenario_text("three_magnet_unloading.yaml"), "run: {t_final: 86400 s, output_interval: 30 s}",
+                                                "run: {t_final: 6000 s, output_interval: 10 s}"));
   testing::RowKeeper keep(*r.system);
   const sim::RunResult res = testing::run(r, {&keep});
-  nlohmann::json results;
-  std::vector<std::string> warnings;
-  r.loaded.job->add_results(res, results, warnings);
+  const nlohmann::json results = testing::results_of(r, res);
   const nlohmann::json& b = results["unloading_budget"];
   EXPECT_NEAR(b["duration_s"].get<double>(), 6000.0, 1e-9);
   const double e = b["magnetorquer_energy_J"].get<double>();
@@ -198,16 +169,10 @@ TEST(SolarArraySummary, TheSummarysAnglesPowerLostEnergyAndStartsMatchTheTimeser
   // smooth signals; the start-stop kinks add at most h x jump per switch): 1e-5 relative for the
   // means, 1e-4 of the lost energy; the angle range to the 0.1 s of motion between rows (0.05 deg);
   // the starts: 0 -> +-1 in the rows' track.state, exactly (the module runs at the 0.1 s tick).
-  std::string text = testing::scenario_text("solar_array_tracking.yaml");
-  const std::string run = "run: {t_final: 5680 s, output_interval: 5 s}";
-  ASSERT_NE(text.find(run), std::string::npos);
-  text.replace(text.find(run), run.size(), "run: {t_final: 3000 s, output_interval: 0.1 s}");
-  auto r = testing::load(text);
+  auto r = testing::load(testing::solar_array_tracking("run: {t_final: 3000 s, output_interval: 0.1 s}"));
   testing::RowKeeper keep(*r.system);
   const sim::RunResult res = testing::run(r, {&keep});
-  nlohmann::json results;
-  std::vector<std::string> warnings;
-  r.loaded.job->add_results(res, results, warnings);
+  const nlohmann::json results = testing::results_of(r, res);
   ASSERT_TRUE(results.contains("solar_arrays"));
   const nlohmann::json& a = results["solar_arrays"][0];
   const auto t = keep.t();

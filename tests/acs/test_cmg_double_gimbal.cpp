@@ -102,21 +102,12 @@ TEST(DoubleGimbalAssembly, BodyAndCmgMomentumIsConserved) {
 // The loader and the assembly name what is wrong with a double gimbal.
 TEST(DoubleGimbalAssembly, BadInnerGimbalKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[300, 400, 500]");
-  auto fails_with = [&](const std::string& body, const std::string& what) {
-    try {
-      load(h + body);
-      ADD_FAILURE() << "accepted: " << body;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
-  const std::string a = "actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]";
+  auto fails_with = [&](const std::string& body, const std::string& what) { testing::expect_load_fails(h + body, what); };
+  const std::string& a = testing::kCmgA;
   fails_with(a + ", inner_gimbal: {axis: [1, 1, 0]}}\n", "perpendicular to gimbal_axis and spin_ref");
   fails_with(a + ", gimbal_inertia: 0.1, drive: {model: rate_loop, time_constant: 0.1 s}, inner_gimbal: {axis: [0, 1, 0]}}\n",
              "no drive model, rotor or failure with a double gimbal");
-  fails_with(a + ", inner_gimbal: {axis: [0, 1, 0]}}\n  - {type: cmg, name: b, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n"
-                 "sensors: [{type: truth, name: truth}]\nflight_software:\n"
-                 "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, attitude: truth.q_BI, rate: truth.w_B}\n"
+  fails_with(testing::two_cmgs_and_pd(", inner_gimbal: {axis: [0, 1, 0]}", "[0, 0, 1]") +
                  "  - {type: cmg_steering, name: s, cmgs: [a, b], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n",
              "has a double gimbal");
 }

@@ -23,21 +23,12 @@ using testing::spacecraft_head;
 constexpr double kPi = 3.14159265358979323846;
 const std::string kTight = "{method: dop853, rtol: 1e-13, atol: 1e-15}";
 
-// The 54.74 deg pyramid written out (as tests/acs/test_cmgs.cpp does), each member with `extra[k]`.
+// The 54.74 deg pyramid (testing::cmg_pyramid), each member with `extra[k]`.
 std::string pyramid(double G, const std::string& cmd_prefix, const std::string& cmd_suffix, const std::string extra[4]) {
-  const char* h[4] = {"[1, 1, 1]", "[-1, 1, 1]", "[-1, -1, 1]", "[1, -1, 1]"};
-  const char* g[4] = {"[-1, 1, 0]", "[-1, -1, 0]", "[1, -1, 0]", "[1, 1, 0]"};
-  std::string s;
-  for (int k = 0; k < 4; ++k)
-    s += "  - {type: cmg, name: c" + std::to_string(k + 1) + ", momentum: " + std::to_string(G) + " N m s, gimbal_axis: " + h[k] +
-         ", spin_ref: " + g[k] + ", command: \"" + cmd_prefix + std::to_string(k) + cmd_suffix + "\"" + extra[k] + "}\n";
-  return s;
+  return testing::cmg_pyramid(G, testing::indexed_command(cmd_prefix, cmd_suffix), [extra](int k) { return extra[k]; });
 }
 
-const std::string kPdAndSteering =
-    "sensors: [{type: truth, name: truth}]\nflight_software:\n"
-    "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
-    "gyroscopic_compensation: true, attitude: truth.q_BI, rate: truth.w_B, wheel_momentum: truth.h_cmg_B}\n";
+const std::string kPdAndSteering = testing::cmg_truth_and_pd(true);
 
 // A CMG stopped from t = 0: the pseudo-inverse drops its column, gives it zero rate, and the other
 // three realise the PD's torque exactly (-dh/dt = u to 1e-12, the same as four healthy CMGs do).
@@ -48,20 +39,11 @@ TEST(CmgFailure, SteeringDropsAStoppedCmgAndTheOthersRealiseTheTorque) {
     auto r = load(spacecraft_head(kTight, 1, 0.5, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, -0.02, 0.015]") + "actuators:\n" +
                   pyramid(100.0, "s.rates[", "]", extra) + kPdAndSteering + "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: " +
                   law + (law == "weighted" ? ", weights: [1, 2, 1, 1]" : "") + ", torque: pd.torque_B, angles: truth.cmg_angles}\n");
-    sim::HybridSystem& sys = *r.system;
-    sim::Vector x = r.loaded.job->initial_state();
     ASSERT_TRUE(r.system->cmg_failed(3));
-    sys.on_sample(0, 0, 0.0, x);
-    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
-    sys.outputs(0.0, x, y);
-    RowKeeper names(sys);
-    auto get3 = [&](const std::string& n) {
-      return Vec3(y[static_cast<Eigen::Index>(names.signal(n + ".x"))], y[static_cast<Eigen::Index>(names.signal(n + ".y"))],
-                  y[static_cast<Eigen::Index>(names.signal(n + ".z"))]);
-    };
-    const Vec3 u = get3("pd.torque_B"), realised = get3("torque.cmgs_B");
+    const testing::FirstTick tick(r);
+    const Vec3 u = tick.get3("pd.torque_B"), realised = tick.get3("torque.cmgs_B");
     ASSERT_GT(u.norm(), 1.0);
-    EXPECT_EQ(y[static_cast<Eigen::Index>(names.signal("s.rates[3]"))], 0.0) << law;
+    EXPECT_EQ(tick.get("s.rates[3]"), 0.0) << law;
     EXPECT_EQ(r.system->cmg_rate_rad_s(3), 0.0) << law;
     EXPECT_NE(r.system->cmg_rate_rad_s(0), 0.0) << law;
     EXPECT_LT((realised - u).norm() / u.norm(), 1e-12) << law;
@@ -225,25 +207,15 @@ TEST(CmgDrive, BookDriveStepResponseMatchesTheLibrary) {
 // The loader names what is wrong with a gimbal drive, a failure or the three-parallel law.
 TEST(CmgLoading, BadDriveFailureAndThreeParallelKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[300, 400, 500]");
-  auto fails_with = [&](const std::string& body, const std::string& what) {
-    try {
-      load(h + body);
-      ADD_FAILURE() << "accepted: " << body;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
-    }
-  };
-  const std::string a = "actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]";
+  auto fails_with = [&](const std::string& body, const std::string& what) { testing::expect_load_fails(h + body, what, true); };
+  const std::string& a = testing::kCmgA;
   fails_with(a + ", drive: {model: book}}\n", "a gimbal_inertia > 0 with drive model book");
   fails_with(a + ", gimbal_inertia: 0.1}\n", "a drive model (rate_loop or book) with a gimbal inertia");
   fails_with(a + ", failure: {mode: free_wheel, time: 1 s}}\n", "for mode: free_wheel");
   fails_with(a + ", failure: {mode: jammed}}\n", "mode");
   fails_with(a + ", gimbal_inertia: 0.1, drive: {model: rate_loop, time_constant: 0 s}}\n", "time_constant");
   fails_with(a + ", gimbal_inertia: 0.1, drive: {model: book, backlash: -1 deg}}\n", "backlash");
-  const std::string two = a + "}\n  - {type: cmg, name: b, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n"
-                              "sensors: [{type: truth, name: truth}]\nflight_software:\n"
-                              "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, attitude: truth.q_BI, rate: truth.w_B}\n";
+  const std::string two = testing::two_cmgs_and_pd("", "[0, 0, 1]");
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: three_parallel, torque: pd.torque_B, angles: truth.cmg_angles}\n",
              "three CMGs for law: three_parallel");
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: parallel, numbering: anticlockwise, torque: pd.torque_B, angles: truth.cmg_angles}\n",

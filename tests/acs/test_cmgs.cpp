@@ -26,17 +26,8 @@ using testing::spacecraft_head;
 constexpr double kPi = 3.14159265358979323846;
 const std::string kTight = "{method: dop853, rtol: 1e-13, atol: 1e-15}";
 
-// The 54.74 deg pyramid's axes as control::pyramid_cluster builds them (h_k at 54.74 deg from +z,
-// azimuths 45 + k 90 deg; g_ref = unit(z x h_k)), written out here as the scenario would.
-std::string pyramid_cmgs(double G, const std::string& cmd_prefix, const std::string& cmd_suffix, const std::string& extra = "") {
-  const char* h[4] = {"[1, 1, 1]", "[-1, 1, 1]", "[-1, -1, 1]", "[1, -1, 1]"};
-  const char* g[4] = {"[-1, 1, 0]", "[-1, -1, 0]", "[1, -1, 0]", "[1, 1, 0]"};
-  std::string s;
-  for (int k = 0; k < 4; ++k)
-    s += "  - {type: cmg, name: c" + std::to_string(k + 1) + ", momentum: " + std::to_string(G) + " N m s, gimbal_axis: " + h[k] +
-         ", spin_ref: " + g[k] + ", command: \"" + cmd_prefix + std::to_string(k) + cmd_suffix + "\"" + extra + "}\n";
-  return s;
-}
+// The 54.74 deg pyramid (testing::cmg_pyramid), every member at 20 deg, steered by module s.
+const std::string kSteeredPyramid = testing::cmg_pyramid(100.0, testing::indexed_command("s.rates[", "]"), testing::same_keys(", initial_angle: 20 deg"));
 
 
 // Body + CMG momentum C_IB (J w + h_cmg) and T - W (kinetic energy less the motors' work) are
@@ -47,7 +38,7 @@ TEST(CmgAssembly, BodyAndCmgMomentumAndEnergyAreConserved) {
  for (const bool with_wheel : {false, true}) {
   SCOPED_TRACE(with_wheel ? "with a wheel" : "CMGs alone");
   std::string text = spacecraft_head(kTight, 60, 0.5, "[30, 40, 50]", "[10 deg, -20 deg, 5 deg]", "[0.02, -0.01, 0.03]") +
-                     "actuators:\n" + pyramid_cmgs(5.0, "p", ".value") +
+                     "actuators:\n" + testing::cmg_pyramid(5.0, testing::indexed_command("p", ".value")) +
                      (with_wheel ? "  - {type: reaction_wheel, name: rw, axis: [1, 2, 3], inertia: 0.05, initial_speed: 20 rad/s, lag: 0.5 s, "
                                    "friction: {viscous: 1e-4}, command: q.value}\n"
                                  : "") +
@@ -133,29 +124,17 @@ TEST(CmgAssembly, SteeringFollowsTheCommandedTorque) {
   for (const std::string law : {"pseudo_inverse", "sr_inverse", "sr_inverse_rate"}) {
     const bool with_rate = law == "sr_inverse_rate";
     const std::string l = with_rate ? "sr_inverse" : law;
-    auto r = load(spacecraft_head(kTight, 1, 0.5, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, -0.02, 0.015]") + "actuators:\n" +
-                  pyramid_cmgs(100.0, "s.rates[", "]", ", initial_angle: 20 deg") +
-                  "sensors: [{type: truth, name: truth}]\nflight_software:\n"
-                  "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
-                  "attitude: truth.q_BI, rate: truth.w_B}\n"
-                  "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: " + l + ", mu: 0, torque: pd.torque_B, angles: truth.cmg_angles" +
-                  (with_rate ? ", rate: truth.w_B" : "") + "}\n");
-    sim::HybridSystem& sys = *r.system;
-    sim::Vector x = r.loaded.job->initial_state();
-    sys.on_sample(0, 0, 0.0, x);
-    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
-    sys.outputs(0.0, x, y);
-    RowKeeper names(sys);
-    auto get3 = [&](const std::string& n) {
-      return Vec3(y[static_cast<Eigen::Index>(names.signal(n + ".x"))], y[static_cast<Eigen::Index>(names.signal(n + ".y"))],
-                  y[static_cast<Eigen::Index>(names.signal(n + ".z"))]);
-    };
-    const Vec3 u = get3("pd.torque_B");
-    Vec3 realised = get3("torque.cmgs_B");  // -dh/dt
-    if (with_rate) realised -= r.system->body_rate_B(x).cross(get3("h_cmg_B"));
-    const double det = y[static_cast<Eigen::Index>(names.signal("s.gram_determinant"))];
+    auto r = load(spacecraft_head(kTight, 1, 0.5, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, -0.02, 0.015]") + "actuators:\n" + kSteeredPyramid +
+                  testing::cmg_truth_and_pd() + "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: " + l +
+                  ", mu: 0, torque: pd.torque_B, angles: truth.cmg_angles" + (with_rate ? ", rate: truth.w_B" : "") + "}\n");
+    const testing::FirstTick tick(r);
+    const sim::Vector& x = tick.x();
+    const Vec3 u = tick.get3("pd.torque_B");
+    Vec3 realised = tick.get3("torque.cmgs_B");  // -dh/dt
+    if (with_rate) realised -= r.system->body_rate_B(x).cross(tick.get3("h_cmg_B"));
+    const double det = tick.get("s.gram_determinant");
     EXPECT_GT(det, 0.1) << law;  // away from singular states
-    EXPECT_EQ(y[static_cast<Eigen::Index>(names.signal("s.scale"))], 1.0);
+    EXPECT_EQ(tick.get("s.scale"), 1.0);
     ASSERT_GT(u.norm(), 1.0);
     if (law == "pseudo_inverse") {
       EXPECT_LT((realised - u).norm() / u.norm(), 1e-12) << law;
@@ -270,21 +249,14 @@ TEST(CmgAssembly, TwoPairTuningLawRealisesTheTorqueAndTunesDelta) {
     for (int k = 0; k < 4; ++k)
       text += "  - {type: cmg, name: c" + std::to_string(k + 1) + ", momentum: 100 N m s, gimbal_axis: " + (k < 2 ? "[0, 0, 1]" : "[0, -1, 0]") +
               ", spin_ref: [1, 0, 0], initial_angle: " + std::to_string(b[k]) + " deg, command: \"s.rates[" + std::to_string(k) + "]\"}\n";
-    text += std::string("sensors: [{type: truth, name: truth}]\nflight_software:\n"
-            "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
-            "attitude: truth.q_BI, rate: truth.w_B}\n"
-            "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: two_pair, delta_selector: ") + name +
+    text += testing::cmg_truth_and_pd() + "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: two_pair, delta_selector: " + name +
             ", tau: 30 s, scale_to_limit: false, torque: pd.torque_B, angles: truth.cmg_angles}\n";
     auto r = load(text);
-    sim::HybridSystem& sys = *r.system;
-    sim::Vector x = r.loaded.job->initial_state();
-    sys.on_sample(0, 0, 0.0, x);
-    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
-    sys.outputs(0.0, x, y);
-    RowKeeper names(sys);
-    auto get = [&](const std::string& n) { return y[static_cast<Eigen::Index>(names.signal(n))]; };
-    const Vec3 u(get("pd.torque_B.x"), get("pd.torque_B.y"), get("pd.torque_B.z"));
-    const Vec3 realised(get("torque.cmgs_B.x"), get("torque.cmgs_B.y"), get("torque.cmgs_B.z"));
+    const testing::FirstTick tick(r);
+    const sim::Vector& x = tick.x();
+    auto get = [&](const std::string& n) { return tick.get(n); };
+    const Vec3 u = tick.get3("pd.torque_B");
+    const Vec3 realised = tick.get3("torque.cmgs_B");
     ASSERT_GT(u.norm(), 1.0);
     EXPECT_LT((realised - u).norm() / u.norm(), 1e-12) << name;
     double beta[4], lam[4];
@@ -329,25 +301,14 @@ TEST(CmgAssembly, TwoPairSlewReachesTheTargetWithEachSelector) {
 TEST(CmgAssembly, WeightedPairAndParallelLawsRealiseWhatTheyCan) {
   auto realise = [](const std::string& actuators, const std::string& steering, std::vector<double>* rates) {
     auto r = load(spacecraft_head(kTight, 1, 0.5, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, -0.02, 0.015]") + "actuators:\n" + actuators +
-                  "sensors: [{type: truth, name: truth}]\nflight_software:\n"
-                  "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
-                  "attitude: truth.q_BI, rate: truth.w_B}\n" + steering);
-    sim::HybridSystem& sys = *r.system;
-    sim::Vector x = r.loaded.job->initial_state();
-    sys.on_sample(0, 0, 0.0, x);
-    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
-    sys.outputs(0.0, x, y);
-    RowKeeper names(sys);
-    auto get3 = [&](const std::string& n) {
-      return Vec3(y[static_cast<Eigen::Index>(names.signal(n + ".x"))], y[static_cast<Eigen::Index>(names.signal(n + ".y"))],
-                  y[static_cast<Eigen::Index>(names.signal(n + ".z"))]);
-    };
+                  testing::cmg_truth_and_pd() + steering);
+    const testing::FirstTick tick(r);
     if (rates)
       for (std::size_t k = 0; k < r.system->model().cmgs.size(); ++k) rates->push_back(r.system->cmg_rate_rad_s(k));
-    return std::make_pair(get3("pd.torque_B"), get3("torque.cmgs_B"));
+    return std::make_pair(tick.get3("pd.torque_B"), tick.get3("torque.cmgs_B"));
   };
   std::vector<double> rates;
-  auto [u, m] = realise(pyramid_cmgs(100.0, "s.rates[", "]", ", initial_angle: 20 deg"),
+  auto [u, m] = realise(kSteeredPyramid,
                         "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3, c4], law: weighted, weights: [1, 2, 1, 0], torque: pd.torque_B, "
                         "angles: truth.cmg_angles}\n",
                         &rates);
@@ -376,20 +337,14 @@ TEST(CmgAssembly, ThreeParallelLawRealisesTheTorqueAndRegulatesSymmetry) {
   for (int k = 0; k < 3; ++k)
     text += "  - {type: cmg, name: c" + std::to_string(k + 1) + ", momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: " +
             std::to_string(b[k]) + " deg, command: \"s.rates[" + std::to_string(k) + "]\"}\n";
-  text += "sensors: [{type: truth, name: truth}]\nflight_software:\n"
-          "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.05, damping: 0.7, target_angles: [5 deg, -3 deg, 4 deg], "
-          "attitude: truth.q_BI, rate: truth.w_B}\n"
+  text += testing::cmg_truth_and_pd() +
           "  - {type: cmg_steering, name: s, cmgs: [c1, c2, c3], law: three_parallel, tau: 7 s, scale_to_limit: false, torque: pd.torque_B, "
           "angles: truth.cmg_angles, rate: truth.w_B}\n";
   auto r = load(text);
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sys.on_sample(0, 0, 0.0, x);
-  sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
-  sys.outputs(0.0, x, y);
-  RowKeeper names(sys);
-  auto get = [&](const std::string& n) { return y[static_cast<Eigen::Index>(names.signal(n))]; };
-  auto get3 = [&](const std::string& n) { return Vec3(get(n + ".x"), get(n + ".y"), get(n + ".z")); };
+  const testing::FirstTick tick(r);
+  const sim::Vector& x = tick.x();
+  auto get = [&](const std::string& n) { return tick.get(n); };
+  auto get3 = [&](const std::string& n) { return tick.get3(n); };
   const Vec3 u = get3("pd.torque_B");
   const Vec3 realised = get3("torque.cmgs_B") - r.system->body_rate_B(x).cross(get3("h_cmg_B"));
   ASSERT_GT(std::hypot(u.x(), u.y()), 1.0);
@@ -453,9 +408,7 @@ TEST(CmgAssembly, SummaryRecordsTheGimbalsAndTheSingularity) {
   obs.push_back(&keep);
   const sim::RunResult res = sim::simulate(*r.system, r.loaded.job->initial_state(), r.loaded.job->run_options(), obs);
   ASSERT_TRUE(res.ok);
-  nlohmann::json results;
-  std::vector<std::string> warnings;
-  r.loaded.job->add_results(res, results, warnings);
+  const nlohmann::json results = testing::results_of(r, res);
   ASSERT_TRUE(results.contains("cmgs"));
   const double lam = 12.0 * kPi / 180.0;
   double max_rate_rows = 0, max_h_rows = 0, min_det_rows = 1e300;
@@ -478,16 +431,8 @@ TEST(CmgAssembly, SummaryRecordsTheGimbalsAndTheSingularity) {
 // Bad keys are refused with the file, the line and the key (the style of ThrusterLoading).
 TEST(CmgLoading, BadCmgKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[300, 400, 500]");
-  auto fails_with = [&](const std::string& body, const std::string& what) {
-    try {
-      load(h + body);
-      ADD_FAILURE() << "accepted: " << body;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
-    }
-  };
-  const std::string ok = "actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]";
+  auto fails_with = [&](const std::string& body, const std::string& what) { testing::expect_load_fails(h + body, what, true); };
+  const std::string& ok = testing::kCmgA;
   fails_with("actuators:\n  - {type: cmg, name: a, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n", "a `momentum`");
   fails_with("actuators:\n  - {type: cmg, name: a, preset: gyrodin, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n", "preset");
   fails_with("actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 1]}\n",
@@ -497,9 +442,7 @@ TEST(CmgLoading, BadCmgKeysAreNamed) {
   fails_with("actuators:\n  - {type: cmg, name: a, momentum: 10 N m, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]}\n", "momentum");
   fails_with(ok + ", command: p.value}\nflight_software:\n  - {type: command_profile, name: p, unit: N m}\n", "a signal in rad/s");
   fails_with(ok + ", gimbal_rate: 1}\n", "gimbal_rate");
-  const std::string two = ok + "}\n  - {type: cmg, name: b, momentum: 10 N m s, gimbal_axis: [0, 1, 0], spin_ref: [1, 0, 0]}\n"
-                               "sensors: [{type: truth, name: truth}]\nflight_software:\n"
-                               "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, attitude: truth.q_BI, rate: truth.w_B}\n";
+  const std::string two = testing::two_cmgs_and_pd("", "[0, 1, 0]");
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, c], torque: pd.torque_B, angles: truth.cmg_angles}\n", "the name of a cmg");
   fails_with(two + "  - {type: cmg_steering, name: s, cmgs: [a, b], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n",
              "gimbal_axis [0, 0, 1]");

@@ -121,28 +121,8 @@ namespace {
 /// jet_unloading.yaml with three wheels on the body axes under an attitude_pd and a
 /// wheel_distribution (which takes the unloading module's feed-forward), scheme as given.
 std::string three_wheel_unloading(const std::string& scheme, bool feed_forward) {
-  return "name: ju3\nkind: spacecraft\nintegrator: {method: dop853, rtol: 1e-10, atol: 1e-12}\n"
-         "run: {t_final: 1400 s, output_interval: 0.1 s}\n"
-         "orbit: {altitude: 20000 km, inclination: 30 deg, j2: false}\n"
-         "spacecraft: {mass: 500 kg, moments_of_inertia: [100, 120, 140]}\n"
-         "attitude: {reference: inertial}\ndisturbances: {gravity_gradient: false}\nclock: {base_period: 0.1 s}\n"
-         "actuators:\n"
-         "  - {type: reaction_wheel, name: rwx, axis: [1, 0, 0], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[0]\"}\n"
-         "  - {type: reaction_wheel, name: rwy, axis: [0, 1, 0], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[1]\"}\n"
-         "  - {type: reaction_wheel, name: rwz, axis: [0, 0, 1], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[2]\"}\n"
-         "  - {type: constant_torque, name: disturbance, torque_B: [2e-3 N m, 0, 0]}\n"
-         "  - {type: propellant_tank, name: tank, propellant: 2 kg}\n"
-         "  - {type: thruster_set, name: rcs, layout: fig3_1, thrust: 0.01 N, arms: [1 m, 1 m, 1 m], propellant: hydrazine, tank: tank,"
-         " command_x: \"unload.state[0]\"}\n"
-         "sensors:\n  - {type: truth, name: truth}\n"
-         "flight_software:\n"
-         "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1 1/s, damping: 0.7071067811865476,"
-         " attitude: truth.q_BI, rate: truth.w_B}\n"
-         "  - {type: jet_unloading, name: unload, scheme: " + scheme +
-         ", trigger: wheel_momentum, on_level: [2 N m s, 2 N m s, 2 N m s],"
-         " off_level: [0.5 N m s, 0.5 N m s, 0.5 N m s], jet_torque: [0.01 N m, 0.01 N m, 0.01 N m], momentum: truth.h_wheels_B}\n"
-         "  - {type: wheel_distribution, name: dist, wheels: [rwx, rwy, rwz], torque: pd.torque_B" +
-         (feed_forward ? std::string(", feed_forward: unload.wheel_torque_B") : std::string()) + "}\n";
+  return testing::three_wheel_jet_unloading(
+      "ju3", "scheme: " + scheme + ", trigger: wheel_momentum, " + testing::kJetUnloadingLevels + ", momentum: truth.h_wheels_B", feed_forward);
 }
 
 TEST(JetUnloadingModule, FeedForwardKeepsTheAttitudeWhereOpenLoopTakesTheJetsStep) {

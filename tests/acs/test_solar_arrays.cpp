@@ -49,11 +49,7 @@ std::string slew_profile(double rate_deg_s, double stop_s) {
          ", step_time: 1 s, step_times: [" + std::to_string(stop_s) + "], step_values: [0]}\n";
 }
 
-std::string array_yaml(const std::string& extra) {
-  return "  - {type: solar_array, name: sa, hinge_axis: [0, 0, 1], normal: [1, 0, 0], mass: 80 kg, moments_of_inertia: [700, 670, 40], "
-         "gear_ratio: 14400, gear_stiffness: 3400, gear_damping: 300, rotor_inertia: 1e-3, rate_loop_gain: 0.02, command: cmd.value" +
-         extra + "}\n";
-}
+std::string array_yaml(const std::string& extra) { return testing::solar_array_entry("cmd.value", extra); }
 
 TEST(SolarArrayAssembly, CompositeInertiaIsTheLibrarysAndTheTotalMomentumIsConservedWhileTheArraySlews) {
   // a tumbling bus (no external torque: high orbit, no gravity gradient), an array with products of
@@ -176,11 +172,8 @@ TEST(SolarArrayTracking, CommandedStartStopEfficiencyIsSinAOverA) {
   // The shipped orbit-stabilised scenario with the central computer's logic instead of the sensor's:
   // the Sun turns at w0 about the axis and alpha sweeps [-a, a] linearly; E is the mean of cos alpha
   // over whole cycles (7.2).
-  std::string text = scenario_text("solar_array_tracking.yaml");
-  const std::string logic = "    law: start_stop\n    hysteresis: small\n    sigma1: 1 deg\n    sigma2: 3 deg\n    field_of_view: 30 deg\n";
-  ASSERT_NE(text.find(logic), std::string::npos);
-  text.replace(text.find(logic), logic.size(), "    law: commanded_start_stop\n    alpha_max: 6 deg\n    back_threshold: 200 deg\n");
-  text.replace(text.find("output_interval: 5 s"), 20, "output_interval: 0.5 s");
+  std::string text = testing::solar_array_tracking("run: {t_final: 5680 s, output_interval: 0.5 s}",
+                                                  "    law: commanded_start_stop\n    alpha_max: 6 deg\n    back_threshold: 200 deg\n    slew_rate: 0.5 deg/s\n");
   // start with the array on the Sun (no acquisition in this logic): the Sun's angle at t = 0
   text.replace(text.find("    command: track.rate_command"), 0, "    initial_angle: 90.862 deg\n");
   auto r = load(text);
@@ -235,13 +228,7 @@ TEST(SolarArrayAssembly, KineticPlusGearEnergyIsConservedWhenTheMotorIsIdle) {
 }
 
 /// The shipped orbit-stabilised scenario with another logic in place of the start-stop one.
-std::string with_logic(const std::string& logic) {
-  std::string text = scenario_text("solar_array_tracking.yaml");
-  const std::string old = "    law: start_stop\n    hysteresis: small\n    sigma1: 1 deg\n    sigma2: 3 deg\n    field_of_view: 30 deg\n    slew_rate: 0.5 deg/s\n";
-  EXPECT_NE(text.find(old), std::string::npos);
-  text.replace(text.find(old), old.size(), logic);
-  return text;
-}
+std::string with_logic(const std::string& logic) { return testing::solar_array_tracking("", logic); }
 
 TEST(SolarArrayTracking, MirSectorsSlewToEachSectorsMiddleSixteenTimesAnOrbit) {
   // book §7.5 (digest §2.10, §3.2 rows 7-17, 7-18): 16 sectors of 22.5 deg, a slew at 0.8 deg/s to the
@@ -318,9 +305,9 @@ TEST(SolarArrayTracking, ContinuousLawsTrackTheSunWithoutSteadyError) {
   // uniform pitch motion) and no friction, neither law needs an error to turn at w0: alpha settles to
   // zero, far below the start-stop band (we ask 0.01 deg after 1000 s, about 9 time constants)
   for (const bool pd : {false, true}) {
-    std::string text = with_logic(pd ? "    law: continuous\n    kp: 517 N m/rad\n    kd: 14490 N m s/rad\n    rate: \"truth.array_rates[0]\"\n"
-                                     : "    law: continuous\n    gain: 0.1 1/s\n    max_rate: 0.5 deg/s\n");
-    text.replace(text.find("t_final: 5680 s"), 15, "t_final: 1500 s");
+    std::string text = testing::solar_array_tracking("run: {t_final: 1500 s, output_interval: 5 s}",
+                                                    pd ? "    law: continuous\n    kp: 517 N m/rad\n    kd: 14490 N m s/rad\n    rate: \"truth.array_rates[0]\"\n"
+                                                       : "    law: continuous\n    gain: 0.1 1/s\n    max_rate: 0.5 deg/s\n");
     if (pd) {
       text.replace(text.find("    command_kind: rate\n"), 22, "    command_kind: motor_torque\n");
       text.replace(text.find("    command: track.rate_command"), 31, "    command: track.torque_command");
@@ -341,14 +328,7 @@ TEST(SolarArrayTracking, ContinuousLawsTrackTheSunWithoutSteadyError) {
 
 TEST(SolarArrayLoading, BadKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.1}", 1, 0.5, "[1500, 1200, 1000]");
-  auto fails_with = [&](const std::string& body, const std::string& what) {
-    try {
-      load(h + body);
-      ADD_FAILURE() << "accepted: " << body;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
+  auto fails_with = [&](const std::string& body, const std::string& what) { testing::expect_load_fails(h + body, what); };
   const std::string fsw = slew_profile(0.5, 5);
   fails_with("actuators:\n" + array_yaml(", cm_offset: [1 m, 0, 0]") + fsw, "cm_offset");
   fails_with("actuators:\n" + array_yaml(", normal: [1, 0, 1]") + fsw, "normal");

@@ -29,6 +29,16 @@ std::string error_of(const std::string& text) {
   return "(no error)";
 }
 
+/// Allocations while the hot paths run at ticks first .. last - 1 (testing::HotPaths::step), the
+/// counter armed around them only.
+long allocations_over(testing::HotPaths& p, int first, int last, bool events, bool outputs) {
+  g_allocations = 0;
+  g_armed = true;
+  p.step(first, last, events, outputs);
+  g_armed = false;
+  return g_allocations.load();
+}
+
 TEST(SpacecraftLoading, AWellWiredScenarioLoads) { EXPECT_NO_THROW(load(kHead + kWheel + kTruth + kPd)); }
 
 TEST(SpacecraftLoading, UnknownNameIsRefusedWithASuggestion) {
@@ -136,19 +146,9 @@ TEST(SpacecraftLoading, TheRightHandSideAndATickDoNotAllocate) {
                 "  - {type: tachometric, name: ta, axis: y, wheel: rw2, triple_root: 0.1, attitude: truth.q_BI, wheel_speed: \"truth.wheel_speed[1]\"}\n"
                 "  - {type: relay, name: re, axis: z, sigma_on: 0.01, sigma_off: 0.005, delay: 0.1 s, torque: 0.01}\n"
                 "  - {type: command_profile, name: prof, unit: rad/s, initial: 20, final: -20, step_time: 2 s}\n");
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
-  sys.on_sample(0, 0, 0.0, x);  // warm up
-  g_allocations = 0;
-  g_armed = true;
-  for (int i = 1; i < 50; ++i) {
-    sys.derivatives(0.1 * i, x, xdot);
-    sys.event_functions(0.1 * i, x, g);
-    sys.on_sample(0, i, 0.1 * i, x);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);  // warm up
+  EXPECT_EQ(allocations_over(p, 1, 50, true, false), 0);
 }
 
 TEST(SpacecraftLoading, TheEventPathDoesNotAllocatePerEvent) {
@@ -188,18 +188,9 @@ TEST(SpacecraftLoading, ATickWithEverySensorTypeDoesNotAllocate) {
                 "  - {type: horizon_sensor, name: hor, chords: 8, noise: 0.01 deg}\n"
                 "  - {type: wheel_tachometer, name: tach, wheel: rw, noise: 1e-3 rad/s}\n"
                 "flight_software:\n  - {type: axis_pd, name: pd, axis: x, k1: 1, k2: 10, attitude: st.q_BI, rate: gyro.rate_B}\n");
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sim::Vector xdot(x.size());
-  sys.on_sample(0, 0, 0.0, x);  // warm up
-  g_allocations = 0;
-  g_armed = true;
-  for (int i = 1; i < 60; ++i) {
-    sys.derivatives(0.1 * i, x, xdot);
-    sys.on_sample(0, i, 0.1 * i, x);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);  // warm up
+  EXPECT_EQ(allocations_over(p, 1, 60, false, false), 0);
 }
 
 }  // namespace
@@ -221,19 +212,9 @@ TEST(SpacecraftLoading, TheMagnetorquerPathsDoNotAllocate) {
                 "  - {type: magnetic_unloading, name: u, gain: 1e-3, on_level: 1e-9, off_level: 0, momentum: truth.h_wheels_B, field: truth.B_B, rate: truth.w_B}\n"
                 "  - {type: meteor_relay, name: me, on_level: 1e-9, off_level: 0, momentum: truth.h_wheels_B, field: truth.B_B}\n"
                 "  - {type: bdot, name: b2, derivative: rate, field: truth.B_B, rate: truth.w_B}\n");
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
-  sys.on_sample(0, 0, 0.0, x);
-  g_allocations = 0;
-  g_armed = true;
-  for (int i = 1; i < 50; ++i) {
-    sys.derivatives(0.1 * i, x, xdot);
-    sys.event_functions(0.1 * i, x, g);
-    sys.on_sample(0, i, 0.1 * i, x);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);
+  EXPECT_EQ(allocations_over(p, 1, 50, true, false), 0);
   EXPECT_GT(r.system->magnetorquer_dipole_B(0).norm(), 0.0);
 }
 }  // namespace
@@ -246,11 +227,9 @@ namespace {
 TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
   std::string text = testing::spacecraft_head("{method: rk4, fixed_step: 0.1}", 10, 1, "[3000, 4000, 5000]", "[0, 0, 0]", "[0.01, 0.02, 0.03]") +
                      "actuators:\n  - {type: reaction_wheel, name: rw, axis: [1, 0, 0], inertia: 0.01}\n";
-  const char* h[4] = {"[1, 1, 1]", "[-1, 1, 1]", "[-1, -1, 1]", "[1, -1, 1]"};
-  const char* g[4] = {"[-1, 1, 0]", "[-1, -1, 0]", "[1, -1, 0]", "[1, 1, 0]"};
-  for (int k = 0; k < 4; ++k)
-    text += "  - {type: cmg, name: c" + std::to_string(k) + ", momentum: 100 N m s, gimbal_axis: " + h[k] + ", spin_ref: " + g[k] +
-            ", initial_angle: 10 deg, command: \"s" + std::to_string(k % 3) + ".rates[" + std::to_string(k) + "]\"}\n";
+  // the pyramid c0 ... c3, member k steered by module s(k mod 3)
+  text += testing::cmg_pyramid(
+      100.0, [](int k) { return "s" + std::to_string(k % 3) + ".rates[" + std::to_string(k) + "]"; }, testing::same_keys(", initial_angle: 10 deg"), 0);
   text += "  - {type: cmg, name: p0, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: 60 deg, command: \"sp.rates[0]\"}\n"
           "  - {type: cmg, name: p1, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: -60 deg, command: \"sp.rates[1]\"}\n"
           "  - {type: cmg, name: t1, momentum: 100 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0], initial_angle: -30 deg, command: \"st.rates[0]\"}\n"
@@ -268,20 +247,9 @@ TEST(SpacecraftLoading, TheCmgPathsDoNotAllocate) {
           "  - {type: cmg_steering, name: sq, cmgs: [p0, p1], law: parallel, torque: pd.torque_B, angles: truth.cmg_angles}\n"
           "  - {type: cmg_steering, name: st, cmgs: [t1, t2, t3, t4], law: two_pair, delta_selector: gram, torque: pd.torque_B, angles: truth.cmg_angles}\n";
   auto r = testing::load(text);
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sim::Vector xdot(x.size()), g_(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
-  sys.on_sample(0, 0, 0.0, x);
-  g_allocations = 0;
-  g_armed = true;
-  for (int i = 1; i < 50; ++i) {
-    sys.derivatives(0.1 * i, x, xdot);
-    sys.event_functions(0.1 * i, x, g_);
-    sys.on_sample(0, i, 0.1 * i, x);
-    sys.outputs(0.1 * i, x, y);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);
+  EXPECT_EQ(allocations_over(p, 1, 50, true, true), 0);
   EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(0)), 0.0);
   EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(4)), 0.0);
   EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(6)), 0.0);
@@ -304,23 +272,12 @@ TEST(SpacecraftLoading, TheCmgDynamicsPathsDoNotAllocate) {
                          "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1, damping: 0.7, target_angles: [5 deg, 3 deg, 1 deg], "
                          "attitude: truth.q_BI, rate: truth.w_B}\n"
                          "  - {type: cmg_steering, name: s, cmgs: [a, b, d], law: three_parallel, tau: 5 s, torque: pd.torque_B, angles: truth.cmg_angles, rate: truth.w_B}\n");
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sim::Vector xdot(x.size()), g_(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
-  sys.on_sample(0, 0, 0.0, x);
-  g_allocations = 0;
-  g_armed = true;
-  for (int i = 1; i < 50; ++i) {
-    sys.derivatives(0.1 * i, x, xdot);
-    sys.event_functions(0.1 * i, x, g_);
-    sys.on_sample(0, i, 0.1 * i, x);
-    sys.outputs(0.1 * i, x, y);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);
+  EXPECT_EQ(allocations_over(p, 1, 50, true, true), 0);
   EXPECT_TRUE(r.system->cmg_failed(3));
   EXPECT_GT(std::abs(r.system->cmg_rate_rad_s(0)), 0.0);
-  EXPECT_TRUE(xdot.allFinite());
+  EXPECT_TRUE(p.xdot.allFinite());
 }
 }  // namespace
 }  // namespace kosmodyn
@@ -356,20 +313,10 @@ TEST(SpacecraftLoading, TheJetAndEstimatorPathsDoNotAllocate) {
                 "  - {type: command_profile, name: on, unit: \"1\", initial: 1}\n"
                 "  - {type: jet_unloading, name: un, scheme: feed_forward, trigger: total_momentum, on_level: [0.5, 0.5, 0.5],"
                 " off_level: [0.1, 0.1, 0.1], jet_torque: [0.01, 0.01, 0.01], momentum: truth.h_wheels_B, rate: truth.w_B}\n");
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count()));
-  sys.on_sample(0, 0, 0.0, x);
-  sys.on_sample(0, 1, 0.1, x);  // the filter starts at its first measurement
-  g_allocations = 0;
-  g_armed = true;
-  for (int i = 2; i < 50; ++i) {
-    sys.derivatives(0.1 * i, x, xdot);
-    sys.event_functions(0.1 * i, x, g);
-    sys.on_sample(0, i, 0.1 * i, x);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);
+  p.sys.on_sample(0, 1, 0.1, p.x);  // the filter starts at its first measurement
+  EXPECT_EQ(allocations_over(p, 2, 50, true, false), 0);
   EXPECT_TRUE(r.system->mekf_started(0));
   EXPECT_TRUE(r.system->thruster_open(4));  // e ramps: the ramp path was the one evaluated
   // the unloading module fired the set against k_x = J_x w_x = 1 N m s > 0: the -x couple A2
@@ -382,20 +329,10 @@ TEST(SpacecraftLoading, SolarArrayDriveAndTrackingDoNotAllocate) {
   // the shipped start-stop scenario: the array's drive in the right-hand side (library calls, the
   // 3x3 solve), the tracking module and the latch at the ticks
   auto r = load(testing::scenario_text("solar_array_tracking.yaml"));
-  sim::HybridSystem& sys = *r.system;
-  sim::Vector x = r.loaded.job->initial_state();
-  sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count()));
-  sys.on_sample(0, 0, 0.0, x);  // warm up
-  g_allocations = 0;
-  g_armed = true;
-  for (int i = 1; i < 50; ++i) {
-    sys.derivatives(0.1 * i, x, xdot);
-    sys.event_functions(0.1 * i, x, g);
-    sys.on_sample(0, i, 0.1 * i, x);
-  }
-  g_armed = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_NE(xdot[static_cast<Eigen::Index>(r.system->layout().block("array.theta_dot").offset)], 0.0);  // the drive is moving (acquisition)
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);  // warm up
+  EXPECT_EQ(allocations_over(p, 1, 50, true, false), 0);
+  EXPECT_NE(p.xdot[static_cast<Eigen::Index>(r.system->layout().block("array.theta_dot").offset)], 0.0);  // the drive is moving (acquisition)
 }
 // ---- the modules and components added in session 8 (issues 13, 14, 16) ----
 TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPathsDoNotAllocate) {
@@ -405,22 +342,12 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
   for (const char* file : {"earth_acquisition.yaml", "three_magnet_unloading.yaml", "gg_unloading.yaml", "jet_spin_damping.yaml",
                            "sun_magnetometer_gyro_estimator.yaml"}) {
     auto r = load(testing::scenario_text(file));
-    sim::HybridSystem& sys = *r.system;
-    sim::Vector x = r.loaded.job->initial_state();
-    sim::Vector xdot(x.size()), g(static_cast<Eigen::Index>(sys.event_count()));
-    sys.on_sample(0, 0, 0.0, x);  // warm up
-    sys.derivatives(0.0, x, xdot);
-    sys.event_functions(0.0, x, g);
-    g_allocations = 0;
-    g_armed = true;
-    for (int i = 1; i < 50; ++i) {
-      sys.derivatives(0.1 * i, x, xdot);
-      sys.event_functions(0.1 * i, x, g);
-      sys.on_sample(0, i, 0.1 * i, x);
-    }
-    g_armed = false;
-    EXPECT_EQ(g_allocations.load(), 0) << file;
-    EXPECT_TRUE(xdot.allFinite()) << file;
+    testing::HotPaths p(r);
+    p.sys.on_sample(0, 0, 0.0, p.x);  // warm up
+    p.sys.derivatives(0.0, p.x, p.xdot);
+    p.sys.event_functions(0.0, p.x, p.g);
+    EXPECT_EQ(allocations_over(p, 1, 50, true, false), 0) << file;
+    EXPECT_TRUE(p.xdot.allFinite()) << file;
   }
 }
 }  // namespace

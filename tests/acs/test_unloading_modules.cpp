@@ -26,12 +26,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string replace_once(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "pattern not found: " << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::replace_once;
 
 /// A body on an equatorial circular orbit at 500 km in the aligned dipole: there the field is
 /// B = -P3 m/r^3 (m . r = 0), fixed in direction (along the Earth's axis, inertial z) and in size,
@@ -367,27 +362,10 @@ TEST(GravityUnloadingModule, AHoldTimeSetsTheOffsetAndBadKeysAreNamed) {
 /// tests/acs/test_jet_unloading.cpp's three-wheel spacecraft with the closed-loop scheme on the total
 /// momentum: the wheel distribution takes the brake (wheel_torque_B) as its feed-forward.
 std::string closed_loop_text(const std::string& brake) {
-  return "name: jcl\nkind: spacecraft\nintegrator: {method: dop853, rtol: 1e-10, atol: 1e-12}\n"
-         "run: {t_final: 1400 s, output_interval: 0.1 s}\n"
-         "orbit: {altitude: 20000 km, inclination: 30 deg, j2: false}\n"
-         "spacecraft: {mass: 500 kg, moments_of_inertia: [100, 120, 140]}\n"
-         "attitude: {reference: inertial}\ndisturbances: {gravity_gradient: false}\nclock: {base_period: 0.1 s}\n"
-         "actuators:\n"
-         "  - {type: reaction_wheel, name: rwx, axis: [1, 0, 0], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[0]\"}\n"
-         "  - {type: reaction_wheel, name: rwy, axis: [0, 1, 0], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[1]\"}\n"
-         "  - {type: reaction_wheel, name: rwz, axis: [0, 0, 1], inertia: 0.02, max_speed: 6000 rpm, command: \"dist.wheel_torque[2]\"}\n"
-         "  - {type: constant_torque, name: disturbance, torque_B: [2e-3 N m, 0, 0]}\n"
-         "  - {type: propellant_tank, name: tank, propellant: 2 kg}\n"
-         "  - {type: thruster_set, name: rcs, layout: fig3_1, thrust: 0.01 N, arms: [1 m, 1 m, 1 m], propellant: hydrazine, tank: tank,"
-         " command_x: \"unload.state[0]\"}\n"
-         "sensors:\n  - {type: truth, name: truth}\n"
-         "flight_software:\n"
-         "  - {type: attitude_pd, name: pd, reference: inertial, natural_frequency: 0.1 1/s, damping: 0.7071067811865476,"
-         " attitude: truth.q_BI, rate: truth.w_B}\n"
-         "  - {type: jet_unloading, name: unload, scheme: closed_loop, trigger: total_momentum, on_level: [2 N m s, 2 N m s, 2 N m s],"
-         " off_level: [0.5 N m s, 0.5 N m s, 0.5 N m s], jet_torque: [0.01 N m, 0.01 N m, 0.01 N m], brake_torque: " +
-         brake + ", momentum: truth.h_wheels_B, rate: truth.w_B}\n"
-         "  - {type: wheel_distribution, name: dist, wheels: [rwx, rwy, rwz], torque: pd.torque_B, feed_forward: unload.wheel_torque_B}\n";
+  return testing::three_wheel_jet_unloading("jcl",
+                                            "scheme: closed_loop, trigger: total_momentum, " + testing::kJetUnloadingLevels + ", brake_torque: " + brake +
+                                                ", momentum: truth.h_wheels_B, rate: truth.w_B",
+                                            true);
 }
 
 TEST(JetUnloadingModule, ClosedLoopHandsTheJetsTorqueToTheWheelBrake) {
