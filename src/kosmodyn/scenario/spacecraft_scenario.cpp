@@ -75,6 +75,89 @@ Field<S> name_list(std::vector<std::string> S::*member, std::string key, std::st
           }};
 }
 
+// ---- shared field groups: rows that several tables have, each written once -------------------------
+//
+// A single shared row is a function returning the row; a group of rows goes into a table through
+// table_rows<S>({...}), which flattens the groups and the table's own rows in order (the reference lists
+// every table's keys in the order written, so the groups keep each table's order).
+
+template <class S>
+struct FieldRows {
+  std::vector<Field<S>> fields;
+  FieldRows(Field<S> f) : fields{std::move(f)} {}                  // NOLINT(google-explicit-constructor)
+  FieldRows(std::vector<Field<S>> g) : fields(std::move(g)) {}     // NOLINT(google-explicit-constructor)
+};
+template <class S>
+std::vector<Field<S>> table_rows(std::initializer_list<FieldRows<S>> parts) {
+  std::vector<Field<S>> out;
+  for (const FieldRows<S>& p : parts) out.insert(out.end(), p.fields.begin(), p.fields.end());
+  return out;
+}
+
+/// name: a component's or a module's name (its signals are <name>.<port>).
+template <class S>
+Field<S> component_name() {
+  return text(&S::name, "name", required, "Component name");
+}
+/// period: a flight-software module's period, a multiple of the base clock.
+template <class S>
+Field<S> module_period() {
+  return optional_quantity(&S::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)");
+}
+/// reference and axis: the channel of a single-axis law (axis_pd, tachometric, relay, switching_curve).
+template <class S>
+std::vector<Field<S>> single_axis_channel() {
+  return {
+      choice(&S::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
+      choice(&S::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+  };
+}
+/// attitude and rate: a single-axis law's measurements (axis_pd, switching_curve).
+template <class S>
+std::vector<Field<S>> single_axis_measurements() {
+  return {
+      input(&S::attitude, "attitude", "q_BI", "Measured attitude"),
+      input(&S::rate, "rate", "rad/s, body axes", "Measured body rate"),
+  };
+}
+/// position and velocity: the orbit inputs an orbital reference frame needs.
+template <class S>
+std::vector<Field<S>> orbital_reference_inputs() {
+  return {
+      input(&S::position, "position", "m, inertial", "Position (orbital reference)"),
+      input(&S::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
+  };
+}
+/// gain and constant_gain: c of the cross-product law (6.4) or c1 of (6.6), exactly one of them
+/// (check_cross_product_gain).
+template <class S>
+std::vector<Field<S>> cross_product_gains() {
+  return {
+      optional_quantity(&S::gain, "gain", dim::rate, Range::positive(), "c [1/s] of (6.4) (or constant_gain)"),
+      optional_quantity(&S::constant_gain, "constant_gain", dim::none, Range::positive(), "c1 of (6.6) in SI, A m^2 per (N m s T) (or gain)"),
+  };
+}
+template <class S>
+void check_cross_product_gain(const Node& node, const S& s) {
+  if (s.gain.has_value() == s.constant_gain.has_value()) node.fail("one of gain and constant_gain", s.gain ? "both" : "neither");
+}
+/// max_dipole: a magnetic module's limit of its command.
+template <class S>
+Field<S> dipole_command_limit() {
+  return optional_vec3(&S::max_dipole, "max_dipole", dim::magnetic_dipole,
+                       "Per-axis limit of the command (scaled as a whole; default none: the magnetorquer saturates)");
+}
+/// momentum: the wheels' momentum H an unloading module reads.
+template <class S>
+Field<S> wheel_momentum_input() {
+  return input(&S::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum H");
+}
+/// A hysteresis with both levels required: H_0 = off_level below H_p = on_level.
+template <class S>
+void check_level_order(const Node& node, const S& s) {
+  if (!(s.off_level < s.on_level)) node.child("off_level").fail("off_level < on_level", format_number(s.off_level) + " N m s");
+}
+
 // ---- component tables ------------------------------------------------------------------------------
 
 struct FrictionSpec {
@@ -232,7 +315,7 @@ const FieldTable<ConstantTorqueSpec>& constant_torque_table() {
       "constant_torque",
       "A constant external torque from t = 0 (the book's step disturbance M_B, §4.5.1), in body and/or inertial axes.",
       {
-          text(&ConstantTorqueSpec::name, "name", required, "Component name"),
+          component_name<ConstantTorqueSpec>(),
           vec3(&ConstantTorqueSpec::torque_B, "torque_B", dim::torque, Eigen::Vector3d::Zero(), "Torque in body axes"),
           vec3(&ConstantTorqueSpec::torque_I, "torque_I", dim::torque, Eigen::Vector3d::Zero(), "Torque in inertial axes"),
       }};
@@ -302,7 +385,7 @@ const FieldTable<ThrusterSpec>& thruster_table() {
       "valve is open, propellant drawn from its tank at P / (g isp). The valve follows the command after opening_delay "
       "(tau0) and closing_delay (tau1), each a located event. Signals <name>.valve, <name>.command.",
       {
-          text(&ThrusterSpec::name, "name", required, "Component name"),
+          component_name<ThrusterSpec>(),
           vec3(&ThrusterSpec::position, "position", dim::length, required, "Nozzle position from the centre of mass, body axes"),
           vec3(&ThrusterSpec::direction, "direction", dim::none, required, "Direction of the force on the body (normalised; the jet leaves the other way)"),
           quantity(&ThrusterSpec::thrust, "thrust", dim::force, required, Range::positive(), "Thrust P while open"),
@@ -430,7 +513,7 @@ const FieldTable<TankSpec>& tank_table() {
       "A propellant tank: its propellant is a state (signal <name>.propellant); the spacecraft's mass is the dry mass plus "
       "every tank's propellant (spacecraft.mass is the initial total). An empty tank stops its thrusters (a located event).",
       {
-          text(&TankSpec::name, "name", required, "Component name"),
+          component_name<TankSpec>(),
           quantity(&TankSpec::propellant, "propellant", dim::mass, required, Range::non_negative(), "Propellant at t = 0"),
           // ---- variable mass properties (issue 14; docs/thrusters.md "Mass properties that move")
           optional_vec3(&TankSpec::position, "position", dim::length,
@@ -521,7 +604,7 @@ const FieldTable<MagnetorquerSpec>& magnetorquer_table() {
       "clipped to its limit. Without `coils`: three coils on body x, y, z. Signals <name>.dipole_B, <name>.commanded_dipole_B, "
       "<name>.moment[i], torque.magnetorquers_B.",
       {
-          text(&MagnetorquerSpec::name, "name", required, "Component name"),
+          component_name<MagnetorquerSpec>(),
           section_list(&MagnetorquerSpec::coils, "coils", coil_table(), "The coils (default: three on body x, y, z)"),
           text(&MagnetorquerSpec::preset, "preset", "", "Every coil a torquer of the book: " + magnetorquer_preset_choices()),
           optional_quantity(&MagnetorquerSpec::max_dipole, "max_dipole", dim::magnetic_dipole, Range::positive(),
@@ -665,7 +748,7 @@ const FieldTable<CmgSpec>& cmg_table() {
       "rate limit and held; the body gets -dh/dt - w x h (gimbal inertia only with a `drive` model, then the gimbal rate is a state). Signals <name>.angle, <name>.rate, "
       "<name>.momentum_B, h_cmg_B, torque.cmgs_B (-dh/dt), cmgs.work (the motors' work).",
       {
-          text(&CmgSpec::name, "name", required, "Component name"),
+          component_name<CmgSpec>(),
           text(&CmgSpec::preset, "preset", "", "gyrodyne: the book's gyrodyne (§1.12), G = 1000 N m s, 12 deg/s"),
           optional_quantity(&CmgSpec::momentum, "momentum", dim::angular_momentum, Range::positive(), "Rotor momentum G (constant; or a preset)"),
           optional_quantity(&CmgSpec::rate_limit, "rate_limit", dim::angular_rate, Range::positive(),
@@ -733,7 +816,7 @@ const FieldTable<SolarArraySpec>& solar_array_table() {
       ".gear_torque, .motor_torque, .command, .sun_angle (normal to Sun), .ideal_angle (theta*), .misalignment, .power_factor, "
       ".power, and h_arrays_B.",
       {
-          text(&SolarArraySpec::name, "name", required, "Component name"),
+          component_name<SolarArraySpec>(),
           vec3(&SolarArraySpec::hinge_axis, "hinge_axis", dim::none, Eigen::Vector3d(0, 1, 0), "Hinge axis a in body axes (normalised)"),
           vec3(&SolarArraySpec::normal, "normal", dim::none, Eigen::Vector3d(1, 0, 0),
                "The array normal n0 at theta = 0, body axes, perpendicular to the hinge axis (normalised)"),
@@ -819,8 +902,8 @@ const FieldTable<ArrayTrackingSpec>& solar_array_tracking_table() {
       "7.12), mir_sectors (16 sectors), elektro (two positions 0 and 90 deg). Outputs rate_command [rad/s], torque_command [N m], "
       "misalignment [rad], state (-1/0/+1, the Mir sector or the Elektro position), target [rad].",
       {
-          text(&ArrayTrackingSpec::name, "name", required, "Component name"),
-          optional_quantity(&ArrayTrackingSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<ArrayTrackingSpec>(),
+          module_period<ArrayTrackingSpec>(),
           text(&ArrayTrackingSpec::array, "array", required, "The solar_array it drives (its mount and gear)"),
           choice(&ArrayTrackingSpec::law, "law", {"continuous", "start_stop", "commanded_start_stop", "mir_sectors", "elektro"}, required, "The logic"),
           quantity(&ArrayTrackingSpec::gain, "gain", dim::rate, 0.1, Range::positive(), "continuous: k of the rate law"),
@@ -893,7 +976,7 @@ const FieldTable<TruthSpec>& truth_table() {
       "order of `actuators`), h_wheels_B; with CMGs also cmg_angles (one per CMG, in the order of `actuators`) and h_cmg_B; with solar arrays array_angles and "
       "array_rates (one per array, in the order of `actuators`).",
       {
-          text(&TruthSpec::name, "name", required, "Component name"),
+          component_name<TruthSpec>(),
           optional_quantity(&TruthSpec::period, "period", dim::time, Range::positive(), "Sample period (a multiple of clock.base_period)"),
       }};
   return t;
@@ -1252,9 +1335,9 @@ const FieldTable<AttitudePdSpec>& attitude_pd_table() {
       "attitude_pd",
       "Three-axis quaternion-error PD, M = -Kp e - Kd (w - w_c) [+ w x h]: attitude hold about the orbital frame or an "
       "inertial attitude, optionally with a slew. Outputs torque_B, error_B (2 q_vec of the error, rad), rate_error_B.",
-      {
-          text(&AttitudePdSpec::name, "name", required, "Component name"),
-          optional_quantity(&AttitudePdSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+      table_rows<AttitudePdSpec>({
+          component_name<AttitudePdSpec>(),
+          module_period<AttitudePdSpec>(),
           choice(&AttitudePdSpec::reference, "reference", {"inertial", "orbital_book_a"}, "orbital_book_a",
                  "Frame of the target: inertial, or the book's orbital frame F_orb-A (needs position and velocity)"),
           vec3(&AttitudePdSpec::target, "target_angles", dim::angle, Eigen::Vector3d::Zero(), "Target relative to the reference, 1-2-3 angles"),
@@ -1267,14 +1350,13 @@ const FieldTable<AttitudePdSpec>& attitude_pd_table() {
           optional_section(&AttitudePdSpec::slew, "slew", slew_table(), "A rest-to-rest slew"),
           input(&AttitudePdSpec::attitude, "attitude", "q_BI, e.g. truth.q_BI", "Measured attitude"),
           input(&AttitudePdSpec::rate, "rate", "rad/s, body axes, e.g. truth.w_B", "Measured body rate"),
-          input(&AttitudePdSpec::position, "position", "m, inertial", "Position (orbital reference)"),
-          input(&AttitudePdSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
+          orbital_reference_inputs<AttitudePdSpec>(),
           input(&AttitudePdSpec::wheel_momentum, "wheel_momentum", "N m s, body axes", "Wheel momentum (gyroscopic compensation)"),
           input(&AttitudePdSpec::offset, "offset", "rad, target axes, e.g. gg.offset",
                 "Rotation vector of the commanded frame relative to the target (after the slew; issue 16)"),
           input(&AttitudePdSpec::offset_rate, "offset_rate", "rad/s, target axes, e.g. gg.offset_rate",
                 "Its rate about the rotation vector's axis (with offset)"),
-      },
+      }),
       [](const Node& node, AttitudePdSpec& s) {
         check_gain_form(node, s.nu.has_value(), s.xi.has_value(), s.kp.has_value(), s.kd.has_value(), "kp", "kd");
       }};
@@ -1292,22 +1374,19 @@ const FieldTable<AxisPdSpec>& axis_pd_table() {
       "axis_pd",
       "The book's single-axis PD (§4.5.1): M = -k1 (phi - phi_n) - k2 phi' about one body axis. Outputs torque (N m), "
       "torque_B, angle.",
-      {
-          text(&AxisPdSpec::name, "name", required, "Component name"),
-          optional_quantity(&AxisPdSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
-          choice(&AxisPdSpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
-          choice(&AxisPdSpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+      table_rows<AxisPdSpec>({
+          component_name<AxisPdSpec>(),
+          module_period<AxisPdSpec>(),
+          single_axis_channel<AxisPdSpec>(),
           optional_quantity(&AxisPdSpec::k1, "k1", dim::torque, Range::positive(), "Angle gain k1 k_M [N m/rad]"),
           optional_quantity(&AxisPdSpec::k2, "k2", dim::torque * dim::time, Range::non_negative(), "Rate gain k2 k_M [N m s/rad]"),
           optional_quantity(&AxisPdSpec::nu, "natural_frequency", dim::rate, Range::positive(), "nu: k1 = I nu^2, k2 = 2 xi I nu (A2)"),
           optional_quantity(&AxisPdSpec::xi, "damping", dim::none, Range::positive(), "xi (with natural_frequency)"),
           quantity(&AxisPdSpec::commanded, "commanded_angle", dim::angle, 0.0, Range{}, "phi_n, applied from step_time"),
           quantity(&AxisPdSpec::step_time, "step_time", dim::time, 0.0, Range::non_negative(), "When phi_n is commanded"),
-          input(&AxisPdSpec::attitude, "attitude", "q_BI", "Measured attitude"),
-          input(&AxisPdSpec::rate, "rate", "rad/s, body axes", "Measured body rate"),
-          input(&AxisPdSpec::position, "position", "m, inertial", "Position (orbital reference)"),
-          input(&AxisPdSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
-      },
+          single_axis_measurements<AxisPdSpec>(),
+          orbital_reference_inputs<AxisPdSpec>(),
+      }),
       [](const Node& node, AxisPdSpec& s) {
         check_gain_form(node, s.nu.has_value(), s.xi.has_value(), s.k1.has_value(), s.k2.has_value(), "k1", "k2");
       }};
@@ -1325,11 +1404,10 @@ const FieldTable<TachoSpec>& tacho_table() {
       "The book's tachometric loop (§4.5.3): M = -k (phi + (1/T) int phi dt - R Omega), the wheel speed standing in for "
       "the rate gyro. Gains k, T, R, or the triple-root tuning k = 3 v^2 I, T = 3/v, R = I_M/(I v). Outputs torque, "
       "angle, integral.",
-      {
-          text(&TachoSpec::name, "name", required, "Component name"),
-          optional_quantity(&TachoSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
-          choice(&TachoSpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
-          choice(&TachoSpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+      table_rows<TachoSpec>({
+          component_name<TachoSpec>(),
+          module_period<TachoSpec>(),
+          single_axis_channel<TachoSpec>(),
           text(&TachoSpec::wheel, "wheel", required, "The wheel of this channel (its inertia I_M for the tuning)"),
           optional_quantity(&TachoSpec::k, "k", dim::torque, Range::positive(), "Gain k [N m/rad]"),
           optional_quantity(&TachoSpec::T, "T", dim::time, Range::positive(), "Integrator time constant T"),
@@ -1337,9 +1415,8 @@ const FieldTable<TachoSpec>& tacho_table() {
           optional_quantity(&TachoSpec::v, "triple_root", dim::rate, Range::positive(), "v: place the three poles at -v"),
           input(&TachoSpec::attitude, "attitude", "q_BI", "Measured attitude"),
           input(&TachoSpec::wheel_speed, "wheel_speed", "rad/s, e.g. truth.wheel_speed[0]", "Measured wheel speed"),
-          input(&TachoSpec::position, "position", "m, inertial", "Position (orbital reference)"),
-          input(&TachoSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
-      },
+          orbital_reference_inputs<TachoSpec>(),
+      }),
       [](const Node& node, TachoSpec& s) {
         const bool by_gain = s.k || s.T || s.R;
         if (by_gain == s.v.has_value()) node.fail("gains k, T, R or triple_root", by_gain ? "both" : "neither");
@@ -1379,8 +1456,8 @@ const FieldTable<DistSpec>& dist_table() {
       "(4.8)); scaled down as a whole when a wheel would exceed its max_torque (or, with momentum_limits, its speed "
       "limit); a failed wheel is left out and the rest re-solve. Output wheel_torque (one per listed wheel).",
       {
-          text(&DistSpec::name, "name", required, "Component name"),
-          optional_quantity(&DistSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<DistSpec>(),
+          module_period<DistSpec>(),
           name_list(&DistSpec::wheels, "wheels", "The wheels, in the order of the output"),
           input(&DistSpec::torque, "torque", "N m, body axes", "Commanded body torque"),
           input(&DistSpec::feed_forward, "feed_forward", "N m, body axes", "Added to `torque` (a jet_unloading's wheel_torque_B)"),
@@ -1404,8 +1481,8 @@ const FieldTable<ProfileSpec>& profile_table() {
       "command_profile",
       "A test signal: `initial` until step_time, then `final` (e.g. a wheel's torque or speed command). Output value.",
       {
-          text(&ProfileSpec::name, "name", required, "Component name"),
-          optional_quantity(&ProfileSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<ProfileSpec>(),
+          module_period<ProfileSpec>(),
           choice(&ProfileSpec::unit, "unit", {"N m", "rad/s", "1", "s", "A m^2"}, "N m",
                  "Unit of the signal: a torque, a wheel speed, a number (a thruster's level command), seconds (an on-time) or a "
                  "coil's dipole (a per_coil magnetorquer command); values in SI"),
@@ -1429,10 +1506,9 @@ const FieldTable<RelaySpec>& relay_table() {
       "The three-position relay of book A1 (§3.2, §4.4) in continuous time: sigma = k1 phi + k2 phi' from the true angle "
       "and rate of one axis; on at |sigma| = sigma_on, off at |sigma| = sigma_off (hysteresis), the output following "
       "after `delay`, pulses at least `min_on` long. Every switching is a located event. Outputs torque (-M0, 0, +M0) and state.",
-      {
-          text(&RelaySpec::name, "name", required, "Component name"),
-          choice(&RelaySpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
-          choice(&RelaySpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+      table_rows<RelaySpec>({
+          component_name<RelaySpec>(),
+          single_axis_channel<RelaySpec>(),
           quantity(&RelaySpec::k1, "k1", dim::none, 1.0, Range::positive(), "Angle gain (sigma per rad)"),
           quantity(&RelaySpec::k2, "k2", dim::time, 0.0, Range::non_negative(), "Rate gain (sigma per rad/s)"),
           quantity(&RelaySpec::sigma_on, "sigma_on", dim::none, required, Range::positive(), "Switch-on threshold sigma2 (dead zone)"),
@@ -1440,7 +1516,7 @@ const FieldTable<RelaySpec>& relay_table() {
           quantity(&RelaySpec::delay, "delay", dim::time, 0.0, Range::non_negative(), "Switching delay h"),
           quantity(&RelaySpec::min_on, "min_on", dim::time, 0.0, Range::non_negative(), "Minimum pulse Delta t"),
           quantity(&RelaySpec::torque, "torque", dim::torque, required, Range::positive(), "Output level M0"),
-      },
+      }),
       [](const Node& node, RelaySpec& r) {
         if (r.sigma_off > r.sigma_on) node.child("sigma_off").fail("sigma_off <= sigma_on", format_number(r.sigma_off));
       }};
@@ -1466,8 +1542,8 @@ const FieldTable<MekfSpec>& mekf_table() {
       "Outputs q_BI, w_B (bias removed), bias_B, sigma_attitude_B, sigma_bias_B (1 sigma), nis, valid. Wire a controller's "
       "attitude and rate to mekf.q_BI and mekf.w_B to close the loop on the estimate.",
       {
-          text(&MekfSpec::name, "name", required, "Component name"),
-          optional_quantity(&MekfSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<MekfSpec>(),
+          module_period<MekfSpec>(),
           text(&MekfSpec::gyro, "gyro", required, "The rate_gyro it reads (3 axes): its white noise sets the angle random walk"),
           text(&MekfSpec::star_tracker, "star_tracker", "", "The star_tracker it reads: its mounting and per-axis noise set R (optional when sun_sensor and magnetometer are named)"),
           text(&MekfSpec::sun_sensor, "sun_sensor", "", "A sun_sensor_two_axis whose Sun direction it uses (its angle noise sets R)"),
@@ -1500,7 +1576,7 @@ const FieldTable<AllocSpec>& alloc_table() {
       "thruster: wire each thruster's command to <name>.on_time[i] with command_kind: on_time), thrust, "
       "achieved_torque_B, error.",
       {
-          text(&AllocSpec::name, "name", required, "Component name"),
+          component_name<AllocSpec>(),
           optional_quantity(&AllocSpec::period, "period", dim::time, Range::positive(), "Period T of the modulation (a multiple of clock.base_period)"),
           name_list(&AllocSpec::thrusters, "thrusters", "The thrusters, in the order of the outputs"),
           input(&AllocSpec::torque, "torque", "N m in B", "The commanded torque (e.g. pd.torque_B)"),
@@ -1529,13 +1605,12 @@ const FieldTable<BdotSpec>& bdot_table() {
       "(Avanzini & Giulietti 2012; control/magnetic_unloading.hpp), the orbit's inclination standing for the geomagnetic one. "
       "Outputs dipole_B (A m^2), field_rate_B (T/s).",
       {
-          text(&BdotSpec::name, "name", required, "Component name"),
-          optional_quantity(&BdotSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<BdotSpec>(),
+          module_period<BdotSpec>(),
           optional_quantity(&BdotSpec::gain, "gain", dim::angular_momentum, Range::positive(), "k [N m s] (default: the formula above)"),
           choice(&BdotSpec::derivative, "derivative", {"difference", "rate"}, "difference",
                  "difference: (B_n - B_n-1)/T; rate: -w x B (needs `rate`)"),
-          optional_vec3(&BdotSpec::max_dipole, "max_dipole", dim::magnetic_dipole,
-                        "Per-axis limit of the command (scaled as a whole; default none: the magnetorquer saturates)"),
+          dipole_command_limit<BdotSpec>(),
           input(&BdotSpec::field, "field", "T, body axes, e.g. mag.B_B or truth.B_B", "Measured field"),
           input(&BdotSpec::rate, "rate", "rad/s, body axes", "Measured body rate (derivative: rate)"),
       }};
@@ -1560,8 +1635,8 @@ const FieldTable<JetUnloadSpec>& jet_unloading_table() {
       "state (3 values: the jets' torque sign per axis, for level thrusters, e.g. a thruster_set's command_x: "
       "unload.state[0]), jet_torque_B, wheel_torque_B (for a wheel_distribution's feed_forward), active.",
       {
-          text(&JetUnloadSpec::name, "name", required, "Component name"),
-          optional_quantity(&JetUnloadSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<JetUnloadSpec>(),
+          module_period<JetUnloadSpec>(),
           choice(&JetUnloadSpec::scheme, "scheme", {"open_loop", "closed_loop", "feed_forward"}, "open_loop", "The scheme of §2.1-2.3"),
           choice(&JetUnloadSpec::trigger, "trigger", {"wheel_momentum", "total_momentum"}, "wheel_momentum", "The trigger signal of §2.4"),
           vec3(&JetUnloadSpec::on_level, "on_level", dim::angular_momentum, required, "H_p per body axis"),
@@ -1570,7 +1645,7 @@ const FieldTable<JetUnloadSpec>& jet_unloading_table() {
           vec3(&JetUnloadSpec::brake_torque, "brake_torque", dim::torque, Eigen::Vector3d::Zero(), "closed_loop: the wheel braking torque per axis"),
           quantity(&JetUnloadSpec::feedforward_gain, "feedforward_gain", dim::none, -1.0, Range::closed(-10.0, 10.0),
                    "feed_forward: k_M (-1: the wheel's torque cancels the jets')"),
-          input(&JetUnloadSpec::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum H"),
+          wheel_momentum_input<JetUnloadSpec>(),
           input(&JetUnloadSpec::rate, "rate", "rad/s, body axes", "Body rate (trigger total_momentum)"),
       }};
   return t;
@@ -1589,24 +1664,21 @@ const FieldTable<MagUnloadSpec>& magnetic_unloading_table() {
       "part of k across B decays at the rate c), or (6.6) P = c1 (k x B). k is the wheels' momentum (truth.h_wheels_B), "
       "plus J w with a rate input (k_c = J w + H). Optional hysteresis on |k|. Outputs dipole_B, torque_B (the torque P x B "
       "expected in the measured field), active.",
-      {
-          text(&MagUnloadSpec::name, "name", required, "Component name"),
-          optional_quantity(&MagUnloadSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
-          optional_quantity(&MagUnloadSpec::gain, "gain", dim::rate, Range::positive(), "c [1/s] of (6.4) (or constant_gain)"),
-          optional_quantity(&MagUnloadSpec::constant_gain, "constant_gain", dim::none, Range::positive(),
-                            "c1 of (6.6) in SI, A m^2 per (N m s T) (or gain)"),
+      table_rows<MagUnloadSpec>({
+          component_name<MagUnloadSpec>(),
+          module_period<MagUnloadSpec>(),
+          cross_product_gains<MagUnloadSpec>(),
           optional_quantity(&MagUnloadSpec::on_level, "on_level", dim::angular_momentum, Range::positive(),
                             "Hysteresis: unloading starts when |k| exceeds H_p (with off_level)"),
           optional_quantity(&MagUnloadSpec::off_level, "off_level", dim::angular_momentum, Range::non_negative(),
                             "Hysteresis: unloading stops when |k| falls below H_0 < H_p"),
-          optional_vec3(&MagUnloadSpec::max_dipole, "max_dipole", dim::magnetic_dipole,
-                        "Per-axis limit of the command (scaled as a whole; default none: the magnetorquer saturates)"),
-          input(&MagUnloadSpec::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum H"),
+          dipole_command_limit<MagUnloadSpec>(),
+          wheel_momentum_input<MagUnloadSpec>(),
           input(&MagUnloadSpec::field, "field", "T, body axes", "Measured field"),
           input(&MagUnloadSpec::rate, "rate", "rad/s, body axes", "Body rate: unload k_c = J w + H instead of H"),
-      },
+      }),
       [](const Node& node, MagUnloadSpec& s) {
-        if (s.gain.has_value() == s.constant_gain.has_value()) node.fail("one of gain and constant_gain", s.gain ? "both" : "neither");
+        check_cross_product_gain(node, s);
         if (s.on_level.has_value() != s.off_level.has_value()) node.fail("both on_level and off_level (hysteresis), or neither");
         if (s.on_level && !(*s.off_level < *s.on_level))
           node.child("off_level").fail("off_level < on_level", format_number(*s.off_level) + " N m s");
@@ -1628,8 +1700,8 @@ const FieldTable<MeteorSpec>& meteor_table() {
       "corrected sign by default (the book's print adds to H_z). Outputs dipole_B (wire a magnetorquer with coils on x and z), "
       "relays [U_B, U_x, U_z].",
       {
-          text(&MeteorSpec::name, "name", required, "Component name"),
-          optional_quantity(&MeteorSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<MeteorSpec>(),
+          module_period<MeteorSpec>(),
           quantity(&MeteorSpec::dipole, "dipole", dim::magnetic_dipole, 400.0, Range::positive(), "P0 of each magnet (book: 400 A m^2)"),
           quantity(&MeteorSpec::gate, "field_gate", dim::magnetic_field, 0.0, Range::non_negative(), "B_*: the magnets work where |B_y| > B_*"),
           quantity(&MeteorSpec::on_level, "on_level", dim::angular_momentum, required, Range::positive(), "H_p"),
@@ -1638,9 +1710,7 @@ const FieldTable<MeteorSpec>& meteor_table() {
           input(&MeteorSpec::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum (H_x, H_z used)"),
           input(&MeteorSpec::field, "field", "T, body axes", "Measured field (B_y used)"),
       },
-      [](const Node& node, MeteorSpec& s) {
-        if (!(s.off_level < s.on_level)) node.child("off_level").fail("off_level < on_level", format_number(s.off_level) + " N m s");
-      }};
+      check_level_order<MeteorSpec>};
   return t;
 }
 
@@ -1661,14 +1731,11 @@ const FieldTable<ThreeMagnetSpec>& three_magnet_table() {
       "|J w| < detumbled_momentum, then unloading of k_c = J w + H (trigger total_momentum) or H (wheel_momentum), switched on when |k| "
       "exceeds on_level and off below off_level. Outputs dipole_B (for a magnetorquer), torque_B (P x B in the measured field), mode "
       "(0 detumbling, 1 unloading), wheels_enabled, active.",
-      {
-          text(&ThreeMagnetSpec::name, "name", required, "Component name"),
-          optional_quantity(&ThreeMagnetSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
-          optional_quantity(&ThreeMagnetSpec::gain, "gain", dim::rate, Range::positive(), "c [1/s] of (6.4) (or constant_gain)"),
-          optional_quantity(&ThreeMagnetSpec::constant_gain, "constant_gain", dim::none, Range::positive(),
-                            "c1 of (6.6) in SI, A m^2 per (N m s T) (or gain)"),
-          optional_vec3(&ThreeMagnetSpec::max_dipole, "max_dipole", dim::magnetic_dipole,
-                        "Per-axis limit of the command (scaled as a whole; default none: the magnetorquer saturates)"),
+      table_rows<ThreeMagnetSpec>({
+          component_name<ThreeMagnetSpec>(),
+          module_period<ThreeMagnetSpec>(),
+          cross_product_gains<ThreeMagnetSpec>(),
+          dipole_command_limit<ThreeMagnetSpec>(),
           quantity(&ThreeMagnetSpec::on_level, "on_level", dim::angular_momentum, required, Range::positive(), "H_p: unloading starts above |k| = H_p"),
           quantity(&ThreeMagnetSpec::off_level, "off_level", dim::angular_momentum, required, Range::non_negative(), "H_0 < H_p: unloading stops below"),
           quantity(&ThreeMagnetSpec::detumbled, "detumbled_momentum", dim::angular_momentum, required, Range::positive(),
@@ -1677,11 +1744,11 @@ const FieldTable<ThreeMagnetSpec>& three_magnet_table() {
                  "Unload k_c = J w + H (missions with slews) or H alone (§6.2.4)"),
           input(&ThreeMagnetSpec::field, "field", "T, body axes, e.g. mag.B_B", "Measured field"),
           input(&ThreeMagnetSpec::rate, "rate", "rad/s, body axes, e.g. gyro.rate_B", "Measured body rate (detumbling, k_c)"),
-          input(&ThreeMagnetSpec::momentum, "momentum", "N m s, body axes, e.g. truth.h_wheels_B", "The wheels' momentum H"),
-      },
+          wheel_momentum_input<ThreeMagnetSpec>(),
+      }),
       [](const Node& node, ThreeMagnetSpec& s) {
-        if (s.gain.has_value() == s.constant_gain.has_value()) node.fail("one of gain and constant_gain", s.gain ? "both" : "neither");
-        if (!(s.off_level < s.on_level)) node.child("off_level").fail("off_level < on_level", format_number(s.off_level) + " N m s");
+        check_cross_product_gain(node, s);
+        check_level_order(node, s);
       }};
   return t;
 }
@@ -1702,8 +1769,8 @@ const FieldTable<GravityUnloadSpec>& gravity_unloading_table() {
       "orbital_book_a), phase (0 idle, 1 turn, 2 hold, 3 turn back), planned_offset (rad), planned_hold (s). The body must have "
       "principal axes (no products of inertia); w0 is the initial orbit's mean motion.",
       {
-          text(&GravityUnloadSpec::name, "name", required, "Component name"),
-          optional_quantity(&GravityUnloadSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<GravityUnloadSpec>(),
+          module_period<GravityUnloadSpec>(),
           quantity(&GravityUnloadSpec::on_level, "on_level", dim::angular_momentum, required, Range::positive(), "|H_z| above this starts a manoeuvre"),
           quantity(&GravityUnloadSpec::wheel_limit, "wheel_limit", dim::angular_momentum, required, Range::positive(),
                    "The pitch wheel's momentum limit (|H_z| + turn_momentum must stay within it)"),
@@ -1738,8 +1805,8 @@ const FieldTable<AcquisitionSpec>& earth_acquisition_table() {
       "diagonal: K_p = J w_n^2, K_d = 2 zeta w_n J, K_i = K_p/integral_time. Outputs torque_B (N m, for a wheel_distribution), mode "
       "(0..4), sun_error and nadir_error (rad, measured; 0 when not valid).",
       {
-          text(&AcquisitionSpec::name, "name", required, "Component name"),
-          optional_quantity(&AcquisitionSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<AcquisitionSpec>(),
+          module_period<AcquisitionSpec>(),
           text(&AcquisitionSpec::gyro, "gyro", required, "The 3-axis rate_gyro it reads (rate_B)"),
           text(&AcquisitionSpec::sun_sensor, "sun_sensor", required, "The sun_sensor_two_axis it points (sun_B, valid; its boresight is b)"),
           text(&AcquisitionSpec::horizon_sensor, "horizon_sensor", required, "The horizon_sensor it holds on nadir (nadir_B, valid, earth_present)"),
@@ -1779,8 +1846,8 @@ const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
       "side, attitude_pd gyroscopic_compensation with truth.h_cmg_B); with `rate` wired the law solves A lambda = u/G + w x g, so that "
       "-dh/dt - w x h = u. Outputs rates (one per CMG), gram_determinant det(A A^T), determinant (the law's own), singular, scale.",
       {
-          text(&CmgSteeringSpec::name, "name", required, "Component name"),
-          optional_quantity(&CmgSteeringSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
+          component_name<CmgSteeringSpec>(),
+          module_period<CmgSteeringSpec>(),
           name_list(&CmgSteeringSpec::cmgs, "cmgs", "The CMGs, in the order of the output"),
           choice(&CmgSteeringSpec::law, "law", {"pseudo_inverse", "sr_inverse", "weighted", "pair", "parallel", "two_pair", "three_parallel"}, "sr_inverse",
                  "pseudo_inverse: A^T (A A^T)^-1 (zero rates below det_min); sr_inverse: A^T (A A^T + k E(t))^-1, k = k0 exp(-mu det(A A^T)) "
@@ -1826,11 +1893,10 @@ const FieldTable<CurveSpec>& curve_table() {
       "The time-optimal switching-curve law (book §3.5, F8; control/jet_slew.hpp) about one body axis, sampled: torque "
       "-sign(s), s = (phi - phi_n) + phi'|phi'|/(2 eps), zero inside the dead band. Outputs state (-1/0/+1: wire "
       "level thrusters to <name>.state as to a relay's), curve (s), angle.",
-      {
-          text(&CurveSpec::name, "name", required, "Component name"),
-          optional_quantity(&CurveSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
-          choice(&CurveSpec::reference, "reference", {"inertial", "orbital_book_a"}, "inertial", "Frame the angle is measured from"),
-          choice(&CurveSpec::axis, "axis", {"x", "y", "z"}, "x", "Body axis of the channel"),
+      table_rows<CurveSpec>({
+          component_name<CurveSpec>(),
+          module_period<CurveSpec>(),
+          single_axis_channel<CurveSpec>(),
           optional_quantity(&CurveSpec::acceleration, "acceleration", dim::angular_acceleration, Range::positive(),
                             "eps = M/J of the jets about the axis (or give torque)"),
           optional_quantity(&CurveSpec::torque, "torque", dim::torque, Range::positive(),
@@ -1839,11 +1905,9 @@ const FieldTable<CurveSpec>& curve_table() {
           quantity(&CurveSpec::step_time, "step_time", dim::time, 0.0, Range::non_negative(), "When phi_n is commanded (before: 0)"),
           quantity(&CurveSpec::angle_deadband, "angle_deadband", dim::angle, 0.0, Range::non_negative(), "|phi - phi_n| within this ..."),
           quantity(&CurveSpec::rate_deadband, "rate_deadband", dim::angular_rate, 0.0, Range::non_negative(), "... and |phi'| within this: no torque"),
-          input(&CurveSpec::attitude, "attitude", "q_BI", "Measured attitude"),
-          input(&CurveSpec::rate, "rate", "rad/s, body axes", "Measured body rate"),
-          input(&CurveSpec::position, "position", "m, inertial", "Position (orbital reference)"),
-          input(&CurveSpec::velocity, "velocity", "m/s, inertial", "Velocity (orbital reference)"),
-      },
+          single_axis_measurements<CurveSpec>(),
+          orbital_reference_inputs<CurveSpec>(),
+      }),
       [](const Node& node, CurveSpec& s) {
         if (s.acceleration.has_value() == s.torque.has_value())
           node.fail("one of acceleration and torque", s.acceleration ? "both" : "neither");
