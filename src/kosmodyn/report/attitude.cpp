@@ -457,6 +457,48 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
     plots.push_back(std::move(h));
   }
   {
+    // ---- DGCMG / VSCMG steering (issue 15): each double gimbal's inner angle with the lock guard's limit
+    // (results.cmg_steering[].inner_limit_rad) and the lock at +-90 deg; each DGCMG steering module's lock
+    // measure min |cos gamma| and its lock_limited flag; each vscmg module's singularity measure delta
+    // (its .determinant) and wheel weight W_s; every variable-speed rotor's speed
+    AttitudePlot in{"dgcmg_inner_angles", "DGCMG inner gimbal angles, the lock guard's limit and the lock (+-90 deg)", {}, "rad", "deg", kRadToDeg, {}};
+    AttitudePlot lk{"dgcmg_lock", "DGCMG lock measure min |cos inner| (0: locked) and the lock guard's flag", {}, "", "", 1.0, {}};
+    AttitudePlot vs{"vscmg_singularity", "VSCMG singularity measure delta = det(D D^T)/G^6 and wheel weight W_s = W_s0 exp(-mu delta)", {}, "", "", 1.0, {}};
+    AttitudePlot om{"vscmg_rotor_speeds", "CMG rotor speeds", {}, "rad/s", "rpm", kRadPerSToRpm, {}};
+    const auto* steering = results_array(summary, "cmg_steering");
+    for (const auto& col : ts.columns) {
+      if (ends_with(col.name, ".inner_angle") && col.unit == "rad") {
+        const std::string n = col.name.substr(0, col.name.size() - std::string(".inner_angle").size());
+        const std::size_t series = in.columns.size();
+        add_existing(ts, in.columns, {col.name});
+        for (const auto& st : steering ? *steering : nlohmann::ordered_json::array()) {
+          const auto lim = number_field(st, "inner_limit_rad");
+          if (!lim || !(*lim > 0) || !st.contains("cmgs") || !st["cmgs"].is_array()) continue;
+          for (const auto& cn : st["cmgs"])
+            if (cn.is_string() && cn.get<std::string>() == n) {
+              in.limits.push_back({*lim, n + " limit", series});
+              in.limits.push_back({-*lim, n + " limit", series});
+            }
+        }
+        in.limits.push_back({std::numbers::pi / 2, n + " lock", series});
+        in.limits.push_back({-std::numbers::pi / 2, n + " lock", series});
+      }
+      if (ends_with(col.name, ".rotor_speed") && col.unit == "rad/s") add_existing(ts, om.columns, {col.name});
+      if (ends_with(col.name, ".lock_measure")) {
+        const std::string n = col.name.substr(0, col.name.size() - std::string(".lock_measure").size());
+        add_existing(ts, lk.columns, {col.name, n + ".lock_limited"});
+      }
+      if (ends_with(col.name, ".wheel_weight")) {
+        const std::string n = col.name.substr(0, col.name.size() - std::string(".wheel_weight").size());
+        add_existing(ts, vs.columns, {n + ".determinant", col.name});
+      }
+    }
+    plots.push_back(std::move(in));
+    plots.push_back(std::move(lk));
+    plots.push_back(std::move(vs));
+    plots.push_back(std::move(om));
+  }
+  {
     // ---- solar arrays (issue 16): each array's angle against the Sun's angle about its axis (theta*),
     // the misalignment, and the power (an array is a column <name>.ideal_angle)
     std::vector<std::string> arrays;

@@ -604,6 +604,7 @@ const FieldTable<CmgFailureSpec>& cmg_failure_table() {
 
 struct CmgRotorSpec {
   double inertia = 0, initial_speed = 0, speed_reference = 0, gain = 1, max_torque = 0;
+  InputSpec acceleration_command;  // ---- VSCMG steering (issue 15)
 };
 const FieldTable<CmgRotorSpec>& cmg_rotor_table() {
   static const FieldTable<CmgRotorSpec> t{
@@ -618,6 +619,10 @@ const FieldTable<CmgRotorSpec>& cmg_rotor_table() {
           quantity(&CmgRotorSpec::speed_reference, "speed_reference", dim::angular_rate, 0.0, Range{}, "The speed loop's reference"),
           quantity(&CmgRotorSpec::gain, "gain", dim::rate, 1.0, Range::positive(), "The speed loop's gain k"),
           quantity(&CmgRotorSpec::max_torque, "max_torque", dim::torque, 0.0, Range::non_negative(), "The rotor motor's torque limit"),
+          // ---- VSCMG steering (issue 15)
+          input(&CmgRotorSpec::acceleration_command, "acceleration_command", "rad/s^2, e.g. steer.wheel_accels[0]",
+                "The rotor acceleration Omega' (e.g. a cmg_steering law: vscmg): replaces the speed loop, clipped to +-max_torque/J_s, "
+                "latched at each tick and held (optional)"),
       }};
   return t;
 }
@@ -635,7 +640,8 @@ const FieldTable<CmgInnerGimbalSpec>& cmg_inner_gimbal_table() {
       "gimbal_axis is then the outer axis a_o (fixed in the body, angle beta = <name>.angle), the inner axis a_i = R(a_o, beta) axis "
       "is carried by the outer gimbal (angle gamma = <name>.inner_angle), g = R(a_o, beta) R(axis, gamma) spin_ref, and the body gets "
       "-G (beta' a_o x g + gamma' a_i x g) - w x G g. Both rates are latched commands, clipped to rate_limit. Ideal rate loops only "
-      "(no drive, rotor or failure); the cmg_steering laws do not take a double-gimbal CMG.",
+      "(no drive, rotor or failure). A cmg_steering module whose CMGs all have an inner gimbal steers both gimbals (law "
+      "pseudo_inverse or sr_inverse, with the inner-gimbal lock guard; issue 15).",
       {
           vec3(&CmgInnerGimbalSpec::axis, "axis", dim::none, Eigen::Vector3d::Zero(),
                "Inner gimbal axis a_i0 at beta = 0, body axes, perpendicular to gimbal_axis and spin_ref (0: no inner gimbal)"),
@@ -1770,6 +1776,9 @@ struct CmgSteeringSpec {
   double k0 = 0.01, mu = 10.0, dither_amplitude = 0.01, dither_frequency = 0.5 * 3.14159265358979323846, det_min = 1e-14;
   bool scale_to_limit = true;
   InputSpec torque, angles, rate;
+  // ---- DGCMG / VSCMG steering (issue 15)
+  double inner_limit = 80.0 * 3.14159265358979323846 / 180.0, inner_gain = 0.0, wheel_weight = 2.0, gimbal_weight = 1.0;
+  InputSpec inner_angles, rotor_speeds;
 };
 const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
   static const FieldTable<CmgSteeringSpec> t{
@@ -1782,13 +1791,17 @@ const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
           text(&CmgSteeringSpec::name, "name", required, "Component name"),
           optional_quantity(&CmgSteeringSpec::period, "period", dim::time, Range::positive(), "Period (a multiple of clock.base_period)"),
           name_list(&CmgSteeringSpec::cmgs, "cmgs", "The CMGs, in the order of the output"),
-          choice(&CmgSteeringSpec::law, "law", {"pseudo_inverse", "sr_inverse", "weighted", "pair", "parallel", "two_pair", "three_parallel"}, "sr_inverse",
+          choice(&CmgSteeringSpec::law, "law", {"pseudo_inverse", "sr_inverse", "weighted", "pair", "parallel", "two_pair", "three_parallel", "vscmg"}, "sr_inverse",
                  "pseudo_inverse: A^T (A A^T)^-1 (zero rates below det_min); sr_inverse: A^T (A A^T + k E(t))^-1, k = k0 exp(-mu det(A A^T)) "
                  "with dither; weighted: W A^T (A W A^T)^-1; pair: Cramer's rule (5.6) for two CMGs with gimbals along +z, g_ref = +x; "
                  "parallel: (5.10) for n CMGs with gimbals along +z, g_ref = +x (the x, y torque); two_pair: the tuning law (5.15) for the "
                  "two-pair system of Fig. 5.48 (CMGs 1, 2 with gimbals along +z, 3, 4 along -y, all g_ref = +x) with a Delta* selector; "
                  "three_parallel: (5.12) for three CMGs with gimbals along +z, g_ref = +x, the x, y torque and the outer two held "
-                 "symmetric about the middle vector (tau; outputs symmetry, middle)"),
+                 "symmetric about the middle vector (tau; outputs symmetry, middle); vscmg: variable-speed CMGs (every CMG with a "
+                 "rotor of one inertia), the weighted minimum-norm gimbal rates and wheel accelerations, the wheel weight W_s = "
+                 "wheel_weight exp(-mu delta), delta = det(D D^T)/G^6 (outputs wheel_accels, wheel_weight; determinant = delta). "
+                 "With double-gimbal CMGs (every CMG with an inner_gimbal) pseudo_inverse and sr_inverse steer both gimbals over the "
+                 "stacked 3 x 2n Jacobian with the inner-gimbal lock guard (outputs inner_rates, lock_limited, lock_measure, torque_error)"),
           choice(&CmgSteeringSpec::numbering, "numbering", {"counterclockwise", "clockwise"}, "counterclockwise",
                  "three_parallel: how the CMGs are numbered about +z; the printed sign of (5.12) regulates counterclockwise numbering, "
                  "clockwise (the book's beta1 > beta2 > beta3) flips it (digest A5)"),
@@ -1810,6 +1823,17 @@ const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
           input(&CmgSteeringSpec::torque, "torque", "N m, body axes, e.g. pd.torque_B", "Commanded body torque"),
           input(&CmgSteeringSpec::angles, "angles", "rad, every CMG of the model (truth.cmg_angles)", "The gimbal angles"),
           input(&CmgSteeringSpec::rate, "rate", "rad/s, body axes", "Body rate: the law then also cancels w x h (optional)"),
+          // ---- DGCMG / VSCMG steering (issue 15)
+          quantity(&CmgSteeringSpec::inner_limit, "inner_limit", dim::angle, 80.0 * 3.14159265358979323846 / 180.0, Range::closed(0.0, 1.5690308719),
+                   "Double gimbals: the lock guard's hard limit, |inner angle| <= this over the held period (0: off; below 89.9 deg)"),
+          quantity(&CmgSteeringSpec::inner_gain, "inner_gain", dim::rate, 0.0, Range::non_negative(),
+                   "Double gimbals: the null motion's gain, inner' = -inner_gain inner projected into the Jacobian's null space (0: off)"),
+          quantity(&CmgSteeringSpec::wheel_weight, "wheel_weight", dim::none, 2.0, Range::non_negative(), "vscmg: W_s0, the wheel modes' weight at delta = 0"),
+          quantity(&CmgSteeringSpec::gimbal_weight, "gimbal_weight", dim::none, 1.0, Range::positive(), "vscmg: W_g, the gimbal modes' weight"),
+          input(&CmgSteeringSpec::inner_angles, "inner_angles", "rad, every CMG of the model (truth.cmg_inner_angles)",
+                "Double gimbals: the inner gimbal angles (required with double-gimbal CMGs)"),
+          input(&CmgSteeringSpec::rotor_speeds, "rotor_speeds", "rad/s, every CMG of the model (truth.cmg_rotor_speeds)",
+                "vscmg: the rotor speeds (required with law: vscmg)"),
       }};
   return t;
 }
@@ -2764,6 +2788,11 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     if (n_cmgs > 0) {
       t.cmg_angles = as.add_slot(s.name, "cmg_angles", "rad", "", n_cmgs, -1);
       t.h_cmg_B = as.add_slot(s.name, "h_cmg_B", "N m s", "B", 3, -1);
+      // ---- DGCMG / VSCMG steering (issue 15)
+      bool any_inner = false, any_rotor = false;
+      for (const sc::CmgComponent& c : m.cmgs) any_inner = any_inner || c.inner.present, any_rotor = any_rotor || c.rotor.inertia_kgm2 > 0;
+      if (any_inner) t.cmg_inner_angles = as.add_slot(s.name, "cmg_inner_angles", "rad", "", n_cmgs, -1);
+      if (any_rotor) t.cmg_rotor_speeds = as.add_slot(s.name, "cmg_rotor_speeds", "rad/s", "", n_cmgs, -1);
     }
     if (n_arrays > 0) {  // issue 16
       t.array_angles = as.add_slot(s.name, "array_angles", "rad", "", n_arrays, -1);
@@ -3306,6 +3335,12 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
         if (!seen.insert(cn).second) where.fail("each CMG once", "'" + cn + "' twice");
         const act::CmgParams& p = m.cmgs[ci->second].params;
         const act::CmgParams& p0 = m.cmgs[cmg_index.at(s.cmgs[0])].params;
+        // ---- DGCMG / VSCMG steering (issue 15): all double gimbals or none; vscmg: one rotor inertia
+        if (m.cmgs[ci->second].inner.present != m.cmgs[cmg_index.at(s.cmgs[0])].inner.present)
+          where.fail("CMGs that all have an inner_gimbal or none (as the first, " + s.cmgs[0] + ")", "'" + cn + "'");
+        if (s.law == "vscmg" && (!(m.cmgs[ci->second].rotor.inertia_kgm2 > 0) ||
+                                 m.cmgs[ci->second].rotor.inertia_kgm2 != m.cmgs[cmg_index.at(s.cmgs[0])].rotor.inertia_kgm2))
+          where.fail("for law: vscmg, CMGs with a rotor (rotor.inertia > 0), all of one inertia", "'" + cn + "'");
         if (p.momentum_Nms != p0.momentum_Nms || p.gimbal_rate_limit_rad_s != p0.gimbal_rate_limit_rad_s)
           where.fail("CMGs of one momentum and rate limit (as the first, " + s.cmgs[0] + ")", "'" + cn + "'");
         H.col(i) = p.gimbal_axis_B;
@@ -3320,7 +3355,34 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       else if (s.law == "pair") st.law = sc::CmgSteeringLaw::Pair;
       else if (s.law == "two_pair") st.law = sc::CmgSteeringLaw::TwoPair;
       else if (s.law == "three_parallel") st.law = sc::CmgSteeringLaw::ThreeParallel;
+      else if (s.law == "vscmg") st.law = sc::CmgSteeringLaw::Vscmg;  // ---- VSCMG steering (issue 15)
       else st.law = sc::CmgSteeringLaw::Parallel;
+      // ---- DGCMG / VSCMG steering (issue 15)
+      st.double_gimbal = m.cmgs[st.cmgs[0]].inner.present;
+      if (st.double_gimbal) {
+        if (st.law != sc::CmgSteeringLaw::PseudoInverse && st.law != sc::CmgSteeringLaw::SrInverse)
+          e.node.child("law").fail("pseudo_inverse or sr_inverse for double-gimbal CMGs", "'" + s.law + "'");
+        if (n > control::kMaxDgcmgs) e.node.child("cmgs").fail("1 to " + std::to_string(control::kMaxDgcmgs) + " double-gimbal CMGs", std::to_string(n));
+        if (s.angles.signal.empty() || s.inner_angles.signal.empty()) e.node.fail("`inner_angles` (e.g. truth.cmg_inner_angles) with double-gimbal CMGs");
+        Eigen::Matrix3Xd I0(3, n);
+        for (Eigen::Index i = 0; i < n; ++i) I0.col(i) = m.cmgs[st.cmgs[static_cast<std::size_t>(i)]].inner.axis0_B;
+        st.dg_cluster = control::make_dgcmg_cluster(H, I0, R, p0.momentum_Nms, p0.gimbal_rate_limit_rad_s);
+        st.lock_guard.limit_rad = s.inner_limit;
+        st.lock_guard.gain_1_s = s.inner_gain;
+        st.lock_guard.hold_time_s = st.every_ticks * m.base_period_s;
+      } else if (!s.inner_angles.signal.empty()) {
+        e.node.child("inner_angles").fail("no `inner_angles` unless the CMGs have an inner_gimbal");
+      }
+      if (st.law == sc::CmgSteeringLaw::Vscmg) {
+        if (s.rotor_speeds.signal.empty()) e.node.fail("`rotor_speeds` (e.g. truth.cmg_rotor_speeds) with law: vscmg");
+        st.vscmg.spin_inertia_kgm2 = m.cmgs[st.cmgs[0]].rotor.inertia_kgm2;
+        st.vscmg.wheel_weight0 = s.wheel_weight;
+        st.vscmg.gimbal_weight = s.gimbal_weight;
+        st.vscmg.mu = s.mu;
+        st.vscmg.h_bar_Nms = p0.momentum_Nms;
+      } else if (!s.rotor_speeds.signal.empty()) {
+        e.node.child("rotor_speeds").fail("no `rotor_speeds` unless law: vscmg");
+      }
       if (st.law == sc::CmgSteeringLaw::Pair || st.law == sc::CmgSteeringLaw::Parallel || st.law == sc::CmgSteeringLaw::ThreeParallel) {
         if (st.law == sc::CmgSteeringLaw::Pair && n != 2) e.node.child("cmgs").fail("two CMGs for law: pair", std::to_string(n));
         if (st.law == sc::CmgSteeringLaw::ThreeParallel && n != 3) e.node.child("cmgs").fail("three CMGs for law: three_parallel", std::to_string(n));
@@ -3370,6 +3432,16 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       if (st.law == sc::CmgSteeringLaw::ThreeParallel) {
         st.out_symmetry = as.add_slot(s.name, "symmetry", "1", "", 1, my_order);
         st.out_middle = as.add_slot(s.name, "middle", "1", "", 1, my_order);
+      }
+      if (st.double_gimbal) {  // ---- DGCMG / VSCMG steering (issue 15)
+        st.out_inner_rates = as.add_slot(s.name, "inner_rates", "rad/s", "", static_cast<std::size_t>(n), my_order);
+        st.out_lock_limited = as.add_slot(s.name, "lock_limited", "1", "", 1, my_order);
+        st.out_lock_measure = as.add_slot(s.name, "lock_measure", "1", "", 1, my_order);
+        st.out_torque_error = as.add_slot(s.name, "torque_error", "N m", "", 1, my_order);
+      }
+      if (st.law == sc::CmgSteeringLaw::Vscmg) {
+        st.out_wheel_accels = as.add_slot(s.name, "wheel_accels", "rad/s^2", "", static_cast<std::size_t>(n), my_order);
+        st.out_wheel_weight = as.add_slot(s.name, "wheel_weight", "1", "", 1, my_order);
       }
       m.schedule.push_back({sc::ModuleType::CmgSteering, m.cmg_steerings.size()});
       m.cmg_steerings.push_back(st);
@@ -3569,6 +3641,9 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       st.torque = as.resolve(s.torque, e.node, "torque", "N m", "B", 3, ord, true);
       st.angles = as.resolve(s.angles, e.node, "angles", "rad", "", n_cmgs, ord, true);
       st.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, false);
+      // ---- DGCMG / VSCMG steering (issue 15)
+      if (st.double_gimbal) st.inner_angles = as.resolve(s.inner_angles, e.node, "inner_angles", "rad", "", n_cmgs, ord, true);
+      if (st.law == sc::CmgSteeringLaw::Vscmg) st.rotor_speeds = as.resolve(s.rotor_speeds, e.node, "rotor_speeds", "rad/s", "", n_cmgs, ord, true);
     } else if (e.type == "solar_array_tracking") {  // issue 16
       sc::SolarArrayTrackingModule& tr = m.solar_array_trackings[i_track];
       const ArrayTrackingSpec& s = track_specs[i_track++];
@@ -3596,6 +3671,12 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
   for (std::size_t k = 0; k < n_cmgs; ++k)  // ---- double gimbal (issue 15, G29)
     if (m.cmgs[k].inner.present)
       m.cmgs[k].inner.command = as.resolve(cmg_specs[k].inner_gimbal.command, cmg_nodes[k].child("inner_gimbal"), "command", "rad/s", "", 1, INT_MAX, false);
+  for (std::size_t k = 0; k < n_cmgs; ++k)  // ---- VSCMG steering (issue 15)
+    if (!cmg_specs[k].rotor.acceleration_command.signal.empty()) {
+      if (!(m.cmgs[k].rotor.inertia_kgm2 > 0)) cmg_nodes[k].child("rotor").child("acceleration_command").fail("a rotor with inertia > 0");
+      m.cmgs[k].rotor_acceleration =
+          as.resolve(cmg_specs[k].rotor.acceleration_command, cmg_nodes[k].child("rotor"), "acceleration_command", "rad/s^2", "", 1, INT_MAX, false);
+    }
   for (std::size_t k = 0; k < n_arrays; ++k)  // issue 16
     m.solar_arrays[k].command = as.resolve(array_specs[k].command, array_elements[k].node, "command",
                                            m.solar_arrays[k].command_kind == sc::SolarArrayCommandKind::Rate ? "rad/s" : "N m", "", 1, INT_MAX, false);
@@ -3940,6 +4021,17 @@ class SpacecraftMonitor final : public sim::Observer {
       nlohmann::json steer = nlohmann::json::array();
       for (std::size_t i = 0; i < m.cmg_steerings.size(); ++i)
         steer.push_back({{"name", m.cmg_steerings[i].name}, {"min_gram_determinant", steer_min_gram_[i]}, {"min_scale", steer_min_scale_[i]}});
+      // ---- DGCMG / VSCMG steering (issue 15): the law, the lock guard's limit and the CMGs (the report's inner-angle plot)
+      for (std::size_t i = 0; i < m.cmg_steerings.size(); ++i) {
+        const sc::CmgSteeringModule& st = m.cmg_steerings[i];
+        if (st.double_gimbal) steer[i]["inner_limit_rad"] = st.lock_guard.limit_rad;
+        if (st.double_gimbal || st.law == sc::CmgSteeringLaw::Vscmg) {
+          steer[i]["kind"] = st.double_gimbal ? "dgcmg" : "vscmg";
+          nlohmann::json names = nlohmann::json::array();
+          for (const std::size_t c : st.cmgs) names.push_back(m.cmgs[c].name);
+          steer[i]["cmgs"] = names;
+        }
+      }
       if (!steer.empty()) results["cmg_steering"] = steer;
     }
     std::map<std::string, int> counts;

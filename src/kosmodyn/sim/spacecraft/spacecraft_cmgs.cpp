@@ -112,8 +112,8 @@ void validate_cmgs(SpacecraftModel& m) {
       throw std::invalid_argument("cmg_steering '" + s.name + "': 1 to " + std::to_string(control::kMaxCmgs) + " CMGs");
     for (const std::size_t k : s.cmgs) {
       if (k >= m.cmgs.size()) throw std::invalid_argument("cmg_steering '" + s.name + "': no such CMG");
-      if (m.cmgs[k].inner.present)  // ---- double gimbal (issue 15, G29)
-        throw std::invalid_argument("cmg_steering '" + s.name + "': cmg '" + m.cmgs[k].name + "' has a double gimbal; the steering laws are for single-gimbal CMGs");
+      if (m.cmgs[k].inner.present != s.double_gimbal)  // ---- double gimbal (issue 15, G29); DGCMG steering (issue 15)
+        throw std::invalid_argument("cmg_steering '" + s.name + "': cmg '" + m.cmgs[k].name + "': the CMGs must all have a double gimbal or none");
     }
     if (s.cluster.size() != static_cast<int>(s.cmgs.size())) throw std::invalid_argument("cmg_steering '" + s.name + "': cluster size");
     if (s.angles.wired() && s.angles.size != m.cmgs.size())
@@ -141,6 +141,7 @@ void SpacecraftSystem::add_cmg_blocks() {
   cmg_rate_.assign(model_.cmgs.size(), 0.0);
   cmg_inner_rate_.assign(model_.cmgs.size(), 0.0);  // ---- double gimbal (G29)
   cmg_steer_peak_.assign(model_.cmg_steerings.size(), 0.0);
+  cmg_rotor_accel_.assign(model_.cmgs.size(), 0.0);  // ---- VSCMG steering (issue 15)
 }
 
 void SpacecraftSystem::add_cmg_signals() {
@@ -253,7 +254,10 @@ void SpacecraftSystem::cmg_momentum(const Vector& x, SpacecraftEvaluation& e) co
       // a variable-speed rotor (G28): its speed loop's Omega' (relative to the gimbal, the loop
       // cancelling the base's motion) changes G = J_s Omega, so dh/dt has J_s Omega' g too
       const CmgComponent::Rotor& rt = model_.cmgs[i].rotor;
-      const double Od = act::rotor_speed_loop_acceleration(rt.inertia_kgm2, x[b.speed], rt.speed_reference_rad_s, rt.gain_1_s, rt.max_torque_Nm);
+      // ---- VSCMG steering (issue 15): a wired acceleration command (latched, clipped) replaces the loop
+      const double Od = model_.cmgs[i].rotor_acceleration.wired()
+                            ? cmg_rotor_accel_[i]
+                            : act::rotor_speed_loop_acceleration(rt.inertia_kgm2, x[b.speed], rt.speed_reference_rad_s, rt.gain_1_s, rt.max_torque_Nm);
       cmg_scratch_[i].speed_dot = Od;
       e.cmg_momentum_rate_B += (rt.inertia_kgm2 * Od) * (c * p.spin_ref_B + s * hxr);
     }
@@ -348,12 +352,19 @@ void SpacecraftSystem::latch_cmgs() {
     const double v = read(c.inner.command);
     cmg_inner_rate_[i] = std::isfinite(v) ? act::cmg_limit_gimbal_rate(c.params, v) : 0.0;
   }
+  for (std::size_t i = 0; i < model_.cmgs.size(); ++i) {  // ---- VSCMG steering (issue 15): the rotor acceleration
+    const CmgComponent& c = model_.cmgs[i];
+    if (!c.rotor_acceleration.wired()) continue;
+    const double v = read(c.rotor_acceleration), lim = c.rotor.max_torque_Nm / c.rotor.inertia_kgm2;
+    cmg_rotor_accel_[i] = std::isfinite(v) ? std::clamp(v, -lim, lim) : 0.0;
+  }
 }
 
 void SpacecraftSystem::reset_cmgs(Vector& x) {
   for (std::size_t i = 0; i < model_.cmgs.size(); ++i) x[static_cast<Eigen::Index>(cmg_blocks_[i])] = model_.cmgs[i].initial_angle_rad;
   std::fill(cmg_rate_.begin(), cmg_rate_.end(), 0.0);
   std::fill(cmg_inner_rate_.begin(), cmg_inner_rate_.end(), 0.0);  // ---- double gimbal (G29)
+  std::fill(cmg_rotor_accel_.begin(), cmg_rotor_accel_.end(), 0.0);  // ---- VSCMG steering (issue 15)
   for (std::size_t i = 0; i < model_.cmgs.size(); ++i)
     if (cmg_dyn_blocks_[i].inner >= 0) x[cmg_dyn_blocks_[i].inner] = model_.cmgs[i].inner.initial_angle_rad;
   std::fill(cmg_steer_peak_.begin(), cmg_steer_peak_.end(), 0.0);
@@ -400,6 +411,8 @@ void SpacecraftSystem::apply_cmg_failure(std::size_t k, double /*t*/, Vector& x)
 
 void SpacecraftSystem::run_cmg_steering(std::size_t k, double t) {
   const CmgSteeringModule& s = model_.cmg_steerings[k];
+  if (s.double_gimbal) return run_dgcmg_steering(k, t);          // ---- DGCMG / VSCMG steering (issue 15)
+  if (s.law == CmgSteeringLaw::Vscmg) return run_vscmg_steering(k);
   const control::CmgCluster& c = s.cluster;
   const int n = c.size();
   control::CmgVector beta(n);
@@ -420,6 +433,7 @@ void SpacecraftSystem::run_cmg_steering(std::size_t k, double t) {
     case CmgSteeringLaw::PseudoInverse: r = control::pseudo_inverse_steering(A, m, s.det_min); break;
     case CmgSteeringLaw::SrInverse: r = control::sr_inverse_steering(A, m, s.sr, t); break;
     case CmgSteeringLaw::Weighted: r = control::weighted_pseudo_inverse_steering(A, m, s.weights, s.det_min); break;
+    case CmgSteeringLaw::Vscmg: break;  // ---- VSCMG steering (issue 15): run_vscmg_steering
     case CmgSteeringLaw::Pair:
       // (5.6): the gyroscopic terms from w_z only when a rate is wired
       r = control::pair_steering_cramer(beta[0], beta[1], u.x(), u.y(), w.z(), c.momentum_Nms, s.det_min);

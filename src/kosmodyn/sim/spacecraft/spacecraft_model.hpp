@@ -36,6 +36,7 @@
 #include "kosmodyn/control/gravity_gradient_unloading.hpp"
 #include "kosmodyn/control/cmg_cluster.hpp"
 #include "kosmodyn/control/cmg_steering.hpp"
+#include "kosmodyn/control/dgcmg_steering.hpp"  // ---- DGCMG / VSCMG steering (issue 15)
 #include "kosmodyn/control/earth_acquisition.hpp"
 #include "kosmodyn/models/actuators/cmg.hpp"
 #include "kosmodyn/control/solar_array_pointing.hpp"
@@ -144,6 +145,9 @@ struct CmgComponent {
     double initial_angle_rad = 0.0;
     SignalRef command;             ///< inner gimbal rate [rad/s]
   } inner;
+  // ---- VSCMG steering (issue 15): with a variable-speed rotor, a wired acceleration command replaces
+  // the speed loop: Omega' = clamp(command, +-max_torque/J_s), latched at each tick and held
+  SignalRef rotor_acceleration;  ///< [rad/s^2]
 };
 // ---- solar arrays (issue 16) -----------------------------------------------------------------------
 
@@ -250,6 +254,9 @@ struct TruthSensor {
   std::size_t q_BI = 0, w_B = 0, r_I = 0, v_I = 0, sun_B = 0, B_B = 0, wheel_speed = 0, h_wheels_B = 0;
   /// With CMGs (issue 15): every gimbal angle [rad] in the order of `actuators`, the CMGs' momentum.
   std::size_t cmg_angles = 0, h_cmg_B = 0;
+  // ---- DGCMG / VSCMG steering (issue 15): with a double-gimbal CMG every inner angle [rad] (0 for a
+  // single gimbal), with a variable-speed rotor every rotor speed [rad/s] (0 for a constant G)
+  std::size_t cmg_inner_angles = 0, cmg_rotor_speeds = 0;
   /// With solar arrays (issue 16): each array's angle theta [rad] and rate [rad/s], in the order of `actuators`.
   std::size_t array_angles = 0, array_rates = 0;
 };
@@ -459,7 +466,7 @@ struct GravityUnloadingModule {
 };
 
 /// Which law a cmg_steering module uses (control/cmg_steering.hpp).
-enum class CmgSteeringLaw : std::uint8_t { PseudoInverse, SrInverse, Weighted, Pair, Parallel, TwoPair, ThreeParallel };
+enum class CmgSteeringLaw : std::uint8_t { PseudoInverse, SrInverse, Weighted, Pair, Parallel, TwoPair, ThreeParallel, Vscmg };
 /// CMG steering (issue 15): a body torque command u [N m, B] into gimbal-rate commands for the
 /// listed CMGs (identical G and lambda*). The torque realised is the CMGs' -dh/dt = G A lambda,
 /// the wheel distribution's convention: the gyroscopic term w x h belongs on the command side
@@ -485,6 +492,19 @@ struct CmgSteeringModule {
   // regulation time constant; the outputs symmetry (f of the middle vector) and middle (its index, -1 none)
   control::GroupNumbering numbering = control::GroupNumbering::CounterClockwise;
   std::size_t out_symmetry = 0, out_middle = 0;
+  // ---- DGCMG / VSCMG steering (issue 15; sim/spacecraft/spacecraft_cmg_steering_ext.cpp)
+  /// Double-gimbal CMGs (all listed ones): pseudo_inverse or sr_inverse over the stacked 3 x 2n Jacobian
+  /// (control/dgcmg_steering.hpp) with the inner-gimbal lock guard; `rates` are the outer rates, plus
+  /// the outputs inner_rates, lock_limited, lock_measure, torque_error.
+  bool double_gimbal = false;
+  control::DgcmgCluster dg_cluster;
+  control::DgcmgLockGuard lock_guard;
+  SignalRef inner_angles;  ///< every CMG of the model (truth.cmg_inner_angles)
+  /// law Vscmg: the weighted velocity steering over gimbal rates and wheel accelerations
+  /// (control/cmg_steering.hpp vscmg_velocity_steering); outputs wheel_accels, wheel_weight, determinant = delta.
+  control::VscmgSteeringParams vscmg;
+  SignalRef rotor_speeds;  ///< every CMG of the model (truth.cmg_rotor_speeds)
+  std::size_t out_inner_rates = 0, out_lock_limited = 0, out_lock_measure = 0, out_torque_error = 0, out_wheel_accels = 0, out_wheel_weight = 0;
 };
 /// The time-optimal switching-curve law for slews not starting at rest (book §3.5, digest F8;
 /// control/jet_slew.hpp): about one body axis, torque -sign(s) with s = (phi - phi_n) +

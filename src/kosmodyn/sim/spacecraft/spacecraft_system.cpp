@@ -1000,6 +1000,10 @@ void SpacecraftSystem::run_truth_sensor(const TruthSensor& s, double t, const Ve
   if (!model_.cmgs.empty()) {
     for (std::size_t k = 0; k < model_.cmgs.size(); ++k) bus_[s.cmg_angles + k] = cmg_angle_rad(x, k);
     put(s.h_cmg_B, cmg_momentum_B(x));
+    // ---- DGCMG / VSCMG steering (issue 15)
+    for (std::size_t k = 0; k < model_.cmgs.size() && s.cmg_inner_angles > 0; ++k) bus_[s.cmg_inner_angles + k] = cmg_inner_angle_rad(x, k);
+    for (std::size_t k = 0; k < model_.cmgs.size() && s.cmg_rotor_speeds > 0; ++k)
+      bus_[s.cmg_rotor_speeds + k] = cmg_dyn_blocks_[k].speed >= 0 ? x[cmg_dyn_blocks_[k].speed] : 0.0;
   }
   for (std::size_t k = 0; k < model_.solar_arrays.size(); ++k) {  // issue 16
     const auto st = solar_array_state(x, k);

@@ -379,6 +379,9 @@ class SpacecraftSystem final : public HybridSystem {
   /// Step 5: every CMG reads its gimbal-rate command, clipped to its rate limit.
   void latch_cmgs();
   void run_cmg_steering(std::size_t k, double t);
+  // ---- DGCMG / VSCMG steering (issue 15; spacecraft_cmg_steering_ext.cpp)
+  void run_dgcmg_steering(std::size_t k, double t);
+  void run_vscmg_steering(std::size_t k);
   void reset_cmgs(Vector& x);
   // ---- solar arrays (issue 16, spacecraft_solar_arrays.cpp) ----
   void add_solar_array_blocks();
@@ -552,6 +555,7 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<double> cmg_rate_;
   int cmg_work_ = -1;
   std::vector<double> cmg_steer_peak_;  ///< per cmg_steering module
+  std::vector<double> cmg_rotor_accel_;  ///< ---- VSCMG steering (issue 15): the latched rotor-acceleration commands
   // ---- solar arrays (issue 16): state offsets, latched commands, the tracking modules' memories,
   // and the right-hand side's per-array workspace (sized once; solar_array_prepare fills it)
   struct ArrayBlocks {
