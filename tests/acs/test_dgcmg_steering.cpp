@@ -3,6 +3,7 @@
 // the steering's Jacobian; the lock slew is checked against its closed form.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -50,14 +51,17 @@ DgcmgVector vec(std::initializer_list<double> v) {
 
 // (a) Away from lock, both inverses realise the commanded body torque: the model's torque
 // sum_k dgcmg_body_torque_B (-G dg/dt - w x G g) equals u to 1e-12 relative, at 200 random
-// configurations with |gamma| < 60 deg (det(A A^T) > 1 there, so the SR inverse's k = k0 exp(-mu det)
-// is below 1e-6 k0) and random u, w.
+// configurations with |gamma| < 60 deg (det(A A^T) > 0.4 there) and random u, w. The SR inverse is exact
+// only where its k = k0 exp(-mu det) is negligible: with mu = 100, k < 1e-21 here. With the default
+// mu = 10 its residual m - A lambda = k E (A A^T + k E)^-1 m obeys the closed-form bound
+// |res| <= 1.02 k |m| / (lambda_min(A A^T) + 0.98 k) (E's eigenvalues lie in [1 - 2 e0, 1 + 2 e0], e0 = 0.01).
 TEST(DgcmgSteering, TorqueRealisedEqualsTheRequestAwayFromLock) {
   const DgcmgCluster c = skylab_three();
   std::mt19937 rng(15);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  control::SrInverseParams sr;
-  double worst_pinv = 0, worst_sr = 0, min_det = 1e9;
+  control::SrInverseParams sr, sr_default;
+  sr.mu = 100.0;
+  double worst_pinv = 0, worst_sr = 0, min_det = 1e9, worst_bound = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const DgcmgVector a = vec({kPi * U(rng), kPi * U(rng), kPi * U(rng)});
     const DgcmgVector gm = vec({kPi / 3 * U(rng), kPi / 3 * U(rng), kPi / 3 * U(rng)});
@@ -71,11 +75,19 @@ TEST(DgcmgSteering, TorqueRealisedEqualsTheRequestAwayFromLock) {
       (inv == DgcmgInverse::PseudoInverse ? worst_pinv : worst_sr) = std::max(inv == DgcmgInverse::PseudoInverse ? worst_pinv : worst_sr, e);
       min_det = std::min(min_det, r.determinant);
     }
+    const auto rd = control::dgcmg_cluster_steering(c, a, gm, m, DgcmgInverse::SrInverse, sr_default, 0.3 * trial, DgcmgLockGuard{});
+    const auto A = control::dgcmg_torque_jacobian(c, a, gm);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A * A.transpose());
+    const double k = sr_default.k0 * std::exp(-sr_default.mu * rd.determinant);
+    const double bound = 1.02 * k * m.norm() / (es.eigenvalues()[0] + 0.98 * k) + 1e-14 * m.norm();  // + rounding
+    worst_bound = std::max(worst_bound, rd.torque_error / bound);
   }
-  EXPECT_GT(min_det, 1.0);
+  EXPECT_GT(min_det, 0.4);
+  EXPECT_LE(worst_bound, 1.0);
   EXPECT_LT(worst_pinv, 1e-12);
   EXPECT_LT(worst_sr, 1e-12);
-  std::printf("dgcmg: torque error pinv %.2e, sr %.2e (min det %.3f)\n", worst_pinv, worst_sr, min_det);
+  std::printf("dgcmg: torque error pinv %.2e, sr (mu 100) %.2e (min det %.3f); sr (mu 10) residual / bound %.3f\n", worst_pinv, worst_sr,
+              min_det, worst_bound);
 }
 
 // A single DGCMG gives no torque along its rotor: it realises u minus its g-component exactly, reports
@@ -150,17 +162,17 @@ LockRun lock_slew(const DgcmgLockGuard& guard, double c_1_s, double T_end, doubl
 
 // (b) The lock guard. Asked for dh/dt = G c a_o, one DGCMG tips its rotor onto the outer axis: the
 // exact solution is g' = c (z - (z.g) g), i.e. -gamma' = c cos gamma, gamma(t) = -gd(c t) (the
-// Gudermannian), so cos gamma = sech(c t) -> 0: the unit runs into lock (lock measure 3.4e-4 at c t = 8).
+// Gudermannian), so cos gamma = sech(c t) -> 0: the unit runs into lock (lock measure 6.7e-4 at c t = 8).
 // With small held steps (dt = 1 ms, c = 0.1 1/s, 80 s) the unguarded run follows the closed form to
-// 1e-4 rad and ends within 0.03 deg of -90 deg. With the hard limit of 80 deg and the period as hold time,
+// 1e-4 rad and ends within 0.04 deg of -90 deg (the lock measure sech(8) = 6.7e-4). With the hard limit of 80 deg and the period as hold time,
 // |gamma| never exceeds 80 deg (it lands on it, to rounding) and the flag is set.
 TEST(DgcmgSteering, LockGuardKeepsTheInnerAngleInsideItsLimitWhereTheUnguardedUnitLocks) {
   const double c = 0.1, T = 80.0, dt = 1e-3;
   const LockRun free = lock_slew({}, c, T, dt);
   const double gd = 2.0 * std::atan(std::tanh(0.5 * c * T));  // gd(8) = 1.5704605 rad
   EXPECT_NEAR(free.gamma_end, -gd, 1e-4);
-  EXPECT_LT(free.min_lock, 5e-4);  // sech(8) = 6.7e-4 ... the held steps run slightly ahead
-  EXPECT_GT(free.max_abs_inner, 89.97 * kPi / 180);
+  EXPECT_NEAR(free.min_lock, 1.0 / std::cosh(c * T), 1e-5);
+  EXPECT_GT(free.max_abs_inner, 89.95 * kPi / 180);
   EXPECT_FALSE(free.limited);
   DgcmgLockGuard guard;
   guard.limit_rad = 80.0 * kPi / 180;

@@ -36,6 +36,8 @@ CmgCluster yz_cluster() {
 // = (-u_x, -u_x, +u_x, +u_x)/(4 J_s), and the gimbal rates the y-z pseudo-inverse divided by J_s Omega:
 // lambda = (u_z, -u_y, u_z, -u_y)/(2 J_s Omega) (m = (0, 0, 1), (0, -1, 0), (0, 0, -1)... at these angles).
 // delta = 0 exactly, so W_s = W_s0 exp(0) = W_s0. The plain pseudo-inverse reports the state singular.
+// Tolerances: Q W Q^T has the eigenvalues 4 W_s J_s^2 = 0.08 and 2 W_g (J_s Omega)^2 = 2e6, so the solve
+// carries kappa eps = 2.5e7 x 1.1e-16 = 3e-9 relative; the realised torque (backward stable) is to 1e-12.
 TEST(VscmgSteering, AtTheSingularityTheWheelsCarryTheMissingAxisInClosedForm) {
   const CmgCluster c = yz_cluster();
   const double pi = 3.14159265358979323846, Js = 0.1, Om0 = 1e4;
@@ -52,17 +54,17 @@ TEST(VscmgSteering, AtTheSingularityTheWheelsCarryTheMissingAxisInClosedForm) {
   EXPECT_NEAR(r.delta, 0.0, 1e-20);
   EXPECT_NEAR(r.wheel_weight, p.wheel_weight0, 1e-15);
   const double a = u.x() / (4 * Js);
-  EXPECT_NEAR(r.wheel_accel_rad_s2[0], -a, 1e-10 * a);
-  EXPECT_NEAR(r.wheel_accel_rad_s2[1], -a, 1e-10 * a);
-  EXPECT_NEAR(r.wheel_accel_rad_s2[2], a, 1e-10 * a);
-  EXPECT_NEAR(r.wheel_accel_rad_s2[3], a, 1e-10 * a);
+  EXPECT_NEAR(r.wheel_accel_rad_s2[0], -a, 1e-8 * a);
+  EXPECT_NEAR(r.wheel_accel_rad_s2[1], -a, 1e-8 * a);
+  EXPECT_NEAR(r.wheel_accel_rad_s2[2], a, 1e-8 * a);
+  EXPECT_NEAR(r.wheel_accel_rad_s2[3], a, 1e-8 * a);
   // m_i at these angles: h = y, g = x: -y x x = z; h = z, g = x: -z x x = -y; g = -x: -z, +y.
   // J_s Omega (l1 - l3) = u_z, J_s Omega (-l2 + l4) = u_y; minimum norm: l1 = -l3, l4 = -l2.
   const double hb = Js * Om0;
-  EXPECT_NEAR(r.gimbal_rates_rad_s[0], u.z() / (2 * hb), 1e-14);
-  EXPECT_NEAR(r.gimbal_rates_rad_s[2], -u.z() / (2 * hb), 1e-14);
-  EXPECT_NEAR(r.gimbal_rates_rad_s[1], -u.y() / (2 * hb), 1e-14);
-  EXPECT_NEAR(r.gimbal_rates_rad_s[3], u.y() / (2 * hb), 1e-14);
+  EXPECT_NEAR(r.gimbal_rates_rad_s[0], u.z() / (2 * hb), 1e-8 * u.norm() / hb);
+  EXPECT_NEAR(r.gimbal_rates_rad_s[2], -u.z() / (2 * hb), 1e-8 * u.norm() / hb);
+  EXPECT_NEAR(r.gimbal_rates_rad_s[1], -u.y() / (2 * hb), 1e-8 * u.norm() / hb);
+  EXPECT_NEAR(r.gimbal_rates_rad_s[3], u.y() / (2 * hb), 1e-8 * u.norm() / hb);
   const Vec3 M = control::vscmg_body_torque_B(c, beta, Om, Js, r.gimbal_rates_rad_s, r.wheel_accel_rad_s2, Vec3::Zero());
   EXPECT_LT((M - u).norm(), 1e-12 * u.norm());
   // the gimbals alone (a CMG) leave exactly the wheel term, the torque along x
@@ -81,7 +83,9 @@ struct SlewRecord {
 // beta = 0, asked for u = -100 N m along x (dH/dt = 100 N m along +x) for 25 s: the plain pseudo-inverse
 // runs into the internal singularity at |H_x| < 2.94 h_bar (GeneralSteering.PyramidSlewAlongXThePseudo
 // InverseStopsAtAnInternalSingularityTheSrInversePasses: det(A A^T) < 1e-8). The VSCMG law goes through:
-// at every step the torque the model gives equals the request to 1e-12 relative, H_x reaches 2.5 h_bar,
+// at every step the torque the model gives equals the request to 1e-12 relative, the path passes the
+// singular state itself (delta and det(A A^T) fall below 1e-6, W_s reaches W_s0) with every gimbal rate below
+// 12 deg/s, H_x reaches 2.5 h_bar (= -u t to 2e-5: the rates are held over each 1 ms step, an O(dt) error),
 // and the wheel term T_s = W_s Q_s Q_s^T (Q W Q^T)^-1 b (the torque error the gimbals alone would leave) obeys its
 // closed-form bound |T_s| <= W_s sigma_max(Q_s)^2 |b| / (W_g sigma_min(Q_g)^2 + W_s sigma_min(Q_s)^2)
 // (Weyl: lambda_min(Q W Q^T) >= W_g lambda_min(Q_g Q_g^T) + W_s lambda_min(Q_s Q_s^T)), with W_s = W_s0 exp(-mu delta).
@@ -130,7 +134,11 @@ TEST(VscmgSteering, PyramidSlewCrossesTheSingularityThatStopsThePseudoInverse) {
   rec.hx_end = H.x();
   EXPECT_LT(rec.max_rel_error, 1e-12);
   EXPECT_LE(rec.max_wheel_over_bound, 1.0 + 1e-12);
-  EXPECT_NEAR(rec.hx_end, 2500.0, 1e-6 * 2500);  // H = -u t, the torque integrated exactly
+  EXPECT_NEAR(rec.hx_end, 2500.0, 2e-5 * 2500);
+  EXPECT_LT(rec.min_delta, 1e-6);
+  EXPECT_LT(rec.min_gram, 1e-6);
+  EXPECT_GT(rec.max_wheel_weight, 0.99 * p.wheel_weight0);
+  EXPECT_LT(rec.max_rate, 12.0 * 3.14159265358979323846 / 180);
   EXPECT_GT(rec.hx_end, 2.4 * p.h_bar_Nms);
   std::printf("vscmg slew: min delta %.3e (min det A A^T %.3e), max W_s %.3f, max |Ts|/bound %.3f, max rate %.4f rad/s, H_x %.1f, err %.2e\n",
               rec.min_delta, rec.min_gram, rec.max_wheel_weight, rec.max_wheel_over_bound, rec.max_rate, rec.hx_end, rec.max_rel_error);
