@@ -54,7 +54,7 @@ DgcmgVector vec(std::initializer_list<double> v) {
 // configurations with |gamma| < 60 deg (det(A A^T) > 0.4 there) and random u, w. The SR inverse is exact
 // only where its k = k0 exp(-mu det) is negligible: with mu = 100, k < 1e-21 here. With the default
 // mu = 10 its residual m - A lambda = k E (A A^T + k E)^-1 m obeys the closed-form bound
-// |res| <= 1.02 k |m| / (lambda_min(A A^T) + 0.98 k) (E's eigenvalues lie in [1 - 2 e0, 1 + 2 e0], e0 = 0.01).
+// |res| <= 1.02 k |m| / (lambda_min(A A^T) + 0.98 k) + 1e-14 |m| (rounding) (E's eigenvalues lie in [1 - 2 e0, 1 + 2 e0], e0 = 0.01).
 TEST(DgcmgSteering, TorqueRealisedEqualsTheRequestAwayFromLock) {
   const DgcmgCluster c = skylab_three();
   std::mt19937 rng(15);
