@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -228,6 +229,90 @@ TEST(DgcmgSteering, BadArgumentsAreNamed) {
   i << 0, 0, 1;
   g << 1, 0, 0;
   EXPECT_NE(msg([&] { control::make_dgcmg_cluster(o, i, g, 1.0, 0.2); }).find("unit 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace kosmodyn
+
+// ---- in the assembly: the cmg_steering module with double-gimbal CMGs (scenarios/acs/dgcmg_slew.yaml)
+namespace kosmodyn {
+namespace {
+
+using testing::load;
+using testing::RowKeeper;
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+// The shipped slew: with the guard (inner_limit 70 deg, null motion 0.5 1/s) every inner angle stays
+// inside 70 deg (at every output row, and in the state at the end), the hard limit acted
+// (steer.lock_limited), and the body ends on target. The same scenario with the guard off
+// (inner_limit: 0 deg, inner_gain: 0 1/s) runs a unit through the lock: its lock measure min |cos inner|
+// falls below 1e-2 (the inner angle passes +-90 deg).
+TEST(DgcmgAssembly, SlewScenarioKeepsTheInnerAnglesInsideTheLimit) {
+  const std::string text = testing::scenario_text("dgcmg_slew.yaml");
+  auto r = load(text);
+  RowKeeper keep(*r.system);
+  testing::run(r, {&keep});
+  const double L = 70.0 * kPi / 180;
+  const double worst = std::max(max_abs(keep.series("d1.inner_angle")), max_abs(keep.series("d2.inner_angle")));
+  EXPECT_LE(worst, L + 1e-9);
+  EXPECT_EQ(max_abs(keep.series("steer.lock_limited")), 1.0);
+  const auto guarded_lock = keep.series("steer.lock_measure");
+  EXPECT_GT(*std::min_element(guarded_lock.begin() + 1, guarded_lock.end()), std::cos(L) - 1e-9);  // from the first tick
+  const auto ez = keep.series("pd.error_B.z");
+  EXPECT_LT(std::abs(ez.back()), 1e-6);
+
+  auto u = load(replaced(text, "inner_limit: 70 deg, inner_gain: 0.5 1/s", "inner_limit: 0 deg, inner_gain: 0 1/s"));
+  RowKeeper ku(*u.system);
+  testing::run(u, {&ku});
+  const auto lm = ku.series("steer.lock_measure");
+  const double min_lock = *std::min_element(lm.begin() + 1, lm.end());
+  EXPECT_LT(min_lock, 1e-2);
+  EXPECT_EQ(max_abs(ku.series("steer.lock_limited")), 0.0);
+  std::printf("dgcmg slew: guarded max |inner| %.4f deg (limit 70), unguarded min lock measure %.2e\n", worst * 180 / kPi, min_lock);
+}
+
+// Body + CMG momentum C_IB (J w + h_cmg) is conserved to 1e-12 relative with the DGCMG steering running
+// (no external torque; the shipped slew on a tight adaptive integrator).
+TEST(DgcmgAssembly, SteeringConservesBodyAndCmgMomentum) {
+  auto r = load(replaced(testing::scenario_text("dgcmg_slew.yaml"), "integrator: {method: rk4, fixed_step: 0.1 s}",
+                         "integrator: {method: dop853, rtol: 1e-13, atol: 1e-15}"));
+  RowKeeper keep(*r.system);
+  testing::run(r, {&keep});
+  const Vec3 H0 = r.system->attitude_momentum_I(keep.x().front());
+  double dH = 0;
+  for (const auto& x : keep.x()) dH = std::max(dH, (r.system->attitude_momentum_I(x) - H0).norm());
+  EXPECT_GT(H0.norm(), 10.0);
+  EXPECT_LT(dH / H0.norm(), 1e-12);
+  std::printf("dgcmg slew conservation: |H| %.3f N m s, dH/H %.2e\n", H0.norm(), dH / H0.norm());
+}
+
+TEST(DgcmgAssembly, BadDoubleGimbalSteeringKeysAreNamed) {
+  const std::string text = testing::scenario_text("dgcmg_slew.yaml");
+  auto fails_with = [&](const std::string& t, const std::string& what) {
+    try {
+      load(t);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
+    }
+  };
+  fails_with(replaced(text, "law: pseudo_inverse", "law: pair"), "pseudo_inverse or sr_inverse for double-gimbal CMGs");
+  fails_with(replaced(text, ", inner_angles: truth.cmg_inner_angles", ""), "`inner_angles`");
+  fails_with(replaced(text, "inner_limit: 70 deg", "inner_limit: 95 deg"), "inner_limit");
+  fails_with(replaced(text, "inner_gain: 0.5 1/s", "inner_gain: -1 1/s"), "inner_gain");
 }
 
 }  // namespace

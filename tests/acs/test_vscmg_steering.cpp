@@ -146,3 +146,67 @@ TEST(VscmgSteering, PyramidSlewCrossesTheSingularityThatStopsThePseudoInverse) {
 
 }  // namespace
 }  // namespace kosmodyn
+
+// ---- in the assembly: law vscmg and the rotors' acceleration_command (scenarios/acs/vscmg_singularity.yaml)
+#include "spacecraft_fixture.hpp"
+
+namespace kosmodyn {
+namespace {
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+// The shipped slew on a tight adaptive integrator: the path passes close to the pyramid's singular set
+// (delta below 1e-4, the wheel weight above 1.9 of W_s0 = 2 there, and W_s = W_s0 exp(-mu delta) at every
+// row), the body ends on target (60 deg about x), and body + CMG momentum C_IB (J w + h_cmg) stays at its
+// initial 0 to 1e-12 of the largest |h_cmg| (262 N m s): the rotors' accelerations are internal torques.
+TEST(VscmgAssembly, SingularityScenarioFollowsTheSlewAndConservesMomentum) {
+  auto r = testing::load(replaced(testing::scenario_text("vscmg_singularity.yaml"), "integrator: {method: rk4, fixed_step: 0.05 s}",
+                                  "integrator: {method: dop853, rtol: 1e-13, atol: 1e-15}"));
+  testing::RowKeeper keep(*r.system);
+  testing::run(r, {&keep});
+  const auto delta = keep.series("steer.determinant"), ws = keep.series("steer.wheel_weight");
+  double min_delta = 1e9, max_ws = 0;
+  for (std::size_t k = 1; k < delta.size(); ++k) {  // from the first tick
+    min_delta = std::min(min_delta, delta[k]);
+    max_ws = std::max(max_ws, ws[k]);
+    EXPECT_NEAR(ws[k], 2.0 * std::exp(-10.0 * delta[k]), 1e-15);
+  }
+  EXPECT_LT(min_delta, 1e-4);
+  EXPECT_GT(max_ws, 1.9);
+  const auto ex = keep.series("pd.error_B.x");
+  EXPECT_LT(std::abs(ex.back()), 1e-6);
+  double dH = 0, hmax = 0;
+  for (const auto& x : keep.x()) {
+    dH = std::max(dH, r.system->attitude_momentum_I(x).norm());
+    hmax = std::max(hmax, r.system->cmg_momentum_B(x).norm());
+  }
+  EXPECT_GT(hmax, 250.0);
+  EXPECT_LT(dH / hmax, 1e-12);
+  std::printf("vscmg slew: min delta %.3e, max W_s %.4f, |H| drift %.2e of %.1f N m s\n", min_delta, max_ws, dH / hmax, hmax);
+}
+
+TEST(VscmgAssembly, BadVscmgKeysAreNamed) {
+  const std::string text = testing::scenario_text("vscmg_singularity.yaml");
+  auto fails_with = [&](const std::string& t, const std::string& what) {
+    try {
+      testing::load(t);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
+    }
+  };
+  fails_with(replaced(text, ", rotor_speeds: truth.cmg_rotor_speeds", ""), "`rotor_speeds`");
+  fails_with(replaced(text, "rotor: {inertia: 0.1 kg m^2, initial_speed: 1000 rad/s, speed_reference: 1000 rad/s, max_torque: 10 N m, acceleration_command: \"steer.wheel_accels[0]\"}",
+                      "momentum: 100 N m s"),
+             "for law: vscmg, CMGs with a rotor");
+  fails_with(replaced(text, "wheel_weight: 2", "wheel_weight: -2"), "wheel_weight");
+}
+
+}  // namespace
+}  // namespace kosmodyn
