@@ -896,7 +896,7 @@ const FieldTable<TruthSpec>& truth_table() {
   static const FieldTable<TruthSpec> t{
       "truth",
       "The exact state at each tick: outputs q_BI, w_B, r_I, v_I, sun_B (unit), B_B (T), wheel_speed (one per wheel, in the "
-      "order of `actuators`), h_wheels_B; with CMGs also cmg_angles (one per CMG, in the order of `actuators`) and h_cmg_B; with solar arrays array_angles and "
+      "order of `actuators`), h_wheels_B; with CMGs also cmg_angles (one per CMG, in the order of `actuators`) and h_cmg_B (with a double-gimbal CMG also cmg_inner_angles, with a variable-speed rotor cmg_rotor_speeds, one per CMG, 0 where a CMG has none; issue 15); with solar arrays array_angles and "
       "array_rates (one per array, in the order of `actuators`).",
       {
           text(&TruthSpec::name, "name", required, "Component name"),
@@ -1810,7 +1810,7 @@ const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
                  "rhombus-area rule where it is not admissible)"),
           quantity(&CmgSteeringSpec::tau, "tau", dim::time, 1.0, Range::positive(), "two_pair: the tuning time constant, tau Delta' + Delta = Delta*; three_parallel: the symmetry regulation's, f' = -f/tau"),
           quantity(&CmgSteeringSpec::k0, "k0", dim::none, 0.01, Range::non_negative(), "sr_inverse: k0"),
-          quantity(&CmgSteeringSpec::mu, "mu", dim::none, 10.0, Range::non_negative(), "sr_inverse: mu (k = k0 exp(-mu det(A A^T)))"),
+          quantity(&CmgSteeringSpec::mu, "mu", dim::none, 10.0, Range::non_negative(), "sr_inverse: mu (k = k0 exp(-mu det(A A^T))); vscmg: the wheel weight's exponent, W_s = wheel_weight exp(-mu delta)"),
           quantity(&CmgSteeringSpec::dither_amplitude, "dither_amplitude", dim::none, 0.01, Range::closed(0.0, 0.49),
                    "sr_inverse: e0 of the dither E(t) (< 0.5 keeps E positive definite)"),
           quantity(&CmgSteeringSpec::dither_frequency, "dither_frequency", dim::angular_rate, 0.5 * 3.14159265358979323846, Range::non_negative(),
