@@ -1,13 +1,17 @@
 # Two double-gimbal CMGs (G = 50 N m s each, 12 deg/s on both gimbals; issue 15, G29) with their outer
-# gimbals along body z slew a 1000 kg m^2 body 60 deg about z. The momentum the slew needs, J_z w = 87 N m s
-# at the 5 deg/s coast, has to come from tipping both rotors toward +z: H_z = G (sin i1 + sin i2), with
-# i the inner angle, so 1.75 G. The units start unequal (inner -40 and +20 deg, H = 0 with the rotor
-# references +x and -x), and the pseudo-inverse over the stacked 3 x 4 Jacobian (control/dgcmg_steering.hpp)
-# leaves them so. The lock guard keeps every |inner angle| inside inner_limit over each held period (the
-# hard limit, flag steer.lock_limited) and its null motion (inner_gain) evens the two out, which keeps both
-# well away from the lock at 90 deg, where a rotor lies along its outer axis and the unit loses a degree of
-# freedom (steer.lock_measure = min |cos inner|). Compare inner_gain: 0, inner_limit: 0 deg: unit d1 then runs
-# to 83 deg. Tested: DgcmgAssembly.SlewScenarioKeepsTheInnerAnglesInsideTheLimit. Runs in under a second.
+# gimbals along body z slew a 1000 kg m^2 body 60 deg about z. The units start unequal: the inner angles
+# -40 and +20 deg with rotor references +x and -x, so the CMGs hold 50 N m s, 49.2 of it along +z. The slew
+# needs J_z w = 87 N m s at its 5 deg/s coast, so h_cmg,z must go to -38 N m s: both rotors tip toward -z,
+# h_z = -G (sin i1 + sin i2) with i the inner angle, close to the cluster's limit. The pseudo-inverse over
+# the stacked 3 x 4 Jacobian (control/dgcmg_steering.hpp) steers both gimbals of both units. The lock guard
+# keeps every |inner angle| inside inner_limit = 70 deg over each held period (the hard limit; flag
+# steer.lock_limited), and its null motion (inner_gain) pulls the inner angles toward 0 without torque.
+# Measured: the largest |inner angle| is 69.06 deg, the lock measure steer.lock_measure = min |cos inner|
+# stays >= 0.356, and the body ends on target. With the guard off (inner_limit: 0 deg, inner_gain: 0 1/s)
+# a unit runs through the lock at 90 deg, where its rotor lies along its outer axis and it loses a degree
+# of freedom: the lock measure falls to 6.5e-4 and the inner angles wind past -90 deg.
+# Tested: DgcmgAssembly.SlewScenarioKeepsTheInnerAnglesInsideTheLimit, DgcmgAssembly.SteeringConservesBodyAndCmgMomentum.
+# Runs in under a second.
 name: dgcmg_slew
 description: 60 deg slew about z with two double-gimbal CMGs, pseudo-inverse steering with the inner-gimbal lock guard
 kind: spacecraft

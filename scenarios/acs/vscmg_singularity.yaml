@@ -1,14 +1,19 @@
 # Four variable-speed CMGs (VSCMG; rotor J_s = 0.1 kg m^2 at 1000 rad/s, h = 100 N m s each, 12 deg/s) in
 # the 54.74 deg pyramid slew a 10 000 kg m^2 body 60 deg about x. From beta = 0 (H = 0) the momentum the slew
-# needs builds along x, the pyramid's trap: the plain CMG pseudo-inverse runs into the internal singularity
-# there and stops (GeneralSteering.PyramidSlewAlongXThePseudoInverseStopsAtAnInternalSingularityTheSrInversePasses).
-# The velocity steering law (law: vscmg; Schaub & Junkins' weighted minimum norm, the form Basilisk's
-# vscmgVelocitySteering uses) solves for the gimbal rates and the rotor accelerations together, with the wheel
-# weight W_s = wheel_weight exp(-mu delta) growing as the singularity measure delta = det(D D^T)/h^6 falls:
-# near the singularity the rotors speed up and slow down (their acceleration_command is the law's
-# wheel_accels) and give the torque the gimbals cannot, so the body follows the slew. Outputs to plot:
-# steer.determinant (delta), steer.wheel_weight, c1..c4.rotor_speed, the gimbal angles.
-# Tested: VscmgAssembly.SingularityScenarioFollowsTheSlewAndConservesMomentum. Runs in about a second.
+# needs (262 N m s at the 1.5 deg/s coast) builds along -x, the pyramid's trap: along x the plain CMG
+# pseudo-inverse runs into an internal singularity and stops when it is commanded open loop
+# (GeneralSteering.PyramidSlewAlongXThePseudoInverseStopsAtAnInternalSingularityTheSrInversePasses,
+# VscmgSteering.PyramidSlewCrossesTheSingularityThatStopsThePseudoInverse). The velocity steering law (law: vscmg;
+# Schaub & Junkins' weighted minimum norm, the form Basilisk's vscmgVelocitySteering uses) solves for the
+# gimbal rates and the rotor accelerations together, with the wheel weight W_s = wheel_weight exp(-mu delta)
+# growing as the singularity measure delta = det(D D^T)/h^6 falls; the rotors take the law's wheel_accels
+# through their acceleration_command. Measured: in this closed loop the path passes the singular set at
+# delta = 1.2e-5 (t = 62.5 s, |h_x| = 153 N m s, on the way back), W_s reaches 1.9998 there, and the body ends
+# on target. The wheel torque needed there is small (the rotor speeds change by less than 1e-3 rad/s): the PD's
+# small corrections keep this path just off the exact singular state, and law: pseudo_inverse gets through it
+# too here; the open-loop tests above are the case where only the VSCMG passes. Plot steer.determinant
+# (delta), steer.wheel_weight, c1..c4.rotor_speed and the gimbal angles.
+# Tested: VscmgAssembly.SingularityScenarioFollowsTheSlewAndConservesMomentum. Runs in under a second.
 name: vscmg_singularity
 description: 60 deg slew about x with four VSCMGs in the pyramid, velocity steering through the internal singularity
 kind: spacecraft
