@@ -3337,7 +3337,9 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
         const act::CmgParams& p0 = m.cmgs[cmg_index.at(s.cmgs[0])].params;
         // ---- DGCMG / VSCMG steering (issue 15): all double gimbals or none; vscmg: one rotor inertia
         if (m.cmgs[ci->second].inner.present != m.cmgs[cmg_index.at(s.cmgs[0])].inner.present)
-          where.fail("CMGs that all have an inner_gimbal or none (as the first, " + s.cmgs[0] + ")", "'" + cn + "'");
+          where.fail("CMGs that all have an inner_gimbal or none (as the first, " + s.cmgs[0] + ")",
+                     m.cmgs[ci->second].inner.present ? "'" + cn + "', which has a double gimbal and " + s.cmgs[0] + " not"
+                                                      : "'" + cn + "': " + s.cmgs[0] + " has a double gimbal and " + cn + " not");
         if (s.law == "vscmg" && (!(m.cmgs[ci->second].rotor.inertia_kgm2 > 0) ||
                                  m.cmgs[ci->second].rotor.inertia_kgm2 != m.cmgs[cmg_index.at(s.cmgs[0])].rotor.inertia_kgm2))
           where.fail("for law: vscmg, CMGs with a rotor (rotor.inertia > 0), all of one inertia", "'" + cn + "'");
