@@ -13,7 +13,9 @@
 
 #include "kosmodyn/control/dgcmg_steering.hpp"
 #include "kosmodyn/models/actuators/cmg.hpp"
+#include "kosmodyn/report/attitude.hpp"
 #include "spacecraft_fixture.hpp"
+#include <nlohmann/json.hpp>
 
 namespace kosmodyn {
 namespace {
@@ -296,6 +298,37 @@ TEST(DgcmgAssembly, SteeringConservesBodyAndCmgMomentum) {
   EXPECT_GT(H0.norm(), 10.0);
   EXPECT_LT(dH / H0.norm(), 1e-12);
   std::printf("dgcmg slew conservation: |H| %.3f N m s, dH/H %.2e\n", H0.norm(), dH / H0.norm());
+}
+
+// The report's DGCMG plots (report/attitude.cpp): the inner angles with dashed lines at +- the guard's
+// limit from summary.json (results.cmg_steering[].inner_limit_rad and cmgs) and at +-90 deg, and the
+// lock measure beside the flag.
+TEST(DgcmgAssembly, TheReportPlotsTheInnerAnglesWithTheLimitAndTheLockMeasure) {
+  auto r = load(testing::scenario_text("dgcmg_slew.yaml"));
+  report::TimeSeries ts;
+  ts.columns.push_back({"t", "s"});
+  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
+  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const double L = 70.0 * kPi / 180;
+  nlohmann::ordered_json summary = {{"kind", "spacecraft"}, {"results", {{"cmg_steering", nlohmann::ordered_json::array({{{"name", "steer"}, {"inner_limit_rad", L}, {"cmgs", {"d1", "d2"}}}})}}}};
+  const auto s = report::extract_attitude(ts, &summary, 10);
+  ASSERT_TRUE(s.has_value());
+  const report::AttitudePlot* in = nullptr;
+  std::vector<std::string> lock;
+  for (const auto& p : s->plots) {
+    if (p.id == "dgcmg_inner_angles") in = &p;
+    if (p.id == "dgcmg_lock")
+      for (std::size_t c : p.columns) lock.push_back(ts.columns[c].name);
+  }
+  ASSERT_NE(in, nullptr);
+  ASSERT_EQ(in->columns.size(), 2u);
+  EXPECT_EQ(ts.columns[in->columns[0]].name, "d1.inner_angle");
+  EXPECT_EQ(ts.columns[in->columns[1]].name, "d2.inner_angle");
+  ASSERT_EQ(in->limits.size(), 8u);  // +-L and +-90 deg for each
+  EXPECT_EQ(in->limits[0].value, L);
+  EXPECT_EQ(in->limits[1].value, -L);
+  EXPECT_EQ(in->limits[2].value, kPi / 2);
+  EXPECT_EQ(lock, (std::vector<std::string>{"steer.lock_measure", "steer.lock_limited"}));
 }
 
 TEST(DgcmgAssembly, BadDoubleGimbalSteeringKeysAreNamed) {

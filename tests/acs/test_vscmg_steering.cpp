@@ -148,6 +148,9 @@ TEST(VscmgSteering, PyramidSlewCrossesTheSingularityThatStopsThePseudoInverse) {
 }  // namespace kosmodyn
 
 // ---- in the assembly: law vscmg and the rotors' acceleration_command (scenarios/acs/vscmg_singularity.yaml)
+#include <nlohmann/json.hpp>
+
+#include "kosmodyn/report/attitude.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -188,6 +191,27 @@ TEST(VscmgAssembly, SingularityScenarioFollowsTheSlewAndConservesMomentum) {
   EXPECT_GT(hmax, 250.0);
   EXPECT_LT(dH / hmax, 1e-12);
   std::printf("vscmg slew: min delta %.3e, max W_s %.4f, |H| drift %.2e of %.1f N m s\n", min_delta, max_ws, dH / hmax, hmax);
+}
+
+// The report's VSCMG plots: delta (the module's .determinant) beside W_s, and every rotor speed.
+TEST(VscmgAssembly, TheReportPlotsTheSingularityMeasureAndTheRotorSpeeds) {
+  auto r = testing::load(testing::scenario_text("vscmg_singularity.yaml"));
+  report::TimeSeries ts;
+  ts.columns.push_back({"t", "s"});
+  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
+  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const nlohmann::ordered_json summary = {{"kind", "spacecraft"}};  // (no wheels: the kind says it is a spacecraft run)
+  const auto s = report::extract_attitude(ts, &summary, 10);
+  ASSERT_TRUE(s.has_value());
+  auto names = [&](const std::string& id) {
+    std::vector<std::string> out;
+    for (const auto& p : s->plots)
+      if (p.id == id)
+        for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
+    return out;
+  };
+  EXPECT_EQ(names("vscmg_singularity"), (std::vector<std::string>{"steer.determinant", "steer.wheel_weight"}));
+  EXPECT_EQ(names("vscmg_rotor_speeds"), (std::vector<std::string>{"c1.rotor_speed", "c2.rotor_speed", "c3.rotor_speed", "c4.rotor_speed"}));
 }
 
 TEST(VscmgAssembly, BadVscmgKeysAreNamed) {
