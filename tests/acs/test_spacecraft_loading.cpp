@@ -425,3 +425,32 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
 }
 }  // namespace
 }  // namespace kosmodyn
+
+// ---- DGCMG / VSCMG steering (issue 15): the shipped dgcmg_slew (the DGCMG law with the lock guard, its
+// hard limit acting) and vscmg_singularity (law vscmg, the rotors' acceleration commands) do not allocate
+// in the right-hand side, the ticks or the outputs.
+namespace kosmodyn {
+namespace {
+TEST(SpacecraftLoading, TheDgcmgAndVscmgSteeringPathsDoNotAllocate) {
+  for (const char* name : {"dgcmg_slew.yaml", "vscmg_singularity.yaml"}) {
+    auto r = testing::load(testing::scenario_text(name));
+    sim::HybridSystem& sys = *r.system;
+    sim::Vector x = r.loaded.job->initial_state();
+    sim::Vector xdot(x.size()), g_(static_cast<Eigen::Index>(sys.event_count())), y(static_cast<Eigen::Index>(sys.signals().size()));
+    sys.on_sample(0, 0, 0.0, x);
+    g_allocations = 0;
+    g_armed = true;
+    for (int i = 1; i < 300; ++i) {
+      sys.derivatives(0.1 * i, x, xdot);
+      x += 0.1 * xdot;  // move the state along so that the laws see changing angles
+      sys.event_functions(0.1 * i, x, g_);
+      sys.on_sample(0, i, 0.1 * i, x);
+      sys.outputs(0.1 * i, x, y);
+    }
+    g_armed = false;
+    EXPECT_EQ(g_allocations.load(), 0) << name;
+    EXPECT_TRUE(xdot.allFinite()) << name;
+  }
+}
+}  // namespace
+}  // namespace kosmodyn
