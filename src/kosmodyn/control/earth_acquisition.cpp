@@ -41,6 +41,7 @@ void validate(const EarthAcquisitionParams& p) {
   check_positive(p.settled_rate_rad_s, "settled_rate");
   check_positive(p.earth_search_rate_rad_s, "earth_search_rate");
   if (!(p.earth_capture_angle_rad > 0.0)) throw std::invalid_argument("earth acquisition: earth_capture_angle must be positive");
+  validate(p.yaw, p.nadir_axis_B);  // ---- yaw from the Sun (issue 13)
 }
 
 EarthAcquisitionOutput earth_acquisition_step(const EarthAcquisitionParams& p, EarthAcquisitionState& s,
@@ -57,6 +58,7 @@ EarthAcquisitionOutput earth_acquisition_step(const EarthAcquisitionParams& p, E
     s.mode_start_s = t;
     s.integral.setZero();
     s.search_axis = 0;
+    s.yaw_hold_rad = 0.0;
   };
   // transitions, decided at this sample only
   switch (s.mode) {
@@ -77,6 +79,7 @@ EarthAcquisitionOutput earth_acquisition_step(const EarthAcquisitionParams& p, E
     case AcquisitionMode::NadirHold: break;
   }
   Vec3 u = Vec3::Zero();
+  EarthAcquisitionOutput o;
   const Vec3 damp = -p.kd_Nms_rad.cwiseProduct(w);
   switch (s.mode) {
     case AcquisitionMode::RateDamping: u = damp; break;
@@ -98,13 +101,33 @@ EarthAcquisitionOutput earth_acquisition_step(const EarthAcquisitionParams& p, E
         // rectangle rule at the module's period; only near the vertical (|e| < 0.1 rad), so that the
         // saturated approach from a far Earth does not wind it up; from the mode's first sample on
         if (e.norm() < 0.1 && s.mode_start_s < t) s.integral += e * dt;
-        u = p.kp_Nm_rad.cwiseProduct(e) + p.ki_Nm_rad_s.cwiseProduct(s.integral) + damp;
+        Vec3 e_p = e;
+        // ---- yaw from the Sun (issue 13): psi n, from the Sun sensor inside the gate, else the gyro hold
+        if (p.yaw.enabled && e.norm() < 0.1) {
+          SunEarthYawMeasurement ym;
+          if (in.yaw_sun_valid && in.yaw_sun_B.norm() > 0.5) {
+            ym = sun_earth_yaw_error(p.yaw.sun_plane_axis_B, nadir, in.yaw_sun_B.normalized(), p.yaw.gate_rad);
+            o.sun_nadir_angle_rad = ym.sun_nadir_angle_rad;
+          }
+          if (ym.usable) {
+            s.yaw_hold_rad = 0.0;  // the hold starts from the yaw at the last Sun sample
+            o.yaw_error_rad = ym.yaw_error_rad;
+            o.yaw_source = YawSource::Sun;
+          } else {
+            s.yaw_hold_rad = sun_earth_yaw_hold(s.yaw_hold_rad, w, nadir, dt);
+            o.yaw_error_rad = s.yaw_hold_rad;
+            o.yaw_source = YawSource::GyroHold;
+          }
+          e_p += std::clamp(o.yaw_error_rad, -p.yaw.yaw_error_limit_rad, p.yaw.yaw_error_limit_rad) * nadir;
+        } else {
+          s.yaw_hold_rad = 0.0;
+        }
+        u = p.kp_Nm_rad.cwiseProduct(e_p) + p.ki_Nm_rad_s.cwiseProduct(s.integral) + damp;
       } else {
         u = damp;
       }
       break;
   }
-  EarthAcquisitionOutput o;
   o.torque_B = limited(u, p.max_torque_Nm);
   o.mode = s.mode;
   o.sun_error_rad = sun_ok ? angle_between(p.sun_axis_B, sun) : 0.0;

@@ -20,12 +20,18 @@
 //                   the damping puts on the orbital rate w0 about the orbit normal h (yaw is
 //                   unknown, so no rate feed-forward), and the gravity gradient's; without a valid
 //                   horizon reading the mode only damps.
+//                   ---- yaw from the Sun (issue 13, sun_earth_yaw.hpp): with `yaw` enabled the yaw
+//                   about n is steered too, e += psi n with psi the Sun-Earth yaw error of a second
+//                   (or the same) Sun sensor, clipped to +-yaw_error_limit; in eclipse and in the
+//                   gate around nadir/zenith psi is the gyro-integrated hold. Only near the vertical
+//                   (|d x n| < 0.1 rad, as the integral).
 //
 // The torque is scaled as a whole (direction kept) to |u| <= max_torque. Gains per body axis from
 // the inertia's diagonal: K_p = J w_n^2, K_d = 2 zeta w_n J, K_i = K_p / T_i.
 #include <cstdint>
 #include <limits>
 
+#include "kosmodyn/control/sun_earth_yaw.hpp"
 #include "kosmodyn/math/rotation.hpp"
 
 namespace kosmodyn::control {
@@ -50,6 +56,7 @@ struct EarthAcquisitionParams {
   /// sensor's Earth-present flag is set as soon as any chord sees the Earth, far outside its
   /// linear zone); infinity: the flag alone.
   double earth_capture_angle_rad = std::numeric_limits<double>::infinity();
+  SunEarthYawParams yaw;  ///< ---- yaw from the Sun in nadir hold (issue 13); off by default
 };
 /// Throws std::invalid_argument naming the bad field.
 void validate(const EarthAcquisitionParams& p);
@@ -60,6 +67,7 @@ struct EarthAcquisitionState {
   Vec3 integral = Vec3::Zero();  ///< int e dt of NadirHold [rad s]
   double last_t_s = -1.0;      ///< the previous sample (-1: none)
   int search_axis = 0;         ///< 0: a, 1: a x b
+  double yaw_hold_rad = 0.0;   ///< ---- yaw from the Sun (issue 13): the gyro hold's yaw error
 };
 
 /// What the module reads at a sample (the sensors' held outputs).
@@ -71,6 +79,9 @@ struct EarthAcquisitionInputs {
   Vec3 nadir_B = Vec3::Zero();
   bool horizon_valid = false;
   bool earth_present = false;
+  // ---- yaw from the Sun (issue 13): the Sun sensor of the yaw steering (may be the same)
+  Vec3 yaw_sun_B = Vec3::Zero();
+  bool yaw_sun_valid = false;
 };
 
 struct EarthAcquisitionOutput {
@@ -78,6 +89,10 @@ struct EarthAcquisitionOutput {
   AcquisitionMode mode = AcquisitionMode::RateDamping;
   double sun_error_rad = 0.0;    ///< angle(b, s) when the Sun output is valid, else 0
   double nadir_error_rad = 0.0;  ///< angle(d, n) when the horizon output is valid, else 0
+  // ---- yaw from the Sun (issue 13)
+  double yaw_error_rad = 0.0;        ///< psi in use (before the clip): measured or held; 0 when off
+  YawSource yaw_source = YawSource::Off;
+  double sun_nadir_angle_rad = 0.0;  ///< measured angle(s, n) of the yaw Sun sensor; 0 when not valid
 };
 
 /// One sample at time t: mode transitions first (at most one per sample), then the torque of

@@ -418,6 +418,20 @@ std::optional<AttitudeSection> extract_attitude(const TimeSeries& ts, const nloh
       plots.push_back(std::move(modes));
       plots.push_back(std::move(errors));
     }
+    // ---- yaw from the Sun in nadir hold (issue 13): the yaw error in use and the Sun-nadir angle
+    // that gates it, and the source (1 Sun, 2 gyro hold)
+    AttitudePlot yaw{"acquisition_yaw", "Nadir hold yaw from the Sun: yaw error in use and measured Sun-nadir angle (0 while not valid)", {}, "rad", "deg", kRadToDeg, {}};
+    AttitudePlot source{"acquisition_yaw_source", "Nadir hold yaw source (0 off, 1 Sun sensor, 2 gyro hold)", {}, "", "", 1.0, {}};
+    for (const auto& col : ts.columns) {
+      if (!ends_with(col.name, ".yaw_source")) continue;
+      const std::string prefix = col.name.substr(0, col.name.size() - 11);
+      add_existing(ts, yaw.columns, {prefix + ".yaw_error", prefix + ".sun_nadir_angle"});
+      add_existing(ts, source.columns, {prefix + ".yaw_source"});
+    }
+    if (!yaw.columns.empty()) {
+      plots.push_back(std::move(yaw));
+      plots.push_back(std::move(source));
+    }
   }
   {
     // jets (issue 14): their torque on the body, and the propellant left in each tank

@@ -1050,9 +1050,31 @@ const FieldTable<MagTorquerSpec>& mag_torquer_table() {
   return t;
 }
 
+// ---- magnetometer coupling matrix (issue 13): B += C m per magnetorquer, instead of `torquers`
+inline constexpr Dimension kFieldPerDipole{{-2, 1, -2, -2, 0, 0}};  // T/(A m^2)
+struct MagCouplingSpec {
+  std::string magnetorquer;
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Zero();
+};
+const FieldTable<MagCouplingSpec>& mag_coupling_table() {
+  static const FieldTable<MagCouplingSpec> t{
+      "magnetometer_coupling",
+      "A magnetorquer whose coils' dipole m (body axes, as latched) adds C m to the field the magnetometer sees (body axes).",
+      {
+          text(&MagCouplingSpec::magnetorquer, "magnetorquer", required, "The magnetorquer (in `actuators`)"),
+          Field<MagCouplingSpec>{FieldDoc{"matrix", "3x3 matrix (" + detail::type_of(kFieldPerDipole) + ")", detail::unit_of(kFieldPerDipole), "finite", "required",
+                                          "The coupling matrix C: body field per body dipole (rows: field axes), e.g. {value: [[..],[..],[..]], unit: nT/(A m^2)}"},
+                                 [](const Node& parent, MagCouplingSpec& out) {
+                                   out.matrix = parent.mat3("matrix", kFieldPerDipole);
+                                 }},
+      }};
+  return t;
+}
+
 struct MagnetometerSpec : ChainSpec {
   long long axes = 3;
   std::vector<MagTorquerSpec> torquers;  // issue 13: the interference of the spacecraft's own coils
+  std::vector<MagCouplingSpec> coupling;  // issue 13: ... as coupling matrices
 };
 const FieldTable<MagnetometerSpec>& magnetometer_table() {
   static const FieldTable<MagnetometerSpec> t{
@@ -1063,7 +1085,10 @@ const FieldTable<MagnetometerSpec>& magnetometer_table() {
                                    {integer<MagnetometerSpec>(&MagnetometerSpec::axes, "axes", 3LL, Range::closed(1, 3), "Measuring axes"),
                                     section_list<MagnetometerSpec>(&MagnetometerSpec::torquers, "torquers", mag_torquer_table(),
                                                                    "Coils whose dipole field adds to the measured field (B = mu0/4pi (3 r (r.m) - m)/|r|^3 with "
-                                                                   "r from the coil; at most 6; default none)")})};
+                                                                   "r from the coil; at most 6; default none)"),
+                                    section_list<MagnetometerSpec>(&MagnetometerSpec::coupling, "torquer_coupling", mag_coupling_table(),
+                                                                   "Instead of `torquers`: magnetorquers whose coils' dipole m adds C m (C a 3x3 matrix in "
+                                                                   "T/(A m^2), body axes; S2E's form; default none)")})};
   return t;
 }
 
@@ -1717,8 +1742,36 @@ const FieldTable<GravityUnloadSpec>& gravity_unloading_table() {
 }
 
 // ---- earth acquisition (issue 13): rate damping, Sun search and pointing, Earth search, nadir hold ----
+// ---- yaw from the Sun in nadir hold (issue 13, control/sun_earth_yaw.hpp)
+struct SunEarthYawSpec {
+  std::string sun_sensor;
+  std::optional<Eigen::Vector3d> axis;
+  double gate = 10 * kPi / 180, yaw_error_limit = 20 * kPi / 180;
+};
+const FieldTable<SunEarthYawSpec>& sun_earth_yaw_table() {
+  static const FieldTable<SunEarthYawSpec> t{
+      "earth_acquisition_yaw_steering",
+      "Yaw from the Sun in nadir hold (the book's Sun-Earth orientation, §1.3 L349, §1.6 L638): the yaw about the measured nadir n "
+      "puts `axis` into the plane of n and the measured Sun, on the Sun's side (error psi, P gain K_p, the gyro's rate damping). "
+      "Only while gate < angle(Sun, nadir) < 180 deg - gate; outside the gate and in eclipse the yaw is held by integrating the "
+      "gyro's rate about n. Outputs yaw_error (rad), yaw_source (0 off, 1 Sun, 2 gyro hold), sun_nadir_angle (rad, measured).",
+      {
+          text(&SunEarthYawSpec::sun_sensor, "sun_sensor", "", "The sun_sensor_two_axis measuring the Sun (default: the module's sun_sensor)"),
+          optional_vec3(&SunEarthYawSpec::axis, "axis", dim::none,
+                        "Body axis p to keep in the solar-meridian plane, toward the Sun (perpendicular to the horizon boresight; "
+                        "default: the yaw Sun sensor's boresight with its component along the horizon boresight removed)"),
+          quantity(&SunEarthYawSpec::gate, "gate", dim::angle, 10 * kPi / 180, Range{0.0, 0.5 * kPi, true, true},
+                   "Yaw from the Sun only while the Sun is farther than this from nadir and from zenith"),
+          quantity(&SunEarthYawSpec::yaw_error_limit, "yaw_error_limit", dim::angle, 20 * kPi / 180, Range::positive(),
+                   "The P term's yaw error is clipped to +-this (a slew at about K_p limit / K_d)"),
+      }};
+  return t;
+}
+
 struct AcquisitionSpec {
   std::string name, gyro, sun_sensor, horizon_sensor;
+  std::optional<SunEarthYawSpec> yaw_steering;  // issue 13
+  std::string initial_mode = "rate_damping";    // issue 13
   std::optional<double> period, integral_time, earth_capture_angle;
   double natural_frequency = 0.1, damping = 0.7, max_torque = 0.05;
   double damped_rate = 0.1 * kPi / 180, sun_search_rate = 0.5 * kPi / 180, capture_angle = 2 * kPi / 180, settled_rate = 0.05 * kPi / 180,
@@ -1756,6 +1809,11 @@ const FieldTable<AcquisitionSpec>& earth_acquisition_table() {
           quantity(&AcquisitionSpec::earth_search_rate, "earth_search_rate", dim::angular_rate, 0.5 * kPi / 180, Range::positive(), "w_e about the Sun line"),
           optional_quantity(&AcquisitionSpec::earth_capture_angle, "earth_capture_angle", dim::angle, Range::positive(),
                             "Earth search ends only with the measured nadir within this of the boresight too (default: earth_present alone)"),
+          // ---- yaw from the Sun in nadir hold (issue 13)
+          optional_section(&AcquisitionSpec::yaw_steering, "yaw_steering", sun_earth_yaw_table(),
+                           "Steer the yaw in nadir hold from the Sun (default: yaw rate damped only)"),
+          choice(&AcquisitionSpec::initial_mode, "initial_mode", {"rate_damping", "sun_search", "sun_pointing", "earth_search", "nadir_hold"},
+                 "rate_damping", "The mode at t = 0 (e.g. nadir_hold for a start in the operational attitude)"),
       }};
   return t;
 }
@@ -2200,6 +2258,20 @@ void read_model_sensor(const Element& e, std::uint32_t index, sc::SpacecraftMode
       g.params.torquer_position_B[j] = ts.position;
     }
     g.params.torquer_count = static_cast<int>(s.torquers.size());
+    // ---- magnetometer coupling matrix (issue 13): one form or the other, each magnetorquer once
+    if (!s.coupling.empty() && !s.torquers.empty())
+      e.node.child("torquer_coupling").fail("either `torquers` (point dipoles) or `torquer_coupling` (matrices), not both", "both");
+    for (std::size_t j = 0; j < s.coupling.size(); ++j) {
+      const Node where = e.node.child("torquer_coupling").elements()[j];
+      std::size_t mi = SIZE_MAX;
+      for (std::size_t a = 0; a < m.magnetorquers.size(); ++a)
+        if (m.magnetorquers[a].name == s.coupling[j].magnetorquer) mi = a;
+      if (mi == SIZE_MAX) where.child("magnetorquer").fail("the name of a magnetorquer in `actuators`", "'" + s.coupling[j].magnetorquer + "'");
+      for (const auto& c : g.coupling)
+        if (c.magnetorquer == mi) where.child("magnetorquer").fail("a magnetorquer not listed before in torquer_coupling", "'" + s.coupling[j].magnetorquer + "' again");
+      if (!s.coupling[j].matrix.allFinite()) where.child("matrix").fail("finite elements (T/(A m^2))");
+      g.coupling.push_back({mi, s.coupling[j].matrix});
+    }
     validate_sensor(g.params, e.node);
     g.out_B_S = as.add_slot(s.name, "B_S", "T", "S", static_cast<std::size_t>(s.axes), -1);
     if (s.axes == 3) g.out_B_B = as.add_slot(s.name, "B_B", "T", "B", 3, -1);
@@ -3276,6 +3348,41 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       p.settled_rate_rad_s = s.settled_rate;
       p.earth_search_rate_rad_s = s.earth_search_rate;
       if (s.earth_capture_angle) p.earth_capture_angle_rad = *s.earth_capture_angle;
+      // ---- yaw from the Sun in nadir hold (issue 13): its Sun sensor, axis p and gate
+      {
+        static const std::vector<std::string> modes{"rate_damping", "sun_search", "sun_pointing", "earth_search", "nadir_hold"};
+        for (std::size_t i = 0; i < modes.size(); ++i)
+          if (modes[i] == s.initial_mode) a.initial_mode = static_cast<control::AcquisitionMode>(i);
+      }
+      if (s.yaw_steering) {
+        const SunEarthYawSpec& y = *s.yaw_steering;
+        const Node yn = e.node.child("yaw_steering");
+        const models::sensors::TwoAxisSunSensorParams* ys = ss;
+        if (!y.sun_sensor.empty()) {
+          ys = nullptr;
+          for (const auto& c : m.sensors.sun_two_axis)
+            if (c.params.name == y.sun_sensor) ys = &c.params;
+          if (ys == nullptr) yn.child("sun_sensor").fail("the name of a sun_sensor_two_axis in `sensors`", "'" + y.sun_sensor + "'");
+        }
+        const Eigen::Vector3d d = p.nadir_axis_B;
+        Eigen::Vector3d axis;
+        if (y.axis) {
+          if (!(y.axis->norm() > 0)) yn.child("axis").fail("a non-zero vector", "[0, 0, 0]");
+          axis = y.axis->normalized();
+          if (std::abs(axis.dot(d)) > 1e-6)
+            yn.child("axis").fail("a body axis perpendicular to the horizon sensor's boresight [" + std::to_string(d.x()) + ", " + std::to_string(d.y()) + ", " +
+                                  std::to_string(d.z()) + "]");
+        } else {
+          const Eigen::Vector3d b = ys->chain.C_SB.row(2).transpose().normalized();
+          axis = b - b.dot(d) * d;
+          if (axis.norm() < 1e-3) yn.fail("an `axis` (the yaw Sun sensor's boresight is along the horizon sensor's)");
+          axis.normalize();
+        }
+        p.yaw.enabled = true;
+        p.yaw.sun_plane_axis_B = axis;
+        p.yaw.gate_rad = y.gate;
+        p.yaw.yaw_error_limit_rad = y.yaw_error_limit;
+      }
       try {
         control::validate(p);
       } catch (const std::invalid_argument& err) {
@@ -3285,6 +3392,11 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       a.out_mode = as.add_slot(s.name, "mode", "1", "", 1, my_order);
       a.out_sun_error = as.add_slot(s.name, "sun_error", "rad", "", 1, my_order);
       a.out_nadir_error = as.add_slot(s.name, "nadir_error", "rad", "", 1, my_order);
+      if (s.yaw_steering) {  // ---- yaw from the Sun (issue 13)
+        a.out_yaw_error = as.add_slot(s.name, "yaw_error", "rad", "", 1, my_order);
+        a.out_yaw_source = as.add_slot(s.name, "yaw_source", "1", "", 1, my_order);
+        a.out_sun_nadir_angle = as.add_slot(s.name, "sun_nadir_angle", "rad", "", 1, my_order);
+      }
       m.schedule.push_back({sc::ModuleType::EarthAcquisition, m.earth_acquisitions.size()});
       m.earth_acquisitions.push_back(a);
       acquisition_specs.push_back(s);
@@ -3563,6 +3675,12 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       a.nadir = as.resolve({s.horizon_sensor + ".nadir_B", false, e.node}, e.node, "horizon_sensor", "1", "B", 3, ord, true);
       a.horizon_valid = as.resolve({s.horizon_sensor + ".valid", false, e.node}, e.node, "horizon_sensor", "1", "", 1, ord, true);
       a.earth_present = as.resolve({s.horizon_sensor + ".earth_present", false, e.node}, e.node, "horizon_sensor", "1", "", 1, ord, true);
+      if (s.yaw_steering) {  // ---- yaw from the Sun (issue 13)
+        const std::string ysn = s.yaw_steering->sun_sensor.empty() ? s.sun_sensor : s.yaw_steering->sun_sensor;
+        const Node yn = e.node.child("yaw_steering");
+        a.yaw_sun = as.resolve({ysn + ".sun_B", false, yn}, yn, "sun_sensor", "1", "B", 3, ord, true);
+        a.yaw_sun_valid = as.resolve({ysn + ".valid", false, yn}, yn, "sun_sensor", "1", "", 1, ord, true);
+      }
     } else if (e.type == "cmg_steering") {
       sc::CmgSteeringModule& st = m.cmg_steerings[i_steer];
       const CmgSteeringSpec& s = steer_specs[i_steer++];

@@ -12,6 +12,7 @@
 
 #include "kosmodyn/models/sensors/horizon_sensor.hpp"
 #include "kosmodyn/models/sensors/magnetometer.hpp"
+#include "kosmodyn/models/sensors/magnetometer_coupling.hpp"
 #include "kosmodyn/models/sensors/rate_gyro.hpp"
 #include "kosmodyn/models/sensors/star_tracker.hpp"
 #include "kosmodyn/models/sensors/sun_sensor.hpp"
@@ -43,6 +44,13 @@ struct MagnetometerSensor {
   /// ---- magnetorquer interference (issue 13): (magnetorquer, coil) of each of the first
   /// params.torquer_count torquers, whose offsets are params.torquer_position_B
   std::array<std::pair<std::size_t, std::size_t>, models::sensors::kMaxTorquers> torquer_coils{};
+  // ---- magnetometer coupling matrix (issue 13): B_seen = B + sum C m over these magnetorquers
+  // (models/sensors/magnetometer_coupling.hpp); empty with the point-dipole form above
+  struct Coupling {
+    std::size_t magnetorquer = 0;                  ///< index in the model's magnetorquers
+    math::Mat3 C_T_per_Am2 = math::Mat3::Zero();  ///< body field per body dipole of its coils
+  };
+  std::vector<Coupling> coupling;
 };
 
 /// Two-axis proportional Sun sensor: the angles (alpha, beta) and the unit Sun direction they

@@ -11,6 +11,8 @@ namespace kosmodyn::sim::spacecraft {
 
 void SpacecraftSystem::reset_acquisition_modules() {
   acquisition_state_.assign(model_.earth_acquisitions.size(), control::EarthAcquisitionState{});
+  // ---- yaw from the Sun (issue 13): the configured first mode
+  for (std::size_t k = 0; k < acquisition_state_.size(); ++k) acquisition_state_[k].mode = model_.earth_acquisitions[k].initial_mode;
 }
 
 void SpacecraftSystem::run_earth_acquisition(std::size_t k, double t) {
@@ -23,11 +25,20 @@ void SpacecraftSystem::run_earth_acquisition(std::size_t k, double t) {
   in.nadir_B = read3(m.nadir);
   in.horizon_valid = read(m.horizon_valid) > 0.5;
   in.earth_present = read(m.earth_present) > 0.5;
+  if (m.params.yaw.enabled) {  // ---- yaw from the Sun (issue 13)
+    in.yaw_sun_B = read3(m.yaw_sun);
+    in.yaw_sun_valid = read(m.yaw_sun_valid) > 0.5;
+  }
   const control::EarthAcquisitionOutput o = control::earth_acquisition_step(m.params, acquisition_state_[k], in, t);
   for (std::size_t i = 0; i < 3; ++i) bus_[m.out_torque_B + i] = o.torque_B[static_cast<Eigen::Index>(i)];
   bus_[m.out_mode] = static_cast<double>(o.mode);
   bus_[m.out_sun_error] = o.sun_error_rad;
   bus_[m.out_nadir_error] = o.nadir_error_rad;
+  if (m.params.yaw.enabled) {
+    bus_[m.out_yaw_error] = o.yaw_error_rad;
+    bus_[m.out_yaw_source] = static_cast<double>(o.yaw_source);
+    bus_[m.out_sun_nadir_angle] = o.sun_nadir_angle_rad;
+  }
 }
 
 }  // namespace kosmodyn::sim::spacecraft

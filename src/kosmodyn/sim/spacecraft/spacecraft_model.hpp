@@ -541,6 +541,11 @@ struct EarthAcquisitionModule {
   control::EarthAcquisitionParams params;
   SignalRef rate, sun, sun_valid, sun_present, nadir, horizon_valid, earth_present;
   std::size_t out_torque_B = 0, out_mode = 0, out_sun_error = 0, out_nadir_error = 0;
+  // ---- yaw from the Sun in nadir hold (issue 13, control/sun_earth_yaw.hpp): its Sun sensor,
+  // outputs (SIZE_MAX without yaw steering) and the mode at t = 0
+  SignalRef yaw_sun, yaw_sun_valid;
+  std::size_t out_yaw_error = SIZE_MAX, out_yaw_source = SIZE_MAX, out_sun_nadir_angle = SIZE_MAX;
+  control::AcquisitionMode initial_mode = control::AcquisitionMode::RateDamping;
 };
 
 enum class ModuleType : std::uint8_t { AttitudePd, AxisPd, Tachometric, Distribution, CommandProfile, Mekf, ThrusterAllocation, SwitchingCurve, Bdot, MagneticUnloading, MeteorRelay, CmgSteering, JetUnloading,

@@ -98,7 +98,10 @@ void SpacecraftSystem::run_sensors(std::int64_t tick, double t, const Vector& x)
       const auto [mi, ci] = s.torquer_coils[static_cast<std::size_t>(j)];
       coil_dipole_B[static_cast<std::size_t>(j)] = mtq_state_[mi].moments[static_cast<Eigen::Index>(ci)] * model_.magnetorquers[mi].coils.coils[ci].axis_B;
     }
-    const sen::ChainOutput o = sen::sample_magnetometer(s.params, magnetometer_state_[k], t, B_B, s.params.torquer_count > 0 ? &coil_dipole_B : nullptr);
+    // ---- magnetometer coupling matrix (issue 13): + C m of each listed magnetorquer's coils
+    Vec3 B_seen_B = B_B;
+    for (const MagnetometerSensor::Coupling& cp : s.coupling) B_seen_B += sen::coupling_field_B(cp.C_T_per_Am2, mtq_state_[cp.magnetorquer].dipole_B);
+    const sen::ChainOutput o = sen::sample_magnetometer(s.params, magnetometer_state_[k], t, B_seen_B, s.params.torquer_count > 0 ? &coil_dipole_B : nullptr);
     put(s.out_B_S, o.value, s.params.chain.axes);
     if (s.out_B_B != SIZE_MAX) put(s.out_B_B, Vec3(s.params.chain.C_SB.transpose() * o.value.head<3>()), 3);
     flag(s.c.out_valid, o.valid);
