@@ -4,7 +4,7 @@
 # measured nadir so that body -x lies in the plane of the nadir and the Sun (yaw_steering;
 # control/sun_earth_yaw.hpp, docs/sensors.md "Yaw from the Sun"). The yaw error is measured on a
 # wide two-axis Sun sensor whose boresight lies between zenith (body +y) and body -x, 55 deg from
-# zenith, and on the horizon sensor's nadir: no truth in the flight software.
+# zenith (its twin on the +x side), and on the horizon sensor's nadir: no truth in the flight software.
 # A polar orbit at the March equinox with raan 6 deg: the Sun about 6.5 deg off the orbit plane, so
 # the Sun passes 6.5 deg from zenith at noon (inside the 10 deg gate: the yaw is held on the gyro
 # while the yaw reference turns by ~180 deg) and there is an eclipse (gyro hold too). Starts 30 deg
@@ -53,6 +53,15 @@ sensors:
     half_fov_x: 65 deg
     half_fov_y: 60 deg
     mounting: [[0.5735764363510461, 0.8191520442889918, 0], [0, 0, -1], [-0.8191520442889918, 0.5735764363510461, 0]]
+  # its twin looking forward: boresight 55 deg from body +y towards body +x (sensor +y on body +z);
+  # after the eclipse the Sun rises ahead, on this side
+  - type: sun_sensor_two_axis
+    name: sun_fwd
+    period: 0.1 s
+    noise: 1 arcmin
+    half_fov_x: 65 deg
+    half_fov_y: 60 deg
+    mounting: [[-0.5735764363510461, 0.8191520442889918, 0], [0, 0, 1], [0.8191520442889918, 0.5735764363510461, 0]]
   # four chords, boresight on body -y (the default mounting), 0.05 deg 1-sigma roll/pitch
   - {type: horizon_sensor, name: horizon, chords: 4, period: 0.1 s, accuracy: 0.05 deg, margin: 5 deg}
 flight_software:
@@ -67,6 +76,7 @@ flight_software:
     max_torque: 0.2 N m
     integral_time: 200 s
     yaw_steering:
+      sun_sensors: [sun, sun_fwd]   # the first valid one
       axis: [-1, 0, 0]      # body -x into the solar meridian, towards the Sun
       gate: 10 deg          # yaw from the Sun only while 10 deg < angle(Sun, nadir) < 170 deg
       yaw_error_limit: 20 deg

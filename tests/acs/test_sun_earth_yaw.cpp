@@ -66,7 +66,7 @@ TEST(SunEarthYaw, TheMeasuredYawIsTheTurnAboutNadirThatPutsTheAxisInTheSolarMeri
 // --- in the loop -----------------------------------------------------------------------------
 
 struct Truth {
-  std::vector<double> t, yaw_error, sun_zenith, yaw_body, yaw_ref, source, fsw_yaw, lit;
+  std::vector<double> t, yaw_error, sun_zenith, yaw_body, yaw_ref, source, fsw_yaw, occulted;
 };
 
 // The truth geometry at every row: the true nadir n = -C_BI r_hat, the true Sun (truth.sun_B: the
@@ -82,7 +82,6 @@ Truth truth_geometry(const testing::RowKeeper& rows, const Vec3& p_B) {
                             q3 = rows.series("truth.q_BI.q3");
   g.source = rows.series("acq.yaw_source");
   g.fsw_yaw = rows.series("acq.yaw_error");
-  g.lit = rows.series("sun.valid");
   for (std::size_t i = 0; i < g.t.size(); ++i) {
     const Mat3 C = math::dcm_from_quat(math::Quat(q0[i], q1[i], q2[i], q3[i]));
     const Vec3 r_B = C * Vec3(r[0][i], r[1][i], r[2][i]), v_B = C * Vec3(v[0][i], v[1][i], v[2][i]);
@@ -94,6 +93,9 @@ Truth truth_geometry(const testing::RowKeeper& rows, const Vec3& p_B) {
     g.sun_zenith.push_back(std::acos(std::clamp(-s.dot(n), -1.0, 1.0)));
     g.yaw_body.push_back(about_n(x0, p_h));
     g.yaw_ref.push_back(about_n(x0, s_h));
+    // the Earth's disc (R = 6378137 m) hides the Sun: angle(s, n) below its angular radius, with a
+    // 0.5 deg margin for the sensors' own occultation test
+    g.occulted.push_back(std::acos(std::clamp(s.dot(n), -1.0, 1.0)) < std::asin(6378137.0 / r_B.norm()) - 0.5 * kDeg ? 1.0 : 0.0);
   }
   return g;
 }
@@ -103,6 +105,7 @@ std::string quiet_sun_earth() {
   std::string s = testing::scenario_text("sun_earth_orientation.yaml");
   s = replaced(s, "output_interval: 5 s", "output_interval: 1 s");
   s = replaced(s, "bias: 0.3 deg/h, noise: 0.1 deg/h, lsb: 2e-3 deg/h, ", "");
+  s = replaced(s, "    noise: 1 arcmin\n", "");
   s = replaced(s, "    noise: 1 arcmin\n", "");
   s = replaced(s, "accuracy: 0.05 deg", "accuracy: 0 deg");
   return s;
@@ -131,7 +134,9 @@ TEST(SunEarthYaw, ConvergenceFromAYawOffsetIsTheClosedLoopPdResponse) {
   const Truth g = truth_geometry(rows, -Vec3::UnitZ());
   const double wn = 0.1, zeta = 0.7, wd = wn * std::sqrt(1 - zeta * zeta);
   const double psi0 = g.yaw_error[0];
-  EXPECT_NEAR(std::abs(psi0), 2.0 * kDeg, 0.01 * kDeg);  // the offset as the truth sees it
+  // the offset as the truth sees it: 2 deg, less the Sun's ~0.4 deg off the orbit normal at this
+  // epoch (14 h before the equinox)
+  EXPECT_NEAR(std::abs(psi0), 2.0 * kDeg, 0.5 * kDeg);
   double worst = 0.0;
   for (std::size_t i = 0; i < g.t.size(); ++i) {
     if (g.t[i] > 120.0) break;
@@ -217,8 +222,8 @@ TEST(SunEarthYaw, TheGateSwitchesToTheGyroHoldAtThePredictedSunZenithAngleAndHol
       (z1 < gate ? predicted_in : predicted_out).push_back(tc);
     }
     const long s0 = std::lround(g.source[i - 1]), s1 = std::lround(g.source[i]);
-    if (g.lit[i] > 0.5 && g.lit[i - 1] > 0.5 && s0 == 1 && s1 == 2) switched_in.push_back(g.t[i]);
-    if (g.lit[i] > 0.5 && g.lit[i - 1] > 0.5 && s0 == 2 && s1 == 1 && g.sun_zenith[i] < 60 * kDeg) switched_out.push_back(g.t[i]);
+    if (g.sun_zenith[i] < 60 * kDeg && s0 == 1 && s1 == 2) switched_in.push_back(g.t[i]);
+    if (g.sun_zenith[i] < 60 * kDeg && s0 == 2 && s1 == 1) switched_out.push_back(g.t[i]);
   }
   ASSERT_EQ(predicted_in.size(), 1u);
   ASSERT_EQ(predicted_out.size(), 1u);
@@ -228,17 +233,19 @@ TEST(SunEarthYaw, TheGateSwitchesToTheGyroHoldAtThePredictedSunZenithAngleAndHol
   EXPECT_LE(switched_in[0], predicted_in[0] + 1.0 + 0.2);
   EXPECT_GE(switched_out[0], predicted_out[0] - 0.2);
   EXPECT_LE(switched_out[0], predicted_out[0] + 1.0 + 0.2);
-  // eclipse: the Sun sensor invalid for a stretch; the yaw held
+  // eclipse (the truth's occultation): the source is the gyro hold throughout, and from 150 s after
+  // the entry (the PD's transient to the held target, e^(-zeta wn 150) ~ 3e-5) the body's yaw
+  // relative to the orbital frame stays at the reference's yaw of the last lit row
   std::size_t e0 = 0, e1 = 0;
   for (std::size_t i = 1; i < g.t.size(); ++i) {
-    if (g.lit[i - 1] > 0.5 && g.lit[i] < 0.5 && e0 == 0) e0 = i;
-    if (e0 != 0 && g.lit[i - 1] < 0.5 && g.lit[i] > 0.5 && e1 == 0) e1 = i - 1;
+    if (g.occulted[i - 1] < 0.5 && g.occulted[i] > 0.5 && e0 == 0) e0 = i;
+    if (e0 != 0 && g.occulted[i - 1] > 0.5 && g.occulted[i] < 0.5 && e1 == 0) e1 = i - 1;
   }
-  ASSERT_GT(e1, e0 + 1000);  // a ~35 min eclipse
+  ASSERT_GT(e1, e0 + 1500);  // a ~35 min eclipse
   double drift = 0.0;
-  for (std::size_t i = e0 + 1; i <= e1; ++i) {
+  for (std::size_t i = e0; i <= e1; ++i) {
     EXPECT_EQ(std::lround(g.source[i]), 2) << g.t[i];
-    drift = std::max(drift, std::abs(wrap(g.yaw_body[i] - g.yaw_body[e0])));
+    if (g.t[i] > g.t[e0] + 150.0) drift = std::max(drift, std::abs(wrap(g.yaw_body[i] - g.yaw_ref[e0 - 1])));
   }
   EXPECT_LT(drift, 0.05 * kDeg);
   std::printf("[measured] gate in predicted %.2f s switched %.2f s; out predicted %.2f s switched %.2f s; eclipse %.0f-%.0f s yaw drift %.2e deg\n",
@@ -262,7 +269,8 @@ TEST(SunEarthYaw, BadKeysAreRefusedNamingTheKey) {
   fails_with(replaced(s, "gate: 10 deg", "gate: 95 deg"), "gate", "");
   fails_with(replaced(s, "gate: 10 deg", "gate: 0 deg"), "gate", "");
   fails_with(replaced(s, "yaw_error_limit: 20 deg", "yaw_error_limit: -1 deg"), "yaw_error_limit", "");
-  fails_with(replaced(s, "gate: 10 deg", "gate: 10 deg\n      sun_sensor: nosuch"), "sun_sensor", "'nosuch'");
+  fails_with(replaced(s, "sun_sensors: [sun, sun_fwd]", "sun_sensors: [sun, nosuch]"), "sun_sensors", "'nosuch'");
+  fails_with(replaced(s, "sun_sensors: [sun, sun_fwd]", "sun_sensors: []"), "sun_sensors", "1 to 4");
   fails_with(replaced(s, "gate: 10 deg", "gate: 10 deg\n      gain: 3"), "gain", "");
   fails_with(replaced(s, "initial_mode: nadir_hold", "initial_mode: hold"), "initial_mode", "nadir_hold");
 }

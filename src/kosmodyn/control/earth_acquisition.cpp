@@ -110,7 +110,7 @@ EarthAcquisitionOutput earth_acquisition_step(const EarthAcquisitionParams& p, E
             o.sun_nadir_angle_rad = ym.sun_nadir_angle_rad;
           }
           if (ym.usable) {
-            s.yaw_hold_rad = 0.0;  // the hold starts from the yaw at the last Sun sample
+            s.yaw_hold_rad = ym.yaw_error_rad;  // the hold starts from the last measured error
             o.yaw_error_rad = ym.yaw_error_rad;
             o.yaw_source = YawSource::Sun;
           } else {
@@ -120,7 +120,7 @@ EarthAcquisitionOutput earth_acquisition_step(const EarthAcquisitionParams& p, E
           }
           e_p += std::clamp(o.yaw_error_rad, -p.yaw.yaw_error_limit_rad, p.yaw.yaw_error_limit_rad) * nadir;
         } else {
-          s.yaw_hold_rad = 0.0;
+          s.yaw_hold_rad = 0.0;  // no reference to hold
         }
         u = p.kp_Nm_rad.cwiseProduct(e_p) + p.ki_Nm_rad_s.cwiseProduct(s.integral) + damp;
       } else {

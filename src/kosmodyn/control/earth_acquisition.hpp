@@ -23,7 +23,8 @@
 //                   ---- yaw from the Sun (issue 13, sun_earth_yaw.hpp): with `yaw` enabled the yaw
 //                   about n is steered too, e += psi n with psi the Sun-Earth yaw error of a second
 //                   (or the same) Sun sensor, clipped to +-yaw_error_limit; in eclipse and in the
-//                   gate around nadir/zenith psi is the gyro-integrated hold. Only near the vertical
+//                   gate around nadir/zenith psi is the gyro hold (the last measured psi carried on
+//                   by the gyro's w . n). Only near the vertical
 //                   (|d x n| < 0.1 rad, as the integral).
 //
 // The torque is scaled as a whole (direction kept) to |u| <= max_torque. Gains per body axis from

@@ -44,9 +44,11 @@ struct SunEarthYawMeasurement {
 /// psi and eta from the unit Sun s and unit nadir n (body axes), p the axis to put in the plane.
 SunEarthYawMeasurement sun_earth_yaw_error(const Vec3& sun_plane_axis_B, const Vec3& nadir_B, const Vec3& sun_B, double gate_rad);
 
-/// The gyro hold: the yaw error that returns the body to the yaw it had when the Sun measurement
-/// was lost, integrated from the gyro by the rectangle rule: hold' = hold - (w . n) dt. w . n is
-/// the yaw rate relative to the orbital frame (the orbit rate w0 h is perpendicular to nadir).
+/// The gyro hold: the yaw error to the last measured Sun-Earth reference, carried on from the last
+/// Sun sample's psi by the gyro (rectangle rule): hold' = hold - (w . n) dt. The body goes on to
+/// (and stays at) the yaw the reference had when the Sun was lost, so that a slew the Sun leaves
+/// the sensor's field during is completed. w . n is the yaw rate relative to the orbital frame
+/// (the orbit rate w0 h is perpendicular to nadir).
 inline double sun_earth_yaw_hold(double hold_rad, const Vec3& rate_B, const Vec3& nadir_B, double dt_s) { return hold_rad - rate_B.dot(nadir_B) * dt_s; }
 
 }  // namespace kosmodyn::control

@@ -1744,7 +1744,7 @@ const FieldTable<GravityUnloadSpec>& gravity_unloading_table() {
 // ---- earth acquisition (issue 13): rate damping, Sun search and pointing, Earth search, nadir hold ----
 // ---- yaw from the Sun in nadir hold (issue 13, control/sun_earth_yaw.hpp)
 struct SunEarthYawSpec {
-  std::string sun_sensor;
+  std::vector<std::string> sun_sensors;
   std::optional<Eigen::Vector3d> axis;
   double gate = 10 * kPi / 180, yaw_error_limit = 20 * kPi / 180;
 };
@@ -1756,7 +1756,17 @@ const FieldTable<SunEarthYawSpec>& sun_earth_yaw_table() {
       "Only while gate < angle(Sun, nadir) < 180 deg - gate; outside the gate and in eclipse the yaw is held by integrating the "
       "gyro's rate about n. Outputs yaw_error (rad), yaw_source (0 off, 1 Sun, 2 gyro hold), sun_nadir_angle (rad, measured).",
       {
-          text(&SunEarthYawSpec::sun_sensor, "sun_sensor", "", "The sun_sensor_two_axis measuring the Sun (default: the module's sun_sensor)"),
+          Field<SunEarthYawSpec>{FieldDoc{"sun_sensors", "list of names", "", "1 to 4", "[the module's sun_sensor]",
+                                          "The sun_sensor_two_axis units measuring the Sun; at a sample the first valid one is used"},
+                                 [](const Node& parent, SunEarthYawSpec& out) {
+                                   if (auto c = parent.find("sun_sensors")) {
+                                     if (!c->is_list() || c->elements().empty() || c->elements().size() > 4) c->fail("a list of 1 to 4 sun_sensor_two_axis names");
+                                     for (const Node& el : c->elements()) {
+                                       if (!el.is_scalar()) el.fail("a sun_sensor_two_axis name");
+                                       out.sun_sensors.push_back(el.as_string());
+                                     }
+                                   }
+                                 }},
           optional_vec3(&SunEarthYawSpec::axis, "axis", dim::none,
                         "Body axis p to keep in the solar-meridian plane, toward the Sun (perpendicular to the horizon boresight; "
                         "default: the yaw Sun sensor's boresight with its component along the horizon boresight removed)"),
@@ -3357,12 +3367,13 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       if (s.yaw_steering) {
         const SunEarthYawSpec& y = *s.yaw_steering;
         const Node yn = e.node.child("yaw_steering");
-        const models::sensors::TwoAxisSunSensorParams* ys = ss;
-        if (!y.sun_sensor.empty()) {
-          ys = nullptr;
+        const models::sensors::TwoAxisSunSensorParams* ys = ss;  // the first one gives the default axis
+        for (std::size_t j = 0; j < y.sun_sensors.size(); ++j) {
+          const models::sensors::TwoAxisSunSensorParams* found = nullptr;
           for (const auto& c : m.sensors.sun_two_axis)
-            if (c.params.name == y.sun_sensor) ys = &c.params;
-          if (ys == nullptr) yn.child("sun_sensor").fail("the name of a sun_sensor_two_axis in `sensors`", "'" + y.sun_sensor + "'");
+            if (c.params.name == y.sun_sensors[j]) found = &c.params;
+          if (found == nullptr) yn.child("sun_sensors").elements()[j].fail("the name of a sun_sensor_two_axis in `sensors`", "'" + y.sun_sensors[j] + "'");
+          if (j == 0) ys = found;
         }
         const Eigen::Vector3d d = p.nadir_axis_B;
         Eigen::Vector3d axis;
@@ -3676,10 +3687,13 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       a.horizon_valid = as.resolve({s.horizon_sensor + ".valid", false, e.node}, e.node, "horizon_sensor", "1", "", 1, ord, true);
       a.earth_present = as.resolve({s.horizon_sensor + ".earth_present", false, e.node}, e.node, "horizon_sensor", "1", "", 1, ord, true);
       if (s.yaw_steering) {  // ---- yaw from the Sun (issue 13)
-        const std::string ysn = s.yaw_steering->sun_sensor.empty() ? s.sun_sensor : s.yaw_steering->sun_sensor;
+        const std::vector<std::string> names = s.yaw_steering->sun_sensors.empty() ? std::vector<std::string>{s.sun_sensor} : s.yaw_steering->sun_sensors;
         const Node yn = e.node.child("yaw_steering");
-        a.yaw_sun = as.resolve({ysn + ".sun_B", false, yn}, yn, "sun_sensor", "1", "B", 3, ord, true);
-        a.yaw_sun_valid = as.resolve({ysn + ".valid", false, yn}, yn, "sun_sensor", "1", "", 1, ord, true);
+        a.yaw_sun_count = names.size();
+        for (std::size_t j = 0; j < names.size(); ++j) {
+          a.yaw_sun[j] = as.resolve({names[j] + ".sun_B", false, yn}, yn, "sun_sensors", "1", "B", 3, ord, true);
+          a.yaw_sun_valid[j] = as.resolve({names[j] + ".valid", false, yn}, yn, "sun_sensors", "1", "", 1, ord, true);
+        }
       }
     } else if (e.type == "cmg_steering") {
       sc::CmgSteeringModule& st = m.cmg_steerings[i_steer];

@@ -26,8 +26,10 @@ void SpacecraftSystem::run_earth_acquisition(std::size_t k, double t) {
   in.horizon_valid = read(m.horizon_valid) > 0.5;
   in.earth_present = read(m.earth_present) > 0.5;
   if (m.params.yaw.enabled) {  // ---- yaw from the Sun (issue 13)
-    in.yaw_sun_B = read3(m.yaw_sun);
-    in.yaw_sun_valid = read(m.yaw_sun_valid) > 0.5;
+    for (std::size_t j = 0; j < m.yaw_sun_count && !in.yaw_sun_valid; ++j) {  // the first valid sensor
+      in.yaw_sun_valid = read(m.yaw_sun_valid[j]) > 0.5;
+      if (in.yaw_sun_valid) in.yaw_sun_B = read3(m.yaw_sun[j]);
+    }
   }
   const control::EarthAcquisitionOutput o = control::earth_acquisition_step(m.params, acquisition_state_[k], in, t);
   for (std::size_t i = 0; i < 3; ++i) bus_[m.out_torque_B + i] = o.torque_B[static_cast<Eigen::Index>(i)];

@@ -16,6 +16,7 @@
 //
 // How to add a component type: docs/acs.md ("Adding a component type").
 #include <Eigen/Core>
+#include <array>  // issue 13: the yaw Sun sensors
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -543,7 +544,9 @@ struct EarthAcquisitionModule {
   std::size_t out_torque_B = 0, out_mode = 0, out_sun_error = 0, out_nadir_error = 0;
   // ---- yaw from the Sun in nadir hold (issue 13, control/sun_earth_yaw.hpp): its Sun sensor,
   // outputs (SIZE_MAX without yaw steering) and the mode at t = 0
-  SignalRef yaw_sun, yaw_sun_valid;
+  static constexpr std::size_t kMaxYawSunSensors = 4;
+  std::array<SignalRef, kMaxYawSunSensors> yaw_sun{}, yaw_sun_valid{};  ///< the first valid one is used
+  std::size_t yaw_sun_count = 0;
   std::size_t out_yaw_error = SIZE_MAX, out_yaw_source = SIZE_MAX, out_sun_nadir_angle = SIZE_MAX;
   control::AcquisitionMode initial_mode = control::AcquisitionMode::RateDamping;
 };
