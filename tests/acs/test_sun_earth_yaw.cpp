@@ -186,6 +186,7 @@ TEST(SunEarthYaw, SteadyYawErrorIsThePdLagOfTheSunEarthReference) {
     since = std::lround(g.source[i]) == 1 ? since + (g.t[i] - g.t[i - 1]) : 0.0;
     if (since < 200.0 || g.sun_zenith[i] < 25 * kDeg) continue;
     const double h = g.t[i + 1] - g.t[i];
+    if (std::abs(h - 1.0) > 1e-6 || std::abs(g.t[i + 2] - g.t[i - 2] - 4.0) > 1e-6) continue;  // 1 s rows only (not the final row)
     const double d1 = wrap(g.yaw_ref[i + 1] - g.yaw_ref[i - 1]) / (2 * h);
     const double d2 = wrap(g.yaw_ref[i + 1] - 2 * g.yaw_ref[i] + g.yaw_ref[i - 1]) / (h * h);
     const double d3 = (wrap(g.yaw_ref[i + 2] - g.yaw_ref[i - 2]) - 2 * wrap(g.yaw_ref[i + 1] - g.yaw_ref[i - 1])) / (2 * h * h * h);
