@@ -14,6 +14,7 @@
 
 #include "kosmodyn/control/sun_earth_yaw.hpp"
 #include "kosmodyn/math/rotation.hpp"
+#include "kosmodyn/report/attitude.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -251,6 +252,28 @@ TEST(SunEarthYaw, TheGateSwitchesToTheGyroHoldAtThePredictedSunZenithAngleAndHol
   EXPECT_LT(drift, 0.05 * kDeg);
   std::printf("[measured] gate in predicted %.2f s switched %.2f s; out predicted %.2f s switched %.2f s; eclipse %.0f-%.0f s yaw drift %.2e deg\n",
               predicted_in[0], switched_in[0], predicted_out[0], switched_out[0], g.t[e0], g.t[e1], drift / kDeg);
+}
+
+TEST(SunEarthYaw, TheReportPlotsTheYawErrorAndItsSource) {
+  // report/attitude.cpp's rule: a <name>.yaw_source column brings the plots of <name>.yaw_error with
+  // <name>.sun_nadir_angle, and of the source; without yaw_steering (earth_acquisition.yaml) neither
+  auto plot_columns = [](const std::string& file, const std::string& id) {
+    auto r = testing::load(testing::scenario_text(file));
+    report::TimeSeries ts;
+    ts.columns.push_back({"t", "s"});
+    for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
+    ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+    const auto s = report::extract_attitude(ts, nullptr, 10);
+    std::vector<std::string> out;
+    if (!s) return out;
+    for (const auto& p : s->plots)
+      if (p.id == id)
+        for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
+    return out;
+  };
+  EXPECT_EQ(plot_columns("sun_earth_orientation.yaml", "acquisition_yaw"), (std::vector<std::string>{"acq.yaw_error", "acq.sun_nadir_angle"}));
+  EXPECT_EQ(plot_columns("sun_earth_orientation.yaml", "acquisition_yaw_source"), (std::vector<std::string>{"acq.yaw_source"}));
+  EXPECT_TRUE(plot_columns("earth_acquisition.yaml", "acquisition_yaw").empty());
 }
 
 TEST(SunEarthYaw, BadKeysAreRefusedNamingTheKey) {

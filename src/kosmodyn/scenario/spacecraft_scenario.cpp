@@ -1062,7 +1062,7 @@ const FieldTable<MagCouplingSpec>& mag_coupling_table() {
       "A magnetorquer whose coils' dipole m (body axes, as latched) adds C m to the field the magnetometer sees (body axes).",
       {
           text(&MagCouplingSpec::magnetorquer, "magnetorquer", required, "The magnetorquer (in `actuators`)"),
-          Field<MagCouplingSpec>{FieldDoc{"matrix", "3x3 matrix (" + detail::type_of(kFieldPerDipole) + ")", detail::unit_of(kFieldPerDipole), "finite", "required",
+          Field<MagCouplingSpec>{FieldDoc{"matrix", "3x3 matrix (a field per dipole)", "T/(A m^2)", "finite", "required",
                                           "The coupling matrix C: body field per body dipole (rows: field axes), e.g. {value: [[..],[..],[..]], unit: nT/(A m^2)}"},
                                  [](const Node& parent, MagCouplingSpec& out) {
                                    out.matrix = parent.mat3("matrix", kFieldPerDipole);
