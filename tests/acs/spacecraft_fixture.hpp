@@ -111,7 +111,9 @@ inline void expect_load_fails(const std::string& text, const std::string& what, 
     ADD_FAILURE() << "accepted: " << text;
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    if (names_the_file) EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
+    if (names_the_file) {
+      EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -178,7 +178,7 @@ std::vector<PhasePlane> phase_planes(const TimeSeries& ts, const nlohmann::order
       notes.push_back("relay " + name + ": no " + name + ".angle [rad] and " + name + ".rate [rad/s] recorded: no phase plane");
       continue;
     }
-    PhasePlane pp{name, *k1, *k2, *on, *off, ca, cr};
+    PhasePlane pp{name, *k1, *k2, *on, *off, ca, cr, {}, {}, {}};
     if (r.contains("predicted_cycle") && r["predicted_cycle"].is_object()) {
       const auto& c = r["predicted_cycle"];
       try {
@@ -213,7 +213,7 @@ std::vector<EnvelopeView> envelope_views(const nlohmann::ordered_json* summary, 
     for (const auto& [key, which] : {std::pair{"envelope_all_wheels", "all wheels"}, std::pair{"envelope_working_wheels", "working wheels"}}) {
       if (!d.contains(key)) continue;
       const auto& e = d[key];
-      EnvelopeView v{name, which};
+      EnvelopeView v{name, which, 0, {}, {}, {}, 0.0, 0.0};
       try {
         v.working_wheels = e.at("working_wheels").get<std::size_t>();
         for (const auto& p : e.at("vertices_B_N_m_s")) v.vertices_B.push_back({p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()});
