@@ -646,7 +646,9 @@ TEST(ThrusterAllocationModule, OnePeriodDeliversTheCommandedTorqueWithPureCouple
     const auto& p = m.thrusters[al.thrusters[i]].params;
     const double t_on = bus[al.out_on_time + i];
     firing += t_on > 0.0;
-    if (t_on > 0.0) EXPECT_GE(t_on, 0.02 - 1e-15);
+    if (t_on > 0.0) {
+      EXPECT_GE(t_on, 0.02 - 1e-15);
+    }
     EXPECT_NEAR(r.system->thruster_record(al.thrusters[i], res.t_end_s).on_time_s, t_on, 1e-9) << p.name;
     impulse_torque += models::actuators::torque_B(p) * t_on;
     impulse_force += models::actuators::force_B(p) * t_on;
@@ -668,7 +670,9 @@ TEST(ThrusterAllocationModule, ThePwmHoldNeverPushesTheOrbitAndSavesFuelAgainstT
   for (const char* c : {"force.jets_B.x", "force.jets_B.y", "force.jets_B.z"}) {
     const std::vector<double> f = rows.series(c);
     for (std::size_t i = 0; i < f.size(); ++i)
-      if (std::abs(rows.t()[i] - std::round(rows.t()[i])) < 1e-12) EXPECT_LT(std::abs(f[i]), 1e-12) << c << " at " << rows.t()[i];
+      if (std::abs(rows.t()[i] - std::round(rows.t()[i])) < 1e-12) {
+        EXPECT_LT(std::abs(f[i]), 1e-12) << c << " at " << rows.t()[i];
+      }
   }
   const std::vector<double> ex = rows.series("pd.error_B.x"), ey = rows.series("pd.error_B.y"), ez = rows.series("pd.error_B.z");
   double worst = 0;

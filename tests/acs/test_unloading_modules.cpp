@@ -223,7 +223,9 @@ TEST(ThreeMagnetModule, UnloadingRunsTheHysteresisCycleOfTheCrossProductLaw) {
   // PD's 1e-3 rad tilt of the body
   const std::vector<double> tx = bus.series("tm.torque_B", 0);
   for (std::size_t i = 0; i < bus.t().size(); ++i)
-    if (std::abs(bus.t()[i] - on[0]) < 1e-9) EXPECT_NEAR(tx[i], -c * Hp, 2e-3 * c * Hp);
+    if (std::abs(bus.t()[i] - on[0]) < 1e-9) {
+      EXPECT_NEAR(tx[i], -c * Hp, 2e-3 * c * Hp);
+    }
   // the wheels hold what k_c holds (J w is the PD's small rate)
   const std::vector<double> hx = rows.series("h_wheels_B.x");
   EXPECT_LT(*std::max_element(hx.begin(), hx.end()), Hp + 2e-3);
