@@ -1,6 +1,8 @@
 #include "kosmodyn/sim/recorder.hpp"
 
+#include <bit>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <stdexcept>
 
@@ -50,6 +52,8 @@ CsvRecorder::CsvRecorder(const HybridSystem& system, const std::string& path)
   out_ << '\n';
   y_.resize(static_cast<Eigen::Index>(signals_.size()));
   y_last_.resize(y_.size());
+  cell_begin_.assign(signals_.size() + 1, 0);
+  cell_begin_next_.assign(signals_.size() + 1, 0);
 }
 
 void CsvRecorder::observe(double t, const Vector& x, OutputReason reason) {
@@ -66,13 +70,28 @@ void CsvRecorder::observe(double t, const Vector& x, OutputReason reason) {
   if (rows_ > 0 && t == last_t_ && (reason == OutputReason::Final || (!event_row && y_ == y_last_))) return;
   // Formatted in place (std::to_chars, shortest round trip): format_double's string per cell
   // was a heap allocation for most of the 20-odd-digit cells (issue 18 §5, docs/benchmarks.md).
+  // A cell whose value has the same bits as in the previous row (half of fig5's cells: the
+  // point masses' attitude, the flags, the locked lengths after t2) is copied from the previous
+  // row's text instead of converted again: the same double gives the same text. Bits, not ==,
+  // so that -0 and 0 (equal, written differently) are never confused.
+  line_prev_.swap(line_);
   line_.clear();
   append_double(line_, t);
+  const bool have_prev = rows_ > 0;
   for (Eigen::Index i = 0; i < y_.size(); ++i) {
     line_ += ',';
-    append_double(line_, y_[i]);
+    const auto k = static_cast<std::size_t>(i);
+    const std::size_t begin = line_.size();
+    if (have_prev && std::bit_cast<std::uint64_t>(y_[i]) == std::bit_cast<std::uint64_t>(y_last_[i])) {
+      line_.append(line_prev_, cell_begin_[k], cell_begin_[k + 1] - cell_begin_[k] - 1);
+    } else {
+      append_double(line_, y_[i]);
+    }
+    cell_begin_next_[k] = begin;
   }
   line_ += '\n';
+  cell_begin_next_[y_.size()] = line_.size();
+  cell_begin_.swap(cell_begin_next_);
   out_ << line_;
   if (!out_) throw std::runtime_error("write error on " + path_);
   y_last_ = y_;

@@ -54,7 +54,10 @@ class CsvRecorder final : public Observer {
   Vector y_, y_last_;
   double last_t_ = 0.0;
   std::size_t rows_ = 0;
-  std::string line_;
+  std::string line_, line_prev_;
+  // cell_begin_[i]: where output i's text starts in line_prev_ (after its comma); the last
+  // entry is the end of the row (its newline + 1), so cell i is [begin_i, begin_{i+1} - 1).
+  std::vector<std::size_t> cell_begin_, cell_begin_next_;
 };
 
 }  // namespace kosmodyn::sim
