@@ -54,7 +54,6 @@ CsvRecorder::CsvRecorder(const HybridSystem& system, const std::string& path)
   y_last_.resize(y_.size());
   cell_begin_.assign(signals_.size() + 1, 0);
   cell_begin_next_.assign(signals_.size() + 1, 0);
-  pending_.reserve(2 * kWriteBlock);
 }
 
 void CsvRecorder::observe(double t, const Vector& x, OutputReason reason) {
@@ -93,27 +92,15 @@ void CsvRecorder::observe(double t, const Vector& x, OutputReason reason) {
   line_ += '\n';
   cell_begin_next_[y_.size()] = line_.size();
   cell_begin_.swap(cell_begin_next_);
-  // Rows are collected in a 64 KiB block and written in one call (the stream's own 8 KiB
-  // buffer wrote fig5's 1.9 MB in 218 writev calls, each row also copied twice).
-  pending_ += line_;
-  if (pending_.size() >= kWriteBlock) write_pending();
+  out_ << line_;
+  if (!out_) throw std::runtime_error("write error on " + path_);
   y_last_ = y_;
   last_t_ = t;
   ++rows_;
 }
 
-void CsvRecorder::write_pending() {
-  out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
-  pending_.clear();
-  if (!out_) throw std::runtime_error("write error on " + path_);
-}
-
 void CsvRecorder::close() {
   if (!out_.is_open()) return;
-  if (!pending_.empty() && out_) {
-    out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
-    pending_.clear();
-  }
   out_.flush();
   const bool ok = static_cast<bool>(out_);
   out_.close();

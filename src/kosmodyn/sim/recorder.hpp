@@ -54,11 +54,7 @@ class CsvRecorder final : public Observer {
   Vector y_, y_last_;
   double last_t_ = 0.0;
   std::size_t rows_ = 0;
-  void write_pending();
-  static constexpr std::size_t kWriteBlock = 64 * 1024;
-
   std::string line_, line_prev_;
-  std::string pending_;  // rows not yet handed to out_ (written by write_pending and close)
   // cell_begin_[i]: where output i's text starts in line_prev_ (after its comma); the last
   // entry is the end of the row (its newline + 1), so cell i is [begin_i, begin_{i+1} - 1).
   std::vector<std::size_t> cell_begin_, cell_begin_next_;
