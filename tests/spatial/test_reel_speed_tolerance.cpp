@@ -44,7 +44,7 @@ TEST(ReelSpeedTolerance, Fig5ReelSpeedRowsCarryKvOverTheReelInertia) {
     EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.v + j)], 1e3);
     EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.w + j)], 1.0);
   }
-  for (std::size_t j = 0; j < 9; ++j) EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.C + j)], 1.0);
+  for (std::size_t j = 0; j < 4; ++j) EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.q + j)], 1.0);
 }
 
 TEST(ReelSpeedTolerance, AWeakBrakeNeverTightensTheReelSpeedRows) {

@@ -66,13 +66,8 @@ class Windows final : public sim::Observer {
     const auto& L = sys_.layout();
     const Eigen::Vector3d H = models::angular_momentum_cm_I(m, L, x.data());
     const Eigen::Vector3d h = H.normalized();
-    auto dcm = [&](std::size_t off) {
-      Eigen::Matrix3d C;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) C(i, j) = x[static_cast<Eigen::Index>(off + 3 * i + j)];
-      return C;
-    };
-    const Eigen::Vector3d h_hub = dcm(L.hub.C) * h;
+    auto dcm = [&](std::size_t off) { return models::load_attitude(x.data() + off); };
+    const Eigen::Vector3d h_hub = dcm(L.hub.q) * h;
     J_hub_h = h_hub.dot(m.hub.J_B * h_hub);
     double I = J_hub_h, M = m.hub.mass_kg;
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
@@ -87,7 +82,7 @@ class Windows final : public sim::Observer {
       const Eigen::Vector3d rho = x.segment<3>(static_cast<Eigen::Index>(L.sat[k].r)) - rho_cm;
       I += s.mass_kg * (rho - rho.dot(h) * h).squaredNorm();
       if (s.rigid) {
-        const Eigen::Vector3d hk = dcm(L.sat[k].C) * h;
+        const Eigen::Vector3d hk = dcm(L.sat[k].q) * h;
         I += hk.dot(s.J_B * hk);
       }
       const double r_ck = s.hub_attach_B.norm();  // the attachment's distance from the hub CM

@@ -40,7 +40,7 @@ control::NominalProgram constant_program(double l_dot, double tension) {
 
 sim::Vector hub_at_rest(const sim::SpatialFormationSystem& sys) {
   sim::Vector x = sim::Vector::Zero(static_cast<Eigen::Index>(sys.state_size()));
-  models::store_dcm(math::Mat3::Identity(), x.data() + sys.layout().hub.C);
+  models::store_attitude(math::Mat3::Identity(), x.data() + sys.layout().hub.q);
   return x;
 }
 
@@ -171,7 +171,7 @@ TEST(SpatialBodyContact, SatelliteDriftingIntoTheHubStopsAtTheCollision) {
   const auto& o = sys.layout().sat[0];
   models::store3(Vec3(3.0, 0, 0), x.data() + o.r);
   models::store3(Vec3(-0.1, 0, 0), x.data() + o.v);
-  models::store_dcm(math::Mat3::Identity(), x.data() + o.C);  // e_x = +X, away from the hub
+  models::store_attitude(math::Mat3::Identity(), x.data() + o.q);  // e_x = +X, away from the hub
   x[static_cast<Eigen::Index>(o.L)] = 10.0;                  // d = 1.5 m: slack
   auto modes = sys.modes();
   modes.taut[0] = 0;
@@ -217,7 +217,7 @@ TEST(SpatialBodyContact, TwoSatellitesDriftingTogetherStopAtTheirCollision) {
     const auto& o = sys.layout().sat[static_cast<std::size_t>(k)];
     models::store3(Vec3(20.0, Y[k], 0.0), x.data() + o.r);
     models::store3(Vec3(0.0, V[k], 0.0), x.data() + o.v);
-    models::store_dcm(math::Mat3::Identity(), x.data() + o.C);
+    models::store_attitude(math::Mat3::Identity(), x.data() + o.q);
     x[static_cast<Eigen::Index>(o.L)] = 100.0;  // slack
     modes.taut[static_cast<std::size_t>(k)] = 0;
     modes.reel[static_cast<std::size_t>(k)] = models::ReelMode::Held;

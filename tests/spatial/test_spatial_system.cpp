@@ -62,9 +62,9 @@ TEST(SpatialSystem, InitialStateIsTautPayingAndOnTheOrbit) {
   EXPECT_NEAR(ts.tension, 20.0 * 2.01 * 0.01 + 0.0202, 1e-6);
   EXPECT_NEAR(ts.d, 0.01, 1e-12);
   EXPECT_NEAR(ts.alpha_sat, 0.0, 1e-7);
-  // tethers, reels, wraps, body contacts with the hub; t1, t2, t_end; 4 bodies to
-  // re-orthonormalise; 3 pairs of rigid satellites
-  EXPECT_EQ(sys.event_count(), 4u * 3u + 3u + 4u + 3u);
+  // tethers, reels, wraps, body contacts with the hub; t1, t2, t_end; 3 pairs of rigid
+  // satellites (the attitudes are quaternions: no re-orthonormalisation events)
+  EXPECT_EQ(sys.event_count(), 4u * 3u + 3u + 3u);
   // The satellites' spheres start 2 (r + l0 + r_k) sin(60 deg) - 2 r_k = 3.428 m apart.
   EXPECT_NEAR(g[static_cast<Eigen::Index>(index_of(sys, "sat1.touches_sat2"))], 2.0 * 2.21 * std::sin(math::kPi / 3.0) - 0.4,
               1e-9);
@@ -74,7 +74,7 @@ TEST(SpatialSystem, InitialStateIsTautPayingAndOnTheOrbit) {
     EXPECT_NEAR(g[static_cast<Eigen::Index>(index_of(sys, "sat" + std::to_string(k) + ".touches_hub"))], 0.01, 1e-9);
 }
 
-TEST(SpatialSystem, SlackStopReleaseHoldAndOrthonormalise) {
+TEST(SpatialSystem, SlackStopReleaseAndHold) {
   auto sys = make_system(true);
   sim::Vector x = sys.initial_state(paper_ic());
   sim::Vector g(static_cast<Eigen::Index>(sys.event_count()));
@@ -111,14 +111,60 @@ TEST(SpatialSystem, SlackStopReleaseHoldAndOrthonormalise) {
   EXPECT_TRUE(sys.modes().thrust_on);
   for (auto m : sys.modes().reel) EXPECT_EQ(m, models::ReelMode::Held);
   EXPECT_EQ(x[Ld0], 0.0);
-  // A drifted DCM is restored to the nearest rotation.
-  const auto hub_C = static_cast<Eigen::Index>(sys.layout().hub.C);
-  x[hub_C] += 1e-7;
-  sys.event_functions(600.0, x, g);
-  const std::size_t orth = index_of(sys, "hub.orthonormalize");
-  EXPECT_LT(g[static_cast<Eigen::Index>(orth)], 0.0);
-  sys.handle_event(orth, 600.0, x);
-  EXPECT_LT(math::dcm_orthonormality_error(models::load_dcm(x.data() + hub_C)), 1e-14);
+}
+
+// ---- quaternion attitude state (issue 18 §5)
+// The attitudes are stored as quaternions and read as C(q / |q|): a quaternion whose norm has
+// drifted is the same attitude, so the physics (every derivative but the quaternions' own, which
+// are linear in q, and every event function) does not see the norm; and the stored kinematics
+// dq/dt = q (x) (0, w) / 2 moves C(q) as dC/dt = -[w x] C (math/rotation.hpp, the paper's (18)).
+TEST(SpatialSystem, AQuaternionsNormChangesNoPhysicsAndItsKinematicsIsTheDcms) {
+  auto sys = make_system(true);
+  sim::Vector x = sys.initial_state(paper_ic());
+  const auto& L = sys.layout();
+  // Tilt the hub and the satellites away from their symmetric start, so that no term vanishes.
+  std::vector<std::size_t> q_offsets{L.hub.q};
+  for (const auto& o : L.sat) q_offsets.push_back(o.q);
+  for (std::size_t j = 0; j < q_offsets.size(); ++j) {
+    const auto off = static_cast<Eigen::Index>(q_offsets[j]);
+    const math::Quat turn = math::quat_from_axis_angle(Vec3(1.0, 2.0, -0.5 * double(j)).normalized(), 0.3);
+    x.segment<4>(off) = math::quat_multiply(math::Quat(x.segment<4>(off)), turn);
+  }
+  sim::Vector xd(x.size()), g(static_cast<Eigen::Index>(sys.event_count()));
+  ASSERT_EQ(sys.derivatives(10.0, x, xd), sim::RhsStatus::Ok);
+  sys.event_functions(10.0, x, g);
+  // The same attitudes with |q| = 1.3, 0.8, 1.1, 0.95.
+  const double scale[] = {1.3, 0.8, 1.1, 0.95};
+  sim::Vector xs = x;
+  for (std::size_t j = 0; j < q_offsets.size(); ++j) xs.segment<4>(static_cast<Eigen::Index>(q_offsets[j])) *= scale[j];
+  sim::Vector xds(x.size()), gs(g.size());
+  ASSERT_EQ(sys.derivatives(10.0, xs, xds), sim::RhsStatus::Ok);
+  sys.event_functions(10.0, xs, gs);
+  std::vector<bool> is_q(static_cast<std::size_t>(x.size()), false);
+  for (std::size_t j = 0; j < q_offsets.size(); ++j)
+    for (std::size_t i = 0; i < 4; ++i) {
+      is_q[q_offsets[j] + i] = true;
+      const auto r = static_cast<Eigen::Index>(q_offsets[j] + i);
+      EXPECT_NEAR(xds[r], scale[j] * xd[r], 1e-15 * std::abs(xd[r]) + 1e-18) << sys.state_name(q_offsets[j] + i);
+    }
+  // Everything else: the same to the rounding of C(q) / |q|^2 (a few ulps of each entry).
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (!is_q[static_cast<std::size_t>(i)])
+      EXPECT_NEAR(xds[i], xd[i], 1e-12 * (std::abs(xd[i]) + 1e-6)) << sys.state_name(static_cast<std::size_t>(i));
+  for (Eigen::Index i = 0; i < g.size(); ++i)
+    EXPECT_NEAR(gs[i], g[i], 1e-12 * (std::abs(g[i]) + 1e-3)) << sys.event_decl(static_cast<std::size_t>(i)).name;
+  // d/dt C(q(t)) by a central difference along the stored q' (step 1e-4 s, truncation ~h^2 |w|^3
+  // ~1e-11) against -[w x] C with w the stored body rate.
+  for (std::size_t j = 0; j < q_offsets.size(); ++j) {
+    const auto off = static_cast<Eigen::Index>(q_offsets[j]);
+    const math::Quat q = x.segment<4>(off), qd = xd.segment<4>(off);
+    const Vec3 w = x.segment<3>(static_cast<Eigen::Index>(j == 0 ? L.hub.w : L.sat[j - 1].w));
+    const double h = 1e-4;
+    const math::Mat3 C_dot_fd = (models::attitude_dcm(q + h * qd) - models::attitude_dcm(q - h * qd)) / (2.0 * h);
+    const math::Mat3 C_dot = -math::skew(w) * models::attitude_dcm(q);
+    EXPECT_LT((C_dot_fd - C_dot).cwiseAbs().maxCoeff(), 1e-10) << "body " << j << ", |w| = " << w.norm();
+    EXPECT_GT(C_dot.cwiseAbs().maxCoeff(), 1e-3);  // a rate that the check can see
+  }
 }
 
 TEST(SpatialSystem, GravityGradientTorqueActsOnTheHubAndTheRigidSatellites) {
@@ -147,9 +193,9 @@ TEST(SpatialSystem, GravityGradientTorqueActsOnTheHubAndTheRigidSatellites) {
     const auto& L = sys.layout();
     sim::Vector x = sim::Vector::Zero(static_cast<Eigen::Index>(sys.state_size()));
     models::store3(Vec3(R, 0, 0), x.data() + L.hub.r);
-    models::store_dcm(C, x.data() + L.hub.C);
+    models::store_attitude(C, x.data() + L.hub.q);
     models::store3(r_SH, x.data() + L.sat[0].r);
-    models::store_dcm(C, x.data() + L.sat[0].C);
+    models::store_attitude(C, x.data() + L.sat[0].q);
     x[static_cast<Eigen::Index>(L.sat[0].L)] = 100.0;
     auto modes = sys.modes();
     modes.taut[0] = 0;

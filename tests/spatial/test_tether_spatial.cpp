@@ -76,7 +76,7 @@ Setup random_setup(std::uint64_t seed, bool gravity) {
   models::store3(gravity ? Vec3(2000.0, 300.0, -100.0) : Vec3(3.0, -2.0, 1.0), s.x.data() + s.layout.hub.r);
   models::store3(Vec3(u(rng), 1.0 + u(rng), u(rng)), s.x.data() + s.layout.hub.v);
   const Mat3 C_hub = random_rotation(rng);
-  models::store_dcm(C_hub, s.x.data() + s.layout.hub.C);
+  models::store_attitude(C_hub, s.x.data() + s.layout.hub.q);
   models::store3(Vec3(0.05 * u(rng), 0.05 * u(rng), 0.1), s.x.data() + s.layout.hub.w);
   for (std::size_t k = 0; k < n; ++k) {
     const auto& sat = s.model.satellites[k];
@@ -84,7 +84,7 @@ Setup random_setup(std::uint64_t seed, bool gravity) {
     Mat3 C = Mat3::Identity();
     if (sat.rigid) {
       C = random_rotation(rng);
-      models::store_dcm(C, s.x.data() + o.C);
+      models::store_attitude(C, s.x.data() + o.q);
       models::store3(Vec3(0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)), s.x.data() + o.w);
     }
     const Vec3 dir = Vec3(u(rng), u(rng), 0.3 * u(rng)).normalized();
@@ -171,7 +171,7 @@ TEST(TetherSpatial, SpinRatesOfARigidRotation) {
   for (int k = 0; k < 3; ++k) m.satellites.push_back({});
   const auto L = models::make_spatial_layout(m);
   std::vector<double> x(L.size, 0.0);
-  models::store_dcm(Mat3::Identity(), x.data() + L.hub.C);
+  models::store_attitude(Mat3::Identity(), x.data() + L.hub.q);
   for (int k = 0; k < 3; ++k) {
     const double a = 2.0 * kPi * k / 3.0;
     const Vec3 r = 1002.0 * Vec3(std::cos(a), std::sin(a), 0.0);
@@ -253,7 +253,7 @@ TEST(TetherSpatial, AlignmentTorqueIsExternalAndThrustChangesMomentum) {
   s.model.hub.k_theta_Nms = -100.0;  // paper Table 1
   s.modes.thrust_on = true;
   const auto xd = rhs(s);
-  const Vec3 e_zc = models::load_dcm(s.x.data() + s.layout.hub.C).row(2).transpose();
+  const Vec3 e_zc = models::load_attitude(s.x.data() + s.layout.hub.q).row(2).transpose();
   EXPECT_GT(std::abs(s.ws.M_theta_Nm), 1e-3);
   Vec3 F_sum = Vec3::Zero(), M_thrust = Vec3::Zero();
   const Vec3 r_hub = models::load3(s.x.data() + s.layout.hub.r);
@@ -261,7 +261,7 @@ TEST(TetherSpatial, AlignmentTorqueIsExternalAndThrustChangesMomentum) {
     const auto& sat = s.model.satellites[k];
     F_sum += s.ws.thrust_I[k];
     Vec3 p = r_hub + models::load3(s.x.data() + s.layout.sat[k].r);
-    if (sat.rigid) p += models::load_dcm(s.x.data() + s.layout.sat[k].C).transpose() * sat.thrust_point_B;
+    if (sat.rigid) p += models::load_attitude(s.x.data() + s.layout.sat[k].q).transpose() * sat.thrust_point_B;
     M_thrust += p.cross(s.ws.thrust_I[k]);
   }
   const Vec3 P_dot = directional(s, xd, 1e-4, [&](const double* x) { return models::linear_momentum_I(s.model, s.layout, x); });

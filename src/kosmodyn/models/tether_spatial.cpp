@@ -105,8 +105,8 @@ void validate(const SpatialFormationModel& model) {
 SpatialLayout make_spatial_layout(const SpatialFormationModel& model) {
   SpatialLayout L;
   std::size_t o = 0;
-  L.hub = {0, 3, 6, 15};
-  o = 18;
+  L.hub = {0, 3, 6, 10};  // r, v, q_BI (4), w_B
+  o = 13;
   L.sat.resize(model.satellites.size());
   for (std::size_t k = 0; k < model.satellites.size(); ++k) {
     auto& s = L.sat[k];
@@ -114,9 +114,9 @@ SpatialLayout make_spatial_layout(const SpatialFormationModel& model) {
     s.v = o + 3;
     o += 6;
     if (model.satellites[k].rigid) {
-      s.C = o;
-      s.w = o + 9;
-      o += 12;
+      s.q = o;
+      s.w = o + 4;
+      o += 7;
     }
     s.L = o;
     s.L_dot = o + 1;
@@ -214,9 +214,8 @@ Vec3 formation_spin_rate_I(const SpatialFormationModel& model, const SpatialLayo
 
 bool spatial_kinematics(const SpatialFormationModel& model, const SpatialLayout& layout, const SpatialModes& modes,
                         const double* x, SpatialWorkspace& ws) {
-  // Attitudes: the integrated DCM drifts from orthonormality only at the integration-error
-  // level; the system restores it at a located event (paper §5, ref. [27]).
-  ws.C_hub_BI = nearest_rotation_step(load_dcm(x + layout.hub.C));
+  // Attitudes: C_BI(q / |q|) of the integrated quaternions (load_attitude).
+  ws.C_hub_BI = load_attitude(x + layout.hub.q);
   const Vec3 w_hub_B = load3(x + layout.hub.w);
   ws.w_hub_I = ws.C_hub_BI.transpose() * w_hub_B;
   for (std::size_t k = 0; k < layout.sat.size(); ++k) {
@@ -224,7 +223,7 @@ bool spatial_kinematics(const SpatialFormationModel& model, const SpatialLayout&
     const auto& o = layout.sat[k];
     ws.hub_attach_I[k] = ws.C_hub_BI.transpose() * s.hub_attach_B;
     if (s.rigid) {
-      ws.C_sat_BI[k] = nearest_rotation_step(load_dcm(x + o.C));
+      ws.C_sat_BI[k] = load_attitude(x + o.q);
       ws.w_sat_I[k] = ws.C_sat_BI[k].transpose() * load3(x + o.w);
       ws.sat_attach_I[k] = ws.C_sat_BI[k].transpose() * s.attach_B;
     } else {
@@ -279,13 +278,13 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
     ws.M_hub_B += disturbances::gravity_gradient_torque_B(model.gravity.mu_m3ps2, ws.C_hub_BI * r_hub_I, hub.J_B);
   const Vec3 a_hub_I = g_hub_I + F_hub_I / hub.mass_kg;
 
-  // Hub: translation (12), kinematics (18) as dC_BI/dt = -[w x] C_BI, Euler (17).
+  // Hub: translation (12), kinematics (18) as dq_BI/dt = q_BI (x) (0, w_B) / 2, Euler (17).
   store3(load3(x + layout.hub.v), xdot + layout.hub.r);
   store3(a_hub_I, xdot + layout.hub.v);
   const Vec3 w_hub_B = load3(x + layout.hub.w);
-  // The kinematics (18) of the stored DCM itself (linear in it; the implicit stage solve of
-  // imex-ark relies on that).
-  store_dcm(-math::skew(w_hub_B) * load_dcm(x + layout.hub.C), xdot + layout.hub.C);
+  // The kinematics (18) of the stored quaternion itself, the same equation as dC/dt = -[w x] C
+  // (math/rotation.hpp); linear in q (the implicit stage solve of imex-ark relies on that).
+  store_quat(math::quat_derivative(load_quat(x + layout.hub.q), w_hub_B), xdot + layout.hub.q);
   store3(euler_rate(hub.J_B, inverse_of(hub.J_B, ws.J_hub_cached, ws.J_hub_inv), w_hub_B, ws.M_hub_B),
          xdot + layout.hub.w);
 
@@ -325,7 +324,7 @@ bool spatial_derivatives(const SpatialFormationModel& model, const SpatialLayout
       ws.M_sat_B[k] = s.attach_B.cross(C * T_kc_I) + s.thrust_point_B.cross(F_B) + s.rate_damping_Nms * w_B;
       if (model.gravity.enabled && model.gravity.gravity_gradient)
         ws.M_sat_B[k] += disturbances::gravity_gradient_torque_B(model.gravity.mu_m3ps2, C * (r_hub_I + r_SH_I), s.J_B);
-      store_dcm(-math::skew(w_B) * load_dcm(x + o.C), xdot + o.C);
+      store_quat(math::quat_derivative(load_quat(x + o.q), w_B), xdot + o.q);
       store3(euler_rate(s.J_B, inverse_of(s.J_B, ws.J_sat_cached[k], ws.J_sat_inv[k]), w_B, ws.M_sat_B[k]),
              xdot + o.w);
     }
@@ -351,14 +350,14 @@ Vec3 linear_momentum_I(const SpatialFormationModel& model, const SpatialLayout& 
 
 Vec3 angular_momentum_origin_I(const SpatialFormationModel& model, const SpatialLayout& layout, const double* x) {
   const Vec3 r_hub = load3(x + layout.hub.r), v_hub = load3(x + layout.hub.v);
-  const Mat3 C_hub = nearest_rotation_step(load_dcm(x + layout.hub.C));
+  const Mat3 C_hub = load_attitude(x + layout.hub.q);
   Vec3 H = model.hub.mass_kg * r_hub.cross(v_hub) + C_hub.transpose() * (model.hub.J_B * load3(x + layout.hub.w));
   for (std::size_t k = 0; k < layout.sat.size(); ++k) {
     const auto& s = model.satellites[k];
     const auto& o = layout.sat[k];
     const Vec3 r = r_hub + load3(x + o.r), v = v_hub + load3(x + o.v);
     H += s.mass_kg * r.cross(v);
-    if (s.rigid) H += nearest_rotation_step(load_dcm(x + o.C)).transpose() * (s.J_B * load3(x + o.w));
+    if (s.rigid) H += load_attitude(x + o.q).transpose() * (s.J_B * load3(x + o.w));
   }
   return H;
 }
@@ -372,14 +371,14 @@ Vec3 angular_momentum_cm_I(const SpatialFormationModel& model, const SpatialLayo
     q += model.satellites[k].mass_kg * load3(x + layout.sat[k].v);
   }
   const Vec3 rho_cm = p / M, v_cm = q / M;  // system CM relative to the hub CM
-  const Mat3 C_hub = nearest_rotation_step(load_dcm(x + layout.hub.C));
+  const Mat3 C_hub = load_attitude(x + layout.hub.q);
   Vec3 H = model.hub.mass_kg * rho_cm.cross(v_cm) + C_hub.transpose() * (model.hub.J_B * load3(x + layout.hub.w));
   for (std::size_t k = 0; k < layout.sat.size(); ++k) {
     const auto& s = model.satellites[k];
     const auto& o = layout.sat[k];
     const Vec3 r = load3(x + o.r) - rho_cm, v = load3(x + o.v) - v_cm;
     H += s.mass_kg * r.cross(v);
-    if (s.rigid) H += nearest_rotation_step(load_dcm(x + o.C)).transpose() * (s.J_B * load3(x + o.w));
+    if (s.rigid) H += load_attitude(x + o.q).transpose() * (s.J_B * load3(x + o.w));
   }
   return H;
 }
@@ -390,7 +389,7 @@ double total_energy(const SpatialFormationModel& model, const SpatialLayout& lay
   const Vec3 w_hub = load3(x + layout.hub.w);
   double E = 0.5 * model.hub.mass_kg * v_hub.squaredNorm() + 0.5 * w_hub.dot(model.hub.J_B * w_hub) +
              model.hub.mass_kg * gravity_potential(model.gravity, r_hub);
-  const Mat3 C_hub = nearest_rotation_step(load_dcm(x + layout.hub.C));
+  const Mat3 C_hub = load_attitude(x + layout.hub.q);
   for (std::size_t k = 0; k < layout.sat.size(); ++k) {
     const auto& s = model.satellites[k];
     const auto& o = layout.sat[k];
@@ -401,7 +400,7 @@ double total_energy(const SpatialFormationModel& model, const SpatialLayout& lay
     if (s.rigid) {
       const Vec3 w = load3(x + o.w);
       E += 0.5 * w.dot(s.J_B * w);
-      attach_I = nearest_rotation_step(load_dcm(x + o.C)).transpose() * s.attach_B;
+      attach_I = load_attitude(x + o.q).transpose() * s.attach_B;
     }
     const double d = (r_SH + attach_I - C_hub.transpose() * s.hub_attach_B).norm();
     if (modes.taut[k]) E += tether_elastic_energy(s.stiffness_N, d, x[o.L]);

@@ -6,11 +6,12 @@
 // the satellites, the hub alignment torque (11) and the satellites' rate damping (25).
 //
 // State (one vector, all bodies together; offsets in SpatialLayout):
-//   hub:          r_I [m], v_I [m/s] (hub CM in OXYZ), C_BI (9, rows e_xc, e_yc, e_zc in OXYZ:
-//                 the paper's E of eq. (20)), w_B [rad/s] (hub rate in hub axes)
+//   hub:          r_I [m], v_I [m/s] (hub CM in OXYZ), q_BI (4, Hamilton, scalar first,
+//                 math/rotation.hpp; the physics reads C_BI(q / |q|), rows e_xc, e_yc, e_zc in
+//                 OXYZ: the paper's E of eq. (20)), w_B [rad/s] (hub rate in hub axes)
 //   satellite k:  r_SH_I, v_SH_I (satellite CM relative to the hub CM, OXYZ axes; relative
 //                 coordinates keep the metre-level tether geometry exact next to a 7e6 m orbit
-//                 radius), and for a rigid satellite C_BI (9) and w_B;
+//                 radius), and for a rigid satellite q_BI (4) and w_B;
 //                 deployer: L [m] (unstretched length), L_dot [m/s]
 // Discrete state (SpatialModes): per tether taut/slack, per reel paying/stopped/held, thrust
 // on/off. They change only in located events (sim/spatial_formation_system).
@@ -92,10 +93,10 @@ void validate(const SpatialFormationModel& model);
 struct SpatialLayout {
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
   struct Hub {
-    std::size_t r, v, C, w;
+    std::size_t r, v, q, w;  ///< q: the attitude quaternion q_BI (4 entries)
   } hub{};
   struct Sat {
-    std::size_t r, v, C = npos, w = npos, L, L_dot;
+    std::size_t r, v, q = npos, w = npos, L, L_dot;
   };
   std::vector<Sat> sat;
   std::size_t size = 0;
@@ -249,12 +250,28 @@ inline Mat3 load_dcm(const double* p) {
   C << p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8];
   return C;
 }
-/// The attitude the physics uses: the stored (integrated) DCM after one Bjorck-Bowie step
-/// C (3 I - C^T C)/2, which turns an orthonormality defect eps into O(eps^2). The integrated
-/// DCM drifts from orthonormality by the integration error (and is restored at a located
-/// event, paper §5, ref. [27]); with this step the drift does not reach the forces, torques or
-/// angles until it is large (1e-6 -> 1e-12), so the restoring events can be rare.
+/// One Bjorck-Bowie step C (3 I - C^T C)/2 toward the nearest rotation, which turns an
+/// orthonormality defect eps into O(eps^2). (The state held DCMs before issue 18 §5; kept for
+/// the callers that hold a DCM.)
 inline Mat3 nearest_rotation_step(const Mat3& C) { return 1.5 * C - 0.5 * (C * C.transpose()) * C; }
+
+// ---- quaternion attitude state (issue 18 §5)
+/// The attitude quaternion q_BI stored at x + offset (scalar first).
+inline math::Quat load_quat(const double* p) { return math::Quat(p[0], p[1], p[2], p[3]); }
+/// The attitude the physics uses: C_BI(q / |q|) = C_BI(q) / |q|^2 (math::dcm_from_quat is a
+/// quadratic form in q). The stored q is integrated by the linear dq/dt = q (x) (0, w) / 2, whose
+/// exact flow keeps |q|; the integration error changes |q| a little, and that changes nothing
+/// physical here, so no re-normalisation event is needed (the DCMs of before needed one).
+inline Mat3 attitude_dcm(const math::Quat& q) { return math::dcm_from_quat(q) / q.squaredNorm(); }
+inline Mat3 load_attitude(const double* p) { return attitude_dcm(load_quat(p)); }
+/// Stores the attitude C_BI (a rotation) as its quaternion (math::quat_from_dcm, q0 >= 0).
+inline void store_attitude(const Mat3& C_BI, double* p) {
+  const math::Quat q = math::quat_from_dcm(C_BI);
+  for (int i = 0; i < 4; ++i) p[i] = q[i];
+}
+inline void store_quat(const math::Quat& q, double* p) {
+  for (int i = 0; i < 4; ++i) p[i] = q[i];
+}
 
 inline void store_dcm(const Mat3& C, double* p) {
   for (int i = 0; i < 3; ++i)

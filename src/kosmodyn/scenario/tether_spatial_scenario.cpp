@@ -416,20 +416,10 @@ TetherSpatialCase compile_tether_spatial(const TetherSpatialSpec& spec,
   return compile_case(spec, std::move(program));
 }
 
-namespace {
-/// The DCMs drift from orthonormality by the integration error, and each restoring correction
-/// is a located event that restarts the stepper (Fig. 5 with dop853: 3760 of them at a 1e-10
-/// threshold; with imex-dop853 at 1e-8, 1421). The physics sees the stored DCM after one
-/// Bjorck-Bowie step (models::nearest_rotation_step), for which a defect eps costs eps^2, so the
-/// threshold only needs eps^2 <= 0.01 rtol: 0.1 sqrt(rtol), kept within [1e-10, 1e-6]
-/// (docs/benchmarks.md).
-double orthonormality_tolerance(double rtol) { return std::clamp(0.1 * std::sqrt(rtol), 1e-10, 1e-6); }
-}  // namespace
-
 TetherSpatialJob::TetherSpatialJob(const TetherSpatialCase& c, const CommonSpec& common)
     : Job(common),
       system_(c.model, c.program, c.deployers,
-              sim::SpatialSystemOptions{orthonormality_tolerance(common.integrator.rtol), c.success.alpha_c_max_rad}),
+              sim::SpatialSystemOptions{c.success.alpha_c_max_rad}),
       monitor_(system_, c.success) {
   x0_ = system_.initial_state(c.ic);
 }

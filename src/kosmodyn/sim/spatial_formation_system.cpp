@@ -13,10 +13,8 @@ namespace kosmodyn::sim {
 using math::Mat3;
 using math::Vec3;
 using models::load3;
-using models::load_dcm;
 using models::ReelMode;
 using models::store3;
-using models::store_dcm;
 
 namespace {
 constexpr std::size_t kTimeEvents = 3;  // t1, t2, t_end
@@ -40,8 +38,8 @@ std::string format_gap(const std::string& who, double gap_m) {
 /// mean a missed slack event and is recorded as it is, so that it shows.
 double recorded_tension(double T_taut_branch_N) { return T_taut_branch_N < 0.0 && T_taut_branch_N > -1e-6 ? 0.0 : T_taut_branch_N; }
 // Event index layout: [0, N) tethers, [N, 2N) reels, 2N..2N+2 time events, then one
-// wrap event per tether, one body-contact event per satellite, one orthonormalisation event
-// per rigid body, then one body-contact event per pair of rigid satellites.
+// wrap event per tether, one body-contact event per satellite, then one body-contact event per
+// pair of rigid satellites (no orthonormalisation events: the attitudes are quaternions).
 }
 
 SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel model,
@@ -59,7 +57,6 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
   for (const auto& d : deployers_)
     if (!(d.K_l_Npm >= 0.0) || !(d.K_v_Nspm >= 0.0) || !(d.min_brake_N >= 0.0) || !(d.release_margin_N > 0.0))
       throw std::invalid_argument("spatial formation: deployer gains K_l, K_v and min brake must be >= 0, release margin > 0");
-  if (!(options_.orthonormality_tol > 0.0)) throw std::invalid_argument("orthonormality tolerance must be > 0");
   layout_ = models::make_spatial_layout(model_);
   ws_.resize(n);
   brake_.assign(n, 0.0);
@@ -77,18 +74,16 @@ SpatialFormationSystem::SpatialFormationSystem(models::SpatialFormationModel mod
   modes_.taut.assign(n, 1);
   modes_.reel.assign(n, ReelMode::Paying);
   modes_.thrust_on = program_->schedule().on(0.0);
-  rigid_dcm_offsets_.push_back(layout_.hub.C);
+  rigid_q_offsets_.push_back(layout_.hub.q);
   rigid_w_offsets_.push_back(layout_.hub.w);
-  rigid_names_.push_back("hub");
   rigid_index_.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k)
     if (model_.satellites[k].rigid) {
-      rigid_index_[k] = rigid_dcm_offsets_.size();
-      rigid_dcm_offsets_.push_back(layout_.sat[k].C);
+      rigid_index_[k] = rigid_q_offsets_.size();
+      rigid_q_offsets_.push_back(layout_.sat[k].q);
       rigid_w_offsets_.push_back(layout_.sat[k].w);
-      rigid_names_.push_back("sat" + std::to_string(k + 1));
     }
-  dcm_stage_.assign(rigid_dcm_offsets_.size(), Mat3::Identity());
+  quat_stage_.assign(rigid_q_offsets_.size(), math::quat_identity());
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
       if (std::isfinite(models::satellite_body_gap_m(model_.satellites[i], Vec3::Zero(), model_.satellites[j], Vec3::Zero())))
@@ -171,7 +166,7 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
   double* p = x.data();
   store3(sep.hub.R_I, p + layout_.hub.r);
   store3(sep.hub.V_I, p + layout_.hub.v);
-  store_dcm(C_hub, p + layout_.hub.C);
+  models::store_attitude(C_hub, p + layout_.hub.q);
   store3(sep.hub.w_B, p + layout_.hub.w);
   for (std::size_t k = 0; k < n; ++k) {
     const auto& o = layout_.sat[k];
@@ -180,7 +175,7 @@ Vector SpatialFormationSystem::initial_state(const SpatialInitialConditions& ic,
     store3(in.satellites[k].body.rho_I - in.hub.rho_I, p + o.r);
     store3(sep.satellites[k].V_I - sep.hub.V_I, p + o.v);
     if (model_.satellites[k].rigid) {
-      store_dcm(C_sat[k], p + o.C);
+      models::store_attitude(C_sat[k], p + o.q);
       store3(sep.satellites[k].w_B, p + o.w);
     }
     p[o.L] = 1.0;  // provisional; the unstretched lengths are set from the geometry below
@@ -292,14 +287,14 @@ std::string SpatialFormationSystem::state_name(std::size_t i) const {
   const auto& h = layout_.hub;
   if (in(h.r, 3)) return "hub.r_I" + idx(i - h.r);
   if (in(h.v, 3)) return "hub.v_I" + idx(i - h.v);
-  if (in(h.C, 9)) return "hub.C_BI" + idx(i - h.C);
+  if (in(h.q, 4)) return "hub.q_BI" + idx(i - h.q);
   if (in(h.w, 3)) return "hub.w_B" + idx(i - h.w);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     const std::string s = "sat" + std::to_string(k + 1);
     if (in(o.r, 3)) return s + ".r_SH_I" + idx(i - o.r);
     if (in(o.v, 3)) return s + ".v_SH_I" + idx(i - o.v);
-    if (in(o.C, 9)) return s + ".C_BI" + idx(i - o.C);
+    if (in(o.q, 4)) return s + ".q_BI" + idx(i - o.q);
     if (in(o.w, 3)) return s + ".w_B" + idx(i - o.w);
     if (i == o.L) return "tether" + std::to_string(k + 1) + ".L";
     if (i == o.L_dot) return "tether" + std::to_string(k + 1) + ".L_dot";
@@ -370,11 +365,11 @@ std::vector<std::size_t> SpatialFormationSystem::implicit_components() const {
     rows.push_back(o.L);
     rows.push_back(o.L_dot);
   }
-  // The attitude kinematics dC/dt = -[w x] C of every rigid body (w explicit): not stiff, but
-  // the tethers' attachment points move with C, and the stiff tether must see C at the
-  // implicit method's stage accuracy, not the explicit table's.
-  for (const std::size_t off : rigid_dcm_offsets_)
-    for (std::size_t j = 0; j < 9; ++j) rows.push_back(off + j);
+  // The attitude kinematics dq/dt = q (x) (0, w) / 2 of every rigid body (w explicit): not
+  // stiff, but the tethers' attachment points move with q, and the stiff tether must see them at
+  // the implicit method's stage accuracy, not the explicit table's.
+  for (const std::size_t off : rigid_q_offsets_)
+    for (std::size_t j = 0; j < 4; ++j) rows.push_back(off + j);
   return rows;
 }
 
@@ -404,15 +399,19 @@ RhsStatus SpatialFormationSystem::split_derivatives(double t, const Vector& x, V
     f_I[iL] = f[iL];  // L_dot while paying, 0 otherwise (eq. (15))
     f_I[iV] = f[iV];
   }
-  for (const std::size_t off : rigid_dcm_offsets_)
-    for (std::size_t j = 0; j < 9; ++j) f_I[static_cast<Eigen::Index>(off + j)] = f[static_cast<Eigen::Index>(off + j)];
+  for (const std::size_t off : rigid_q_offsets_)
+    for (std::size_t j = 0; j < 4; ++j) f_I[static_cast<Eigen::Index>(off + j)] = f[static_cast<Eigen::Index>(off + j)];
   return RhsStatus::Ok;
 }
 
 namespace {
-/// (I + gamma [w x])^-1: the implicit stage of dC/dt = -[w x] C with w known, and the same
-/// matrix filters that row block's error.
-Mat3 attitude_stage_factor(double gamma, const Vec3& w_B) { return (Mat3::Identity() + gamma * math::skew(w_B)).inverse(); }
+/// (I - gamma W)^-1 a for the quaternion kinematics dq/dt = W q, W = Omega(w) / 2 the 4 x 4
+/// matrix of q -> q (x) (0, w) / 2 with w known: the implicit stage of the attitude, and the same
+/// matrix filters that row block's error. Omega is skew-symmetric with Omega^2 = -|w|^2 I, so
+/// (I - gamma W)^-1 = (I + gamma W) / (1 + gamma^2 |w|^2 / 4): no solve.
+math::Quat attitude_stage_solve(double gamma, const Vec3& w_B, const math::Quat& a) {
+  return (a + gamma * math::quat_derivative(a, w_B)) / (1.0 + 0.25 * gamma * gamma * w_B.squaredNorm());
+}
 }  // namespace
 
 TetherStageProblem SpatialFormationSystem::tether_stage_problem(std::size_t k, const double* x, const Mat3& C_hub_BI,
@@ -442,16 +441,15 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
   }
   const double* pa = a.data();
   const double* pg = z.data();  // the integrator's predictor
-  // Attitudes first: C = a_C - gamma [w x] C with w explicit (known), i.e.
-  // C = (I + gamma [w x])^-1 a_C, a linear 3 x 3 solve per body.
-  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
-    dcm_stage_[j] = attitude_stage_factor(gamma, load3(pa + rigid_w_offsets_[j])) * load_dcm(pa + rigid_dcm_offsets_[j]);
-  const Mat3 C_hub = models::nearest_rotation_step(dcm_stage_[0]);  // as the RHS sees it
+  // Attitudes first: q = a_q + gamma W(w) q with w explicit (known), in closed form.
+  for (std::size_t j = 0; j < rigid_q_offsets_.size(); ++j)
+    quat_stage_[j] = attitude_stage_solve(gamma, load3(pa + rigid_w_offsets_[j]), models::load_quat(pa + rigid_q_offsets_[j]));
+  const Mat3 C_hub = models::attitude_dcm(quat_stage_[0]);  // as the RHS sees it
   const control::NominalSample nom = program_->at(t, &program_hint_);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     const Mat3 C_sat =
-        model_.satellites[k].rigid ? models::nearest_rotation_step(dcm_stage_[rigid_index_[k]]) : Mat3::Identity();
+        model_.satellites[k].rigid ? models::attitude_dcm(quat_stage_[rigid_index_[k]]) : Mat3::Identity();
     TetherStageProblem p = tether_stage_problem(k, pa, C_hub, C_sat, gamma);
     p.guess_r = load3(pg + o.r);
     p.guess_V = pg[o.L_dot];
@@ -469,7 +467,7 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     pz[o.L] = stage_[k].L;
     pz[o.L_dot] = stage_[k].V;
   }
-  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j) store_dcm(dcm_stage_[j], pz + rigid_dcm_offsets_[j]);
+  for (std::size_t j = 0; j < rigid_q_offsets_.size(); ++j) models::store_quat(quat_stage_[j], pz + rigid_q_offsets_[j]);
   return RhsStatus::Ok;
 }
 
@@ -477,16 +475,17 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
   if (!(gamma > 0.0)) return true;
   const double* px = x.data();
   double* pe = err.data();
-  // Attitude rows: f_I = -[w x] C is linear in C, so (I - gamma J) e = err is (I + gamma [w x]) e = err.
-  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
-    store_dcm(attitude_stage_factor(gamma, load3(px + rigid_w_offsets_[j])) * load_dcm(pe + rigid_dcm_offsets_[j]),
-              pe + rigid_dcm_offsets_[j]);
-  const Mat3 C_hub = models::nearest_rotation_step(load_dcm(px + layout_.hub.C));
+  // Attitude rows: f_I = W(w) q is linear in q, so (I - gamma J) e = err is the stage's solve.
+  for (std::size_t j = 0; j < rigid_q_offsets_.size(); ++j)
+    models::store_quat(
+        attitude_stage_solve(gamma, load3(px + rigid_w_offsets_[j]), models::load_quat(pe + rigid_q_offsets_[j])),
+        pe + rigid_q_offsets_[j]);
+  const Mat3 C_hub = models::load_attitude(px + layout_.hub.q);
   const control::NominalSample nom = program_->at(t, &program_hint_);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     const Mat3 C_sat =
-        model_.satellites[k].rigid ? models::nearest_rotation_step(load_dcm(px + layout_.sat[k].C)) : Mat3::Identity();
+        model_.satellites[k].rigid ? models::load_attitude(px + layout_.sat[k].q) : Mat3::Identity();
     const TetherStageProblem p = tether_stage_problem(k, px, C_hub, C_sat, gamma);
     TetherRowsError e{load3(pe + o.r), load3(pe + o.v), pe[o.L], pe[o.L_dot]};
     control::NominalSample nk;
@@ -501,7 +500,7 @@ bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const
 }
 
 std::size_t SpatialFormationSystem::event_count() const {
-  return 4 * n_sat() + kTimeEvents + rigid_dcm_offsets_.size() + body_pairs_.size();
+  return 4 * n_sat() + kTimeEvents + body_pairs_.size();
 }
 
 EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
@@ -513,8 +512,7 @@ EventDecl SpatialFormationSystem::event_decl(std::size_t i) const {
   if (i == 2 * n + 2) return {"thrust.t_end_off", Crossing::Falling};
   if (i < 3 * n + kTimeEvents) return {"tether" + std::to_string(i - 2 * n - kTimeEvents + 1) + ".wraps_hub", Crossing::Falling};
   if (i < 4 * n + kTimeEvents) return {"sat" + std::to_string(i - 3 * n - kTimeEvents + 1) + ".touches_hub", Crossing::Falling};
-  const std::size_t pair0 = 4 * n + kTimeEvents + rigid_dcm_offsets_.size();
-  if (i < pair0) return {rigid_names_.at(i - 4 * n - kTimeEvents) + ".orthonormalize", Crossing::Falling};
+  const std::size_t pair0 = 4 * n + kTimeEvents;
   const auto& [a, b] = body_pairs_.at(i - pair0);
   return {"sat" + std::to_string(a + 1) + ".touches_sat" + std::to_string(b + 1), Crossing::Falling};
 }
@@ -568,11 +566,7 @@ void SpatialFormationSystem::event_functions(double t, const Vector& x, Vector& 
                            : 1.0;
     g[bc + static_cast<Eigen::Index>(k)] = gap;
   }
-  const auto ob = bc + static_cast<Eigen::Index>(n);
-  for (std::size_t j = 0; j < rigid_dcm_offsets_.size(); ++j)
-    g[ob + static_cast<Eigen::Index>(j)] =
-        options_.orthonormality_tol - math::dcm_orthonormality_error(load_dcm(x.data() + rigid_dcm_offsets_[j]));
-  const auto pb = ob + static_cast<Eigen::Index>(rigid_dcm_offsets_.size());
+  const auto pb = bc + static_cast<Eigen::Index>(n);
   for (std::size_t q = 0; q < body_pairs_.size(); ++q) {
     const auto& [a, b2] = body_pairs_[q];
     g[pb + static_cast<Eigen::Index>(q)] = models::satellite_body_gap_m(
@@ -643,11 +637,8 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
     return EventOutcome::Stop;  // a tether reaches the hub surface: outside the model
   } else if (i < 4 * n + kTimeEvents) {
     return EventOutcome::Stop;  // a satellite's body reaches the hub: a collision, outside the model
-  } else if (i >= 4 * n + kTimeEvents + rigid_dcm_offsets_.size()) {
-    return EventOutcome::Stop;  // two satellites' bodies meet: a collision, outside the model
   } else {
-    const std::size_t off = rigid_dcm_offsets_.at(i - 4 * n - kTimeEvents);
-    store_dcm(math::orthonormalize(load_dcm(x.data() + off)).C, x.data() + off);
+    return EventOutcome::Stop;  // two satellites' bodies meet: a collision, outside the model
   }
   return EventOutcome::Continue;
 }

@@ -20,8 +20,8 @@
 //   A tether reaching d = L while its paying reel overruns the satellite: the reel stops (paper
 //   §4) and the tether stays taut at zero tension if the satellite still moves out (d' > L' = 0);
 //   it is slack only when the gap then opens (docs/tether_spatial.md, "Mode logic").
-//   * attitude re-orthonormalisation: "bodyJ.orthonormalize" g = tol - |C^T C - I|_max restores
-//                                the DCM of (18) by the nearest rotation (paper §5, ref. [27])
+//   The attitudes are quaternions read as C(q / |q|) (models::load_attitude), so there is no
+//   re-orthonormalisation event (the DCMs of (18) needed one, paper §5, ref. [27]; issue 18 §5).
 // Every event function is declared with a Falling crossing.
 #include <Eigen/Core>
 #include <array>
@@ -99,7 +99,6 @@ struct SuccessCriteria {
 };
 
 struct SpatialSystemOptions {
-  double orthonormality_tol = 1e-10;
   /// Stop the run when the angle between a tether and the hub surface normal at its attachment
   /// (models::hub_surface_angle) reaches this: 90 deg, the tether touches the hub, at any length
   /// (a short chord past 90 deg means the satellite's attachment point is inside the hub). <= 0:
@@ -135,7 +134,7 @@ class SpatialFormationSystem final : public HybridSystem {
   void absolute_tolerance_scale(Vector& scale) const override;
   RhsStatus derivatives(double t, const Vector& x, Vector& xdot) const override;
   /// The stiff part for imex-ark (sim/tether_stage.hpp): per satellite r_SH, v_SH, L, L_dot, and
-  /// every rigid body's DCM (its kinematics; the tethers' attachment points move with it).
+  /// every rigid body's quaternion (its kinematics; the tethers' attachment points move with it).
   std::vector<std::size_t> implicit_components() const override;
   bool implicit_part_active() const override;
   RhsStatus split_derivatives(double t, const Vector& x, Vector& f, Vector& f_I) const override;
@@ -190,12 +189,11 @@ class SpatialFormationSystem final : public HybridSystem {
   SpatialSystemOptions options_;
   models::SpatialLayout layout_;
   models::SpatialModes modes_;
-  std::vector<std::size_t> rigid_dcm_offsets_;  // hub first, then rigid satellites
+  std::vector<std::size_t> rigid_q_offsets_;    // attitude quaternions: hub first, then rigid satellites
   std::vector<std::size_t> rigid_w_offsets_;    // their rates, same order
   std::vector<std::size_t> rigid_index_;        // satellite k -> its entry above (rigid only)
-  mutable std::vector<math::Mat3> dcm_stage_;   // solve_implicit's attitudes
+  mutable std::vector<math::Quat> quat_stage_;  // solve_implicit's attitudes
   mutable std::size_t program_hint_ = 0;        // the nominal program's last segment
-  std::vector<std::string> rigid_names_;
   std::vector<double> initial_tension_;  // per tether, at the last initial_state
   // The finite brake at t2 (DeployerLawParams::lock_time_s): per reel, ramping from t2 on, the
   // speed at t2 and the tension fed forward; the brake law is then a rate loop on the ramp.
