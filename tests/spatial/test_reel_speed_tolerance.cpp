@@ -37,14 +37,16 @@ TEST(ReelSpeedTolerance, Fig5ReelSpeedRowsCarryKvOverTheReelInertia) {
       EXPECT_EQ(s[static_cast<Eigen::Index>(o.v + j)], 1.0);
     }
   }
-  // The hub's absolute position and velocity keep their 1e3 (tidal terms only); its attitude
-  // and rates keep 1 (docs/benchmarks.md: no physical case for a looser weight there).
+  // The hub's absolute position and velocity keep their 1e3 (tidal terms only); its rates keep 1
+  // (docs/benchmarks.md: no physical case for a looser weight there), its attitude quaternion
+  // 0.1 (a quaternion component carries half an attitude error, and fewer of them carry it:
+  // SpatialFormationSystem::absolute_tolerance_scale).
   for (std::size_t j = 0; j < 3; ++j) {
     EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.r + j)], 1e3);
     EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.v + j)], 1e3);
     EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.w + j)], 1.0);
   }
-  for (std::size_t j = 0; j < 4; ++j) EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.q + j)], 1.0);
+  for (std::size_t j = 0; j < 4; ++j) EXPECT_EQ(s[static_cast<Eigen::Index>(layout.hub.q + j)], 0.1);
 }
 
 TEST(ReelSpeedTolerance, AWeakBrakeNeverTightensTheReelSpeedRows) {

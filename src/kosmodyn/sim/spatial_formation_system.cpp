@@ -311,6 +311,22 @@ void SpatialFormationSystem::absolute_tolerance_scale(Vector& scale) const {
     scale[static_cast<Eigen::Index>(layout_.hub.r) + j] = 1e3;
     scale[static_cast<Eigen::Index>(layout_.hub.v) + j] = 1e3;
   }
+  // ---- quaternion attitude state (issue 18 §5)
+  // The attitudes are quaternions (models::load_attitude). How their error weight compares with
+  // the DCM's of before: an attitude error dtheta is |dC|_F = sqrt(2) |dtheta| spread over the
+  // nine DCM entries (the hub's tilt entries ~0.1, weight ~atol) but |dq| = |dtheta| / 2 over
+  // four components of size 0.05-1, so at the common atol the quaternion is asked the attitude
+  // ~3 to 6 times less strictly; the hub's attachments (2 m from its CM) and through them the
+  // stiff tethers feel that: Fig. 5's final length moved 5.6e-7 m from the dop853 rtol 1e-11
+  // reference (the DCM: 6.6e-8 m), its limit being 1e-7 m (TetherStage.ImexFig5AgreesWith-
+  // TheExplicitReference). The rtol part of a component's weight is scale-free (|q| is
+  // arbitrary), so only the atol part can be tightened: atol(q) = atol / 10 asks a component
+  // near zero (the spin turns q0 and q3 through it, the tilt keeps q1 and q2 near it) for
+  // dtheta ~ 2e-10 rad, i.e. the attachments to ~4e-10 m, and gives the DCM's accuracy back
+  // (final length 1.2e-8 m from the reference, |dr_SH| 5.2e-4 m against 7.4e-4 m;
+  // docs/benchmarks.md, "Issue 18 §5, quaternion attitudes").
+  for (const std::size_t off : rigid_q_offsets_)
+    for (std::size_t j = 0; j < 4; ++j) scale[static_cast<Eigen::Index>(off + j)] = 0.1;
   // ---- reel speed tolerance (issue 18 §5)
   // A reel speed error dV is not a length error of its own size per second: the brake's
   // viscous term K_v (paper eq. (16)) takes it out within m_in / K_v (26 ms for Table 2), and
@@ -838,7 +854,12 @@ void SpatialRunMonitor::track_lock_minimum(std::size_t k, double t, double T, bo
       if (tv > t0 && tv < t) {
         // y(tv) from the Newton form of the parabola, y1 + (tv - t1) (s01 + a (tv - t0)).
         const double yv = y1 + (tv - t1) * (s01 + a * (tv - t0));
-        if (yv < best && yv <= y1) {
+        // ---- quaternion attitude state (issue 18 §5): a negative vertex is not a tension. The
+        // three samples are taut and no slack event came between them, so the tension stayed
+        // >= 0; a vertex below 0 is the parabola overshooting a minimum that is not quadratic on
+        // the grid (fig6_no_damping, tether 3 at 829 s: samples 0.529, 0.025, 0.083 N, vertex
+        // -0.019 N). The samples themselves still report any negative tension (a missed crossing).
+        if (yv < best && yv <= y1 && yv >= 0.0) {
           best = yv;
           t_best = tv;
         }
