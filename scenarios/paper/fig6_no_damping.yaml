@@ -2,8 +2,8 @@
 # attitude relative to the tethers is unstable, phi is lost and the formation fails. Here: the
 # roll about each tether left by the tilted omega_0 (0.05, 0.068, 0.018 1/s) is never damped, the
 # body-fixed thrust turns about the tethers, the arc-1 spin-up is lost (0.0015 1/s at t1), the
-# tensions vanish, the satellites tumble after t2 and tether 2 touches the hub at t = 901.1 s
-# (884.8 s before the reel-speed tolerance of issue 18 §5, 906.0 s before the missed-crossing fix of issue 18, 903.0 s from the preloaded start, issue 18 §1; a chaotic tumble: the time and the tether move with rounding-level changes; docs/tether_spatial.md,
+# tensions vanish, the satellites tumble after t2 and tether 2 touches the hub at t = 908.7 s
+# (901.1 s before the quaternion attitudes of issue 18 §5, 884.8 s before the reel-speed tolerance of issue 18 §5, 906.0 s before the missed-crossing fix of issue 18, 903.0 s from the preloaded start, issue 18 §1; a chaotic tumble: the time and the tether move with rounding-level changes; docs/tether_spatial.md,
 # "fig6_no_damping: how it fails").
 name: fig6_no_damping
 kind: tether_spatial
