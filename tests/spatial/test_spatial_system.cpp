@@ -147,14 +147,16 @@ TEST(SpatialSystem, AQuaternionsNormChangesNoPhysicsAndItsKinematicsIsTheDcms) {
       const auto r = static_cast<Eigen::Index>(q_offsets[j] + i);
       EXPECT_NEAR(xds[r], scale[j] * xd[r], 1e-15 * std::abs(xd[r]) + 1e-18) << sys.state_name(q_offsets[j] + i);
     }
-  // Everything else: the same to the rounding of C(q) / |q|^2 (a few ulps of each entry).
+  // Everything else: the same to the rounding of C(q) / |q|^2 (a few ulps of each entry;
+  // measured 1.6e-14 relative in the derivatives, 7e-15 in the event functions).
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (!is_q[static_cast<std::size_t>(i)])
-      EXPECT_NEAR(xds[i], xd[i], 1e-12 * (std::abs(xd[i]) + 1e-6)) << sys.state_name(static_cast<std::size_t>(i));
+      EXPECT_NEAR(xds[i], xd[i], 1e-13 * (std::abs(xd[i]) + 1e-6)) << sys.state_name(static_cast<std::size_t>(i));
   for (Eigen::Index i = 0; i < g.size(); ++i)
-    EXPECT_NEAR(gs[i], g[i], 1e-12 * (std::abs(g[i]) + 1e-3)) << sys.event_decl(static_cast<std::size_t>(i)).name;
-  // d/dt C(q(t)) by a central difference along the stored q' (step 1e-4 s, truncation ~h^2 |w|^3
-  // ~1e-11) against -[w x] C with w the stored body rate.
+    EXPECT_NEAR(gs[i], g[i], 1e-13 * (std::abs(g[i]) + 1e-3)) << sys.event_decl(static_cast<std::size_t>(i)).name;
+  // d/dt C(q(t)) by a central difference along the stored q' (step 1e-4 s: truncation
+  // h^2 |w|^3 / 6 ~ 2e-12, rounding eps / h ~ 2e-12; measured 1.6e-12 to 2.6e-12) against
+  // -[w x] C with w the stored body rate.
   for (std::size_t j = 0; j < q_offsets.size(); ++j) {
     const auto off = static_cast<Eigen::Index>(q_offsets[j]);
     const math::Quat q = x.segment<4>(off), qd = xd.segment<4>(off);
@@ -162,7 +164,7 @@ TEST(SpatialSystem, AQuaternionsNormChangesNoPhysicsAndItsKinematicsIsTheDcms) {
     const double h = 1e-4;
     const math::Mat3 C_dot_fd = (models::attitude_dcm(q + h * qd) - models::attitude_dcm(q - h * qd)) / (2.0 * h);
     const math::Mat3 C_dot = -math::skew(w) * models::attitude_dcm(q);
-    EXPECT_LT((C_dot_fd - C_dot).cwiseAbs().maxCoeff(), 1e-10) << "body " << j << ", |w| = " << w.norm();
+    EXPECT_LT((C_dot_fd - C_dot).cwiseAbs().maxCoeff(), 1e-11) << "body " << j << ", |w| = " << w.norm();
     EXPECT_GT(C_dot.cwiseAbs().maxCoeff(), 1e-3);  // a rate that the check can see
   }
 }
