@@ -244,24 +244,14 @@ Vec3 angular_momentum_cm_I(const SpatialFormationModel& model, const SpatialLayo
 double total_energy(const SpatialFormationModel& model, const SpatialLayout& layout, const SpatialModes& modes,
                     const double* x);
 
-/// Rows of C_BI stored at x + offset (row-major, e_x, e_y, e_z).
-inline Mat3 load_dcm(const double* p) {
-  Mat3 C;
-  C << p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8];
-  return C;
-}
-/// One Bjorck-Bowie step C (3 I - C^T C)/2 toward the nearest rotation, which turns an
-/// orthonormality defect eps into O(eps^2). (The state held DCMs before issue 18 §5; kept for
-/// the callers that hold a DCM.)
-inline Mat3 nearest_rotation_step(const Mat3& C) { return 1.5 * C - 0.5 * (C * C.transpose()) * C; }
-
 // ---- quaternion attitude state (issue 18 §5)
 /// The attitude quaternion q_BI stored at x + offset (scalar first).
 inline math::Quat load_quat(const double* p) { return math::Quat(p[0], p[1], p[2], p[3]); }
 /// The attitude the physics uses: C_BI(q / |q|) = C_BI(q) / |q|^2 (math::dcm_from_quat is a
 /// quadratic form in q). The stored q is integrated by the linear dq/dt = q (x) (0, w) / 2, whose
 /// exact flow keeps |q|; the integration error changes |q| a little, and that changes nothing
-/// physical here, so no re-normalisation event is needed (the DCMs of before needed one).
+/// physical here, so no re-normalisation event is needed (the nine-entry DCMs the state held
+/// until issue 18 §5 needed one, and were read after a Bjorck-Bowie step).
 inline Mat3 attitude_dcm(const math::Quat& q) { return math::dcm_from_quat(q) / q.squaredNorm(); }
 inline Mat3 load_attitude(const double* p) { return attitude_dcm(load_quat(p)); }
 /// Stores the attitude C_BI (a rotation) as its quaternion (math::quat_from_dcm, q0 >= 0).
@@ -273,10 +263,6 @@ inline void store_quat(const math::Quat& q, double* p) {
   for (int i = 0; i < 4; ++i) p[i] = q[i];
 }
 
-inline void store_dcm(const Mat3& C, double* p) {
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) p[3 * i + j] = C(i, j);
-}
 inline Vec3 load3(const double* p) { return Vec3(p[0], p[1], p[2]); }
 inline void store3(const Vec3& v, double* p) {
   p[0] = v.x();
