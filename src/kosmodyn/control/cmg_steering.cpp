@@ -552,42 +552,7 @@ SteeringResult weighted_pseudo_inverse_steering(const CmgMatrix& A, const Vec3& 
 
 VscmgSteeringResult vscmg_velocity_steering(const CmgCluster& c, const CmgVector& beta, const CmgVector& Om, const Vec3& u_B,
                                             const Vec3& w_B, const VscmgSteeringParams& p) {
-  const char* fn = "vscmg_velocity_steering";
-  require_finite3(fn, "u_B", u_B);
-  require_finite3(fn, "w_B", w_B);
-  detail::require_positive(fn, "spin_inertia_kgm2", p.spin_inertia_kgm2);
-  detail::require_positive(fn, "h_bar_Nms", p.h_bar_Nms);
-  if (!(p.wheel_weight0 >= 0) || !(p.gimbal_weight >= 0) || !(p.mu >= 0)) detail::fail(fn, "weights, mu", ">= 0", p.mu);
-  if (Om.size() != c.size() || !Om.allFinite()) detail::fail(fn, "wheel_speed_rad_s.size()", "the cluster size", static_cast<double>(Om.size()));
-  const int n = c.size();
-  const CmgMatrix g = spin_directions(c, beta), A = torque_jacobian(c, beta);
-  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 2 * kMaxCmgs> Q(3, 2 * n);
-  Vec3 H = Vec3::Zero();
-  for (int i = 0; i < n; ++i) {
-    Q.col(i) = -p.spin_inertia_kgm2 * Vec3(g.col(i));
-    Q.col(n + i) = p.spin_inertia_kgm2 * Om[i] * Vec3(A.col(i));
-    H += p.spin_inertia_kgm2 * Om[i] * Vec3(g.col(i));
-  }
-  const auto D = Q.rightCols(n);
-  VscmgSteeringResult r;
-  r.delta = (D * D.transpose()).determinant() / std::pow(p.h_bar_Nms, 6);
-  r.wheel_weight = p.wheel_weight0 * std::exp(-p.mu * r.delta);
-  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kMaxCmgs, 1> w(2 * n);
-  w.head(n).setConstant(r.wheel_weight);
-  w.tail(n).setConstant(p.gimbal_weight);
-  const auto QW = Q * w.asDiagonal();
-  const Mat3 QWQt = QW * Q.transpose();
-  r.gimbal_rates_rad_s = CmgVector::Zero(n);
-  r.wheel_accel_rad_s2 = CmgVector::Zero(n);
-  if (!(std::abs(QWQt.determinant()) > 1e-300)) {
-    r.singular = true;
-    return r;
-  }
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kMaxCmgs, 1> eta =
-      QW.transpose() * QWQt.ldlt().solve(u_B + w_B.cross(H));
-  r.wheel_accel_rad_s2 = eta.head(n);
-  r.gimbal_rates_rad_s = eta.tail(n);
-  return r;
+  return vscmg_velocity_steering(c, beta, Om, u_B, w_B, p, VscmgSteeringOptions{});  // (null motion and failures: below)
 }
 
 SingularityMeasures singularity_measures(const CmgMatrix& A) {
@@ -621,6 +586,72 @@ double parallel_group_w_area(const CmgVector& beta) {
   for (Eigen::Index i = 0; i < beta.size(); ++i)
     for (Eigen::Index j = i + 1; j < beta.size(); ++j) a += std::abs(std::sin(beta[i] - beta[j]));
   return 4.0 * a;
+}
+
+// ---- VSCMG null motion and failures (review after issue 15) -------------------------------------
+VscmgSteeringResult vscmg_velocity_steering(const CmgCluster& c, const CmgVector& beta, const CmgVector& Om, const Vec3& u_B,
+                                            const Vec3& w_B, const VscmgSteeringParams& p, const VscmgSteeringOptions& o) {
+  const char* fn = "vscmg_velocity_steering";
+  require_finite3(fn, "u_B", u_B);
+  require_finite3(fn, "w_B", w_B);
+  detail::require_positive(fn, "spin_inertia_kgm2", p.spin_inertia_kgm2);
+  detail::require_positive(fn, "h_bar_Nms", p.h_bar_Nms);
+  if (!(p.wheel_weight0 >= 0) || !(p.gimbal_weight >= 0) || !(p.mu >= 0)) detail::fail(fn, "weights, mu", ">= 0", p.mu);
+  if (Om.size() != c.size() || !Om.allFinite()) detail::fail(fn, "wheel_speed_rad_s.size()", "the cluster size", static_cast<double>(Om.size()));
+  if (!std::isfinite(o.null_gain_1_s) || o.null_gain_1_s < 0) detail::fail(fn, "options.null_gain_1_s", "finite and >= 0", o.null_gain_1_s);
+  const bool null_motion = o.null_gain_1_s > 0;
+  if (null_motion && (o.speed_reference_rad_s.size() != c.size() || !o.speed_reference_rad_s.allFinite()))
+    detail::fail(fn, "options.speed_reference_rad_s", "one finite speed per unit", static_cast<double>(o.speed_reference_rad_s.size()));
+  const int n = c.size();
+  using Eta = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kMaxCmgs, 1>;
+  const CmgMatrix g = spin_directions(c, beta), A = torque_jacobian(c, beta);
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 2 * kMaxCmgs> Q(3, 2 * n);
+  CmgMatrix D(3, n);  // the gimbal columns of the units in the law (zero for a unit out)
+  Vec3 H = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    Q.col(i) = -p.spin_inertia_kgm2 * Vec3(g.col(i));
+    Q.col(n + i) = p.spin_inertia_kgm2 * Om[i] * Vec3(A.col(i));
+    D.col(i) = o.gimbal_out[k] ? Vec3::Zero() : Vec3(Q.col(n + i));
+    H += p.spin_inertia_kgm2 * Om[i] * Vec3(g.col(i));  // every rotor, failed or not
+  }
+  VscmgSteeringResult r;
+  r.delta = (D * D.transpose()).determinant() / std::pow(p.h_bar_Nms, 6);
+  r.wheel_weight = p.wheel_weight0 * std::exp(-p.mu * r.delta);
+  Eta w(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    w[i] = o.wheel_out[k] ? 0.0 : r.wheel_weight;
+    w[n + i] = o.gimbal_out[k] ? 0.0 : p.gimbal_weight;
+  }
+  const auto QW = Q * w.asDiagonal();
+  const Mat3 QWQt = QW * Q.transpose();
+  r.gimbal_rates_rad_s = CmgVector::Zero(n);
+  r.wheel_accel_rad_s2 = CmgVector::Zero(n);
+  r.null_gimbal_rates_rad_s = CmgVector::Zero(n);
+  r.null_wheel_accel_rad_s2 = CmgVector::Zero(n);
+  // rank 3 of the (reduced) Q W Q^T: the determinant against the cube of its mean eigenvalue (scale-free)
+  const double det = QWQt.determinant(), mean_ev = QWQt.trace() / 3.0;
+  if (!(std::abs(det) > 1e-300) || !(det > 1e-15 * mean_ev * mean_ev * mean_ev)) {
+    r.singular = true;
+    return r;
+  }
+  const Eigen::LDLT<Mat3> ldlt(QWQt);
+  const Eta eta = QW.transpose() * ldlt.solve(u_B + w_B.cross(H));
+  r.wheel_accel_rad_s2 = eta.head(n);
+  r.gimbal_rates_rad_s = eta.tail(n);
+  if (null_motion) {
+    // P eta_p = eta_p - W Q^T (Q W Q^T)^-1 Q eta_p, eta_p = [-k (Omega - Omega_ref) on the wheels in the law; 0]
+    Eta eta_p = Eta::Zero(2 * n);
+    for (int i = 0; i < n; ++i)
+      if (!o.wheel_out[static_cast<std::size_t>(i)]) eta_p[i] = -o.null_gain_1_s * (Om[i] - o.speed_reference_rad_s[i]);
+    const Eta eta_n = eta_p - QW.transpose() * ldlt.solve(Q * eta_p);
+    r.null_wheel_accel_rad_s2 = eta_n.head(n);
+    r.null_gimbal_rates_rad_s = eta_n.tail(n);
+    r.wheel_accel_rad_s2 += r.null_wheel_accel_rad_s2;
+    r.gimbal_rates_rad_s += r.null_gimbal_rates_rad_s;
+  }
+  return r;
 }
 
 }  // namespace kosmodyn::control

@@ -192,6 +192,10 @@ struct VscmgSteeringResult {
   double delta = 0.0;       ///< det(D D^T)/h_bar^6
   double wheel_weight = 0.0;  ///< W_s used
   bool singular = false;    ///< Q W Q^T not invertible (rates zero)
+  // ---- VSCMG null motion and failures (review): the null-motion part of the totals above (zero without
+  // a null gain; vscmg_velocity_steering with VscmgSteeringOptions)
+  CmgVector null_gimbal_rates_rad_s;
+  CmgVector null_wheel_accel_rad_s2;
 };
 VscmgSteeringResult vscmg_velocity_steering(const CmgCluster& c, const CmgVector& beta_rad, const CmgVector& wheel_speed_rad_s,
                                             const Vec3& u_B, const Vec3& w_B, const VscmgSteeringParams& p);
@@ -211,5 +215,33 @@ std::vector<double> parallel_group_singular_radii(int n);
 /// Area of the torque hexagon/2n-gon W of a parallel group for lambda* = 1: 4 sum_{i<j} |sin(beta_i - beta_j)|
 /// (digest §1.11).
 double parallel_group_w_area(const CmgVector& beta_rad);
+
+// ---- VSCMG null motion and failures (review after issue 15) -------------------------------------
+/// The two additions to the velocity steering above (Schaub & Junkins, Analytical Mechanics of Space
+/// Systems, the VSCMG chapter: the weighted minimum-norm steering with null motion):
+///  * null motion of the rotor speeds: the preferred rates eta_p = [Omega'_p; beta'_p] with
+///    Omega'_p,i = -k_null (Omega_i - Omega_ref,i) on the wheels and beta'_p = 0 on the gimbals, projected by
+///    the weighted null-space projector P = I - W Q^T (Q W Q^T)^-1 Q (Q P = 0: no body torque) and added:
+///      eta = W Q^T (Q W Q^T)^-1 (u + omega x H) + P eta_p.
+///    P eta_p minimises (eta - eta_p)^T W^-1 (eta - eta_p) over Q eta = 0, so the heavier the wheel
+///    weight, the closer the wheels follow their preferred decay (W_s -> infinity: Omega' = -k (Omega - Omega_ref)).
+///  * failed units leave the law: a column marked out gets the weight 0 (W Q^T has a zero row there, so
+///    its rate or acceleration is exactly 0, and P leaves its preferred rate, set to 0, alone), the gimbal
+///    columns of units out are left out of delta = det(D D^T)/h_bar^6 (the singularity measure of the
+///    gimbals left), and the rotor momenta of every unit stay in H (the failed rotor still spins).
+///    The remaining columns realise u wherever they span 3-D; where the reduced Q W Q^T is not of
+///    rank 3 (det below 1e-15 (trace/3)^3) the result is `singular` with zero rates.
+struct VscmgSteeringOptions {
+  double null_gain_1_s = 0.0;           ///< k_null (0: no null motion)
+  CmgVector speed_reference_rad_s;      ///< Omega_ref,i, one per unit (may be empty when null_gain_1_s = 0)
+  std::array<bool, kMaxCmgs> gimbal_out{};  ///< true: unit i's gimbal column leaves the law
+  std::array<bool, kMaxCmgs> wheel_out{};   ///< true: unit i's wheel column leaves the law
+};
+/// The velocity steering with null motion and failed columns (see above). With default options it is
+/// the 6-argument form. Throws std::invalid_argument for a negative or non-finite gain, or a reference of
+/// the wrong size or not finite.
+VscmgSteeringResult vscmg_velocity_steering(const CmgCluster& c, const CmgVector& beta_rad, const CmgVector& wheel_speed_rad_s,
+                                            const Vec3& u_B, const Vec3& w_B, const VscmgSteeringParams& p,
+                                            const VscmgSteeringOptions& options);
 
 }  // namespace kosmodyn::control

@@ -672,10 +672,12 @@ const FieldTable<CmgFailureSpec>& cmg_failure_table() {
       "A CMG failure at a time (issue 15, G27; a located event). The cmg_steering laws pseudo_inverse, sr_inverse and weighted "
       "drop a failed CMG's column from then on; the book's laws go on as written.",
       {
-          choice(&CmgFailureSpec::mode, "mode", {"none", "stop", "free_wheel"}, "none",
+          choice(&CmgFailureSpec::mode, "mode", {"none", "stop", "free_wheel", "rotor_loss"}, "none",
                  "none; stop (the gimbal locks at once: its rate to zero, the body takes the gimbal's momentum); free_wheel (power off: "
                  "the gimbal turns under the gyroscopic load alone, I_g (beta'' + h.w') = h.(-w x G g) - brake; needs gimbal_inertia and "
-                 "a drive model)"),
+                 "a drive model); rotor_loss (a variable-speed rotor's speed loop and acceleration command are lost: Omega' = 0 from "
+                 "then on, the gimbal goes on as commanded; needs a rotor). Law vscmg drops a failed CMG (any mode) with both its "
+                 "columns"),
           quantity(&CmgFailureSpec::time, "time", dim::time, 0.0, Range::non_negative(), "When the CMG fails"),
           quantity(&CmgFailureSpec::brake, "brake", dim::inertia, 0.0, Range::non_negative(),
                    "free_wheel: the centrifugal brake's c in c beta'|beta'| [N m s^2]"),
@@ -2033,6 +2035,9 @@ struct CmgSteeringSpec {
   // ---- DGCMG / VSCMG steering (issue 15)
   double inner_limit = 80.0 * 3.14159265358979323846 / 180.0, inner_gain = 0.0, wheel_weight = 2.0, gimbal_weight = 1.0;
   InputSpec inner_angles, rotor_speeds;
+  // ---- VSCMG null motion and failures (review)
+  double null_gain = 0.0;
+  std::optional<double> speed_reference;
 };
 const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
   static const FieldTable<CmgSteeringSpec> t{
@@ -2088,6 +2093,13 @@ const FieldTable<CmgSteeringSpec>& cmg_steering_table() {
                 "Double gimbals: the inner gimbal angles (required with double-gimbal CMGs)"),
           input(&CmgSteeringSpec::rotor_speeds, "rotor_speeds", "rad/s, every CMG of the model (truth.cmg_rotor_speeds)",
                 "vscmg: the rotor speeds (required with law: vscmg)"),
+          // ---- VSCMG null motion and failures (review)
+          quantity(&CmgSteeringSpec::null_gain, "null_gain", dim::rate, 0.0, Range::non_negative(),
+                   "vscmg: the null motion's gain k: the preferred rotor accelerations -k (Omega - speed_reference), projected by "
+                   "I - W Q^T (Q W Q^T)^-1 Q so that the body torque is unchanged, bring the rotor speeds back (0: off; docs/cmg.md)"),
+          optional_quantity(&CmgSteeringSpec::speed_reference, "speed_reference", dim::angular_rate, Range{},
+                            "vscmg with null_gain > 0: the rotor speed Omega_ref the null motion returns to (default: each rotor's "
+                            "speed_reference)"),
       }};
   return t;
 }
@@ -2988,6 +3000,10 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
     if (c.drive == sc::CmgDriveModel::Ideal && s.gimbal_inertia > 0)
       e.node.child("gimbal_inertia").fail("a drive model (rate_loop or book) with a gimbal inertia");
     c.failure.mode = s.failure.mode == "stop" ? sc::CmgFailureMode::Stop : s.failure.mode == "free_wheel" ? sc::CmgFailureMode::FreeWheel : sc::CmgFailureMode::None;
+    if (s.failure.mode == "rotor_loss") {  // ---- VSCMG null motion and failures (review)
+      c.failure.mode = sc::CmgFailureMode::RotorLoss;
+      if (!(s.rotor.inertia > 0)) e.node.child("failure").child("mode").fail("a rotor (rotor.inertia > 0) for mode: rotor_loss", "a constant-speed CMG");
+    }
     if (c.failure.mode == sc::CmgFailureMode::FreeWheel && c.drive == sc::CmgDriveModel::Ideal)
       e.node.child("failure").fail("a gimbal_inertia and a drive model (rate_loop or book) for mode: free_wheel");
     c.failure.time_s = s.failure.time;
@@ -3785,6 +3801,16 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
         st.vscmg.h_bar_Nms = p0.momentum_Nms;
       } else if (!s.rotor_speeds.signal.empty()) {
         e.node.child("rotor_speeds").fail("no `rotor_speeds` unless law: vscmg");
+      }
+      // ---- VSCMG null motion and failures (review)
+      if (st.law == sc::CmgSteeringLaw::Vscmg) {
+        if (s.speed_reference && !(s.null_gain > 0)) e.node.child("speed_reference").fail("a null_gain > 0 with a speed_reference");
+        st.null_gain_1_s = s.null_gain;
+        st.speed_reference_rad_s = control::CmgVector(n);
+        for (Eigen::Index i = 0; i < n; ++i)
+          st.speed_reference_rad_s[i] = s.speed_reference ? *s.speed_reference : m.cmgs[st.cmgs[static_cast<std::size_t>(i)]].rotor.speed_reference_rad_s;
+      } else if (s.null_gain != 0.0 || s.speed_reference) {
+        e.node.child(s.null_gain != 0.0 ? "null_gain" : "speed_reference").fail("no `null_gain` or `speed_reference` unless law: vscmg");
       }
       if (st.law == sc::CmgSteeringLaw::Pair || st.law == sc::CmgSteeringLaw::Parallel || st.law == sc::CmgSteeringLaw::ThreeParallel) {
         if (st.law == sc::CmgSteeringLaw::Pair && n != 2) e.node.child("cmgs").fail("two CMGs for law: pair", std::to_string(n));

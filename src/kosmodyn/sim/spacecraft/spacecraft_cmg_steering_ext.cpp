@@ -5,7 +5,9 @@
 //  * law vscmg: control/cmg_steering.hpp vscmg_velocity_steering, the weighted minimum-norm gimbal rates
 //    and rotor accelerations (Schaub & Junkins' velocity steering, the form Basilisk's
 //    vscmgVelocitySteering uses), the wheel weight W_s = W_s0 exp(-mu delta) growing near a gimbal
-//    singularity; the rotors take the accelerations through their `acceleration_command`.
+//    singularity; the rotors take the accelerations through their `acceleration_command`; with null_gain > 0
+//    the null motion Omega'_p = -k (Omega - Omega_ref) projected so that the body torque is unchanged, and a
+//    failed CMG's columns dropped (VSCMG null motion and failures, review; docs/cmg.md).
 // As the single-gimbal laws do (spacecraft_cmgs.cpp run_cmg_steering), the module realises -dh/dt = u,
 // or with `rate` wired -dh/dt - w x h = u; with scale_to_limit every output is scaled by one factor so
 // that each rate (and each rotor acceleration) is inside its limit, which keeps the torque's direction.
@@ -63,7 +65,17 @@ void SpacecraftSystem::run_vscmg_steering(std::size_t k) {
   }
   const Vec3 u = read3(s.torque);
   const Vec3 w = s.rate.wired() ? read3(s.rate) : Vec3::Zero();
-  const control::VscmgSteeringResult r = control::vscmg_velocity_steering(c, beta, Om, u, w, s.vscmg);
+  // ---- VSCMG null motion and failures (review): the null motion of the rotor speeds, and a failed CMG (any
+  // mode: a stopped or free gimbal, a lost rotor) leaves the law with both its columns from its failure on
+  // (its rate and acceleration outputs are 0; the others realise u where they span 3-D)
+  control::VscmgSteeringOptions o;
+  o.null_gain_1_s = s.null_gain_1_s;
+  o.speed_reference_rad_s = s.speed_reference_rad_s;
+  for (int i = 0; i < n; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    o.gimbal_out[j] = o.wheel_out[j] = cmg_failed_[s.cmgs[j]] != 0;
+  }
+  const control::VscmgSteeringResult r = control::vscmg_velocity_steering(c, beta, Om, u, w, s.vscmg, o);
   const double peak_rate = r.gimbal_rates_rad_s.cwiseAbs().maxCoeff(), peak_accel = r.wheel_accel_rad_s2.cwiseAbs().maxCoeff();
   cmg_steer_peak_[k] = peak_rate;
   const CmgComponent::Rotor& rt = model_.cmgs[s.cmgs[0]].rotor;

@@ -94,6 +94,8 @@ void validate_cmgs(SpacecraftModel& m) {
       throw std::invalid_argument("cmg '" + c.name + "': a variable-speed rotor needs inertia, max_torque and gain > 0 and finite speeds");
     if (!(c.failure.time_s >= 0.0) || !(c.failure.brake_coeff >= 0.0) || !(c.failure.brake_activation_rad_s >= 0.0))
       throw std::invalid_argument("cmg '" + c.name + "': the failure's time, brake coefficient and activation rate must be >= 0");
+    if (c.failure.mode == CmgFailureMode::RotorLoss && !(rt.inertia_kgm2 > 0.0))  // ---- VSCMG failures (review)
+      throw std::invalid_argument("cmg '" + c.name + "': the rotor_loss failure needs a variable-speed rotor (rotor inertia > 0)");
     // ---- double gimbal (issue 15, G29)
     if (c.inner.present) {
       try {
@@ -299,7 +301,9 @@ void SpacecraftSystem::cmg_momentum(const Vector& x, SpacecraftEvaluation& e) co
       // cancelling the base's motion) changes G = J_s Omega, so dh/dt has J_s Omega' g too
       const CmgComponent::Rotor& rt = model_.cmgs[i].rotor;
       // ---- VSCMG steering (issue 15): a wired acceleration command (latched, clipped) replaces the loop
-      const double Od = model_.cmgs[i].rotor_acceleration.wired()
+      // ---- VSCMG failures (review): a lost rotor (RotorLoss) keeps its speed, Omega' = 0
+      const double Od = cmg_failed_[i] && model_.cmgs[i].failure.mode == CmgFailureMode::RotorLoss ? 0.0
+                        : model_.cmgs[i].rotor_acceleration.wired()
                             ? cmg_rotor_accel_[i]
                             : act::rotor_speed_loop_acceleration(rt.inertia_kgm2, x[b.speed], rt.speed_reference_rad_s, rt.gain_1_s, rt.max_torque_Nm);
       cmg_scratch_[i].speed_dot = Od;
@@ -330,7 +334,7 @@ double SpacecraftSystem::cmg_gimbal_accel(std::size_t i, const Vector& x, const 
   double load = -p.gimbal_axis_B.dot(w_B.cross(h_rotor_B));
   if (b.tilt >= 0) load = sc.suspension_load;  // ---- rotor suspension (issue 15, G17/G18): the suspension's reaction
   sc.drive_dot.setZero();
-  if (cmg_failed_[i]) {
+  if (cmg_failed_[i] && c.failure.mode != CmgFailureMode::RotorLoss) {  // (RotorLoss: the gimbal still works; VSCMG failures, review)
     sc.coupled = c.failure.mode == CmgFailureMode::FreeWheel;
     if (!sc.coupled) return 0.0;  // stopped: the gimbal turns with the body
     // power off (G27): I_g (beta'' + h.w') = load - brake (cmg_freewheel_gimbal_acceleration with w' = 0)
@@ -388,7 +392,7 @@ void SpacecraftSystem::cmg_derivatives(const SpacecraftEvaluation& e, Vector& xd
 void SpacecraftSystem::latch_cmgs() {
   for (std::size_t i = 0; i < model_.cmgs.size(); ++i) {
     const CmgComponent& c = model_.cmgs[i];
-    if (!c.command.wired() || cmg_failed_[i]) continue;  // a failed drive takes no command
+    if (!c.command.wired() || (cmg_failed_[i] && c.failure.mode != CmgFailureMode::RotorLoss)) continue;  // a failed drive takes no command (RotorLoss: the gimbal's does)
     const double v = read(c.command);
     cmg_rate_[i] = std::isfinite(v) ? act::cmg_limit_gimbal_rate(c.params, v) : 0.0;
   }
@@ -403,6 +407,7 @@ void SpacecraftSystem::latch_cmgs() {
     if (!c.rotor_acceleration.wired()) continue;
     const double v = read(c.rotor_acceleration), lim = c.rotor.max_torque_Nm / c.rotor.inertia_kgm2;
     cmg_rotor_accel_[i] = std::isfinite(v) ? std::clamp(v, -lim, lim) : 0.0;
+    if (cmg_failed_[i] && c.failure.mode == CmgFailureMode::RotorLoss) cmg_rotor_accel_[i] = 0.0;  // ---- VSCMG failures (review): the command is lost
   }
 }
 

@@ -113,7 +113,10 @@ enum class CmgDriveModel : std::uint8_t { Ideal, RateLoop, Book };
 /// A CMG failure at a time (G27): Stop, the gimbal locks (its rate to zero at once, the body takes
 /// the gimbal's momentum); FreeWheel, the drive loses power and the gimbal turns under its load
 /// alone, I_g (beta'' + h.w') = h.(-w x G g) - brake (needs a gimbal inertia and a drive model).
-enum class CmgFailureMode : std::uint8_t { None, Stop, FreeWheel };
+/// ---- VSCMG null motion and failures (review): RotorLoss, a variable-speed rotor's speed loop and acceleration
+/// command are lost: from then on Omega' = 0 (it keeps its speed relative to the gimbal; no bearing friction),
+/// the gimbal goes on as commanded.
+enum class CmgFailureMode : std::uint8_t { None, Stop, FreeWheel, RotorLoss };
 struct CmgFailure {
   CmgFailureMode mode = CmgFailureMode::None;
   double time_s = 0.0;
@@ -522,6 +525,11 @@ struct CmgSteeringModule {
   control::VscmgSteeringParams vscmg;
   SignalRef rotor_speeds;  ///< every CMG of the model (truth.cmg_rotor_speeds)
   std::size_t out_inner_rates = 0, out_lock_limited = 0, out_lock_measure = 0, out_torque_error = 0, out_wheel_accels = 0, out_wheel_weight = 0;
+  // ---- VSCMG null motion and failures (review): law Vscmg's null motion of the rotor speeds,
+  // Omega'_p = -null_gain (Omega - speed_reference) projected into the null space (control/cmg_steering.hpp
+  // VscmgSteeringOptions; 0: off); a failed CMG (any CmgFailureMode) leaves the law from its failure on
+  double null_gain_1_s = 0.0;
+  control::CmgVector speed_reference_rad_s;  ///< one per listed CMG (default: each rotor's speed_reference)
 };
 /// The time-optimal switching-curve law for slews not starting at rest (book §3.5, digest F8;
 /// control/jet_slew.hpp): about one body axis, torque -sign(s) with s = (phi - phi_n) +
