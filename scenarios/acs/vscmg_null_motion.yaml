@@ -40,5 +40,5 @@ flight_software:
     attitude: truth.q_BI
     rate: truth.w_B
     wheel_momentum: truth.h_cmg_B
-  - {type: cmg_steering, name: steer, cmgs: [c1, c2, c3, c4], law: vscmg, wheel_weight: 3e4, mu: 0, null_gain: 0.05 1/s, speed_reference: 1000 rad/s,
+  - {type: cmg_steering, name: steer, cmgs: [c1, c2, c3, c4], law: vscmg, wheel_weight: 3e4, mu: 0, null_gain: 0.1 1/s, speed_reference: 1000 rad/s,
      torque: pd.torque_B, angles: truth.cmg_angles, rotor_speeds: truth.cmg_rotor_speeds}
