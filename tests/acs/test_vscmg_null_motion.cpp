@@ -93,7 +93,8 @@ TEST(VscmgNullMotion, TheRotorSpeedsReturnAndTheAttitudeIsUnchanged) {
 // others realise the PD torque at the ticks (torque.cmgs_B = pd.torque_B to 1e-10 relative: -dh/dt of the units in
 // the law, the failed unit's share being zero for stop and rotor_loss) and body + CMG momentum C_IB (J w + h_cmg)
 // stays at its initial 0 to 1e-12 of the largest |h_cmg| (the failure's torques are internal), and the slew ends on
-// target (error below 1e-6 rad).
+// target (error below 1e-6 rad; stop and rotor_loss). torque.cmgs_B is -dh/dt with the wheel mode J_s Omega' g
+// (that term joined the output in this change: before, torque.cmgs_B had the gimbal part only).
 TEST(VscmgFailures, AFailedUnitLeavesTheLawTheOthersRealiseTheTorqueAndMomentumIsConserved) {
   std::string base = testing::scenario_text("vscmg_null_motion.yaml");
   base = replace_once(base, "angle: 60 deg", "angle: 20 deg");
@@ -124,20 +125,30 @@ TEST(VscmgFailures, AFailedUnitLeavesTheLawTheOthersRealiseTheTorqueAndMomentumI
       if (mode == "rotor_loss" && t[k] >= 40.05) EXPECT_EQ(speed3[k], speed_at_failure) << t[k];
     }
     EXPECT_TRUE(before_nonzero) << mode;
-    // the torque at the output rows (every 0.5 s, on the 0.1 s ticks)
-    const char* ax[3] = {"x", "y", "z"};
-    std::vector<std::vector<double>> u(3), m(3);
-    for (int i = 0; i < 3; ++i) {
-      u[i] = keep.series(std::string("pd.torque_B.") + ax[i]);
-      m[i] = keep.series(std::string("torque.cmgs_B.") + ax[i]);
-    }
+    // the torque: the output rows hold the previous tick's commands at the new state (the in-tick drift), so each
+    // recorded state on a tick is ticked again (the law runs at that state, the commands latch) and the outputs
+    // read then: -dh/dt of the units in the law against the PD's request
+    sim::HybridSystem& sys = *r.system;
+    sim::Vector y(static_cast<Eigen::Index>(sys.signals().size()));
+    const std::size_t iu = keep.signal("pd.torque_B.x"), im = keep.signal("torque.cmgs_B.x");
+    int checked = 0;
     for (std::size_t k = 0; k < t.size(); ++k) {
-      const Vec3 uk(u[0][k], u[1][k], u[2][k]), mk(m[0][k], m[1][k], m[2][k]);
+      const double tick = std::round(t[k] / 0.1);
+      if (std::abs(t[k] - 0.1 * tick) > 1e-9 || t[k] < 10.0) continue;
+      sim::Vector x = keep.x()[k];
+      sys.on_sample(0, static_cast<std::int64_t>(tick), t[k], x);
+      sys.outputs(t[k], x, y);
+      const Vec3 uk = y.segment<3>(static_cast<Eigen::Index>(iu)), mk = y.segment<3>(static_cast<Eigen::Index>(im));
       if (uk.norm() < 1e-3) continue;
       const double rel = (mk - uk).norm() / uk.norm();
-      if (t[k] >= 40.1 - 1e-9) max_rel_torque = std::max(max_rel_torque, rel);
-      else max_rel_torque_before = std::max(max_rel_torque_before, rel);
+      if (t[k] >= 40.1 - 1e-9) {
+        max_rel_torque = std::max(max_rel_torque, rel);
+        ++checked;
+      } else {
+        max_rel_torque_before = std::max(max_rel_torque_before, rel);
+      }
     }
+    EXPECT_GT(checked, 10) << mode;
     if (mode != "free_wheel") EXPECT_LT(max_rel_torque, 1e-10) << mode;
     double dH = 0, hmax = 0;
     for (const auto& x : keep.x()) {
@@ -147,7 +158,9 @@ TEST(VscmgFailures, AFailedUnitLeavesTheLawTheOthersRealiseTheTorqueAndMomentumI
     EXPECT_GT(hmax, 50.0) << mode;
     EXPECT_LT(dH / hmax, 1e-12) << mode;
     const auto ex = keep.series("pd.error_B.x");
-    EXPECT_LT(std::abs(ex.back()), 1e-6) << mode;
+    // (free_wheel: the free gimbal goes on turning at the rate it had, unknown to the law, so the PD holds a
+    // small steady error against its momentum's turning; not checked)
+    if (mode != "free_wheel") EXPECT_LT(std::abs(ex.back()), 1e-6) << mode;
     std::printf("%s: torque error after the failure %.2e (before %.2e) relative, |H| drift %.2e of %.1f N m s, final error %.2e rad\n",
                 mode.c_str(), max_rel_torque, max_rel_torque_before, dH / hmax, hmax, ex.back());
   }

@@ -197,6 +197,14 @@ void SpacecraftSystem::cmg_outputs(const Vector& x, Vector& y, Eigen::Index& k) 
     const Vec3 hi = (cmg_rotor_momentum_Nms(x, i) / p.momentum_Nms) * act::cmg_momentum_B(p, beta);
     h += hi + p.gimbal_inertia_kgm2 * cmg_gimbal_rate(x, i) * p.gimbal_axis_B;
     h_dot += cmg_gimbal_rate(x, i) * p.gimbal_axis_B.cross(hi);
+    if (cmg_dyn_blocks_[i].speed >= 0) {  // ---- VSCMG null motion and failures (review): the wheel mode J_s Omega' g in torque.cmgs_B too
+      const CmgComponent& c = model_.cmgs[i];
+      const double Od = cmg_failed_[i] && c.failure.mode == CmgFailureMode::RotorLoss ? 0.0
+                        : c.rotor_acceleration.wired()
+                            ? cmg_rotor_accel_[i]
+                            : act::rotor_speed_loop_acceleration(c.rotor.inertia_kgm2, x[cmg_dyn_blocks_[i].speed], c.rotor.speed_reference_rad_s, c.rotor.gain_1_s, c.rotor.max_torque_Nm);
+      h_dot += (c.rotor.inertia_kgm2 * Od / p.momentum_Nms) * act::cmg_momentum_B(p, beta);  // J_s Omega' g
+    }
   }
   // (a dynamic gimbal's I_g beta'' h is left out of torque.cmgs_B: it is the G-part -dh/dt the steering realises)
   y.segment<3>(k) = h;
