@@ -159,7 +159,8 @@ TEST(VscmgNullMotionLaw, TheWheelSpeedErrorDecaysAtTheRateOfTheProjector) {
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(Ow[i] - Oref, W[i] * decay, 1e-6 * std::abs(W[i]) * decay) << i;
   EXPECT_LT(max_beta, 1e-12);
   // the range mode over time: the gimbals move (the geometry changes), but |e|^2 never grows
-  // (e^T Omega' = -(1/(k W_s)) eta_p^T W^-1 P eta_p <= 0, P being W-orthogonal) and falls well below its start
+  // (u = 0: e^T Omega' = -(W_s/k) eta_p^T W^-1 P eta_p <= 0, W^-1 P being symmetric positive semi-definite) and
+  // falls well below its start
   b.setZero();
   Ow = Om;
   double prev = e.squaredNorm();
