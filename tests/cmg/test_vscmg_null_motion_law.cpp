@@ -156,8 +156,13 @@ TEST(VscmgNullMotionLaw, TheWheelSpeedErrorDecaysAtTheRateOfTheProjector) {
     max_beta = std::max(max_beta, b.cwiseAbs().maxCoeff());
   }
   const double decay = std::exp(-k * T);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(Ow[i] - Oref, W[i] * decay, 1e-6 * std::abs(W[i]) * decay) << i;
+  double worst = 0;
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(Ow[i] - Oref, W[i] * decay, 1e-6 * std::abs(W[i]) * decay) << i;
+    worst = std::max(worst, std::abs((Ow[i] - Oref) / (W[i] * decay) - 1));
+  }
   EXPECT_LT(max_beta, 1e-12);
+  std::printf("null-space modes after 3/k: worst relative error against exp(-k t) %.2e, max |beta| %.2e\n", worst, max_beta);
   // the range mode over time: the gimbals move (the geometry changes), but |e|^2 never grows
   // (u = 0: e^T Omega' = -(W_s/k) eta_p^T W^-1 P eta_p <= 0, W^-1 P being symmetric positive semi-definite) and
   // falls well below its start
