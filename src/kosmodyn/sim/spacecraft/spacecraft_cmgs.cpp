@@ -94,6 +94,8 @@ void validate_cmgs(SpacecraftModel& m) {
       throw std::invalid_argument("cmg '" + c.name + "': a variable-speed rotor needs inertia, max_torque and gain > 0 and finite speeds");
     if (!(c.failure.time_s >= 0.0) || !(c.failure.brake_coeff >= 0.0) || !(c.failure.brake_activation_rad_s >= 0.0))
       throw std::invalid_argument("cmg '" + c.name + "': the failure's time, brake coefficient and activation rate must be >= 0");
+    if (c.failure.mode == CmgFailureMode::RotorLoss && !(rt.inertia_kgm2 > 0.0))  // ---- VSCMG failures (review)
+      throw std::invalid_argument("cmg '" + c.name + "': the rotor_loss failure needs a variable-speed rotor (rotor inertia > 0)");
     // ---- double gimbal (issue 15, G29)
     if (c.inner.present) {
       try {
@@ -195,6 +197,14 @@ void SpacecraftSystem::cmg_outputs(const Vector& x, Vector& y, Eigen::Index& k) 
     const Vec3 hi = (cmg_rotor_momentum_Nms(x, i) / p.momentum_Nms) * act::cmg_momentum_B(p, beta);
     h += hi + p.gimbal_inertia_kgm2 * cmg_gimbal_rate(x, i) * p.gimbal_axis_B;
     h_dot += cmg_gimbal_rate(x, i) * p.gimbal_axis_B.cross(hi);
+    if (cmg_dyn_blocks_[i].speed >= 0) {  // ---- VSCMG null motion and failures (review): the wheel mode J_s Omega' g in torque.cmgs_B too
+      const CmgComponent& c = model_.cmgs[i];
+      const double Od = cmg_failed_[i] && c.failure.mode == CmgFailureMode::RotorLoss ? 0.0
+                        : c.rotor_acceleration.wired()
+                            ? cmg_rotor_accel_[i]
+                            : act::rotor_speed_loop_acceleration(c.rotor.inertia_kgm2, x[cmg_dyn_blocks_[i].speed], c.rotor.speed_reference_rad_s, c.rotor.gain_1_s, c.rotor.max_torque_Nm);
+      h_dot += (c.rotor.inertia_kgm2 * Od / p.momentum_Nms) * act::cmg_momentum_B(p, beta);  // J_s Omega' g
+    }
   }
   // (a dynamic gimbal's I_g beta'' h is left out of torque.cmgs_B: it is the G-part -dh/dt the steering realises)
   y.segment<3>(k) = h;
@@ -299,7 +309,9 @@ void SpacecraftSystem::cmg_momentum(const Vector& x, SpacecraftEvaluation& e) co
       // cancelling the base's motion) changes G = J_s Omega, so dh/dt has J_s Omega' g too
       const CmgComponent::Rotor& rt = model_.cmgs[i].rotor;
       // ---- VSCMG steering (issue 15): a wired acceleration command (latched, clipped) replaces the loop
-      const double Od = model_.cmgs[i].rotor_acceleration.wired()
+      // ---- VSCMG failures (review): a lost rotor (RotorLoss) keeps its speed, Omega' = 0
+      const double Od = cmg_failed_[i] && model_.cmgs[i].failure.mode == CmgFailureMode::RotorLoss ? 0.0
+                        : model_.cmgs[i].rotor_acceleration.wired()
                             ? cmg_rotor_accel_[i]
                             : act::rotor_speed_loop_acceleration(rt.inertia_kgm2, x[b.speed], rt.speed_reference_rad_s, rt.gain_1_s, rt.max_torque_Nm);
       cmg_scratch_[i].speed_dot = Od;
@@ -330,7 +342,7 @@ double SpacecraftSystem::cmg_gimbal_accel(std::size_t i, const Vector& x, const 
   double load = -p.gimbal_axis_B.dot(w_B.cross(h_rotor_B));
   if (b.tilt >= 0) load = sc.suspension_load;  // ---- rotor suspension (issue 15, G17/G18): the suspension's reaction
   sc.drive_dot.setZero();
-  if (cmg_failed_[i]) {
+  if (cmg_failed_[i] && c.failure.mode != CmgFailureMode::RotorLoss) {  // (RotorLoss: the gimbal still works; VSCMG failures, review)
     sc.coupled = c.failure.mode == CmgFailureMode::FreeWheel;
     if (!sc.coupled) return 0.0;  // stopped: the gimbal turns with the body
     // power off (G27): I_g (beta'' + h.w') = load - brake (cmg_freewheel_gimbal_acceleration with w' = 0)
@@ -388,7 +400,7 @@ void SpacecraftSystem::cmg_derivatives(const SpacecraftEvaluation& e, Vector& xd
 void SpacecraftSystem::latch_cmgs() {
   for (std::size_t i = 0; i < model_.cmgs.size(); ++i) {
     const CmgComponent& c = model_.cmgs[i];
-    if (!c.command.wired() || cmg_failed_[i]) continue;  // a failed drive takes no command
+    if (!c.command.wired() || (cmg_failed_[i] && c.failure.mode != CmgFailureMode::RotorLoss)) continue;  // a failed drive takes no command (RotorLoss: the gimbal's does)
     const double v = read(c.command);
     cmg_rate_[i] = std::isfinite(v) ? act::cmg_limit_gimbal_rate(c.params, v) : 0.0;
   }
@@ -403,6 +415,7 @@ void SpacecraftSystem::latch_cmgs() {
     if (!c.rotor_acceleration.wired()) continue;
     const double v = read(c.rotor_acceleration), lim = c.rotor.max_torque_Nm / c.rotor.inertia_kgm2;
     cmg_rotor_accel_[i] = std::isfinite(v) ? std::clamp(v, -lim, lim) : 0.0;
+    if (cmg_failed_[i] && c.failure.mode == CmgFailureMode::RotorLoss) cmg_rotor_accel_[i] = 0.0;  // ---- VSCMG failures (review): the command is lost
   }
 }
 
