@@ -101,7 +101,7 @@ Vec3 dgcmg_cluster_body_torque_B(const DgcmgCluster& c, const DgcmgVector& outer
 
 DgcmgSteeringResult dgcmg_cluster_steering(const DgcmgCluster& c, const DgcmgVector& outer, const DgcmgVector& inner, const Vec3& m,
                                            DgcmgInverse inverse, const SrInverseParams& sr, double t, const DgcmgLockGuard& guard,
-                                           double det_min) {
+                                           double det_min, unsigned failed_columns) {
   const char* fn = "dgcmg_cluster_steering";
   check_angles(c, outer, inner, fn);
   if (!m.allFinite()) detail::fail(fn, "m", "finite", m.sum());
@@ -112,6 +112,8 @@ DgcmgSteeringResult dgcmg_cluster_steering(const DgcmgCluster& c, const DgcmgVec
   if (!std::isfinite(guard.hold_time_s) || guard.hold_time_s < 0.0) detail::fail(fn, "guard.hold_time_s", "finite and >= 0", guard.hold_time_s);
 
   const int n = c.size();
+  if ((failed_columns >> (2 * n)) != 0)  // ---- DGCMG drives and failures (review); 2n <= kMaxCmgs < 32
+    detail::fail(fn, "failed_columns", "bits below 2n = " + std::to_string(2 * n), static_cast<double>(failed_columns));
   const CmgMatrix A = dgcmg_torque_jacobian(c, outer, inner);
   // n = 1: the rotor direction as a virtual third column (nothing along g is realisable).
   const int cols = n == 1 ? 3 : 2 * n;
@@ -135,6 +137,9 @@ DgcmgSteeringResult dgcmg_cluster_steering(const DgcmgCluster& c, const DgcmgVec
   std::array<bool, kMaxCmgs> fixed{};
   CmgVector fixed_rate = CmgVector::Zero(cols);
   CmgVector lam = CmgVector::Zero(cols);
+  // ---- DGCMG drives and failures (review): a locked gimbal is a column held at zero rate from the start
+  for (int j = 0; j < 2 * n; ++j)
+    if (failed_columns & (1u << j)) fixed[static_cast<std::size_t>(j)] = true;
   for (int iter = 0; iter <= n; ++iter) {
     // lambda = inv(r - A d) + d over the free columns, the clipped ones held at their rates.
     Vec3 rhs = m;
@@ -152,7 +157,7 @@ DgcmgSteeringResult dgcmg_cluster_steering(const DgcmgCluster& c, const DgcmgVec
       if (fixed[static_cast<std::size_t>(j)]) Af.col(j).setZero();
     SteeringResult s = solve(Af, rhs - Af * dfree);
     if (s.singular && n > 1) s = solve(Aw, rhs - Aw * dfree);
-    if (n == 1 && r.lock_limited) s = solve(Aw, rhs - Aw * dfree);
+    if (n == 1 && (r.lock_limited || failed_columns != 0)) s = solve(Aw, rhs - Aw * dfree);
     r.singular = s.singular;
     lam = s.singular ? CmgVector(CmgVector::Zero(cols)) : CmgVector(s.rates_rad_s + dfree);
     for (int j = 0; j < cols; ++j)

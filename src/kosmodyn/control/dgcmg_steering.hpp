@@ -95,8 +95,13 @@ struct DgcmgSteeringResult {
 
 /// The rates for the normalised fixed-base torque m (1/s) at the angles (outer, inner), by the
 /// pseudo-inverse (det_min as pseudo_inverse_steering) or the SR inverse (sr, time t_s), with the guard.
+/// ---- DGCMG drives and failures (review): failed_columns, bit 2k (unit k's outer gimbal) and bit 2k + 1
+/// (its inner gimbal), marks locked gimbals: each is held at zero rate and its column is out of the solve,
+/// as the guard's clipped columns are (so a unit with a locked inner gimbal is a single-gimbal CMG about its
+/// outer axis). With n = 1 the remaining column(s) and the virtual g column solve, the locked column kept as an
+/// absorber, so the live rate is the least-squares one. Bits at or above 2n throw.
 DgcmgSteeringResult dgcmg_cluster_steering(const DgcmgCluster& c, const DgcmgVector& outer_rad, const DgcmgVector& inner_rad,
                                            const Vec3& m, DgcmgInverse inverse, const SrInverseParams& sr, double t_s,
-                                           const DgcmgLockGuard& guard, double det_min = 1e-14);
+                                           const DgcmgLockGuard& guard, double det_min = 1e-14, unsigned failed_columns = 0);
 
 }  // namespace kosmodyn::control

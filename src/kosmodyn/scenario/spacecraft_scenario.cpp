@@ -715,6 +715,10 @@ struct CmgInnerGimbalSpec {
   Eigen::Vector3d axis = Eigen::Vector3d::Zero();
   double initial_angle = 0;
   InputSpec command;
+  // ---- DGCMG drives and failures (review)
+  double gimbal_inertia = 0;
+  CmgDriveSpec drive;
+  CmgFailureSpec failure;
 };
 const FieldTable<CmgInnerGimbalSpec>& cmg_inner_gimbal_table() {
   static const FieldTable<CmgInnerGimbalSpec> t{
@@ -722,14 +726,23 @@ const FieldTable<CmgInnerGimbalSpec>& cmg_inner_gimbal_table() {
       "A second (inner) gimbal: the cmg becomes a double-gimbal CMG (issue 15, G29; models/actuators/cmg.hpp DgcmgParams, digest A13). "
       "gimbal_axis is then the outer axis a_o (fixed in the body, angle beta = <name>.angle), the inner axis a_i = R(a_o, beta) axis "
       "is carried by the outer gimbal (angle gamma = <name>.inner_angle), g = R(a_o, beta) R(axis, gamma) spin_ref, and the body gets "
-      "-G (beta' a_o x g + gamma' a_i x g) - w x G g. Both rates are latched commands, clipped to rate_limit. Ideal rate loops only "
-      "(no drive, rotor or failure). A cmg_steering module whose CMGs all have an inner gimbal steers both gimbals (law "
-      "pseudo_inverse or sr_inverse, with the inner-gimbal lock guard; issue 15).",
+      "-G (beta' a_o x g + gamma' a_i x g) - w x G g. Both rates are latched commands, clipped to rate_limit. A cmg_steering module "
+      "whose CMGs all have an inner gimbal steers both gimbals (law pseudo_inverse or sr_inverse, with the inner-gimbal lock guard; "
+      "issue 15). Drives and failures (docs/cmg.md): each gimbal ideal or rate_loop (the cmg's own drive, gimbal_inertia I_o and "
+      "failure are the outer gimbal's: I_o about a_o of the outer gimbal with the inner gimbal and rotor; these are the inner "
+      "gimbal's: I_i about a_i of the inner gimbal with the rotor); a driven gimbal's rate is a state and h = G g + I_o beta' a_o + "
+      "I_i gamma' a_i. The book drive and free_wheel are not offered for a double gimbal (no book data); failure mode stop locks that "
+      "gimbal and the steering drops its column. No variable-speed rotor.",
       {
           vec3(&CmgInnerGimbalSpec::axis, "axis", dim::none, Eigen::Vector3d::Zero(),
                "Inner gimbal axis a_i0 at beta = 0, body axes, perpendicular to gimbal_axis and spin_ref (0: no inner gimbal)"),
           quantity(&CmgInnerGimbalSpec::initial_angle, "initial_angle", dim::angle, 0.0, Range{}, "Inner gimbal angle gamma at t = 0"),
           input(&CmgInnerGimbalSpec::command, "command", "rad/s", "The inner gimbal-rate command"),
+          // ---- DGCMG drives and failures (review)
+          quantity(&CmgInnerGimbalSpec::gimbal_inertia, "gimbal_inertia", dim::inertia, 0.0, Range::non_negative(),
+                   "I_i: the inner gimbal with the rotor about the inner axis; needs drive model rate_loop"),
+          section(&CmgInnerGimbalSpec::drive, "drive", cmg_drive_table(), "The inner gimbal's drive: ideal or rate_loop (time_constant T_i)"),
+          section(&CmgInnerGimbalSpec::failure, "failure", cmg_failure_table(), "The inner gimbal's failure: mode stop at a time"),
       }};
   return t;
 }
@@ -802,7 +815,8 @@ const FieldTable<CmgSpec>& cmg_table() {
           quantity(&CmgSpec::initial_angle, "initial_angle", dim::angle, 0.0, Range{}, "Gimbal angle beta at t = 0"),
           input(&CmgSpec::command, "command", "rad/s, e.g. \"steer.rates[0]\"", "The gimbal-rate command"),
           quantity(&CmgSpec::gimbal_inertia, "gimbal_inertia", dim::inertia, 0.0, Range::non_negative(),
-                   "Gimbal (with rotor) inertia about the gimbal axis I_g; needs a drive model other than ideal"),
+                   "Gimbal (with rotor) inertia about the gimbal axis I_g; needs a drive model other than ideal (a double gimbal: I_o, "
+                   "the outer gimbal with the inner gimbal and rotor it carries, about the outer axis)"),
           section(&CmgSpec::drive, "drive", cmg_drive_table(), "Gimbal drive (G19)"),
           section(&CmgSpec::failure, "failure", cmg_failure_table(), "Failure injection (G27)"),
           section(&CmgSpec::rotor, "rotor", cmg_rotor_table(), "Variable-speed rotor (G28)"),
@@ -3004,8 +3018,27 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       c.inner.initial_angle_rad = s.inner_gimbal.initial_angle;
       if (std::abs(c.inner.axis0_B.dot(c.params.gimbal_axis_B)) > 1e-9 || std::abs(c.inner.axis0_B.dot(c.params.spin_ref_B)) > 1e-9)
         e.node.child("inner_gimbal").child("axis").fail("a direction perpendicular to gimbal_axis and spin_ref");
-      if (c.drive != sc::CmgDriveModel::Ideal || s.rotor.inertia > 0 || c.failure.mode != sc::CmgFailureMode::None)
-        e.node.child("inner_gimbal").fail("no drive model, rotor or failure with a double gimbal (ideal rate loops only)");
+      // ---- DGCMG drives and failures (review): rate_loop and stop on either gimbal (the model checks the numbers again)
+      const Node ig = e.node.child("inner_gimbal");
+      const CmgInnerGimbalSpec& is = s.inner_gimbal;
+      if (s.rotor.inertia > 0) e.node.child("rotor").fail("no rotor with a double gimbal (a constant G)");
+      if (c.drive == sc::CmgDriveModel::Book)
+        e.node.child("drive").child("model").fail("ideal or rate_loop with an inner_gimbal (the book gives no double-gimbal drive data, docs/cmg.md)", "book");
+      if (c.failure.mode == sc::CmgFailureMode::FreeWheel) e.node.child("failure").child("mode").fail("none or stop with an inner_gimbal", "free_wheel");
+      if (is.drive.model == "book")
+        ig.child("drive").child("model").fail("ideal or rate_loop for an inner gimbal (the book gives no double-gimbal drive data, docs/cmg.md)", "book");
+      c.inner.drive = is.drive.model == "rate_loop" ? sc::CmgDriveModel::RateLoop : sc::CmgDriveModel::Ideal;
+      c.inner.rate_loop_s = is.drive.time_constant;
+      c.inner.inertia_kgm2 = is.gimbal_inertia;
+      if (c.inner.drive == sc::CmgDriveModel::RateLoop && !(is.gimbal_inertia > 0))
+        ig.child("drive").fail("a gimbal_inertia > 0 in inner_gimbal (I_i, the inner gimbal with the rotor about its axis) with drive model rate_loop");
+      if (c.inner.drive == sc::CmgDriveModel::Ideal && is.gimbal_inertia > 0)
+        ig.child("gimbal_inertia").fail("drive: {model: rate_loop} in inner_gimbal with a gimbal inertia");
+      if (is.failure.mode == "free_wheel") ig.child("failure").child("mode").fail("none or stop for an inner gimbal", "free_wheel");
+      if (is.failure.brake != 0 || is.failure.brake_activation != 0)
+        ig.child("failure").child(is.failure.brake != 0 ? "brake" : "brake_activation").fail("no brake for an inner gimbal (free_wheel only, not offered)");
+      c.inner.failure.mode = is.failure.mode == "stop" ? sc::CmgFailureMode::Stop : sc::CmgFailureMode::None;
+      c.inner.failure.time_s = is.failure.time;
     }
     // ---- rotor suspension (issue 15, G17/G18): the model's validate_cmg_suspension checks the numbers again
     if (s.suspension.model != "rigid") {

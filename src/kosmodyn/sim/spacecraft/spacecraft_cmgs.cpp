@@ -33,6 +33,7 @@
 #include <stdexcept>
 
 #include "kosmodyn/sim/spacecraft/spacecraft_cmg_suspension.hpp"  // ---- rotor suspension (issue 15, G17/G18)
+#include "kosmodyn/sim/spacecraft/spacecraft_dgcmg_drive.hpp"     // ---- DGCMG drives and failures (review)
 #include "kosmodyn/sim/spacecraft/spacecraft_system.hpp"
 
 namespace kosmodyn::sim::spacecraft {
@@ -101,8 +102,7 @@ void validate_cmgs(SpacecraftModel& m) {
       } catch (const std::invalid_argument& err) {
         throw std::invalid_argument("cmg '" + c.name + "': double gimbal: " + err.what());
       }
-      if (dynamic || rt.inertia_kgm2 != 0.0 || c.failure.mode != CmgFailureMode::None)
-        throw std::invalid_argument("cmg '" + c.name + "': a double gimbal takes no drive model, rotor or failure (ideal rate loops only)");
+      validate_dgcmg_drives(c);  // ---- DGCMG drives and failures (review): rate_loop and stop on either gimbal
       if (!std::isfinite(c.inner.initial_angle_rad)) throw std::invalid_argument("cmg '" + c.name + "': the inner initial angle must be finite");
       if (c.inner.command.wired() && c.inner.command.size != 1)
         throw std::invalid_argument("cmg '" + c.name + "': the inner command must be one value (rad/s)");
@@ -133,12 +133,18 @@ void SpacecraftSystem::add_cmg_blocks() {
     if (c.drive == CmgDriveModel::Book) b.drive = static_cast<int>(layout_.add_block(c.name + ".drive", 3).offset);
     if (c.rotor.inertia_kgm2 > 0.0) b.speed = static_cast<int>(layout_.add_block(c.name + ".rotor_speed", 1, 1e3).offset);
     if (c.inner.present) b.inner = static_cast<int>(layout_.add_block(c.name + ".gamma", 1).offset);  // ---- double gimbal (G29)
+    if (c.inner.present && c.inner.drive != CmgDriveModel::Ideal)  // ---- DGCMG drives and failures (review): gamma'
+      b.inner_rate = static_cast<int>(layout_.add_block(c.name + ".gamma_rate", 1).offset);
     // ---- rotor suspension (issue 15, G17/G18): the tilt state, small angles (a tighter absolute tolerance)
     if (c.suspension.model != CmgComponent::SuspensionModel::Rigid) b.tilt = static_cast<int>(layout_.add_block(c.name + ".tilt", kCmgTiltStates, 1e-3).offset);
     cmg_dyn_blocks_.push_back(b);
-    if (c.failure.mode != CmgFailureMode::None && c.failure.time_s > 0.0) events_.push_back({EventKind::CmgFailure, static_cast<std::uint32_t>(k)});
+    // ---- DGCMG drives and failures (review): one event per CMG, for its next pending gimbal (cmg_failure_event_g)
+    const bool inner_fails = c.inner.present && c.inner.failure.mode != CmgFailureMode::None && c.inner.failure.time_s > 0.0;
+    if ((c.failure.mode != CmgFailureMode::None && c.failure.time_s > 0.0) || inner_fails)
+      events_.push_back({EventKind::CmgFailure, static_cast<std::uint32_t>(k)});
   }
   cmg_failed_.assign(model_.cmgs.size(), 0);
+  cmg_inner_failed_.assign(model_.cmgs.size(), 0);  // ---- DGCMG drives and failures (review)
   cmg_scratch_.assign(model_.cmgs.size(), CmgScratch{});
   // the motors' work (scaled like the wheels' energy states)
   if (!model_.cmgs.empty()) cmg_work_ = static_cast<int>(layout_.add_block("cmgs.work", 1, 1e3).offset);
@@ -180,6 +186,14 @@ void SpacecraftSystem::cmg_outputs(const Vector& x, Vector& y, Eigen::Index& k) 
     const double beta = cmg_angle_rad(x, i);
     if (model_.cmgs[i].inner.present) {  // ---- double gimbal (G29)
       Vec3 hd, hdd;
+      if (dgcmg_driven(model_.cmgs[i])) {  // ---- DGCMG drives and failures (review): the state rates; h with the gimbals'
+        const double ro = cmg_gimbal_rate(x, i), ri = cmg_inner_gimbal_rate(x, i);
+        dgcmg_momentum(model_.cmgs[i], beta, cmg_inner_angle_rad(x, i), ro, ri, hd, hdd);
+        h += hd + (p.gimbal_inertia_kgm2 * ro) * p.gimbal_axis_B +
+             (model_.cmgs[i].inner.inertia_kgm2 * ri) * act::dgcmg_inner_axis_B(dgcmg_params(model_.cmgs[i]), beta);
+        h_dot += hdd;  // (the gimbals' I beta'' parts left out, as for a single gimbal)
+        continue;
+      }
       dgcmg_momentum(model_.cmgs[i], beta, cmg_inner_angle_rad(x, i), cmg_rate_[i], cmg_inner_rate_[i], hd, hdd);
       h += hd;
       h_dot += hdd;
@@ -212,7 +226,7 @@ void SpacecraftSystem::cmg_outputs(const Vector& x, Vector& y, Eigen::Index& k) 
       y.segment<3>(k) = hd;
       k += 3;
       y[k++] = cmg_inner_angle_rad(x, i);
-      y[k++] = cmg_inner_rate_[i];
+      y[k++] = cmg_inner_gimbal_rate(x, i);  // ---- DGCMG drives and failures (review): the state with a drive
       continue;
     }
     if (cmg_dyn_blocks_[i].tilt >= 0) {  // ---- rotor suspension (issue 15, G17/G18)
@@ -238,6 +252,9 @@ Vec3 SpacecraftSystem::cmg_momentum_B(const Vector& x) const {
       Vec3 hd, hdd;
       dgcmg_momentum(model_.cmgs[i], cmg_angle_rad(x, i), cmg_inner_angle_rad(x, i), 0.0, 0.0, hd, hdd);
       h += hd;
+      if (dgcmg_driven(model_.cmgs[i]))  // ---- DGCMG drives and failures (review): I_o beta' a_o + I_i gamma' a_i
+        h += (p.gimbal_inertia_kgm2 * cmg_gimbal_rate(x, i)) * p.gimbal_axis_B +
+             (model_.cmgs[i].inner.inertia_kgm2 * cmg_inner_gimbal_rate(x, i)) * act::dgcmg_inner_axis_B(dgcmg_params(model_.cmgs[i]), cmg_angle_rad(x, i));
       continue;
     }
     if (cmg_dyn_blocks_[i].tilt >= 0)  // ---- rotor suspension (issue 15, G17/G18): h_r of the tilted rotor
@@ -265,6 +282,12 @@ void SpacecraftSystem::cmg_momentum(const Vector& x, SpacecraftEvaluation& e) co
     const double beta = x[static_cast<Eigen::Index>(cmg_blocks_[i])];
     if (cmg_dyn_blocks_[i].inner >= 0) {  // ---- double gimbal (G29): G g and G (beta' a_o x g + gamma' a_i x g)
       Vec3 hd, hdd;
+      if (dgcmg_driven(model_.cmgs[i])) {  // ---- DGCMG drives and failures (review): with the gimbals' momentum
+        dgcmg_drive_momentum(x, i, hd, hdd);
+        e.h_cmg_B += hd;
+        e.cmg_momentum_rate_B += hdd;
+        continue;
+      }
       dgcmg_momentum(model_.cmgs[i], beta, x[cmg_dyn_blocks_[i].inner], cmg_rate_[i], cmg_inner_rate_[i], hd, hdd);
       e.h_cmg_B += hd;
       e.cmg_momentum_rate_B += hdd;
@@ -370,7 +393,8 @@ void SpacecraftSystem::cmg_derivatives(const SpacecraftEvaluation& e, Vector& xd
   for (std::size_t i = 0; i < cmg_blocks_.size(); ++i) {
     const CmgBlocks& b = cmg_dyn_blocks_[i];
     if (b.speed >= 0) xdot[b.speed] = cmg_scratch_[i].speed_dot;
-    if (b.inner >= 0) xdot[b.inner] = cmg_inner_rate_[i];  // ---- double gimbal (G29)
+    if (b.inner >= 0) xdot[b.inner] = b.inner_rate >= 0 ? cmg_scratch_[i].inner_rate : cmg_inner_rate_[i];  // ---- double gimbal (G29)
+    if (b.inner_rate >= 0) xdot[b.inner_rate] = cmg_scratch_[i].inner_accel;  // ---- DGCMG drives and failures (review)
     if (b.tilt >= 0) xdot.segment<kCmgTiltStates>(b.tilt) = cmg_scratch_[i].tilt_dot;  // ---- rotor suspension (G17/G18)
     if (b.rate < 0) {
       xdot[static_cast<Eigen::Index>(cmg_blocks_[i])] = cmg_rate_[i];
@@ -394,7 +418,7 @@ void SpacecraftSystem::latch_cmgs() {
   }
   for (std::size_t i = 0; i < model_.cmgs.size(); ++i) {  // ---- double gimbal (G29): the inner rate, the same limit
     const CmgComponent& c = model_.cmgs[i];
-    if (!c.inner.present || !c.inner.command.wired()) continue;
+    if (!c.inner.present || !c.inner.command.wired() || cmg_inner_failed_[i]) continue;  // (a locked inner gimbal: no command)
     const double v = read(c.inner.command);
     cmg_inner_rate_[i] = std::isfinite(v) ? act::cmg_limit_gimbal_rate(c.params, v) : 0.0;
   }
@@ -417,9 +441,11 @@ void SpacecraftSystem::reset_cmgs(Vector& x) {
   // a dynamic gimbal starts at rest relative to the body, its book drive with the gearbox closed
   // (gamma = beta, so no backlash torque)
   std::fill(cmg_failed_.begin(), cmg_failed_.end(), std::uint8_t{0});
+  std::fill(cmg_inner_failed_.begin(), cmg_inner_failed_.end(), std::uint8_t{0});  // ---- DGCMG drives and failures (review)
   for (std::size_t i = 0; i < model_.cmgs.size(); ++i) {
     const CmgBlocks& b = cmg_dyn_blocks_[i];
     if (b.rate >= 0) x[b.rate] = 0.0;
+    if (b.inner_rate >= 0) x[b.inner_rate] = 0.0;  // ---- DGCMG drives and failures (review)
     if (b.speed >= 0) x[b.speed] = model_.cmgs[i].rotor.initial_speed_rad_s;
     if (b.tilt >= 0) x.segment<kCmgTiltStates>(b.tilt) = cmg_suspension_initial_state(model_.cmgs[i]);  // ---- rotor suspension (G17/G18)
     if (b.drive >= 0) {
@@ -428,7 +454,9 @@ void SpacecraftSystem::reset_cmgs(Vector& x) {
       x[b.drive + 2] = 0.0;
     }
     const CmgFailure& f = model_.cmgs[i].failure;
-    if (f.mode != CmgFailureMode::None && f.time_s == 0.0) apply_cmg_failure(i, 0.0, x);
+    const CmgFailure& fi = model_.cmgs[i].inner.failure;  // ---- DGCMG drives and failures (review): either gimbal at t = 0
+    if ((f.mode != CmgFailureMode::None && f.time_s == 0.0) || (model_.cmgs[i].inner.present && fi.mode != CmgFailureMode::None && fi.time_s == 0.0))
+      apply_cmg_failure(i, 0.0, x);
   }
 }
 
@@ -439,6 +467,7 @@ void SpacecraftSystem::reset_cmgs(Vector& x) {
 // cut and the gimbal goes on at its present rate under its load and brake (cmg_gimbal_accel). The
 // steering modules drop a failed CMG's column from then on (run_cmg_steering).
 void SpacecraftSystem::apply_cmg_failure(std::size_t k, double /*t*/, Vector& x) {
+  if (model_.cmgs[k].inner.present) return apply_dgcmg_failure(k, x);  // ---- DGCMG drives and failures (review): per gimbal
   if (cmg_failed_[k]) return;
   const CmgComponent& c = model_.cmgs[k];
   const CmgBlocks& b = cmg_dyn_blocks_[k];
@@ -458,6 +487,7 @@ void SpacecraftSystem::apply_cmg_failure(std::size_t k, double /*t*/, Vector& x)
 
 void SpacecraftSystem::run_cmg_steering(std::size_t k, double t) {
   const CmgSteeringModule& s = model_.cmg_steerings[k];
+  if (s.double_gimbal && dgcmg_module_has_failure(k)) return run_dgcmg_steering_failed(k, t);  // ---- DGCMG drives and failures (review)
   if (s.double_gimbal) return run_dgcmg_steering(k, t);          // ---- DGCMG / VSCMG steering (issue 15)
   if (s.law == CmgSteeringLaw::Vscmg) return run_vscmg_steering(k);
   const control::CmgCluster& c = s.cluster;

@@ -139,12 +139,21 @@ struct CmgComponent {
   // ---- double gimbal (issue 15, G29): with an inner gimbal the cmg is a DGCMG (models/actuators/cmg.hpp
   // DgcmgParams): params.gimbal_axis_B is the outer axis a_o (fixed in the body, angle beta), the inner
   // axis a_i = R(a_o, beta) inner_axis0_B is carried by the outer gimbal (angle gamma, its own latched
-  // rate command), g = R(a_o, beta) R(a_i0, gamma) g_ref. Ideal rate loops only (no drive, rotor, failure).
+  // rate command), g = R(a_o, beta) R(a_i0, gamma) g_ref. No rotor; drives and failures as below.
   struct InnerGimbal {
     bool present = false;
     Vec3 axis0_B = Vec3::UnitY();  ///< a_i0, unit, perpendicular to a_o and g_ref
     double initial_angle_rad = 0.0;
     SignalRef command;             ///< inner gimbal rate [rad/s]
+    // ---- DGCMG drives and failures (review; sim/spacecraft/spacecraft_dgcmg_drive.{hpp,cpp}, docs/cmg.md): the
+    // outer gimbal's drive and failure are the cmg's own (drive, rate_loop_s, params.gimbal_inertia_kgm2 = I_o,
+    // the moment of inertia about a_o of the outer gimbal with the inner gimbal and rotor it carries; failure);
+    // these are the inner gimbal's. RateLoop only (gamma'' = (lambda_i - gamma')/T_i; the book gives no DGCMG
+    // drive data) and Stop only.
+    CmgDriveModel drive = CmgDriveModel::Ideal;  ///< Ideal or RateLoop
+    double rate_loop_s = 0.05;                   ///< RateLoop: T_i
+    double inertia_kgm2 = 0.0;                   ///< I_i: the inner gimbal with the rotor about a_i (RateLoop: > 0)
+    CmgFailure failure;                          ///< Stop at failure.time_s (the gimbal locks; mode None: never)
   } inner;
   // ---- rotor suspension (issue 15, G17/G18; spacecraft_cmg_suspension.{hpp,cpp}): the rotor tilts
   // relative to the gimbal by alpha1 (about the gimbal axis h) and alpha2 (about the sensitivity axis

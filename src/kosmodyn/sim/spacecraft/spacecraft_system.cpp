@@ -766,7 +766,7 @@ void SpacecraftSystem::event_functions(double t, const Vector& x, Vector& g) con
         g[ii] = wheel_state_[id.index].failed ? 1.0 : t - model_.wheels[id.index].failure.time_s;
         break;
       case EventKind::CmgFailure:  // issue 15
-        g[ii] = cmg_failed_[id.index] ? 1.0 : t - model_.cmgs[id.index].failure.time_s;
+        g[ii] = cmg_failure_event_g(id.index, t);  // ---- DGCMG drives and failures (review): the next pending gimbal
         break;
       case EventKind::ThrusterValve:
       case EventKind::ThrusterMaxOn:

@@ -262,6 +262,10 @@ class SpacecraftSystem final : public HybridSystem {
   /// CMG k's rotor momentum G at x: J_s Omega for a variable-speed rotor, else the constant G [N m s].
   double cmg_rotor_momentum_Nms(const Vector& x, std::size_t k) const;
   bool cmg_failed(std::size_t k) const { return cmg_failed_[k] != 0; }
+  // ---- DGCMG drives and failures (review; spacecraft_dgcmg_drive.cpp): for a double gimbal cmg_failed is the outer
+  // gimbal's; the inner gimbal's failure, and its rate gamma' at x (the state with a drive, else the latched rate)
+  bool cmg_inner_failed(std::size_t k) const { return cmg_inner_failed_[k] != 0; }
+  double cmg_inner_gimbal_rate(const Vector& x, std::size_t k) const;
   Vec3 cmg_momentum_B(const Vector& x) const;
   double cmg_work_J(const Vector& x) const { return cmg_work_ < 0 ? 0.0 : x[cmg_work_]; }
   /// The last output of cmg_steering module k: the largest |rate| asked before scaling [rad/s].
@@ -386,6 +390,13 @@ class SpacecraftSystem final : public HybridSystem {
   // ---- DGCMG / VSCMG steering (issue 15; spacecraft_cmg_steering_ext.cpp)
   void run_dgcmg_steering(std::size_t k, double t);
   void run_vscmg_steering(std::size_t k);
+  // ---- DGCMG drives and failures (review; spacecraft_dgcmg_drive.cpp): a DGCMG's h and dh/dt with its drives, the
+  // failure event (one per CMG, for the next pending gimbal), the DGCMG steering with the failed columns out
+  void dgcmg_drive_momentum(const Vector& x, std::size_t i, Vec3& h_B, Vec3& h_dot_B) const;
+  double cmg_failure_event_g(std::size_t k, double t) const;
+  void apply_dgcmg_failure(std::size_t k, Vector& x);
+  bool dgcmg_module_has_failure(std::size_t k) const;
+  void run_dgcmg_steering_failed(std::size_t k, double t);
   void reset_cmgs(Vector& x);
   // ---- solar arrays (issue 16, spacecraft_solar_arrays.cpp) ----
   void add_solar_array_blocks();
@@ -604,6 +615,7 @@ class SpacecraftSystem final : public HybridSystem {
     int speed = -1;             ///< a variable-speed rotor's Omega
     int inner = -1;             ///< ---- double gimbal (issue 15, G29): the inner gimbal angle gamma
     int tilt = -1;              ///< ---- rotor suspension (issue 15, G17/G18): the rotor's tilt state (4)
+    int inner_rate = -1;        ///< ---- DGCMG drives and failures (review): gamma' of a driven inner gimbal
   };
   struct CmgScratch {
     double rate = 0.0;     ///< beta' at the evaluated x [rad/s]
@@ -614,10 +626,12 @@ class SpacecraftSystem final : public HybridSystem {
     // ---- rotor suspension (issue 15, G17/G18)
     Eigen::Vector4d tilt_dot = Eigen::Vector4d::Zero();
     double suspension_load = 0.0;  ///< the rotor's torque on the gimbal about h [N m]
+    double inner_rate = 0.0, inner_accel = 0.0;  ///< ---- DGCMG drives and failures (review): gamma', gamma''
   };
   std::vector<CmgBlocks> cmg_dyn_blocks_;
   std::vector<std::uint8_t> cmg_failed_;  ///< 1 after the failure time
   std::vector<double> cmg_inner_rate_;    ///< ---- double gimbal (issue 15, G29): the latched inner rates [rad/s]
+  std::vector<std::uint8_t> cmg_inner_failed_;  ///< ---- DGCMG drives and failures (review): 1 after the inner gimbal's failure
   mutable std::vector<CmgScratch> cmg_scratch_;
   // the sensors' States, one per sensor of each type (model_.sensors), changed only at ticks
   std::vector<models::sensors::RateGyroState> gyro_state_;
