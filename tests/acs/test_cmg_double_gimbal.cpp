@@ -105,8 +105,8 @@ TEST(DoubleGimbalAssembly, BadInnerGimbalKeysAreNamed) {
   auto fails_with = [&](const std::string& body, const std::string& what) { testing::expect_load_fails(h + body, what); };
   const std::string& a = testing::kCmgA;
   fails_with(a + ", inner_gimbal: {axis: [1, 1, 0]}}\n", "perpendicular to gimbal_axis and spin_ref");
-  fails_with(a + ", gimbal_inertia: 0.1, drive: {model: rate_loop, time_constant: 0.1 s}, inner_gimbal: {axis: [0, 1, 0]}}\n",
-             "no drive model, rotor or failure with a double gimbal");
+  fails_with(a + ", gimbal_inertia: 0.1, drive: {model: book}, inner_gimbal: {axis: [0, 1, 0]}}\n",  // (rate_loop is allowed since the DGCMG drives, review)
+             "the book gives no double-gimbal drive data");
   fails_with(testing::two_cmgs_and_pd(", inner_gimbal: {axis: [0, 1, 0]}", "[0, 0, 1]") +
                  "  - {type: cmg_steering, name: s, cmgs: [a, b], law: pair, torque: pd.torque_B, angles: truth.cmg_angles}\n",
              "has a double gimbal");

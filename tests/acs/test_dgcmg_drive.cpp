@@ -20,6 +20,7 @@ namespace kosmodyn {
 namespace {
 
 using math::Vec3;
+using testing::LoadedRun;
 using testing::load;
 using testing::replace_once;
 using testing::RowKeeper;
@@ -81,7 +82,7 @@ std::string drive_scenario(bool failure, bool tight) {
 
 // (2) Total angular momentum C_IB (J w + h), h = sum G g + I_o beta' a_o + I_i gamma' a_i (body, rotors and
 // gimbals), is conserved to 1e-12 relative through the slew with all four gimbals on rate loops (no external
-// torque; the gimbals' own momentum really is there: |I beta'| reaches 1e-3 of |H|).
+// torque; the gimbals' own momentum really is there: max |I beta'| > 0.01 N m s).
 TEST(DgcmgDrive, MomentumIsConservedInASlewWithDrivesOnBothGimbals) {
   auto r = load(drive_scenario(false, true));
   RowKeeper keep(*r.system);
@@ -97,9 +98,205 @@ TEST(DgcmgDrive, MomentumIsConservedInASlewWithDrivesOnBothGimbals) {
     }
   }
   EXPECT_GT(H0.norm(), 40.0);
-  EXPECT_GT(gimbal_h, 1e-3 * H0.norm() / 50.0);
+  EXPECT_GT(gimbal_h, 1e-2);  // N m s
   EXPECT_LT(dH / H0.norm(), 1e-12);
   std::printf("dgcmg drives conservation: |H| %.3f N m s, dH/H %.2e, largest gimbal momentum %.2e N m s\n", H0.norm(), dH / H0.norm(), gimbal_h);
+}
+
+
+// The states just before and after each event.
+class EventStates final : public sim::Observer {
+ public:
+  void observe(double, const sim::Vector& x, sim::OutputReason reason) override {
+    if (reason == sim::OutputReason::EventBefore) before.push_back(x);
+    if (reason == sim::OutputReason::EventAfter) after.push_back(x);
+  }
+  std::vector<sim::Vector> before, after;
+};
+
+// (3) Stop failures per gimbal on the heavy body of (1): the outer gimbal locks at 1.3 s, the inner one at
+// 2.1 s. From each lock on, that angle is constant to the last bit (EXPECT_EQ on every later row) and its rate
+// state is exactly 0; the other gimbal goes on with its own loop. On a light turning body (J = 30, 40, 50) the
+// same run conserves C_IB (J w + h) to 1e-12 relative through both locks, where the gimbal's momentum
+// I beta' a jumps to the body: J dw = I_o beta'(t_lock) z, checked against the rate loop's closed form.
+TEST(DgcmgDrive, AStoppedGimbalHoldsItsAngleToTheLastBitAndTheMomentumIsKept) {
+  const double To = 0.2, lo = 0.1, t_o = 1.3, t_i = 2.1;
+  for (const bool light : {false, true}) {
+    const std::string J = light ? "[30, 40, 50]" : "[1e12, 1e12, 1e12]";
+    auto r = load(spacecraft_head(kTight, 3, 0.05, J, "[0, 0, 0]", light ? "[0.01, -0.02, 0.015]" : "[0, 0, 0]") +
+                  one_dgcmg(kDriven + ", failure: {mode: stop, time: 1.3 s}", kInnerDriven + ", failure: {mode: stop, time: 2.1 s}", lo, 0.15));
+    RowKeeper keep(*r.system);
+    EventStates ev;
+    const sim::RunResult res = testing::run(r, {&keep, &ev});
+    const auto& L = r.system->layout();
+    const auto ob = static_cast<Eigen::Index>(L.block("d.beta_rate").offset), ib = static_cast<Eigen::Index>(L.block("d.gamma_rate").offset);
+    double beta_lock = std::nan(""), gamma_lock = std::nan("");
+    int after_o = 0, after_i = 0;
+    bool outer_held = true, inner_held = true;
+    for (std::size_t k = 0; k < keep.t().size(); ++k) {
+      const double t = keep.t()[k];
+      const auto& x = keep.x()[k];
+      if (t > t_o) {
+        if (std::isnan(beta_lock)) beta_lock = r.system->cmg_angle_rad(x, 0);
+        outer_held = outer_held && r.system->cmg_angle_rad(x, 0) == beta_lock && x[ob] == 0.0;
+        ++after_o;
+      }
+      if (t > t_i) {
+        if (std::isnan(gamma_lock)) gamma_lock = r.system->cmg_inner_angle_rad(x, 0);
+        inner_held = inner_held && r.system->cmg_inner_angle_rad(x, 0) == gamma_lock && x[ib] == 0.0;
+        ++after_i;
+      }
+    }
+    EXPECT_GT(after_o, 30);
+    EXPECT_GT(after_i, 10);
+    EXPECT_TRUE(outer_held);
+    EXPECT_TRUE(inner_held);
+    EXPECT_TRUE(r.system->cmg_failed(0));
+    EXPECT_TRUE(r.system->cmg_inner_failed(0));
+    if (!light) {  // the outer angle where it locked: the closed form of (1) at 1.3 s
+      EXPECT_NEAR(beta_lock, lo * (t_o - To * (1 - std::exp(-t_o / To))), 1e-9);
+      continue;
+    }
+    const Vec3 H0 = r.system->attitude_momentum_I(keep.x().front());
+    double dH = 0;
+    for (const auto& x : keep.x()) dH = std::max(dH, (r.system->attitude_momentum_I(x) - H0).norm());
+    EXPECT_LT(dH / H0.norm(), 1e-12);
+    // the body's momentum jump at the outer lock: J (w+ - w-) = I_o beta'(1.3 s) z, beta' of the closed form
+    int locks = 0;
+    for (const auto& e : res.events)
+      if (e.name == "d.failure") ++locks;
+    EXPECT_EQ(locks, 2);
+    ASSERT_GE(ev.before.size(), 1u);
+    ASSERT_EQ(ev.before.size(), ev.after.size());
+    const Vec3 Jd(30, 40, 50);
+    const Vec3 dJw = Jd.cwiseProduct(r.system->body_rate_B(ev.after[0]) - r.system->body_rate_B(ev.before[0]));
+    const double bd = lo * (1 - std::exp(-t_o / To));
+    EXPECT_NEAR(ev.before[0][ob], bd, 1e-9);
+    EXPECT_LT((dJw - 0.3 * bd * Vec3::UnitZ()).norm(), 1e-12);
+    EXPECT_EQ(ev.after[0][ob], 0.0);
+    std::printf("dgcmg stop: |H| %.4f N m s, dH/H %.2e, beta locked at %.12f rad, gamma at %.12f rad\n", H0.norm(), dH / H0.norm(), beta_lock,
+                gamma_lock);
+  }
+}
+
+// (4) The steering after a failure (control/dgcmg_steering.hpp failed_columns). Three DGCMGs as Skylab carried
+// (2500 N m s each; outer axes x, y, z, the layout of test_dgcmg_steering.cpp), unit 1's inner gimbal locked:
+// at 200 random configurations away from lock, the pseudo-inverse over the five remaining columns gives unit 1
+// an inner rate of exactly 0 and the model's torque sum dgcmg_body_torque_B (-G dg/dt - w x G g) equals the
+// request u to 1e-12 relative. The same with an outer gimbal locked (unit 2's). One DGCMG with its inner gimbal
+// locked is a single-gimbal CMG about its outer axis: its outer rate is the least-squares one,
+// m.m_o/|m_o|^2 with m_o = -z x g = (sin b cos c, -cos b cos c, 0) (by hand), the inner rate 0.
+TEST(DgcmgDrive, TheSteeringAfterAFailureRealisesTheTorqueWithTheRemainingColumns) {
+  Eigen::Matrix3Xd o(3, 3), i(3, 3), g(3, 3);
+  o << 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  i << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+  g << 0, 1, 0, 0, 0, 1, 1, 0, 0;
+  const control::DgcmgCluster c = control::make_dgcmg_cluster(o, i, g, 2500.0, 0.2);
+  std::mt19937 rng(27);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  control::SrInverseParams sr;
+  double worst = 0, min_det = 1e9;
+  for (const unsigned failed : {1u << 3, 1u << 4}) {  // unit 1's inner gimbal; unit 2's outer gimbal
+    for (int trial = 0; trial < 200; ++trial) {
+      control::DgcmgVector a(3), gm(3);
+      for (int k = 0; k < 3; ++k) {
+        a[k] = kPi * U(rng);
+        gm[k] = kPi / 3 * U(rng);
+      }
+      const Vec3 u = 300.0 * Vec3(U(rng), U(rng), U(rng)), w = 0.02 * Vec3(U(rng), U(rng), U(rng));
+      const Vec3 m = control::dgcmg_required_fixed_base_torque(c, a, gm, u, w);
+      // the five columns must span 3-D for the torque to be realisable: skip the rare near-singular draws
+      control::CmgMatrix A = control::dgcmg_torque_jacobian(c, a, gm);
+      for (int j = 0; j < 6; ++j)
+        if (failed & (1u << j)) A.col(j).setZero();
+      const double det = (A * A.transpose()).determinant();
+      if (det < 0.05) continue;
+      min_det = std::min(min_det, det);
+      const auto r = control::dgcmg_cluster_steering(c, a, gm, m, control::DgcmgInverse::PseudoInverse, sr, 0.0, control::DgcmgLockGuard{}, 1e-14, failed);
+      ASSERT_FALSE(r.singular);
+      if (failed == 1u << 3) {
+        EXPECT_EQ(r.inner_rates_rad_s[1], 0.0);
+      } else {
+        EXPECT_EQ(r.outer_rates_rad_s[2], 0.0);
+      }
+      const Vec3 M = control::dgcmg_cluster_body_torque_B(c, a, gm, r.outer_rates_rad_s, r.inner_rates_rad_s, w);
+      worst = std::max(worst, (M - u).norm() / u.norm());
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  // one unit, its inner gimbal locked: the single-gimbal CMG about z
+  Eigen::Matrix3Xd o1(3, 1), i1(3, 1), g1(3, 1);
+  o1 << 0, 0, 1;
+  i1 << 0, 1, 0;
+  g1 << 1, 0, 0;
+  const control::DgcmgCluster one = control::make_dgcmg_cluster(o1, i1, g1, 100.0, 0.2);
+  control::DgcmgVector a(1), gm(1);
+  a << 0.7;
+  gm << -0.4;
+  const Vec3 m(0.12, -0.05, 0.07);
+  const Vec3 mo(std::sin(0.7) * std::cos(-0.4), -std::cos(0.7) * std::cos(-0.4), 0.0);
+  sr.mu = 100.0;  // the SR inverse's k = k0 exp(-mu det) negligible (det = cos^2 gamma = 0.85: k < 1e-38)
+  for (const control::DgcmgInverse inv : {control::DgcmgInverse::PseudoInverse, control::DgcmgInverse::SrInverse}) {
+    const auto r1 = control::dgcmg_cluster_steering(one, a, gm, m, inv, sr, 0.0, control::DgcmgLockGuard{}, 1e-14, 1u << 1);
+    EXPECT_EQ(r1.inner_rates_rad_s[0], 0.0);
+    EXPECT_NEAR(r1.outer_rates_rad_s[0], m.dot(mo) / mo.squaredNorm(), 1e-12);
+  }
+  EXPECT_THROW(control::dgcmg_cluster_steering(one, a, gm, m, control::DgcmgInverse::PseudoInverse, sr, 0.0, control::DgcmgLockGuard{}, 1e-14, 1u << 2),
+               std::invalid_argument);
+  std::printf("dgcmg steering after a failure: worst torque error %.2e (min det %.3f)\n", worst, min_det);
+}
+
+// (5) The shipped scenarios/acs/dgcmg_drive_failure.yaml: d2's inner gimbal locks at 15 s in the coast; its
+// inner angle is constant from then on (bitwise), the steering's inner-rate command for it is exactly 0, the
+// steering realises the request with the three remaining columns (torque_error at round-off on every row
+// where no rate was scaled), and the slew ends on target. The same file on dop853 conserves C_IB (J w + h)
+// to 1e-12 relative through the lock.
+TEST(DgcmgDrive, ScenarioGoesOnAfterTheInnerLockAndEndsOnTarget) {
+  auto r = load(drive_scenario(true, false));
+  RowKeeper keep(*r.system);
+  testing::run(r, {&keep});
+  const auto inner2 = keep.series("d2.inner_angle"), cmd2 = keep.series("steer.inner_rates[1]"), err = keep.series("steer.torque_error");
+  const auto scale = keep.series("steer.scale"), ez = keep.series("pd.error_B.z");
+  double locked = std::nan(""), worst_err = 0;
+  bool held = true;
+  int rows = 0;
+  for (std::size_t k = 0; k < keep.t().size(); ++k) {
+    if (keep.t()[k] <= 15.0) continue;
+    if (std::isnan(locked)) locked = inner2[k];
+    held = held && inner2[k] == locked && cmd2[k] == 0.0;
+    if (scale[k] == 1.0) worst_err = std::max(worst_err, err[k]);
+    ++rows;
+  }
+  EXPECT_GT(rows, 100);
+  EXPECT_TRUE(held);
+  EXPECT_LT(worst_err, 1e-12);  // N m (requests of up to ~10 N m)
+  EXPECT_LT(std::abs(ez.back()), 1e-6);
+  auto t = load(drive_scenario(true, true));
+  RowKeeper kt(*t.system);
+  testing::run(t, {&kt});
+  const Vec3 H0 = t.system->attitude_momentum_I(kt.x().front());
+  double dH = 0;
+  for (const auto& x : kt.x()) dH = std::max(dH, (t.system->attitude_momentum_I(x) - H0).norm());
+  EXPECT_LT(dH / H0.norm(), 1e-12);
+  std::printf("dgcmg_drive_failure: d2 inner locked at %.6f rad, worst torque error %.2e N m, final yaw error %.2e rad, dH/H %.2e\n", locked,
+              worst_err, ez.back(), dH / H0.norm());
+}
+
+// (6) The loader names what is wrong with a DGCMG's drives and failures.
+TEST(DgcmgDrive, BadDriveAndFailureKeysAreNamed) {
+  const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.01}", 1, 0.5, "[300, 400, 500]");
+  const std::string a = testing::kCmgA;
+  auto fails_with = [&](const std::string& keys, const std::string& inner, const std::string& what) {
+    testing::expect_load_fails(h + a + keys + ", inner_gimbal: {axis: [0, 1, 0]" + inner + "}}\n", what, true);
+  };
+  fails_with(", gimbal_inertia: 0.1, drive: {model: book}", "", "the book gives no double-gimbal drive data");
+  fails_with("", ", gimbal_inertia: 0.1, drive: {model: book}", "inner_gimbal.drive.model");
+  fails_with("", ", drive: {model: rate_loop}", "a gimbal_inertia > 0 in inner_gimbal");
+  fails_with("", ", gimbal_inertia: 0.1", "inner_gimbal.gimbal_inertia");
+  fails_with(", gimbal_inertia: 0.1, drive: {model: rate_loop}, failure: {mode: free_wheel, time: 1 s}", "", "none or stop with an inner_gimbal");
+  fails_with("", ", failure: {mode: free_wheel, time: 1 s}", "none or stop for an inner gimbal");
+  fails_with("", ", failure: {mode: stop, time: 1 s, brake: 0.1}", "no brake for an inner gimbal");
+  fails_with(", rotor: {inertia: 0.1, speed_reference: 100, max_torque: 1}", "", "no rotor with a double gimbal");
 }
 
 }  // namespace

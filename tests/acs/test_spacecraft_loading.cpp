@@ -341,7 +341,8 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
   // field updates; the axis hand-over of closed-loop jet unloading (axis_select, the relays' enable)
   // and the Sun-Earth yaw steering of the nadir hold: right-hand side, event functions and the ticks
   for (const char* file : {"earth_acquisition.yaml", "three_magnet_unloading.yaml", "gg_unloading.yaml", "jet_spin_damping.yaml",
-                           "sun_magnetometer_gyro_estimator.yaml", "jet_unloading_handover.yaml", "sun_earth_orientation.yaml"}) {
+                           "sun_magnetometer_gyro_estimator.yaml", "jet_unloading_handover.yaml", "sun_earth_orientation.yaml",
+                           "dgcmg_drive_failure.yaml"}) {
     auto r = load(testing::scenario_text(file));
     testing::HotPaths p(r);
     p.sys.on_sample(0, 0, 0.0, p.x);  // warm up
