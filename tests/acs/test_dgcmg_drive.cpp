@@ -116,20 +116,26 @@ class EventStates final : public sim::Observer {
 
 // (3) Stop failures per gimbal on the heavy body of (1): the outer gimbal locks at 1.3 s, the inner one at
 // 2.1 s. From each lock on, that angle is constant to the last bit (EXPECT_EQ on every later row) and its rate
-// state is exactly 0; the other gimbal goes on with its own loop. On a light turning body (J = 30, 40, 50) the
+// state is exactly 0; the other gimbal goes on with its own loop. The same with ideal gimbals (no drive): they
+// lock at lambda t_lock. On a light turning body (J = 30, 40, 50) the
 // same run conserves C_IB (J w + h) to 1e-12 relative through both locks, where the gimbal's momentum
 // I beta' a jumps to the body: J dw = I_o beta'(t_lock) z, checked against the rate loop's closed form.
 TEST(DgcmgDrive, AStoppedGimbalHoldsItsAngleToTheLastBitAndTheMomentumIsKept) {
   const double To = 0.2, lo = 0.1, t_o = 1.3, t_i = 2.1;
-  for (const bool light : {false, true}) {
+  for (const int variant : {0, 1, 2}) {  // 0: heavy body; 1: light body; 2: ideal gimbals (no drive), light body
+    const bool light = variant > 0, ideal = variant == 2;
     const std::string J = light ? "[30, 40, 50]" : "[1e12, 1e12, 1e12]";
     auto r = load(spacecraft_head(kTight, 3, 0.05, J, "[0, 0, 0]", light ? "[0.01, -0.02, 0.015]" : "[0, 0, 0]") +
-                  one_dgcmg(kDriven + ", failure: {mode: stop, time: 1.3 s}", kInnerDriven + ", failure: {mode: stop, time: 2.1 s}", lo, 0.15));
+                  one_dgcmg((ideal ? "" : kDriven) + ", failure: {mode: stop, time: 1.3 s}",
+                            (ideal ? "" : kInnerDriven) + ", failure: {mode: stop, time: 2.1 s}", lo, 0.15));
     RowKeeper keep(*r.system);
     EventStates ev;
     const sim::RunResult res = testing::run(r, {&keep, &ev});
     const auto& L = r.system->layout();
-    const auto ob = static_cast<Eigen::Index>(L.block("d.beta_rate").offset), ib = static_cast<Eigen::Index>(L.block("d.gamma_rate").offset);
+    // (an ideal gimbal has no rate state: a zero state stands in for it)
+    const Eigen::Index ob = ideal ? -1 : static_cast<Eigen::Index>(L.block("d.beta_rate").offset);
+    const Eigen::Index ib = ideal ? -1 : static_cast<Eigen::Index>(L.block("d.gamma_rate").offset);
+    auto state = [](const sim::Vector& x, Eigen::Index i) { return i < 0 ? 0.0 : x[i]; };
     double beta_lock = std::nan(""), gamma_lock = std::nan("");
     int after_o = 0, after_i = 0;
     bool outer_held = true, inner_held = true;
@@ -138,12 +144,12 @@ TEST(DgcmgDrive, AStoppedGimbalHoldsItsAngleToTheLastBitAndTheMomentumIsKept) {
       const auto& x = keep.x()[k];
       if (t > t_o) {
         if (std::isnan(beta_lock)) beta_lock = r.system->cmg_angle_rad(x, 0);
-        outer_held = outer_held && r.system->cmg_angle_rad(x, 0) == beta_lock && x[ob] == 0.0;
+        outer_held = outer_held && r.system->cmg_angle_rad(x, 0) == beta_lock && state(x, ob) == 0.0;
         ++after_o;
       }
       if (t > t_i) {
         if (std::isnan(gamma_lock)) gamma_lock = r.system->cmg_inner_angle_rad(x, 0);
-        inner_held = inner_held && r.system->cmg_inner_angle_rad(x, 0) == gamma_lock && x[ib] == 0.0;
+        inner_held = inner_held && r.system->cmg_inner_angle_rad(x, 0) == gamma_lock && state(x, ib) == 0.0;
         ++after_i;
       }
     }
@@ -153,6 +159,10 @@ TEST(DgcmgDrive, AStoppedGimbalHoldsItsAngleToTheLastBitAndTheMomentumIsKept) {
     EXPECT_TRUE(inner_held);
     EXPECT_TRUE(r.system->cmg_failed(0));
     EXPECT_TRUE(r.system->cmg_inner_failed(0));
+    if (ideal) {  // an ideal gimbal locks at lambda t; nothing jumps to the body
+      EXPECT_NEAR(beta_lock, lo * t_o, 1e-12);
+      EXPECT_NEAR(gamma_lock, 0.3 + 0.15 * t_i, 1e-12);
+    }
     if (!light) {  // the outer angle where it locked: the closed form of (1) at 1.3 s
       EXPECT_NEAR(beta_lock, lo * (t_o - To * (1 - std::exp(-t_o / To))), 1e-9);
       continue;
@@ -160,12 +170,13 @@ TEST(DgcmgDrive, AStoppedGimbalHoldsItsAngleToTheLastBitAndTheMomentumIsKept) {
     const Vec3 H0 = r.system->attitude_momentum_I(keep.x().front());
     double dH = 0;
     for (const auto& x : keep.x()) dH = std::max(dH, (r.system->attitude_momentum_I(x) - H0).norm());
-    EXPECT_LT(dH / H0.norm(), 1e-12);
+    EXPECT_LT(dH / H0.norm(), 1e-12) << variant;
     // the body's momentum jump at the outer lock: J (w+ - w-) = I_o beta'(1.3 s) z, beta' of the closed form
     int locks = 0;
     for (const auto& e : res.events)
       if (e.name == "d.failure") ++locks;
     EXPECT_EQ(locks, 2);
+    if (ideal) continue;
     ASSERT_GE(ev.before.size(), 1u);
     ASSERT_EQ(ev.before.size(), ev.after.size());
     const Vec3 Jd(30, 40, 50);

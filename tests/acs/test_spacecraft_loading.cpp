@@ -351,6 +351,15 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
     EXPECT_EQ(allocations_over(p, 1, 50, true, false), 0) << file;
     EXPECT_TRUE(p.xdot.allFinite()) << file;
   }
+  // ---- DGCMG drives and failures (review): the same file with its inner gimbal locked from t = 0, so that the
+  // steering without the locked column (run_dgcmg_steering_failed) runs at every tick
+  auto r = load(testing::replace_once(testing::scenario_text("dgcmg_drive_failure.yaml"), "time: 15 s", "time: 0 s"));
+  testing::HotPaths p(r);
+  p.sys.on_sample(0, 0, 0.0, p.x);
+  p.sys.derivatives(0.0, p.x, p.xdot);
+  EXPECT_TRUE(r.system->cmg_inner_failed(1));
+  EXPECT_EQ(allocations_over(p, 1, 50, true, false), 0);
+  EXPECT_TRUE(p.xdot.allFinite());
 }
 
 // ---- rotor suspension (issue 15, G17/G18): elastic rotors on the ideal and the book drive, EM bearings (PID) on

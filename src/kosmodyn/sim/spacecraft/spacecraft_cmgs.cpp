@@ -47,6 +47,9 @@ namespace act = models::actuators;
 //   dh/dt = G (beta' a_o x g + gamma' a_i x g),
 // which enters the body equation as the single gimbal's G beta' h x g does; the torque on the body is
 // -dh/dt - w x h (dgcmg_body_torque_B). Both rates are latched commands held between ticks.
+// ---- DGCMG drives and failures (review): with a rate loop on either gimbal, or a Stop failure, the unit takes
+// the path of spacecraft_dgcmg_drive.{hpp,cpp} (h = G g + I_o beta' a_o + I_i gamma' a_i); the ideal unit keeps
+// the code below.
 namespace {
 
 act::DgcmgParams dgcmg_params(const CmgComponent& c) {
