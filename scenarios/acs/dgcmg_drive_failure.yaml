@@ -10,6 +10,9 @@
 # columns with d2's outer one still span 3-D (d2 starts with its outer gimbal at 90 deg, so the two outer
 # columns are not parallel), so the slew goes on and ends on target. d2's h_z is frozen at G sin(inner) from
 # the lock on; d1's inner gimbal takes the rest of the coast's J_z w = 52.4 N m s.
+# Measured: d2's inner angle held at -18.91 deg from 15 s; the request realised to 6e-15 N m at the output rows
+# except about 1 s around 31 s (the end of the braking), where the rates are scaled to the 12 deg/s limit; the
+# yaw error 8e-11 rad at 90 s.
 # Tested: DgcmgDrive.ScenarioGoesOnAfterTheInnerLockAndEndsOnTarget (and the no-allocation check in
 # SpacecraftLoading.TheAcquisitionUnloadingVariableMassAndVectorEstimatorPathsDoNotAllocate).
 # Runs in under a second.
