@@ -1517,13 +1517,14 @@ struct TachoSpec {
   std::string name, reference = "inertial", axis = "x", wheel;
   std::optional<double> period, k, T, R, v;
   InputSpec attitude, wheel_speed, position, velocity;
+  InputSpec hold;  // ---- hand-over inputs (review)
 };
 const FieldTable<TachoSpec>& tacho_table() {
   static const FieldTable<TachoSpec> t{
       "tachometric",
       "The book's tachometric loop (§4.5.3): M = -k (phi + (1/T) int phi dt - R Omega), the wheel speed standing in for "
       "the rate gyro. Gains k, T, R, or the triple-root tuning k = 3 v^2 I, T = 3/v, R = I_M/(I v). Outputs torque, "
-      "angle, integral.",
+      "torque_B (the torque on its axis, 3 values, body axes), angle, integral.",
       table_rows<TachoSpec>({
           component_name<TachoSpec>(),
           module_period<TachoSpec>(),
@@ -1536,6 +1537,10 @@ const FieldTable<TachoSpec>& tacho_table() {
           input(&TachoSpec::attitude, "attitude", "q_BI", "Measured attitude"),
           input(&TachoSpec::wheel_speed, "wheel_speed", "rad/s, e.g. truth.wheel_speed[0]", "Measured wheel speed"),
           orbital_reference_inputs<TachoSpec>(),
+          // ---- hand-over inputs (review)
+          input(&TachoSpec::hold, "hold", "1 value in 1, e.g. a jet_unloading's state[0]",
+                "Optional: while |hold| > 0.5 (read at the tick) the integral is frozen (conditional integration, anti-windup "
+                "while an axis_select ignores this loop's torque_B; docs/unloading.md)"),
       }),
       [](const Node& node, TachoSpec& s) {
         const bool by_gain = s.k || s.T || s.R;
@@ -2097,6 +2102,7 @@ struct CurveSpec {
   std::optional<double> period, acceleration, torque;
   double target = 0, step_time = 0, angle_deadband = 0, rate_deadband = 0;
   InputSpec attitude, rate, position, velocity;
+  InputSpec enable;  // ---- hand-over inputs (review)
 };
 const FieldTable<CurveSpec>& curve_table() {
   static const FieldTable<CurveSpec> t{
@@ -2118,6 +2124,10 @@ const FieldTable<CurveSpec>& curve_table() {
           quantity(&CurveSpec::rate_deadband, "rate_deadband", dim::angular_rate, 0.0, Range::non_negative(), "... and |phi'| within this: no torque"),
           single_axis_measurements<CurveSpec>(),
           orbital_reference_inputs<CurveSpec>(),
+          // ---- hand-over inputs (review)
+          input(&CurveSpec::enable, "enable", "1 value in 1, e.g. a jet_unloading's state[0]",
+                "Optional: the state is 0 at every tick where |enable| <= 0.5 (the jets cannot fire while another loop holds the "
+                "axis, and stop at the first tick the enable falls); unwired: always enabled (docs/unloading.md)"),
       }),
       [](const Node& node, CurveSpec& s) {
         if (s.acceleration.has_value() == s.torque.has_value())
@@ -3261,6 +3271,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       tm.out_torque = as.add_slot(s.name, "torque", "N m", "", 1, my_order);
       tm.out_angle = as.add_slot(s.name, "angle", "rad", "", 1, my_order);
       tm.out_integral = as.add_slot(s.name, "integral", "rad s", "", 1, my_order);
+      tm.out_torque_B = as.add_slot(s.name, "torque_B", "N m", "B", 3, my_order);  // ---- hand-over inputs (review)
       m.schedule.push_back({sc::ModuleType::Tachometric, m.tachometrics.size()});
       m.tachometrics.push_back(tm);
       tacho_specs.push_back(s);
@@ -3972,6 +3983,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       tm.wheel_speed = as.resolve(s.wheel_speed, e.node, "wheel_speed", "rad/s", "", 1, ord, true);
       tm.position = as.resolve(s.position, e.node, "position", "m", "I", 3, ord, orbital);
       tm.velocity = as.resolve(s.velocity, e.node, "velocity", "m/s", "I", 3, ord, orbital);
+      tm.hold = as.resolve(s.hold, e.node, "hold", "1", "", 1, ord, false);  // ---- hand-over inputs (review)
     } else if (e.type == "wheel_distribution") {
       sc::DistributionModule& d = m.distributions[i_dist];
       const DistSpec& s = dist_specs[i_dist++];
@@ -3986,6 +3998,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       sw.rate = as.resolve(s.rate, e.node, "rate", "rad/s", "B", 3, ord, true);
       sw.position = as.resolve(s.position, e.node, "position", "m", "I", 3, ord, orbital);
       sw.velocity = as.resolve(s.velocity, e.node, "velocity", "m/s", "I", 3, ord, orbital);
+      sw.enable = as.resolve(s.enable, e.node, "enable", "1", "", 1, ord, false);  // ---- hand-over inputs (review)
     } else if (e.type == "thruster_allocation") {
       sc::ThrusterAllocationModule& al = m.thruster_allocations[i_alloc];
       const AllocSpec& s = alloc_specs[i_alloc++];

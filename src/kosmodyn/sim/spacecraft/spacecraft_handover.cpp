@@ -40,4 +40,28 @@ bool SpacecraftSystem::relay_enabled(std::size_t k) const {
   return !r.enable.wired() || std::abs(read(r.enable)) > kOnLevel;
 }
 
+// ---- hand-over inputs on the control loops (review of issue 16; docs/unloading.md) ----------------
+//
+//   switching_curve enable  the relay's semantics for the sampled phase-plane jet law (book §3.5,
+//                 control/jet_slew.hpp): its state is forced to 0 at every tick where the enable
+//                 is 0, so the jets it drives cannot fire while another loop holds the axis and are
+//                 switched off at the first tick the enable falls. The law itself has no memory:
+//                 re-enabled, it resumes the time-optimal switching from wherever the axis is.
+//   tachometric hold  conditional integration, the standard anti-windup (book §4.5.3, M = -k (phi
+//                 + (1/T) int phi dt - R Omega)): while |hold| > 0.5 the integral of phi is
+//                 frozen at its value, so a loop whose output is ignored behind an axis_select does
+//                 not wind up; at the hand-back it resumes from the held integral. The PD laws
+//                 (axis_pd, attitude_pd) need no hold: their output is a function of the present
+//                 error alone, so there is nothing to wind up.
+
+bool SpacecraftSystem::switching_curve_enabled(std::size_t k) const {
+  const SwitchingCurveModule& m = model_.switching_curves[k];
+  return !m.enable.wired() || std::abs(read(m.enable)) > kOnLevel;
+}
+
+bool SpacecraftSystem::tachometric_held(std::size_t k) const {
+  const TachometricModule& m = model_.tachometrics[k];
+  return m.hold.wired() && std::abs(read(m.hold)) > kOnLevel;
+}
+
 }  // namespace kosmodyn::sim::spacecraft

@@ -327,6 +327,11 @@ struct TachometricModule {
   double k = 0.0, T_s = 1.0, R_s = 0.0;
   SignalRef attitude, position, velocity, wheel_speed;
   std::size_t out_torque = 0, out_angle = 0, out_integral = 0;
+  // ---- hand-over inputs (review; spacecraft_handover.cpp): conditional integration. While
+  // |hold| > 0.5 (read at the tick) the integral of phi is frozen; unwired: it always integrates.
+  // torque_B is the torque on the module's body axis (3 values, B), for an axis_select's primary.
+  SignalRef hold;
+  std::size_t out_torque_B = 0;
 };
 
 /// Minimum-norm distribution of a body torque over a set of wheels (book §4.6.1).
@@ -536,6 +541,10 @@ struct SwitchingCurveModule {
   double step_time_s = 0.0;  ///< the target applies from then (before: hold 0)
   SignalRef attitude, rate, position, velocity;
   std::size_t out_state = 0, out_curve = 0, out_angle = 0;
+  // ---- hand-over inputs (review; spacecraft_handover.cpp): the relay's enable. Wired, the state
+  // is 0 at every tick where |enable| <= 0.5 (so it falls to 0 at the first tick the enable
+  // falls); unwired: always enabled.
+  SignalRef enable;
 };
 
 /// Which logic a solar_array_tracking module runs (control/solar_array_pointing.hpp).

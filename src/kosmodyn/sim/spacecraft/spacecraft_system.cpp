@@ -1072,7 +1072,10 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
       const double phi = control::attitude_error_B(C_BI, C_RI)[m.axis];
       double& integral = tacho_integral_[entry.index];
       const double M = control::tachometric_torque(m.k, m.T_s, m.R_s, phi, integral, read(m.wheel_speed));
-      integral += phi * model_.base_period_s * m.every_ticks;  // rectangle rule over the module's period
+      // ---- hand-over inputs (review): conditional integration while held (spacecraft_handover.cpp)
+      if (!tachometric_held(entry.index))
+        integral += phi * model_.base_period_s * m.every_ticks;  // rectangle rule over the module's period
+      for (int i = 0; i < 3; ++i) bus_[m.out_torque_B + static_cast<std::size_t>(i)] = i == m.axis ? M : 0.0;
       bus_[m.out_torque] = M;
       bus_[m.out_angle] = phi;
       bus_[m.out_integral] = integral;
@@ -1102,6 +1105,7 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
       if (t < m.step_time_s - 1e-12) law.target_rad = 0.0;
       const double phi = c.angle[m.axis], rate = c.rate[m.axis];
       bus_[m.out_state] = control::switching_curve_torque_sign(law, phi, rate);
+      if (!switching_curve_enabled(entry.index)) bus_[m.out_state] = 0.0;  // ---- hand-over inputs (review)
       bus_[m.out_curve] = control::switching_curve_value(law, phi, rate);
       bus_[m.out_angle] = phi;
       return;

@@ -373,6 +373,11 @@ class SpacecraftSystem final : public HybridSystem {
   void run_axis_select(std::size_t k);
   /// Relay k works now: no `enable` wired, or its held value |enable| > 0.5.
   bool relay_enabled(std::size_t k) const;
+  // ---- hand-over inputs (review; spacecraft_handover.cpp)
+  /// Switching curve k may fire now: no `enable` wired, or |enable| > 0.5 at this tick.
+  bool switching_curve_enabled(std::size_t k) const;
+  /// Tachometric k's integral is frozen now: `hold` wired and |hold| > 0.5 at this tick.
+  bool tachometric_held(std::size_t k) const;
   // control moment gyros (spacecraft_cmgs.cpp)
   void add_cmg_blocks();
   void add_cmg_signals();
