@@ -339,9 +339,11 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
   // the shipped scenarios of earth_acquisition, three_magnet, gravity_unloading, placed tanks
   // (variable mass: the composite and its rate in the right-hand side) and the mekf's Sun and
   // field updates; the axis hand-over of closed-loop jet unloading (axis_select, the relays' enable)
-  // and the Sun-Earth yaw steering of the nadir hold: right-hand side, event functions and the ticks
+  // and the Sun-Earth yaw steering of the nadir hold; the switching curve's enable and the tachometric
+  // loop's hold (review of issue 16): right-hand side, event functions and the ticks
   for (const char* file : {"earth_acquisition.yaml", "three_magnet_unloading.yaml", "gg_unloading.yaml", "jet_spin_damping.yaml",
-                           "sun_magnetometer_gyro_estimator.yaml", "jet_unloading_handover.yaml", "sun_earth_orientation.yaml"}) {
+                           "sun_magnetometer_gyro_estimator.yaml", "jet_unloading_handover.yaml", "sun_earth_orientation.yaml",
+                           "jet_acquisition_handover.yaml", "tachometric_handover.yaml" /* the loops' hand-over inputs (review) */}) {
     auto r = load(testing::scenario_text(file));
     testing::HotPaths p(r);
     p.sys.on_sample(0, 0, 0.0, p.x);  // warm up
