@@ -6,7 +6,12 @@
 # output is ignored and its integral is frozen (conditional integration), so it does not wind up on
 # the relay's one-sided cycle. The wheels start at rest; H_x grows at M_b = 2 mN m and reaches
 # H_p = 2 N m s at about 1000 s; the hand-over lasts (H_p - H_0)/M_brake = 150 s. y and z: the
-# quaternion PD (the x row of its torque is not used). Tests: LoopHandover.* (tests/acs/test_loop_handover.cpp).
+# quaternion PD (the x row of its torque is not used). The hold removes the wind-up (0.284 rad s of
+# int phi dt without it), but not the wheel speed's move: the unloading changes Omega by
+# (H_p - H_0)/I_M = 75 rad/s, which the loop reads as R dOmega = 0.05 rad of pseudo-rate, so at the
+# hand-back its torque steps to -1.39 N m and the body swings to -40 mrad before it settles to
+# phi_st = T R M_b / I_M = 0.67 mrad (docs/unloading.md, "Hand-over inputs on the loops").
+# Tests: TachoHandover.* (tests/acs/test_loop_handover.cpp).
 name: tachometric_handover
 description: Closed-loop jet unloading handed over from a tachometric wheel loop that holds its integral (book §4.5.3, §6.1)
 kind: spacecraft
