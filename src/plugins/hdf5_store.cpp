@@ -21,6 +21,7 @@
 #include "kosmodyn/sim/campaign_hdf5.hpp"
 #include "kosmodyn/sim/plugin_abi.hpp"
 #include "kosmodyn/version.hpp"
+#include "plugin_guard.hpp"
 
 namespace kosmodyn::plugin_hdf5 {
 
@@ -32,8 +33,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A host callback failed: the host holds the error and rethrows it once the plugin returns.
-struct HostError {};
+using plugin::HostError;
 
 }  // namespace
 
@@ -473,25 +473,10 @@ void hdf5_dataset_layout(const fs::path& file, const std::string& dataset, Hdf5D
 
 namespace {
 
-// Runs f, turning its exceptions into a status and a message for the host.
+// Runs f, turning its exceptions into a status and a message for the host (plugin_guard.hpp).
 template <class F>
 int guarded(F f, void* error_sink, kosmodyn_text_put put_error) {
-  auto fail = [&](int status, const char* message) {
-    put_error(error_sink, message, std::strlen(message));
-    return status;
-  };
-  try {
-    f();
-    return KOSMODYN_PLUGIN_OK;
-  } catch (const kosmodyn::plugin_hdf5::HostError&) {
-    return KOSMODYN_PLUGIN_HOST_ERROR;
-  } catch (const std::invalid_argument& e) {
-    return fail(KOSMODYN_PLUGIN_INVALID_ARGUMENT, e.what());
-  } catch (const std::exception& e) {
-    return fail(KOSMODYN_PLUGIN_RUNTIME_ERROR, e.what());
-  } catch (...) {
-    return fail(KOSMODYN_PLUGIN_RUNTIME_ERROR, "HDF5: unknown error");
-  }
+  return kosmodyn::plugin::guarded(f, error_sink, put_error, "HDF5: unknown error");
 }
 
 }  // namespace

@@ -28,13 +28,13 @@
 
 #include "kosmodyn/sim/plugin_abi.hpp"
 #include "kosmodyn/version.hpp"
+#include "plugin_guard.hpp"
 
 namespace kosmodyn::plugin_mpi {
 
 namespace {
 
-// A host callback failed: the host holds the error and rethrows it once the plugin returns.
-struct HostError {};
+using plugin::HostError;
 
 void put_text(void* sink, const char* data, std::size_t size) { static_cast<std::string*>(sink)->assign(data, size); }
 
@@ -347,20 +347,6 @@ KOSMODYN_PLUGIN_EXPORT const char* kosmodyn_plugin_version(void) { return kosmod
 
 KOSMODYN_PLUGIN_EXPORT int kosmodyn_mpi_run_campaign(const kosmodyn_mpi_host* host, const kosmodyn_mpi_options* options,
                                                      int* role, void* error_sink, kosmodyn_text_put put_error) {
-  auto fail = [&](int status, const std::string& message) {
-    put_error(error_sink, message.data(), message.size());
-    return status;
-  };
-  try {
-    *role = kosmodyn::plugin_mpi::run_campaign(*host, *options);
-    return KOSMODYN_PLUGIN_OK;
-  } catch (const kosmodyn::plugin_mpi::HostError&) {
-    return KOSMODYN_PLUGIN_HOST_ERROR;
-  } catch (const std::invalid_argument& e) {
-    return fail(KOSMODYN_PLUGIN_INVALID_ARGUMENT, e.what());
-  } catch (const std::exception& e) {
-    return fail(KOSMODYN_PLUGIN_RUNTIME_ERROR, e.what());
-  } catch (...) {
-    return fail(KOSMODYN_PLUGIN_RUNTIME_ERROR, "montecarlo (MPI): unknown error");
-  }
+  return kosmodyn::plugin::guarded([&] { *role = kosmodyn::plugin_mpi::run_campaign(*host, *options); }, error_sink, put_error,
+                                   "montecarlo (MPI): unknown error");
 }

@@ -1,11 +1,13 @@
 #pragma once
 // Runs the built kosmodyn binary (KOSMODYN_BINARY, set by tests/CMakeLists.txt) in a fresh
 // temporary folder per test, stdin from /dev/null, and captures its exit code, stdout and
-// stderr. Shared by the CLI tests of several folders (tests/cli, tests/tether).
+// stderr (run_env: with environment variables set); command_output gives a shell command's
+// standard output. Shared by the tests of several folders (tests/cli, tests/tether, tests/startup).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +28,17 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+/// The standard output of the shell command `cmd` (popen; its stderr and exit code are not kept).
+inline std::string command_output(const std::string& cmd) {
+  std::string out;
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    ::pclose(p);
+  }
+  return out;
+}
+
 class CliFixture : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -38,10 +51,13 @@ class CliFixture : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   /// Runs the binary with `args` (already shell-quoted where needed) in the test's folder.
-  CliResult run(const std::string& args) const {
+  CliResult run(const std::string& args) const { return run_env("", args); }
+  /// The same with the environment assignments `env` ("A=1 B='x y'", shell-quoted) before the
+  /// binary, through env(1); none when empty.
+  CliResult run_env(const std::string& env, const std::string& args) const {
     const std::filesystem::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + std::string(KOSMODYN_BINARY) + "' " + args +
-                            " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
+    const std::string cmd = "cd '" + dir_.string() + "' && " + (env.empty() ? std::string() : "env " + env + " ") + "'" +
+                            std::string(KOSMODYN_BINARY) + "' " + args + " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
     const int status = std::system(cmd.c_str());
     CliResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -22,20 +22,10 @@ namespace fs = std::filesystem;
 namespace sim = kosmodyn::sim;
 using kosmodyn::testing::CliFixture;
 using kosmodyn::testing::CliResult;
+using kosmodyn::testing::command_output;
 using kosmodyn::testing::slurp;
 
 namespace {
-
-// The output of a shell command.
-std::string capture(const std::string& cmd) {
-  std::string out;
-  if (FILE* p = ::popen(cmd.c_str(), "r")) {
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-    ::pclose(p);
-  }
-  return out;
-}
 
 bool maps_contain(const std::string& what) { return slurp("/proc/self/maps").find(what) != std::string::npos; }
 
@@ -63,18 +53,6 @@ class ScopedEnv {
 
 class PluginCli : public CliFixture {
  protected:
-  /// The binary with environment assignments `env` ("A=1 B=2") before it.
-  CliResult run_env(const std::string& env, const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && env " + env + " '" + std::string(KOSMODYN_BINARY) + "' " + args +
-                            " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
   std::string campaign() const { return "'" + source("scenarios/acs/mc_wheel_hold.yaml") + "' --runs 1 --threads 1"; }
 };
 
@@ -82,7 +60,7 @@ class PluginCli : public CliFixture {
 
 TEST(Startup, TheCliAndTheTestsLinkNeitherMpiNorHdf5NorOpenSsl) {
   for (const std::string exe : {std::string(KOSMODYN_BINARY), fs::read_symlink("/proc/self/exe").string()}) {
-    const std::string libs = capture("ldd '" + exe + "'");
+    const std::string libs = command_output("ldd '" + exe + "'");
     ASSERT_NE(libs.find("libstdc++"), std::string::npos) << "ldd gave no list for " << exe << ":\n" << libs;
     for (const char* lib : {"libmpi", "libopen-pal", "libhdf5", "libcrypto", "libssl"})
       EXPECT_EQ(libs.find(lib), std::string::npos) << exe << " needs " << lib << ":\n" << libs;

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "../common/cli_runner.hpp"
 #include "kosmodyn/scenario/registry.hpp"
 
 namespace fs = std::filesystem;
@@ -40,12 +41,7 @@ TEST(Sha256, EveryShippedScenarioAsSha256sum) {
     files += " '" + e.path().string() + "'";
   }
   ASSERT_GE(ours.size(), 40u);
-  std::string out;
-  if (FILE* p = ::popen(("sha256sum" + files).c_str(), "r")) {
-    char buf[4096];
-    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-    ::pclose(p);
-  }
+  const std::string out = kosmodyn::testing::command_output("sha256sum" + files);
   std::istringstream lines(out);
   std::size_t checked = 0;
   for (std::string digest, name; lines >> digest >> name; ++checked) {
