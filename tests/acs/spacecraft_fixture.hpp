@@ -103,18 +103,37 @@ inline std::string replace_once(std::string text, const std::string& from, const
   return text;
 }
 
-/// `text` must fail to load with a message containing `what` (and, with `names_the_file`, the file
-/// and line: "test.yaml:").
-inline void expect_load_fails(const std::string& text, const std::string& what, bool names_the_file = false) {
+/// `text` must fail to load with a message containing every one of `words` (and, with
+/// `names_the_file`, the file and line: "test.yaml:").
+inline void expect_load_fails_with_all(const std::string& text, const std::vector<std::string>& words, bool names_the_file = false) {
   try {
     load(text);
     ADD_FAILURE() << "accepted: " << text;
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    for (const std::string& what : words) EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     if (names_the_file) {
       EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
     }
   }
+}
+
+/// `text` must fail to load with a message containing `what` (and, with `names_the_file`, the file
+/// and line: "test.yaml:").
+inline void expect_load_fails(const std::string& text, const std::string& what, bool names_the_file = false) {
+  expect_load_fails_with_all(text, {what}, names_the_file);
+}
+
+/// The message with which `text` fails to load, or "(accepted)" when it loads: for the checks of
+/// a message's exact wording or of several of its parts. With Error = scenario::ScenarioError, only
+/// the loader's own error counts (any other exception goes on and fails the test).
+template <class Error = std::exception>
+std::string load_error(const std::string& text) {
+  try {
+    load(text);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
 }
 
 /// A run's results as summary.json records them (the job's add_results).
@@ -247,6 +266,25 @@ inline std::string three_wheel_jet_unloading(const std::string& name, const std:
          "  - {type: jet_unloading, name: unload, " + unloading + "}\n"
          "  - {type: wheel_distribution, name: dist, wheels: [rwx, rwy, rwz], torque: pd.torque_B" +
          (feed_forward ? std::string(", feed_forward: unload.wheel_torque_B") : std::string()) + "}\n";
+}
+
+// ---- magnetometers (tests/acs/test_magnetometer_interference.cpp, test_magnetometer_coupling.cpp) ----
+
+/// Two single-coil magnetorquers ma (coil a on x) and mb (coil b on (0, 0.6, 0.8)) stepped by command
+/// profiles to constant moments at t = 10 s (3 A m^2 and -2 A m^2), on a free body over 20 s; the truth
+/// sensor, a plain noise-free magnetometer `plain` and one `seen` with the further keys `seen_keys`
+/// (its interference: `torquers` or `torquer_coupling`). No attitude control: only the measurement counts.
+inline std::string two_coil_magnetometers(const std::string& seen_keys) {
+  return spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 20.0, 1.0, "[10, 10, 10]") +
+         "actuators:\n"
+         "  - {type: magnetorquer, name: ma, max_dipole: 5 A m^2, command_kind: per_coil, command: pa.value, coils: [{name: a, axis: [1, 0, 0]}]}\n"
+         "  - {type: magnetorquer, name: mb, max_dipole: 5 A m^2, command_kind: per_coil, command: pb.value, coils: [{name: b, axis: [0, 0.6, 0.8]}]}\n"
+         "sensors:\n  - {type: truth, name: truth}\n"
+         "  - {type: magnetometer, name: plain}\n"
+         "  - {type: magnetometer, name: seen, " + seen_keys + "}\n"
+         "flight_software:\n"
+         "  - {type: command_profile, name: pa, unit: A m^2, initial: 0, final: 3, step_time: 10 s}\n"
+         "  - {type: command_profile, name: pb, unit: A m^2, initial: 0, final: -2, step_time: 10 s}\n";
 }
 
 // ---- the hot paths by hand (tests/acs/test_spacecraft_loading.cpp's no-allocation checks) ----

@@ -304,15 +304,7 @@ TEST(CmgSuspension, RigidRotorAddsNoStatesAndChangesNothing) {
 // The loader names the file, the key and what it expected for a bad suspension.
 TEST(CmgSuspension, BadSuspensionKeysAreNamed) {
   const std::string h = spacecraft_head("{method: rk4, fixed_step: 0.01}", 1, 0.5, "[300, 400, 500]");
-  auto fails_with = [&](const std::string& body, const std::string& what) {
-    try {
-      load(h + body);
-      ADD_FAILURE() << "accepted: " << body;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
-    }
-  };
+  auto fails_with = [&](const std::string& body, const std::string& what) { testing::expect_load_fails(h + body, what, true); };
   const std::string a = "actuators:\n  - {type: cmg, name: a, momentum: 10 N m s, gimbal_axis: [0, 0, 1], spin_ref: [1, 0, 0]";
   fails_with(a + ", suspension: {model: elastic, transverse_inertia: 0.01}}\n", "suspension: expected a `stiffness`");
   fails_with(a + ", suspension: {model: elastic, stiffness: 1}}\n", "a `transverse_inertia`");

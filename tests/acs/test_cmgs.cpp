@@ -501,14 +501,7 @@ TEST(CmgLoading, APyramidClusterKeyIsTheListedPyramid) {
 
 TEST(CmgLoading, BadClusterKeysAreNamed) {
   const std::string head = spacecraft_head(kTight, 1, 0.5, "[1000, 1000, 1000]");
-  auto message = [&](const std::string& body) -> std::string {
-    try {
-      load(head + body);
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "(accepted)";
-  };
+  auto message = [&](const std::string& body) { return testing::load_error(head + body); };
   EXPECT_NE(message("actuators:\n  - {type: cmg_cluster, name: c, layout: cube, momentum: 1 N m s}\n").find("actuators[0].layout"), std::string::npos);
   EXPECT_NE(message("actuators:\n  - {type: cmg_cluster, name: c, layout: pyramid, momentum: 1 N m s, initial_angles: [0, 0]}\n")
                 .find("actuators[0].initial_angles: expected one angle per member (4 for pyramid), got 2"),

@@ -14,6 +14,7 @@
 #include "kosmodyn/control/dgcmg_steering.hpp"
 #include "kosmodyn/models/actuators/cmg.hpp"
 #include "kosmodyn/report/attitude.hpp"
+#include "report_fixture.hpp"
 #include "spacecraft_fixture.hpp"
 #include <nlohmann/json.hpp>
 
@@ -241,14 +242,8 @@ namespace kosmodyn {
 namespace {
 
 using testing::load;
+using testing::replace_once;
 using testing::RowKeeper;
-
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  if (p != std::string::npos) s.replace(p, from.size(), to);
-  return s;
-}
 
 double max_abs(const std::vector<double>& v) {
   double m = 0;
@@ -275,7 +270,7 @@ TEST(DgcmgAssembly, SlewScenarioKeepsTheInnerAnglesInsideTheLimit) {
   const auto ez = keep.series("pd.error_B.z");
   EXPECT_LT(std::abs(ez.back()), 1e-6);
 
-  auto u = load(replaced(text, "inner_limit: 70 deg, inner_gain: 0.5 1/s", "inner_limit: 0 deg, inner_gain: 0 1/s"));
+  auto u = load(replace_once(text, "inner_limit: 70 deg, inner_gain: 0.5 1/s", "inner_limit: 0 deg, inner_gain: 0 1/s"));
   RowKeeper ku(*u.system);
   testing::run(u, {&ku});
   const auto lm = ku.series("steer.lock_measure");
@@ -288,8 +283,8 @@ TEST(DgcmgAssembly, SlewScenarioKeepsTheInnerAnglesInsideTheLimit) {
 // Body + CMG momentum C_IB (J w + h_cmg) is conserved to 1e-12 relative with the DGCMG steering running
 // (no external torque; the shipped slew on a tight adaptive integrator).
 TEST(DgcmgAssembly, SteeringConservesBodyAndCmgMomentum) {
-  auto r = load(replaced(testing::scenario_text("dgcmg_slew.yaml"), "integrator: {method: rk4, fixed_step: 0.1 s}",
-                         "integrator: {method: dop853, rtol: 1e-13, atol: 1e-15}"));
+  auto r = load(replace_once(testing::scenario_text("dgcmg_slew.yaml"), "integrator: {method: rk4, fixed_step: 0.1 s}",
+                             "integrator: {method: dop853, rtol: 1e-13, atol: 1e-15}"));
   RowKeeper keep(*r.system);
   testing::run(r, {&keep});
   const Vec3 H0 = r.system->attitude_momentum_I(keep.x().front());
@@ -305,21 +300,13 @@ TEST(DgcmgAssembly, SteeringConservesBodyAndCmgMomentum) {
 // lock measure beside the flag.
 TEST(DgcmgAssembly, TheReportPlotsTheInnerAnglesWithTheLimitAndTheLockMeasure) {
   auto r = load(testing::scenario_text("dgcmg_slew.yaml"));
-  report::TimeSeries ts;
-  ts.columns.push_back({"t", "s"});
-  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
-  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const report::TimeSeries ts = testing::columns_of(*r.system);
   const double L = 70.0 * kPi / 180;
   nlohmann::ordered_json summary = {{"kind", "spacecraft"}, {"results", {{"cmg_steering", nlohmann::ordered_json::array({{{"name", "steer"}, {"inner_limit_rad", L}, {"cmgs", {"d1", "d2"}}}})}}}};
   const auto s = report::extract_attitude(ts, &summary, 10);
   ASSERT_TRUE(s.has_value());
-  const report::AttitudePlot* in = nullptr;
-  std::vector<std::string> lock;
-  for (const auto& p : s->plots) {
-    if (p.id == "dgcmg_inner_angles") in = &p;
-    if (p.id == "dgcmg_lock")
-      for (std::size_t c : p.columns) lock.push_back(ts.columns[c].name);
-  }
+  const report::AttitudePlot* in = testing::plot(*s, "dgcmg_inner_angles");
+  const std::vector<std::string> lock = testing::plot_columns(*s, ts, "dgcmg_lock");
   ASSERT_NE(in, nullptr);
   ASSERT_EQ(in->columns.size(), 2u);
   EXPECT_EQ(ts.columns[in->columns[0]].name, "d1.inner_angle");
@@ -333,19 +320,11 @@ TEST(DgcmgAssembly, TheReportPlotsTheInnerAnglesWithTheLimitAndTheLockMeasure) {
 
 TEST(DgcmgAssembly, BadDoubleGimbalSteeringKeysAreNamed) {
   const std::string text = testing::scenario_text("dgcmg_slew.yaml");
-  auto fails_with = [&](const std::string& t, const std::string& what) {
-    try {
-      load(t);
-      ADD_FAILURE() << "accepted";
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
-    }
-  };
-  fails_with(replaced(text, "law: pseudo_inverse", "law: pair"), "pseudo_inverse or sr_inverse for double-gimbal CMGs");
-  fails_with(replaced(text, ", inner_angles: truth.cmg_inner_angles", ""), "`inner_angles`");
-  fails_with(replaced(text, "inner_limit: 70 deg", "inner_limit: 95 deg"), "inner_limit");
-  fails_with(replaced(text, "inner_gain: 0.5 1/s", "inner_gain: -1 1/s"), "inner_gain");
+  auto fails_with = [](const std::string& t, const std::string& what) { testing::expect_load_fails(t, what, true); };
+  fails_with(replace_once(text, "law: pseudo_inverse", "law: pair"), "pseudo_inverse or sr_inverse for double-gimbal CMGs");
+  fails_with(replace_once(text, ", inner_angles: truth.cmg_inner_angles", ""), "`inner_angles`");
+  fails_with(replace_once(text, "inner_limit: 70 deg", "inner_limit: 95 deg"), "inner_limit");
+  fails_with(replace_once(text, "inner_gain: 0.5 1/s", "inner_gain: -1 1/s"), "inner_gain");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "kosmodyn/control/earth_acquisition.hpp"
 #include "kosmodyn/math/rotation.hpp"
 #include "kosmodyn/report/attitude.hpp"
+#include "report_fixture.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -17,12 +18,7 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::replace_once;
 
 /// First output time at which the mode is `m` (-1: never).
 double first_time(const std::vector<double>& t, const std::vector<double>& mode, int m) {
@@ -168,14 +164,7 @@ TEST(EarthAcquisitionLaw, TransitionsAtSamplesSearchAxisSwitchAfterOneTurnAndTor
 
 TEST(EarthAcquisition, BadKeysAreNamed) {
   const std::string base = testing::scenario_text("earth_acquisition.yaml");
-  auto message = [&](const std::string& from, const std::string& to) -> std::string {
-    try {
-      testing::load(replaced(base, from, to));
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "(accepted)";
-  };
+  auto message = [&](const std::string& from, const std::string& to) { return testing::load_error(replace_once(base, from, to)); };
   EXPECT_NE(message("    gyro: gyro\n", "    gyro: gyr\n").find("a 3-axis rate_gyro"), std::string::npos);
   EXPECT_NE(message("    sun_sensor: sun\n", "    sun_sensor: horizon\n").find("sun_sensor_two_axis"), std::string::npos);
   EXPECT_NE(message("    horizon_sensor: horizon\n", "    horizon_sensor: sun\n").find("a horizon_sensor"), std::string::npos);
@@ -187,19 +176,10 @@ TEST(EarthAcquisition, BadKeysAreNamed) {
 
 TEST(EarthAcquisition, TheReportPlotsTheModeAndTheMeasuredErrors) {
   auto r = testing::load(testing::scenario_text("earth_acquisition.yaml"));
-  report::TimeSeries ts;
-  ts.columns.push_back({"t", "s"});
-  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
-  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const report::TimeSeries ts = testing::columns_of(*r.system);
   const auto s = report::extract_attitude(ts, nullptr, 10);
   ASSERT_TRUE(s.has_value());
-  auto names = [&](const std::string& id) {
-    std::vector<std::string> out;
-    for (const auto& p : s->plots)
-      if (p.id == id)
-        for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
-    return out;
-  };
+  auto names = [&](const std::string& id) { return testing::plot_columns(*s, ts, id); };
   // the module's mode only (the wheels' .mode columns have no .nadir_error beside them)
   EXPECT_EQ(names("acquisition_mode"), (std::vector<std::string>{"acq.mode"}));
   EXPECT_EQ(names("acquisition_errors"), (std::vector<std::string>{"acq.sun_error", "acq.nadir_error"}));

@@ -21,12 +21,14 @@
 
 #include "kosmodyn/control/phase_plane.hpp"
 #include "kosmodyn/report/attitude.hpp"
+#include "report_fixture.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
 namespace {
 
 using testing::load;
+using testing::load_error;
 using testing::run;
 using testing::RowKeeper;
 using testing::scenario_text;
@@ -294,23 +296,9 @@ TEST(JetHandoverWiring, AnUnwiredRelayFightsTheWheelsAndAnEnabledOneWaitsForTheH
   }
 }
 
-std::string load_error(const std::string& text) {
-  try {
-    load(text);
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(JetHandoverWiring, BadWiringIsRefusedWithTheFileTheKeyAndWhatWasExpected) {
   const std::string base = scenario_text("jet_unloading_handover.yaml");
-  auto with = [&](const std::string& from, const std::string& to) {
-    std::string s = base;
-    EXPECT_NE(s.find(from), std::string::npos) << from;
-    if (s.find(from) != std::string::npos) s.replace(s.find(from), from.size(), to);
-    return s;
-  };
+  auto with = [&](const std::string& from, const std::string& to) { return testing::replace_once(base, from, to); };
   // the primary in the wrong unit (a rate for a torque selector)
   std::string e = load_error(with("primary: pd.torque_B", "primary: truth.w_B"));
   EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
@@ -338,10 +326,7 @@ TEST(JetHandoverReport, ModePerAxisWheelMomentumWithLevelsAndAttitudeWithTheDead
   // The report's plots from the recorded signal names (the loaded system's own) and a summary
   // with the scenario's jet_unloading levels and relays (src/kosmodyn/report/attitude.cpp)
   auto r = load(scenario_text("jet_unloading_handover.yaml"));
-  report::TimeSeries ts;
-  ts.columns.push_back({"t", "s"});
-  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
-  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const report::TimeSeries ts = testing::columns_of(*r.system);
   const auto summary = nlohmann::ordered_json::parse(R"({"scenario": {"kind": "spacecraft"}, "results": {
       "unloading": [{"name": "unload", "kind": "jet", "on_level_Nms": [2, 2, 2], "off_level_Nms": [0.5, 0.5, 0.5]}],
       "relays": [{"name": "rx", "k1": 1, "k2_s": 2, "sigma_on": 0.002, "sigma_off": 0.002},
@@ -349,16 +334,8 @@ TEST(JetHandoverReport, ModePerAxisWheelMomentumWithLevelsAndAttitudeWithTheDead
                  {"name": "rz", "k1": 1, "k2_s": 2, "sigma_on": 0.002, "sigma_off": 0.002}]}})");
   const auto s = report::extract_attitude(ts, &summary, 10);
   ASSERT_TRUE(s.has_value());
-  auto plot = [&](const std::string& id) -> const report::AttitudePlot* {
-    for (const auto& p : s->plots)
-      if (p.id == id) return &p;
-    return nullptr;
-  };
-  auto names = [&](const report::AttitudePlot& p) {
-    std::vector<std::string> out;
-    for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
-    return out;
-  };
+  auto plot = [&](const std::string& id) { return testing::plot(*s, id); };
+  auto names = [&](const report::AttitudePlot& p) { return testing::names(ts, p.columns); };
   const auto* mode = plot("axis_handover");
   ASSERT_NE(mode, nullptr);
   EXPECT_EQ(names(*mode), (std::vector<std::string>{"hand.selected[0]", "hand.selected[1]", "hand.selected[2]"}));
@@ -374,10 +351,7 @@ TEST(JetHandoverReport, ModePerAxisWheelMomentumWithLevelsAndAttitudeWithTheDead
   EXPECT_EQ(momentum->limits.size(), 12u);
   // a scenario without an axis_select has neither plot
   auto plain = load(scenario_text("jet_unloading.yaml"));
-  report::TimeSeries ts2;
-  ts2.columns.push_back({"t", "s"});
-  for (const auto& d : plain.system->signals()) ts2.columns.push_back({d.name, d.unit});
-  ts2.values.assign(ts2.columns.size(), std::vector<double>{0.0, 1.0});
+  const report::TimeSeries ts2 = testing::columns_of(*plain.system);
   const auto s2 = report::extract_attitude(ts2, &summary, 10);
   ASSERT_TRUE(s2.has_value());
   for (const auto& p : s2->plots) EXPECT_NE(p.id, "axis_handover");

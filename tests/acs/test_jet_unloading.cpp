@@ -90,18 +90,7 @@ namespace {
 
 TEST(JetUnloadingModule, BadKeysAreNamed) {
   const std::string base = scenario_text("jet_unloading.yaml");
-  auto message = [&](const std::string& from, const std::string& to) -> std::string {
-    std::string text = base;
-    const std::size_t at = text.find(from);
-    if (at == std::string::npos) return "(pattern not found: " + from + ")";
-    text.replace(at, from.size(), to);
-    try {
-      testing::load(text);
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "(accepted)";
-  };
+  auto message = [&](const std::string& from, const std::string& to) { return testing::load_error(testing::replace_once(base, from, to)); };
   // H_0 must be below H_p (control::validate), named at the element
   EXPECT_NE(message("off_level: [0.5 N m s, 0.5 N m s, 0.5 N m s]", "off_level: [0.5 N m s, 3 N m s, 0.5 N m s]").find("flight_software[1]: expected consistent unloading levels and torques"),
             std::string::npos);

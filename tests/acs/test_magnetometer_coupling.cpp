@@ -18,20 +18,9 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-// Two single-coil magnetorquers stepped to constant moments at t = 10 s (3 A m^2 on x, -2 A m^2 on
-// (0, 0.6, 0.8)); a plain noise-free magnetometer and one with the given interference keys.
-std::string text(const std::string& seen_keys) {
-  return testing::spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 20.0, 1.0, "[10, 10, 10]") +
-         "actuators:\n"
-         "  - {type: magnetorquer, name: ma, max_dipole: 5 A m^2, command_kind: per_coil, command: pa.value, coils: [{name: a, axis: [1, 0, 0]}]}\n"
-         "  - {type: magnetorquer, name: mb, max_dipole: 5 A m^2, command_kind: per_coil, command: pb.value, coils: [{name: b, axis: [0, 0.6, 0.8]}]}\n"
-         "sensors:\n  - {type: truth, name: truth}\n"
-         "  - {type: magnetometer, name: plain}\n"
-         "  - {type: magnetometer, name: seen, " + seen_keys + "}\n"
-         "flight_software:\n"
-         "  - {type: command_profile, name: pa, unit: A m^2, initial: 0, final: 3, step_time: 10 s}\n"
-         "  - {type: command_profile, name: pb, unit: A m^2, initial: 0, final: -2, step_time: 10 s}\n";
-}
+// The two stepped single-coil magnetorquers and magnetometers of testing::two_coil_magnetometers, the
+// magnetometer `seen` with the given interference keys.
+std::string text(const std::string& seen_keys) { return testing::two_coil_magnetometers(seen_keys); }
 
 std::string yaml_matrix(const Mat3& C) {
   char buf[512];
@@ -93,14 +82,7 @@ TEST(MagnetometerCoupling, TheMatrixOfAPointDipoleGivesTheDipoleForm) {
 
 TEST(MagnetometerCoupling, BadKeysAreRefusedNamingTheKey) {
   auto fails_with = [](const std::string& keys, const std::string& what1, const std::string& what2) {
-    try {
-      testing::load(text(keys));
-      ADD_FAILURE() << "accepted: " << keys;
-    } catch (const std::exception& ex) {
-      const std::string w = ex.what();
-      EXPECT_NE(w.find(what1), std::string::npos) << w;
-      EXPECT_NE(w.find(what2), std::string::npos) << w;
-    }
+    testing::expect_load_fails_with_all(text(keys), {what1, what2});
   };
   const std::string I = "[[1e-7, 0, 0], [0, 1e-7, 0], [0, 0, 1e-7]]";
   // both forms at once

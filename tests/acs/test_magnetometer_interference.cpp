@@ -16,19 +16,10 @@ using Vec3 = Eigen::Vector3d;
 
 // Two single-coil magnetorquers stepped to constant moments at t = 10 s by command profiles; two
 // noise-free magnetometers, one that sees the coils and one that does not (the same field
-// otherwise). The bdot-free body keeps no attitude control: only the measurement is checked.
+// otherwise; testing::two_coil_magnetometers).
 std::string text(const std::string& torquers = "[{magnetorquer: ma, coil: a, position: [0.5, 0.2, -0.1]}, "
                                                "{magnetorquer: mb, coil: b, position: [-0.3, 0.4, 0.25]}]") {
-  return testing::spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 20.0, 1.0, "[10, 10, 10]") +
-         "actuators:\n"
-         "  - {type: magnetorquer, name: ma, max_dipole: 5 A m^2, command_kind: per_coil, command: pa.value, coils: [{name: a, axis: [1, 0, 0]}]}\n"
-         "  - {type: magnetorquer, name: mb, max_dipole: 5 A m^2, command_kind: per_coil, command: pb.value, coils: [{name: b, axis: [0, 0.6, 0.8]}]}\n"
-         "sensors:\n  - {type: truth, name: truth}\n"
-         "  - {type: magnetometer, name: plain}\n"
-         "  - {type: magnetometer, name: seen, torquers: " + torquers + "}\n"
-         "flight_software:\n"
-         "  - {type: command_profile, name: pa, unit: A m^2, initial: 0, final: 3, step_time: 10 s}\n"
-         "  - {type: command_profile, name: pb, unit: A m^2, initial: 0, final: -2, step_time: 10 s}\n";
+  return testing::two_coil_magnetometers("torquers: " + torquers);
 }
 
 // Jackson (5.56): B(r) = mu0/(4 pi) (3 r_hat (r_hat . m) - m) / |r|^3, mu0/(4 pi) = 1e-7 T m/A.
@@ -67,14 +58,7 @@ TEST(MagnetometerInterference, TheCoilsFieldIsTheClosedFormDipoleField) {
 }
 
 TEST(MagnetometerInterference, WiringErrorsNameTheKey) {
-  auto fails_with = [](const std::string& t, const std::string& what) {
-    try {
-      testing::load(t);
-      ADD_FAILURE() << "accepted";
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
+  auto fails_with = [](const std::string& t, const std::string& what) { testing::expect_load_fails(t, what); };
   fails_with(text("[{magnetorquer: mx, coil: a, position: [0.5, 0, 0]}]"), "magnetorquer");
   fails_with(text("[{magnetorquer: ma, coil: q, position: [0.5, 0, 0]}]"), "coil");
   fails_with(text("[{magnetorquer: ma, coil: a, position: [0, 0, 0]}]"), "torquer_position");

@@ -45,12 +45,7 @@ Vec3 series3(const RowKeeper& rows, const std::string& name, std::size_t i) {
   return {rows.series(name + ".x")[i], rows.series(name + ".y")[i], rows.series(name + ".z")[i]};
 }
 
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << "no '" << from << "' in the scenario";
-  if (p != std::string::npos) s.replace(p, from.size(), to);
-  return s;
-}
+using testing::replace_once;
 
 // ---- the torque ------------------------------------------------------------------------------------
 
@@ -256,8 +251,8 @@ TEST(BdotInTheAssembly, TheShippedScenarioDetumblesOrbitByOrbitToTwiceTheOrbital
                 d.orbit_energy.front(), d.orbit_energy.back(), d.falling_checked, d.mean_rate_w0, d.mean_axis_cosine);
   }
   {
-    auto r = load(replaced(replaced(text, "  j2: false\n", "  j2: false\nenvironment: {field: {model: aligned_dipole}}\n"), "field: mag.B_B",
-                           "field: truth.B_B"));
+    auto r = load(replace_once(replace_once(text, "  j2: false\n", "  j2: false\nenvironment: {field: {model: aligned_dipole}}\n"), "field: mag.B_B",
+                               "field: truth.B_B"));
     const Detumbling d = detumbling_of(r);
     EXPECT_GE(d.falling_checked, 2);
     EXPECT_NEAR(d.mean_rate_w0, 2.0, 0.05);
@@ -289,7 +284,7 @@ TEST(MagneticUnloadingInTheAssembly, TheDayKeepsTheWheelMomentumBoundedAndWithou
   auto with = load(text);
   RowKeeper rows_with(*with.system);
   const std::vector<Vec3> h_with = h_series(with, rows_with);
-  auto without = load(replaced(text, ", command: unload.dipole_B", ""));
+  auto without = load(replace_once(text, ", command: unload.dipole_B", ""));
   RowKeeper rows_without(*without.system);
   const std::vector<Vec3> h_without = h_series(without, rows_without);
 
@@ -328,12 +323,12 @@ TEST(MagneticUnloadingInTheAssembly, TheDayKeepsTheWheelMomentumBoundedAndWithou
 // shut (|M| = 5.7e-5 N m for the ~300 s a pass of B_y through zero lasts: 0.02 N m s); with the
 // book's printed sign M_z adds to H_z and the wheels reach their limits (29 N m s along z).
 TEST(MeteorRelayInTheAssembly, TheCorrectedSignHoldsHxAndHzBelowHpAllDayAndThePrintedSignDoesNot) {
-  const std::string text = replaced(scenario_text("magnetic_unloading_day.yaml"),
-                                    "  - {type: magnetic_unloading, name: unload, period: 1 s, gain: 1e-3 1/s, momentum: truth.h_wheels_B, field: mag.B_B}",
+  const std::string text = replace_once(scenario_text("magnetic_unloading_day.yaml"),
+                                        "  - {type: magnetic_unloading, name: unload, period: 1 s, gain: 1e-3 1/s, momentum: truth.h_wheels_B, field: mag.B_B}",
                                     "  - {type: meteor_relay, name: unload, period: 1 s, dipole: 100 A m^2, field_gate: 5e-6 T, on_level: 0.3 N m s,"
                                     " off_level: 0.1 N m s, momentum: truth.h_wheels_B, field: mag.B_B}");
   for (const bool printed : {false, true}) {
-    auto r = load(printed ? replaced(text, "off_level: 0.1 N m s,", "off_level: 0.1 N m s, sign: as_printed,") : text);
+    auto r = load(printed ? replace_once(text, "off_level: 0.1 N m s,", "off_level: 0.1 N m s, sign: as_printed,") : text);
     RowKeeper rows(*r.system);
     run(r, {&rows});
     double max_x = 0.0, max_z = 0.0;
@@ -361,14 +356,7 @@ TEST(MeteorRelayInTheAssembly, TheCorrectedSignHoldsHxAndHzBelowHpAllDayAndThePr
 
 // ---- the loader ------------------------------------------------------------------------------------------
 
-std::string error_of(const std::string& text) {
-  try {
-    load(text);
-  } catch (const scenario::ScenarioError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string& text) { return testing::load_error<scenario::ScenarioError>(text); }
 
 TEST(MagnetorquerLoading, BadKeysAreNamedWithFileLineAndKey) {
   const std::string h = leo_head(10, 1, "[0, 0, 0]");  // 12 lines: the list starts at line 13

@@ -102,14 +102,7 @@ TEST(MekfInTheLoop, CovarianceIsConsistentOverAMonteCarloOfSensorSeeds) {
 }
 
 TEST(MekfInTheLoop, WiringErrorsNameTheKey) {
-  auto fails_with = [](const std::string& text, const std::string& what) {
-    try {
-      load(text);
-      ADD_FAILURE() << "accepted";
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
+  auto fails_with = [](const std::string& text, const std::string& what) { testing::expect_load_fails(text, what); };
   fails_with(with(scenario_text(), "gyro: gyro, star_tracker: st", "gyro: gyr0, star_tracker: st"), "gyro");
   fails_with(with(scenario_text(), "gyro: gyro, star_tracker: st", "gyro: gyro, star_tracker: sx"), "star_tracker");
 }

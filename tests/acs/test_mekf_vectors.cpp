@@ -126,14 +126,7 @@ TEST(MekfVectors, NisOfTheVectorUpdatesIsChiSquareWithTwoDegrees) {
 }
 
 TEST(MekfVectors, WiringErrorsNameTheKey) {
-  auto fails_with = [](const std::string& t, const std::string& what) {
-    try {
-      load(t);
-      ADD_FAILURE() << "accepted";
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
+  auto fails_with = [](const std::string& t, const std::string& what) { testing::expect_load_fails(t, what); };
   fails_with(with(text(), "sun_sensor: sun, magnetometer: mag", "sun_sensor: sun"), "star_tracker");      // TRIAD needs both
   fails_with(with(text(), "sun_sensor: sun, magnetometer: mag", "sun_sensor: sux, magnetometer: mag"), "sun_sensor");
   fails_with(with(text(), "sun_sensor: sun, magnetometer: mag", "sun_sensor: sun, magnetometer: gyro"), "magnetometer");

@@ -295,15 +295,7 @@ TEST(RedundantWheels, EnvelopeMarginAtRestIsTheInscribedRadius) {
 
 TEST(RedundantWheels, BadInputIsRefusedAtItsKey) {
   const std::string head = testing::spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 1.0, 1.0, "[120, 100, 80]") + pyramid();
-  auto refused = [&](const std::string& fsw_extra, const std::string& expect) {
-    try {
-      load(head + pd_and_dist(fsw_extra));
-      ADD_FAILURE() << "accepted: " << fsw_extra;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("test.yaml:"), std::string::npos) << e.what();
-    }
-  };
+  auto refused = [&](const std::string& fsw_extra, const std::string& expect) { testing::expect_load_fails(head + pd_and_dist(fsw_extra), expect, true); };
   refused(", null_motion: {gain: 0.1 1/s, target_speeds: [1, 2, 3, 4]}", "wheel_speeds");
   refused(", momentum_limits: true", "wheel_speeds");
   refused(", wheel_speeds: truth.wheel_speed, null_motion: {gain: 0.1 1/s, target_speeds: [1, 2]}", "target_speeds");
@@ -312,13 +304,10 @@ TEST(RedundantWheels, BadInputIsRefusedAtItsKey) {
   } catch (...) {
     ADD_FAILURE() << "a plain distribution is refused";
   }
-  try {
-    load(testing::spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 1.0, 1.0, "[120, 100, 80]") +
-         pyramid(", failure: {mode: broken, time: 1 s}") + pd_and_dist());
-    ADD_FAILURE() << "an unknown failure mode was accepted";
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("mode"), std::string::npos) << e.what();
-  }
+  // an unknown failure mode
+  testing::expect_load_fails(testing::spacecraft_head("{method: rk4, fixed_step: 0.1 s}", 1.0, 1.0, "[120, 100, 80]") +
+                                 pyramid(", failure: {mode: broken, time: 1 s}") + pd_and_dist(),
+                             "mode");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "kosmodyn/math/rotation.hpp"
 #include "kosmodyn/report/attitude.hpp"
+#include "report_fixture.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -19,12 +20,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0, kArcmin = kDeg / 60.0, kArcsec = kDeg / 3600.0;
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::replace_once;
 
 /// The Sun ray's miss distance from the Earth's centre minus R (<= 0: the ray from r along the unit
 /// s hits the sphere, the Sun hidden); +1 where the Earth's centre is behind the spacecraft.
@@ -39,7 +35,7 @@ double shadow_margin(const Eigen::Vector3d& r, const Eigen::Vector3d& s, double 
 // One orbit of the shipped scenario, recorded every 0.5 s up to past the eclipse.
 TEST(SunCoordinatorLoop, TracksWithinOneArcminuteLosesTheSunAtTheShadowAndRegainsItAfterTheSlew) {
   std::string text = testing::scenario_text("sun_coordinator.yaml");
-  text = replaced(text, "run: {t_final: 5700 s, output_interval: 5 s}", "run: {t_final: 4600 s, output_interval: 0.5 s}");
+  text = replace_once(text, "run: {t_final: 5700 s, output_interval: 5 s}", "run: {t_final: 4600 s, output_interval: 0.5 s}");
   auto r = testing::load(text);
   testing::RowKeeper rows(*r.system);
   testing::run(r, {&rows});
@@ -111,7 +107,7 @@ TEST(SunCoordinatorLoop, TracksWithinOneArcminuteLosesTheSunAtTheShadowAndRegain
 // with R = lsb^2/12 + noise^2 + track_threshold^2/3 (a chi-square(2)-like mean of order 1 or below).
 TEST(SunCoordinatorLoop, TheMekfUsesItsSunDirection) {
   std::string text = testing::scenario_text("sun_coordinator.yaml");
-  text = replaced(text, "run: {t_final: 5700 s, output_interval: 5 s}", "run: {t_final: 1000 s, output_interval: 1 s}");
+  text = replace_once(text, "run: {t_final: 5700 s, output_interval: 5 s}", "run: {t_final: 1000 s, output_interval: 1 s}");
   auto r = testing::load(text);
   testing::RowKeeper rows(*r.system);
   testing::run(r, {&rows});
@@ -131,22 +127,11 @@ TEST(SunCoordinatorLoop, TheMekfUsesItsSunDirection) {
 // The report plots the mode, the gimbal angles and the tracking error with the 1' line.
 TEST(SunCoordinatorLoop, TheReportPlotsModeGimbalAnglesAndErrorAgainstOneArcminute) {
   auto r = testing::load(testing::scenario_text("sun_coordinator.yaml"));
-  report::TimeSeries ts;
-  ts.columns.push_back({"t", "s"});
-  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
-  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const report::TimeSeries ts = testing::columns_of(*r.system);
   const auto s = report::extract_attitude(ts, nullptr, 10);
   ASSERT_TRUE(s.has_value());
-  const report::AttitudePlot* error = nullptr;
-  auto names = [&](const std::string& id) {
-    std::vector<std::string> out;
-    for (const auto& p : s->plots)
-      if (p.id == id) {
-        for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
-        if (id == "sun_coordinator_error") error = &p;
-      }
-    return out;
-  };
+  const report::AttitudePlot* error = testing::plot(*s, "sun_coordinator_error");
+  auto names = [&](const std::string& id) { return testing::plot_columns(*s, ts, id); };
   EXPECT_EQ(names("sun_coordinator_mode"), (std::vector<std::string>{"coord.mode"}));
   EXPECT_EQ(names("sun_coordinator_gimbal"), (std::vector<std::string>{"coord.gimbal[0]", "coord.gimbal[1]"}));
   EXPECT_EQ(names("sun_coordinator_error"), (std::vector<std::string>{"coord.tracking_error"}));
@@ -158,24 +143,17 @@ TEST(SunCoordinatorLoop, TheReportPlotsModeGimbalAnglesAndErrorAgainstOneArcminu
 
 TEST(SunCoordinatorLoop, BadKeysAreNamed) {
   const std::string text = testing::scenario_text("sun_coordinator.yaml");
-  auto message = [](const std::string& t) {
-    try {
-      testing::load(t);
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  const std::string m1 = message(replaced(text, "loop_gain: 5 1/s", "loop_gain: 50 1/s"));
+  auto message = [](const std::string& t) { return testing::load_error(t); };
+  const std::string m1 = message(replace_once(text, "loop_gain: 5 1/s", "loop_gain: 50 1/s"));
   EXPECT_NE(m1.find("loop_gain"), std::string::npos) << m1;
   EXPECT_NE(m1.find("below 2 / period"), std::string::npos) << m1;
-  const std::string m2 = message(replaced(text, "inner_max: 10 deg", "inner_max: -20 deg"));
+  const std::string m2 = message(replace_once(text, "inner_max: 10 deg", "inner_max: -20 deg"));
   EXPECT_NE(m2.find("inner_max"), std::string::npos) << m2;
-  const std::string m3 = message(replaced(text, "coarse_lsb: 1 deg", "coarse_lsb: 3 deg"));
+  const std::string m3 = message(replace_once(text, "coarse_lsb: 1 deg", "coarse_lsb: 3 deg"));
   EXPECT_NE(m3.find("coarse_lsb"), std::string::npos) << m3;
-  const std::string m4 = message(replaced(text, "head_half_fov: 2 deg", "head_half_fov: 2 kg"));
+  const std::string m4 = message(replace_once(text, "head_half_fov: 2 deg", "head_half_fov: 2 kg"));
   EXPECT_NE(m4.find("head_half_fov"), std::string::npos) << m4;
-  const std::string m5 = message(replaced(text, "sun_sensor: coord", "sun_sensor: nothing"));
+  const std::string m5 = message(replace_once(text, "sun_sensor: coord", "sun_sensor: nothing"));
   EXPECT_NE(m5.find("sun_coordinator"), std::string::npos) << m5;
 }
 

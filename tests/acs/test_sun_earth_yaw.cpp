@@ -15,6 +15,7 @@
 #include "kosmodyn/control/sun_earth_yaw.hpp"
 #include "kosmodyn/math/rotation.hpp"
 #include "kosmodyn/report/attitude.hpp"
+#include "report_fixture.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -25,12 +26,7 @@ using math::Vec3;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing::replace_once;
 
 // Rodrigues: v turned by angle a about the unit axis k.
 Vec3 turned(const Vec3& v, const Vec3& k, double a) { return v * std::cos(a) + k.cross(v) * std::sin(a) + k * k.dot(v) * (1.0 - std::cos(a)); }
@@ -104,11 +100,11 @@ Truth truth_geometry(const testing::RowKeeper& rows, const Vec3& p_B) {
 // The shipped Sun-Earth scenario without sensor noise or gyro bias, recorded every second.
 std::string quiet_sun_earth() {
   std::string s = testing::scenario_text("sun_earth_orientation.yaml");
-  s = replaced(s, "output_interval: 5 s", "output_interval: 1 s");
-  s = replaced(s, "bias: 0.3 deg/h, noise: 0.1 deg/h, lsb: 2e-3 deg/h, ", "");
-  s = replaced(s, "    noise: 1 arcmin\n", "");
-  s = replaced(s, "    noise: 1 arcmin\n", "");
-  s = replaced(s, "accuracy: 0.05 deg", "accuracy: 0 deg");
+  s = replace_once(s, "output_interval: 5 s", "output_interval: 1 s");
+  s = replace_once(s, "bias: 0.3 deg/h, noise: 0.1 deg/h, lsb: 2e-3 deg/h, ", "");
+  s = replace_once(s, "    noise: 1 arcmin\n", "");
+  s = replace_once(s, "    noise: 1 arcmin\n", "");
+  s = replace_once(s, "accuracy: 0.05 deg", "accuracy: 0 deg");
   return s;
 }
 
@@ -121,14 +117,14 @@ TEST(SunEarthYaw, ConvergenceFromAYawOffsetIsTheClosedLoopPdResponse) {
   // Noise-free sensors at the module's 0.1 s; to 2 % of psi0 over 120 s (the sample-and-hold's delay
   // ~0.05-0.1 s against 1/wn = 10 s, the orbit-rate couplings ~ (w0/wn)^2).
   std::string s = quiet_sun_earth();
-  s = replaced(s, "raan: 6 deg", "raan: 90 deg");
-  s = replaced(s, "true_anomaly: 30 deg", "true_anomaly: 0 deg");
-  s = replaced(s, "angles: [0 deg, 3 deg, 0 deg]", "angles: [0 deg, 2 deg, 0 deg]");
-  s = replaced(s, "t_final: 6500 s", "t_final: 300 s");
+  s = replace_once(s, "raan: 6 deg", "raan: 90 deg");
+  s = replace_once(s, "true_anomaly: 30 deg", "true_anomaly: 0 deg");
+  s = replace_once(s, "angles: [0 deg, 3 deg, 0 deg]", "angles: [0 deg, 2 deg, 0 deg]");
+  s = replace_once(s, "t_final: 6500 s", "t_final: 300 s");
   // a narrow sensor on body -z (sensor x on body x, y on -y) and p = -z
-  s = replaced(s, "    half_fov_x: 65 deg\n    half_fov_y: 60 deg\n    mounting: [[0.5735764363510461, 0.8191520442889918, 0], [0, 0, -1], [-0.8191520442889918, 0.5735764363510461, 0]]",
-               "    mounting: [[1, 0, 0], [0, -1, 0], [0, 0, -1]]");
-  s = replaced(s, "axis: [-1, 0, 0]", "axis: [0, 0, -1]");
+  s = replace_once(s, "    half_fov_x: 65 deg\n    half_fov_y: 60 deg\n    mounting: [[0.5735764363510461, 0.8191520442889918, 0], [0, 0, -1], [-0.8191520442889918, 0.5735764363510461, 0]]",
+                   "    mounting: [[1, 0, 0], [0, -1, 0], [0, 0, -1]]");
+  s = replace_once(s, "axis: [-1, 0, 0]", "axis: [0, 0, -1]");
   auto r = testing::load(s);
   testing::RowKeeper rows(*r.system);
   testing::run(r, {&rows});
@@ -259,17 +255,9 @@ TEST(SunEarthYaw, TheReportPlotsTheYawErrorAndItsSource) {
   // <name>.sun_nadir_angle, and of the source; without yaw_steering (earth_acquisition.yaml) neither
   auto plot_columns = [](const std::string& file, const std::string& id) {
     auto r = testing::load(testing::scenario_text(file));
-    report::TimeSeries ts;
-    ts.columns.push_back({"t", "s"});
-    for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
-    ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+    const report::TimeSeries ts = testing::columns_of(*r.system);
     const auto s = report::extract_attitude(ts, nullptr, 10);
-    std::vector<std::string> out;
-    if (!s) return out;
-    for (const auto& p : s->plots)
-      if (p.id == id)
-        for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
-    return out;
+    return s ? testing::plot_columns(*s, ts, id) : std::vector<std::string>();
   };
   EXPECT_EQ(plot_columns("sun_earth_orientation.yaml", "acquisition_yaw"), (std::vector<std::string>{"acq.yaw_error", "acq.sun_nadir_angle"}));
   EXPECT_EQ(plot_columns("sun_earth_orientation.yaml", "acquisition_yaw_source"), (std::vector<std::string>{"acq.yaw_source"}));
@@ -278,25 +266,18 @@ TEST(SunEarthYaw, TheReportPlotsTheYawErrorAndItsSource) {
 
 TEST(SunEarthYaw, BadKeysAreRefusedNamingTheKey) {
   auto fails_with = [](const std::string& text, const std::string& what1, const std::string& what2) {
-    try {
-      testing::load(text);
-      ADD_FAILURE() << "accepted";
-    } catch (const std::exception& ex) {
-      const std::string w = ex.what();
-      EXPECT_NE(w.find(what1), std::string::npos) << w;
-      EXPECT_NE(w.find(what2), std::string::npos) << w;
-    }
+    testing::expect_load_fails_with_all(text, {what1, what2});
   };
   const std::string s = testing::scenario_text("sun_earth_orientation.yaml");
-  fails_with(replaced(s, "axis: [-1, 0, 0]", "axis: [-1, 1, 0]"), "axis", "perpendicular");
-  fails_with(replaced(s, "axis: [-1, 0, 0]", "axis: [0, 0, 0]"), "axis", "non-zero");
-  fails_with(replaced(s, "gate: 10 deg", "gate: 95 deg"), "gate", "");
-  fails_with(replaced(s, "gate: 10 deg", "gate: 0 deg"), "gate", "");
-  fails_with(replaced(s, "yaw_error_limit: 20 deg", "yaw_error_limit: -1 deg"), "yaw_error_limit", "");
-  fails_with(replaced(s, "sun_sensors: [sun, sun_fwd]", "sun_sensors: [sun, nosuch]"), "sun_sensors", "'nosuch'");
-  fails_with(replaced(s, "sun_sensors: [sun, sun_fwd]", "sun_sensors: []"), "sun_sensors", "1 to 4");
-  fails_with(replaced(s, "gate: 10 deg", "gate: 10 deg\n      gain: 3"), "gain", "");
-  fails_with(replaced(s, "initial_mode: nadir_hold", "initial_mode: hold"), "initial_mode", "nadir_hold");
+  fails_with(replace_once(s, "axis: [-1, 0, 0]", "axis: [-1, 1, 0]"), "axis", "perpendicular");
+  fails_with(replace_once(s, "axis: [-1, 0, 0]", "axis: [0, 0, 0]"), "axis", "non-zero");
+  fails_with(replace_once(s, "gate: 10 deg", "gate: 95 deg"), "gate", "");
+  fails_with(replace_once(s, "gate: 10 deg", "gate: 0 deg"), "gate", "");
+  fails_with(replace_once(s, "yaw_error_limit: 20 deg", "yaw_error_limit: -1 deg"), "yaw_error_limit", "");
+  fails_with(replace_once(s, "sun_sensors: [sun, sun_fwd]", "sun_sensors: [sun, nosuch]"), "sun_sensors", "'nosuch'");
+  fails_with(replace_once(s, "sun_sensors: [sun, sun_fwd]", "sun_sensors: []"), "sun_sensors", "1 to 4");
+  fails_with(replace_once(s, "gate: 10 deg", "gate: 10 deg\n      gain: 3"), "gain", "");
+  fails_with(replace_once(s, "initial_mode: nadir_hold", "initial_mode: hold"), "initial_mode", "nadir_hold");
 }
 
 }  // namespace

@@ -366,14 +366,7 @@ TEST(Thrusters, ThrustAndDirectionErrorsAreTheHardwareNotTheNominal) {
 
 TEST(ThrusterLoading, BadThrusterKeysAreNamed) {
   const std::string h = head(1, 0.5, "[200, 300, 250]", 400);
-  auto fails_with = [&](const std::string& body, const std::string& what) {
-    try {
-      load(h + body);
-      ADD_FAILURE() << "accepted: " << body;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
+  auto fails_with = [&](const std::string& body, const std::string& what) { testing::expect_load_fails(h + body, what); };
   const std::string tank = "actuators:\n  - {type: propellant_tank, name: tank, propellant: 1 kg}\n";
   fails_with(tank + "  - {type: thruster, name: a, position: [0, 1 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 200 s, exhaust_velocity: 2000 m/s, tank: tank}\n",
              "one of isp and exhaust_velocity");
@@ -458,14 +451,7 @@ TEST(ThrusterLoading, TheFig31SetIsTheListedTwelveThrusterLayout) {
 
 TEST(ThrusterLoading, BadThrusterSetKeysAreNamed) {
   const std::string h = head(1, 0.5, "[200, 300, 250]", 400);
-  auto message = [&](const std::string& body) -> std::string {
-    try {
-      load(h + body);
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "(accepted)";
-  };
+  auto message = [&](const std::string& body) { return testing::load_error(h + body); };
   const std::string tank = "actuators:\n  - {type: propellant_tank, name: tank, propellant: 1 kg}\n";
   EXPECT_EQ(message(tank + "  - {type: thruster_set, name: rcs, thrust: 1 N, arms: [1 m, 0, 1 m], isp: 200 s, tank: tank}\n"),
             "test.yaml:13: actuators[1].arms: expected three separations L1, L2, L3 > 0, got 0 m at [1]");

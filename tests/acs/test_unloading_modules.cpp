@@ -232,13 +232,8 @@ TEST(ThreeMagnetModule, UnloadingRunsTheHysteresisCycleOfTheCrossProductLaw) {
 }
 
 TEST(ThreeMagnetModule, BadKeysAreNamed) {
-  auto message = [&](const std::string& from, const std::string& to) -> std::string {
-    try {
-      testing::load(replace_once(three_magnet_unloading_text(10.0), from, to));
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "(accepted)";
+  auto message = [&](const std::string& from, const std::string& to) {
+    return testing::load_error(replace_once(three_magnet_unloading_text(10.0), from, to));
   };
   EXPECT_NE(message("off_level: 0.2 N m s", "off_level: 2 N m s").find("expected off_level < on_level"), std::string::npos);
   EXPECT_NE(message("gain: 0.01 1/s, on_level", "on_level").find("one of gain and constant_gain"), std::string::npos);
@@ -339,14 +334,7 @@ TEST(GravityUnloadingModule, AHoldTimeSetsTheOffsetAndBadKeysAreNamed) {
   ASSERT_EQ(rec.manoeuvres, 1);
   EXPECT_NEAR(rec.plan.offset_rad, -0.5 * std::asin(5.0 / (1.5 * w0 * w0 * 1000.0 * 4500.0)), 1e-12);
   EXPECT_NEAR(rec.plan.hold_time_s, 4500.0, 1e-6);
-  auto message = [&](const std::string& from, const std::string& to) -> std::string {
-    try {
-      testing::load(replace_once(base, from, to));
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "(accepted)";
-  };
+  auto message = [&](const std::string& from, const std::string& to) { return testing::load_error(replace_once(base, from, to)); };
   // 4 + 7 > 10: the wheel cannot take the turn at the trigger level
   EXPECT_NE(message("turn_momentum: 2 N m s", "turn_momentum: 7 N m s").find("a manoeuvre that can be planned"), std::string::npos);
   // 45 deg cannot dump 4 N m s in 1000 s

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kosmodyn/report/attitude.hpp"
+#include "report_fixture.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
@@ -15,24 +16,9 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-/// A time series with the system's signals as columns (time first), two rows of zeros.
-report::TimeSeries columns_of(const sim::HybridSystem& sys) {
-  report::TimeSeries ts;
-  ts.columns.push_back({"t", "s"});
-  for (const auto& d : sys.signals()) ts.columns.push_back({d.name, d.unit});
-  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
-  return ts;
-}
-std::vector<std::string> names(const report::TimeSeries& ts, const std::vector<std::size_t>& cols) {
-  std::vector<std::string> out;
-  for (std::size_t c : cols) out.push_back(ts.columns[c].name);
-  return out;
-}
-const report::AttitudePlot* plot(const report::AttitudeSection& s, const std::string& id) {
-  for (const auto& p : s.plots)
-    if (p.id == id) return &p;
-  return nullptr;
-}
+using testing::columns_of;
+using testing::names;
+using testing::plot;
 
 TEST(UnloadingReport, GravityManoeuvrePlotsTheCommandedOffsetBesideThePitch) {
   auto r = testing::load(testing::scenario_text("gg_unloading.yaml"));

@@ -377,12 +377,7 @@ TEST(VariableMass, BadTankPlacementsAreNamed) {
   auto refuse = [](const std::string& tanks, const std::string& needle) {
     const std::string text = head(1, 0.5, "[20, 30, 25]", 100) + "actuators:\n" + tanks +
                              "  - {type: thruster, name: a, position: [0, 0.75 m, 0], direction: [0, 0, 1], thrust: 2 N, isp: 220 s, tank: t1}\n";
-    try {
-      load(text);
-      ADD_FAILURE() << "accepted: " << tanks;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    testing::expect_load_fails(text, needle);
   };
   // one tank placed, the other not
   refuse("  - {type: propellant_tank, name: t1, propellant: 5 kg, position: [0, 0, 0.5 m]}\n"

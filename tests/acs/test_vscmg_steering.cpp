@@ -151,25 +151,21 @@ TEST(VscmgSteering, PyramidSlewCrossesTheSingularityThatStopsThePseudoInverse) {
 #include <nlohmann/json.hpp>
 
 #include "kosmodyn/report/attitude.hpp"
+#include "report_fixture.hpp"
 #include "spacecraft_fixture.hpp"
 
 namespace kosmodyn {
 namespace {
 
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  if (p != std::string::npos) s.replace(p, from.size(), to);
-  return s;
-}
+using testing::replace_once;
 
 // The shipped slew on a tight adaptive integrator: the path passes close to the pyramid's singular set
 // (delta below 1e-4, the wheel weight above 1.9 of W_s0 = 2 there, and W_s = W_s0 exp(-mu delta) at every
 // row), the body ends on target (60 deg about x), and body + CMG momentum C_IB (J w + h_cmg) stays at its
 // initial 0 to 1e-12 of the largest |h_cmg| (262 N m s): the rotors' accelerations are internal torques.
 TEST(VscmgAssembly, SingularityScenarioFollowsTheSlewAndConservesMomentum) {
-  auto r = testing::load(replaced(testing::scenario_text("vscmg_singularity.yaml"), "integrator: {method: rk4, fixed_step: 0.05 s}",
-                                  "integrator: {method: dop853, rtol: 1e-13, atol: 1e-15}"));
+  auto r = testing::load(replace_once(testing::scenario_text("vscmg_singularity.yaml"), "integrator: {method: rk4, fixed_step: 0.05 s}",
+                                      "integrator: {method: dop853, rtol: 1e-13, atol: 1e-15}"));
   testing::RowKeeper keep(*r.system);
   testing::run(r, {&keep});
   const auto delta = keep.series("steer.determinant"), ws = keep.series("steer.wheel_weight");
@@ -196,40 +192,23 @@ TEST(VscmgAssembly, SingularityScenarioFollowsTheSlewAndConservesMomentum) {
 // The report's VSCMG plots: delta (the module's .determinant) beside W_s, and every rotor speed.
 TEST(VscmgAssembly, TheReportPlotsTheSingularityMeasureAndTheRotorSpeeds) {
   auto r = testing::load(testing::scenario_text("vscmg_singularity.yaml"));
-  report::TimeSeries ts;
-  ts.columns.push_back({"t", "s"});
-  for (const auto& d : r.system->signals()) ts.columns.push_back({d.name, d.unit});
-  ts.values.assign(ts.columns.size(), std::vector<double>{0.0, 1.0});
+  const report::TimeSeries ts = testing::columns_of(*r.system);
   const nlohmann::ordered_json summary = {{"kind", "spacecraft"}};  // (no wheels: the kind says it is a spacecraft run)
   const auto s = report::extract_attitude(ts, &summary, 10);
   ASSERT_TRUE(s.has_value());
-  auto names = [&](const std::string& id) {
-    std::vector<std::string> out;
-    for (const auto& p : s->plots)
-      if (p.id == id)
-        for (std::size_t c : p.columns) out.push_back(ts.columns[c].name);
-    return out;
-  };
+  auto names = [&](const std::string& id) { return testing::plot_columns(*s, ts, id); };
   EXPECT_EQ(names("vscmg_singularity"), (std::vector<std::string>{"steer.determinant", "steer.wheel_weight"}));
   EXPECT_EQ(names("vscmg_rotor_speeds"), (std::vector<std::string>{"c1.rotor_speed", "c2.rotor_speed", "c3.rotor_speed", "c4.rotor_speed"}));
 }
 
 TEST(VscmgAssembly, BadVscmgKeysAreNamed) {
   const std::string text = testing::scenario_text("vscmg_singularity.yaml");
-  auto fails_with = [&](const std::string& t, const std::string& what) {
-    try {
-      testing::load(t);
-      ADD_FAILURE() << "accepted";
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
-    }
-  };
-  fails_with(replaced(text, ", rotor_speeds: truth.cmg_rotor_speeds", ""), "`rotor_speeds`");
-  fails_with(replaced(text, "rotor: {inertia: 0.1 kg m^2, initial_speed: 1000 rad/s, speed_reference: 1000 rad/s, max_torque: 10 N m, acceleration_command: \"steer.wheel_accels[0]\"}",
-                      "momentum: 100 N m s"),
+  auto fails_with = [](const std::string& t, const std::string& what) { testing::expect_load_fails(t, what, true); };
+  fails_with(replace_once(text, ", rotor_speeds: truth.cmg_rotor_speeds", ""), "`rotor_speeds`");
+  fails_with(replace_once(text, "rotor: {inertia: 0.1 kg m^2, initial_speed: 1000 rad/s, speed_reference: 1000 rad/s, max_torque: 10 N m, acceleration_command: \"steer.wheel_accels[0]\"}",
+                          "momentum: 100 N m s"),
              "for law: vscmg, CMGs with a rotor");
-  fails_with(replaced(text, "wheel_weight: 2", "wheel_weight: -2"), "wheel_weight");
+  fails_with(replace_once(text, "wheel_weight: 2", "wheel_weight: -2"), "wheel_weight");
 }
 
 }  // namespace

@@ -27,14 +27,7 @@ std::string scenario_with_slew(const std::string& slew) {
          slew + "}}\n  - {type: wheel_distribution, name: d, wheels: [rw, rwy, rwz], torque: ap.torque_B}\n";
 }
 
-std::string error_of(const std::string& text) {
-  try {
-    testing::load(text);
-  } catch (const scenario::ScenarioError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string& text) { return testing::load_error<scenario::ScenarioError>(text); }
 
 TEST(SlewKeys, PlannedProfilesReachTheModule) {
   const double phi = 30.0 * kPi / 180.0;
