@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <utility>
 #include <stdexcept>
@@ -139,6 +140,24 @@ models::TetherPlanarInputs PlanarDeploymentSystem::inputs(const models::TetherPl
 }
 
 double PlanarDeploymentSystem::tension(double /*t*/, const Vector& x) const {
+  // The memo's key is the state's bits and the discrete mode (phase, stalled reel): tension()
+  // depends on nothing else (the config is fixed), so a hit returns exactly what a call would.
+  TensionMemo& m = tension_memo_;
+  if (m.valid && m.phase == phase_ && m.reel_stuck == reel_stuck_ && x.size() == 6 &&
+      std::memcmp(m.x, x.data(), sizeof m.x) == 0)
+    return m.tension_N;
+  const double Fc = tension_uncached(x);
+  if (x.size() == 6) {
+    m.valid = true;
+    m.phase = phase_;
+    m.reel_stuck = reel_stuck_;
+    std::memcpy(m.x, x.data(), sizeof m.x);
+    m.tension_N = Fc;
+  }
+  return Fc;
+}
+
+double PlanarDeploymentSystem::tension_uncached(const Vector& x) const {
   const models::TetherPlanarState s = unpack(x);
   if (reel_locked()) {
     return models::locked_reel_accelerations(config_.model, s, inputs(s, true)).tension_N;
@@ -458,7 +477,13 @@ void NominalTrajectoryRecorder::observe(double t, const Vector& x, OutputReason 
 
 NominalRun build_nominal_trajectory(const PlanarDeploymentConfig& config, const RunOptions& options) {
   PlanarDeploymentSystem system(config);
-  NominalTrajectoryRecorder recorder(system);
+  // Room for the grid rows up to t_final and a few event samples, so that the table does not
+  // reallocate (and fault in fresh pages) as it grows; capped, since a designer's t_final can be
+  // far beyond t_end (the memory reserved but never written is not touched).
+  const double grid_rows = (options.t_final_s - options.t0_s) / options.output_interval_s;
+  constexpr double kMaxReservedRows = 1 << 16;
+  NominalTrajectoryRecorder recorder(
+      system, static_cast<std::size_t>(std::isfinite(grid_rows) ? std::clamp(grid_rows, 0.0, kMaxReservedRows) : 0.0) + 16);
   NominalRun out;
   out.result = run_planar_deployment(system, options, {&recorder});
   if (!out.result.failure.empty()) {
@@ -468,7 +493,7 @@ NominalRun build_nominal_trajectory(const PlanarDeploymentConfig& config, const 
     throw std::runtime_error("nominal trajectory: the planar run did not reach t_end (omega_end) by t = " +
                              fmt(out.result.t_final_s) + " s");
   }
-  out.trajectory = control::NominalTrajectory(recorder.samples());
+  out.trajectory = control::NominalTrajectory(recorder.take_samples());
   return out;
 }
 

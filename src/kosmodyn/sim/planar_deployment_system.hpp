@@ -161,7 +161,21 @@ class PlanarDeploymentSystem final : public HybridSystem {
   void note_violation(ConstraintVerdict& v, double t, double value, const std::string& detail);
   void check_mode_entry(double t, const Vector& x);
 
+  /// tension() at the last state it was asked for, in the discrete mode it was computed in.
+  /// At an output time the loop's event check, the monitor and the table recorder ask for the
+  /// same state in turn, and with the reel locked each evaluation is a constraint solve
+  /// (models::locked_reel_accelerations): the memo gives the same bits without it (issue 18 §5).
+  struct TensionMemo {
+    bool valid = false;
+    control::DeploymentPhase phase = control::DeploymentPhase::Thrust;
+    bool reel_stuck = false;
+    double x[6] = {};
+    double tension_N = 0.0;
+  };
+  double tension_uncached(const Vector& x) const;
+
   PlanarDeploymentConfig config_;
+  mutable TensionMemo tension_memo_;
   control::DeploymentPhase phase_ = control::DeploymentPhase::Thrust;
   bool reel_stuck_ = false;
   bool failed_ = false;
@@ -198,8 +212,14 @@ PlanarDeploymentResult run_planar_deployment(PlanarDeploymentSystem& system, con
 class NominalTrajectoryRecorder final : public Observer {
  public:
   explicit NominalTrajectoryRecorder(const PlanarDeploymentSystem& system) : system_(system) {}
+  /// The same, with room for `expected_samples` (the table grows without reallocating up to there).
+  NominalTrajectoryRecorder(const PlanarDeploymentSystem& system, std::size_t expected_samples) : system_(system) {
+    samples_.reserve(expected_samples);
+  }
   void observe(double t, const Vector& x, OutputReason reason) override;
   const std::vector<control::NominalTrajectorySample>& samples() const { return samples_; }
+  /// Hands the table over (the recorder is empty afterwards).
+  std::vector<control::NominalTrajectorySample> take_samples() { return std::move(samples_); }
 
  private:
   const PlanarDeploymentSystem& system_;

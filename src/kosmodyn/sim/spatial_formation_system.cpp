@@ -688,6 +688,17 @@ double SpatialFormationSystem::symmetry_error_rad(const Vector& x) const {
 
 SpatialFormationSystem::TetherState SpatialFormationSystem::tether_state(const Vector& x, std::size_t k) const {
   models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
+  return tether_state_from_kinematics(x, k);
+}
+
+// ---- every tether at once (issue 18 §5)
+void SpatialFormationSystem::tether_states(const Vector& x, std::vector<TetherState>& out) const {
+  models::spatial_kinematics(model_, layout_, modes_, x.data(), ws_);
+  out.resize(n_sat());
+  for (std::size_t k = 0; k < n_sat(); ++k) out[k] = tether_state_from_kinematics(x, k);
+}
+
+SpatialFormationSystem::TetherState SpatialFormationSystem::tether_state_from_kinematics(const Vector& x, std::size_t k) const {
   TetherState s{};
   const auto& o = layout_.sat[k];
   s.L = x[static_cast<Eigen::Index>(o.L)];
@@ -802,9 +813,11 @@ void SpatialRunMonitor::reset() {
 void SpatialRunMonitor::observe(double t, const Vector& x, OutputReason /*reason*/) {
   const auto& modes = sys_->modes();
   const double t2 = sys_->program().schedule().t2_s;
-  const double l_nom = sys_->program().at(t).l_m;
+  // the nominal length is only compared up to t2 (the tracking error)
+  const double l_nom = t <= t2 ? sys_->program().at(t).l_m : 0.0;
+  sys_->tether_states(x, tethers_);
   for (std::size_t k = 0; k < sys_->model().satellites.size(); ++k) {
-    const auto ts = sys_->tether_state(x, k);
+    const auto& ts = tethers_[k];
     s_.max_alpha_sat_rad = std::max(s_.max_alpha_sat_rad, ts.alpha_sat);
     s_.max_alpha_hub_rad = std::max(s_.max_alpha_hub_rad, ts.alpha_hub);
     s_.max_alpha_surface_rad = std::max(s_.max_alpha_surface_rad, ts.alpha_surface);

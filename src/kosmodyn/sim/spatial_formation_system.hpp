@@ -171,6 +171,9 @@ class SpatialFormationSystem final : public HybridSystem {
     double alpha_surface;  ///< angle to the hub surface normal (models::hub_surface_angle)
   };
   TetherState tether_state(const Vector& x, std::size_t k) const;
+  // ---- every tether at once (issue 18 §5): one kinematics evaluation for all k, not one per k
+  /// out[k] = tether_state(x, k) for every satellite k (out is resized; no allocation once sized).
+  void tether_states(const Vector& x, std::vector<TetherState>& out) const;
   /// Axes of the initial orbital plane (x radial, y along-track at t0), OXYZ: the non-rotating
   /// frame of the satellites' trajectories about the system CM (paper Fig. 5d).
   const math::Vec3& plane_x_I() const { return plane_x_I_; }
@@ -178,6 +181,8 @@ class SpatialFormationSystem final : public HybridSystem {
 
  private:
   std::size_t n_sat() const { return model_.satellites.size(); }
+  /// tether_state's part after the kinematics (ws_ already filled for x; issue 18 §5).
+  TetherState tether_state_from_kinematics(const Vector& x, std::size_t k) const;
   /// Tether k's stage problem with its known part read from x (the a of the stage, or the
   /// point the error filter linearises at) and the attitudes given (C_sat unused for a point mass).
   TetherStageProblem tether_stage_problem(std::size_t k, const double* x, const math::Mat3& C_hub_BI,
@@ -267,6 +272,7 @@ class SpatialRunMonitor final : public Observer {
   SpatialRunSummary s_;
   Vector x_last_;
   std::vector<std::uint8_t> taut_last_;  // modes seen at the previous observation
+  std::vector<SpatialFormationSystem::TetherState> tethers_;  // observe's buffer (no allocation per sample)
   struct TensionSample { double t, T; bool taut; };
   std::vector<std::array<TensionSample, 2>> lock_samples_;  // per tether: the two previous samples after t2
   std::vector<int> lock_count_;
