@@ -94,6 +94,7 @@ void PlanarDeploymentSystem::reset() {
   phase_ = config_.program.t1_s > 0.0 ? DeploymentPhase::Thrust : DeploymentPhase::Brake;
   reel_stuck_ = false;
   failed_ = false;
+  for (TensionMemo& m : tension_memo_) m.valid = false;
   result_ = PlanarDeploymentResult{};
   tension_verdict_ = ConstraintVerdict{};
   tension_verdict_.name = "tension >= F_min";
@@ -142,12 +143,14 @@ models::TetherPlanarInputs PlanarDeploymentSystem::inputs(const models::TetherPl
 double PlanarDeploymentSystem::tension(double /*t*/, const Vector& x) const {
   // The memo's key is the state's bits and the discrete mode (phase, stalled reel): tension()
   // depends on nothing else (the config is fixed), so a hit returns exactly what a call would.
-  TensionMemo& m = tension_memo_;
-  if (m.valid && m.phase == phase_ && m.reel_stuck == reel_stuck_ && x.size() == 6 &&
-      std::memcmp(m.x, x.data(), sizeof m.x) == 0)
-    return m.tension_N;
+  if (x.size() == 6)
+    for (const TensionMemo& m : tension_memo_)
+      if (m.valid && m.phase == phase_ && m.reel_stuck == reel_stuck_ && std::memcmp(m.x, x.data(), sizeof m.x) == 0)
+        return m.tension_N;
   const double Fc = tension_uncached(x);
   if (x.size() == 6) {
+    TensionMemo& m = tension_memo_[tension_memo_next_];
+    tension_memo_next_ = (tension_memo_next_ + 1) % kTensionMemoSize;
     m.valid = true;
     m.phase = phase_;
     m.reel_stuck = reel_stuck_;

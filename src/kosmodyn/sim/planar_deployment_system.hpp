@@ -161,21 +161,25 @@ class PlanarDeploymentSystem final : public HybridSystem {
   void note_violation(ConstraintVerdict& v, double t, double value, const std::string& detail);
   void check_mode_entry(double t, const Vector& x);
 
-  /// tension() at the last state it was asked for, in the discrete mode it was computed in.
-  /// At an output time the loop's event check, the monitor and the table recorder ask for the
-  /// same state in turn, and with the reel locked each evaluation is a constraint solve
-  /// (models::locked_reel_accelerations): the memo gives the same bits without it (issue 18 §5).
+  /// tension() at the last states it was asked for, each with the discrete mode it was computed
+  /// in. At each output time the loop's event check (all grid times of a step first), then the
+  /// monitor and the table recorder ask for the same state, and with the reel locked each
+  /// evaluation is a constraint solve (models::locked_reel_accelerations): the memo gives the
+  /// same bits without it (issue 18 §5). A ring of kTensionMemoSize entries covers the grid
+  /// times of one step (0.5 s table, steps of ~1.7 s on average).
   struct TensionMemo {
-    bool valid = false;
     control::DeploymentPhase phase = control::DeploymentPhase::Thrust;
     bool reel_stuck = false;
+    bool valid = false;
     double x[6] = {};
     double tension_N = 0.0;
   };
+  static constexpr std::size_t kTensionMemoSize = 8;
   double tension_uncached(const Vector& x) const;
 
   PlanarDeploymentConfig config_;
-  mutable TensionMemo tension_memo_;
+  mutable TensionMemo tension_memo_[kTensionMemoSize];
+  mutable std::size_t tension_memo_next_ = 0;
   control::DeploymentPhase phase_ = control::DeploymentPhase::Thrust;
   bool reel_stuck_ = false;
   bool failed_ = false;
