@@ -130,7 +130,8 @@ class PlanarDeploymentSystem final : public HybridSystem {
   control::DeploymentPhase phase() const { return phase_; }
   bool reel_locked() const { return !control::reel_free(phase_) || reel_stuck_; }
   /// Tension F_c in the current discrete mode (brake law when the reel pays out, constraint
-  /// reaction when it is held) [N].
+  /// reaction when it is held) [N]. Keeps a memo of its last states (not thread-safe; one run
+  /// per system at a time, as for the other members).
   double tension(double t, const Vector& x) const;
   /// Called by the monitor at every recorded sample (grid, events, end).
   void monitor_sample(double t, const Vector& x);
