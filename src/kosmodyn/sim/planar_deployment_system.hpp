@@ -130,7 +130,8 @@ class PlanarDeploymentSystem final : public HybridSystem {
   control::DeploymentPhase phase() const { return phase_; }
   bool reel_locked() const { return !control::reel_free(phase_) || reel_stuck_; }
   /// Tension F_c in the current discrete mode (brake law when the reel pays out, constraint
-  /// reaction when it is held) [N].
+  /// reaction when it is held) [N]. Keeps a memo of its last states (not thread-safe; one run
+  /// per system at a time, as for the other members).
   double tension(double t, const Vector& x) const;
   /// Called by the monitor at every recorded sample (grid, events, end).
   void monitor_sample(double t, const Vector& x);
@@ -161,7 +162,25 @@ class PlanarDeploymentSystem final : public HybridSystem {
   void note_violation(ConstraintVerdict& v, double t, double value, const std::string& detail);
   void check_mode_entry(double t, const Vector& x);
 
+  /// tension() at the last states it was asked for, each with the discrete mode it was computed
+  /// in. At each output time the loop's event check (all grid times of a step first), then the
+  /// monitor and the table recorder ask for the same state, and with the reel locked each
+  /// evaluation is a constraint solve (models::locked_reel_accelerations): the memo gives the
+  /// same bits without it (issue 18 §5). A ring of kTensionMemoSize entries covers the grid
+  /// times of one step (0.5 s table, steps of ~1.7 s on average).
+  struct TensionMemo {
+    control::DeploymentPhase phase = control::DeploymentPhase::Thrust;
+    bool reel_stuck = false;
+    bool valid = false;
+    double x[6] = {};
+    double tension_N = 0.0;
+  };
+  static constexpr std::size_t kTensionMemoSize = 8;
+  double tension_uncached(const Vector& x) const;
+
   PlanarDeploymentConfig config_;
+  mutable TensionMemo tension_memo_[kTensionMemoSize];
+  mutable std::size_t tension_memo_next_ = 0;
   control::DeploymentPhase phase_ = control::DeploymentPhase::Thrust;
   bool reel_stuck_ = false;
   bool failed_ = false;
@@ -198,8 +217,14 @@ PlanarDeploymentResult run_planar_deployment(PlanarDeploymentSystem& system, con
 class NominalTrajectoryRecorder final : public Observer {
  public:
   explicit NominalTrajectoryRecorder(const PlanarDeploymentSystem& system) : system_(system) {}
+  /// The same, with room for `expected_samples` (the table grows without reallocating up to there).
+  NominalTrajectoryRecorder(const PlanarDeploymentSystem& system, std::size_t expected_samples) : system_(system) {
+    samples_.reserve(expected_samples);
+  }
   void observe(double t, const Vector& x, OutputReason reason) override;
   const std::vector<control::NominalTrajectorySample>& samples() const { return samples_; }
+  /// Hands the table over (the recorder is empty afterwards).
+  std::vector<control::NominalTrajectorySample> take_samples() { return std::move(samples_); }
 
  private:
   const PlanarDeploymentSystem& system_;
