@@ -291,7 +291,10 @@ async function inspectLargeCampaign(context, dir, failed) {
   for (const k of [0, 23, 39]) inks.push(await ink(`#hist-${k} canvas`));
   check(inks.every((n) => n > 1500), `large campaign: histograms 0, 23, 39 are inked (${inks})`);
   // The failed runs' table is filled when opened: 200 exact rows.
+  // The page fills it on the details element's `toggle` event, which the browser fires as a task
+  // after the click, so wait for it (up to 5 s) rather than read at once (a race seen at load 2-5).
   await page.locator('#failures summary').click();
+  await page.waitForFunction(() => document.querySelectorAll('#failures tr').length > 1, null, { timeout: 5000 }).catch(() => {});
   const rows = await page.evaluate(() => document.querySelectorAll('#failures tr').length - 1);
   check(rows === Math.min(200, failed), `large campaign: opening the failed runs lists ${rows} of them`);
   await page.screenshot({ path: path.join(outDir, 'campaign-10000.png') });
