@@ -73,6 +73,26 @@ void BM_Fig5Deployment(benchmark::State& state, const std::string& method, const
   state.counters["steps"] = steps;
   state.counters["rhs_evaluations"] = rhs;
 }
+// The IMEX phase alone (issue 18 §5, session 10): the Fig. 5 deployment cut at t2 = 600 s, where
+// the reels are held and imex-dop853 hands over to dop853.
+void BM_Fig5ImexPhase(benchmark::State& state) {
+  auto c = fig5();
+  c.common.integrator.method = "imex-dop853";
+  c.common.integrator.rtol = 1e-8;
+  c.common.integrator.atol = 1e-9;
+  c.common.run.output_interval_s = 10.0;
+  c.common.run.t_final_s = 600.0;
+  double steps = 0, rhs = 0;
+  for (auto _ : state) {
+    auto row = scenario::run_tether_spatial_once(c, 0);
+    steps = row["metrics"]["steps"].get<double>();
+    rhs = row["metrics"]["rhs_evaluations"].get<double>();
+  }
+  state.counters["steps"] = steps;
+  state.counters["rhs_evaluations"] = rhs;
+}
+BENCHMARK(BM_Fig5ImexPhase)->Unit(benchmark::kMillisecond)->Iterations(5);
+
 BENCHMARK_CAPTURE(BM_Fig5Deployment, dopri5, std::string("dopri5"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Fig5Deployment, dop853, std::string("dop853"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_Fig5Deployment, imex_dop853, std::string("imex-dop853"), std::string("fig5.yaml"))->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -484,7 +485,34 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     pz[o.L_dot] = stage_[k].V;
   }
   for (std::size_t j = 0; j < rigid_q_offsets_.size(); ++j) models::store_quat(quat_stage_[j], pz + rigid_q_offsets_[j]);
+  if (residual_check_.enabled) check_stage_residual(t, gamma, a, z);
   return RhsStatus::Ok;
+}
+
+// ---- tether stage residual contract (issue 18 §5)
+void SpatialFormationSystem::check_stage_residual(double t, double gamma, const Vector& a, const Vector& z) const {
+  Vector f(z.size()), f_I(z.size());
+  if (split_derivatives(t, z, f, f_I) == RhsStatus::Retry) {
+    residual_check_.max_relative_residual = std::numeric_limits<double>::infinity();
+    return;
+  }
+  ++residual_check_.solves;
+  for (std::size_t k = 0; k < n_sat(); ++k) {
+    const auto& o = layout_.sat[k];
+    auto block = [&](std::size_t off, int n) {
+      double scale = 0.0, res = 0.0;
+      for (int j = 0; j < n; ++j) {
+        const auto i = static_cast<Eigen::Index>(off) + j;
+        scale = std::max(scale, std::abs(z[i]));
+        res = std::max(res, std::abs(z[i] - a[i] - gamma * f_I[i]));
+      }
+      residual_check_.max_relative_residual = std::max(residual_check_.max_relative_residual, res / (1.0 + scale));
+    };
+    block(o.r, 3);
+    block(o.v, 3);
+    block(o.L, 1);
+    block(o.L_dot, 1);
+  }
 }
 
 bool SpatialFormationSystem::filter_implicit_error(double t, double gamma, const Vector& x, Vector& err) const {

@@ -140,6 +140,18 @@ class SpatialFormationSystem final : public HybridSystem {
   RhsStatus split_derivatives(double t, const Vector& x, Vector& f, Vector& f_I) const override;
   RhsStatus solve_implicit(double t, double gamma, const Vector& a, Vector& z) const override;
   bool filter_implicit_error(double t, double gamma, const Vector& x, Vector& err) const override;
+  // ---- tether stage residual contract (issue 18 §5)
+  /// A check for tests (off by default: it costs a right-hand side per stage solve): after every
+  /// accepted solve_implicit, the residual of the stage equation z - a - gamma f_I(t, z) in each
+  /// tether's rows, evaluated through split_derivatives (not the solver's own residual), relative
+  /// to 1 + max |z| of that row block (r, v, L, L_dot). The largest over the run and the count.
+  struct StageResidualCheck {
+    bool enabled = false;
+    std::size_t solves = 0;
+    double max_relative_residual = 0.0;
+  };
+  void enable_stage_residual_check() { residual_check_ = StageResidualCheck{true, 0, 0.0}; }
+  const StageResidualCheck& stage_residual_check() const { return residual_check_; }
   std::size_t event_count() const override;
   EventDecl event_decl(std::size_t i) const override;
   void event_functions(double t, const Vector& x, Vector& g) const override;
@@ -217,6 +229,9 @@ class SpatialFormationSystem final : public HybridSystem {
   mutable models::SpatialWorkspace ws_;
   mutable std::vector<double> brake_;
   mutable std::vector<TetherStageSolution> stage_;  // solve_implicit's per-tether results
+  // ---- tether stage residual contract (issue 18 §5)
+  void check_stage_residual(double t, double gamma, const Vector& a, const Vector& z) const;
+  mutable StageResidualCheck residual_check_;
 };
 
 /// What one deployment run achieved (a Monte Carlo summary row, docs/montecarlo.md).

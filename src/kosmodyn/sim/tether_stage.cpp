@@ -83,25 +83,14 @@ TetherStageSolution solve_tether_stage(const TetherStageProblem& p, const contro
   auto converged = [&](const Iterate& x, double tol) {
     return x.R_r.cwiseAbs().maxCoeff() <= tol * scale_r && std::abs(x.R_V) <= tol * scale_V;
   };
-  for (int n = 1; n <= kMaxIterations && !converged(it, 1e-13); ++n) {
+  // Iterate to the contract itself, 1e-12 of the scale, and accept only a residual that was
+  // evaluated: a Newton step taken without the residual after it (session 8's shortcut for steps
+  // below 1e-9 of the scale) left up to 2.1e-12 where the brake law's min_brake kink makes the
+  // Jacobian inexact (TetherStageContract in test_spatial, docs/benchmarks.md, session 10).
+  for (int n = 1; n <= kMaxIterations && !converged(it, 1e-12); ++n) {
     Vec3 dr;
     double dV;
     newton_step(it, p.paying, dr, dV);
-    if (dr.cwiseAbs().maxCoeff() <= 1e-9 * scale_r && std::abs(dV) <= 1e-9 * scale_V) {
-      // A step this small leaves a residual of its square (Newton converges quadratically):
-      // take it without another evaluation, with g updated to first order (the O(step^2)
-      // remainder is far below rounding of r).
-      const Vec3 d_r = -dr;
-      const double d_L = p.paying ? -p.gamma_s * dV : 0.0;
-      const Vec3 g = it.g - (it.muT_d * d_r + (it.mu_dTdd - it.muT_d) * it.u.dot(d_r) * it.u) - (it.mu_dTdL * d_L) * it.u;
-      s.ok = true;
-      s.iterations = n;
-      s.r = r + d_r;
-      s.V = p.paying ? V - dV : p.a_V;
-      s.L = p.paying ? p.a_L + p.gamma_s * s.V : p.a_L;
-      s.v = p.a_v + p.gamma_s * g;
-      return s;
-    }
     double step = 1.0;
     Iterate trial;
     for (int halvings = 0; halvings < 30; ++halvings, step *= 0.5) {
@@ -114,7 +103,6 @@ TetherStageSolution solve_tether_stage(const TetherStageProblem& p, const contro
     it = trial;
     s.iterations = n;
   }
-  // Rounding can keep the residual a few ulp above 1e-13 of the scale; accept 1e-12.
   if (!converged(it, 1e-12)) return s;
   s.ok = true;
   s.r = r;
