@@ -474,6 +474,9 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
     const auto& law = law_at(k, t, nom, nk);
     stage_[k] = solve_tether_stage(p, law, nk);
     if (!stage_[k].ok) return RhsStatus::Retry;
+    if (residual_check_.enabled)  // ---- tether stage residual contract (issue 18 §5)
+      residual_check_.max_relative_residual =
+          std::max(residual_check_.max_relative_residual, tether_stage_residual(p, law, nk, stage_[k]));
   }
   z = a;  // f_I vanishes outside the tethers' rows (the guesses in z are read above)
   double* pz = z.data();
@@ -493,7 +496,7 @@ RhsStatus SpatialFormationSystem::solve_implicit(double t, double gamma, const V
 void SpatialFormationSystem::check_stage_residual(double t, double gamma, const Vector& a, const Vector& z) const {
   Vector f(z.size()), f_I(z.size());
   if (split_derivatives(t, z, f, f_I) == RhsStatus::Retry) {
-    residual_check_.max_relative_residual = std::numeric_limits<double>::infinity();
+    residual_check_.max_rhs_relative_residual = std::numeric_limits<double>::infinity();
     return;
   }
   ++residual_check_.solves;
@@ -506,7 +509,7 @@ void SpatialFormationSystem::check_stage_residual(double t, double gamma, const 
         scale = std::max(scale, std::abs(z[i]));
         res = std::max(res, std::abs(z[i] - a[i] - gamma * f_I[i]));
       }
-      residual_check_.max_relative_residual = std::max(residual_check_.max_relative_residual, res / (1.0 + scale));
+      residual_check_.max_rhs_relative_residual = std::max(residual_check_.max_rhs_relative_residual, res / (1.0 + scale));
     };
     block(o.r, 3);
     block(o.v, 3);

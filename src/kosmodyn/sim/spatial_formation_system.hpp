@@ -141,16 +141,18 @@ class SpatialFormationSystem final : public HybridSystem {
   RhsStatus solve_implicit(double t, double gamma, const Vector& a, Vector& z) const override;
   bool filter_implicit_error(double t, double gamma, const Vector& x, Vector& err) const override;
   // ---- tether stage residual contract (issue 18 §5)
-  /// A check for tests (off by default: it costs a right-hand side per stage solve): after every
-  /// accepted solve_implicit, the residual of the stage equation z - a - gamma f_I(t, z) in each
-  /// tether's rows, evaluated through split_derivatives (not the solver's own residual), relative
-  /// to 1 + max |z| of that row block (r, v, L, L_dot). The largest over the run and the count.
+  /// A check for tests (off by default: it costs a right-hand side per stage solve). After every
+  /// accepted solve_implicit: each tether's residual evaluated afresh at the returned solution
+  /// (tether_stage_residual, the solver's contract <= 1e-12), and the stage equation's residual
+  /// z - a - gamma f_I(t, z) in each tether's rows through split_derivatives (the right-hand side
+  /// itself), relative to 1 + max |z| of each row block (r, v, L, L_dot). Largest over the run.
   struct StageResidualCheck {
     bool enabled = false;
     std::size_t solves = 0;
-    double max_relative_residual = 0.0;
+    double max_relative_residual = 0.0;      ///< tether_stage_residual
+    double max_rhs_relative_residual = 0.0;  ///< through split_derivatives
   };
-  void enable_stage_residual_check() { residual_check_ = StageResidualCheck{true, 0, 0.0}; }
+  void enable_stage_residual_check() { residual_check_ = StageResidualCheck{true, 0, 0.0, 0.0}; }
   const StageResidualCheck& stage_residual_check() const { return residual_check_; }
   std::size_t event_count() const override;
   EventDecl event_decl(std::size_t i) const override;

@@ -38,10 +38,19 @@ struct TetherStageSolution {
 };
 
 /// Newton's method with the exact Jacobian (4 x 4) from (guess_r, guess_V); steps that would
-/// make L <= 0 are halved. ok = false when it does not
-/// converge to a relative residual of 1e-12 in 30 iterations (the integrator then shrinks h).
+/// make L <= 0 are halved; once r's rows are solved, V alone is corrected (see the .cpp). ok =
+/// false when it does not converge to a relative residual of 1e-12 (tether_stage_residual) in 30
+/// iterations (the integrator then shrinks h).
 TetherStageSolution solve_tether_stage(const TetherStageProblem& p, const control::DeployerLawParams& law,
                                        const control::NominalSample& nominal);
+
+/// The relative residual max(|R_r| / (1 + max |r|), |R_V| / (1 + |V|)) of the stage equation at
+/// a solution (R_r = r - a_r - gamma a_v - gamma^2 g(r, L), R_V = V - a_V - gamma (T - U) / m_in),
+/// evaluated afresh: solve_tether_stage's contract is that it is <= 1e-12 whenever ok (a test
+/// measures it over a whole Fig. 5 run, TetherStageContract in test_spatial). Infinity where the
+/// solution is outside L > 0, d > 0.
+double tether_stage_residual(const TetherStageProblem& p, const control::DeployerLawParams& law,
+                             const control::NominalSample& nominal, const TetherStageSolution& s);
 
 /// Shampine's error filter e = (I - gamma J_I)^-1 err on one tether's implicit rows
 /// (r, v, L, V), J_I the Jacobian of the stage equation's f_I at the state (r, L, V) given in
