@@ -99,10 +99,11 @@ TEST(TetherStage, ShortTetherAtOneCentimetre) {
   p.guess_V = p.a_V;
   const auto s = sim::solve_tether_stage(p, law(), nominal());
   ASSERT_TRUE(s.ok);
-  // The last Newton step is taken without a further evaluation (its residual is the square of
-  // the step); at C / L = 7e5 N/m that leaves 1.6e-12, a thousandth of the integrator's
-  // tolerance on v (1e-9 + 1e-8 |v|).
-  EXPECT_LT(violation(p, s), 1e-11);
+  // At C / L = 7e5 N/m one ulp of r moves T by 3e-10 N, i.e. R_V by ~1.5e-12 of its scale, and
+  // full Newton steps alternate between two such neighbours; the solver then corrects V alone
+  // (r fixed), which takes the violation to 6.2e-14 (session 8's solver took its last step
+  // without evaluating it and left 1.6e-12, held to 1e-11 then). Held to the contract, 1e-12.
+  EXPECT_LT(violation(p, s), 1e-12);
   EXPECT_GT(s.L, 0.0);
 }
 
