@@ -36,7 +36,7 @@ Iterate evaluate(const TetherStageProblem& p, const control::DeployerLawParams& 
     it.ok = false;
     return it;
   }
-  // Two reciprocals instead of five divisions (their latency was most of this function).
+  // Two reciprocals instead of five divisions (kept for speed: docs/benchmarks.md, session 10).
   const double inv_d = 1.0 / d;
   it.u = dr * inv_d;
   double T = 0.0, dT_dd = 0.0, dT_dL = 0.0;
@@ -103,7 +103,7 @@ TetherStageSolution solve_tether_stage(const TetherStageProblem& p, const contro
       // r already solves its rows: correct V alone (dR_V/dV at fixed r is delta). A full step
       // would move r by rounding, and at a short tether each ulp of r moves T by (C / L) ulp(d),
       // which puts a floor of ~1.5e-12 of the scale under R_V at 1 cm (ShortTetherAtOneCentimetre);
-      // V enters R_V directly, so this step takes R_V to its own rounding, ~1e-16.
+      // V enters R_V directly, so this step takes R_V to its own rounding (6e-14 of it at 1 cm).
       dr.setZero();
       dV = it.R_V / it.delta;
     } else {
