@@ -1534,6 +1534,7 @@ struct TachoSpec {
   std::optional<double> period, k, T, R, v;
   InputSpec attitude, wheel_speed, position, velocity;
   InputSpec hold;  // ---- hand-over inputs (review)
+  std::string hold_mode = "freeze";  // ---- bumpless hand-back (review)
 };
 const FieldTable<TachoSpec>& tacho_table() {
   static const FieldTable<TachoSpec> t{
@@ -1557,11 +1558,19 @@ const FieldTable<TachoSpec>& tacho_table() {
           input(&TachoSpec::hold, "hold", "1 value in 1, e.g. a jet_unloading's state[0]",
                 "Optional: while |hold| > 0.5 (read at the tick) the integral is frozen (conditional integration, anti-windup "
                 "while an axis_select ignores this loop's torque_B; docs/unloading.md)"),
+          // ---- bumpless hand-back (review)
+          choice(&TachoSpec::hold_mode, "hold_mode", {"freeze", "bumpless"}, "freeze",
+                 "With `hold`: freeze keeps the integral S while held; bumpless keeps S/T - R Omega (S = S_held + T R (Omega - "
+                 "Omega_at_hold)), so the wheel speed an unloading moved does not step the torque at the hand-back "
+                 "(docs/unloading.md, \"Bumpless hand-back\")"),
       }),
       [](const Node& node, TachoSpec& s) {
         const bool by_gain = s.k || s.T || s.R;
         if (by_gain == s.v.has_value()) node.fail("gains k, T, R or triple_root", by_gain ? "both" : "neither");
         if (by_gain && !(s.k && s.T && s.R)) node.fail("all of k, T and R");
+        // ---- bumpless hand-back (review): the mode says how `hold` holds, so it needs one
+        if (node.find("hold_mode") && s.hold.signal.empty())
+          node.child("hold_mode").fail("a `hold` input with hold_mode (it says how the hold holds the integral)", "no `hold`");
       }};
   return t;
 }
@@ -3321,6 +3330,7 @@ SpacecraftSetup read_spacecraft_setup(const Node& root, double run_end_s) {
       tm.out_angle = as.add_slot(s.name, "angle", "rad", "", 1, my_order);
       tm.out_integral = as.add_slot(s.name, "integral", "rad s", "", 1, my_order);
       tm.out_torque_B = as.add_slot(s.name, "torque_B", "N m", "B", 3, my_order);  // ---- hand-over inputs (review)
+      if (s.hold_mode == "bumpless") tm.hold_mode = sc::TachometricModule::HoldMode::Bumpless;  // ---- bumpless hand-back (review)
       m.schedule.push_back({sc::ModuleType::Tachometric, m.tachometrics.size()});
       m.tachometrics.push_back(tm);
       tacho_specs.push_back(s);

@@ -64,4 +64,25 @@ bool SpacecraftSystem::tachometric_held(std::size_t k) const {
   return m.hold.wired() && std::abs(read(m.hold)) > kOnLevel;
 }
 
+// ---- bumpless hand-back (review; docs/unloading.md, "Bumpless hand-back") ---------------------------
+//
+// The freeze keeps S, but an unloading moves the wheel speed by Delta H / I_M while the loop is held,
+// and the loop reads R Delta Omega as pseudo-rate error: its torque at the hand-back steps by
+// k R Delta Omega. Bumpless keeps the wheel-speed part S/T - R Omega of the law instead: S follows
+// S_held + T R (Omega - Omega_at_hold) at every held tick and at the release tick (the first tick
+// not held, before the law), so the release torque is -k (phi_release + S_held/T - R Omega_at_hold),
+// the torque at the hold plus -k (phi_release - phi_hold). At the first held tick the added term is
+// T R (Omega - Omega) = 0 exactly, so the loop's torque there is the freeze's.
+void SpacecraftSystem::rereference_tachometric(std::size_t k, double Omega, double& integral) {
+  const TachometricModule& m = model_.tachometrics[k];
+  TachoHold& h = tacho_hold_[k];
+  const bool held = tachometric_held(k);
+  if (held && !h.held) {
+    h.S_held = integral;
+    h.Omega_at_hold = Omega;
+  }
+  if (held || h.held) integral = h.S_held + m.T_s * m.R_s * (Omega - h.Omega_at_hold);
+  h.held = held;
+}
+
 }  // namespace kosmodyn::sim::spacecraft

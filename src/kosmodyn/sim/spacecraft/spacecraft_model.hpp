@@ -344,6 +344,13 @@ struct TachometricModule {
   // torque_B is the torque on the module's body axis (3 values, B), for an axis_select's primary.
   SignalRef hold;
   std::size_t out_torque_B = 0;
+  // ---- bumpless hand-back (review): how `hold` holds. Freeze: S is constant while held (above).
+  // Bumpless: S/T - R Omega is constant while held and at the release tick, S = S_held + T R (Omega -
+  // Omega_at_hold): the integral re-referenced to the wheel speed the unloading moved, so the torque
+  // at the hand-back differs from the torque at the hold only by -k (phi_release - phi_hold)
+  // (docs/unloading.md, "Bumpless hand-back"; spacecraft_handover.cpp).
+  enum class HoldMode : std::uint8_t { Freeze, Bumpless };
+  HoldMode hold_mode = HoldMode::Freeze;
 };
 
 /// Minimum-norm distribution of a body torque over a set of wheels (book §4.6.1).

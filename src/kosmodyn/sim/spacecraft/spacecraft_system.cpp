@@ -156,6 +156,7 @@ SpacecraftSystem::SpacecraftSystem(SpacecraftModel model) : model_(std::move(mod
   dry_mass_kg_ = model_.base.mass_kg;
   for (const TankComponent& tk : model_.tanks) dry_mass_kg_ -= tk.propellant_kg;
   tacho_integral_.assign(model_.tachometrics.size(), 0.0);
+  tacho_hold_.assign(model_.tachometrics.size(), TachoHold{});  // ---- bumpless hand-back (review)
   reset_sensor_states();
   wheel_eval_.assign(model_.wheels.size(), WheelEvaluation{});
   std::size_t n_dist = 0;
@@ -394,6 +395,7 @@ Vector SpacecraftSystem::initial_state(const orb::CartesianState& s, const math:
   std::fill(bus_.begin(), bus_.end(), 0.0);
   std::fill(bus_prev_.begin(), bus_prev_.end(), 0.0);
   std::fill(tacho_integral_.begin(), tacho_integral_.end(), 0.0);
+  std::fill(tacho_hold_.begin(), tacho_hold_.end(), TachoHold{});  // ---- bumpless hand-back (review)
   for (RelayDiscrete& r : relay_state_) r = RelayDiscrete{};
   for (ThrusterDiscrete& ts : thruster_state_) ts = ThrusterDiscrete{};
   for (MekfRuntime& mr : mekf_state_) mr = MekfRuntime{};
@@ -1071,6 +1073,8 @@ void SpacecraftSystem::run_module(const ScheduleEntry& entry, std::int64_t /*tic
       reference_frame(m.reference, m.position, m.velocity, C_RI, w_RI_I);
       const double phi = control::attitude_error_B(C_BI, C_RI)[m.axis];
       double& integral = tacho_integral_[entry.index];
+      // ---- bumpless hand-back (review): S re-referenced to the wheel speed while held (spacecraft_handover.cpp)
+      if (m.hold_mode == TachometricModule::HoldMode::Bumpless) rereference_tachometric(entry.index, read(m.wheel_speed), integral);
       const double M = control::tachometric_torque(m.k, m.T_s, m.R_s, phi, integral, read(m.wheel_speed));
       // ---- hand-over inputs (review): conditional integration while held (spacecraft_handover.cpp)
       if (!tachometric_held(entry.index))

@@ -382,6 +382,10 @@ class SpacecraftSystem final : public HybridSystem {
   bool switching_curve_enabled(std::size_t k) const;
   /// Tachometric k's integral is frozen now: `hold` wired and |hold| > 0.5 at this tick.
   bool tachometric_held(std::size_t k) const;
+  // ---- bumpless hand-back (review; spacecraft_handover.cpp)
+  /// Tachometric k with hold_mode bumpless: at the first held tick keep S_held and Omega_at_hold;
+  /// while held and at the release tick set integral = S_held + T R (Omega - Omega_at_hold).
+  void rereference_tachometric(std::size_t k, double Omega, double& integral);
   // control moment gyros (spacecraft_cmgs.cpp)
   void add_cmg_blocks();
   void add_cmg_signals();
@@ -533,6 +537,12 @@ class SpacecraftSystem final : public HybridSystem {
   std::vector<WheelDiscrete> wheel_state_;
   std::vector<RelayDiscrete> relay_state_;
   std::vector<double> tacho_integral_;
+  // ---- bumpless hand-back (review): per tachometric, held at the previous tick, S and Omega at the hold
+  struct TachoHold {
+    bool held = false;
+    double S_held = 0.0, Omega_at_hold = 0.0;
+  };
+  std::vector<TachoHold> tacho_hold_;
   std::vector<ThrusterDiscrete> thruster_state_;
   /// Per MEKF module: the filter's state, whether it has started, the gyro rate held over the
   /// next interval and the last measurement used (a new sample differs from it).
