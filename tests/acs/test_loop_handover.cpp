@@ -411,6 +411,199 @@ TEST_F(TachoHandover, TheHandBackTransientIsTheClosedFormResponseFromTheHeldInte
   EXPECT_NEAR(2.0 * q1[row_at(rows, t_b + 60.0)], kT * kR * kMb / kIa, 1e-5);
 }
 
+// ---- bumpless hand-back (review): hold_mode bumpless ------------------------------------------------
+//
+// tachometric_handover.yaml with `hold_mode: bumpless`: while held, S follows S_held + T R (Omega -
+// Omega_at_hold), so Q = S/T - R Omega (the wheel-speed part of the law) is constant over the
+// window and at the release tick; the torque at the release then differs from the torque at the hold
+// only by -k (phi_release - phi_hold) (docs/unloading.md, "Bumpless hand-back").
+
+/// The tick at which a 0/1 bus signal rose: the first mid-tick row (odd multiple of 0.05 s) that shows
+/// 1 is 0.05 s after it (the rows at a tick show the bus before the tick's modules ran).
+double tick_it_rose(const RowKeeper& rows, const std::vector<double>& selected) {
+  for (std::size_t i = 0; i < rows.t().size(); ++i) {
+    const double n = rows.t()[i] / 0.05;
+    if (std::abs(n - std::round(n)) < 1e-6 && std::lround(n) % 2 == 1 && selected[i] > 0.5) return rows.t()[i] - 0.05;
+  }
+  ADD_FAILURE() << "never rose";
+  return 0.0;
+}
+
+struct HoldTicks {
+  double t_hold = 0.0, t_release = 0.0;  ///< the first held tick; the first tick not held after it
+};
+HoldTicks hold_ticks(const TachoRun& r) {
+  const std::vector<double> sel = r.rows->series("handx.selected[0]");
+  return {tick_it_rose(*r.rows, sel), tick_it_fell(*r.rows, sel, r.window.last)};
+}
+
+class TachoBumpless : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string text = replace_once(with_rows_every("tachometric_handover.yaml", "0.05 s"), "hold: \"unload.state[0]\"",
+                                    "hold: \"unload.state[0]\", hold_mode: bumpless");
+    bumpless_ = new TachoRun{load(text), nullptr, {}, {}};
+    bumpless_->rows = new RowKeeper(*bumpless_->r.system);
+    bumpless_->res = run(bumpless_->r, {bumpless_->rows});
+    const std::vector<Interval> iv = handed_over(bumpless_->rows->series("handx.selected[0]"));
+    EXPECT_EQ(iv.size(), 1u);  // one hand-over, as with the freeze
+    if (!iv.empty()) bumpless_->window = iv[0];
+    freeze_ = new TachoRun(run_tacho(true));  // the default: hold_mode freeze
+  }
+  static void TearDownTestSuite() {
+    delete bumpless_->rows;
+    delete freeze_->rows;
+    delete bumpless_;
+    delete freeze_;
+  }
+  static TachoRun* bumpless_;
+  static TachoRun* freeze_;
+};
+TachoRun* TachoBumpless::bumpless_ = nullptr;
+TachoRun* TachoBumpless::freeze_ = nullptr;
+
+/// Q = S/T - R Omega at the tick t: S after the tick's modules ran (the mid-tick row after it), Omega
+/// the wheel speed at the tick (the state at the tick row: the loop reads the ideal truth sensor).
+double held_quantity(const RowKeeper& rows, const std::vector<double>& S, const std::vector<double>& Om, double t) {
+  return S[row_at(rows, t + 0.05)] / kT - kR * Om[row_at(rows, t)];
+}
+
+TEST_F(TachoBumpless, TheHeldQuantityIsConstantToRoundOffOverTheWindow) {
+  ASSERT_TRUE(bumpless_->res.ok);
+  ASSERT_TRUE(freeze_->res.ok);
+  EXPECT_EQ(bumpless_->r.system->model().tachometrics.at(0).hold_mode, sim::spacecraft::TachometricModule::HoldMode::Bumpless);
+  EXPECT_EQ(freeze_->r.system->model().tachometrics.at(0).hold_mode, sim::spacecraft::TachometricModule::HoldMode::Freeze);
+  for (const bool bumpless : {true, false}) {
+    const TachoRun& r = bumpless ? *bumpless_ : *freeze_;
+    const RowKeeper& rows = *r.rows;
+    const std::vector<double> S = rows.series("tx.integral"), Om = rows.series("rwx.Omega");
+    const HoldTicks h = hold_ticks(r);
+    // every held tick, t_hold .. t_release - dt (the release tick re-references, then integrates phi)
+    const double Q0 = held_quantity(rows, S, Om, h.t_hold);
+    double worst = 0.0;
+    const long n = std::lround((h.t_release - h.t_hold) / kTick);
+    for (long k = 0; k < n; ++k) worst = std::max(worst, std::abs(held_quantity(rows, S, Om, h.t_hold + k * kTick) - Q0));
+    const double dOmega = Om[row_at(rows, h.t_release)] - Om[row_at(rows, h.t_hold)];
+    const double dS = S[row_at(rows, h.t_release - 0.05)] - S[row_at(rows, h.t_hold + 0.05)];
+    std::printf("%s: held %.1f .. %.1f s (%ld ticks); Q = S/T - R Omega = %.12f rad, worst move %.3e rad; dOmega %.6f rad/s (R dOmega %.6f rad), "
+                "dS %.9f rad s\n",
+                bumpless ? "bumpless" : "freeze", h.t_hold, h.t_release, n, Q0, worst, dOmega, kR * dOmega, dS);
+    // the unloading moved the wheel by -(H_p - H_0)/I_M = -75 rad/s (the body's rate, < 1e-4 rad/s, and
+    // the tick's granularity M_brake dt / I_M = 0.05 rad/s apart)
+    EXPECT_NEAR(dOmega, -75.0, 0.2);
+    if (bumpless) {
+      // S, S/T <= 0.12 and R Omega <= 0.07 rad: each Q is a fresh sum of terms of 0.1 with a few ulps
+      // (1.4e-17) of rounding, not an accumulation: 1e-15 rad is 70 ulps
+      EXPECT_LT(worst, 1e-15);
+      // S re-referenced by T R dOmega = -0.5 rad s, dOmega to the last held tick
+      EXPECT_NEAR(dS, kT * kR * (Om[row_at(rows, h.t_release - kTick)] - Om[row_at(rows, h.t_hold)]), 1e-12);
+    } else {
+      // the freeze keeps S (dS = 0 exactly), so Q moves by -R dOmega = +0.05 rad: the step to remove
+      EXPECT_EQ(dS, 0.0);
+      EXPECT_NEAR(worst, std::abs(kR * dOmega), 1e-3);
+    }
+  }
+}
+
+TEST_F(TachoBumpless, TheTorqueAtReleaseStepsOnlyByTheAngle) {
+  ASSERT_TRUE(bumpless_->res.ok);
+  for (const bool bumpless : {true, false}) {
+    const TachoRun& r = bumpless ? *bumpless_ : *freeze_;
+    const RowKeeper& rows = *r.rows;
+    const std::vector<double> M = rows.series("tx.torque"), phi = rows.series("tx.angle"), Om = rows.series("rwx.Omega");
+    const HoldTicks h = hold_ticks(r);
+    // the law's torque and angle at a tick are on the mid-tick row after it
+    const double M_h = M[row_at(rows, h.t_hold + 0.05)], M_r = M[row_at(rows, h.t_release + 0.05)];
+    const double phi_h = phi[row_at(rows, h.t_hold + 0.05)], phi_r = phi[row_at(rows, h.t_release + 0.05)];
+    const double dOmega = Om[row_at(rows, h.t_release)] - Om[row_at(rows, h.t_hold)];
+    std::printf("%s: torque at the hold %.9f N m (phi %.6e rad), at the release %.9f N m (phi %.6e rad); jump %.9f N m, -k dphi %.9f N m\n",
+                bumpless ? "bumpless" : "freeze", M_h, phi_h, M_r, phi_r, M_r - M_h, -kK * (phi_r - phi_h));
+    if (bumpless) {
+      EXPECT_NEAR(M_r - M_h, -kK * (phi_r - phi_h), 1e-12);  // the wheel-speed part gone
+    } else {
+      // the freeze's jump has the wheel-speed part k R dOmega = -1.35 N m on top (the tick's
+      // granularity aside: the hold's and the release's Omega are read at their ticks)
+      EXPECT_NEAR(M_r - M_h, -kK * (phi_r - phi_h) + kK * kR * dOmega, 1e-12);
+      EXPECT_LT(M_r - M_h, -1.0);
+    }
+  }
+}
+
+TEST_F(TachoBumpless, TheHandBackTransientIsTheClosedFormResponseFromTheRereferencedState) {
+  ASSERT_TRUE(bumpless_->res.ok);
+  const RowKeeper& rows = *bumpless_->rows;
+  const std::vector<double> q0 = rows.series("q_BI.q0"), q1 = rows.series("q_BI.q1"), w = rows.series("w_B.x"),
+                            Om = rows.series("rwx.Omega"), S = rows.series("tx.integral"), M = rows.series("tx.torque");
+  const HoldTicks h = hold_ticks(*bumpless_);
+  const std::size_t b = row_at(rows, h.t_release);
+  // the re-referenced state: S_held (after the first held tick: T R (Omega - Omega) = 0 added) plus
+  // T R (Omega_release - Omega_at_hold), the wheel speeds at the two ticks
+  const double S_held = S[row_at(rows, h.t_hold + 0.05)], Om_hold = Om[row_at(rows, h.t_hold)];
+  TachoState x{2.0 * std::atan2(q1[b], q0[b]), w[b], Om[b], S_held + kT * kR * (Om[b] - Om_hold)};
+  EXPECT_NEAR(M[row_at(rows, h.t_release + 0.05)], tacho_law(x), 1e-12);
+  double worst_phi = 0.0, worst_w = 0.0, worst_Om = 0.0, peak = 0.0, peak_closed = 0.0;
+  for (int k = 1; k <= 600; ++k) {
+    x = tacho_tick(x);
+    const std::size_t i = row_at(rows, h.t_release + k * kTick);
+    worst_phi = std::max(worst_phi, std::abs(2.0 * q1[i] - 2.0 * std::sin(0.5 * x.theta)));
+    worst_w = std::max(worst_w, std::abs(w[i] - x.rate));
+    worst_Om = std::max(worst_Om, std::abs(Om[i] - x.Omega));
+    peak = std::max(peak, std::abs(2.0 * q1[i]));
+    peak_closed = std::max(peak_closed, std::abs(2.0 * std::sin(0.5 * x.theta)));
+  }
+  std::printf("bumpless hand-back at %.1f s: S_held %.12f, re-referenced S %.12f rad s; closed form vs run over 60 s: phi %.3e rad, "
+              "rate %.3e rad/s, Omega %.3e rad/s; peak |phi| %.6e rad (closed form %.6e)\n",
+              h.t_release, S_held, S_held + kT * kR * (Om[b] - Om_hold), worst_phi, worst_w, worst_Om, peak, peak_closed);
+  EXPECT_LT(worst_phi, 1e-12);  // piecewise quadratic between ticks: integrated to rounding
+  EXPECT_LT(worst_w, 1e-12);
+  EXPECT_LT(worst_Om, 1e-9);  // Omega ~ 25 rad/s
+  EXPECT_NEAR(2.0 * q1[row_at(rows, h.t_release + 60.0)], kT * kR * kMb / kIa, 1e-5);  // phi_st = T R M_b / I_M
+}
+
+/// The largest |phi| = |2 q1| over the rows of [t0, t1].
+double peak_angle(const RowKeeper& rows, double t0, double t1) {
+  const std::vector<double> q1 = rows.series("q_BI.q1");
+  double peak = 0.0;
+  for (std::size_t i = 0; i < q1.size(); ++i)
+    if (rows.t()[i] >= t0 && rows.t()[i] <= t1) peak = std::max(peak, std::abs(2.0 * q1[i]));
+  return peak;
+}
+
+TEST_F(TachoBumpless, ThePeakExcursionAfterTheReleaseIsTheAnglesNotTheWheelSpeeds) {
+  ASSERT_TRUE(bumpless_->res.ok);
+  const HoldTicks hb = hold_ticks(*bumpless_), hf = hold_ticks(*freeze_);
+  const double peak_b = peak_angle(*bumpless_->rows, hb.t_release, hb.t_release + 60.0);
+  const double peak_f = peak_angle(*freeze_->rows, hf.t_release, hf.t_release + 60.0);
+  const double phi_r = bumpless_->rows->series("tx.angle")[row_at(*bumpless_->rows, hb.t_release + 0.05)];
+  std::printf("peak |phi| in the 60 s after the release: bumpless %.6e rad, freeze %.6e rad (phi at the release %.6e rad)\n", peak_b, peak_f,
+              phi_r);
+  // the freeze: the step -1.39 N m swings the body to 40.3 mrad (TachoHandover.TheHandBackTransient...);
+  // bumpless: what is left is the relay's angle at the release (|phi_r| <= the relay's band 2 mrad
+  // plus its overshoot), which the loop only has to bring back to phi_st = 0.67 mrad
+  EXPECT_NEAR(peak_f, 40.3e-3, 0.1e-3);
+  EXPECT_LT(peak_b, 4e-3);
+  EXPECT_GE(peak_b, std::abs(phi_r) - 1e-12);
+  EXPECT_EQ(bumpless_->rows->t().back(), freeze_->rows->t().back());
+}
+
+TEST_F(TachoBumpless, AnExplicitFreezeIsTheDefaultToTheBit) {
+  std::string text = replace_once(with_rows_every("tachometric_handover.yaml", "0.05 s"), "hold: \"unload.state[0]\"",
+                                  "hold: \"unload.state[0]\", hold_mode: freeze");
+  auto r = load(text);
+  RowKeeper rows(*r.system);
+  ASSERT_TRUE(run(r, {&rows}).ok);
+  ASSERT_EQ(rows.t(), freeze_->rows->t());
+  for (const char* name : {"tx.integral", "tx.torque", "q_BI.q1", "rwx.Omega"}) EXPECT_EQ(rows.series(name), freeze_->rows->series(name)) << name;
+}
+
+TEST(LoopHandoverWiring, ABadHoldModeAndAHoldModeWithoutHoldAreRefused) {
+  const std::string text = scenario_text("tachometric_handover.yaml");
+  testing::expect_load_fails_with_all(replace_once(text, "hold: \"unload.state[0]\"", "hold: \"unload.state[0]\", hold_mode: smooth"),
+                                      {"hold_mode", "one of freeze, bumpless"}, true);
+  testing::expect_load_fails_with_all(replace_once(text, ",\n     hold: \"unload.state[0]\"", ", hold_mode: bumpless"),
+                                      {"hold_mode", "a `hold` input"}, true);
+}
+
 TEST(LoopHandoverWiring, BadInputsAreRefusedWithTheFileTheKeyAndWhatWasExpected) {
   // a 3-value signal for the curve's enable
   testing::expect_load_fails(replace_once(scenario_text("jet_acquisition_handover.yaml"), "enable: \"unload.state[0]\"", "enable: unload.state"),
