@@ -596,6 +596,20 @@ TEST_F(TachoBumpless, AnExplicitFreezeIsTheDefaultToTheBit) {
   for (const char* name : {"tx.integral", "tx.torque", "q_BI.q1", "rwx.Omega"}) EXPECT_EQ(rows.series(name), freeze_->rows->series(name)) << name;
 }
 
+TEST_F(TachoBumpless, TheShippedVariantIsTheHandOverWithTheKey) {
+  // scenarios/acs/tachometric_bumpless.yaml: tachometric_handover.yaml with hold_mode: bumpless (rows
+  // every 0.5 s): the same release torque (the hold's -M_b plus -k (phi_r - phi_h)) to 1e-9 N m
+  auto r = load(scenario_text("tachometric_bumpless.yaml"));
+  EXPECT_EQ(r.system->model().tachometrics.at(0).hold_mode, sim::spacecraft::TachometricModule::HoldMode::Bumpless);
+  RowKeeper rows(*r.system);
+  ASSERT_TRUE(run(r, {&rows}).ok);
+  const HoldTicks h = hold_ticks(*bumpless_);
+  const std::vector<double> M = rows.series("tx.torque"), Mb = bumpless_->rows->series("tx.torque");
+  const double t = std::round(h.t_release) + 1.0;  // a row of both, after the release
+  EXPECT_NEAR(M[row_at(rows, t)], Mb[row_at(*bumpless_->rows, t)], 1e-9);
+  EXPECT_EQ(handed_over(rows.series("handx.selected[0]")).size(), 1u);
+}
+
 TEST(LoopHandoverWiring, ABadHoldModeAndAHoldModeWithoutHoldAreRefused) {
   const std::string text = scenario_text("tachometric_handover.yaml");
   testing::expect_load_fails_with_all(replace_once(text, "hold: \"unload.state[0]\"", "hold: \"unload.state[0]\", hold_mode: smooth"),
