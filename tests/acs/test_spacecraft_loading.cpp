@@ -341,11 +341,11 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
   // field updates; the axis hand-over of closed-loop jet unloading (axis_select, the relays' enable)
   // and the Sun-Earth yaw steering of the nadir hold; the VSCMG null motion (law vscmg with null_gain)
   // and the DGCMG drives and gimbal failures (review after issue 15); the switching curve's enable and
-  // the tachometric loop's hold (review of issue 16): right-hand side, event functions and the ticks
+  // the tachometric loop's hold, frozen and bumpless (review of issue 16): right-hand side, event functions and the ticks
   for (const char* file : {"earth_acquisition.yaml", "three_magnet_unloading.yaml", "gg_unloading.yaml", "jet_spin_damping.yaml",
                            "sun_magnetometer_gyro_estimator.yaml", "jet_unloading_handover.yaml", "sun_earth_orientation.yaml",
                            "vscmg_null_motion.yaml", "dgcmg_drive_failure.yaml", "jet_acquisition_handover.yaml",
-                           "tachometric_handover.yaml"}) {
+                           "tachometric_handover.yaml", "tachometric_bumpless.yaml"}) {
     auto r = load(testing::scenario_text(file));
     testing::HotPaths p(r);
     p.sys.on_sample(0, 0, 0.0, p.x);  // warm up
