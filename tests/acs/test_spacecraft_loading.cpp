@@ -355,7 +355,7 @@ TEST(SpacecraftLoading, TheAcquisitionUnloadingVariableMassAndVectorEstimatorPat
     EXPECT_TRUE(p.xdot.allFinite()) << file;
   }
   // ---- DGCMG drives and failures (review): the same file with its inner gimbal locked from t = 0, so that the
-  // steering without the locked column (run_dgcmg_steering_failed) runs at every tick
+  // steering without the locked column (run_dgcmg_steering with its failed mask) runs at every tick
   auto r = load(testing::replace_once(testing::scenario_text("dgcmg_drive_failure.yaml"), "time: 15 s", "time: 0 s"));
   testing::HotPaths p(r);
   p.sys.on_sample(0, 0, 0.0, p.x);

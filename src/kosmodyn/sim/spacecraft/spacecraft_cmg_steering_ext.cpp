@@ -18,6 +18,11 @@
 
 namespace kosmodyn::sim::spacecraft {
 
+// With a failed gimbal in the module (DGCMG drives and failures, review; spacecraft_dgcmg_drive.cpp) its column
+// is out of the solve (control/dgcmg_steering.hpp failed_columns), its rate 0, so a unit with a locked inner
+// gimbal steers as a single-gimbal CMG about its outer axis, and one with a locked outer gimbal as one about
+// its (now fixed) inner axis; gram and torque_error use the Jacobian without the failed columns, as
+// run_cmg_steering's single-gimbal laws do. With none failed (failed = 0) nothing of this applies.
 void SpacecraftSystem::run_dgcmg_steering(std::size_t k, double t) {
   const CmgSteeringModule& s = model_.cmg_steerings[k];
   const control::DgcmgCluster& c = s.dg_cluster;
@@ -27,11 +32,12 @@ void SpacecraftSystem::run_dgcmg_steering(std::size_t k, double t) {
     a[i] = read(s.angles, s.cmgs[static_cast<std::size_t>(i)]);
     gm[i] = read(s.inner_angles, s.cmgs[static_cast<std::size_t>(i)]);
   }
+  const unsigned failed = dgcmg_failed_columns(k);
   const Vec3 u = read3(s.torque);
   const Vec3 w = s.rate.wired() ? read3(s.rate) : Vec3::Zero();
   const Vec3 m = s.rate.wired() ? control::dgcmg_required_fixed_base_torque(c, a, gm, u, w) : Vec3(u / c.momentum_Nms);
   const control::DgcmgInverse inv = s.law == CmgSteeringLaw::PseudoInverse ? control::DgcmgInverse::PseudoInverse : control::DgcmgInverse::SrInverse;
-  const control::DgcmgSteeringResult r = control::dgcmg_cluster_steering(c, a, gm, m, inv, s.sr, t, s.lock_guard, s.det_min);
+  const control::DgcmgSteeringResult r = control::dgcmg_cluster_steering(c, a, gm, m, inv, s.sr, t, s.lock_guard, s.det_min, failed);
   const double peak = std::max(r.outer_rates_rad_s.cwiseAbs().maxCoeff(), r.inner_rates_rad_s.cwiseAbs().maxCoeff());
   cmg_steer_peak_[k] = peak;
   // one factor for both gimbals of every unit (the torque direction kept; |gamma| only shrinks, so the
@@ -44,7 +50,9 @@ void SpacecraftSystem::run_dgcmg_steering(std::size_t k, double t) {
     bus_[s.out_rates + static_cast<std::size_t>(i)] = lam[2 * i];
     bus_[s.out_inner_rates + static_cast<std::size_t>(i)] = lam[2 * i + 1];
   }
-  const control::CmgMatrix A = control::dgcmg_torque_jacobian(c, a, gm);
+  control::CmgMatrix A = control::dgcmg_torque_jacobian(c, a, gm);
+  for (int j = 0; j < 2 * n; ++j)
+    if (failed & (1u << j)) A.col(j).setZero();
   bus_[s.out_gram] = (A * A.transpose()).determinant();
   bus_[s.out_determinant] = r.determinant;
   bus_[s.out_singular] = r.singular ? 1.0 : 0.0;

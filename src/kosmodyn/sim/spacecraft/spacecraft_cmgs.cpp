@@ -503,7 +503,6 @@ void SpacecraftSystem::apply_cmg_failure(std::size_t k, double /*t*/, Vector& x)
 
 void SpacecraftSystem::run_cmg_steering(std::size_t k, double t) {
   const CmgSteeringModule& s = model_.cmg_steerings[k];
-  if (s.double_gimbal && dgcmg_module_has_failure(k)) return run_dgcmg_steering_failed(k, t);  // ---- DGCMG drives and failures (review)
   if (s.double_gimbal) return run_dgcmg_steering(k, t);          // ---- DGCMG / VSCMG steering (issue 15)
   if (s.law == CmgSteeringLaw::Vscmg) return run_vscmg_steering(k);
   const control::CmgCluster& c = s.cluster;

@@ -139,56 +139,17 @@ void SpacecraftSystem::apply_dgcmg_failure(std::size_t k, Vector& x) {
   refresh_discrete_caches();
 }
 
-bool SpacecraftSystem::dgcmg_module_has_failure(std::size_t k) const {
-  for (const std::size_t i : model_.cmg_steerings[k].cmgs)
-    if (cmg_failed_[i] || cmg_inner_failed_[i]) return true;
-  return false;
-}
-
-// The DGCMG steering with failed gimbals (run_cmg_steering calls it once a gimbal of the module has failed;
-// until then run_dgcmg_steering in spacecraft_cmg_steering_ext.cpp runs, which this follows line by line):
-// a failed gimbal's column is out of the solve (control/dgcmg_steering.hpp failed_columns), its rate 0, so
-// a unit with a locked inner gimbal steers as a single-gimbal CMG about its outer axis, and one with a locked
-// outer gimbal as one about its (now fixed) inner axis. gram and torque_error use the Jacobian without the
-// failed columns, as run_cmg_steering's single-gimbal laws do.
-void SpacecraftSystem::run_dgcmg_steering_failed(std::size_t k, double t) {
+// The failed columns of a DGCMG module's stacked Jacobian, for run_dgcmg_steering (spacecraft_cmg_steering_ext.cpp):
+// bit 2i for unit i's outer gimbal, bit 2i + 1 for its inner one (control/dgcmg_steering.hpp failed_columns);
+// 0 while no gimbal of the module has failed.
+unsigned SpacecraftSystem::dgcmg_failed_columns(std::size_t k) const {
   const CmgSteeringModule& s = model_.cmg_steerings[k];
-  const control::DgcmgCluster& c = s.dg_cluster;
-  const int n = c.size();
-  control::DgcmgVector a(n), gm(n);
   unsigned failed = 0;
-  for (int i = 0; i < n; ++i) {
-    const std::size_t ci = s.cmgs[static_cast<std::size_t>(i)];
-    a[i] = read(s.angles, ci);
-    gm[i] = read(s.inner_angles, ci);
-    if (cmg_failed_[ci]) failed |= 1u << (2 * i);
-    if (cmg_inner_failed_[ci]) failed |= 1u << (2 * i + 1);
+  for (std::size_t i = 0; i < s.cmgs.size(); ++i) {
+    if (cmg_failed_[s.cmgs[i]]) failed |= 1u << (2 * i);
+    if (cmg_inner_failed_[s.cmgs[i]]) failed |= 1u << (2 * i + 1);
   }
-  const Vec3 u = read3(s.torque);
-  const Vec3 w = s.rate.wired() ? read3(s.rate) : Vec3::Zero();
-  const Vec3 m = s.rate.wired() ? control::dgcmg_required_fixed_base_torque(c, a, gm, u, w) : Vec3(u / c.momentum_Nms);
-  const control::DgcmgInverse inv = s.law == CmgSteeringLaw::PseudoInverse ? control::DgcmgInverse::PseudoInverse : control::DgcmgInverse::SrInverse;
-  const control::DgcmgSteeringResult r = control::dgcmg_cluster_steering(c, a, gm, m, inv, s.sr, t, s.lock_guard, s.det_min, failed);
-  const double peak = std::max(r.outer_rates_rad_s.cwiseAbs().maxCoeff(), r.inner_rates_rad_s.cwiseAbs().maxCoeff());
-  cmg_steer_peak_[k] = peak;
-  const double scale = s.scale_to_limit && peak > c.gimbal_rate_limit_rad_s ? c.gimbal_rate_limit_rad_s / peak : 1.0;
-  control::CmgVector lam(2 * n);
-  for (int i = 0; i < n; ++i) {
-    lam[2 * i] = scale * r.outer_rates_rad_s[i];
-    lam[2 * i + 1] = scale * r.inner_rates_rad_s[i];
-    bus_[s.out_rates + static_cast<std::size_t>(i)] = lam[2 * i];
-    bus_[s.out_inner_rates + static_cast<std::size_t>(i)] = lam[2 * i + 1];
-  }
-  control::CmgMatrix A = control::dgcmg_torque_jacobian(c, a, gm);
-  for (int j = 0; j < 2 * n; ++j)
-    if (failed & (1u << j)) A.col(j).setZero();
-  bus_[s.out_gram] = (A * A.transpose()).determinant();
-  bus_[s.out_determinant] = r.determinant;
-  bus_[s.out_singular] = r.singular ? 1.0 : 0.0;
-  bus_[s.out_scale] = scale;
-  bus_[s.out_lock_limited] = r.lock_limited ? 1.0 : 0.0;
-  bus_[s.out_lock_measure] = r.min_lock_measure;
-  bus_[s.out_torque_error] = c.momentum_Nms * (A * lam - m).norm();
+  return failed;
 }
 
 }  // namespace kosmodyn::sim::spacecraft

@@ -396,12 +396,11 @@ class SpacecraftSystem final : public HybridSystem {
   void run_dgcmg_steering(std::size_t k, double t);
   void run_vscmg_steering(std::size_t k);
   // ---- DGCMG drives and failures (review; spacecraft_dgcmg_drive.cpp): a DGCMG's h and dh/dt with its drives, the
-  // failure event (one per CMG, for the next pending gimbal), the DGCMG steering with the failed columns out
+  // failure event (one per CMG, for the next pending gimbal), the failed columns run_dgcmg_steering leaves out
   void dgcmg_drive_momentum(const Vector& x, std::size_t i, Vec3& h_B, Vec3& h_dot_B) const;
   double cmg_failure_event_g(std::size_t k, double t) const;
   void apply_dgcmg_failure(std::size_t k, Vector& x);
-  bool dgcmg_module_has_failure(std::size_t k) const;
-  void run_dgcmg_steering_failed(std::size_t k, double t);
+  unsigned dgcmg_failed_columns(std::size_t k) const;
   void reset_cmgs(Vector& x);
   // ---- solar arrays (issue 16, spacecraft_solar_arrays.cpp) ----
   void add_solar_array_blocks();
