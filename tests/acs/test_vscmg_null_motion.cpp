@@ -118,11 +118,17 @@ TEST(VscmgFailures, AFailedUnitLeavesTheLawTheOthersRealiseTheTorqueAndMomentumI
         EXPECT_EQ(rates3[k], 0.0) << mode << " t " << t[k];
         EXPECT_EQ(acc3[k], 0.0) << mode << " t " << t[k];
         if (speed_at_tick == 0) speed_at_tick = speed3[k];
-        if (mode != "rotor_loss") EXPECT_EQ(speed3[k], speed_at_tick) << mode << " t " << t[k];
-        if (mode == "stop") EXPECT_EQ(gimbal3[k], 0.0) << t[k];
+        if (mode != "rotor_loss") {
+          EXPECT_EQ(speed3[k], speed_at_tick) << mode << " t " << t[k];
+        }
+        if (mode == "stop") {
+          EXPECT_EQ(gimbal3[k], 0.0) << t[k];
+        }
       }
       if (t[k] >= 40.05 && speed_at_failure == 0) speed_at_failure = speed3[k];
-      if (mode == "rotor_loss" && t[k] >= 40.05) EXPECT_EQ(speed3[k], speed_at_failure) << t[k];
+      if (mode == "rotor_loss" && t[k] >= 40.05) {
+        EXPECT_EQ(speed3[k], speed_at_failure) << t[k];
+      }
     }
     EXPECT_TRUE(before_nonzero) << mode;
     // the torque: the output rows hold the previous tick's commands at the new state (the in-tick drift), so each
@@ -149,7 +155,9 @@ TEST(VscmgFailures, AFailedUnitLeavesTheLawTheOthersRealiseTheTorqueAndMomentumI
       }
     }
     EXPECT_GT(checked, 10) << mode;
-    if (mode != "free_wheel") EXPECT_LT(max_rel_torque, 1e-10) << mode;
+    if (mode != "free_wheel") {
+      EXPECT_LT(max_rel_torque, 1e-10) << mode;
+    }
     double dH = 0, hmax = 0;
     for (const auto& x : keep.x()) {
       dH = std::max(dH, r.system->attitude_momentum_I(x).norm());
@@ -160,7 +168,9 @@ TEST(VscmgFailures, AFailedUnitLeavesTheLawTheOthersRealiseTheTorqueAndMomentumI
     const auto ex = keep.series("pd.error_B.x");
     // (free_wheel: the free gimbal goes on turning at the rate it had, unknown to the law, so the PD holds a
     // small steady error against its momentum's turning; not checked)
-    if (mode != "free_wheel") EXPECT_LT(std::abs(ex.back()), 1e-6) << mode;
+    if (mode != "free_wheel") {
+      EXPECT_LT(std::abs(ex.back()), 1e-6) << mode;
+    }
     std::printf("%s: torque error after the failure %.2e (before %.2e) relative, |H| drift %.2e of %.1f N m s, final error %.2e rad\n",
                 mode.c_str(), max_rel_torque, max_rel_torque_before, dH / hmax, hmax, ex.back());
   }
@@ -169,15 +179,7 @@ TEST(VscmgFailures, AFailedUnitLeavesTheLawTheOthersRealiseTheTorqueAndMomentumI
 // The loader names what is wrong with the new keys (file, key, what was expected).
 TEST(VscmgNullMotion, BadNullMotionAndFailureKeysAreNamed) {
   const std::string text = testing::scenario_text("vscmg_null_motion.yaml");
-  auto fails_with = [&](const std::string& t, const std::string& what) {
-    try {
-      testing::load(t);
-      ADD_FAILURE() << "accepted: " << what;
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
-    }
-  };
+  auto fails_with = [](const std::string& t, const std::string& what) { testing::expect_load_fails(t, what, true); };
   fails_with(replace_once(text, "null_gain: 0.1 1/s", "null_gain: -0.1 1/s"), "null_gain");
   fails_with(replace_once(text, "null_gain: 0.1 1/s, ", ""), "a null_gain > 0 with a speed_reference");
   fails_with(replace_once(replace_once(text, "law: vscmg", "law: pseudo_inverse"), ", rotor_speeds: truth.cmg_rotor_speeds", ""),

@@ -23,7 +23,7 @@ scenario::TetherSpatialCampaign load(const std::string& file) {
 // Per tether: every observation's stretch d - L, mode and tension.
 class StretchLog final : public sim::Observer {
  public:
-  explicit StretchLog(const sim::SpatialFormationSystem& s) : sys_(s), samples(s.model().satellites.size()) {}
+  explicit StretchLog(const sim::SpatialFormationSystem& s) : samples(s.model().satellites.size()), sys_(s) {}
   struct Sample {
     double t, stretch_m, tension_N;
     bool taut, grid;

@@ -150,8 +150,9 @@ TEST(SpatialSystem, AQuaternionsNormChangesNoPhysicsAndItsKinematicsIsTheDcms) {
   // Everything else: the same to the rounding of C(q) / |q|^2 (a few ulps of each entry;
   // measured 1.6e-14 relative in the derivatives, 7e-15 in the event functions).
   for (Eigen::Index i = 0; i < x.size(); ++i)
-    if (!is_q[static_cast<std::size_t>(i)])
+    if (!is_q[static_cast<std::size_t>(i)]) {
       EXPECT_NEAR(xds[i], xd[i], 1e-13 * (std::abs(xd[i]) + 1e-6)) << sys.state_name(static_cast<std::size_t>(i));
+    }
   for (Eigen::Index i = 0; i < g.size(); ++i)
     EXPECT_NEAR(gs[i], g[i], 1e-13 * (std::abs(g[i]) + 1e-3)) << sys.event_decl(static_cast<std::size_t>(i)).name;
   // d/dt C(q(t)) by a central difference along the stored q' (step 1e-4 s: truncation
