@@ -52,16 +52,6 @@ namespace act = models::actuators;
 // the code below.
 namespace {
 
-act::DgcmgParams dgcmg_params(const CmgComponent& c) {
-  act::DgcmgParams d;
-  d.momentum_Nms = c.params.momentum_Nms;
-  d.gimbal_rate_limit_rad_s = c.params.gimbal_rate_limit_rad_s;
-  d.outer_axis_B = c.params.gimbal_axis_B;
-  d.inner_axis0_B = c.inner.axis0_B;
-  d.spin_ref_B = c.params.spin_ref_B;
-  return d;
-}
-
 // G g and G dg/dt of a DGCMG at (beta, gamma) with rates (beta', gamma').
 void dgcmg_momentum(const CmgComponent& c, double beta, double gamma, double beta_rate, double gamma_rate, Vec3& h, Vec3& h_dot) {
   const act::DgcmgParams d = dgcmg_params(c);

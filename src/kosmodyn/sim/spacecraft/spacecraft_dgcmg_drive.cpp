@@ -15,9 +15,7 @@ namespace kosmodyn::sim::spacecraft {
 
 namespace act = models::actuators;
 
-namespace {
-
-act::DgcmgParams unit_params(const CmgComponent& c) {
+act::DgcmgParams dgcmg_params(const CmgComponent& c) {
   act::DgcmgParams d;
   d.momentum_Nms = c.params.momentum_Nms;
   d.gimbal_rate_limit_rad_s = c.params.gimbal_rate_limit_rad_s;
@@ -26,6 +24,8 @@ act::DgcmgParams unit_params(const CmgComponent& c) {
   d.spin_ref_B = c.params.spin_ref_B;
   return d;
 }
+
+namespace {
 
 constexpr double kNever = std::numeric_limits<double>::infinity();
 
@@ -40,7 +40,7 @@ double next_failure_time(const CmgComponent& c, bool outer_failed, bool inner_fa
 }  // namespace
 
 void dgcmg_momentum_with_gimbals(const CmgComponent& c, double beta, double gamma, const DgcmgGimbalMotion& m, Vec3& h, Vec3& h_dot) {
-  const act::DgcmgParams d = unit_params(c);
+  const act::DgcmgParams d = dgcmg_params(c);
   const Vec3& ao = d.outer_axis_B;
   const Vec3 g = act::dgcmg_spin_direction_B(d, beta, gamma);
   const Vec3 ai = act::dgcmg_inner_axis_B(d, beta);
@@ -126,7 +126,7 @@ void SpacecraftSystem::apply_dgcmg_failure(std::size_t k, Vector& x) {
   }
   if (inner) {
     if (b.inner_rate >= 0) {
-      dh += (c.inner.inertia_kgm2 * x[b.inner_rate]) * act::dgcmg_inner_axis_B(unit_params(c), x[static_cast<Eigen::Index>(cmg_blocks_[k])]);
+      dh += (c.inner.inertia_kgm2 * x[b.inner_rate]) * act::dgcmg_inner_axis_B(dgcmg_params(c), x[static_cast<Eigen::Index>(cmg_blocks_[k])]);
       x[b.inner_rate] = 0.0;
     }
     cmg_inner_rate_[k] = 0.0;

@@ -35,6 +35,11 @@
 
 namespace kosmodyn::sim::spacecraft {
 
+/// The library's DGCMG parameters (models/actuators/cmg.hpp) of a cmg with an inner gimbal: G, the rate
+/// limit, the outer axis a_o (the cmg's gimbal_axis), a_i0 and g_ref. One definition for the ideal path
+/// (spacecraft_cmgs.cpp) and the driven one (spacecraft_dgcmg_drive.cpp).
+models::actuators::DgcmgParams dgcmg_params(const CmgComponent& c);
+
 /// The gimbal rates and accelerations of one DGCMG [rad/s, rad/s^2].
 struct DgcmgGimbalMotion {
   double outer_rate = 0.0, inner_rate = 0.0, outer_accel = 0.0, inner_accel = 0.0;
