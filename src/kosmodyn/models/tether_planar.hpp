@@ -22,8 +22,10 @@
 // the digest §9.4-9.7 (its B row 1 is wrong; rows 2, 3 lost dots on l). det A = J M^2 l^2, so
 // the model is singular at l = 0 (digest §10.1): every function here requires l > 0.
 //
-// Everything is a pure function of (const model, q, q_dot, inputs): no hidden state.
+// Everything is a pure function of (const model, q, q_dot, inputs): no hidden state. (The
+// optional TetherPlanarInputs::thrust_trig is an input: cos phi, sin phi precomputed by the caller.)
 #include <Eigen/Core>
+#include <limits>
 
 namespace kosmodyn::models {
 
@@ -44,12 +46,26 @@ struct TetherPlanarState {
   Eigen::Vector3d q_dot = Eigen::Vector3d::Zero();  ///< (l_dot [m/s], theta_dot, theta_t_dot [rad/s])
 };
 
+/// cos phi and sin phi of a thrust angle phi, computed once by a caller whose angle is constant
+/// over a run (the plan's right-hand side took them at every evaluation; issue 18 §5).
+struct ThrustAngleTrig {
+  double angle_rad = std::numeric_limits<double>::quiet_NaN();  ///< the phi they belong to
+  double cos_phi = std::numeric_limits<double>::quiet_NaN();
+  double sin_phi = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// {phi, std::cos(phi), std::sin(phi)}.
+ThrustAngleTrig thrust_angle_trig(double angle_rad);
+
 /// Applied forces, the same on every satellite / tether (symmetric configuration).
 struct TetherPlanarInputs {
   double thrust_N = 0.0;          ///< F, thrust magnitude on each satellite
   double thrust_angle_rad = 0.0;  ///< phi, from the tether direction towards the spin direction
   double tension_N = 0.0;         ///< F_c, tension of each tether (= deployer brake force)
   double hub_torque_Nm = 0.0;     ///< M_theta, external torque on the hub (paper eq. (11))
+  /// Optional: used only when its angle_rad has the bits of thrust_angle_rad (else cos phi and
+  /// sin phi are computed), so a stale or absent pair cannot change a result.
+  ThrustAngleTrig thrust_trig{};
 };
 
 /// Total mass of the satellites M = N m.

@@ -87,6 +87,7 @@ const ConstraintVerdict* PlanarDeploymentResult::first_violation() const {
 
 PlanarDeploymentSystem::PlanarDeploymentSystem(const PlanarDeploymentConfig& config) : config_(config) {
   validate(config_);
+  thrust_trig_ = models::thrust_angle_trig(config_.program.thrust_angle_rad);  // ---- issue 18 §5
   reset();
 }
 
@@ -133,6 +134,7 @@ models::TetherPlanarInputs PlanarDeploymentSystem::inputs(const models::TetherPl
   models::TetherPlanarInputs u;
   u.thrust_N = control::thrust_for_phase(p, phase_);
   u.thrust_angle_rad = p.thrust_angle_rad;
+  u.thrust_trig = thrust_trig_;  // ---- issue 18 §5: cos phi, sin phi taken once
   u.hub_torque_Nm = control::hub_torque(p, s.q_dot[1], s.q_dot[2]);
   u.tension_N = held ? 0.0
                      : control::brake_force(p, config_.model.satellite_mass_kg, s.q[0], s.q_dot[0],

@@ -179,6 +179,8 @@ class PlanarDeploymentSystem final : public HybridSystem {
   double tension_uncached(const Vector& x) const;
 
   PlanarDeploymentConfig config_;
+  // ---- the thrust angle's cos and sin, once per system (issue 18 §5; config_ is fixed)
+  models::ThrustAngleTrig thrust_trig_;
   mutable TensionMemo tension_memo_[kTensionMemoSize];
   mutable std::size_t tension_memo_next_ = 0;
   control::DeploymentPhase phase_ = control::DeploymentPhase::Thrust;

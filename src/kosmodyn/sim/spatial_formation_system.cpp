@@ -660,6 +660,13 @@ EventOutcome SpatialFormationSystem::handle_event(std::size_t i, double t, Vecto
 }
 
 std::vector<Vec3> SpatialFormationSystem::satellites_about_cm(const Vector& x) const {
+  std::vector<Vec3> rho;
+  satellites_about_cm_into(x, rho);
+  return rho;
+}
+
+// ---- the per-row workspace of outputs and symmetry_error_rad (issue 18 §5)
+void SpatialFormationSystem::satellites_about_cm_into(const Vector& x, std::vector<Vec3>& rho) const {
   const std::size_t n = n_sat();
   double M = model_.hub.mass_kg;
   Vec3 p = Vec3::Zero();
@@ -668,9 +675,8 @@ std::vector<Vec3> SpatialFormationSystem::satellites_about_cm(const Vector& x) c
     p += model_.satellites[k].mass_kg * load3(x.data() + layout_.sat[k].r);
   }
   const Vec3 cm = p / M;  // system CM rel. to the hub CM
-  std::vector<Vec3> rho(n);
+  rho.resize(n);
   for (std::size_t k = 0; k < n; ++k) rho[k] = load3(x.data() + layout_.sat[k].r) - cm;
-  return rho;
 }
 
 double SpatialFormationSystem::symmetry_error_rad(const Vector& x) const {
@@ -678,13 +684,15 @@ double SpatialFormationSystem::symmetry_error_rad(const Vector& x) const {
   if (n < 2) return 0.0;
   Vec3 axis = models::formation_spin_rate_I(model_, layout_, x.data());
   axis = axis.norm() > 0.0 ? Vec3(axis.normalized()) : model_.spin_axis_I;
-  const auto rho = satellites_about_cm(x);
+  std::vector<Vec3>& rho = symmetry_rho_;
+  satellites_about_cm_into(x, rho);
   // Angles of the projections in a plane basis (e1, e2) normal to the axis.
   Vec3 e1 = rho[0] - rho[0].dot(axis) * axis;
   if (e1.norm() < 1e-12) return math::kPi;
   e1.normalize();
   const Vec3 e2 = axis.cross(e1);
-  std::vector<double> ang(n);
+  std::vector<double>& ang = symmetry_angle_;
+  ang.resize(n);
   for (std::size_t k = 0; k < n; ++k) ang[k] = math::wrap_two_pi(std::atan2(rho[k].dot(e2), rho[k].dot(e1)));
   // Nominal: satellite k at 2 pi k / N after satellite 0, in the spin sense.
   double worst = 0.0;
@@ -747,7 +755,8 @@ std::vector<SignalDecl> SpatialFormationSystem::signals() const {
 
 void SpatialFormationSystem::outputs(double t, const Vector& x, Vector& y) const {
   brake_forces(t, x, brake_);
-  Vector xd(x.size());
+  Vector& xd = outputs_xdot_;
+  if (xd.size() != x.size()) xd.resize(x.size());
   const models::SpatialInputs in{brake_.data()};
   const bool ok = models::spatial_derivatives(model_, layout_, modes_, in, x.data(), xd.data(), ws_);
   const Vec3 w_hub = load3(x.data() + layout_.hub.w);
@@ -767,7 +776,8 @@ void SpatialFormationSystem::outputs(double t, const Vector& x, Vector& y) const
   y[i++] = nom.tension_N;
   y[i++] = program_->spin_rate(t);
   y[i++] = modes_.thrust_on ? 1.0 : 0.0;
-  const auto rho = satellites_about_cm(x);
+  std::vector<Vec3>& rho = outputs_rho_;
+  satellites_about_cm_into(x, rho);
   for (std::size_t k = 0; k < n_sat(); ++k) {
     const auto& o = layout_.sat[k];
     const double L = x[static_cast<Eigen::Index>(o.L)];

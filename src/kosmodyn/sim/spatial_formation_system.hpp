@@ -217,6 +217,13 @@ class SpatialFormationSystem final : public HybridSystem {
   mutable models::SpatialWorkspace ws_;
   mutable std::vector<double> brake_;
   mutable std::vector<TetherStageSolution> stage_;  // solve_implicit's per-tether results
+  // ---- the per-row workspace of outputs and symmetry_error_rad (issue 18 §5): sized at the first
+  // row, so a row allocates nothing after it (SpatialOutputsNoAllocation, tests/spatial)
+  void satellites_about_cm_into(const Vector& x, std::vector<math::Vec3>& rho) const;
+  mutable Vector outputs_xdot_;                  // outputs: the right-hand side (ws_ filled as a side effect)
+  mutable std::vector<math::Vec3> outputs_rho_;  // outputs: satellites about the system CM
+  mutable std::vector<math::Vec3> symmetry_rho_; // symmetry_error_rad: the same, its own copy
+  mutable std::vector<double> symmetry_angle_;   // symmetry_error_rad: the projections' angles
 };
 
 /// What one deployment run achieved (a Monte Carlo summary row, docs/montecarlo.md).
