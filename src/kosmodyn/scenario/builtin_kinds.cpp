@@ -10,12 +10,16 @@
 
 namespace kosmodyn::scenario {
 
+// Each kind is built (its key tables with it) only when a scenario of that kind is loaded or
+// the schema asks for every kind (Registry::add_lazy; issue 18 §5: building all five at start
+// was ~1.75 % of a fig5 run). The name must be the one the kind's KindInfo carries (checked
+// at its first use).
 void register_builtin_kinds(Registry& registry) {
-  registry.add(rigid_body_kind());
-  registry.add(orbit_attitude_kind());
-  registry.add(tether_planar_kind());
-  registry.add(tether_spatial_kind());
-  registry.add(spacecraft_kind());
+  registry.add_lazy("rigid_body", rigid_body_kind);
+  registry.add_lazy("orbit_attitude", orbit_attitude_kind);
+  registry.add_lazy("tether_planar", tether_planar_kind);
+  registry.add_lazy("tether_spatial", tether_spatial_kind);
+  registry.add_lazy("spacecraft", spacecraft_kind);
 }
 
 }  // namespace kosmodyn::scenario

@@ -131,14 +131,49 @@ sim::RunOptions make_run_options(const CommonSpec& common) {
 
 void Registry::add(KindInfo kind) {
   if (kind.name.empty() || !kind.make || !kind.table) throw std::invalid_argument("scenario kind '" + kind.name + "' is incomplete");
-  if (find(kind.name)) throw std::invalid_argument("scenario kind '" + kind.name + "' registered twice");
+  const std::vector<std::string> known = names();
+  if (std::find(known.begin(), known.end(), kind.name) != known.end())
+    throw std::invalid_argument("scenario kind '" + kind.name + "' registered twice");
   kinds_.push_back(std::move(kind));
+  pending_.emplace_back();
+}
+
+// ---- kinds built on first use (issue 18 §5)
+void Registry::add_lazy(std::string name, std::function<KindInfo()> info) {
+  if (name.empty() || !info) throw std::invalid_argument("scenario kind '" + name + "' is incomplete");
+  const std::vector<std::string> known = names();
+  if (std::find(known.begin(), known.end(), name) != known.end())
+    throw std::invalid_argument("scenario kind '" + name + "' registered twice");
+  KindInfo placeholder;
+  placeholder.name = std::move(name);
+  kinds_.push_back(std::move(placeholder));
+  pending_.push_back(std::move(info));
+}
+
+void Registry::build(std::size_t i) const {
+  if (!pending_[i]) return;
+  KindInfo k = pending_[i]();
+  if (k.name != kinds_[i].name)
+    throw std::invalid_argument("scenario kind '" + kinds_[i].name + "' was registered, but its KindInfo is named '" + k.name + "'");
+  if (!k.make || !k.table) throw std::invalid_argument("scenario kind '" + k.name + "' is incomplete");
+  kinds_[i] = std::move(k);
+  pending_[i] = nullptr;
 }
 
 const KindInfo* Registry::find(const std::string& name) const {
-  for (const auto& k : kinds_)
-    if (k.name == name) return &k;
+  for (std::size_t i = 0; i < kinds_.size(); ++i)
+    if (kinds_[i].name == name) {
+      const std::lock_guard<std::mutex> lock(*mutex_);
+      build(i);
+      return &kinds_[i];
+    }
   return nullptr;
+}
+
+const std::vector<KindInfo>& Registry::kinds() const {
+  const std::lock_guard<std::mutex> lock(*mutex_);
+  for (std::size_t i = 0; i < kinds_.size(); ++i) build(i);
+  return kinds_;
 }
 
 std::vector<std::string> Registry::names() const {
@@ -293,7 +328,7 @@ void throw_model_error(const Node& root, const std::string& expected, const std:
 LoadedScenario load_scenario_text(const std::string& text, const std::string& file_name, const Registry& registry) {
   const Node root = Node::load_string(text, file_name);
   if (!root.is_map()) root.fail("a mapping of scenario keys (name, kind, run, ...)");
-  if (registry.kinds().empty()) root.fail("a build of kosmodyn with at least one scenario kind", "none registered");
+  if (registry.names().empty()) root.fail("a build of kosmodyn with at least one scenario kind", "none registered");
   const std::string kind = root.choice("kind", registry.names());
   const KindInfo& info = *registry.find(kind);
 

@@ -45,6 +45,7 @@
 // (never std::runtime_error for bad input), so the message carries the file, line and key.
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -123,10 +124,21 @@ class Registry {
   void add(KindInfo kind);
   const KindInfo* find(const std::string& name) const;
   std::vector<std::string> names() const;
-  const std::vector<KindInfo>& kinds() const { return kinds_; }
+  /// Every kind, each built (see add_lazy).
+  const std::vector<KindInfo>& kinds() const;
+
+  // ---- kinds built on first use (issue 18 §5)
+  /// Registers kind `name` without building it: `info` (e.g. rigid_body_kind, which builds the
+  /// kind's key tables) is called once, when find(name) or kinds() first needs it; a run loads
+  /// one kind, so the others' tables are never built. Throws std::invalid_argument for a
+  /// duplicate name, and at that first use if `info` returns another name or an incomplete kind.
+  void add_lazy(std::string name, std::function<KindInfo()> info);
 
  private:
-  std::vector<KindInfo> kinds_;
+  void build(std::size_t i) const;  // kinds_[i] from pending_[i], if still pending (mutex_ held)
+  mutable std::vector<KindInfo> kinds_;
+  mutable std::vector<std::function<KindInfo()>> pending_;  // per kind: set while not yet built
+  std::shared_ptr<std::mutex> mutex_ = std::make_shared<std::mutex>();  // find() from threads
 };
 
 /// Registers every built-in kind (scenario/builtin_kinds.cpp: one explicit line per kind).
