@@ -161,9 +161,10 @@ void Registry::build(std::size_t i) const {
 }
 
 const KindInfo* Registry::find(const std::string& name) const {
+  // The whole search under the lock: build() of another kind moves into its entry.
+  const std::lock_guard<std::mutex> lock(*mutex_);
   for (std::size_t i = 0; i < kinds_.size(); ++i)
     if (kinds_[i].name == name) {
-      const std::lock_guard<std::mutex> lock(*mutex_);
       build(i);
       return &kinds_[i];
     }
@@ -177,6 +178,7 @@ const std::vector<KindInfo>& Registry::kinds() const {
 }
 
 std::vector<std::string> Registry::names() const {
+  const std::lock_guard<std::mutex> lock(*mutex_);
   std::vector<std::string> out;
   for (const auto& k : kinds_) out.push_back(k.name);
   return out;
