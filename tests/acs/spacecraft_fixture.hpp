@@ -96,6 +96,21 @@ inline std::string scenario_text(const std::string& name) {
 // ---- builders shared by the component families' tests ----------------------------------------------
 
 /// `text` with the first `from` replaced by `to` (`from` must be there).
+/// A run of rows [first, last] where an axis_select's `selected` output is 1 (the axis handed over).
+struct Interval {
+  std::size_t first = 0, last = 0;  ///< rows with selected = 1
+};
+/// The runs of rows where `selected` is 1 (test_jet_handover, test_loop_handover).
+inline std::vector<Interval> handed_over(const std::vector<double>& selected) {
+  std::vector<Interval> out;
+  for (std::size_t i = 0; i < selected.size(); ++i) {
+    if (selected[i] < 0.5) continue;
+    if (out.empty() || out.back().last + 1 != i) out.push_back({i, i});
+    out.back().last = i;
+  }
+  return out;
+}
+
 inline std::string replace_once(std::string text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << "pattern not found: " << from;

@@ -50,19 +50,8 @@ std::string text_with_rows_every_tick(std::string text) {
   return text;
 }
 
-struct Interval {
-  std::size_t first = 0, last = 0;  ///< rows with selected = 1
-};
-/// The runs of rows where `selected` is 1.
-std::vector<Interval> handed_over(const std::vector<double>& selected) {
-  std::vector<Interval> out;
-  for (std::size_t i = 0; i < selected.size(); ++i) {
-    if (selected[i] < 0.5) continue;
-    if (out.empty() || out.back().last + 1 != i) out.push_back({i, i});
-    out.back().last = i;
-  }
-  return out;
-}
+using testing::handed_over;
+using testing::Interval;
 
 /// The relay's one-sided finite-pulse cycle under the brake and the disturbance on an axis of
 /// reduced inertia J (the wheel's rotor turns with the wheel, not with the body).

@@ -33,18 +33,8 @@ using testing::scenario_text;
 constexpr double kTick = 0.1;  // clock.base_period [s]
 constexpr double kIa = 0.02;   // each wheel's axial inertia [kg m^2]
 
-struct Interval {
-  std::size_t first = 0, last = 0;  ///< rows with selected = 1
-};
-std::vector<Interval> handed_over(const std::vector<double>& selected) {
-  std::vector<Interval> out;
-  for (std::size_t i = 0; i < selected.size(); ++i) {
-    if (selected[i] < 0.5) continue;
-    if (out.empty() || out.back().last + 1 != i) out.push_back({i, i});
-    out.back().last = i;
-  }
-  return out;
-}
+using testing::handed_over;
+using testing::Interval;
 
 /// A scenario's text with an output row every `dt` (the shipped files record every 0.5 s).
 std::string with_rows_every(const std::string& file, const std::string& dt) {

@@ -144,8 +144,8 @@ TEST(VscmgNullMotionLaw, TheWheelSpeedErrorDecaysAtTheRateOfTheProjector) {
   };
   const double dt = 0.01 / k, T = 3 / k;
   const int steps = static_cast<int>(std::lround(T / dt));
-  double max_beta = 0;
-  for (int s = 0; s < steps; ++s) {
+  // one classical RK4 step of (beta, Omega) under the law
+  auto rk4_step = [&] {
     CmgVector k1b, k1o, k2b, k2o, k3b, k3o, k4b, k4o;
     f(b, Ow, k1b, k1o);
     f(b + 0.5 * dt * k1b, Ow + 0.5 * dt * k1o, k2b, k2o);
@@ -153,6 +153,10 @@ TEST(VscmgNullMotionLaw, TheWheelSpeedErrorDecaysAtTheRateOfTheProjector) {
     f(b + dt * k3b, Ow + dt * k3o, k4b, k4o);
     b += dt / 6 * (k1b + 2 * k2b + 2 * k3b + k4b);
     Ow += dt / 6 * (k1o + 2 * k2o + 2 * k3o + k4o);
+  };
+  double max_beta = 0;
+  for (int s = 0; s < steps; ++s) {
+    rk4_step();
     max_beta = std::max(max_beta, b.cwiseAbs().maxCoeff());
   }
   const double decay = std::exp(-k * T);
@@ -171,13 +175,7 @@ TEST(VscmgNullMotionLaw, TheWheelSpeedErrorDecaysAtTheRateOfTheProjector) {
   double prev = e.squaredNorm();
   bool monotone = true;
   for (int s = 0; s < 3 * steps; ++s) {
-    CmgVector k1b, k1o, k2b, k2o, k3b, k3o, k4b, k4o;
-    f(b, Ow, k1b, k1o);
-    f(b + 0.5 * dt * k1b, Ow + 0.5 * dt * k1o, k2b, k2o);
-    f(b + 0.5 * dt * k2b, Ow + 0.5 * dt * k2o, k3b, k3o);
-    f(b + dt * k3b, Ow + dt * k3o, k4b, k4o);
-    b += dt / 6 * (k1b + 2 * k2b + 2 * k3b + k4b);
-    Ow += dt / 6 * (k1o + 2 * k2o + 2 * k3o + k4o);
+    rk4_step();
     const double v = (Ow - o.speed_reference_rad_s).squaredNorm();
     monotone = monotone && v <= prev * (1 + 1e-14);
     prev = v;

@@ -144,9 +144,11 @@ void Registry::add_lazy(std::string name, std::function<KindInfo()> info) {
   const std::vector<std::string> known = names();
   if (std::find(known.begin(), known.end(), name) != known.end())
     throw std::invalid_argument("scenario kind '" + name + "' registered twice");
-  KindInfo placeholder;
-  placeholder.name = std::move(name);
-  kinds_.push_back(std::move(placeholder));
+  // The entry holds only the name until find() or kinds() first needs the kind; build(i) then
+  // replaces it with what `info` makes (and checks that it is complete and has this name).
+  KindInfo unbuilt;
+  unbuilt.name = std::move(name);
+  kinds_.push_back(std::move(unbuilt));
   pending_.push_back(std::move(info));
 }
 
